@@ -1,0 +1,72 @@
+//! Forces towards a fixed point: inverse-square attraction and a damped anchor spring.
+
+use glam::Vec3;
+
+/// Inverse-square attraction (or repulsion, for negative strength) towards `center`:
+/// a = k·d/(|d|² + ε²)^{3/2} with d = center − x, so F = m·a. Zero beyond `radius`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointAttractor {
+    /// Centre in metres. Default origin.
+    pub center: Vec3,
+    /// Strength k = G·M in m³/s²; positive attracts, negative repels. Default 1.
+    pub strength: f32,
+    /// Softening length ε in metres, which keeps the force finite at the centre. Default 0.01.
+    pub softening: f32,
+    /// Range in metres beyond which the force is zero; 0 means unlimited. Default 0.
+    pub radius: f32,
+}
+
+impl Default for PointAttractor {
+    fn default() -> Self {
+        PointAttractor { center: Vec3::ZERO, strength: 1.0, softening: 0.01, radius: 0.0 }
+    }
+}
+
+impl PointAttractor {
+    /// Adds m·a into `force`.
+    pub fn apply(&self, pos: &[Vec3], mass: &[f32], force: &mut [Vec3]) {
+        let eps2 = self.softening * self.softening;
+        let r2_max = if self.radius > 0.0 { self.radius * self.radius } else { f32::INFINITY };
+        for ((f, x), m) in force.iter_mut().zip(pos).zip(mass) {
+            let d = self.center - *x;
+            let r2 = d.length_squared();
+            if r2 <= r2_max {
+                let s = r2 + eps2;
+                *f += d * (self.strength * m / (s * s.sqrt()));
+            }
+        }
+    }
+
+    /// Potential energy per unit mass at `x` (J/kg), −k/√(r² + ε²), for energy checks.
+    #[must_use]
+    pub fn potential(&self, x: Vec3) -> f32 {
+        -self.strength / ((self.center - x).length_squared() + self.softening * self.softening).sqrt()
+    }
+}
+
+/// A damped Hooke spring from each particle to a fixed anchor: F = −k(x − anchor) − c·v.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnchorSpring {
+    /// Anchor point in metres. Default origin.
+    pub anchor: Vec3,
+    /// Stiffness k in N/m. Default 1.
+    pub stiffness: f32,
+    /// Damping c in N·s/m. Default 0.
+    pub damping: f32,
+}
+
+impl Default for AnchorSpring {
+    fn default() -> Self {
+        AnchorSpring { anchor: Vec3::ZERO, stiffness: 1.0, damping: 0.0 }
+    }
+}
+
+impl AnchorSpring {
+    /// Adds the spring force into `force`.
+    pub fn apply(&self, pos: &[Vec3], vel: &[Vec3], force: &mut [Vec3]) {
+        let (k, c, a) = (self.stiffness, self.damping, self.anchor);
+        for ((f, x), v) in force.iter_mut().zip(pos).zip(vel) {
+            *f -= (*x - a) * k + *v * c;
+        }
+    }
+}

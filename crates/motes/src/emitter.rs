@@ -1,0 +1,267 @@
+//! Emitters: particle sources with a shape, a transform, random initial attributes and a
+//! stochastic birth process.
+//!
+//! An [`Emitter`] is plain configuration. Its running state (random stream, alive count) lives
+//! in [`EmitterState`], owned by the system, so the same description can be cloned, edited and
+//! saved without carrying a half-used generator along.
+
+use crate::curve::Curve;
+use crate::distribution::{ColorDistribution, Distribution};
+use crate::particles::{NewParticle, Particles};
+use crate::rng::Stream;
+use crate::shape::Shape;
+use crate::transform::AnimatedTransform;
+use glam::Vec3;
+
+/// Which way newborn particles leave the emitter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Direction {
+    /// Along the shape's normal at the birth point (see [`Shape`]).
+    Normal,
+    /// Along a fixed axis in the emitter's local frame (normalised when used).
+    Axis(Vec3),
+}
+
+impl Default for Direction {
+    fn default() -> Self {
+        Direction::Normal
+    }
+}
+
+/// A burst: `count` particles at once at emitter time `time`, repeated every `interval`
+/// seconds for `cycles` times in all.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Burst {
+    /// Emitter time of the first burst, seconds. Default 0.
+    pub time: f32,
+    /// Particles per burst. Default 10.
+    pub count: u32,
+    /// Seconds between repeats. Default 1.
+    pub interval: f32,
+    /// Number of bursts; 0 repeats forever. Default 1.
+    pub cycles: u32,
+}
+
+impl Default for Burst {
+    fn default() -> Self {
+        Burst { time: 0.0, count: 10, interval: 1.0, cycles: 1 }
+    }
+}
+
+impl Burst {
+    /// How many of this burst's firings fall in emitter time `[t0, t1)`, and the first one's
+    /// index.
+    fn firings(&self, t0: f32, t1: f32) -> std::ops::Range<u64> {
+        if t1 <= self.time {
+            return 0..0;
+        }
+        let interval = self.interval.max(1e-6) as f64;
+        let rel0 = (t0 - self.time) as f64 / interval;
+        let rel1 = (t1 - self.time) as f64 / interval;
+        let first = rel0.max(0.0).ceil() as u64;
+        let mut end = if rel1 == rel1.ceil() { rel1 as u64 } else { rel1.ceil() as u64 };
+        if self.cycles > 0 {
+            end = end.min(self.cycles as u64);
+        }
+        first..end.max(first)
+    }
+}
+
+/// A particle source.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Emitter {
+    /// A name for messages and tools. Default "emitter".
+    pub name: String,
+    /// Where particles are born, in the local frame. Default [`Shape::Point`].
+    pub shape: Shape,
+    /// The local frame over emitter time. Default identity.
+    pub transform: AnimatedTransform,
+    /// Direction of the initial velocity. Default [`Direction::Normal`].
+    pub direction: Direction,
+    /// Half-angle in radians of the cone of directions about `direction`. Default 0.
+    pub spread: f32,
+    /// Initial speed in m/s. Default 1.
+    pub speed: Distribution,
+    /// Lifetime in seconds. Default 2.
+    pub lifetime: Distribution,
+    /// Mass in kg (draws are clamped to at least 1e-9). Default 1.
+    pub mass: Distribution,
+    /// Diameter in metres (clamped to at least 0). Default 0.05.
+    pub size: Distribution,
+    /// Initial rotation in radians. Default 0.
+    pub rotation: Distribution,
+    /// Spin in rad/s. Default 0.
+    pub spin: Distribution,
+    /// Initial colour. Default opaque white.
+    pub color: ColorDistribution,
+    /// Birth rate in particles per second over emitter time; births per step are Poisson.
+    /// Default 0.
+    pub rate: Curve<f32>,
+    /// Bursts on top of the rate. Default none.
+    pub bursts: Vec<Burst>,
+    /// Most particles of this emitter alive at once; `None` is unlimited. Default `None`.
+    pub max_alive: Option<usize>,
+    /// Fraction of the emitter's own velocity that newborns inherit. Default 0.
+    pub inherit_velocity: f32,
+    /// Simulation time (seconds) at which emitter time 0 falls. Default 0.
+    pub start: f32,
+    /// Seconds of emitter time during which it emits; `None` is forever. Default `None`.
+    pub duration: Option<f32>,
+}
+
+impl Default for Emitter {
+    fn default() -> Self {
+        Emitter {
+            name: "emitter".into(),
+            shape: Shape::Point,
+            transform: AnimatedTransform::default(),
+            direction: Direction::Normal,
+            spread: 0.0,
+            speed: Distribution::Constant(1.0),
+            lifetime: Distribution::Constant(2.0),
+            mass: Distribution::Constant(1.0),
+            size: Distribution::Constant(0.05),
+            rotation: Distribution::Constant(0.0),
+            spin: Distribution::Constant(0.0),
+            color: ColorDistribution::default(),
+            rate: Curve::Constant(0.0),
+            bursts: Vec::new(),
+            max_alive: None,
+            inherit_velocity: 0.0,
+            start: 0.0,
+            duration: None,
+        }
+    }
+}
+
+/// The running state of one emitter.
+#[derive(Clone, Debug)]
+pub struct EmitterState {
+    /// The emitter's own random stream.
+    pub rng: Stream,
+    /// Particles of this emitter alive now.
+    pub alive: usize,
+    /// Particles emitted so far.
+    pub emitted: u64,
+    /// Births refused because the system was full.
+    pub dropped: u64,
+    /// Scratch: birth offsets within the current step (kept to avoid allocating per step).
+    offsets: Vec<f32>,
+}
+
+impl EmitterState {
+    /// The state of emitter number `index` in a scene seeded with `seed`.
+    #[must_use]
+    pub fn new(seed: u64, index: usize) -> Self {
+        EmitterState { rng: Stream::new(seed, index as u64), alive: 0, emitted: 0, dropped: 0, offsets: Vec::new() }
+    }
+}
+
+/// One step's worth of emission for one emitter.
+pub(crate) struct EmitStep<'a> {
+    /// Simulation time at the start of the step, seconds.
+    pub t0: f32,
+    /// Simulation time at the end of the step, seconds (the next step's `t0`, bit for bit).
+    pub t1: f32,
+    /// The emitter's index, used as the particles' tag.
+    pub tag: u32,
+    /// Remaining time in the step per newborn, pushed in birth order.
+    pub remaining: &'a mut Vec<f32>,
+    /// Newborn ids and their emitter, in birth order.
+    pub births: &'a mut Vec<crate::events::BirthEvent>,
+}
+
+impl Emitter {
+    /// The expected number of births in emitter time `[a, b)` from the rate alone (midpoint rule).
+    fn expected_births(&self, a: f32, b: f32) -> f64 {
+        if b <= a {
+            return 0.0;
+        }
+        let r = self.rate.eval(0.5 * (a + b)).max(0.0);
+        r as f64 * (b - a) as f64
+    }
+
+    /// The emitter-time interval of the step that falls in the emitter's active window.
+    fn active(&self, t0: f32, t1: f32) -> Option<(f32, f32)> {
+        let a = (t0 - self.start).max(0.0);
+        let mut b = t1 - self.start;
+        if let Some(d) = self.duration {
+            b = b.min(d);
+        }
+        (b > a).then_some((a, b))
+    }
+
+    /// Emits this step's particles into `particles`.
+    pub(crate) fn emit(&self, state: &mut EmitterState, particles: &mut Particles, step: EmitStep<'_>) {
+        let Some((a, b)) = self.active(step.t0, step.t1) else { return };
+        let rng = &mut state.rng;
+        let mut offsets = std::mem::take(&mut state.offsets);
+        offsets.clear();
+        // Rate: a Poisson count, birth times uniform over the active part of the step.
+        let n = rng.poisson(self.expected_births(a, b));
+        for _ in 0..n {
+            offsets.push(a + (b - a) * rng.unit());
+        }
+        for burst in &self.bursts {
+            for k in burst.firings(a, b) {
+                let tb = burst.time + k as f32 * burst.interval;
+                offsets.extend(std::iter::repeat_n(tb, burst.count as usize));
+            }
+        }
+        offsets.sort_by(f32::total_cmp);
+        let room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
+        for &tau in offsets.iter().take(room) {
+            let p = self.sample_particle(tau, step.tag, rng);
+            let birth = self.start + tau;
+            match particles.push(NewParticle { birth, ..p }) {
+                Some(id) => {
+                    state.alive += 1;
+                    state.emitted += 1;
+                    step.remaining.push((step.t1 - birth).clamp(0.0, step.t1 - step.t0));
+                    step.births.push(crate::events::BirthEvent { id, emitter: step.tag });
+                }
+                None => state.dropped += 1,
+            }
+        }
+        state.offsets = offsets;
+    }
+
+    /// One newborn at emitter time `tau`, its birth time left to the caller.
+    fn sample_particle(&self, tau: f32, tag: u32, rng: &mut Stream) -> NewParticle {
+        let pose = self.transform.pose(tau);
+        let (local, normal) = self.shape.sample(tau, rng);
+        let axis = match self.direction {
+            Direction::Normal => normal,
+            Direction::Axis(a) => a.normalize_or(Vec3::Y),
+        };
+        let dir = rng.cone(pose.direction(axis), self.spread);
+        let speed = self.speed.sample(tau, rng);
+        NewParticle {
+            position: pose.point(local),
+            velocity: dir * speed + pose.velocity * self.inherit_velocity,
+            mass: self.mass.sample(tau, rng).max(1e-9),
+            birth: 0.0,
+            lifetime: self.lifetime.sample(tau, rng),
+            color: self.color.sample(tau, rng),
+            size: self.size.sample(tau, rng).max(0.0),
+            rotation: self.rotation.sample(tau, rng),
+            spin: self.spin.sample(tau, rng),
+            tag,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn burst_firings_cover_half_open_steps() {
+        let b = Burst { time: 0.0, count: 5, interval: 0.5, cycles: 3 };
+        let dt = 0.1f32;
+        let fired: u64 = (0..40).map(|i| b.firings(i as f32 * dt, (i + 1) as f32 * dt).count() as u64).sum();
+        assert_eq!(fired, 3);
+        let forever = Burst { cycles: 0, ..b };
+        assert_eq!(forever.firings(0.0, 2.0), 0..4);
+    }
+}

@@ -1,0 +1,253 @@
+//! Integrators over the solver interface of lecture 002.
+//!
+//! A system exposes its state (positions and velocities, 6 numbers per particle) and evaluates
+//! its derivative; an [`Integrator`] advances any such system, whatever its forces. Adding an
+//! integrator means adding a variant and one function here.
+
+use glam::Vec3;
+
+/// The solver interface: a system of particles whose state is `(x, v)`.
+pub trait OdeSystem {
+    /// Number of particles; the state dimension is `6 × len`.
+    fn len(&self) -> usize;
+
+    /// State dimension (lecture 002's `getDim`).
+    fn dim(&self) -> usize {
+        6 * self.len()
+    }
+
+    /// The state, in place: positions (m) and velocities (m/s). Writing to it is `setState`.
+    fn state_mut(&mut self) -> (&mut [Vec3], &mut [Vec3]);
+
+    /// `derivEval` at the current state and time `t`: clear forces, apply forces, then write
+    /// dx/dt (normally v) into `dx` and dv/dt (f/m) into `dv`.
+    fn derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]);
+}
+
+/// A step length per particle: one for all, or one each (newborns finish a partial step).
+pub trait StepSize: Copy + Send + Sync {
+    /// The step of particle `i`, seconds.
+    fn at(&self, i: usize) -> f32;
+}
+
+impl StepSize for f32 {
+    #[inline(always)]
+    fn at(&self, _: usize) -> f32 {
+        *self
+    }
+}
+
+impl StepSize for &[f32] {
+    #[inline(always)]
+    fn at(&self, i: usize) -> f32 {
+        self[i]
+    }
+}
+
+/// Buffers the multi-stage integrators need; reuse one to keep steps allocation-free.
+#[derive(Default, Debug, Clone)]
+pub struct Scratch {
+    bufs: [Vec<Vec3>; 6],
+}
+
+impl Scratch {
+    fn take(&mut self, n: usize) -> [&mut [Vec3]; 6] {
+        for b in &mut self.bufs {
+            if b.len() < n {
+                b.resize(n, Vec3::ZERO);
+            }
+        }
+        let [a, b, c, d, e, f] = &mut self.bufs;
+        [&mut a[..n], &mut b[..n], &mut c[..n], &mut d[..n], &mut e[..n], &mut f[..n]]
+    }
+}
+
+/// The time-stepping scheme of a system.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// Explicit (forward) Euler: x += v·Δt, v += a·Δt. First order; adds energy to oscillators.
+    Euler,
+    /// The midpoint variant of lecture 000: v' = v + a·Δt, x += (v + v')/2·Δt.
+    Midpoint,
+    /// Improved Euler (Heun, RK2): the average of the slopes at both ends. Second order.
+    Heun,
+    /// Classical fourth-order Runge-Kutta.
+    Rk4,
+    /// Symplectic (semi-implicit) Euler: v += a·Δt, then x += v·Δt. First order, bounded
+    /// energy for oscillators, one force evaluation. The default.
+    #[default]
+    SymplecticEuler,
+    /// Velocity Verlet (leapfrog). Second order, symplectic, two force evaluations.
+    VelocityVerlet,
+}
+
+impl Integrator {
+    /// Every integrator, for tests and tools.
+    pub const ALL: [Integrator; 6] = [
+        Integrator::Euler,
+        Integrator::Midpoint,
+        Integrator::Heun,
+        Integrator::Rk4,
+        Integrator::SymplecticEuler,
+        Integrator::VelocityVerlet,
+    ];
+
+    /// The order of global accuracy in Δt.
+    #[must_use]
+    pub fn order(self) -> u32 {
+        match self {
+            Integrator::Euler | Integrator::SymplecticEuler => 1,
+            Integrator::Midpoint => 1,
+            Integrator::Heun | Integrator::VelocityVerlet => 2,
+            Integrator::Rk4 => 4,
+        }
+    }
+
+    /// True for the integrators that keep an oscillator's energy bounded.
+    #[must_use]
+    pub fn is_symplectic(self) -> bool {
+        matches!(self, Integrator::SymplecticEuler | Integrator::VelocityVerlet)
+    }
+
+    /// Lower-case name, as scene files spell it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Euler => "euler",
+            Integrator::Midpoint => "midpoint",
+            Integrator::Heun => "heun",
+            Integrator::Rk4 => "rk4",
+            Integrator::SymplecticEuler => "symplectic-euler",
+            Integrator::VelocityVerlet => "velocity-verlet",
+        }
+    }
+
+    /// Advances `sys` from time `t` by `dt` (per particle); `h` is the nominal step used for the
+    /// times of intermediate stages.
+    pub fn step<S: OdeSystem, D: StepSize>(self, sys: &mut S, t: f32, h: f32, dt: D, scratch: &mut Scratch) {
+        let n = sys.len();
+        let [dx, dv, x0, v0, ax, av] = scratch.take(n);
+        match self {
+            Integrator::Euler => {
+                sys.derivative(t, dx, dv);
+                let (x, v) = sys.state_mut();
+                for i in 0..n {
+                    let h = dt.at(i);
+                    x[i] += dx[i] * h;
+                    v[i] += dv[i] * h;
+                }
+            }
+            Integrator::Midpoint => {
+                sys.derivative(t, dx, dv);
+                let (x, v) = sys.state_mut();
+                for i in 0..n {
+                    let h = dt.at(i);
+                    x[i] += (dx[i] + dv[i] * (0.5 * h)) * h;
+                    v[i] += dv[i] * h;
+                }
+            }
+            Integrator::SymplecticEuler => {
+                sys.derivative(t, dx, dv);
+                let (x, v) = sys.state_mut();
+                for i in 0..n {
+                    let h = dt.at(i);
+                    let dvh = dv[i] * h;
+                    v[i] += dvh;
+                    x[i] += (dx[i] + dvh) * h;
+                }
+            }
+            Integrator::VelocityVerlet => {
+                sys.derivative(t, dx, dv);
+                {
+                    let (x, v) = sys.state_mut();
+                    for i in 0..n {
+                        let half = dv[i] * (0.5 * dt.at(i));
+                        x[i] += (dx[i] + half) * dt.at(i);
+                        v[i] += half;
+                    }
+                }
+                sys.derivative(t + h, dx, dv);
+                let (_, v) = sys.state_mut();
+                for i in 0..n {
+                    v[i] += dv[i] * (0.5 * dt.at(i));
+                }
+            }
+            Integrator::Heun => {
+                save(sys, x0, v0);
+                sys.derivative(t, dx, dv);
+                {
+                    let (x, v) = sys.state_mut();
+                    for i in 0..n {
+                        ax[i] = dx[i];
+                        av[i] = dv[i];
+                        x[i] = x0[i] + dx[i] * dt.at(i);
+                        v[i] = v0[i] + dv[i] * dt.at(i);
+                    }
+                }
+                sys.derivative(t + h, dx, dv);
+                let (x, v) = sys.state_mut();
+                for i in 0..n {
+                    let half = 0.5 * dt.at(i);
+                    x[i] = x0[i] + (ax[i] + dx[i]) * half;
+                    v[i] = v0[i] + (av[i] + dv[i]) * half;
+                }
+            }
+            Integrator::Rk4 => {
+                save(sys, x0, v0);
+                // k1
+                sys.derivative(t, dx, dv);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 0.5, 1.0, true);
+                // k2
+                sys.derivative(t + 0.5 * h, dx, dv);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 0.5, 2.0, false);
+                // k3
+                sys.derivative(t + 0.5 * h, dx, dv);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 1.0, 2.0, false);
+                // k4
+                sys.derivative(t + h, dx, dv);
+                let (x, v) = sys.state_mut();
+                for i in 0..n {
+                    let sixth = dt.at(i) / 6.0;
+                    x[i] = x0[i] + (ax[i] + dx[i]) * sixth;
+                    v[i] = v0[i] + (av[i] + dv[i]) * sixth;
+                }
+            }
+        }
+    }
+}
+
+fn save<S: OdeSystem>(sys: &mut S, x0: &mut [Vec3], v0: &mut [Vec3]) {
+    let (x, v) = sys.state_mut();
+    x0.copy_from_slice(x);
+    v0.copy_from_slice(v);
+}
+
+/// Accumulates `weight·k` and moves the state to `y0 + c·Δt·k` for the next RK4 stage.
+#[allow(clippy::too_many_arguments)]
+fn rk4_stage<S: OdeSystem, D: StepSize>(
+    sys: &mut S,
+    x0: &[Vec3],
+    v0: &[Vec3],
+    dx: &[Vec3],
+    dv: &[Vec3],
+    ax: &mut [Vec3],
+    av: &mut [Vec3],
+    dt: D,
+    c: f32,
+    weight: f32,
+    first: bool,
+) {
+    let (x, v) = sys.state_mut();
+    for i in 0..x.len() {
+        if first {
+            ax[i] = dx[i];
+            av[i] = dv[i];
+        } else {
+            ax[i] += dx[i] * weight;
+            av[i] += dv[i] * weight;
+        }
+        let ch = c * dt.at(i);
+        x[i] = x0[i] + dx[i] * ch;
+        v[i] = v0[i] + dv[i] * ch;
+    }
+}

@@ -1,0 +1,30 @@
+//! The Lorentz force on a charged particle.
+
+use glam::Vec3;
+
+/// F = q(E + v×B), the same charge q on every particle it acts on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lorentz {
+    /// Charge q in coulombs. Default 1.
+    pub charge: f32,
+    /// Electric field E in V/m. Default zero.
+    pub e: Vec3,
+    /// Magnetic field B in teslas. Default zero.
+    pub b: Vec3,
+}
+
+impl Default for Lorentz {
+    fn default() -> Self {
+        Lorentz { charge: 1.0, e: Vec3::ZERO, b: Vec3::ZERO }
+    }
+}
+
+impl Lorentz {
+    /// Adds q(E + v×B) into `force`.
+    pub fn apply(&self, vel: &[Vec3], force: &mut [Vec3]) {
+        let (q, e, b) = (self.charge, self.e, self.b);
+        for (f, v) in force.iter_mut().zip(vel) {
+            *f += (e + v.cross(b)) * q;
+        }
+    }
+}

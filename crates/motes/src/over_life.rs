@@ -1,0 +1,42 @@
+//! Over-life modifiers: colour, alpha and size as functions of normalised age (age / lifetime).
+
+use crate::curve::Curve;
+use glam::{Vec4, Vec4Swizzles};
+
+/// What changes over a particle's life. Every part is optional; none means nothing is touched.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OverLife {
+    /// Colour ramp over normalised age in [0, 1], multiplied with the birth colour (a white
+    /// birth colour shows the ramp as it is). Linear RGBA.
+    pub color: Option<Curve<Vec4>>,
+    /// Alpha multiplier over normalised age.
+    pub alpha: Option<Curve<f32>>,
+    /// Size multiplier over normalised age (times the birth size).
+    pub size: Option<Curve<f32>>,
+}
+
+impl OverLife {
+    /// True if any modifier is set.
+    #[must_use]
+    pub fn is_active(&self) -> bool {
+        self.color.is_some() || self.alpha.is_some() || self.size.is_some()
+    }
+
+    /// Rewrites current colours and sizes from birth values at simulation time `now`.
+    pub fn apply(&self, now: f32, birth: &[f32], life: &[f32], color: &mut [Vec4], size: &mut [f32], base_color: &[Vec4], base_size: &[f32]) {
+        for i in 0..birth.len() {
+            let u = if life[i].is_finite() && life[i] > 0.0 { ((now - birth[i]) / life[i]).clamp(0.0, 1.0) } else { 0.0 };
+            let mut c = base_color[i];
+            if let Some(ramp) = &self.color {
+                c *= ramp.eval(u);
+            }
+            if let Some(alpha) = &self.alpha {
+                c = c.xyz().extend(c.w * alpha.eval(u));
+            }
+            color[i] = c;
+            if let Some(s) = &self.size {
+                size[i] = base_size[i] * s.eval(u);
+            }
+        }
+    }
+}

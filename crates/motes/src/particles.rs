@@ -1,0 +1,526 @@
+//! The particle store: one column per attribute, all the same length.
+//!
+//! [`Particles`] alone adds and removes particles; removal is a swap-remove across every column
+//! at once, so a particle's index can change from one step to the next. Use its [`ParticleId`]
+//! wherever identity must last. Hot columns (position, velocity, force, mass) are walked every
+//! step; the cold ones (birth, lifetime, colour, size, rotation, spin, tag, id) less often.
+//! Optional columns exist only when something asks for them.
+
+use glam::{Vec3, Vec4};
+
+/// A particle's stable identity: unique within one system, never reused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ParticleId(pub u64);
+
+/// Tag of particles that no emitter made (loaded or added by hand).
+pub const NO_EMITTER: u32 = u32::MAX;
+
+/// Everything a new particle starts with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewParticle {
+    /// Position in metres.
+    pub position: Vec3,
+    /// Velocity in m/s.
+    pub velocity: Vec3,
+    /// Mass in kg. Must be positive. Default 1.
+    pub mass: f32,
+    /// Simulation time of birth, seconds.
+    pub birth: f32,
+    /// Lifetime in seconds; `f32::INFINITY` for immortal. Default infinite.
+    pub lifetime: f32,
+    /// Linear RGBA colour, straight alpha. Default opaque white.
+    pub color: Vec4,
+    /// Diameter in metres (sprite size, drag radius = size / 2). Default 0.05.
+    pub size: f32,
+    /// Rotation about the view axis in radians. Default 0.
+    pub rotation: f32,
+    /// Spin in radians per second. Default 0.
+    pub spin: f32,
+    /// Type or emitter tag: the emitter's index for emitted particles. Default [`NO_EMITTER`].
+    pub tag: u32,
+}
+
+impl Default for NewParticle {
+    fn default() -> Self {
+        NewParticle {
+            position: Vec3::ZERO,
+            velocity: Vec3::ZERO,
+            mass: 1.0,
+            birth: 0.0,
+            lifetime: f32::INFINITY,
+            color: Vec4::ONE,
+            size: 0.05,
+            rotation: 0.0,
+            spin: 0.0,
+            tag: NO_EMITTER,
+        }
+    }
+}
+
+/// The last K positions of every particle, for trails and motion blur.
+#[derive(Clone, Debug, PartialEq)]
+struct History {
+    /// Positions kept per particle.
+    k: usize,
+    /// Slot of the newest entry, shared by all particles (a ring per particle).
+    head: usize,
+    /// `k` entries per particle, particle-major.
+    pos: Vec<Vec3>,
+}
+
+/// Birth values of the attributes that over-life modifiers rewrite.
+#[derive(Clone, Debug, PartialEq)]
+struct BaseColumns {
+    color: Vec<Vec4>,
+    size: Vec<f32>,
+}
+
+/// The struct-of-arrays particle store, with a fixed capacity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Particles {
+    capacity: usize,
+    next_id: u64,
+    // Hot.
+    pos: Vec<Vec3>,
+    vel: Vec<Vec3>,
+    force: Vec<Vec3>,
+    mass: Vec<f32>,
+    // Cold.
+    birth: Vec<f32>,
+    lifetime: Vec<f32>,
+    color: Vec<Vec4>,
+    size: Vec<f32>,
+    rotation: Vec<f32>,
+    spin: Vec<f32>,
+    tag: Vec<u32>,
+    id: Vec<u64>,
+    // Optional.
+    base: Option<BaseColumns>,
+    history: Option<History>,
+}
+
+/// Mutable views of every column at once, for code that edits state in place (initial
+/// conditions, tests, the step itself). Lengths are fixed: only [`Particles`] adds and removes.
+#[allow(missing_docs)]
+pub struct ColumnsMut<'a> {
+    pub pos: &'a mut [Vec3],
+    pub vel: &'a mut [Vec3],
+    pub force: &'a mut [Vec3],
+    pub mass: &'a mut [f32],
+    pub birth: &'a mut [f32],
+    pub lifetime: &'a mut [f32],
+    pub color: &'a mut [Vec4],
+    pub size: &'a mut [f32],
+    pub rotation: &'a mut [f32],
+    pub spin: &'a mut [f32],
+    pub tag: &'a [u32],
+    pub id: &'a [u64],
+}
+
+macro_rules! for_each_column {
+    ($self:ident, $col:ident => $body:expr) => {{
+        { let $col = &mut $self.pos; $body; }
+        { let $col = &mut $self.vel; $body; }
+        { let $col = &mut $self.force; $body; }
+        { let $col = &mut $self.mass; $body; }
+        { let $col = &mut $self.birth; $body; }
+        { let $col = &mut $self.lifetime; $body; }
+        { let $col = &mut $self.color; $body; }
+        { let $col = &mut $self.size; $body; }
+        { let $col = &mut $self.rotation; $body; }
+        { let $col = &mut $self.spin; $body; }
+        { let $col = &mut $self.tag; $body; }
+        { let $col = &mut $self.id; $body; }
+    }};
+}
+
+impl Particles {
+    /// An empty store that will hold at most `capacity` particles. All columns are allocated
+    /// up front, so adding particles never allocates.
+    #[must_use]
+    pub fn with_capacity(capacity: usize) -> Self {
+        Particles {
+            capacity,
+            next_id: 0,
+            pos: Vec::with_capacity(capacity),
+            vel: Vec::with_capacity(capacity),
+            force: Vec::with_capacity(capacity),
+            mass: Vec::with_capacity(capacity),
+            birth: Vec::with_capacity(capacity),
+            lifetime: Vec::with_capacity(capacity),
+            color: Vec::with_capacity(capacity),
+            size: Vec::with_capacity(capacity),
+            rotation: Vec::with_capacity(capacity),
+            spin: Vec::with_capacity(capacity),
+            tag: Vec::with_capacity(capacity),
+            id: Vec::with_capacity(capacity),
+            base: None,
+            history: None,
+        }
+    }
+
+    /// Number of live particles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when no particle is alive.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// The most particles the store holds; births beyond it are dropped.
+    #[must_use]
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Adds a particle; `None` when the store is full.
+    pub fn push(&mut self, p: NewParticle) -> Option<ParticleId> {
+        if self.len() >= self.capacity {
+            return None;
+        }
+        let id = self.next_id;
+        self.next_id += 1;
+        self.pos.push(p.position);
+        self.vel.push(p.velocity);
+        self.force.push(Vec3::ZERO);
+        self.mass.push(p.mass);
+        self.birth.push(p.birth);
+        self.lifetime.push(p.lifetime);
+        self.color.push(p.color);
+        self.size.push(p.size);
+        self.rotation.push(p.rotation);
+        self.spin.push(p.spin);
+        self.tag.push(p.tag);
+        self.id.push(id);
+        if let Some(b) = &mut self.base {
+            b.color.push(p.color);
+            b.size.push(p.size);
+        }
+        if let Some(h) = &mut self.history {
+            h.pos.extend(std::iter::repeat_n(p.position, h.k));
+        }
+        Some(ParticleId(id))
+    }
+
+    /// Removes the particle at `index` by moving the last one into its place, in every column.
+    ///
+    /// # Panics
+    /// If `index` is out of bounds.
+    pub fn swap_remove(&mut self, index: usize) {
+        for_each_column!(self, c => { c.swap_remove(index); });
+        if let Some(b) = &mut self.base {
+            b.color.swap_remove(index);
+            b.size.swap_remove(index);
+        }
+        if let Some(h) = &mut self.history {
+            let last = h.pos.len() / h.k - 1;
+            if index != last {
+                h.pos.copy_within(last * h.k..(last + 1) * h.k, index * h.k);
+            }
+            h.pos.truncate(last * h.k);
+        }
+    }
+
+    /// Removes every particle (ids keep counting up).
+    pub fn clear(&mut self) {
+        for_each_column!(self, c => c.clear());
+        if let Some(b) = &mut self.base {
+            b.color.clear();
+            b.size.clear();
+        }
+        if let Some(h) = &mut self.history {
+            h.pos.clear();
+        }
+    }
+
+    /// Keeps the last `k` positions of every particle from now on (`k ≥ 1`). Calling it again
+    /// with the same `k` does nothing; another `k` restarts the history at current positions.
+    pub fn enable_history(&mut self, k: usize) {
+        let k = k.max(1);
+        if self.history.as_ref().is_some_and(|h| h.k == k) {
+            return;
+        }
+        let mut pos = Vec::with_capacity(self.capacity * k);
+        for &p in &self.pos {
+            pos.extend(std::iter::repeat_n(p, k));
+        }
+        self.history = Some(History { k, head: 0, pos });
+    }
+
+    /// Keeps the birth colour and size apart from the current ones, for over-life modifiers.
+    pub fn enable_base_columns(&mut self) {
+        if self.base.is_none() {
+            let mut color = Vec::with_capacity(self.capacity);
+            color.extend_from_slice(&self.color);
+            let mut size = Vec::with_capacity(self.capacity);
+            size.extend_from_slice(&self.size);
+            self.base = Some(BaseColumns { color, size });
+        }
+    }
+
+    /// Positions kept per particle by the history, if enabled.
+    #[must_use]
+    pub fn history_len(&self) -> Option<usize> {
+        self.history.as_ref().map(|h| h.k)
+    }
+
+    /// The kept positions of particle `index`, newest first.
+    pub fn history(&self, index: usize) -> impl Iterator<Item = Vec3> + '_ {
+        let (k, head, block) = match &self.history {
+            Some(h) => (h.k, h.head, &h.pos[index * h.k..(index + 1) * h.k]),
+            None => (0, 0, &[][..]),
+        };
+        (0..k).map(move |j| block[(head + k - j) % k])
+    }
+
+    /// Records the current positions as the newest history entry.
+    pub(crate) fn record_history(&mut self) {
+        if let Some(h) = &mut self.history {
+            h.head = (h.head + 1) % h.k;
+            for (i, &p) in self.pos.iter().enumerate() {
+                h.pos[i * h.k + h.head] = p;
+            }
+        }
+    }
+
+    /// Positions in metres.
+    #[must_use]
+    pub fn positions(&self) -> &[Vec3] {
+        &self.pos
+    }
+    /// Velocities in m/s.
+    #[must_use]
+    pub fn velocities(&self) -> &[Vec3] {
+        &self.vel
+    }
+    /// Force accumulators in newtons, as left by the last derivative evaluation.
+    #[must_use]
+    pub fn forces(&self) -> &[Vec3] {
+        &self.force
+    }
+    /// Masses in kg.
+    #[must_use]
+    pub fn masses(&self) -> &[f32] {
+        &self.mass
+    }
+    /// Birth times in simulation seconds.
+    #[must_use]
+    pub fn births(&self) -> &[f32] {
+        &self.birth
+    }
+    /// Lifetimes in seconds.
+    #[must_use]
+    pub fn lifetimes(&self) -> &[f32] {
+        &self.lifetime
+    }
+    /// Current linear RGBA colours (after over-life modifiers).
+    #[must_use]
+    pub fn colors(&self) -> &[Vec4] {
+        &self.color
+    }
+    /// Current diameters in metres (after over-life modifiers).
+    #[must_use]
+    pub fn sizes(&self) -> &[f32] {
+        &self.size
+    }
+    /// Rotations in radians.
+    #[must_use]
+    pub fn rotations(&self) -> &[f32] {
+        &self.rotation
+    }
+    /// Spins in rad/s.
+    #[must_use]
+    pub fn spins(&self) -> &[f32] {
+        &self.spin
+    }
+    /// Emitter or type tags.
+    #[must_use]
+    pub fn tags(&self) -> &[u32] {
+        &self.tag
+    }
+    /// Stable ids (see [`ParticleId`]).
+    #[must_use]
+    pub fn ids(&self) -> &[u64] {
+        &self.id
+    }
+    /// Birth colours, when over-life modifiers keep them.
+    #[must_use]
+    pub fn base_colors(&self) -> Option<&[Vec4]> {
+        self.base.as_ref().map(|b| &b.color[..])
+    }
+    /// Birth sizes, when over-life modifiers keep them.
+    #[must_use]
+    pub fn base_sizes(&self) -> Option<&[f32]> {
+        self.base.as_ref().map(|b| &b.size[..])
+    }
+
+    /// Age in seconds of particle `index` at simulation time `now`.
+    #[must_use]
+    pub fn age(&self, index: usize, now: f32) -> f32 {
+        now - self.birth[index]
+    }
+
+    /// Index of the particle with id `id`, by linear search (for tests and tools, not hot loops).
+    #[must_use]
+    pub fn index_of(&self, id: ParticleId) -> Option<usize> {
+        self.id.iter().position(|&x| x == id.0)
+    }
+
+    /// Mutable views of every column.
+    pub fn columns_mut(&mut self) -> ColumnsMut<'_> {
+        ColumnsMut {
+            pos: &mut self.pos,
+            vel: &mut self.vel,
+            force: &mut self.force,
+            mass: &mut self.mass,
+            birth: &mut self.birth,
+            lifetime: &mut self.lifetime,
+            color: &mut self.color,
+            size: &mut self.size,
+            rotation: &mut self.rotation,
+            spin: &mut self.spin,
+            tag: &self.tag,
+            id: &self.id,
+        }
+    }
+
+    /// The over-life view: ages in, colour and size out, birth values alongside.
+    pub(crate) fn over_life_view(&mut self) -> Option<(&[f32], &[f32], &mut [Vec4], &mut [f32], &[Vec4], &[f32])> {
+        let b = self.base.as_ref()?;
+        Some((&self.birth, &self.lifetime, &mut self.color, &mut self.size, &b.color, &b.size))
+    }
+
+    /// Bits of every column, in a fixed order: for golden hashes and bit-exact comparisons.
+    pub fn hash_bits(&self, h: &mut impl std::hash::Hasher) {
+        let v3 = |h: &mut dyn std::hash::Hasher, c: &[Vec3]| {
+            for v in c {
+                for x in v.to_array() {
+                    h.write_u32(x.to_bits());
+                }
+            }
+        };
+        let f = |h: &mut dyn std::hash::Hasher, c: &[f32]| c.iter().for_each(|x| h.write_u32(x.to_bits()));
+        h.write_usize(self.len());
+        v3(h, &self.pos);
+        v3(h, &self.vel);
+        v3(h, &self.force);
+        f(h, &self.mass);
+        f(h, &self.birth);
+        f(h, &self.lifetime);
+        for c in &self.color {
+            f(h, &c.to_array());
+        }
+        f(h, &self.size);
+        f(h, &self.rotation);
+        f(h, &self.spin);
+        self.tag.iter().for_each(|&t| h.write_u32(t));
+        self.id.iter().for_each(|&i| h.write_u64(i));
+        if let Some(b) = &self.base {
+            for c in &b.color {
+                f(h, &c.to_array());
+            }
+            f(h, &b.size);
+        }
+        if let Some(hist) = &self.history {
+            h.write_usize(hist.head);
+            v3(h, &hist.pos);
+        }
+    }
+
+    /// Checks the store's invariants; returns what is wrong, if anything.
+    pub fn check_invariants(&self) -> Result<(), String> {
+        let n = self.len();
+        let lens = [
+            self.vel.len(),
+            self.force.len(),
+            self.mass.len(),
+            self.birth.len(),
+            self.lifetime.len(),
+            self.color.len(),
+            self.size.len(),
+            self.rotation.len(),
+            self.spin.len(),
+            self.tag.len(),
+            self.id.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(format!("column lengths differ: position has {n}, others {lens:?}"));
+        }
+        if n > self.capacity {
+            return Err(format!("{n} particles exceed the capacity {}", self.capacity));
+        }
+        if let Some(b) = &self.base
+            && (b.color.len() != n || b.size.len() != n)
+        {
+            return Err("base columns out of step with the store".into());
+        }
+        if let Some(h) = &self.history
+            && h.pos.len() != n * h.k
+        {
+            return Err("history out of step with the store".into());
+        }
+        if let Some(i) = self.pos.iter().position(|p| !p.is_finite()) {
+            return Err(format!("particle {} has a non-finite position {:?}", self.id[i], self.pos[i]));
+        }
+        if let Some(i) = self.vel.iter().position(|v| !v.is_finite()) {
+            return Err(format!("particle {} has a non-finite velocity {:?}", self.id[i], self.vel[i]));
+        }
+        if let Some(i) = self.mass.iter().position(|&m| !(m > 0.0 && m.is_finite())) {
+            return Err(format!("particle {} has a non-positive mass {}", self.id[i], self.mass[i]));
+        }
+        Ok(())
+    }
+
+    pub(crate) fn hot_mut(&mut self) -> (&mut [Vec3], &mut [Vec3], &mut [Vec3], &[f32], &[f32], &mut [f32], &[f32], &[u64]) {
+        (&mut self.pos, &mut self.vel, &mut self.force, &self.mass, &self.size, &mut self.rotation, &self.spin, &self.id)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(x: f32) -> NewParticle {
+        NewParticle { position: Vec3::splat(x), ..Default::default() }
+    }
+
+    #[test]
+    fn swap_remove_moves_the_last_particle_in_every_column() {
+        let mut p = Particles::with_capacity(8);
+        p.enable_history(3);
+        for i in 0..4 {
+            p.push(at(i as f32));
+        }
+        p.swap_remove(1);
+        assert_eq!(p.len(), 3);
+        assert_eq!(p.ids(), &[0, 3, 2]);
+        assert_eq!(p.positions()[1], Vec3::splat(3.0));
+        assert!(p.history(1).all(|h| h == Vec3::splat(3.0)));
+        p.check_invariants().unwrap();
+    }
+
+    #[test]
+    fn capacity_is_a_hard_limit() {
+        let mut p = Particles::with_capacity(2);
+        assert!(p.push(at(0.0)).is_some());
+        assert!(p.push(at(0.0)).is_some());
+        assert!(p.push(at(0.0)).is_none());
+    }
+
+    #[test]
+    fn history_is_newest_first() {
+        let mut p = Particles::with_capacity(2);
+        p.enable_history(3);
+        p.push(at(0.0));
+        for x in 1..=4 {
+            p.columns_mut().pos[0] = Vec3::splat(x as f32);
+            p.record_history();
+        }
+        let h: Vec<f32> = p.history(0).map(|v| v.x).collect();
+        assert_eq!(h, vec![4.0, 3.0, 2.0]);
+    }
+}

@@ -1,0 +1,249 @@
+//! One step: the main loop of lecture 000, each stage a named function, called in order here.
+//!
+//! ```text
+//! kill expired → emit → per tile { integrate (clear forces → accumulate forces → derivative,
+//! once per evaluation) → modify velocities → collide and constrain } → remove killed by contact
+//! → over-life modifiers → record history → publish events and check health
+//! ```
+
+use crate::emitter::EmitStep;
+use crate::events::{DeathCause, DeathEvent};
+use crate::force::ForceClass;
+use crate::kill::KillRule;
+use crate::particles::ParticleId;
+use crate::system::{BlowUp, ParticleSystem, StepStats};
+use crate::tile::{StepCtx, TILE, Tile, TileOutput, for_each_tile};
+
+impl ParticleSystem {
+    /// Advances the system by `settings.dt` (in `settings.substeps` sub-steps). The events of
+    /// this call replace the previous ones. Stops with [`BlowUp`] if a particle's state becomes
+    /// non-finite or runs away, naming the likely cause.
+    pub fn step(&mut self) -> Result<StepStats, BlowUp> {
+        self.events.clear();
+        let mut stats = StepStats::default();
+        for _ in 0..self.settings.substeps.max(1) {
+            self.substep(&mut stats)?;
+        }
+        stats.time = self.time();
+        stats.alive = self.particles.len();
+        stats.born = self.events.births.len();
+        stats.died = self.events.deaths.len();
+        stats.collisions = self.events.collisions.len();
+        Ok(stats)
+    }
+
+    fn substep(&mut self, stats: &mut StepStats) -> Result<(), BlowUp> {
+        let t0 = self.time_of(self.substep_index);
+        let t1 = self.time_of(self.substep_index + 1);
+        self.plan_forces(t0);
+        self.kill_expired(t0, t1);
+        let newborns = self.emit(t0, t1);
+        let outcome = self.advance(t0, t1 - t0, newborns);
+        self.remove_killed_by_contact(t1);
+        self.apply_over_life(t1);
+        self.record_history();
+        self.substep_index += 1;
+        stats.kinetic_energy = outcome.kinetic;
+        if let Some(i) = outcome.bad {
+            return Err(BlowUp {
+                time: self.time(),
+                particle: ParticleId(self.particles.ids()[i]),
+                position: self.particles.positions()[i],
+                velocity: self.particles.velocities()[i],
+                cause: self.diagnose(i),
+            });
+        }
+        #[cfg(feature = "validate")]
+        if let Err(e) = self.particles.check_invariants() {
+            panic!("invariant broken after step {}: {e}", self.substep_index);
+        }
+        Ok(())
+    }
+
+    /// Sorts the forces active at `t0` into the groups the stages apply.
+    fn plan_forces(&mut self, t0: f32) {
+        let plan = &mut self.plan;
+        plan.uniform = glam::Vec3::ZERO;
+        plan.accumulating.clear();
+        plan.kinematic.clear();
+        plan.modifiers.clear();
+        for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0)) {
+            match f.kind.class() {
+                ForceClass::Uniform => plan.uniform += f.kind.uniform_acceleration(),
+                ForceClass::Accumulating => plan.accumulating.push(i),
+                ForceClass::Kinematic => {
+                    plan.kinematic.push(i);
+                    if matches!(f.kind, crate::force::ForceKind::Flow(_)) {
+                        plan.modifiers.push(i);
+                    }
+                }
+                ForceClass::VelocityModifier => plan.modifiers.push(i),
+            }
+        }
+    }
+
+    /// Stage: remove particles whose age passes their lifetime during this step, and those a
+    /// kill rule catches. Removal is a swap-remove from the highest index down.
+    fn kill_expired(&mut self, t0: f32, t1: f32) {
+        self.dead.clear();
+        let p = &self.particles;
+        let (births, lives) = (p.births(), p.lifetimes());
+        if self.kill_rules.is_empty() {
+            // Most chunks have no deaths: test 64 at a time without branching.
+            for (c, (b, l)) in births.chunks(64).zip(lives.chunks(64)).enumerate() {
+                if b.iter().zip(l).fold(false, |acc, (b, l)| acc | (t1 - b > *l)) {
+                    for j in 0..b.len() {
+                        if t1 - b[j] > l[j] {
+                            self.dead.push((c * 64 + j, DeathCause::Age));
+                        }
+                    }
+                }
+            }
+        } else {
+            self.sources.clear();
+            for e in &self.emitters {
+                self.sources.push(e.transform.pose(t0 - e.start).translation);
+            }
+            for i in 0..p.len() {
+                if t1 - births[i] > lives[i] {
+                    self.dead.push((i, DeathCause::Age));
+                    continue;
+                }
+                let x = p.positions()[i];
+                let hit = self.kill_rules.iter().position(|r| match r {
+                    KillRule::Enter(region) => region.contains(x),
+                    KillRule::Leave(region) => !region.contains(x),
+                    KillRule::DistanceFromSource { max } => {
+                        self.sources.get(p.tags()[i] as usize).is_some_and(|s| (x - *s).length() > *max)
+                    }
+                });
+                if let Some(r) = hit {
+                    self.dead.push((i, DeathCause::Rule(r as u32)));
+                }
+            }
+        }
+        let dead = std::mem::take(&mut self.dead);
+        for &(i, cause) in dead.iter().rev() {
+            let p = &self.particles;
+            let time = match cause {
+                DeathCause::Age => (p.births()[i] + p.lifetimes()[i]).max(t0),
+                _ => t0,
+            };
+            self.record_death(i, time, cause);
+        }
+        self.dead = dead;
+        let p = &mut self.particles;
+        for &(i, _) in self.dead.iter().rev() {
+            p.swap_remove(i);
+        }
+    }
+
+    fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
+        let p = &self.particles;
+        let tag = p.tags()[i];
+        if let Some(s) = self.emitter_states.get_mut(tag as usize) {
+            s.alive = s.alive.saturating_sub(1);
+        }
+        self.events.deaths.push(DeathEvent {
+            id: ParticleId(p.ids()[i]),
+            tag,
+            time,
+            position: p.positions()[i],
+            velocity: p.velocities()[i],
+            cause,
+        });
+    }
+
+    /// Stage: every emitter adds this step's newborns at the end of the store, each at its
+    /// emitter's pose at its birth time. Returns how many were born.
+    fn emit(&mut self, t0: f32, t1: f32) -> usize {
+        while self.emitter_states.len() < self.emitters.len() {
+            let k = self.emitter_states.len();
+            self.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
+        }
+        self.newborn_dt.clear();
+        let before = self.particles.len();
+        for (k, (e, s)) in self.emitters.iter().zip(self.emitter_states.iter_mut()).enumerate() {
+            e.emit(
+                s,
+                &mut self.particles,
+                EmitStep { t0, t1, tag: k as u32, remaining: &mut self.newborn_dt, births: &mut self.events.births },
+            );
+        }
+        self.particles.len() - before
+    }
+
+    /// Stages per tile: integrate, modify velocities, collide and constrain. Old particles take
+    /// the whole step; newborns only the part of it after their birth.
+    fn advance(&mut self, t0: f32, h: f32, newborns: usize) -> TileOutput {
+        let n = self.particles.len();
+        let n_old = n - newborns;
+        let tiles_old = n_old.div_ceil(TILE);
+        let tiles_new = newborns.div_ceil(TILE);
+        if self.tile_out.len() < tiles_old + tiles_new {
+            self.tile_out.resize_with(tiles_old + tiles_new, TileOutput::default);
+        }
+        let rest_speed = 2.0 * self.plan.uniform.length() * h + self.settings.contact_speed;
+        let ctx = StepCtx {
+            t0,
+            h,
+            forces: &self.forces,
+            plan: &self.plan,
+            integrator: self.settings.integrator,
+            colliders: &self.colliders,
+            rest_speed,
+        };
+        let (pos, vel, force, mass, size, rotation, spin, id) = self.particles.hot_mut();
+        let all = Tile { first: 0, pos, vel, force, rotation, mass, size, spin, id, dt: &[] };
+        let (old, mut new) = all.split_at(n_old);
+        new.dt = &self.newborn_dt;
+        let (out_old, out_new) = self.tile_out[..tiles_old + tiles_new].split_at_mut(tiles_old);
+        let parallel = self.settings.parallel;
+        for_each_tile(&ctx, old, out_old, parallel);
+        for_each_tile(&ctx, new, out_new, parallel);
+
+        // Gather, in tile order.
+        let mut total = TileOutput::default();
+        for out in &self.tile_out[..tiles_old + tiles_new] {
+            self.events.collisions.extend_from_slice(&out.collisions);
+            total.kinetic += out.kinetic;
+            total.bad = total.bad.or(out.bad);
+        }
+        total
+    }
+
+    /// Removes the particles that touched a killing collider this step.
+    fn remove_killed_by_contact(&mut self, t1: f32) {
+        let tiles = std::mem::take(&mut self.tile_out);
+        let any = tiles.iter().any(|o| !o.killed.is_empty());
+        if any {
+            self.dead.clear();
+            for out in &tiles {
+                self.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
+            }
+            let dead = std::mem::take(&mut self.dead);
+            for &(i, cause) in dead.iter().rev() {
+                self.record_death(i, t1, cause);
+                self.particles.swap_remove(i);
+            }
+            self.dead = dead;
+        }
+        self.tile_out = tiles;
+    }
+
+    /// Stage: colour, alpha and size over normalised age.
+    fn apply_over_life(&mut self, now: f32) {
+        if !self.over_life.is_active() {
+            return;
+        }
+        self.particles.enable_base_columns();
+        if let Some((birth, life, color, size, base_color, base_size)) = self.particles.over_life_view() {
+            self.over_life.apply(now, birth, life, color, size, base_color, base_size);
+        }
+    }
+
+    /// Stage: push current positions into the trail history, if one is kept.
+    fn record_history(&mut self) {
+        self.particles.record_history();
+    }
+}

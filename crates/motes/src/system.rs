@@ -1,0 +1,252 @@
+//! The particle system: configuration, particles, running state and events in one place.
+//!
+//! Configuration is public data (emitters, forces, colliders, kill rules, over-life modifiers,
+//! [`Settings`]); edit it between steps as you like. The particles, the emitters' running state
+//! and the event buffers are owned by the system and read through accessors.
+
+use crate::collider::Collider;
+use crate::emitter::{Emitter, EmitterState};
+use crate::events::Events;
+use crate::force::Force;
+use crate::integrator::Integrator;
+use crate::kill::KillRule;
+use crate::over_life::OverLife;
+use crate::particles::{NewParticle, ParticleId, Particles};
+use crate::tile::{ForcePlan, TileOutput};
+use glam::Vec3;
+
+/// Global parameters of a system.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Time advanced by one call to `step`, seconds. Default 1/60.
+    pub dt: f32,
+    /// Sub-steps per call to `step`, each of `dt / substeps`. Default 1.
+    pub substeps: u32,
+    /// The integrator. Default [`Integrator::SymplecticEuler`].
+    pub integrator: Integrator,
+    /// Scene seed from which every emitter's stream is derived. Default 0.
+    pub seed: u64,
+    /// Most particles alive at once. Default 100 000.
+    pub capacity: usize,
+    /// Run tiles on rayon's pool (when the `parallel` feature is on). Results are identical
+    /// either way. Default true.
+    pub parallel: bool,
+    /// Impacts slower than this many m/s, on top of twice the speed uniform accelerations add
+    /// in one step, end in resting contact instead of a bounce. Default 0.
+    pub contact_speed: f32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            dt: 1.0 / 60.0,
+            substeps: 1,
+            integrator: Integrator::SymplecticEuler,
+            seed: 0,
+            capacity: 100_000,
+            parallel: true,
+            contact_speed: 0.0,
+        }
+    }
+}
+
+/// What one call to `step` did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Simulation time after the step, seconds.
+    pub time: f64,
+    /// Particles alive after the step.
+    pub alive: usize,
+    /// Particles born during the step.
+    pub born: usize,
+    /// Particles that died during the step.
+    pub died: usize,
+    /// Collisions during the step (resting contacts excluded).
+    pub collisions: usize,
+    /// Total kinetic energy Σ ½·m·|v|² after the step, joules.
+    pub kinetic_energy: f64,
+}
+
+/// A simulation that stopped because its state blew up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlowUp {
+    /// Simulation time at which it was found, seconds.
+    pub time: f64,
+    /// The first particle found in a bad state.
+    pub particle: ParticleId,
+    /// Its position, metres.
+    pub position: Vec3,
+    /// Its velocity, m/s.
+    pub velocity: Vec3,
+    /// The likely cause, in words, with what to change.
+    pub cause: String,
+}
+
+impl std::fmt::Display for BlowUp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the simulation blew up at t = {:.6} s: particle {} reached position {} and velocity {}. Likely cause: {}",
+            self.time, self.particle.0, self.position, self.velocity, self.cause
+        )
+    }
+}
+
+impl std::error::Error for BlowUp {}
+
+/// A particle system: what it is made of, and where it stands.
+#[derive(Clone, Debug)]
+pub struct ParticleSystem {
+    /// Global parameters.
+    pub settings: Settings,
+    /// Particle sources, in emission order; an emitter's index is its particles' tag.
+    pub emitters: Vec<Emitter>,
+    /// Forces, applied in order.
+    pub forces: Vec<Force>,
+    /// Colliders.
+    pub colliders: Vec<Collider>,
+    /// Kill rules besides old age.
+    pub kill_rules: Vec<KillRule>,
+    /// Over-life modifiers.
+    pub over_life: OverLife,
+    pub(crate) particles: Particles,
+    pub(crate) emitter_states: Vec<EmitterState>,
+    pub(crate) events: Events,
+    /// Sub-steps taken since time 0.
+    pub(crate) substep_index: u64,
+    // Reused per-step buffers: steady-state steps do not allocate.
+    pub(crate) plan: ForcePlan,
+    pub(crate) newborn_dt: Vec<f32>,
+    pub(crate) tile_out: Vec<TileOutput>,
+    pub(crate) dead: Vec<(usize, crate::events::DeathCause)>,
+    pub(crate) sources: Vec<Vec3>,
+}
+
+impl ParticleSystem {
+    /// An empty system with these settings.
+    #[must_use]
+    pub fn new(settings: Settings) -> Self {
+        let capacity = settings.capacity;
+        ParticleSystem {
+            settings,
+            emitters: Vec::new(),
+            forces: Vec::new(),
+            colliders: Vec::new(),
+            kill_rules: Vec::new(),
+            over_life: OverLife::default(),
+            particles: Particles::with_capacity(capacity),
+            emitter_states: Vec::new(),
+            events: Events::default(),
+            substep_index: 0,
+            plan: ForcePlan::default(),
+            newborn_dt: Vec::with_capacity(capacity),
+            tile_out: Vec::new(),
+            dead: Vec::with_capacity(capacity.min(1 << 16)),
+            sources: Vec::new(),
+        }
+    }
+
+    /// The particles.
+    #[must_use]
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The particles, for editing state in place (initial conditions, tools). Adding and
+    /// removing go through [`Particles`] too.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    /// Adds one particle by hand; `None` when full.
+    pub fn add_particle(&mut self, p: NewParticle) -> Option<ParticleId> {
+        self.particles.push(p)
+    }
+
+    /// The events of the last call to `step`.
+    #[must_use]
+    pub fn events(&self) -> &Events {
+        &self.events
+    }
+
+    /// The running state of emitter `index`, once it has run.
+    #[must_use]
+    pub fn emitter_state(&self, index: usize) -> Option<&EmitterState> {
+        self.emitter_states.get(index)
+    }
+
+    /// The length of one sub-step, seconds.
+    #[must_use]
+    pub fn substep_dt(&self) -> f32 {
+        self.settings.dt / self.settings.substeps.max(1) as f32
+    }
+
+    /// Simulation time, seconds.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.substep_index as f64 * self.substep_dt() as f64
+    }
+
+    /// Simulation time at the start of sub-step `k`, as the f32 the columns use.
+    pub(crate) fn time_of(&self, k: u64) -> f32 {
+        (k as f64 * self.substep_dt() as f64) as f32
+    }
+
+    /// Total kinetic energy Σ ½·m·|v|², joules (f64 sum).
+    #[must_use]
+    pub fn kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        p.velocities().iter().zip(p.masses()).map(|(v, &m)| 0.5 * m as f64 * v.length_squared() as f64).sum()
+    }
+
+    /// Total momentum Σ m·v, kg·m/s (f64 sum).
+    #[must_use]
+    pub fn momentum(&self) -> glam::DVec3 {
+        let p = &self.particles;
+        p.velocities().iter().zip(p.masses()).map(|(v, &m)| v.as_dvec3() * m as f64).sum()
+    }
+
+    /// The likely cause of a blow-up of the particle at `index`, with what to change.
+    pub(crate) fn diagnose(&self, index: usize) -> String {
+        let h = self.substep_dt();
+        let m = self.particles.masses()[index];
+        let size = self.particles.sizes()[index];
+        let t = self.time() as f32;
+        let mut worst: Option<(f32, &'static str)> = None;
+        for f in self.forces.iter().filter(|f| f.active_at(t)) {
+            if let Some(limit) = f.kind.stable_dt(m, size)
+                && h > limit
+                && worst.is_none_or(|(l, _)| limit < l)
+            {
+                worst = Some((limit, f.kind.name()));
+            }
+        }
+        if let Some((limit, name)) = worst {
+            return format!(
+                "the time step Δt = {h} s is above the stability limit {limit:.3e} s of the {name} for a particle of mass {m} kg \
+                 (integrator {}); lower dt or raise substeps",
+                self.settings.integrator.name()
+            );
+        }
+        let oscillating = self.forces.iter().find(|f| {
+            matches!(
+                f.kind,
+                crate::force::ForceKind::AnchorSpring(_) | crate::force::ForceKind::Lorentz(_) | crate::force::ForceKind::PointAttractor(_)
+            )
+        });
+        if let (Integrator::Euler, Some(f)) = (self.settings.integrator, oscillating) {
+            return format!(
+                "explicit Euler gains energy on every cycle of oscillating or orbiting motion (here the {}); \
+                 use symplectic-euler, velocity-verlet or rk4, or lower dt",
+                f.kind.name()
+            );
+        }
+        if let Some(f) = self.forces.iter().find(|f| matches!(f.kind, crate::force::ForceKind::PointAttractor(_))) {
+            return format!(
+                "a particle passed close to the {} with Δt = {h} s: raise its softening length or lower dt",
+                f.kind.name()
+            );
+        }
+        format!("forces too strong for the time step Δt = {h} s; lower dt or raise substeps")
+    }
+}

@@ -1,0 +1,368 @@
+//! Tiles: fixed-size runs of particles that the per-particle stages of a step work on.
+//!
+//! Forces on independent particles, integration, velocity modifiers and collisions touch one
+//! particle at a time, so the step runs them tile by tile while a tile's columns sit in cache,
+//! and runs tiles in parallel. Tiles have a fixed size and write their events into their own
+//! buffer, concatenated in tile order afterwards, so the result is bit-identical whatever the
+//! thread count.
+
+use crate::collider::Collider;
+use crate::events::CollisionEvent;
+use crate::force::{Force, ForceInputs, ForceKind};
+use crate::integrator::{Integrator, OdeSystem, Scratch, StepSize};
+use crate::particles::ParticleId;
+use glam::Vec3;
+use std::cell::RefCell;
+
+/// Particles per tile.
+pub(crate) const TILE: usize = 1024;
+
+/// Most bounces followed within one step before the particle is projected out.
+const MAX_BOUNCES: usize = 4;
+
+/// Speed (m/s) above which a particle counts as blown up.
+pub(crate) const RUNAWAY_SPEED: f32 = 1.0e8;
+
+/// The active forces of one step, sorted by how they are applied.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ForcePlan {
+    /// Sum of the uniform accelerations, m/s².
+    pub uniform: Vec3,
+    /// Indices of forces that add into the accumulator.
+    pub accumulating: Vec<usize>,
+    /// Indices of kinematic fields (vortex, flow).
+    pub kinematic: Vec<usize>,
+    /// Indices of velocity modifiers (spiral) and flows (which also set velocities).
+    pub modifiers: Vec<usize>,
+}
+
+/// What every tile of one step shares.
+pub(crate) struct StepCtx<'a> {
+    /// Simulation time at the start of the step, seconds.
+    pub t0: f32,
+    /// Step length, seconds.
+    pub h: f32,
+    pub forces: &'a [Force],
+    pub plan: &'a ForcePlan,
+    pub integrator: Integrator,
+    pub colliders: &'a [Collider],
+    /// Impacts slower than this (m/s) end in resting contact, not a bounce.
+    pub rest_speed: f32,
+}
+
+/// The columns of one tile (or of a run of tiles, before it is split).
+pub(crate) struct Tile<'a> {
+    /// Global index of the first particle.
+    pub first: usize,
+    pub pos: &'a mut [Vec3],
+    pub vel: &'a mut [Vec3],
+    pub force: &'a mut [Vec3],
+    pub rotation: &'a mut [f32],
+    pub mass: &'a [f32],
+    pub size: &'a [f32],
+    pub spin: &'a [f32],
+    pub id: &'a [u64],
+    /// Per-particle step lengths (newborns), or empty for the shared `h`.
+    pub dt: &'a [f32],
+}
+
+impl<'a> Tile<'a> {
+    fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Splits into `[0, mid)` and `[mid, len)`.
+    pub(crate) fn split_at(self, mid: usize) -> (Tile<'a>, Tile<'a>) {
+        let (p0, p1) = self.pos.split_at_mut(mid);
+        let (v0, v1) = self.vel.split_at_mut(mid);
+        let (f0, f1) = self.force.split_at_mut(mid);
+        let (r0, r1) = self.rotation.split_at_mut(mid);
+        let (m0, m1) = self.mass.split_at(mid);
+        let (s0, s1) = self.size.split_at(mid);
+        let (w0, w1) = self.spin.split_at(mid);
+        let (i0, i1) = self.id.split_at(mid);
+        let (d0, d1) = if self.dt.is_empty() { (&[][..], &[][..]) } else { self.dt.split_at(mid) };
+        (
+            Tile { first: self.first, pos: p0, vel: v0, force: f0, rotation: r0, mass: m0, size: s0, spin: w0, id: i0, dt: d0 },
+            Tile { first: self.first + mid, pos: p1, vel: v1, force: f1, rotation: r1, mass: m1, size: s1, spin: w1, id: i1, dt: d1 },
+        )
+    }
+}
+
+/// What one tile reports.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct TileOutput {
+    pub collisions: Vec<CollisionEvent>,
+    /// (global index, collider) of particles killed by contact.
+    pub killed: Vec<(usize, u32)>,
+    /// Σ ½·m·|v|², joules.
+    pub kinetic: f64,
+    /// Global index of the first particle with a non-finite or runaway state.
+    pub bad: Option<usize>,
+}
+
+impl TileOutput {
+    fn reset(&mut self) {
+        self.collisions.clear();
+        self.killed.clear();
+        self.kinetic = 0.0;
+        self.bad = None;
+    }
+}
+
+/// Runs `advance_tile` over every tile of `cols`, in parallel when asked. `outputs` must hold
+/// one entry per tile.
+pub(crate) fn for_each_tile(ctx: &StepCtx<'_>, cols: Tile<'_>, outputs: &mut [TileOutput], parallel: bool) {
+    debug_assert_eq!(outputs.len(), cols.len().div_ceil(TILE));
+    if outputs.is_empty() {
+        return;
+    }
+    if outputs.len() == 1 {
+        advance_tile(ctx, cols, &mut outputs[0]);
+        return;
+    }
+    let mid_tiles = outputs.len() / 2;
+    let (left, right) = cols.split_at(mid_tiles * TILE);
+    let (out_l, out_r) = outputs.split_at_mut(mid_tiles);
+    #[cfg(feature = "parallel")]
+    if parallel {
+        rayon::join(|| for_each_tile(ctx, left, out_l, true), || for_each_tile(ctx, right, out_r, true));
+        return;
+    }
+    let _ = parallel;
+    for_each_tile(ctx, left, out_l, false);
+    for_each_tile(ctx, right, out_r, false);
+}
+
+thread_local! {
+    static SCRATCH: RefCell<(Scratch, Vec<Vec3>)> = RefCell::new((Scratch::default(), Vec::with_capacity(TILE)));
+}
+
+/// The per-particle stages of one step on one tile: integrate (whose derivative evaluations
+/// clear and accumulate forces), modify velocities, collide and constrain, tally.
+fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
+    out.reset();
+    SCRATCH.with_borrow_mut(|(scratch, prev)| {
+        if !ctx.colliders.is_empty() {
+            prev.clear();
+            prev.extend_from_slice(tile.pos);
+        }
+        if tile.dt.is_empty() {
+            run_stages(ctx, &mut tile, ctx.h, scratch, prev, out);
+        } else {
+            let dt = tile.dt;
+            run_stages(ctx, &mut tile, dt, scratch, prev, out);
+        }
+    });
+    tally(&tile, out);
+}
+
+fn run_stages<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch: &mut Scratch, prev: &[Vec3], out: &mut TileOutput) {
+    integrate(ctx, tile, dt, scratch);
+    modify_velocities(ctx, tile, dt);
+    if !ctx.colliders.is_empty() {
+        collide_and_constrain(ctx, tile, dt, prev, out);
+    }
+}
+
+/// A tile seen through the solver interface.
+struct TileSystem<'t, 'a, 'c> {
+    tile: &'t mut Tile<'a>,
+    ctx: &'t StepCtx<'c>,
+}
+
+impl OdeSystem for TileSystem<'_, '_, '_> {
+    fn len(&self) -> usize {
+        self.tile.len()
+    }
+
+    fn state_mut(&mut self) -> (&mut [Vec3], &mut [Vec3]) {
+        (self.tile.pos, self.tile.vel)
+    }
+
+    fn derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
+        let plan = self.ctx.plan;
+        let tile = &mut *self.tile;
+        dx.copy_from_slice(tile.vel);
+        if plan.accumulating.is_empty() {
+            dv.fill(plan.uniform);
+        } else {
+            clear_forces(tile.force);
+            accumulate_forces(self.ctx, t, tile);
+            for ((a, f), m) in dv.iter_mut().zip(tile.force.iter()).zip(tile.mass) {
+                *a = *f / *m + plan.uniform;
+            }
+        }
+        for &k in &plan.kinematic {
+            match &self.ctx.forces[k].kind {
+                ForceKind::Vortex(v) => v.apply(tile.pos, dx),
+                ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Stage: zero the force accumulators.
+fn clear_forces(force: &mut [Vec3]) {
+    force.fill(Vec3::ZERO);
+}
+
+/// Stage: every accumulating force adds into the accumulators, one force at a time over the
+/// whole tile.
+fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
+    let inputs = ForceInputs { pos: tile.pos, vel: tile.vel, mass: tile.mass, size: tile.size };
+    for &k in &ctx.plan.accumulating {
+        ctx.forces[k].kind.accumulate(t, &inputs, tile.force);
+    }
+}
+
+/// Stage: advance positions and velocities with the system's integrator; spin rotations.
+fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch: &mut Scratch) {
+    let mut sys = TileSystem { tile, ctx };
+    ctx.integrator.step(&mut sys, ctx.t0, ctx.h, dt, scratch);
+    for (i, (r, w)) in tile.rotation.iter_mut().zip(tile.spin).enumerate() {
+        *r += *w * dt.at(i);
+    }
+}
+
+/// Stage: the non-physical velocity changes of the main loop (spiral, flow fields).
+fn modify_velocities<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D) {
+    for &k in &ctx.plan.modifiers {
+        match &ctx.forces[k].kind {
+            ForceKind::Spiral(s) => s.apply(dt, tile.id, tile.vel),
+            ForceKind::Flow(f) => f.set_velocities(ctx.t0 + ctx.h, tile.pos, tile.vel),
+            _ => {}
+        }
+    }
+}
+
+/// True if a collider can only be crossed by a segment that ends inside it (half-spaces and
+/// containers), so an end-point test rules out a hit.
+fn end_test_suffices(c: &Collider) -> bool {
+    use crate::collider::ColliderShape as S;
+    matches!(c.shape, S::Plane { .. } | S::Sphere { container: true, .. } | S::Box { container: true, .. })
+}
+
+/// Stage: continuous collision detection and response along each particle's step segment,
+/// then a projection that leaves no particle inside a solid.
+fn collide_and_constrain<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, prev: &[Vec3], out: &mut TileOutput) {
+    let quick = ctx.colliders.iter().all(end_test_suffices);
+    for i in 0..tile.len() {
+        let p1 = tile.pos[i];
+        if quick && ctx.colliders.iter().all(|c| c.shape.signed_distance(p1) >= 0.0) {
+            continue;
+        }
+        let ok = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
+        if let Some(c) = ok {
+            out.killed.push((tile.first + i, c));
+        }
+    }
+}
+
+/// Follows one particle's segment through its collisions. Returns the collider that killed it.
+fn collide_particle(ctx: &StepCtx<'_>, p0: Vec3, p1: &mut Vec3, v: &mut Vec3, dt: f32, id: u64, out: &mut TileOutput) -> Option<u32> {
+    let (mut start, mut end) = (p0, *p1);
+    // Fraction of this particle's step already travelled when the current segment starts.
+    let mut done = 0.0f32;
+    let step_start = ctx.h - dt;
+    for _ in 0..MAX_BOUNCES {
+        let mut best: Option<(usize, crate::collider::Hit)> = None;
+        for (ci, c) in ctx.colliders.iter().enumerate() {
+            if let Some(hit) = c.shape.first_hit(start, end)
+                && best.is_none_or(|(_, b)| hit.s < b.s)
+            {
+                best = Some((ci, hit));
+            }
+        }
+        let Some((ci, hit)) = best else { break };
+        let c = &ctx.colliders[ci];
+        let n = hit.normal;
+        let q = start + (end - start) * hit.s;
+        done += hit.s * (1.0 - done);
+        let vn = v.dot(n);
+        let normal_speed = (-vn).max(0.0);
+        let contact = normal_speed <= ctx.rest_speed;
+        if !contact || c.kill {
+            out.collisions.push(CollisionEvent {
+                id: ParticleId(id),
+                collider: ci as u32,
+                time: step_start + done * dt,
+                point: q,
+                normal: n,
+                normal_speed,
+            });
+        }
+        if c.kill {
+            *p1 = q;
+            return Some(ci as u32);
+        }
+        let keep_t = 1.0 - c.friction;
+        let bounce = if contact { 0.0 } else { c.resilience };
+        if vn < 0.0 {
+            *v = (*v - n * vn) * keep_t - n * (vn * bounce);
+        }
+        let r = end - q;
+        let rn = r.dot(n);
+        let r_after = (r - n * rn) * keep_t - n * (rn.min(0.0) * bounce);
+        start = q;
+        end = q + r_after;
+    }
+    *p1 = end;
+    constrain(ctx, p1, v);
+    None
+}
+
+/// Pushes a point that ended inside a solid (after the bounce limit, or by rounding) back to
+/// the surface, and removes any velocity into it.
+fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3) {
+    for _ in 0..2 {
+        let mut moved = false;
+        for c in ctx.colliders {
+            let mut d = c.shape.signed_distance(*p);
+            if d >= 0.0 {
+                continue;
+            }
+            let n = c.shape.normal_at(*p);
+            *p += n * -d;
+            let mut tries = 0;
+            d = c.shape.signed_distance(*p);
+            while d < 0.0 && tries < 4 {
+                *p += n * (f32::EPSILON * p.abs().max_element().max(1.0) * (1 << tries) as f32 - d);
+                d = c.shape.signed_distance(*p);
+                tries += 1;
+            }
+            let vn = v.dot(n);
+            if vn < 0.0 {
+                *v -= n * vn;
+            }
+            moved = true;
+        }
+        if !moved {
+            break;
+        }
+    }
+}
+
+/// Kinetic energy and health of the tile.
+fn tally(tile: &Tile<'_>, out: &mut TileOutput) {
+    let mut ke = 0.0f32;
+    let mut worst = 0.0f32;
+    for (v, m) in tile.vel.iter().zip(tile.mass) {
+        let v2 = v.length_squared();
+        ke += *m * v2;
+        // NaN fails every comparison, so fold it in as infinity.
+        worst = worst.max(if v2.is_nan() { f32::INFINITY } else { v2 });
+    }
+    out.kinetic = 0.5 * ke as f64;
+    let pos_bad = tile.pos.iter().any(|p| !p.is_finite());
+    if pos_bad || !(worst <= RUNAWAY_SPEED * RUNAWAY_SPEED) {
+        let i = tile
+            .vel
+            .iter()
+            .zip(tile.pos.iter())
+            .position(|(v, p)| !p.is_finite() || !(v.length_squared() <= RUNAWAY_SPEED * RUNAWAY_SPEED))
+            .unwrap_or(0);
+        out.bad = Some(tile.first + i);
+    }
+}

@@ -1,0 +1,71 @@
+//! Animated rigid transforms for emitters (and later props): translation, rotation and uniform
+//! scale, each a keyframed [`Curve`] over the owner's time.
+
+use crate::curve::Curve;
+use glam::{Quat, Vec3};
+
+/// A transform whose parts are curves over time (seconds). Default: identity, not animated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnimatedTransform {
+    /// Translation in metres.
+    pub translation: Curve<Vec3>,
+    /// Rotation (unit quaternion), interpolated spherically.
+    pub rotation: Curve<Quat>,
+    /// Uniform scale factor. Default 1.
+    pub scale: Curve<f32>,
+}
+
+impl Default for AnimatedTransform {
+    fn default() -> Self {
+        AnimatedTransform {
+            translation: Curve::Constant(Vec3::ZERO),
+            rotation: Curve::Constant(Quat::IDENTITY),
+            scale: Curve::Constant(1.0),
+        }
+    }
+}
+
+/// A transform at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Translation in metres.
+    pub translation: Vec3,
+    /// Rotation.
+    pub rotation: Quat,
+    /// Uniform scale.
+    pub scale: f32,
+    /// Velocity of the origin in m/s (slope of the translation curve).
+    pub velocity: Vec3,
+}
+
+impl Pose {
+    /// A local point in world space.
+    #[must_use]
+    pub fn point(&self, p: Vec3) -> Vec3 {
+        self.translation + self.rotation * (p * self.scale)
+    }
+    /// A local direction in world space (rotated, not scaled).
+    #[must_use]
+    pub fn direction(&self, d: Vec3) -> Vec3 {
+        self.rotation * d
+    }
+}
+
+impl AnimatedTransform {
+    /// A fixed transform at `translation`.
+    #[must_use]
+    pub fn at(translation: Vec3) -> Self {
+        AnimatedTransform { translation: Curve::Constant(translation), ..Default::default() }
+    }
+
+    /// The pose at time `t` (seconds).
+    #[must_use]
+    pub fn pose(&self, t: f32) -> Pose {
+        Pose {
+            translation: self.translation.eval(t),
+            rotation: self.rotation.eval(t).normalize(),
+            scale: self.scale.eval(t),
+            velocity: self.translation.derivative(t),
+        }
+    }
+}
