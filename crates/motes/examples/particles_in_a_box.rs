@@ -26,7 +26,9 @@ fn main() {
             "--seed" => seed = value("--seed").parse().unwrap_or_else(|_| fail("--seed takes an integer")),
             "--no-gravity" => gravity = false,
             "-h" | "--help" => {
-                println!("usage: particles_in_a_box [--particles N] [--steps N] [--no-gravity] [--restitution E] [--seed S]");
+                println!(
+                    "usage: particles_in_a_box [--particles N] [--steps N] [--no-gravity] [--restitution E] [--seed S]"
+                );
                 return;
             }
             other => fail(&format!("unknown argument {other:?} (try --help)")),
@@ -63,7 +65,10 @@ fn main() {
         if k % (steps / 10).max(1) == 0 {
             let ys = sys.particles().positions();
             let mean_y = ys.iter().map(|p| p.y as f64).sum::<f64>() / ys.len().max(1) as f64;
-            println!("{:>8.3} {:>8} {:>10} {:>14.6} {:>10.4}", stats.time, stats.alive, collisions, stats.kinetic_energy, mean_y);
+            println!(
+                "{:>8.3} {:>8} {:>10} {:>14.6} {:>10.4}",
+                stats.time, stats.alive, collisions, stats.kinetic_energy, mean_y
+            );
             collisions = 0;
         }
     }

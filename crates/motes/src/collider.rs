@@ -105,7 +105,13 @@ impl ColliderShape {
                 if container {
                     // The face the point is nearest to (or beyond), normal pointing inward.
                     let gap = h - d.abs();
-                    let a = if gap.x <= gap.y && gap.x <= gap.z { 0 } else if gap.y <= gap.z { 1 } else { 2 };
+                    let a = if gap.x <= gap.y && gap.x <= gap.z {
+                        0
+                    } else if gap.y <= gap.z {
+                        1
+                    } else {
+                        2
+                    };
                     let mut n = Vec3::ZERO;
                     n[a] = -d[a].signum();
                     n
@@ -114,7 +120,13 @@ impl ColliderShape {
                     if q.max_element() > 0.0 {
                         (q.max(Vec3::ZERO) * d.signum()).normalize_or(Vec3::Y)
                     } else {
-                        let a = if q.x >= q.y && q.x >= q.z { 0 } else if q.y >= q.z { 1 } else { 2 };
+                        let a = if q.x >= q.y && q.x >= q.z {
+                            0
+                        } else if q.y >= q.z {
+                            1
+                        } else {
+                            2
+                        };
                         let mut n = Vec3::ZERO;
                         n[a] = d[a].signum();
                         n
@@ -175,7 +187,7 @@ impl ColliderShape {
                     }
                     exit = exit.min(far);
                 }
-                if axis == usize::MAX || enter > exit || enter > 1.0 || exit < 0.0 {
+                if axis == usize::MAX || enter > exit || enter > 1.0 || exit <= 0.0 {
                     return None;
                 }
                 let enter = enter.max(0.0);

@@ -72,7 +72,8 @@ pub fn perlin_with_gradient(p: Vec3, seed: u64) -> (f32, Vec3) {
     let k5 = va - vc - ve + vg;
     let k6 = va - vb - ve + vf;
     let k7 = -va + vb + vc - vd + ve - vf - vg + vh;
-    let value = va + u.x * k1 + u.y * k2 + u.z * k3 + u.x * u.y * k4 + u.y * u.z * k5 + u.z * u.x * k6 + u.x * u.y * u.z * k7;
+    let value =
+        va + u.x * k1 + u.y * k2 + u.z * k3 + u.x * u.y * k4 + u.y * u.z * k5 + u.z * u.x * k6 + u.x * u.y * u.z * k7;
     let grad_g = ga
         + (gb - ga) * u.x
         + (gc - ga) * u.y

@@ -87,11 +87,7 @@ impl<T: Lerp> Curve<T> {
             Curve::Constant(v) => *v,
             Curve::Keys(keys) => {
                 let (i, s) = locate(keys, t);
-                if s <= 0.0 {
-                    keys[i].value
-                } else {
-                    keys[i].value.lerp_to(keys[i + 1].value, s)
-                }
+                if s <= 0.0 { keys[i].value } else { keys[i].value.lerp_to(keys[i + 1].value, s) }
             }
         }
     }
@@ -115,11 +111,7 @@ impl Curve<Vec3> {
                 }
                 let (i, _) = locate(keys, t);
                 let span = keys[i + 1].t - keys[i].t;
-                if span > 0.0 {
-                    (keys[i + 1].value - keys[i].value) / span
-                } else {
-                    Vec3::ZERO
-                }
+                if span > 0.0 { (keys[i + 1].value - keys[i].value) / span } else { Vec3::ZERO }
             }
         }
     }

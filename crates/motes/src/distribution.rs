@@ -120,10 +120,9 @@ mod tests {
     fn moments_match() {
         let mut rng = Stream::new(3, 4);
         let n = 200_000;
-        for (d, mean, var) in [
-            (Distribution::uniform(2.0, 0.5), 2.0, 0.25 / 3.0),
-            (Distribution::normal(-1.0, 0.3), -1.0, 0.09),
-        ] {
+        for (d, mean, var) in
+            [(Distribution::uniform(2.0, 0.5), 2.0, 0.25 / 3.0), (Distribution::normal(-1.0, 0.3), -1.0, 0.09)]
+        {
             let xs: Vec<f64> = (0..n).map(|_| d.sample(0.0, &mut rng) as f64).collect();
             let m = xs.iter().sum::<f64>() / n as f64;
             let v = xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1) as f64;

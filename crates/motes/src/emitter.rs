@@ -14,18 +14,13 @@ use crate::transform::AnimatedTransform;
 use glam::Vec3;
 
 /// Which way newborn particles leave the emitter.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Direction {
     /// Along the shape's normal at the birth point (see [`Shape`]).
+    #[default]
     Normal,
     /// Along a fixed axis in the emitter's local frame (normalised when used).
     Axis(Vec3),
-}
-
-impl Default for Direction {
-    fn default() -> Self {
-        Direction::Normal
-    }
 }
 
 /// A burst: `count` particles at once at emitter time `time`, repeated every `interval`

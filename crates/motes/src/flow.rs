@@ -50,7 +50,9 @@ impl Field {
     pub fn velocity_at(&self, x: Vec3, t: f32) -> Vec3 {
         match *self {
             Field::Uniform { velocity } => velocity,
-            Field::Rotation { center, axis, angular_speed } => axis.normalize_or(Vec3::Y).cross(x - center) * angular_speed,
+            Field::Rotation { center, axis, angular_speed } => {
+                axis.normalize_or(Vec3::Y).cross(x - center) * angular_speed
+            }
             Field::Source { center, rate } => {
                 let d = x - center;
                 let r2 = d.length_squared().max(1e-12);

@@ -11,6 +11,11 @@ pub trait OdeSystem {
     /// Number of particles; the state dimension is `6 × len`.
     fn len(&self) -> usize;
 
+    /// True for a system without particles.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// State dimension (lecture 002's `getDim`).
     fn dim(&self) -> usize {
         6 * self.len()

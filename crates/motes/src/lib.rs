@@ -98,9 +98,9 @@ pub use vortex::{Falloff, Vortex};
 /// Everything a scene needs, in one import.
 pub mod prelude {
     pub use crate::{
-        AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve, Direction,
-        Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule, LinearDrag, Lorentz,
-        NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, QuadraticDrag, Quat, Region, Scratch, Settings, Shape, Spiral, StokesDrag,
-        Vec3, Vec4, Vortex,
+        AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve,
+        Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule,
+        LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, QuadraticDrag, Quat,
+        Region, Scratch, Settings, Shape, Spiral, StokesDrag, Vec3, Vec4, Vortex,
     };
 }

@@ -1,6 +1,7 @@
 //! Over-life modifiers: colour, alpha and size as functions of normalised age (age / lifetime).
 
 use crate::curve::Curve;
+use crate::particles::OverLifeColumns;
 use glam::{Vec4, Vec4Swizzles};
 
 /// What changes over a particle's life. Every part is optional; none means nothing is touched.
@@ -23,9 +24,11 @@ impl OverLife {
     }
 
     /// Rewrites current colours and sizes from birth values at simulation time `now`.
-    pub fn apply(&self, now: f32, birth: &[f32], life: &[f32], color: &mut [Vec4], size: &mut [f32], base_color: &[Vec4], base_size: &[f32]) {
+    pub fn apply(&self, now: f32, cols: OverLifeColumns<'_>) {
+        let OverLifeColumns { birth, lifetime, color, size, base_color, base_size } = cols;
         for i in 0..birth.len() {
-            let u = if life[i].is_finite() && life[i] > 0.0 { ((now - birth[i]) / life[i]).clamp(0.0, 1.0) } else { 0.0 };
+            let life = lifetime[i];
+            let u = if life.is_finite() && life > 0.0 { ((now - birth[i]) / life).clamp(0.0, 1.0) } else { 0.0 };
             let mut c = base_color[i];
             if let Some(ramp) = &self.color {
                 c *= ramp.eval(u);

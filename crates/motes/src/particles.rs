@@ -117,20 +117,67 @@ pub struct ColumnsMut<'a> {
     pub id: &'a [u64],
 }
 
+/// The columns over-life modifiers read and write.
+#[allow(missing_docs)]
+pub struct OverLifeColumns<'a> {
+    pub birth: &'a [f32],
+    pub lifetime: &'a [f32],
+    pub color: &'a mut [Vec4],
+    pub size: &'a mut [f32],
+    pub base_color: &'a [Vec4],
+    pub base_size: &'a [f32],
+}
+
 macro_rules! for_each_column {
     ($self:ident, $col:ident => $body:expr) => {{
-        { let $col = &mut $self.pos; $body; }
-        { let $col = &mut $self.vel; $body; }
-        { let $col = &mut $self.force; $body; }
-        { let $col = &mut $self.mass; $body; }
-        { let $col = &mut $self.birth; $body; }
-        { let $col = &mut $self.lifetime; $body; }
-        { let $col = &mut $self.color; $body; }
-        { let $col = &mut $self.size; $body; }
-        { let $col = &mut $self.rotation; $body; }
-        { let $col = &mut $self.spin; $body; }
-        { let $col = &mut $self.tag; $body; }
-        { let $col = &mut $self.id; $body; }
+        {
+            let $col = &mut $self.pos;
+            $body;
+        }
+        {
+            let $col = &mut $self.vel;
+            $body;
+        }
+        {
+            let $col = &mut $self.force;
+            $body;
+        }
+        {
+            let $col = &mut $self.mass;
+            $body;
+        }
+        {
+            let $col = &mut $self.birth;
+            $body;
+        }
+        {
+            let $col = &mut $self.lifetime;
+            $body;
+        }
+        {
+            let $col = &mut $self.color;
+            $body;
+        }
+        {
+            let $col = &mut $self.size;
+            $body;
+        }
+        {
+            let $col = &mut $self.rotation;
+            $body;
+        }
+        {
+            let $col = &mut $self.spin;
+            $body;
+        }
+        {
+            let $col = &mut $self.tag;
+            $body;
+        }
+        {
+            let $col = &mut $self.id;
+            $body;
+        }
     }};
 }
 
@@ -389,9 +436,16 @@ impl Particles {
     }
 
     /// The over-life view: ages in, colour and size out, birth values alongside.
-    pub(crate) fn over_life_view(&mut self) -> Option<(&[f32], &[f32], &mut [Vec4], &mut [f32], &[Vec4], &[f32])> {
+    pub(crate) fn over_life_view(&mut self) -> Option<OverLifeColumns<'_>> {
         let b = self.base.as_ref()?;
-        Some((&self.birth, &self.lifetime, &mut self.color, &mut self.size, &b.color, &b.size))
+        Some(OverLifeColumns {
+            birth: &self.birth,
+            lifetime: &self.lifetime,
+            color: &mut self.color,
+            size: &mut self.size,
+            base_color: &b.color,
+            base_size: &b.size,
+        })
     }
 
     /// Bits of every column, in a fixed order: for golden hashes and bit-exact comparisons.
@@ -475,8 +529,20 @@ impl Particles {
         Ok(())
     }
 
-    pub(crate) fn hot_mut(&mut self) -> (&mut [Vec3], &mut [Vec3], &mut [Vec3], &[f32], &[f32], &mut [f32], &[f32], &[u64]) {
-        (&mut self.pos, &mut self.vel, &mut self.force, &self.mass, &self.size, &mut self.rotation, &self.spin, &self.id)
+    /// The columns the per-particle stages work on, as one tile spanning every particle.
+    pub(crate) fn tile_mut(&mut self) -> crate::tile::Tile<'_> {
+        crate::tile::Tile {
+            first: 0,
+            pos: &mut self.pos,
+            vel: &mut self.vel,
+            force: &mut self.force,
+            rotation: &mut self.rotation,
+            mass: &self.mass,
+            size: &self.size,
+            spin: &self.spin,
+            id: &self.id,
+            dt: &[],
+        }
     }
 }
 

@@ -59,7 +59,7 @@ impl Stream {
 
     /// A Poisson-distributed count with mean `lambda` (≥ 0; 0 for non-finite or negative).
     pub fn poisson(&mut self, lambda: f64) -> u64 {
-        if !(lambda > 0.0) || !lambda.is_finite() {
+        if lambda.is_nan() || lambda <= 0.0 || lambda.is_infinite() {
             return 0;
         }
         match rand_distr::Poisson::new(lambda) {

@@ -9,9 +9,10 @@ use glam::Vec3;
 use std::f32::consts::{PI, TAU};
 
 /// The geometric source of an emitter, in its local frame (metres, radians).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Shape {
     /// The origin.
+    #[default]
     Point,
     /// The segment from `a` to `b`, uniformly.
     Line {
@@ -58,12 +59,6 @@ pub enum Shape {
         /// Growth of the ring's arc radius (geodesic distance from the pole), m/s.
         growth: f32,
     },
-}
-
-impl Default for Shape {
-    fn default() -> Self {
-        Shape::Point
-    }
 }
 
 impl Shape {

@@ -12,7 +12,7 @@ use crate::force::ForceClass;
 use crate::kill::KillRule;
 use crate::particles::ParticleId;
 use crate::system::{BlowUp, ParticleSystem, StepStats};
-use crate::tile::{StepCtx, TILE, Tile, TileOutput, for_each_tile};
+use crate::tile::{StepCtx, TILE, TileOutput, for_each_tile};
 
 impl ParticleSystem {
     /// Advances the system by `settings.dt` (in `settings.substeps` sub-steps). The events of
@@ -193,9 +193,7 @@ impl ParticleSystem {
             colliders: &self.colliders,
             rest_speed,
         };
-        let (pos, vel, force, mass, size, rotation, spin, id) = self.particles.hot_mut();
-        let all = Tile { first: 0, pos, vel, force, rotation, mass, size, spin, id, dt: &[] };
-        let (old, mut new) = all.split_at(n_old);
+        let (old, mut new) = self.particles.tile_mut().split_at(n_old);
         new.dt = &self.newborn_dt;
         let (out_old, out_new) = self.tile_out[..tiles_old + tiles_new].split_at_mut(tiles_old);
         let parallel = self.settings.parallel;
@@ -237,8 +235,8 @@ impl ParticleSystem {
             return;
         }
         self.particles.enable_base_columns();
-        if let Some((birth, life, color, size, base_color, base_size)) = self.particles.over_life_view() {
-            self.over_life.apply(now, birth, life, color, size, base_color, base_size);
+        if let Some(cols) = self.particles.over_life_view() {
+            self.over_life.apply(now, cols);
         }
     }
 

@@ -231,7 +231,9 @@ impl ParticleSystem {
         let oscillating = self.forces.iter().find(|f| {
             matches!(
                 f.kind,
-                crate::force::ForceKind::AnchorSpring(_) | crate::force::ForceKind::Lorentz(_) | crate::force::ForceKind::PointAttractor(_)
+                crate::force::ForceKind::AnchorSpring(_)
+                    | crate::force::ForceKind::Lorentz(_)
+                    | crate::force::ForceKind::PointAttractor(_)
             )
         });
         if let (Integrator::Euler, Some(f)) = (self.settings.integrator, oscillating) {

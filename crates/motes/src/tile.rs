@@ -83,8 +83,30 @@ impl<'a> Tile<'a> {
         let (i0, i1) = self.id.split_at(mid);
         let (d0, d1) = if self.dt.is_empty() { (&[][..], &[][..]) } else { self.dt.split_at(mid) };
         (
-            Tile { first: self.first, pos: p0, vel: v0, force: f0, rotation: r0, mass: m0, size: s0, spin: w0, id: i0, dt: d0 },
-            Tile { first: self.first + mid, pos: p1, vel: v1, force: f1, rotation: r1, mass: m1, size: s1, spin: w1, id: i1, dt: d1 },
+            Tile {
+                first: self.first,
+                pos: p0,
+                vel: v0,
+                force: f0,
+                rotation: r0,
+                mass: m0,
+                size: s0,
+                spin: w0,
+                id: i0,
+                dt: d0,
+            },
+            Tile {
+                first: self.first + mid,
+                pos: p1,
+                vel: v1,
+                force: f1,
+                rotation: r1,
+                mass: m1,
+                size: s1,
+                spin: w1,
+                id: i1,
+                dt: d1,
+            },
         )
     }
 }
@@ -157,7 +179,14 @@ fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
     tally(&tile, out);
 }
 
-fn run_stages<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch: &mut Scratch, prev: &[Vec3], out: &mut TileOutput) {
+fn run_stages<D: StepSize>(
+    ctx: &StepCtx<'_>,
+    tile: &mut Tile<'_>,
+    dt: D,
+    scratch: &mut Scratch,
+    prev: &[Vec3],
+    out: &mut TileOutput,
+) {
     integrate(ctx, tile, dt, scratch);
     modify_velocities(ctx, tile, dt);
     if !ctx.colliders.is_empty() {
@@ -246,8 +275,15 @@ fn end_test_suffices(c: &Collider) -> bool {
 
 /// Stage: continuous collision detection and response along each particle's step segment,
 /// then a projection that leaves no particle inside a solid.
-fn collide_and_constrain<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, prev: &[Vec3], out: &mut TileOutput) {
+fn collide_and_constrain<D: StepSize>(
+    ctx: &StepCtx<'_>,
+    tile: &mut Tile<'_>,
+    dt: D,
+    prev: &[Vec3],
+    out: &mut TileOutput,
+) {
     let quick = ctx.colliders.iter().all(end_test_suffices);
+    #[allow(clippy::needless_range_loop)] // Reads and writes four columns at i.
     for i in 0..tile.len() {
         let p1 = tile.pos[i];
         if quick && ctx.colliders.iter().all(|c| c.shape.signed_distance(p1) >= 0.0) {
@@ -261,7 +297,15 @@ fn collide_and_constrain<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt
 }
 
 /// Follows one particle's segment through its collisions. Returns the collider that killed it.
-fn collide_particle(ctx: &StepCtx<'_>, p0: Vec3, p1: &mut Vec3, v: &mut Vec3, dt: f32, id: u64, out: &mut TileOutput) -> Option<u32> {
+fn collide_particle(
+    ctx: &StepCtx<'_>,
+    p0: Vec3,
+    p1: &mut Vec3,
+    v: &mut Vec3,
+    dt: f32,
+    id: u64,
+    out: &mut TileOutput,
+) -> Option<u32> {
     let (mut start, mut end) = (p0, *p1);
     // Fraction of this particle's step already travelled when the current segment starts.
     let mut done = 0.0f32;
@@ -356,12 +400,14 @@ fn tally(tile: &Tile<'_>, out: &mut TileOutput) {
     }
     out.kinetic = 0.5 * ke as f64;
     let pos_bad = tile.pos.iter().any(|p| !p.is_finite());
-    if pos_bad || !(worst <= RUNAWAY_SPEED * RUNAWAY_SPEED) {
+    if pos_bad || worst > RUNAWAY_SPEED * RUNAWAY_SPEED {
         let i = tile
             .vel
             .iter()
             .zip(tile.pos.iter())
-            .position(|(v, p)| !p.is_finite() || !(v.length_squared() <= RUNAWAY_SPEED * RUNAWAY_SPEED))
+            .position(|(v, p)| {
+                !p.is_finite() || v.length_squared().is_nan() || v.length_squared() > RUNAWAY_SPEED * RUNAWAY_SPEED
+            })
             .unwrap_or(0);
         out.bad = Some(tile.first + i);
     }

@@ -38,7 +38,13 @@ pub struct Vortex {
 
 impl Default for Vortex {
     fn default() -> Self {
-        Vortex { center: Vec3::ZERO, axis: Vec3::Y, strength: 1.0, radius: 1.0, falloff: Falloff::Polynomial { d: 0.0 } }
+        Vortex {
+            center: Vec3::ZERO,
+            axis: Vec3::Y,
+            strength: 1.0,
+            radius: 1.0,
+            falloff: Falloff::Polynomial { d: 0.0 },
+        }
     }
 }
 

@@ -23,7 +23,10 @@ fn projectile_matches_closed_form_for_every_integrator() {
         let first_order_err = 0.5 * G.length() * t * dt;
         match integ {
             Integrator::Euler | Integrator::SymplecticEuler => {
-                assert!((err / first_order_err - 1.0).abs() < 0.01, "{integ:?}: error {err}, expected {first_order_err}");
+                assert!(
+                    (err / first_order_err - 1.0).abs() < 0.01,
+                    "{integ:?}: error {err}, expected {first_order_err}"
+                );
             }
             _ => assert!(err < 2e-4 * exact.length(), "{integ:?}: error {err} for an exact scheme"),
         }

@@ -1,0 +1,230 @@
+//! Every force against physics: closed forms and conserved quantities.
+
+mod common;
+use common::{run, single};
+use motes::prelude::*;
+use std::f64::consts::TAU;
+
+/// Linear drag against v(t) = v0·e^{−bt/m}, x(t) = x0 + v0·(m/b)(1 − e^{−bt/m}).
+#[test]
+fn linear_drag_matches_its_exponential() {
+    let (m, b, v0) = (2.0f64, 0.8f64, 5.0f64);
+    let mut sys = single(
+        Vec3::ZERO,
+        Vec3::new(v0 as f32, 0.0, 0.0),
+        m as f32,
+        0.01,
+        Integrator::Rk4,
+        vec![ForceKind::LinearDrag(LinearDrag { b: b as f32 })],
+    );
+    run(&mut sys, 300);
+    let t = 3.0f64;
+    let decay = (-b * t / m).exp();
+    let (x, v) = (sys.particles().positions()[0].x as f64, sys.particles().velocities()[0].x as f64);
+    assert!((v - v0 * decay).abs() < 1e-5 * v0, "v = {v}, expected {}", v0 * decay);
+    assert!((x - v0 * m / b * (1.0 - decay)).abs() < 1e-5 * v0 * t);
+}
+
+/// Stokes drag relaxes towards the wind: v(t) = w + (v0 − w)·e^{−kt/m}, k = 6πηr.
+#[test]
+fn stokes_drag_relaxes_to_the_wind() {
+    let wind = Vec3::new(2.0, 0.0, -1.0);
+    let eta = 0.5f32;
+    let size = 0.1f32; // diameter, r = 0.05
+    let k = 6.0 * std::f64::consts::PI * eta as f64 * 0.05;
+    let m = 0.3f64;
+    let mut sys = single(
+        Vec3::ZERO,
+        Vec3::ZERO,
+        m as f32,
+        0.005,
+        Integrator::Rk4,
+        vec![ForceKind::StokesDrag(StokesDrag { viscosity: eta, fluid_velocity: wind })],
+    );
+    sys.particles_mut().columns_mut().size[0] = size;
+    run(&mut sys, 200);
+    let expected = wind.as_dvec3() * (1.0 - (-k * 1.0 / m).exp());
+    let v = sys.particles().velocities()[0].as_dvec3();
+    assert!((v - expected).length() < 1e-5, "v = {v}, expected {expected}");
+}
+
+/// Quadratic drag in one dimension: v(t) = v0 / (1 + (k·v0/m)·t), k = ½cρA, A = π(d/2)².
+#[test]
+fn quadratic_drag_matches_its_closed_form() {
+    let d = QuadraticDrag { c: 1.0, density: 2.0, fluid_velocity: Vec3::ZERO };
+    let size = 0.4f64;
+    let k = 0.5 * 1.0 * 2.0 * std::f64::consts::PI * (size / 2.0).powi(2);
+    let (m, v0) = (0.5f64, 10.0f64);
+    let mut sys = single(
+        Vec3::ZERO,
+        Vec3::new(0.0, 0.0, v0 as f32),
+        m as f32,
+        0.001,
+        Integrator::Rk4,
+        vec![ForceKind::QuadraticDrag(d)],
+    );
+    sys.particles_mut().columns_mut().size[0] = size as f32;
+    run(&mut sys, 2000);
+    let expected = v0 / (1.0 + k * v0 / m * 2.0);
+    let v = sys.particles().velocities()[0].z as f64;
+    assert!((v - expected).abs() < 1e-4 * v0, "v = {v}, expected {expected}");
+}
+
+/// A charge in a uniform B field moves on a circle of radius m·v/(q·B) with period 2π·m/(q·B).
+#[test]
+fn lorentz_circle_radius_and_period() {
+    let (q, b, m, speed) = (2.0f32, 0.5f32, 3.0f32, 1.5f32);
+    let radius = (m * speed / (q * b)) as f64;
+    let period = TAU * (m / (q * b)) as f64;
+    let steps = 2000;
+    let dt = (period / steps as f64) as f32;
+    let lorentz = ForceKind::Lorentz(Lorentz { charge: q, e: Vec3::ZERO, b: Vec3::new(0.0, 0.0, b) });
+    let mut sys = single(Vec3::ZERO, Vec3::new(speed, 0.0, 0.0), m, dt, Integrator::Rk4, vec![lorentz]);
+    // F = q v × B = q·speed·b·(−y): the centre lies at (0, −R, 0).
+    let center = glam::DVec3::new(0.0, -radius, 0.0);
+    let mut crossed_at = None;
+    let mut prev_x = 0.0f64;
+    for k in 1..=steps + steps / 4 {
+        sys.step().unwrap();
+        let p = sys.particles().positions()[0].as_dvec3();
+        assert!(((p - center).length() - radius).abs() < 1e-4 * radius, "off the circle at step {k}: {p}");
+        // Back at the start moving +x: x changes sign from − to + near the top of the circle.
+        if crossed_at.is_none() && k > steps / 2 && prev_x < 0.0 && p.x >= 0.0 {
+            crossed_at = Some(k as f64 - p.x / (p.x - prev_x));
+        }
+        prev_x = p.x;
+    }
+    let t_cross = crossed_at.expect("a full turn") * dt as f64;
+    assert!((t_cross - period).abs() < 1e-4 * period, "period {t_cross}, expected {period}");
+}
+
+/// A circular Kepler orbit around a point attractor: radius and energy kept, period 2π√(r³/k).
+#[test]
+fn point_attractor_circular_orbit() {
+    let k = 4.0f32;
+    let r = 2.0f32;
+    let v = (k / r).sqrt();
+    let period = TAU * ((r * r * r / k) as f64).sqrt();
+    let steps = 4000;
+    let dt = (period / steps as f64) as f32;
+    let attractor =
+        ForceKind::PointAttractor(PointAttractor { center: Vec3::ZERO, strength: k, softening: 0.0, radius: 0.0 });
+    let mut sys =
+        single(Vec3::new(r, 0.0, 0.0), Vec3::new(0.0, 0.0, v), 1.0, dt, Integrator::VelocityVerlet, vec![attractor]);
+    let pot = PointAttractor { strength: k, softening: 0.0, ..Default::default() };
+    let energy = |s: &ParticleSystem| {
+        let (x, u) = (s.particles().positions()[0], s.particles().velocities()[0]);
+        0.5 * u.length_squared() as f64 + pot.potential(x) as f64
+    };
+    let e0 = energy(&sys);
+    for _ in 0..steps {
+        sys.step().unwrap();
+        assert!((energy(&sys) / e0 - 1.0).abs() < 1e-4);
+    }
+    let p = sys.particles().positions()[0];
+    assert!((p - Vec3::new(r, 0.0, 0.0)).length() < 1e-3 * r, "after one period at {p}");
+    // Outside its radius the attractor does nothing.
+    let limited =
+        ForceKind::PointAttractor(PointAttractor { center: Vec3::ZERO, strength: k, softening: 0.0, radius: 1.0 });
+    let mut far = single(Vec3::new(r, 0.0, 0.0), Vec3::ZERO, 1.0, dt, Integrator::Rk4, vec![limited]);
+    run(&mut far, 10);
+    assert_eq!(far.particles().velocities()[0], Vec3::ZERO);
+}
+
+/// Gravity is m·g and a constant acceleration is mass-independent: both give every mass the
+/// same trajectory; linear drag does not.
+#[test]
+fn uniform_accelerations_ignore_mass() {
+    for f in [ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)), ForceKind::Acceleration(Vec3::new(1.0, 2.0, 3.0))] {
+        let mut light = single(Vec3::ZERO, Vec3::X, 0.01, 0.01, Integrator::Rk4, vec![f.clone()]);
+        let mut heavy = single(Vec3::ZERO, Vec3::X, 100.0, 0.01, Integrator::Rk4, vec![f]);
+        run(&mut light, 50);
+        run(&mut heavy, 50);
+        assert_eq!(light.particles().positions()[0], heavy.particles().positions()[0]);
+    }
+}
+
+/// A force with a time window acts only inside it.
+#[test]
+fn force_time_window() {
+    let mut sys = single(Vec3::ZERO, Vec3::ZERO, 1.0, 0.01, Integrator::SymplecticEuler, vec![]);
+    sys.forces.push(Force { kind: ForceKind::Acceleration(Vec3::X), start: Some(0.5), end: Some(1.0) });
+    run(&mut sys, 200);
+    let v = sys.particles().velocities()[0].x;
+    assert!((v - 0.5).abs() < 1e-4, "Δv = {v}, expected a·0.5 s");
+}
+
+/// The vortex turns particles about its axis at a·f(r) rad/s, for both falloffs.
+#[test]
+fn vortex_rotates_at_a_times_f_of_r() {
+    for (falloff, f_expected) in [
+        (Falloff::Polynomial { d: 0.0 }, 0.5625f64), // r = 0.5: r⁴ − 2r² + 1
+        (Falloff::Polynomial { d: 4.0 }, 0.5625 / 2.0),
+        (Falloff::Power { alpha: 1.0 }, 2.0), // 1/r
+    ] {
+        let vortex = Vortex { center: Vec3::ZERO, axis: Vec3::Y, strength: 1.5, radius: 2.0, falloff };
+        let mut sys =
+            single(Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, 1.0, 0.01, Integrator::Rk4, vec![ForceKind::Vortex(vortex)]);
+        run(&mut sys, 100);
+        let omega = 1.5 * f_expected;
+        let p = sys.particles().positions()[0].as_dvec3();
+        // Counter-clockwise about +Y: x → −z.
+        let expected = glam::DVec3::new(omega.cos(), 0.0, -omega.sin());
+        assert!((p - expected).length() < 1e-5, "{falloff:?}: at {p}, expected {expected}");
+    }
+    let v = Vortex { radius: 1.0, ..Default::default() };
+    assert_eq!(v.falloff_at(1.5), 0.0);
+}
+
+/// A rotation flow field with strength 1 is pure first-order motion x' = ω × x: RK4 follows the
+/// circle, gravity is overridden, and the stored velocity is the field's.
+#[test]
+fn flow_field_sets_first_order_motion() {
+    let flow =
+        FlowField { field: Field::Rotation { center: Vec3::ZERO, axis: Vec3::Z, angular_speed: 2.0 }, strength: 1.0 };
+    let mut sys = single(
+        Vec3::X,
+        Vec3::new(0.0, 0.0, 9.0),
+        1.0,
+        0.01,
+        Integrator::Rk4,
+        vec![ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)), ForceKind::Flow(flow)],
+    );
+    run(&mut sys, 100);
+    let p = sys.particles().positions()[0].as_dvec3();
+    let expected = glam::DVec3::new(2f64.cos(), 2f64.sin(), 0.0);
+    assert!((p - expected).length() < 1e-5, "at {p}, expected {expected}");
+    let v = sys.particles().velocities()[0];
+    let field_v = Vec3::Z.cross(sys.particles().positions()[0]) * 2.0;
+    assert!((v - field_v).length() < 1e-6);
+}
+
+/// The spiral turns the velocity by σ·Δt per step about its axis and keeps the speed.
+#[test]
+fn spiral_turns_velocity_at_its_rate() {
+    let spiral = Spiral { axis: Vec3::Y, rate: 3.0, rate_variation: 0.0, axis_variation: 0.0 };
+    let mut sys = single(Vec3::ZERO, Vec3::X, 1.0, 0.01, Integrator::SymplecticEuler, vec![ForceKind::Spiral(spiral)]);
+    run(&mut sys, 50);
+    let v = sys.particles().velocities()[0].as_dvec3();
+    let expected = glam::DVec3::new(1.5f64.cos(), 0.0, -1.5f64.sin());
+    assert!((v - expected).length() < 1e-5, "v = {v}, expected {expected}");
+    // With variation, each particle has its own rate in σ(1 ± var) and a tilted axis.
+    let varied = Spiral { rate_variation: 0.5, axis_variation: 0.3, ..spiral };
+    for id in 0..1000 {
+        let (rate, axis) = varied.of_particle(id);
+        assert!((1.5..=4.5).contains(&rate));
+        assert!(axis.dot(Vec3::Y) >= 0.3f32.cos() - 1e-6);
+    }
+}
+
+/// Curl-noise turbulence moves particles (it is a real force) and is mass-independent.
+#[test]
+fn curl_noise_accelerates_by_its_field() {
+    let noise = CurlNoise { amplitude: 2.0, frequency: 0.7, scroll: Vec3::ZERO, seed: 3 };
+    let x0 = Vec3::new(0.3, 0.1, -0.2);
+    let mut sys = single(x0, Vec3::ZERO, 5.0, 1e-3, Integrator::SymplecticEuler, vec![ForceKind::CurlNoise(noise)]);
+    sys.step().unwrap();
+    let expected = noise.acceleration_at(x0, 0.0) * 1e-3;
+    assert!((sys.particles().velocities()[0] - expected).length() < 1e-6 * (1.0 + expected.length()));
+    assert!(expected.length() > 0.0);
+}
