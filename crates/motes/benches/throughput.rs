@@ -1,1 +1,206 @@
-fn main() {}
+//! Throughput benchmarks, in particle-steps per second, each beside a naive array-of-structs
+//! baseline timed in the same run.
+//!
+//! ```text
+//! cargo bench -p motes                 # all three
+//! cargo bench -p motes -- bounce       # one of: bounce, free, effect
+//! MOTES_BENCH_SCALE=0.1 cargo bench    # smaller populations, for a quick look
+//! ```
+
+use motes::prelude::*;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// The naive baseline: one struct per particle, one loop doing everything.
+#[derive(Clone, Copy)]
+struct AosParticle {
+    pos: [f32; 3],
+    vel: [f32; 3],
+    force: [f32; 3],
+    mass: f32,
+    birth: f32,
+    life: f32,
+    color: [f32; 4],
+    size: f32,
+}
+
+fn aos_from(sys: &ParticleSystem) -> Vec<AosParticle> {
+    let p = sys.particles();
+    (0..p.len())
+        .map(|i| AosParticle {
+            pos: p.positions()[i].to_array(),
+            vel: p.velocities()[i].to_array(),
+            force: [0.0; 3],
+            mass: p.masses()[i],
+            birth: p.births()[i],
+            life: p.lifetimes()[i],
+            color: p.colors()[i].to_array(),
+            size: p.sizes()[i],
+        })
+        .collect()
+}
+
+/// Gravity, optional linear drag, symplectic Euler, optional box or floor, per particle.
+fn aos_step(ps: &mut [AosParticle], dt: f32, g: f32, drag: f32, bounds: Option<(f32, f32, f32)>, floor: Option<f32>) {
+    for p in ps.iter_mut() {
+        p.force = [0.0, -g * p.mass, 0.0];
+        for k in 0..3 {
+            p.force[k] -= drag * p.vel[k];
+            p.vel[k] += p.force[k] / p.mass * dt;
+            p.pos[k] += p.vel[k] * dt;
+        }
+        if let Some((lo, hi, e)) = bounds {
+            for k in 0..3 {
+                if p.pos[k] > hi {
+                    p.pos[k] = hi - e * (p.pos[k] - hi);
+                    p.vel[k] = -e * p.vel[k];
+                }
+                if p.pos[k] < lo {
+                    p.pos[k] = lo - e * (p.pos[k] - lo);
+                    p.vel[k] = -e * p.vel[k];
+                }
+            }
+        }
+        if let Some(y0) = floor
+            && p.pos[1] < y0
+        {
+            p.pos[1] = y0 - 0.5 * (p.pos[1] - y0);
+            p.vel[1] = -0.5 * p.vel[1];
+        }
+    }
+}
+
+fn rate(particles: f64, steps: usize, secs: f64) -> f64 {
+    particles * steps as f64 / secs
+}
+
+fn report(name: &str, ours: f64, baseline: f64, target: f64) {
+    println!(
+        "{name:<8} motes {ours:>10.3e} particle-steps/s | AoS baseline {baseline:>10.3e} | ratio {:>5.2}x | target {target:.1e} ({})",
+        ours / baseline,
+        if ours >= target { "met" } else { "not met" }
+    );
+}
+
+fn time_steps(sys: &mut ParticleSystem, steps: usize) -> (f64, f64) {
+    let mut alive = 0.0;
+    let t = Instant::now();
+    for _ in 0..steps {
+        let s = sys.step().expect("stable");
+        alive += s.alive as f64;
+    }
+    (t.elapsed().as_secs_f64(), alive / steps as f64)
+}
+
+fn time_aos(ps: &mut [AosParticle], steps: usize, f: impl Fn(&mut [AosParticle])) -> f64 {
+    let t = Instant::now();
+    for _ in 0..steps {
+        f(ps);
+        black_box(&ps[0]);
+    }
+    t.elapsed().as_secs_f64()
+}
+
+fn filled(n: usize, seed: u64, shape: Shape, speed: f32) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed, capacity: n, ..Default::default() });
+    sys.emitters.push(Emitter {
+        shape,
+        speed: Distribution::uniform(speed, 0.5 * speed),
+        lifetime: f32::INFINITY.into(),
+        bursts: vec![Burst { time: 0.0, count: n as u32, interval: 1.0, cycles: 1 }],
+        ..Default::default()
+    });
+    sys.step().unwrap();
+    sys.emitters.clear();
+    sys
+}
+
+fn bounce(scale: f64) {
+    let n = (1_000_000.0 * scale) as usize;
+    let steps = 200;
+    let mut sys = filled(n, 1, Shape::Box { half: Vec3::splat(0.5), surface: false }, 1.0);
+    sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
+    sys.colliders.push(Collider {
+        resilience: 0.8,
+        friction: 0.0,
+        ..Collider::new(ColliderShape::Box { min: Vec3::splat(-0.5), max: Vec3::splat(0.5), container: true })
+    });
+    let mut aos = aos_from(&sys);
+    time_steps(&mut sys, 10);
+    let (secs, _) = time_steps(&mut sys, steps);
+    let base = time_aos(&mut aos, steps, |ps| aos_step(ps, 1e-3, 9.81, 0.0, Some((-0.5, 0.5, 0.8)), None));
+    report("bounce", rate(n as f64, steps, secs), rate(n as f64, steps, base), 2.0e9);
+}
+
+fn free(scale: f64) {
+    let n = (10_000_000.0 * scale) as usize;
+    let steps = 30;
+    let mut sys = filled(n, 2, Shape::Sphere { radius: 1.0, surface: false }, 1.0);
+    let mut aos = aos_from(&sys);
+    time_steps(&mut sys, 3);
+    let (secs, _) = time_steps(&mut sys, steps);
+    let base = time_aos(&mut aos, steps, |ps| {
+        for p in ps.iter_mut() {
+            for k in 0..3 {
+                p.pos[k] += p.vel[k] * 1e-3;
+            }
+        }
+    });
+    report("free", rate(n as f64, steps, secs), rate(n as f64, steps, base), 0.9e9);
+}
+
+fn effect(scale: f64) {
+    let alive = 1_000_000.0 * scale;
+    let dt = 1.0f32 / 240.0;
+    let lifetime = 4.0f32;
+    let mut sys = ParticleSystem::new(Settings { dt, seed: 3, capacity: (alive * 1.2) as usize, ..Default::default() });
+    sys.emitters.push(Emitter {
+        shape: Shape::Disk { radius: 0.5 },
+        direction: Direction::Axis(Vec3::Y),
+        spread: 0.5,
+        speed: Distribution::uniform(6.0, 2.0),
+        lifetime: Distribution::uniform(lifetime, 0.5),
+        rate: ((alive / lifetime as f64) as f32).into(),
+        ..Default::default()
+    });
+    sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
+    sys.forces.push(ForceKind::LinearDrag(LinearDrag { b: 0.05 }).into());
+    sys.colliders.push(Collider {
+        resilience: 0.5,
+        friction: 0.1,
+        ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+    });
+    // Warm up to the steady state: one full lifetime.
+    for _ in 0..(lifetime / dt) as usize + 60 {
+        sys.step().unwrap();
+    }
+    let steps = 120;
+    let mut aos = aos_from(&sys);
+    let (secs, mean_alive) = time_steps(&mut sys, steps);
+    let base = time_aos(&mut aos, steps, |ps| {
+        aos_step(ps, dt, 9.81, 0.05, None, Some(0.0));
+        // Kill by age the naive way (one pass with a retain), no emission: flattering to AoS.
+        let now = 10.0;
+        let keep: Vec<bool> =
+            ps.iter().map(|p| now - p.birth <= p.life + 1e9 || p.color[0] < 0.0 || p.size < 0.0).collect();
+        black_box(keep);
+    });
+    report("effect", rate(mean_alive, steps, secs), rate(aos.len() as f64, steps, base), 1.0e9);
+    println!("         (mean alive {mean_alive:.0}, born per step ≈ {:.0})", alive / (lifetime / dt) as f64);
+}
+
+fn main() {
+    let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let which: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    let want = |name: &str| which.is_empty() || which.iter().any(|w| w == name);
+    println!("threads: {}", rayon::current_num_threads());
+    if want("bounce") {
+        bounce(scale);
+    }
+    if want("free") {
+        free(scale);
+    }
+    if want("effect") {
+        effect(scale);
+    }
+}

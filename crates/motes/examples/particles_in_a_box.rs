@@ -67,7 +67,11 @@ fn main() {
             let mean_y = ys.iter().map(|p| p.y as f64).sum::<f64>() / ys.len().max(1) as f64;
             println!(
                 "{:>8.3} {:>8} {:>10} {:>14.6} {:>10.4}",
-                stats.time, stats.alive, collisions, stats.kinetic_energy, mean_y
+                stats.time,
+                stats.alive,
+                collisions,
+                sys.kinetic_energy(),
+                mean_y
             );
             collisions = 0;
         }

@@ -19,10 +19,7 @@ impl Default for LinearDrag {
 impl LinearDrag {
     /// Adds −b·v into `force`.
     pub fn apply(&self, vel: &[Vec3], force: &mut [Vec3]) {
-        let b = self.b;
-        for (f, v) in force.iter_mut().zip(vel) {
-            *f -= *v * b;
-        }
+        crate::kernels::linear_drag(vel, force, self.b);
     }
 }
 

@@ -33,6 +33,9 @@ pub trait OdeSystem {
 pub trait StepSize: Copy + Send + Sync {
     /// The step of particle `i`, seconds.
     fn at(&self, i: usize) -> f32;
+
+    /// The common step, when every particle has the same one.
+    fn uniform(&self) -> Option<f32>;
 }
 
 impl StepSize for f32 {
@@ -40,12 +43,18 @@ impl StepSize for f32 {
     fn at(&self, _: usize) -> f32 {
         *self
     }
+    fn uniform(&self) -> Option<f32> {
+        Some(*self)
+    }
 }
 
 impl StepSize for &[f32] {
     #[inline(always)]
     fn at(&self, i: usize) -> f32 {
         self[i]
+    }
+    fn uniform(&self) -> Option<f32> {
+        None
     }
 }
 

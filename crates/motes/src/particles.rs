@@ -94,6 +94,13 @@ pub struct Particles {
     spin: Vec<f32>,
     tag: Vec<u32>,
     id: Vec<u64>,
+    /// True if some particle may have a non-zero spin (else the step skips rotations).
+    spinning: bool,
+    /// Columns were handed out mutably: `spinning` must be recomputed.
+    spin_dirty: bool,
+    /// A lower bound on the earliest `birth + lifetime` of the live particles, seconds:
+    /// the age scan is skipped while the step ends before it.
+    earliest_death: f32,
     // Optional.
     base: Option<BaseColumns>,
     history: Option<History>,
@@ -201,6 +208,9 @@ impl Particles {
             spin: Vec::with_capacity(capacity),
             tag: Vec::with_capacity(capacity),
             id: Vec::with_capacity(capacity),
+            spinning: false,
+            spin_dirty: false,
+            earliest_death: f32::INFINITY,
             base: None,
             history: None,
         }
@@ -241,6 +251,8 @@ impl Particles {
         self.size.push(p.size);
         self.rotation.push(p.rotation);
         self.spin.push(p.spin);
+        self.spinning |= p.spin != 0.0;
+        self.earliest_death = self.earliest_death.min(p.birth + p.lifetime);
         self.tag.push(p.tag);
         self.id.push(id);
         if let Some(b) = &mut self.base {
@@ -417,8 +429,19 @@ impl Particles {
         self.id.iter().position(|&x| x == id.0)
     }
 
+    /// A lower bound on the earliest time a live particle's age passes its lifetime.
+    pub(crate) fn earliest_death(&self) -> f32 {
+        self.earliest_death
+    }
+
+    pub(crate) fn set_earliest_death(&mut self, t: f32) {
+        self.earliest_death = t;
+    }
+
     /// Mutable views of every column.
     pub fn columns_mut(&mut self) -> ColumnsMut<'_> {
+        self.spin_dirty = true;
+        self.earliest_death = f32::NEG_INFINITY;
         ColumnsMut {
             pos: &mut self.pos,
             vel: &mut self.vel,
@@ -530,16 +553,23 @@ impl Particles {
     }
 
     /// The columns the per-particle stages work on, as one tile spanning every particle.
+    /// Rotation and spin are left empty when no particle spins.
     pub(crate) fn tile_mut(&mut self) -> crate::tile::Tile<'_> {
+        if self.spin_dirty {
+            self.spinning = self.spin.iter().any(|&w| w != 0.0);
+            self.spin_dirty = false;
+        }
+        let (rotation, spin) =
+            if self.spinning { (&mut self.rotation[..], &self.spin[..]) } else { (&mut [][..], &[][..]) };
         crate::tile::Tile {
             first: 0,
             pos: &mut self.pos,
             vel: &mut self.vel,
             force: &mut self.force,
-            rotation: &mut self.rotation,
+            rotation,
             mass: &self.mass,
             size: &self.size,
-            spin: &self.spin,
+            spin,
             id: &self.id,
             dt: &[],
         }

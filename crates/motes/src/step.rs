@@ -20,19 +20,19 @@ impl ParticleSystem {
     /// non-finite or runs away, naming the likely cause.
     pub fn step(&mut self) -> Result<StepStats, BlowUp> {
         self.events.clear();
-        let mut stats = StepStats::default();
         for _ in 0..self.settings.substeps.max(1) {
-            self.substep(&mut stats)?;
+            self.substep()?;
         }
-        stats.time = self.time();
-        stats.alive = self.particles.len();
-        stats.born = self.events.births.len();
-        stats.died = self.events.deaths.len();
-        stats.collisions = self.events.collisions.len();
-        Ok(stats)
+        Ok(StepStats {
+            time: self.time(),
+            alive: self.particles.len(),
+            born: self.events.births.len(),
+            died: self.events.deaths.len(),
+            collisions: self.events.collisions.len(),
+        })
     }
 
-    fn substep(&mut self, stats: &mut StepStats) -> Result<(), BlowUp> {
+    fn substep(&mut self) -> Result<(), BlowUp> {
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
         self.plan_forces(t0);
@@ -43,7 +43,6 @@ impl ParticleSystem {
         self.apply_over_life(t1);
         self.record_history();
         self.substep_index += 1;
-        stats.kinetic_energy = outcome.kinetic;
         if let Some(i) = outcome.bad {
             return Err(BlowUp {
                 time: self.time(),
@@ -53,7 +52,7 @@ impl ParticleSystem {
                 cause: self.diagnose(i),
             });
         }
-        #[cfg(feature = "validate")]
+        #[cfg(any(debug_assertions, feature = "validate"))]
         if let Err(e) = self.particles.check_invariants() {
             panic!("invariant broken after step {}: {e}", self.substep_index);
         }
@@ -89,16 +88,13 @@ impl ParticleSystem {
         let p = &self.particles;
         let (births, lives) = (p.births(), p.lifetimes());
         if self.kill_rules.is_empty() {
-            // Most chunks have no deaths: test 64 at a time without branching.
-            for (c, (b, l)) in births.chunks(64).zip(lives.chunks(64)).enumerate() {
-                if b.iter().zip(l).fold(false, |acc, (b, l)| acc | (t1 - b > *l)) {
-                    for j in 0..b.len() {
-                        if t1 - b[j] > l[j] {
-                            self.dead.push((c * 64 + j, DeathCause::Age));
-                        }
-                    }
-                }
+            // Nobody can die before the earliest death time (with a margin for rounding).
+            let earliest = p.earliest_death();
+            if t1 < earliest && (earliest == f32::INFINITY || t1 < earliest - earliest.abs() * 1e-6 - 1e-6) {
+                return;
             }
+            let next = crate::kernels::age_scan(births, lives, t1, &mut self.dead);
+            self.particles.set_earliest_death(next);
         } else {
             self.sources.clear();
             for e in &self.emitters {
@@ -204,7 +200,6 @@ impl ParticleSystem {
         let mut total = TileOutput::default();
         for out in &self.tile_out[..tiles_old + tiles_new] {
             self.events.collisions.extend_from_slice(&out.collisions);
-            total.kinetic += out.kinetic;
             total.bad = total.bad.or(out.bad);
         }
         total

@@ -63,8 +63,6 @@ pub struct StepStats {
     pub died: usize,
     /// Collisions during the step (resting contacts excluded).
     pub collisions: usize,
-    /// Total kinetic energy Σ ½·m·|v|² after the step, joules.
-    pub kinetic_energy: f64,
 }
 
 /// A simulation that stopped because its state blew up.

@@ -10,6 +10,7 @@ use crate::collider::Collider;
 use crate::events::CollisionEvent;
 use crate::force::{Force, ForceInputs, ForceKind};
 use crate::integrator::{Integrator, OdeSystem, Scratch, StepSize};
+use crate::kernels;
 use crate::particles::ParticleId;
 use glam::Vec3;
 use std::cell::RefCell;
@@ -20,7 +21,7 @@ pub(crate) const TILE: usize = 1024;
 /// Most bounces followed within one step before the particle is projected out.
 const MAX_BOUNCES: usize = 4;
 
-/// Speed (m/s) above which a particle counts as blown up.
+/// Speed (m/s, per component) above which a particle counts as blown up.
 pub(crate) const RUNAWAY_SPEED: f32 = 1.0e8;
 
 /// The active forces of one step, sorted by how they are applied.
@@ -57,9 +58,11 @@ pub(crate) struct Tile<'a> {
     pub pos: &'a mut [Vec3],
     pub vel: &'a mut [Vec3],
     pub force: &'a mut [Vec3],
+    /// Rotations, or empty when no particle spins.
     pub rotation: &'a mut [f32],
     pub mass: &'a [f32],
     pub size: &'a [f32],
+    /// Spins, or empty when no particle spins.
     pub spin: &'a [f32],
     pub id: &'a [u64],
     /// Per-particle step lengths (newborns), or empty for the shared `h`.
@@ -76,10 +79,11 @@ impl<'a> Tile<'a> {
         let (p0, p1) = self.pos.split_at_mut(mid);
         let (v0, v1) = self.vel.split_at_mut(mid);
         let (f0, f1) = self.force.split_at_mut(mid);
-        let (r0, r1) = self.rotation.split_at_mut(mid);
+        let (r0, r1) =
+            if self.rotation.is_empty() { (&mut [][..], &mut [][..]) } else { self.rotation.split_at_mut(mid) };
         let (m0, m1) = self.mass.split_at(mid);
         let (s0, s1) = self.size.split_at(mid);
-        let (w0, w1) = self.spin.split_at(mid);
+        let (w0, w1) = if self.spin.is_empty() { (&[][..], &[][..]) } else { self.spin.split_at(mid) };
         let (i0, i1) = self.id.split_at(mid);
         let (d0, d1) = if self.dt.is_empty() { (&[][..], &[][..]) } else { self.dt.split_at(mid) };
         (
@@ -117,8 +121,6 @@ pub(crate) struct TileOutput {
     pub collisions: Vec<CollisionEvent>,
     /// (global index, collider) of particles killed by contact.
     pub killed: Vec<(usize, u32)>,
-    /// Σ ½·m·|v|², joules.
-    pub kinetic: f64,
     /// Global index of the first particle with a non-finite or runaway state.
     pub bad: Option<usize>,
 }
@@ -127,7 +129,6 @@ impl TileOutput {
     fn reset(&mut self) {
         self.collisions.clear();
         self.killed.clear();
-        self.kinetic = 0.0;
         self.bad = None;
     }
 }
@@ -161,7 +162,7 @@ thread_local! {
 }
 
 /// The per-particle stages of one step on one tile: integrate (whose derivative evaluations
-/// clear and accumulate forces), modify velocities, collide and constrain, tally.
+/// clear and accumulate forces), modify velocities, collide and constrain, check health.
 fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
     out.reset();
     SCRATCH.with_borrow_mut(|(scratch, prev)| {
@@ -176,7 +177,7 @@ fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
             run_stages(ctx, &mut tile, dt, scratch, prev, out);
         }
     });
-    tally(&tile, out);
+    check_health(&tile, out);
 }
 
 fn run_stages<D: StepSize>(
@@ -248,8 +249,24 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
 
 /// Stage: advance positions and velocities with the system's integrator; spin rotations.
 fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch: &mut Scratch) {
-    let mut sys = TileSystem { tile, ctx };
-    ctx.integrator.step(&mut sys, ctx.t0, ctx.h, dt, scratch);
+    let plan = ctx.plan;
+    match dt.uniform() {
+        // Symplectic Euler without kinematic fields, one step for all: the same arithmetic as
+        // the general path below, fused into one pass over the columns.
+        Some(h) if ctx.integrator == Integrator::SymplecticEuler && plan.kinematic.is_empty() => {
+            if plan.accumulating.is_empty() {
+                kernels::uniform_symplectic(tile.pos, tile.vel, plan.uniform * h, h);
+            } else {
+                clear_forces(tile.force);
+                accumulate_forces(ctx, ctx.t0, tile);
+                kernels::forced_symplectic(tile.pos, tile.vel, tile.force, tile.mass, plan.uniform, h);
+            }
+        }
+        _ => {
+            let mut sys = TileSystem { tile, ctx };
+            ctx.integrator.step(&mut sys, ctx.t0, ctx.h, dt, scratch);
+        }
+    }
     for (i, (r, w)) in tile.rotation.iter_mut().zip(tile.spin).enumerate() {
         *r += *w * dt.at(i);
     }
@@ -266,11 +283,32 @@ fn modify_velocities<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D)
     }
 }
 
-/// True if a collider can only be crossed by a segment that ends inside it (half-spaces and
-/// containers), so an end-point test rules out a hit.
-fn end_test_suffices(c: &Collider) -> bool {
+/// Marks the particles whose step may have met collider `c`: the end point is in the solid
+/// (half-spaces and containers cannot be crossed otherwise), or the segment's bounding box
+/// overlaps the solid's (spheres and boxes, which a fast particle could pass through).
+fn flag_candidates(c: &Collider, prev: &[Vec3], pos: &[Vec3], flags: &mut [u8]) {
     use crate::collider::ColliderShape as S;
-    matches!(c.shape, S::Plane { .. } | S::Sphere { container: true, .. } | S::Box { container: true, .. })
+    match c.shape {
+        S::Plane { point, normal } => kernels::flag_behind_plane(pos, point, normal, flags),
+        S::Box { min, max, container: true } => kernels::flag_outside_box(pos, min, max, flags),
+        S::Sphere { center, radius, container: true } => {
+            for (f, p) in flags.iter_mut().zip(pos) {
+                *f |= ((*p - center).length_squared() > radius * radius) as u8;
+            }
+        }
+        S::Sphere { center, radius, container: false } => {
+            overlap_flags(prev, pos, center - radius, center + radius, flags)
+        }
+        S::Box { min, max, container: false } => overlap_flags(prev, pos, min, max, flags),
+    }
+}
+
+fn overlap_flags(prev: &[Vec3], pos: &[Vec3], min: Vec3, max: Vec3, flags: &mut [u8]) {
+    for ((f, a), b) in flags.iter_mut().zip(prev).zip(pos) {
+        let lo = a.min(*b);
+        let hi = a.max(*b);
+        *f |= (lo.cmple(max).all() & hi.cmpge(min).all()) as u8;
+    }
 }
 
 /// Stage: continuous collision detection and response along each particle's step segment,
@@ -282,16 +320,22 @@ fn collide_and_constrain<D: StepSize>(
     prev: &[Vec3],
     out: &mut TileOutput,
 ) {
-    let quick = ctx.colliders.iter().all(end_test_suffices);
-    #[allow(clippy::needless_range_loop)] // Reads and writes four columns at i.
-    for i in 0..tile.len() {
-        let p1 = tile.pos[i];
-        if quick && ctx.colliders.iter().all(|c| c.shape.signed_distance(p1) >= 0.0) {
+    let n = tile.len();
+    let mut flags = [0u8; TILE];
+    let flags = &mut flags[..n];
+    for c in ctx.colliders {
+        flag_candidates(c, prev, tile.pos, flags);
+    }
+    for (chunk, f) in flags.chunks(8).enumerate() {
+        if f.len() == 8 && u64::from_ne_bytes(f.try_into().expect("8 bytes")) == 0 {
             continue;
         }
-        let ok = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
-        if let Some(c) = ok {
-            out.killed.push((tile.first + i, c));
+        for (j, _) in f.iter().enumerate().filter(|(_, b)| **b != 0) {
+            let i = chunk * 8 + j;
+            let killed = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
+            if let Some(c) = killed {
+                out.killed.push((tile.first + i, c));
+            }
         }
     }
 }
@@ -388,26 +432,14 @@ fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3) {
     }
 }
 
-/// Kinetic energy and health of the tile.
-fn tally(tile: &Tile<'_>, out: &mut TileOutput) {
-    let mut ke = 0.0f32;
-    let mut worst = 0.0f32;
-    for (v, m) in tile.vel.iter().zip(tile.mass) {
-        let v2 = v.length_squared();
-        ke += *m * v2;
-        // NaN fails every comparison, so fold it in as infinity.
-        worst = worst.max(if v2.is_nan() { f32::INFINITY } else { v2 });
-    }
-    out.kinetic = 0.5 * ke as f64;
-    let pos_bad = tile.pos.iter().any(|p| !p.is_finite());
-    if pos_bad || worst > RUNAWAY_SPEED * RUNAWAY_SPEED {
+/// Stage: check that the tile's state is finite and has not run away.
+fn check_health(tile: &Tile<'_>, out: &mut TileOutput) {
+    if kernels::unhealthy(tile.pos, tile.vel, RUNAWAY_SPEED) {
         let i = tile
             .vel
             .iter()
             .zip(tile.pos.iter())
-            .position(|(v, p)| {
-                !p.is_finite() || v.length_squared().is_nan() || v.length_squared() > RUNAWAY_SPEED * RUNAWAY_SPEED
-            })
+            .position(|(v, p)| !p.is_finite() || !v.is_finite() || v.abs().max_element() > RUNAWAY_SPEED)
             .unwrap_or(0);
         out.bad = Some(tile.first + i);
     }

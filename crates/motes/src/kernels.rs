@@ -1,0 +1,260 @@
+//! The hot loops over whole columns, compiled for the wide vector units the CPU has.
+//!
+//! The default x86-64 target has only SSE2; these loops are compiled a second and third time
+//! with AVX2 and AVX-512 enabled, and the widest the CPU supports is picked once at run time
+//! (`is_x86_feature_detected!`). The loops do the same IEEE operations in the same order on every
+//! path (Rust never fuses a multiply and an add on its own, and sums use fixed lanes), so the
+//! choice changes speed, not bits.
+
+use crate::events::DeathCause;
+use glam::Vec3;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[repr(u8)]
+enum Isa {
+    Baseline = 1,
+    Avx2 = 2,
+    Avx512 = 3,
+}
+
+static ISA: AtomicU8 = AtomicU8::new(0);
+
+fn isa() -> Isa {
+    match ISA.load(Ordering::Relaxed) {
+        1 => Isa::Baseline,
+        2 => Isa::Avx2,
+        3 => Isa::Avx512,
+        _ => {
+            let found = detect();
+            ISA.store(found as u8, Ordering::Relaxed);
+            found
+        }
+    }
+}
+
+fn detect() -> Isa {
+    if std::env::var_os("MOTES_NO_SIMD").is_some() {
+        return Isa::Baseline;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") {
+            return Isa::Avx512;
+        }
+        if is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+    }
+    Isa::Baseline
+}
+
+/// The name of the instruction set the kernels run with ("avx512", "avx2" or "baseline").
+#[must_use]
+pub fn simd_level() -> &'static str {
+    match isa() {
+        Isa::Avx512 => "avx512",
+        Isa::Avx2 => "avx2",
+        Isa::Baseline => "baseline",
+    }
+}
+
+/// Defines a public function that runs `$body` compiled for the best ISA available.
+macro_rules! dispatched {
+    ($(#[$doc:meta])* fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $body:ident) => {
+        $(#[$doc])*
+        pub(crate) fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f,avx512vl,avx2,avx,sse4.2")]
+                fn wide512($($arg: $ty),*) $(-> $ret)? { $body($($arg),*) }
+                #[target_feature(enable = "avx2,avx,sse4.2")]
+                fn wide256($($arg: $ty),*) $(-> $ret)? { $body($($arg),*) }
+                match isa() {
+                    // SAFETY: the CPU supports the features these were compiled for.
+                    Isa::Avx512 => return unsafe { wide512($($arg),*) },
+                    Isa::Avx2 => return unsafe { wide256($($arg),*) },
+                    Isa::Baseline => {}
+                }
+            }
+            $body($($arg),*)
+        }
+    };
+}
+
+fn flat(v: &[Vec3]) -> &[f32] {
+    // SAFETY: Vec3 is #[repr(C)] with three f32 fields and no padding.
+    unsafe { std::slice::from_raw_parts(v.as_ptr().cast::<f32>(), v.len() * 3) }
+}
+
+fn flat_mut(v: &mut [Vec3]) -> &mut [f32] {
+    // SAFETY: as for `flat`.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f32>(), v.len() * 3) }
+}
+
+/// A 3-periodic pattern of one vector over 16 particles (48 floats).
+fn pattern(v: Vec3) -> [f32; 48] {
+    std::array::from_fn(|i| v[i % 3])
+}
+
+dispatched! {
+    /// Symplectic Euler under uniform acceleration only: v += a·h, then x += v·h.
+    fn uniform_symplectic(pos: &mut [Vec3], vel: &mut [Vec3], ah: Vec3, h: f32) => uniform_symplectic_body
+}
+
+#[inline(always)]
+fn uniform_symplectic_body(pos: &mut [Vec3], vel: &mut [Vec3], ah: Vec3, h: f32) {
+    let p = flat_mut(pos);
+    let v = flat_mut(vel);
+    if ah == Vec3::ZERO {
+        // Free flight: velocities do not change, so do not write them back.
+        for (pp, vv) in p.iter_mut().zip(v.iter()) {
+            *pp += *vv * h;
+        }
+        return;
+    }
+    let a = pattern(ah);
+    let mut pc = p.chunks_exact_mut(48);
+    let mut vc = v.chunks_exact_mut(48);
+    for (pp, vv) in (&mut pc).zip(&mut vc) {
+        for k in 0..48 {
+            let nv = vv[k] + a[k];
+            vv[k] = nv;
+            pp[k] += nv * h;
+        }
+    }
+    for (k, (pp, vv)) in pc.into_remainder().iter_mut().zip(vc.into_remainder()).enumerate() {
+        let nv = *vv + a[k];
+        *vv = nv;
+        *pp += nv * h;
+    }
+}
+
+dispatched! {
+    /// Symplectic Euler with accumulated forces: v += (f/m + a)·h, then x += v·h.
+    fn forced_symplectic(pos: &mut [Vec3], vel: &mut [Vec3], force: &[Vec3], mass: &[f32], a: Vec3, h: f32) => forced_symplectic_body
+}
+
+#[inline(always)]
+fn forced_symplectic_body(pos: &mut [Vec3], vel: &mut [Vec3], force: &[Vec3], mass: &[f32], a: Vec3, h: f32) {
+    for (((x, v), f), m) in pos.iter_mut().zip(vel.iter_mut()).zip(force).zip(mass) {
+        let dvh = (*f / *m + a) * h;
+        let nv = *v + dvh;
+        *v = nv;
+        *x += nv * h;
+    }
+}
+
+dispatched! {
+    /// Linear drag −b·v added into the accumulators.
+    fn linear_drag(vel: &[Vec3], force: &mut [Vec3], b: f32) => linear_drag_body
+}
+
+#[inline(always)]
+fn linear_drag_body(vel: &[Vec3], force: &mut [Vec3], b: f32) {
+    let v = flat(vel);
+    let f = flat_mut(force);
+    for (f, v) in f.iter_mut().zip(v) {
+        *f -= *v * b;
+    }
+}
+
+dispatched! {
+    /// Marks (sets to 1) the particles whose position is not inside the box `[min, max]`.
+    fn flag_outside_box(pos: &[Vec3], min: Vec3, max: Vec3, flags: &mut [u8]) => flag_outside_box_body
+}
+
+#[inline(always)]
+fn flag_outside_box_body(pos: &[Vec3], min: Vec3, max: Vec3, flags: &mut [u8]) {
+    for (f, p) in flags.iter_mut().zip(pos) {
+        let out = (p.x < min.x) | (p.x > max.x) | (p.y < min.y) | (p.y > max.y) | (p.z < min.z) | (p.z > max.z);
+        *f |= out as u8;
+    }
+}
+
+dispatched! {
+    /// Marks the particles on the solid side of the plane through `point` with normal `n`.
+    fn flag_behind_plane(pos: &[Vec3], point: Vec3, n: Vec3, flags: &mut [u8]) => flag_behind_plane_body
+}
+
+#[inline(always)]
+fn flag_behind_plane_body(pos: &[Vec3], point: Vec3, n: Vec3, flags: &mut [u8]) {
+    for (f, p) in flags.iter_mut().zip(pos) {
+        let d = (p.x - point.x) * n.x + (p.y - point.y) * n.y + (p.z - point.z) * n.z;
+        *f |= (d < 0.0) as u8;
+    }
+}
+
+dispatched! {
+    /// True if any position is not finite or any velocity component exceeds `limit` in
+    /// magnitude (or is NaN).
+    fn unhealthy(pos: &[Vec3], vel: &[Vec3], limit: f32) -> bool => unhealthy_body
+}
+
+#[inline(always)]
+fn unhealthy_body(pos: &[Vec3], vel: &[Vec3], limit: f32) -> bool {
+    // OR-reductions are associative, so these vectorise; NaN fails both comparisons.
+    #[allow(clippy::eq_op)] // x − x is 0 exactly for finite x, NaN otherwise.
+    let bad_pos = flat(pos).iter().fold(false, |b, &x| b | (x - x != 0.0));
+    let bad_vel = flat(vel).iter().fold(false, |b, &v| b | (v.abs() > limit) | v.is_nan());
+    bad_pos | bad_vel
+}
+
+dispatched! {
+    /// Pushes `(index, Age)` for every particle with `t1 − birth > lifetime`, in index order,
+    /// and returns the earliest `birth + lifetime` among the others.
+    fn age_scan(births: &[f32], lives: &[f32], t1: f32, dead: &mut Vec<(usize, DeathCause)>) -> f32 => age_scan_body
+}
+
+#[inline(always)]
+fn age_scan_body(births: &[f32], lives: &[f32], t1: f32, dead: &mut Vec<(usize, DeathCause)>) -> f32 {
+    const W: usize = 16;
+    let mut soonest = [f32::INFINITY; W];
+    for (c, (b, l)) in births.chunks(64).zip(lives.chunks(64)).enumerate() {
+        // Branch-free first: most chunks hold no death.
+        let mut any = false;
+        for (bb, ll) in b.chunks(W).zip(l.chunks(W)) {
+            for k in 0..bb.len() {
+                any |= t1 - bb[k] > ll[k];
+                let d = bb[k] + ll[k];
+                soonest[k] = if d < soonest[k] { d } else { soonest[k] };
+            }
+        }
+        if any {
+            for j in 0..b.len() {
+                if t1 - b[j] > l[j] {
+                    dead.push((c * 64 + j, DeathCause::Age));
+                }
+            }
+        }
+    }
+    // The dead are in `soonest` too, which only makes it a lower bound: good enough, and the
+    // next scan tightens it.
+    soonest.iter().fold(f32::INFINITY, |a, &b| if b < a { b } else { a })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispatched_paths_agree_bit_for_bit() {
+        let n = 1000;
+        let pos0: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f32 * 0.01, -(i as f32) * 0.003, 0.5)).collect();
+        let vel0: Vec<Vec3> = (0..n).map(|i| Vec3::new((i % 7) as f32 - 3.0, 0.1 * i as f32, -1.0)).collect();
+        let mass: Vec<f32> = (0..n).map(|i| 1.0 + (i % 5) as f32).collect();
+        let run = || {
+            let (mut p, mut v) = (pos0.clone(), vel0.clone());
+            uniform_symplectic(&mut p, &mut v, Vec3::new(0.0, -0.0981, 0.0), 0.01);
+            let f = vec![Vec3::new(0.3, 0.2, 0.1); n];
+            forced_symplectic(&mut p, &mut v, &f, &mass, Vec3::Y, 0.01);
+            let bad = unhealthy(&p, &v, 1e8);
+            (p, v, bad)
+        };
+        let wide = run();
+        ISA.store(Isa::Baseline as u8, Ordering::Relaxed);
+        let base = run();
+        ISA.store(0, Ordering::Relaxed);
+        assert!(wide == base, "vector and scalar paths differ");
+    }
+}
