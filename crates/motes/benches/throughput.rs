@@ -53,11 +53,11 @@ fn aos_step(ps: &mut [AosParticle], dt: f32, g: f32, drag: f32, bounds: Option<(
             for k in 0..3 {
                 if p.pos[k] > hi {
                     p.pos[k] = hi - e * (p.pos[k] - hi);
-                    p.vel[k] = -e * p.vel[k];
+                    p.vel[k] *= -e;
                 }
                 if p.pos[k] < lo {
                     p.pos[k] = lo - e * (p.pos[k] - lo);
-                    p.vel[k] = -e * p.vel[k];
+                    p.vel[k] *= -e;
                 }
             }
         }
@@ -65,7 +65,7 @@ fn aos_step(ps: &mut [AosParticle], dt: f32, g: f32, drag: f32, bounds: Option<(
             && p.pos[1] < y0
         {
             p.pos[1] = y0 - 0.5 * (p.pos[1] - y0);
-            p.vel[1] = -0.5 * p.vel[1];
+            p.vel[1] *= -0.5;
         }
     }
 }
