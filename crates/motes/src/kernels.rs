@@ -6,6 +6,8 @@
 //! path (Rust never fuses a multiply and an add on its own, and sums use fixed lanes), so the
 //! choice changes speed, not bits.
 
+#![allow(clippy::needless_range_loop)] // Index loops over fixed lanes are how these vectorise.
+
 use crate::events::DeathCause;
 use glam::Vec3;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -186,6 +188,21 @@ fn flag_behind_plane_body(pos: &[Vec3], point: Vec3, n: Vec3, flags: &mut [u8]) 
 }
 
 dispatched! {
+    /// Marks the particles whose segment `prev → pos` crosses into the plane faster than the
+    /// resting-contact speed `rest` (the impacts that are events).
+    fn flag_plane_impacts(prev: &[Vec3], pos: &[Vec3], vel: &[Vec3], point: Vec3, n: Vec3, rest: f32, flags: &mut [u8]) => flag_plane_impacts_body
+}
+
+#[inline(always)]
+fn flag_plane_impacts_body(prev: &[Vec3], pos: &[Vec3], vel: &[Vec3], point: Vec3, n: Vec3, rest: f32, flags: &mut [u8]) {
+    let dot = |u: Vec3| u.x * n.x + u.y * n.y + u.z * n.z;
+    for (((f, p0), p1), v) in flags.iter_mut().zip(prev).zip(pos).zip(vel) {
+        let crosses = (dot(*p0 - point) >= 0.0) & (dot(*p1 - point) < 0.0);
+        *f = (crosses & (-dot(*v) > rest)) as u8;
+    }
+}
+
+dispatched! {
     /// True if any position is not finite or any velocity component exceeds `limit` in
     /// magnitude (or is NaN).
     fn unhealthy(pos: &[Vec3], vel: &[Vec3], limit: f32) -> bool => unhealthy_body
@@ -210,27 +227,86 @@ dispatched! {
 fn age_scan_body(births: &[f32], lives: &[f32], t1: f32, dead: &mut Vec<(usize, DeathCause)>) -> f32 {
     const W: usize = 16;
     let mut soonest = [f32::INFINITY; W];
-    for (c, (b, l)) in births.chunks(64).zip(lives.chunks(64)).enumerate() {
-        // Branch-free first: most chunks hold no death.
-        let mut any = false;
-        for (bb, ll) in b.chunks(W).zip(l.chunks(W)) {
-            for k in 0..bb.len() {
-                any |= t1 - bb[k] > ll[k];
-                let d = bb[k] + ll[k];
-                soonest[k] = if d < soonest[k] { d } else { soonest[k] };
-            }
+    let mut note = |soonest: &mut [f32; W], base: usize, b: &[f32], l: &[f32]| {
+        // Branch-free first: most runs hold no death.
+        let mut any = [false; W];
+        for k in 0..W {
+            any[k] = t1 - b[k] > l[k];
+            let d = b[k] + l[k];
+            soonest[k] = if d < soonest[k] { d } else { soonest[k] };
         }
-        if any {
-            for j in 0..b.len() {
-                if t1 - b[j] > l[j] {
-                    dead.push((c * 64 + j, DeathCause::Age));
+        if any.iter().any(|&a| a) {
+            for k in 0..W {
+                if any[k] {
+                    dead.push((base + k, DeathCause::Age));
                 }
             }
         }
+    };
+    let n = births.len().min(lives.len());
+    let full = n - n % W;
+    for base in (0..full).step_by(W) {
+        note(&mut soonest, base, &births[base..base + W], &lives[base..base + W]);
     }
+    // The tail, padded with immortals.
+    let (mut b, mut l) = ([0.0f32; W], [f32::INFINITY; W]);
+    b[..n - full].copy_from_slice(&births[full..n]);
+    l[..n - full].copy_from_slice(&lives[full..n]);
+    note(&mut soonest, full, &b, &l);
     // The dead are in `soonest` too, which only makes it a lower bound: good enough, and the
     // next scan tightens it.
     soonest.iter().fold(f32::INFINITY, |a, &b| if b < a { b } else { a })
+}
+
+/// The response of one plane, for every particle of a tile at once (see `collider.rs` for the
+/// model): ε is the resilience, `keep` = 1 − μ, `rest` the resting-contact speed.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PlaneResponse {
+    pub point: Vec3,
+    pub normal: Vec3,
+    pub resilience: f32,
+    pub keep: f32,
+    pub rest: f32,
+}
+
+dispatched! {
+    /// Continuous collision with a single plane along each segment `prev → pos`, in place and
+    /// branch-free: time of impact, v' = (1 − μ)·v_T − ε·v_N (v_N = 0 in resting contact), the
+    /// rest of the segment reflected the same way, and points that end behind the plane put back
+    /// on it. Particles that do not touch the plane are left alone.
+    fn plane_response(prev: &[Vec3], pos: &mut [Vec3], vel: &mut [Vec3], r: PlaneResponse) => plane_response_body
+}
+
+#[inline(always)]
+fn plane_response_body(prev: &[Vec3], pos: &mut [Vec3], vel: &mut [Vec3], r: PlaneResponse) {
+    let (a, n) = (r.point, r.normal);
+    let dot = |u: Vec3| u.x * n.x + u.y * n.y + u.z * n.z;
+    for ((p0, p1), v) in prev.iter().zip(pos.iter_mut()).zip(vel.iter_mut()) {
+        let (p0, x1, v0) = (*p0, *p1, *v);
+        let d0 = dot(p0 - a);
+        let d1 = dot(x1 - a);
+        let hit = (d0 >= 0.0) & (d1 < 0.0);
+        let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
+        let q = p0 + (x1 - p0) * s;
+        let vn = dot(v0);
+        let contact = -vn <= r.rest;
+        let bounce = if contact { 0.0 } else { r.resilience };
+        let v_hit = if vn < 0.0 { (v0 - n * vn) * r.keep - n * (vn * bounce) } else { v0 };
+        let rem = x1 - q;
+        let rn = dot(rem);
+        let end = q + (rem - n * rn) * r.keep - n * (rn.min(0.0) * bounce);
+        // Whether it hit or started behind the plane, a point that ends behind it goes back on it.
+        let x2 = if hit { end } else { x1 };
+        let v2 = if hit { v_hit } else { v0 };
+        let de = dot(x2 - a);
+        let x3 = if de < 0.0 { x2 - n * de } else { x2 };
+        let vn2 = dot(v2);
+        let v3 = if de < 0.0 && vn2 < 0.0 { v2 - n * vn2 } else { v2 };
+        let de3 = dot(x3 - a);
+        let nudge = f32::EPSILON * x3.abs().max_element().max(1.0);
+        *p1 = if de3 < 0.0 { x3 + n * (nudge - de3) } else { x3 };
+        *v = v3;
+    }
 }
 
 #[cfg(test)]

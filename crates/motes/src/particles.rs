@@ -284,6 +284,34 @@ impl Particles {
         }
     }
 
+    /// Removes the particles at `descending` indices (strictly decreasing), each by a
+    /// swap-remove, with exactly the result of calling [`Particles::swap_remove`] on each in
+    /// turn, but one column at a time, which keeps the memory traffic of many removals local.
+    pub fn swap_remove_many<I: Iterator<Item = usize> + Clone>(&mut self, descending: I) {
+        for_each_column!(self, c => {
+            for i in descending.clone() {
+                c.swap_remove(i);
+            }
+        });
+        if let Some(b) = &mut self.base {
+            descending.clone().for_each(|i| {
+                b.color.swap_remove(i);
+            });
+            descending.clone().for_each(|i| {
+                b.size.swap_remove(i);
+            });
+        }
+        if let Some(h) = &mut self.history {
+            for i in descending {
+                let last = h.pos.len() / h.k - 1;
+                if i != last {
+                    h.pos.copy_within(last * h.k..(last + 1) * h.k, i * h.k);
+                }
+                h.pos.truncate(last * h.k);
+            }
+        }
+    }
+
     /// Removes every particle (ids keep counting up).
     pub fn clear(&mut self) {
         for_each_column!(self, c => c.clear());

@@ -127,11 +127,8 @@ impl ParticleSystem {
             };
             self.record_death(i, time, cause);
         }
+        self.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
         self.dead = dead;
-        let p = &mut self.particles;
-        for &(i, _) in self.dead.iter().rev() {
-            p.swap_remove(i);
-        }
     }
 
     fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
@@ -217,8 +214,8 @@ impl ParticleSystem {
             let dead = std::mem::take(&mut self.dead);
             for &(i, cause) in dead.iter().rev() {
                 self.record_death(i, t1, cause);
-                self.particles.swap_remove(i);
             }
+            self.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
             self.dead = dead;
         }
         self.tile_out = tiles;

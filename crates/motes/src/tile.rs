@@ -320,6 +320,12 @@ fn collide_and_constrain<D: StepSize>(
     prev: &[Vec3],
     out: &mut TileOutput,
 ) {
+    if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
+        && let crate::collider::ColliderShape::Plane { point, normal } = c.shape
+        && !c.kill
+    {
+        return collide_with_one_plane(ctx, tile, h, prev, c, point, normal, out);
+    }
     let n = tile.len();
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
@@ -338,6 +344,53 @@ fn collide_and_constrain<D: StepSize>(
             }
         }
     }
+}
+
+/// The common case of a single plane (a floor), vectorised: events first, from the state before
+/// the response, then the response for every particle at once.
+#[allow(clippy::too_many_arguments)]
+fn collide_with_one_plane(
+    ctx: &StepCtx<'_>,
+    tile: &mut Tile<'_>,
+    h: f32,
+    prev: &[Vec3],
+    c: &Collider,
+    point: Vec3,
+    normal: Vec3,
+    out: &mut TileOutput,
+) {
+    let n = tile.len();
+    let mut flags = [0u8; TILE];
+    let flags = &mut flags[..n];
+    kernels::flag_plane_impacts(prev, tile.pos, tile.vel, point, normal, ctx.rest_speed, flags);
+    for (chunk, f) in flags.chunks(8).enumerate() {
+        if f.len() == 8 && u64::from_ne_bytes(f.try_into().expect("8 bytes")) == 0 {
+            continue;
+        }
+        for (j, _) in f.iter().enumerate().filter(|(_, b)| **b != 0) {
+            let i = chunk * 8 + j;
+            let (p0, p1, v) = (prev[i], tile.pos[i], tile.vel[i]);
+            let d0 = (p0 - point).dot(normal);
+            let d1 = (p1 - point).dot(normal);
+            let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
+            out.collisions.push(CollisionEvent {
+                id: ParticleId(tile.id[i]),
+                collider: 0,
+                time: s * h,
+                point: p0 + (p1 - p0) * s,
+                normal,
+                normal_speed: -v.dot(normal),
+            });
+        }
+    }
+    let response = kernels::PlaneResponse {
+        point,
+        normal,
+        resilience: c.resilience,
+        keep: 1.0 - c.friction,
+        rest: ctx.rest_speed,
+    };
+    kernels::plane_response(prev, tile.pos, tile.vel, response);
 }
 
 /// Follows one particle's segment through its collisions. Returns the collider that killed it.
