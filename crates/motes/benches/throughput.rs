@@ -82,23 +82,34 @@ fn report(name: &str, ours: f64, baseline: f64, target: f64) {
     );
 }
 
+/// Best of three runs of `steps` steps (the machines are shared and noisy): seconds per run, and
+/// the mean number alive.
 fn time_steps(sys: &mut ParticleSystem, steps: usize) -> (f64, f64) {
     let mut alive = 0.0;
-    let t = Instant::now();
-    for _ in 0..steps {
-        let s = sys.step().expect("stable");
-        alive += s.alive as f64;
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let t = Instant::now();
+        for _ in 0..steps {
+            let s = sys.step().expect("stable");
+            alive += s.alive as f64;
+        }
+        best = best.min(t.elapsed().as_secs_f64());
     }
-    (t.elapsed().as_secs_f64(), alive / steps as f64)
+    (best, alive / (3 * steps) as f64)
 }
 
+/// Best of three runs of the baseline, seconds per run.
 fn time_aos(ps: &mut [AosParticle], steps: usize, f: impl Fn(&mut [AosParticle])) -> f64 {
-    let t = Instant::now();
-    for _ in 0..steps {
-        f(ps);
-        black_box(&ps[0]);
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let t = Instant::now();
+        for _ in 0..steps {
+            f(ps);
+            black_box(&ps[0]);
+        }
+        best = best.min(t.elapsed().as_secs_f64());
     }
-    t.elapsed().as_secs_f64()
+    best
 }
 
 fn filled(n: usize, seed: u64, shape: Shape, speed: f32) -> ParticleSystem {
@@ -117,7 +128,7 @@ fn filled(n: usize, seed: u64, shape: Shape, speed: f32) -> ParticleSystem {
 
 fn bounce(scale: f64) {
     let n = (1_000_000.0 * scale) as usize;
-    let steps = 200;
+    let steps = 100;
     let mut sys = filled(n, 1, Shape::Box { half: Vec3::splat(0.5), surface: false }, 1.0);
     sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
     sys.colliders.push(Collider {
@@ -174,7 +185,7 @@ fn effect(scale: f64) {
     for _ in 0..(lifetime / dt) as usize + 60 {
         sys.step().unwrap();
     }
-    let steps = 120;
+    let steps = 60;
     let mut aos = aos_from(&sys);
     let (secs, mean_alive) = time_steps(&mut sys, steps);
     let base = time_aos(&mut aos, steps, |ps| {
@@ -193,7 +204,7 @@ fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let which: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
     let want = |name: &str| which.is_empty() || which.iter().any(|w| w == name);
-    println!("threads: {}", rayon::current_num_threads());
+    println!("threads: {}, vector unit: {}", rayon::current_num_threads(), motes::simd_level());
     if want("bounce") {
         bounce(scale);
     }

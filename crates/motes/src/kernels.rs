@@ -194,7 +194,15 @@ dispatched! {
 }
 
 #[inline(always)]
-fn flag_plane_impacts_body(prev: &[Vec3], pos: &[Vec3], vel: &[Vec3], point: Vec3, n: Vec3, rest: f32, flags: &mut [u8]) {
+fn flag_plane_impacts_body(
+    prev: &[Vec3],
+    pos: &[Vec3],
+    vel: &[Vec3],
+    point: Vec3,
+    n: Vec3,
+    rest: f32,
+    flags: &mut [u8],
+) {
     let dot = |u: Vec3| u.x * n.x + u.y * n.y + u.z * n.z;
     for (((f, p0), p1), v) in flags.iter_mut().zip(prev).zip(pos).zip(vel) {
         let crosses = (dot(*p0 - point) >= 0.0) & (dot(*p1 - point) < 0.0);
@@ -279,33 +287,139 @@ dispatched! {
 
 #[inline(always)]
 fn plane_response_body(prev: &[Vec3], pos: &mut [Vec3], vel: &mut [Vec3], r: PlaneResponse) {
+    for ((p0, p1), v) in prev.iter().zip(pos.iter_mut()).zip(vel.iter_mut()) {
+        plane_response_one(*p0, p1, v, &r);
+    }
+}
+
+/// The plane response of one particle (the vector loop's body, for particles taken one by one).
+#[inline(always)]
+pub(crate) fn plane_response_one(p0: Vec3, p1: &mut Vec3, v: &mut Vec3, r: &PlaneResponse) {
     let (a, n) = (r.point, r.normal);
     let dot = |u: Vec3| u.x * n.x + u.y * n.y + u.z * n.z;
-    for ((p0, p1), v) in prev.iter().zip(pos.iter_mut()).zip(vel.iter_mut()) {
-        let (p0, x1, v0) = (*p0, *p1, *v);
-        let d0 = dot(p0 - a);
-        let d1 = dot(x1 - a);
-        let hit = (d0 >= 0.0) & (d1 < 0.0);
-        let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
-        let q = p0 + (x1 - p0) * s;
-        let vn = dot(v0);
-        let contact = -vn <= r.rest;
-        let bounce = if contact { 0.0 } else { r.resilience };
-        let v_hit = if vn < 0.0 { (v0 - n * vn) * r.keep - n * (vn * bounce) } else { v0 };
-        let rem = x1 - q;
-        let rn = dot(rem);
-        let end = q + (rem - n * rn) * r.keep - n * (rn.min(0.0) * bounce);
-        // Whether it hit or started behind the plane, a point that ends behind it goes back on it.
-        let x2 = if hit { end } else { x1 };
-        let v2 = if hit { v_hit } else { v0 };
-        let de = dot(x2 - a);
-        let x3 = if de < 0.0 { x2 - n * de } else { x2 };
-        let vn2 = dot(v2);
-        let v3 = if de < 0.0 && vn2 < 0.0 { v2 - n * vn2 } else { v2 };
-        let de3 = dot(x3 - a);
-        let nudge = f32::EPSILON * x3.abs().max_element().max(1.0);
-        *p1 = if de3 < 0.0 { x3 + n * (nudge - de3) } else { x3 };
-        *v = v3;
+    let (x1, v0) = (*p1, *v);
+    let d0 = dot(p0 - a);
+    let d1 = dot(x1 - a);
+    let hit = (d0 >= 0.0) & (d1 < 0.0);
+    let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
+    let q = p0 + (x1 - p0) * s;
+    let vn = dot(v0);
+    let contact = -vn <= r.rest;
+    let bounce = if contact { 0.0 } else { r.resilience };
+    let v_hit = if vn < 0.0 { (v0 - n * vn) * r.keep - n * (vn * bounce) } else { v0 };
+    let rem = x1 - q;
+    let rn = dot(rem);
+    let end = q + (rem - n * rn) * r.keep - n * (rn.min(0.0) * bounce);
+    // Whether it hit or started behind the plane, a point that ends behind it goes back on it.
+    let x2 = if hit { end } else { x1 };
+    let v2 = if hit { v_hit } else { v0 };
+    let de = dot(x2 - a);
+    let x3 = if de < 0.0 { x2 - n * de } else { x2 };
+    let vn2 = dot(v2);
+    let v3 = if de < 0.0 && vn2 < 0.0 { v2 - n * vn2 } else { v2 };
+    let de3 = dot(x3 - a);
+    let nudge = f32::EPSILON * x3.abs().max_element().max(1.0);
+    *p1 = if de3 < 0.0 { x3 + n * (nudge - de3) } else { x3 };
+    *v = v3;
+}
+
+/// The response of an axis-aligned box container without friction: each axis independently,
+/// which is exact when μ = 0 (a bounce changes only the velocity normal to the wall hit).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BoxResponse {
+    pub min: Vec3,
+    pub max: Vec3,
+    pub resilience: f32,
+    pub rest: f32,
+}
+
+dispatched! {
+    /// Reflects every coordinate that ended beyond a wall of the box back inside it, with the
+    /// remaining travel and the velocity scaled by −ε, or stops it on the wall in resting
+    /// contact; then clamps to the box.
+    fn box_container_response(pos: &mut [Vec3], vel: &mut [Vec3], r: BoxResponse) => box_container_response_body
+}
+
+#[inline(always)]
+fn box_container_response_body(pos: &mut [Vec3], vel: &mut [Vec3], r: BoxResponse) {
+    let (lo, hi) = (pattern(r.min), pattern(r.max));
+    let mut pc = flat_mut(pos).chunks_exact_mut(48);
+    let mut vc = flat_mut(vel).chunks_exact_mut(48);
+    for (pp, vv) in (&mut pc).zip(&mut vc) {
+        for k in 0..48 {
+            box_axis_response(&mut pp[k], &mut vv[k], lo[k], hi[k], r.resilience, r.rest);
+        }
+    }
+    for (k, (x, v)) in pc.into_remainder().iter_mut().zip(vc.into_remainder()).enumerate() {
+        box_axis_response(x, v, lo[k], hi[k], r.resilience, r.rest);
+    }
+}
+
+/// The box response of one particle (the vector loop's body, for particles taken one by one).
+#[inline(always)]
+pub(crate) fn box_container_response_one(p: &mut Vec3, v: &mut Vec3, r: &BoxResponse) {
+    for a in 0..3 {
+        box_axis_response(&mut p[a], &mut v[a], r.min[a], r.max[a], r.resilience, r.rest);
+    }
+}
+
+#[inline(always)]
+fn box_axis_response(x: &mut f32, v: &mut f32, lo: f32, hi: f32, e: f32, rest: f32) {
+    let (mut x1, mut v1) = (*x, *v);
+    let over = x1 > hi;
+    let stop = v1 <= rest;
+    x1 = if over { if stop { hi } else { hi - e * (x1 - hi) } } else { x1 };
+    v1 = if over { if stop { 0.0 } else { -e * v1 } } else { v1 };
+    let under = x1 < lo;
+    let stop = -v1 <= rest;
+    x1 = if under { if stop { lo } else { lo - e * (x1 - lo) } } else { x1 };
+    v1 = if under { if stop { 0.0 } else { -e * v1 } } else { v1 };
+    *x = x1.max(lo).min(hi);
+    *v = v1;
+}
+
+dispatched! {
+    /// Marks the particles that symplectic Euler under the acceleration step `ah` would carry
+    /// out of the box `[min, max]`, from the state before the step.
+    fn flag_box_exits(pos: &[Vec3], vel: &[Vec3], ah: Vec3, h: f32, min: Vec3, max: Vec3, flags: &mut [u8]) => flag_box_exits_body
+}
+
+#[inline(always)]
+fn flag_box_exits_body(pos: &[Vec3], vel: &[Vec3], ah: Vec3, h: f32, min: Vec3, max: Vec3, flags: &mut [u8]) {
+    for ((f, p), v) in flags.iter_mut().zip(pos).zip(vel) {
+        let x = *p + (*v + ah) * h;
+        let out = (x.x < min.x) | (x.x > max.x) | (x.y < min.y) | (x.y > max.y) | (x.z < min.z) | (x.z > max.z);
+        *f = out as u8;
+    }
+}
+
+dispatched! {
+    /// `uniform_symplectic` and `box_container_response` in one pass.
+    fn bounce_in_box(pos: &mut [Vec3], vel: &mut [Vec3], ah: Vec3, h: f32, r: BoxResponse) => bounce_in_box_body
+}
+
+#[inline(always)]
+fn bounce_in_box_body(pos: &mut [Vec3], vel: &mut [Vec3], ah: Vec3, h: f32, r: BoxResponse) {
+    let (a, lo, hi) = (pattern(ah), pattern(r.min), pattern(r.max));
+    let mut pc = flat_mut(pos).chunks_exact_mut(48);
+    let mut vc = flat_mut(vel).chunks_exact_mut(48);
+    for (pp, vv) in (&mut pc).zip(&mut vc) {
+        for k in 0..48 {
+            let nv = vv[k] + a[k];
+            let mut x = pp[k] + nv * h;
+            let mut v = nv;
+            box_axis_response(&mut x, &mut v, lo[k], hi[k], r.resilience, r.rest);
+            pp[k] = x;
+            vv[k] = v;
+        }
+    }
+    for (k, (pp, vv)) in pc.into_remainder().iter_mut().zip(vc.into_remainder()).enumerate() {
+        let nv = *vv + a[k];
+        let mut x = *pp + nv * h;
+        let mut v = nv;
+        box_axis_response(&mut x, &mut v, lo[k], hi[k], r.resilience, r.rest);
+        *pp = x;
+        *vv = v;
     }
 }
 

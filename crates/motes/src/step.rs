@@ -185,6 +185,7 @@ impl ParticleSystem {
             integrator: self.settings.integrator,
             colliders: &self.colliders,
             rest_speed,
+            fused_box: StepCtx::box_fusion(self.settings.integrator, &self.plan, &self.colliders, rest_speed),
         };
         let (old, mut new) = self.particles.tile_mut().split_at(n_old);
         new.dt = &self.newborn_dt;

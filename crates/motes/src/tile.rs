@@ -49,6 +49,33 @@ pub(crate) struct StepCtx<'a> {
     pub colliders: &'a [Collider],
     /// Impacts slower than this (m/s) end in resting contact, not a bounce.
     pub rest_speed: f32,
+    /// Set when the step is symplectic Euler under uniform accelerations alone, inside one
+    /// frictionless box container (particles.c): integration and collision then run fused.
+    pub fused_box: Option<kernels::BoxResponse>,
+}
+
+impl StepCtx<'_> {
+    /// The fused-box response, if this step qualifies for it.
+    pub(crate) fn box_fusion(
+        integrator: Integrator,
+        plan: &ForcePlan,
+        colliders: &[Collider],
+        rest_speed: f32,
+    ) -> Option<kernels::BoxResponse> {
+        let simple = integrator == Integrator::SymplecticEuler
+            && plan.accumulating.is_empty()
+            && plan.kinematic.is_empty()
+            && plan.modifiers.is_empty();
+        match colliders {
+            [c] if simple && !c.kill && c.friction == 0.0 => match c.shape {
+                crate::collider::ColliderShape::Box { min, max, container: true } => {
+                    Some(kernels::BoxResponse { min, max, resilience: c.resilience, rest: rest_speed })
+                }
+                _ => None,
+            },
+            _ => None,
+        }
+    }
 }
 
 /// The columns of one tile (or of a run of tiles, before it is split).
@@ -165,6 +192,13 @@ thread_local! {
 /// clear and accumulate forces), modify velocities, collide and constrain, check health.
 fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
     out.reset();
+    if tile.dt.is_empty()
+        && let Some(r) = ctx.fused_box
+    {
+        integrate_and_collide_in_box(ctx, &mut tile, r, out);
+        check_health(&tile, out);
+        return;
+    }
     SCRATCH.with_borrow_mut(|(scratch, prev)| {
         if !ctx.colliders.is_empty() {
             prev.clear();
@@ -326,24 +360,25 @@ fn collide_and_constrain<D: StepSize>(
     {
         return collide_with_one_plane(ctx, tile, h, prev, c, point, normal, out);
     }
+    if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
+        && let crate::collider::ColliderShape::Box { min, max, container: true } = c.shape
+        && !c.kill
+        && c.friction == 0.0
+    {
+        return collide_with_box_container(ctx, tile, h, prev, c, min, max, out);
+    }
     let n = tile.len();
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
     for c in ctx.colliders {
         flag_candidates(c, prev, tile.pos, flags);
     }
-    for (chunk, f) in flags.chunks(8).enumerate() {
-        if f.len() == 8 && u64::from_ne_bytes(f.try_into().expect("8 bytes")) == 0 {
-            continue;
+    for_each_flagged(flags, |i| {
+        let killed = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
+        if let Some(c) = killed {
+            out.killed.push((tile.first + i, c));
         }
-        for (j, _) in f.iter().enumerate().filter(|(_, b)| **b != 0) {
-            let i = chunk * 8 + j;
-            let killed = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
-            if let Some(c) = killed {
-                out.killed.push((tile.first + i, c));
-            }
-        }
-    }
+    });
 }
 
 /// The common case of a single plane (a floor), vectorised: events first, from the state before
@@ -363,34 +398,142 @@ fn collide_with_one_plane(
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
     kernels::flag_plane_impacts(prev, tile.pos, tile.vel, point, normal, ctx.rest_speed, flags);
-    for (chunk, f) in flags.chunks(8).enumerate() {
-        if f.len() == 8 && u64::from_ne_bytes(f.try_into().expect("8 bytes")) == 0 {
-            continue;
-        }
-        for (j, _) in f.iter().enumerate().filter(|(_, b)| **b != 0) {
-            let i = chunk * 8 + j;
-            let (p0, p1, v) = (prev[i], tile.pos[i], tile.vel[i]);
-            let d0 = (p0 - point).dot(normal);
-            let d1 = (p1 - point).dot(normal);
-            let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
-            out.collisions.push(CollisionEvent {
-                id: ParticleId(tile.id[i]),
-                collider: 0,
-                time: s * h,
-                point: p0 + (p1 - p0) * s,
-                normal,
-                normal_speed: -v.dot(normal),
-            });
-        }
-    }
-    let response = kernels::PlaneResponse {
+    for_each_flagged(flags, |i| {
+        let (p0, p1, v) = (prev[i], tile.pos[i], tile.vel[i]);
+        let d0 = (p0 - point).dot(normal);
+        let d1 = (p1 - point).dot(normal);
+        let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
+        out.collisions.push(CollisionEvent {
+            id: ParticleId(tile.id[i]),
+            collider: 0,
+            time: s * h,
+            point: p0 + (p1 - p0) * s,
+            normal,
+            normal_speed: -v.dot(normal),
+        });
+    });
+    flags.fill(0);
+    kernels::flag_behind_plane(tile.pos, point, normal, flags);
+    let r = kernels::PlaneResponse {
         point,
         normal,
         resilience: c.resilience,
         keep: 1.0 - c.friction,
         rest: ctx.rest_speed,
     };
-    kernels::plane_response(prev, tile.pos, tile.vel, response);
+    // Many in contact (a floor full of resting particles): one vector pass over all; few: only
+    // those. Both run the same arithmetic per particle.
+    if count_flagged(flags) * 8 > n {
+        kernels::plane_response(prev, tile.pos, tile.vel, r);
+    } else {
+        for_each_flagged(flags, |i| kernels::plane_response_one(prev[i], &mut tile.pos[i], &mut tile.vel[i], &r));
+    }
+}
+
+/// Calls `f` with the index of every non-zero flag, skipping clear runs eight at a time.
+fn for_each_flagged(flags: &[u8], mut f: impl FnMut(usize)) {
+    for (chunk, w) in flags.chunks(8).enumerate() {
+        if w.len() == 8 && u64::from_ne_bytes(w.try_into().expect("8 bytes")) == 0 {
+            continue;
+        }
+        for (j, _) in w.iter().enumerate().filter(|(_, b)| **b != 0) {
+            f(chunk * 8 + j);
+        }
+    }
+}
+
+fn count_flagged(flags: &[u8]) -> usize {
+    flags.iter().map(|&b| (b != 0) as usize).sum()
+}
+
+/// A frictionless box container alone (particles.c), vectorised axis by axis: events first,
+/// from the state before the response, then the response for every particle at once.
+#[allow(clippy::too_many_arguments)]
+fn collide_with_box_container(
+    ctx: &StepCtx<'_>,
+    tile: &mut Tile<'_>,
+    h: f32,
+    prev: &[Vec3],
+    c: &Collider,
+    min: Vec3,
+    max: Vec3,
+    out: &mut TileOutput,
+) {
+    let n = tile.len();
+    let mut flags = [0u8; TILE];
+    let flags = &mut flags[..n];
+    kernels::flag_outside_box(tile.pos, min, max, flags);
+    for_each_flagged(flags, |i| {
+        box_container_events(prev[i], tile.pos[i], tile.vel[i], min, max, ctx.rest_speed, h, tile.id[i], out);
+    });
+    let r = kernels::BoxResponse { min, max, resilience: c.resilience, rest: ctx.rest_speed };
+    if count_flagged(flags) * 8 > n {
+        kernels::box_container_response(tile.pos, tile.vel, r);
+    } else {
+        for_each_flagged(flags, |i| kernels::box_container_response_one(&mut tile.pos[i], &mut tile.vel[i], &r));
+    }
+}
+
+/// Stages integrate and collide, fused for particles in a frictionless box under uniform
+/// accelerations: the impacts are found from the state before the step (and recorded), then one
+/// vector pass advances and reflects every particle. The arithmetic is that of
+/// `uniform_symplectic` followed by `box_container_response`.
+fn integrate_and_collide_in_box(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, r: kernels::BoxResponse, out: &mut TileOutput) {
+    let h = ctx.h;
+    let ah = ctx.plan.uniform * h;
+    let n = tile.len();
+    let mut flags = [0u8; TILE];
+    let flags = &mut flags[..n];
+    kernels::flag_box_exits(tile.pos, tile.vel, ah, h, r.min, r.max, flags);
+    for_each_flagged(flags, |i| {
+        let (p0, v) = (tile.pos[i], tile.vel[i] + ah);
+        box_container_events(p0, p0 + v * h, v, r.min, r.max, r.rest, h, tile.id[i], out);
+    });
+    kernels::bounce_in_box(tile.pos, tile.vel, ah, h, r);
+    for (rot, w) in tile.rotation.iter_mut().zip(tile.spin) {
+        *rot += *w * h;
+    }
+}
+
+/// The impacts (faster than `rest`) on the walls of the box container `[min, max]` of a
+/// particle moving in a straight line from `p0` to `p1` at velocity `v` during `h` seconds.
+#[allow(clippy::too_many_arguments)]
+fn box_container_events(
+    p0: Vec3,
+    p1: Vec3,
+    v: Vec3,
+    min: Vec3,
+    max: Vec3,
+    rest: f32,
+    h: f32,
+    id: u64,
+    out: &mut TileOutput,
+) {
+    let d = p1 - p0;
+    for a in 0..3 {
+        let (wall, sign) = if p1[a] > max[a] {
+            (max[a], -1.0)
+        } else if p1[a] < min[a] {
+            (min[a], 1.0)
+        } else {
+            continue;
+        };
+        let normal_speed = -sign * v[a];
+        if normal_speed <= rest || d[a] == 0.0 {
+            continue;
+        }
+        let s = ((wall - p0[a]) / d[a]).clamp(0.0, 1.0);
+        let mut normal = Vec3::ZERO;
+        normal[a] = sign;
+        out.collisions.push(CollisionEvent {
+            id: ParticleId(id),
+            collider: 0,
+            time: s * h,
+            point: p0 + d * s,
+            normal,
+            normal_speed,
+        });
+    }
 }
 
 /// Follows one particle's segment through its collisions. Returns the collider that killed it.

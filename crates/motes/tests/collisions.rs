@@ -273,3 +273,56 @@ fn fast_particle_does_not_tunnel_through_a_thin_box() {
     let (p, v) = (sys.particles().positions()[0], sys.particles().velocities()[0]);
     assert!(p.x < 0.0 && (v.x + 50.0).abs() < 1e-3, "at {p} moving {v}");
 }
+
+/// The vectorised single-collider paths (a floor plane; a frictionless box container) give the
+/// same motion and the same events as the general path, which runs when a second collider that
+/// nobody touches is present.
+#[test]
+fn vectorised_collider_paths_agree_with_the_general_path() {
+    let far_away = Collider::new(ColliderShape::Sphere { center: Vec3::splat(1e4), radius: 1.0, container: false });
+    let cases = [
+        Collider {
+            resilience: 0.6,
+            friction: 0.2,
+            ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+        },
+        Collider {
+            resilience: 0.8,
+            friction: 0.0,
+            ..Collider::new(ColliderShape::Box { min: Vec3::ZERO, max: Vec3::splat(2.0), container: true })
+        },
+    ];
+    for collider in cases {
+        let run = |extra: bool| {
+            let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed: 5, capacity: 5000, ..Default::default() });
+            sys.emitters.push(Emitter {
+                shape: Shape::Box { half: Vec3::splat(0.5), surface: false },
+                transform: AnimatedTransform::at(Vec3::splat(1.0)),
+                speed: Distribution::uniform(3.0, 2.0),
+                lifetime: f32::INFINITY.into(),
+                bursts: vec![Burst { time: 0.0, count: 3000, interval: 1.0, cycles: 1 }],
+                ..Default::default()
+            });
+            sys.forces.push(ForceKind::Gravity(G).into());
+            sys.colliders.push(collider);
+            if extra {
+                sys.colliders.push(far_away);
+            }
+            let mut events = 0;
+            for _ in 0..1500 {
+                events += sys.step().unwrap().collisions;
+            }
+            (sys.particles().positions().to_vec(), events)
+        };
+        let (fast, fast_events) = run(false);
+        let (general, general_events) = run(true);
+        let worst = fast.iter().zip(&general).map(|(a, b)| (*a - *b).length()).fold(0.0, f32::max);
+        assert!(worst < 1e-3, "{:?}: paths differ by up to {worst} m", collider.shape);
+        let (a, b) = (fast_events as f64, general_events as f64);
+        assert!(
+            a > 1000.0 && (a - b).abs() <= 0.01 * b,
+            "{:?}: {fast_events} vs {general_events} events",
+            collider.shape
+        );
+    }
+}
