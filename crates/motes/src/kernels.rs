@@ -148,6 +148,24 @@ fn forced_symplectic_body(pos: &mut [Vec3], vel: &mut [Vec3], force: &[Vec3], ma
 }
 
 dispatched! {
+    /// Clear forces, add linear drag −b·v, then `forced_symplectic`, in one pass.
+    fn drag_symplectic(pos: &mut [Vec3], vel: &mut [Vec3], force: &mut [Vec3], mass: &[f32], b: f32, a: Vec3, h: f32) => drag_symplectic_body
+}
+
+#[inline(always)]
+fn drag_symplectic_body(pos: &mut [Vec3], vel: &mut [Vec3], force: &mut [Vec3], mass: &[f32], b: f32, a: Vec3, h: f32) {
+    for (((x, v), f), m) in pos.iter_mut().zip(vel.iter_mut()).zip(force.iter_mut()).zip(mass) {
+        // The same operations as clear_forces, LinearDrag::apply and forced_symplectic.
+        let acc = Vec3::ZERO - *v * b;
+        *f = acc;
+        let dvh = (acc / *m + a) * h;
+        let nv = *v + dvh;
+        *v = nv;
+        *x += nv * h;
+    }
+}
+
+dispatched! {
     /// Linear drag −b·v added into the accumulators.
     fn linear_drag(vel: &[Vec3], force: &mut [Vec3], b: f32) => linear_drag_body
 }

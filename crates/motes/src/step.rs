@@ -93,7 +93,7 @@ impl ParticleSystem {
             if t1 < earliest && (earliest == f32::INFINITY || t1 < earliest - earliest.abs() * 1e-6 - 1e-6) {
                 return;
             }
-            let next = crate::kernels::age_scan(births, lives, t1, &mut self.dead);
+            let next = age_scan(births, lives, t1, &mut self.dead, &mut self.scan_out, self.settings.parallel);
             self.particles.set_earliest_death(next);
         } else {
             self.sources.clear();
@@ -237,4 +237,45 @@ impl ParticleSystem {
     fn record_history(&mut self) {
         self.particles.record_history();
     }
+}
+
+/// Particles per chunk of the parallel age scan.
+const SCAN_CHUNK: usize = 1 << 16;
+
+/// The age test over every particle, in chunks on the thread pool; deaths in index order.
+/// Returns a lower bound on the next death time.
+fn age_scan(
+    births: &[f32],
+    lives: &[f32],
+    t1: f32,
+    dead: &mut Vec<(usize, DeathCause)>,
+    chunks: &mut Vec<Vec<(usize, DeathCause)>>,
+    parallel: bool,
+) -> f32 {
+    let n = births.len();
+    let k = n.div_ceil(SCAN_CHUNK);
+    if k <= 1 || !cfg!(feature = "parallel") || !parallel {
+        return crate::kernels::age_scan(births, lives, t1, dead);
+    }
+    if chunks.len() < k {
+        chunks.resize_with(k, Vec::new);
+    }
+    let scan = |c: usize, out: &mut Vec<(usize, DeathCause)>| {
+        out.clear();
+        let range = c * SCAN_CHUNK..((c + 1) * SCAN_CHUNK).min(n);
+        let next = crate::kernels::age_scan(&births[range.clone()], &lives[range.clone()], t1, out);
+        out.iter_mut().for_each(|d| d.0 += range.start);
+        next
+    };
+    #[cfg(feature = "parallel")]
+    let next = {
+        use rayon::prelude::*;
+        chunks[..k].par_iter_mut().enumerate().map(|(c, out)| scan(c, out)).reduce(|| f32::INFINITY, f32::min)
+    };
+    #[cfg(not(feature = "parallel"))]
+    let next = chunks[..k].iter_mut().enumerate().map(|(c, out)| scan(c, out)).fold(f32::INFINITY, f32::min);
+    for out in &chunks[..k] {
+        dead.extend_from_slice(out);
+    }
+    next
 }

@@ -117,6 +117,8 @@ pub struct ParticleSystem {
     pub(crate) newborn_dt: Vec<f32>,
     pub(crate) tile_out: Vec<TileOutput>,
     pub(crate) dead: Vec<(usize, crate::events::DeathCause)>,
+    /// Per-chunk results of the parallel age scan.
+    pub(crate) scan_out: Vec<Vec<(usize, crate::events::DeathCause)>>,
     pub(crate) sources: Vec<Vec3>,
 }
 
@@ -140,6 +142,7 @@ impl ParticleSystem {
             newborn_dt: Vec::with_capacity(capacity),
             tile_out: Vec::new(),
             dead: Vec::with_capacity(capacity.min(1 << 16)),
+            scan_out: Vec::new(),
             sources: Vec::new(),
         }
     }

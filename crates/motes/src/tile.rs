@@ -290,6 +290,11 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
         Some(h) if ctx.integrator == Integrator::SymplecticEuler && plan.kinematic.is_empty() => {
             if plan.accumulating.is_empty() {
                 kernels::uniform_symplectic(tile.pos, tile.vel, plan.uniform * h, h);
+            } else if let [k] = plan.accumulating[..]
+                && let ForceKind::LinearDrag(d) = &ctx.forces[k].kind
+            {
+                // Gravity and drag, the commonest effect: accumulate and integrate in one pass.
+                kernels::drag_symplectic(tile.pos, tile.vel, tile.force, tile.mass, d.b, plan.uniform, h);
             } else {
                 clear_forces(tile.force);
                 accumulate_forces(ctx, ctx.t0, tile);
