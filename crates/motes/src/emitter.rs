@@ -102,6 +102,8 @@ pub struct Emitter {
     pub start: f32,
     /// Seconds of emitter time during which it emits; `None` is forever. Default `None`.
     pub duration: Option<f32>,
+    /// Colour, alpha and size over the life of this emitter's particles. Default none.
+    pub over_life: crate::over_life::OverLife,
 }
 
 impl Default for Emitter {
@@ -125,6 +127,7 @@ impl Default for Emitter {
             inherit_velocity: 0.0,
             start: 0.0,
             duration: None,
+            over_life: crate::over_life::OverLife::default(),
         }
     }
 }

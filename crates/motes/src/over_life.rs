@@ -23,23 +23,26 @@ impl OverLife {
         self.color.is_some() || self.alpha.is_some() || self.size.is_some()
     }
 
-    /// Rewrites current colours and sizes from birth values at simulation time `now`.
-    pub fn apply(&self, now: f32, cols: OverLifeColumns<'_>) {
-        let OverLifeColumns { birth, lifetime, color, size, base_color, base_size } = cols;
+    /// Rewrites current colours and sizes from birth values at simulation time `now`, each
+    /// particle with the modifiers `of(tag)` returns for its tag.
+    pub fn apply_by_tag<'a>(now: f32, cols: OverLifeColumns<'_>, of: impl Fn(u32) -> &'a OverLife) {
+        let OverLifeColumns { birth, lifetime, tag, color, size, base_color, base_size } = cols;
         for i in 0..birth.len() {
+            let ol = of(tag[i]);
             let life = lifetime[i];
             let u = if life.is_finite() && life > 0.0 { ((now - birth[i]) / life).clamp(0.0, 1.0) } else { 0.0 };
             let mut c = base_color[i];
-            if let Some(ramp) = &self.color {
+            if let Some(ramp) = &ol.color {
                 c *= ramp.eval(u);
             }
-            if let Some(alpha) = &self.alpha {
+            if let Some(alpha) = &ol.alpha {
                 c = c.xyz().extend(c.w * alpha.eval(u));
             }
             color[i] = c;
-            if let Some(s) = &self.size {
-                size[i] = base_size[i] * s.eval(u);
-            }
+            size[i] = match &ol.size {
+                Some(s) => base_size[i] * s.eval(u),
+                None => base_size[i],
+            };
         }
     }
 }

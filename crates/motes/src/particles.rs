@@ -129,6 +129,7 @@ pub struct ColumnsMut<'a> {
 pub struct OverLifeColumns<'a> {
     pub birth: &'a [f32],
     pub lifetime: &'a [f32],
+    pub tag: &'a [u32],
     pub color: &'a mut [Vec4],
     pub size: &'a mut [f32],
     pub base_color: &'a [Vec4],
@@ -492,6 +493,7 @@ impl Particles {
         Some(OverLifeColumns {
             birth: &self.birth,
             lifetime: &self.lifetime,
+            tag: &self.tag,
             color: &mut self.color,
             size: &mut self.size,
             base_color: &b.color,

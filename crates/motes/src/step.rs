@@ -10,6 +10,7 @@ use crate::emitter::EmitStep;
 use crate::events::{DeathCause, DeathEvent};
 use crate::force::ForceClass;
 use crate::kill::KillRule;
+use crate::over_life::OverLife;
 use crate::particles::ParticleId;
 use crate::system::{BlowUp, ParticleSystem, StepStats};
 use crate::tile::{StepCtx, TILE, TileOutput, for_each_tile};
@@ -224,13 +225,14 @@ impl ParticleSystem {
 
     /// Stage: colour, alpha and size over normalised age.
     fn apply_over_life(&mut self, now: f32) {
-        if !self.over_life.is_active() {
+        if !self.over_life.is_active() && !self.emitters.iter().any(|e| e.over_life.is_active()) {
             return;
         }
         self.particles.enable_base_columns();
-        if let Some(cols) = self.particles.over_life_view() {
-            self.over_life.apply(now, cols);
-        }
+        let Some(cols) = self.particles.over_life_view() else { return };
+        // Each particle follows its emitter's modifiers (by tag), or the system's.
+        let (emitters, fallback) = (&self.emitters, &self.over_life);
+        OverLife::apply_by_tag(now, cols, |tag| emitters.get(tag as usize).map_or(fallback, |e| &e.over_life));
     }
 
     /// Stage: push current positions into the trail history, if one is kept.

@@ -105,7 +105,7 @@ pub struct ParticleSystem {
     pub colliders: Vec<Collider>,
     /// Kill rules besides old age.
     pub kill_rules: Vec<KillRule>,
-    /// Over-life modifiers.
+    /// Over-life modifiers for particles no emitter made (each emitter has its own).
     pub over_life: OverLife,
     pub(crate) particles: Particles,
     pub(crate) emitter_states: Vec<EmitterState>,

@@ -101,11 +101,14 @@ fn everything_scene() -> ParticleSystem {
         KillRule::Leave(Region::Sphere { center: Vec3::ZERO, radius: 12.0 }),
         KillRule::DistanceFromSource { max: 6.0 },
     ];
-    sys.over_life = OverLife {
+    let over_life = OverLife {
         color: Some(Curve::keys([(0.0, Vec4::ONE), (1.0, Vec4::new(0.2, 0.2, 0.2, 1.0))])),
         alpha: Some(Curve::keys([(0.0, 1.0), (1.0, 0.0)])),
         size: Some(Curve::keys([(0.0, 1.0), (1.0, 2.0)])),
     };
+    for e in &mut sys.emitters {
+        e.over_life = over_life.clone();
+    }
     sys.particles_mut().enable_history(3);
     sys
 }
