@@ -1,0 +1,103 @@
+//! The command line: every flag defined once, help generated from it.
+
+use crate::error::CliError;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// A particle-system engine: simulate scenes written as TOML files, export particle caches.
+#[derive(Parser, Debug)]
+#[command(name = "motes", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Simulate a scene and print one summary line per frame.
+    Run(RunArgs),
+    /// Check a scene file and say what it contains; exit code 2 if it is wrong.
+    Validate {
+        /// A scene file, or the name of a built-in scene (see `motes scenes`).
+        scene: String,
+    },
+    /// Simulate a scene and write every column of every frame for other tools.
+    Export(ExportArgs),
+    /// List the built-in scenes.
+    Scenes,
+    /// Describe a scene: emitters, forces, colliders, expected particle counts and memory.
+    Info {
+        /// A scene file, or the name of a built-in scene.
+        scene: String,
+    },
+}
+
+/// Options shared by the commands that simulate.
+#[derive(Args, Debug, Clone)]
+pub struct SimArgs {
+    /// A scene file, or the name of a built-in scene (see `motes scenes`).
+    pub scene: String,
+    /// Simulated seconds, instead of the scene's duration.
+    #[arg(long)]
+    pub duration: Option<f32>,
+    /// Frames per second of output, instead of the scene's.
+    #[arg(long)]
+    pub fps: Option<f32>,
+    /// Random seed, instead of the scene's.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Print nothing but errors and the final line.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum FormatArg {
+    /// Binary little-endian PLY, one file per frame (Blender, Houdini).
+    Ply,
+    /// VTK XML PolyData per frame plus a .pvd collection (ParaView).
+    Vtp,
+    /// CSV with a header, one file per frame.
+    Csv,
+    /// USD text, one file with time samples (Blender, Houdini).
+    Usda,
+}
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// File format.
+    #[arg(long, value_enum)]
+    pub format: FormatArg,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print nothing but errors and the final line.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn dispatch(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run(a) => crate::run::run(&a),
+        Command::Validate { scene } => crate::run::validate(&scene),
+        Command::Export(a) => crate::export::export(&a),
+        Command::Scenes => {
+            for (name, about, _) in motes_scene::BUILTIN {
+                println!("{name:<10} {about}");
+            }
+            Ok(())
+        }
+        Command::Info { scene } => crate::run::info(&scene),
+    }
+}

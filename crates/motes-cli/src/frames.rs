@@ -1,0 +1,121 @@
+//! Stepping a scene frame by frame, with the options of the command line applied.
+
+use crate::cli::SimArgs;
+use crate::error::CliError;
+use motes::{ParticleSystem, StepStats};
+use motes_scene::Scene;
+use std::io::IsTerminal;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A frame's worth of steps, summed.
+#[derive(Default, Clone, Copy, Debug)]
+pub struct FrameStats {
+    pub index: usize,
+    pub time: f64,
+    pub alive: usize,
+    pub born: usize,
+    pub died: usize,
+    pub collisions: usize,
+    pub steps: u64,
+    pub particle_steps: f64,
+}
+
+/// Loads the scene and applies the overrides; prints its warnings.
+pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
+    let mut scene = motes_scene::load(&args.scene)?;
+    if !quiet {
+        for w in scene.warnings_plain() {
+            eprintln!("{w}");
+        }
+    }
+    if let Some(d) = args.duration {
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(CliError::Usage(format!("--duration must be a positive number of seconds, got {d}")));
+        }
+        scene.duration = d;
+    }
+    if let Some(f) = args.fps {
+        if !(f > 0.0 && f.is_finite()) {
+            return Err(CliError::Usage(format!("--fps must be positive, got {f}")));
+        }
+        scene.fps = f;
+    }
+    if let Some(s) = args.seed {
+        scene.system.settings.seed = s;
+    }
+    Ok(scene)
+}
+
+/// The thread pool the run uses.
+pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(CliError::Usage("--threads must be at least 1".into()));
+        }
+        b = b.num_threads(n);
+    }
+    b.build().map_err(|e| CliError::Run(format!("cannot start the thread pool: {e}")))
+}
+
+/// Ctrl-C sets this; the frame loop finishes the current frame and stops.
+pub fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    // A second handler (tests call this twice in one process) is refused: ignore that.
+    let _ = ctrlc::set_handler(move || f.store(true, Ordering::SeqCst));
+    flag
+}
+
+/// Steps `scene` frame by frame, calling `on_frame` after each. Returns the frames done and
+/// whether the run was interrupted.
+pub fn run_frames(
+    scene: &mut Scene,
+    quiet: bool,
+    interrupted: &AtomicBool,
+    mut on_frame: impl FnMut(&FrameStats, &ParticleSystem) -> Result<(), CliError>,
+) -> Result<(usize, bool), CliError> {
+    let sys = &mut scene.system;
+    let dt = sys.settings.dt as f64;
+    let frames = (scene.duration as f64 * scene.fps as f64).round().max(1.0) as usize;
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(frames as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {elapsed} elapsed, ETA {eta}  {msg}")
+                .expect("a valid template"),
+        );
+        b
+    });
+    let mut steps_done: u64 = 0;
+    for k in 0..frames {
+        let target = (((k + 1) as f64 / scene.fps as f64) / dt).round().max(steps_done as f64 + 1.0) as u64;
+        let mut fs = FrameStats { index: k, ..Default::default() };
+        while steps_done < target {
+            let st: StepStats = sys.step().map_err(|e| CliError::Run(e.to_string()))?;
+            fs.born += st.born;
+            fs.died += st.died;
+            fs.collisions += st.collisions;
+            fs.particle_steps += st.alive as f64;
+            fs.steps += 1;
+            steps_done += 1;
+        }
+        fs.time = sys.time();
+        fs.alive = sys.particles().len();
+        on_frame(&fs, sys)?;
+        if let Some(b) = &bar {
+            b.set_message(format!("{} alive", fs.alive));
+            b.inc(1);
+        }
+        if interrupted.load(Ordering::SeqCst) {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            return Ok((k + 1, true));
+        }
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    Ok((frames, false))
+}

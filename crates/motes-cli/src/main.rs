@@ -1,0 +1,22 @@
+//! `motes`: thin glue from the command line to the library crates. Parses arguments, runs the
+//! command, maps the outcome to an exit code: 0 ok, 2 bad input, 1 failure while running.
+
+mod cli;
+mod error;
+mod export;
+mod frames;
+mod run;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::dispatch(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            e.print();
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

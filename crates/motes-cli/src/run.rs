@@ -1,0 +1,119 @@
+//! `motes run`, `motes validate`, `motes info`.
+
+use crate::cli::RunArgs;
+use crate::error::CliError;
+use crate::frames::{self, FrameStats};
+use std::io::Write;
+use std::time::Instant;
+
+pub fn run(a: &RunArgs) -> Result<(), CliError> {
+    let mut scene = frames::load(&a.sim, a.quiet)?;
+    let pool = frames::pool(a.sim.threads)?;
+    let interrupted = frames::interrupt_flag();
+    let mut out = std::io::stdout();
+    if !a.quiet {
+        let _ = writeln!(
+            out,
+            "{:>6} {:>10} {:>9} {:>8} {:>8} {:>10} {:>14}",
+            "frame", "time (s)", "alive", "born", "died", "collisions", "kinetic (J)"
+        );
+    }
+    let start = Instant::now();
+    let mut total = FrameStats::default();
+    let (done, stopped) = pool.install(|| {
+        frames::run_frames(&mut scene, a.quiet, &interrupted, |fs, sys| {
+            total.particle_steps += fs.particle_steps;
+            total.steps += fs.steps;
+            if !a.quiet {
+                // Writing to a closed pipe (`| head`) is not a crash: stop printing.
+                let _ = writeln!(
+                    out,
+                    "{:>6} {:>10.4} {:>9} {:>8} {:>8} {:>10} {:>14.6e}",
+                    fs.index,
+                    fs.time,
+                    fs.alive,
+                    fs.born,
+                    fs.died,
+                    fs.collisions,
+                    sys.kinetic_energy()
+                );
+            }
+            Ok(())
+        })
+    })?;
+    let secs = start.elapsed().as_secs_f64();
+    let _ = writeln!(
+        out,
+        "{done} frames, {} steps, {:.3e} particle-steps in {secs:.3} s: {:.3e} particle-steps/s",
+        total.steps,
+        total.particle_steps,
+        total.particle_steps / secs.max(1e-9)
+    );
+    if stopped {
+        return Err(CliError::Run(format!("interrupted after frame {done}; nothing was left half-written")));
+    }
+    Ok(())
+}
+
+pub fn validate(scene: &str) -> Result<(), CliError> {
+    let s = motes_scene::load(scene)?;
+    for w in s.warnings_plain() {
+        eprintln!("{w}");
+    }
+    let sys = &s.system;
+    println!(
+        "{}: ok: {} emitters, {} forces, {} colliders, {} kill rules, {} initial particles; {} s at {} fps, dt {} s, integrator {}, {} warnings",
+        s.file,
+        sys.emitters.len(),
+        sys.forces.len(),
+        sys.colliders.len(),
+        sys.kill_rules.len(),
+        sys.particles().len(),
+        s.duration,
+        s.fps,
+        sys.settings.dt,
+        sys.settings.integrator.name(),
+        s.warnings.len()
+    );
+    Ok(())
+}
+
+pub fn info(scene: &str) -> Result<(), CliError> {
+    let s = motes_scene::load(scene)?;
+    let sys = &s.system;
+    println!("scene {}", s.file);
+    println!(
+        "  simulation: {} s, dt {} s × {} sub-steps, {} fps, seed {}, integrator {}, capacity {}",
+        s.duration,
+        sys.settings.dt,
+        sys.settings.substeps,
+        s.fps,
+        sys.settings.seed,
+        sys.settings.integrator.name(),
+        sys.settings.capacity
+    );
+    let mut expected = sys.particles().len() as f64;
+    for (k, e) in sys.emitters.iter().enumerate() {
+        let rate = e.rate.eval(0.0);
+        let life = e.lifetime.mean(0.0);
+        let bursts: u64 = e.bursts.iter().map(|b| b.count as u64 * b.cycles.max(1) as u64).sum();
+        let steady =
+            if life.is_finite() { rate as f64 * life as f64 } else { rate as f64 * s.duration as f64 } + bursts as f64;
+        expected += steady;
+        println!(
+            "  emitter {k} \"{}\": {:?}, rate {rate}/s, lifetime ≈ {life} s, bursts {bursts}: ≈ {steady:.0} alive",
+            e.name, e.shape
+        );
+    }
+    for f in &sys.forces {
+        println!("  force: {}", f.kind.name());
+    }
+    for c in &sys.colliders {
+        println!("  collider: {:?} (resilience {}, friction {})", c.shape, c.resilience, c.friction);
+    }
+    let alive = expected.min(sys.settings.capacity as f64);
+    // Hot and cold columns: 3 Vec3 + 9 scalars + id ≈ 80 bytes per particle.
+    let bytes = sys.settings.capacity as f64 * 80.0;
+    println!("  expected alive ≈ {alive:.0}; memory for the capacity ≈ {:.1} MiB", bytes / (1024.0 * 1024.0));
+    Ok(())
+}

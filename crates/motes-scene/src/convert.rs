@@ -1,0 +1,785 @@
+//! From the file's structures to a `motes::ParticleSystem`, checking every value on the way.
+//! Problems are collected, not thrown one at a time, so a person sees all of them at once.
+
+use crate::diagnostic::Finding;
+use crate::spec::*;
+use motes::prelude::*;
+use motes::{Burst, ColorDistribution, Key};
+use std::ops::Range;
+use toml::Spanned;
+
+/// Collects findings while converting.
+pub(crate) struct Checker {
+    pub findings: Vec<Finding>,
+}
+
+fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+    Some(s.span())
+}
+
+impl Checker {
+    fn error(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: Option<&str>) {
+        let mut f = Finding::error(msg, span);
+        if let Some(h) = help {
+            f = f.with_help(h);
+        }
+        self.findings.push(f);
+    }
+
+    fn warn(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: &str) {
+        self.findings.push(Finding::warning(msg, span).with_help(help));
+    }
+
+    /// A finite number, else an error (and a harmless stand-in).
+    fn finite(&mut self, v: f32, what: &str, span: Option<Range<usize>>) -> f32 {
+        if v.is_finite() {
+            v
+        } else {
+            self.error(
+                format!("{what} must be a finite number, found {v}"),
+                span,
+                Some("use an ordinary number such as 1.0"),
+            );
+            1.0
+        }
+    }
+
+    fn positive(&mut self, s: &Spanned<f32>, what: &str, unit: &str) -> f32 {
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if v <= 0.0 {
+            self.error(
+                format!("{what} must be positive, found {v}"),
+                span_of(s),
+                Some(&format!("give {what} in {unit}, greater than 0")),
+            );
+            return 1.0;
+        }
+        v
+    }
+
+    fn non_negative(&mut self, s: &Spanned<f32>, what: &str) -> f32 {
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if v < 0.0 {
+            self.error(format!("{what} must not be negative, found {v}"), span_of(s), None);
+            return 0.0;
+        }
+        v
+    }
+
+    fn unit_interval(&mut self, s: &Option<Spanned<f32>>, what: &str, default: f32) -> f32 {
+        let Some(s) = s else { return default };
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if !(0.0..=1.0).contains(&v) {
+            self.error(format!("{what} must lie in [0, 1], found {v}"), span_of(s), Some("0 is none, 1 is full"));
+            return default;
+        }
+        v
+    }
+
+    fn direction(&mut self, s: &Spanned<V3>, what: &str) -> Vec3 {
+        let v = Vec3::from_array(*s.get_ref());
+        if !v.is_finite() {
+            self.error(format!("{what} must have finite components, found {v}"), span_of(s), None);
+            return Vec3::Y;
+        }
+        if v.length() < 1e-12 {
+            self.error(
+                format!("{what} has length zero"),
+                span_of(s),
+                Some("give a direction such as [0, 1, 0]; it is normalised for you"),
+            );
+            return Vec3::Y;
+        }
+        v.normalize()
+    }
+
+    fn vec(&mut self, v: V3, what: &str, span: Option<Range<usize>>) -> Vec3 {
+        let v = Vec3::from_array(v);
+        if !v.is_finite() {
+            self.error(format!("{what} must have finite components, found {v}"), span, None);
+            return Vec3::ZERO;
+        }
+        v
+    }
+
+    fn curve(&mut self, c: &CurveSpec, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
+        match c {
+            CurveSpec::Constant(v) => Curve::Constant(self.finite(*v, what, span)),
+            CurveSpec::Keys(keys) => {
+                if keys.is_empty() {
+                    self.error(
+                        format!("{what} has no keys"),
+                        span,
+                        Some("give at least one [time, value] pair, or a plain number"),
+                    );
+                    return Curve::Constant(0.0);
+                }
+                let mut out = Vec::with_capacity(keys.len());
+                for [t, v] in keys {
+                    out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
+                }
+                Curve::keys(out)
+            }
+        }
+    }
+
+    /// A distribution; `lower` is the smallest mean allowed (exclusive when `strict`).
+    fn dist(&mut self, s: &Spanned<DistSpec>, what: &str, unit: &str, lower: Option<(f32, bool)>) -> Distribution {
+        let span = span_of(s);
+        let d = match s.get_ref() {
+            // An infinite lifetime is an immortal particle.
+            DistSpec::Constant(v) if what == "lifetime" && *v == f32::INFINITY => Distribution::Constant(*v),
+            DistSpec::Constant(v) => Distribution::Constant(self.finite(*v, what, span.clone())),
+            DistSpec::Table(t) => {
+                let mean = self.curve(&t.mean, what, span.clone());
+                match (&t.range, &t.deviation) {
+                    (Some(_), Some(_)) => {
+                        self.error(
+                            format!("{what} has both `range` (uniform) and `deviation` (normal)"),
+                            span.clone(),
+                            Some("keep one: `range` for mean ± range, `deviation` for a normal distribution"),
+                        );
+                        Distribution::Constant(0.0)
+                    }
+                    (Some(r), None) => Distribution::Uniform { mean, range: self.curve(r, what, span.clone()) },
+                    (None, Some(d)) => Distribution::Normal { mean, deviation: self.curve(d, what, span.clone()) },
+                    (None, None) => Distribution::Uniform { mean, range: 0.0.into() },
+                }
+            }
+        };
+        let min_mean = match &d {
+            Distribution::Constant(v) => *v,
+            Distribution::Uniform { mean, .. } | Distribution::Normal { mean, .. } => match mean {
+                Curve::Constant(v) => *v,
+                Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
+            },
+        };
+        if let Some((lo, strict)) = lower
+            && (min_mean < lo || (strict && min_mean <= lo))
+        {
+            let cmp = if strict { "greater than" } else { "at least" };
+            self.error(
+                format!("{what} must be {cmp} {lo} {unit}, found a mean of {min_mean}"),
+                span,
+                Some(&format!("{what} is in {unit}")),
+            );
+        }
+        d
+    }
+
+    fn color(&mut self, c: &ColorSpec, span: Option<Range<usize>>) -> Vec4 {
+        match c {
+            ColorSpec::Linear(v) => {
+                let v = Vec4::from_array(*v);
+                if !v.is_finite() {
+                    self.error("colour components must be finite", span, None);
+                    return Vec4::ONE;
+                }
+                v
+            }
+            ColorSpec::Hex(s) => match parse_hex(s) {
+                Some(v) => v,
+                None => {
+                    self.error(
+                        format!("`{s}` is not a colour"),
+                        span,
+                        Some("write \"#rrggbb\" or \"#rrggbbaa\" (sRGB hex), or [r, g, b, a] in linear light"),
+                    );
+                    Vec4::ONE
+                }
+            },
+        }
+    }
+
+    fn ramp<T: Copy + motes::curve::Lerp>(
+        &mut self,
+        items: &[T],
+        what: &str,
+        span: Option<Range<usize>>,
+    ) -> Option<Curve<T>> {
+        match items.len() {
+            0 => {
+                self.error(
+                    format!("{what} is a ramp with no stops"),
+                    span,
+                    Some("give at least one value; stops are spread evenly over the life"),
+                );
+                None
+            }
+            1 => Some(Curve::Constant(items[0])),
+            n => Some(Curve::Keys(
+                items.iter().enumerate().map(|(i, &v)| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
+            )),
+        }
+    }
+}
+
+/// `#rrggbb` or `#rrggbbaa`, sRGB-encoded, to linear RGBA.
+fn parse_hex(s: &str) -> Option<Vec4> {
+    let h = s.strip_prefix('#')?;
+    if !(h.len() == 6 || h.len() == 8) || !h.chars().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok().map(|b| b as f32 / 255.0);
+    let lin = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+    let a = if h.len() == 8 { byte(6)? } else { 1.0 };
+    Some(Vec4::new(lin(byte(0)?), lin(byte(2)?), lin(byte(4)?), a))
+}
+
+/// The names of the integrators, as scene files spell them.
+pub const INTEGRATORS: [&str; 6] = ["euler", "midpoint", "heun", "rk4", "symplectic-euler", "velocity-verlet"];
+
+/// What the scene says beyond the system itself.
+pub(crate) struct Run {
+    pub duration: f32,
+    pub fps: f32,
+    pub trail: u32,
+}
+
+pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
+    let sim = &spec.simulation;
+    let dt = sim.dt.as_ref().map_or(1.0 / 60.0, |s| ck.positive(s, "the time step dt", "seconds"));
+    let substeps = match &sim.substeps {
+        Some(s) if *s.get_ref() == 0 => {
+            ck.error("substeps must be at least 1", span_of(s), None);
+            1
+        }
+        Some(s) => *s.get_ref(),
+        None => 1,
+    };
+    let duration = sim.duration.as_ref().map_or(10.0, |s| ck.positive(s, "the duration", "seconds"));
+    let fps = sim.fps.as_ref().map_or(30.0, |s| ck.positive(s, "fps", "frames per second"));
+    let integrator = match &sim.integrator {
+        None => Integrator::SymplecticEuler,
+        Some(s) => match Integrator::ALL.iter().find(|i| i.name() == s.get_ref().as_str()) {
+            Some(i) => *i,
+            None => {
+                let hint = match crate::diagnostic::did_you_mean(s.get_ref(), INTEGRATORS) {
+                    Some(m) => format!("did you mean \"{m}\"? The integrators are {}", INTEGRATORS.join(", ")),
+                    None => format!("the integrators are {}", INTEGRATORS.join(", ")),
+                };
+                ck.error(format!("unknown integrator \"{}\"", s.get_ref()), span_of(s), Some(&hint));
+                Integrator::SymplecticEuler
+            }
+        },
+    };
+    let capacity = match &sim.capacity {
+        Some(s) if *s.get_ref() == 0 => {
+            ck.error("capacity must be at least 1", span_of(s), None);
+            1
+        }
+        Some(s) => *s.get_ref() as usize,
+        None => 100_000,
+    };
+    let contact_speed = sim.contact_speed.as_ref().map_or(0.0, |s| ck.non_negative(s, "contact_speed"));
+    let settings =
+        Settings { dt, substeps, integrator, seed: sim.seed.unwrap_or(0), capacity, parallel: true, contact_speed };
+    let mut sys = ParticleSystem::new(settings);
+    let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
+    if trail > 0 {
+        sys.particles_mut().enable_history(trail as usize);
+    }
+
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let em = emitter(e, k, ck);
+        sys.emitters.push(em);
+    }
+    for f in &spec.forces {
+        if let Some(force) = force(f, ck) {
+            sys.forces.push(force);
+        }
+    }
+    for c in &spec.colliders {
+        if let Some(c) = collider(c, ck) {
+            sys.colliders.push(c);
+        }
+    }
+    for k in &spec.kills {
+        if let Some(rule) = kill(k, ck) {
+            sys.kill_rules.push(rule);
+        }
+    }
+    semantic_warnings(spec, &sys, ck);
+    (sys, Run { duration, fps, trail })
+}
+
+fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
+    let mut em = Emitter { name: e.name.clone().unwrap_or_else(|| format!("emitter {k}")), ..Default::default() };
+    if let Some(shape) = &e.shape {
+        em.shape = match shape {
+            ShapeSpec::Point => Shape::Point,
+            ShapeSpec::Line { a, b } => {
+                Shape::Line { a: ck.vec(*a, "line end a", None), b: ck.vec(*b, "line end b", None) }
+            }
+            ShapeSpec::Box { half, surface } => {
+                let h = ck.vec(*half, "box half extents", None);
+                if h.min_element() < 0.0 {
+                    ck.error("box half extents must not be negative", None, None);
+                }
+                Shape::Box { half: h, surface: *surface }
+            }
+            ShapeSpec::Sphere { radius, surface } => {
+                Shape::Sphere { radius: ck.positive(radius, "the sphere radius", "metres"), surface: *surface }
+            }
+            ShapeSpec::Disk { radius } => Shape::Disk { radius: ck.positive(radius, "the disk radius", "metres") },
+            ShapeSpec::Circle { radius } => {
+                Shape::Circle { radius: ck.positive(radius, "the circle radius", "metres") }
+            }
+            ShapeSpec::Cone { angle_deg } => {
+                let a = ck.non_negative(angle_deg, "the cone angle");
+                if a > 180.0 {
+                    ck.error(
+                        format!("the cone angle is a half-angle in degrees, at most 180; found {a}"),
+                        span_of(angle_deg),
+                        None,
+                    );
+                }
+                Shape::Cone { angle: a.min(180.0).to_radians() }
+            }
+            ShapeSpec::GenesisRing { radius, growth } => Shape::GenesisRing {
+                radius: ck.positive(radius, "the Genesis sphere radius", "metres"),
+                growth: ck.finite(*growth, "growth", None),
+            },
+        };
+    }
+    em.transform = transform(e, ck);
+    if let Some(d) = &e.direction {
+        em.direction = match d.get_ref() {
+            DirectionSpec::Named(s) if s == "normal" => Direction::Normal,
+            DirectionSpec::Named(s) => {
+                ck.error(
+                    format!("unknown direction \"{s}\""),
+                    span_of(d),
+                    Some("write \"normal\" or an axis such as [0, 1, 0]"),
+                );
+                Direction::Normal
+            }
+            DirectionSpec::Axis(a) => Direction::Axis(ck.direction(&Spanned::new(d.span(), *a), "the emission axis")),
+        };
+    }
+    if let Some(s) = &e.spread_deg {
+        em.spread = ck.non_negative(s, "spread_deg").min(180.0).to_radians();
+    }
+    if let Some(s) = &e.speed {
+        em.speed = ck.dist(s, "speed", "m/s", None);
+    }
+    if let Some(s) = &e.lifetime {
+        em.lifetime = ck.dist(s, "lifetime", "seconds", Some((0.0, true)));
+    }
+    if let Some(s) = &e.mass {
+        em.mass = ck.dist(s, "mass", "kg", Some((0.0, true)));
+    }
+    if let Some(s) = &e.size {
+        em.size = ck.dist(s, "size", "metres", Some((0.0, false)));
+    }
+    if let Some(s) = &e.rotation_deg {
+        em.rotation = scale_dist(ck.dist(s, "rotation_deg", "degrees", None), 1f32.to_radians());
+    }
+    if let Some(s) = &e.spin_deg {
+        em.spin = scale_dist(ck.dist(s, "spin_deg", "degrees per second", None), 1f32.to_radians());
+    }
+    if let Some(c) = &e.color {
+        em.color = match c {
+            ColorDistSpec::One(c) => ColorDistribution { mean: ck.color(c, None).into(), range: Vec4::ZERO },
+            ColorDistSpec::Table(t) => {
+                ColorDistribution { mean: ck.color(&t.mean, None).into(), range: Vec4::from_array(t.range) }
+            }
+        };
+    }
+    if let Some(r) = &e.rate {
+        em.rate = ck.curve(r.get_ref(), "rate", span_of(r));
+        let lowest = match &em.rate {
+            Curve::Constant(v) => *v,
+            Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
+        };
+        if lowest < 0.0 {
+            ck.error(
+                format!("rate must not be negative, found {lowest}"),
+                span_of(r),
+                Some("rate is in particles per second"),
+            );
+        } else if lowest == 0.0 && em.rate.is_constant() && e.bursts.is_empty() {
+            ck.error(
+                "rate is zero and there are no bursts: this emitter never emits",
+                span_of(r),
+                Some("give a rate in particles per second, or bursts"),
+            );
+        }
+    }
+    for b in &e.bursts {
+        let span = span_of(b);
+        let b = b.get_ref();
+        let interval = b.interval.as_ref().map_or(1.0, |i| ck.positive(i, "the burst interval", "seconds"));
+        if b.count == 0 {
+            ck.error("a burst of 0 particles does nothing", span.clone(), Some("give count ≥ 1"));
+        }
+        em.bursts.push(Burst {
+            time: ck.finite(b.time, "burst time", span),
+            count: b.count,
+            interval,
+            cycles: b.cycles.unwrap_or(1),
+        });
+    }
+    em.max_alive = e.max_alive.map(|m| m as usize);
+    em.inherit_velocity = e.inherit_velocity.map_or(0.0, |v| ck.finite(v, "inherit_velocity", None));
+    em.start = e.start.map_or(0.0, |v| ck.finite(v, "start", None));
+    em.duration = e.duration.as_ref().map(|d| ck.positive(d, "the emitter duration", "seconds"));
+    if let Some(c) = &e.color_over_life {
+        let colors: Vec<Vec4> = c.get_ref().iter().map(|x| ck.color(x, span_of(c))).collect();
+        em.over_life.color = ck.ramp(&colors, "color_over_life", span_of(c));
+    }
+    if let Some(a) = &e.alpha_over_life {
+        em.over_life.alpha = ck.ramp(a.get_ref(), "alpha_over_life", span_of(a));
+    }
+    if let Some(s) = &e.size_over_life {
+        em.over_life.size = ck.ramp(s.get_ref(), "size_over_life", span_of(s));
+    }
+    if e.rate.is_none() && e.bursts.is_empty() {
+        ck.warn(
+            format!("emitter \"{}\" has neither a rate nor bursts, so it emits nothing", em.name),
+            None,
+            "add `rate = 100` (particles per second) or `bursts = [{ count = 100 }]`",
+        );
+    }
+    em
+}
+
+fn scale_dist(d: Distribution, k: f32) -> Distribution {
+    let scale = |c: Curve<f32>| match c {
+        Curve::Constant(v) => Curve::Constant(v * k),
+        Curve::Keys(keys) => Curve::Keys(keys.into_iter().map(|key| Key { t: key.t, value: key.value * k }).collect()),
+    };
+    match d {
+        Distribution::Constant(v) => Distribution::Constant(v * k),
+        Distribution::Uniform { mean, range } => Distribution::Uniform { mean: scale(mean), range: scale(range) },
+        Distribution::Normal { mean, deviation } => {
+            Distribution::Normal { mean: scale(mean), deviation: scale(deviation) }
+        }
+    }
+}
+
+fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
+    let mut t = AnimatedTransform::default();
+    match &e.position {
+        Some(PositionSpec::Fixed(p)) => t.translation = Curve::Constant(ck.vec(*p, "position", None)),
+        Some(PositionSpec::Keys(keys)) if keys.is_empty() => {
+            ck.error("position has no keys", None, Some("give [x, y, z] or [{ t = 0, value = [x, y, z] }, ...]"))
+        }
+        Some(PositionSpec::Keys(keys)) => {
+            t.translation = Curve::keys(keys.iter().map(|k| (k.t, Vec3::from_array(k.value))).collect::<Vec<_>>());
+        }
+        None => {}
+    }
+    if let Some(r) = &e.rotation {
+        let span = r.span();
+        let quat = |ck: &mut Checker, axis: V3, deg: f32| {
+            Quat::from_axis_angle(
+                ck.direction(&Spanned::new(span.clone(), axis), "the rotation axis"),
+                deg.to_radians(),
+            )
+        };
+        match r.get_ref() {
+            RotationSpec::Fixed(a) => t.rotation = Curve::Constant(quat(ck, a.axis, a.angle_deg)),
+            RotationSpec::Keys(keys) if keys.is_empty() => ck.error("rotation has no keys", Some(span.clone()), None),
+            RotationSpec::Keys(keys) => {
+                let ks: Vec<(f32, Quat)> = keys.iter().map(|k| (k.t, quat(ck, k.axis, k.angle_deg))).collect();
+                t.rotation = Curve::keys(ks);
+            }
+        }
+    }
+    if let Some(s) = &e.scale {
+        t.scale = ck.curve(s, "scale", None);
+    }
+    t
+}
+
+fn force(f: &ForceSpec, ck: &mut Checker) -> Option<Force> {
+    let mut kinds: Vec<ForceKind> = Vec::new();
+    if let Some(g) = f.gravity {
+        kinds.push(ForceKind::Gravity(ck.vec(g, "gravity", None)));
+    }
+    if let Some(a) = f.acceleration {
+        kinds.push(ForceKind::Acceleration(ck.vec(a, "acceleration", None)));
+    }
+    if let Some(b) = &f.linear_drag {
+        kinds.push(ForceKind::LinearDrag(LinearDrag { b: ck.non_negative(b, "the drag coefficient b") }));
+    }
+    if let Some(s) = &f.stokes_drag {
+        kinds.push(ForceKind::StokesDrag(StokesDrag {
+            viscosity: ck.non_negative(&s.viscosity, "viscosity"),
+            fluid_velocity: ck.vec(s.wind, "wind", None),
+        }));
+    }
+    if let Some(q) = &f.quadratic_drag {
+        let d = QuadraticDrag::default();
+        kinds.push(ForceKind::QuadraticDrag(QuadraticDrag {
+            c: q.c.unwrap_or(d.c),
+            density: q.density.unwrap_or(d.density),
+            fluid_velocity: ck.vec(q.wind, "wind", None),
+        }));
+    }
+    if let Some(l) = &f.lorentz {
+        kinds.push(ForceKind::Lorentz(Lorentz {
+            charge: l.charge,
+            e: ck.vec(l.e, "e", None),
+            b: ck.vec(l.b, "b", None),
+        }));
+    }
+    if let Some(a) = &f.attractor {
+        let softening = a.softening.as_ref().map_or(0.01, |s| ck.non_negative(s, "softening"));
+        kinds.push(ForceKind::PointAttractor(PointAttractor {
+            center: ck.vec(a.center, "center", None),
+            strength: a.strength,
+            softening,
+            radius: a.radius.unwrap_or(0.0),
+        }));
+    }
+    if let Some(a) = &f.anchor_spring {
+        kinds.push(ForceKind::AnchorSpring(AnchorSpring {
+            anchor: ck.vec(a.anchor, "anchor", None),
+            stiffness: ck.non_negative(&a.stiffness, "stiffness"),
+            damping: a.damping,
+        }));
+    }
+    if let Some(c) = &f.curl_noise {
+        kinds.push(ForceKind::CurlNoise(CurlNoise {
+            amplitude: c.amplitude,
+            frequency: c.frequency.as_ref().map_or(1.0, |s| ck.positive(s, "frequency", "1/m")),
+            scroll: ck.vec(c.scroll, "scroll", None),
+            seed: c.seed,
+        }));
+    }
+    if let Some(v) = &f.vortex {
+        let falloff = match v.falloff.as_ref().map(|s| (s.get_ref().as_str(), s)) {
+            None | Some(("polynomial", _)) => Falloff::Polynomial { d: v.d.unwrap_or(0.0) },
+            Some(("power", _)) => Falloff::Power { alpha: v.alpha.unwrap_or(1.0) },
+            Some((other, s)) => {
+                ck.error(format!("unknown falloff \"{other}\""), span_of(s), Some("write \"polynomial\" or \"power\""));
+                Falloff::Polynomial { d: 0.0 }
+            }
+        };
+        kinds.push(ForceKind::Vortex(Vortex {
+            center: ck.vec(v.center, "center", None),
+            axis: v.axis.as_ref().map_or(Vec3::Y, |a| ck.direction(a, "the vortex axis")),
+            strength: v.strength,
+            radius: v.radius.as_ref().map_or(1.0, |r| ck.positive(r, "the vortex radius", "metres")),
+            falloff,
+        }));
+    }
+    if let Some(fl) = &f.flow {
+        let mut fields = vec![];
+        if let Some(u) = fl.uniform {
+            fields.push(Field::Uniform { velocity: ck.vec(u, "uniform", None) });
+        }
+        if let Some(r) = &fl.rotation {
+            fields.push(Field::Rotation {
+                center: ck.vec(r.center, "center", None),
+                axis: ck.direction(&r.axis, "the rotation axis"),
+                angular_speed: r.angular_speed,
+            });
+        }
+        if let Some(s) = &fl.source {
+            fields.push(Field::Source { center: ck.vec(s.center, "center", None), rate: s.rate });
+        }
+        if fields.len() != 1 {
+            ck.error("a flow needs exactly one field: uniform, rotation or source", None, None);
+        }
+        if let Some(field) = fields.first() {
+            kinds.push(ForceKind::Flow(FlowField {
+                field: *field,
+                strength: ck.unit_interval(&fl.strength, "flow strength", 1.0),
+            }));
+        }
+    }
+    if let Some(s) = &f.spiral {
+        let d = Spiral::default();
+        kinds.push(ForceKind::Spiral(Spiral {
+            axis: s.axis.as_ref().map_or(Vec3::Y, |a| ck.direction(a, "the spiral axis")),
+            rate: s.rate,
+            rate_variation: s.rate_variation.unwrap_or(d.rate_variation),
+            axis_variation: s.axis_variation_deg.map_or(d.axis_variation, f32::to_radians),
+        }));
+    }
+    match kinds.len() {
+        1 => Some(Force { kind: kinds.pop().expect("one"), start: f.start, end: f.end }),
+        0 => {
+            ck.error(
+                "a [[force]] table needs one force",
+                None,
+                Some("for example `gravity = [0, -9.81, 0]`; the forces are gravity, acceleration, linear_drag, stokes_drag, quadratic_drag, lorentz, attractor, anchor_spring, curl_noise, vortex, flow, spiral"),
+            );
+            None
+        }
+        _ => {
+            ck.error(
+                "a [[force]] table holds one force; this one holds several",
+                None,
+                Some("start a new [[force]] table for each force"),
+            );
+            None
+        }
+    }
+}
+
+fn response(
+    ck: &mut Checker,
+    resilience: &Option<Spanned<f32>>,
+    friction: &Option<Spanned<f32>>,
+    kill: bool,
+    shape: ColliderShape,
+) -> Collider {
+    Collider {
+        shape,
+        resilience: ck.unit_interval(resilience, "resilience", 0.5),
+        friction: ck.unit_interval(friction, "friction", 0.0),
+        kill,
+    }
+}
+
+fn collider(c: &ColliderSpec, ck: &mut Checker) -> Option<Collider> {
+    let mut out = vec![];
+    if let Some(p) = &c.plane {
+        let shape = ColliderShape::Plane {
+            point: ck.vec(p.point, "point", None),
+            normal: ck.direction(&p.normal, "the plane normal"),
+        };
+        out.push(response(ck, &p.resilience, &p.friction, p.kill, shape));
+    }
+    if let Some(s) = &c.sphere {
+        let shape = ColliderShape::Sphere {
+            center: ck.vec(s.center, "center", None),
+            radius: ck.positive(&s.radius, "the sphere radius", "metres"),
+            container: s.container,
+        };
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
+    }
+    if let Some(b) = &c.aabb {
+        let min = ck.vec(*b.min.get_ref(), "min", span_of(&b.min));
+        let max = ck.vec(b.max, "max", span_of(&b.min));
+        if !min.cmplt(max).all() {
+            ck.error(format!("the box's min {min} must be below its max {max} on every axis"), span_of(&b.min), None);
+        }
+        out.push(response(
+            ck,
+            &b.resilience,
+            &b.friction,
+            b.kill,
+            ColliderShape::Box { min, max, container: b.container },
+        ));
+    }
+    match out.len() {
+        1 => out.pop(),
+        0 => {
+            ck.error(
+                "a [[collider]] table needs one of plane, sphere or box",
+                None,
+                Some("for example `plane = { normal = [0, 1, 0] }`"),
+            );
+            None
+        }
+        _ => {
+            ck.error(
+                "a [[collider]] table holds one collider; this one holds several",
+                None,
+                Some("start a new [[collider]] table for each"),
+            );
+            None
+        }
+    }
+}
+
+fn kill(k: &KillSpec, ck: &mut Checker) -> Option<KillRule> {
+    let mut out = vec![];
+    let boxed = |ck: &mut Checker, r: &RegionBox| {
+        let (min, max) = (Vec3::from_array(*r.min.get_ref()), Vec3::from_array(r.max));
+        if !min.cmplt(max).all() {
+            ck.error(
+                format!("the region's min {min} must be below its max {max} on every axis"),
+                span_of(&r.min),
+                None,
+            );
+        }
+        Region::Box { min, max }
+    };
+    if let Some(r) = &k.inside_box {
+        out.push(KillRule::Enter(boxed(ck, r)));
+    }
+    if let Some(r) = &k.outside_box {
+        out.push(KillRule::Leave(boxed(ck, r)));
+    }
+    if let Some(r) = &k.inside_sphere {
+        out.push(KillRule::Enter(Region::Sphere {
+            center: Vec3::from_array(r.center),
+            radius: ck.positive(&r.radius, "the region radius", "metres"),
+        }));
+    }
+    if let Some(r) = &k.outside_sphere {
+        out.push(KillRule::Leave(Region::Sphere {
+            center: Vec3::from_array(r.center),
+            radius: ck.positive(&r.radius, "the region radius", "metres"),
+        }));
+    }
+    if let Some(d) = &k.distance_from_source {
+        out.push(KillRule::DistanceFromSource { max: ck.positive(d, "distance_from_source", "metres") });
+    }
+    match out.len() {
+        1 => out.pop(),
+        0 => {
+            ck.error(
+                "a [[kill]] table needs one rule",
+                None,
+                Some("inside_box, outside_box, inside_sphere, outside_sphere or distance_from_source"),
+            );
+            None
+        }
+        _ => {
+            ck.error(
+                "a [[kill]] table holds one rule; this one holds several",
+                None,
+                Some("start a new [[kill]] table for each"),
+            );
+            None
+        }
+    }
+}
+
+/// Things that run but probably not as meant.
+fn semantic_warnings(spec: &SceneSpec, sys: &ParticleSystem, ck: &mut Checker) {
+    // Capacity against the steady-state population rate × lifetime.
+    let mut expected = 0.0f64;
+    for e in &sys.emitters {
+        let rate = match &e.rate {
+            Curve::Constant(v) => *v,
+            Curve::Keys(k) => k.iter().map(|k| k.value).fold(0.0, f32::max),
+        };
+        let life = e.lifetime.upper_bound(0.0);
+        if life.is_finite() {
+            expected += rate as f64 * life as f64;
+        }
+    }
+    let cap = sys.settings.capacity as f64;
+    if expected > cap {
+        let span = spec.simulation.capacity.as_ref().map(|c| c.span());
+        ck.warn(
+            format!("capacity {cap} is below the expected population rate × lifetime ≈ {expected:.0}: births will be dropped"),
+            span,
+            &format!("raise `capacity` in [simulation] to at least {:.0}", expected.ceil()),
+        );
+    }
+    // A time step far beyond the stable limit of a stiff force.
+    let h = sys.substep_dt();
+    let (m, size) =
+        sys.emitters.first().map_or((1.0, 0.05), |e| (e.mass.mean(0.0).max(1e-9), e.size.mean(0.0).max(0.0)));
+    for f in &sys.forces {
+        if let Some(limit) = f.kind.stable_dt(m, size)
+            && h > 2.0 * limit
+        {
+            let span = spec.simulation.dt.as_ref().map(|d| d.span());
+            ck.warn(
+                format!("the time step {h} s is far beyond the stability limit {limit:.3e} s of the {} for a particle of mass {m} kg", f.kind.name()),
+                span,
+                &format!("lower dt below {limit:.3e} s, or raise substeps to at least {}", (h / limit).ceil() as u32),
+            );
+        }
+    }
+}

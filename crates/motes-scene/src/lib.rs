@@ -1,0 +1,184 @@
+//! # motes-scene — particle systems as text files
+//!
+//! A scene is a TOML file: `[simulation]` settings, `[[emitter]]`s, `[[force]]`s,
+//! `[[collider]]`s, `[[kill]]` rules and optionally an `[initial]` state file. Every key has a
+//! default and a unit (see `docs/scene-format.md`). Loading checks every value and reports all
+//! problems at once, each with its file, line and column, the text underlined, what was
+//! expected, and a hint ("did you mean …?" for misspelt keys).
+//!
+//! ```
+//! let scene = motes_scene::load_str("fountain.toml", r#"
+//!     [simulation]
+//!     dt = 0.004
+//!     duration = 2.0
+//!
+//!     [[emitter]]
+//!     shape = { cone = { angle_deg = 12 } }
+//!     rate = 900
+//!     speed = { mean = 6.0, range = 1.0 }
+//!     lifetime = { mean = 2.4, range = 0.3 }
+//!
+//!     [[force]]
+//!     gravity = [0, -9.81, 0]
+//! "#, None).unwrap();
+//! let mut sys = scene.system;
+//! sys.step().unwrap();
+//! assert!(sys.particles().len() > 0);
+//!
+//! let err = motes_scene::load_str("typo.toml", "[[emitter]]\nrat = 5\n", None).unwrap_err();
+//! assert!(err.to_string().starts_with("typo.toml:2:1:"));
+//! assert!(err.plain().contains("did you mean `rate`"));
+//! ```
+
+#![warn(missing_docs)]
+
+mod builtin;
+mod convert;
+pub mod diagnostic;
+mod initial;
+mod spec;
+
+pub use builtin::{BUILTIN, builtin};
+pub use diagnostic::{Finding, SceneError, Severity};
+
+use motes::ParticleSystem;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A loaded scene: the system, ready to step, and how long to run it.
+#[derive(Debug)]
+pub struct Scene {
+    /// The particle system, at time 0, with its initial particles if the scene has any.
+    pub system: ParticleSystem,
+    /// How long the scene runs, seconds. Default 10.
+    pub duration: f32,
+    /// Output frames per second. Default 30.
+    pub fps: f32,
+    /// Positions of trail history kept per particle (0: none). Default 0.
+    pub trail: u32,
+    /// Warnings found while loading (the scene runs, but perhaps not as meant).
+    pub warnings: Vec<Finding>,
+    /// Where the scene came from.
+    pub file: String,
+    /// The scene's text.
+    pub text: Arc<str>,
+}
+
+impl Scene {
+    /// Every warning rendered as plain text.
+    #[must_use]
+    pub fn warnings_plain(&self) -> Vec<String> {
+        self.warnings.iter().map(|w| diagnostic::render_plain(&self.file, &self.text, w)).collect()
+    }
+}
+
+/// Loads a scene from a path, or from a built-in name (see [`BUILTIN`]) if no such file exists.
+pub fn load(name_or_path: &str) -> Result<Scene, SceneError> {
+    let path = Path::new(name_or_path);
+    if !path.exists()
+        && let Some(text) = builtin(name_or_path)
+    {
+        return load_str(&format!("builtin:{name_or_path}"), text, None);
+    }
+    load_file(path)
+}
+
+/// Loads a scene file; relative paths inside it are relative to its folder.
+pub fn load_file(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let mut f = Finding::error(format!("cannot read the scene file: {e}"), None);
+        if e.kind() == std::io::ErrorKind::NotFound {
+            f = f.with_help(format!(
+                "check the path; built-in scenes are {}",
+                BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+            ));
+        }
+        SceneError { file: file.clone(), text: Arc::from(""), findings: vec![f] }
+    })?;
+    let dir = path.parent().map(Path::to_path_buf);
+    load_str(&file, &text, dir)
+}
+
+/// Loads a scene from text; `file` names it in messages, `dir` resolves relative paths.
+pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, SceneError> {
+    let shared: Arc<str> = Arc::from(text);
+    let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
+    let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
+    let mut ck = convert::Checker { findings: Vec::new() };
+    let (mut system, run) = convert::build(&spec, &mut ck);
+    if let Some(init) = &spec.initial {
+        let rel = init.file.get_ref();
+        let path = dir.clone().unwrap_or_default().join(rel);
+        if let Err(e) = initial::load_into(&path, &mut system) {
+            ck.findings.push(Finding::error(format!("{}: {e}", path.display()), Some(init.file.span())).with_help(
+                "the initial state is a CSV file with a header naming its columns: x, y, z (required), vx, vy, vz, mass, r, g, b, a, size, lifetime",
+            ));
+        }
+    }
+    let (mut errors, warnings): (Vec<_>, Vec<_>) = ck.findings.into_iter().partition(|f| f.severity == Severity::Error);
+    if !errors.is_empty() {
+        errors.extend(warnings);
+        return Err(fail(errors));
+    }
+    Ok(Scene {
+        system,
+        duration: run.duration,
+        fps: run.fps,
+        trail: run.trail,
+        warnings,
+        file: file.to_string(),
+        text: shared,
+    })
+}
+
+/// A TOML or schema error, with the hint a person needs.
+fn parse_finding(e: &toml::de::Error) -> Finding {
+    let raw = e.message().trim().to_string();
+    let mut f = Finding::error(clarify(&raw), e.span());
+    if let Some(unknown) = raw.strip_prefix("unknown field `").and_then(|r| r.split('`').next()) {
+        let expected: Vec<&str> =
+            raw.split("expected ").nth(1).map(|l| l.split('`').skip(1).step_by(2).collect()).unwrap_or_default();
+        let list =
+            if expected.is_empty() { String::new() } else { format!("the keys here are {}", expected.join(", ")) };
+        f = match diagnostic::did_you_mean(unknown, expected.iter().copied()) {
+            Some(m) => f.with_help(format!("did you mean `{m}`? {list}")),
+            None => f.with_help(list),
+        };
+    } else if let Some(variant) = raw.strip_prefix("unknown variant `").and_then(|r| r.split('`').next()) {
+        let expected: Vec<&str> =
+            raw.split("expected ").nth(1).map(|l| l.split('`').skip(1).step_by(2).collect()).unwrap_or_default();
+        if let Some(m) = diagnostic::did_you_mean(variant, expected.iter().copied()) {
+            f = f.with_help(format!("did you mean `{m}`? the choices are {}", expected.join(", ")));
+        }
+    }
+    f
+}
+
+/// serde's messages for the scene's "this or that" values, in words.
+fn clarify(raw: &str) -> String {
+    let table = [
+        (
+            "untagged enum DistSpec",
+            "expected a number, or a table { mean, range } (uniform) or { mean, deviation } (normal)",
+        ),
+        ("untagged enum CurveSpec", "expected a number, or keys [[time, value], ...]"),
+        (
+            "untagged enum ColorDistSpec",
+            "expected a colour (\"#rrggbb\", \"#rrggbbaa\" or [r, g, b, a]) or { mean = colour, range = [r, g, b, a] }",
+        ),
+        ("untagged enum ColorSpec", "expected a colour: \"#rrggbb\", \"#rrggbbaa\" or [r, g, b, a]"),
+        ("untagged enum DirectionSpec", "expected \"normal\" or an axis [x, y, z]"),
+        ("untagged enum PositionSpec", "expected a position [x, y, z] or keys [{ t, value = [x, y, z] }, ...]"),
+        (
+            "untagged enum RotationSpec",
+            "expected { axis = [x, y, z], angle_deg } or keys [{ t, axis, angle_deg }, ...]",
+        ),
+    ];
+    for (pat, msg) in table {
+        if raw.contains(pat) {
+            return msg.to_string();
+        }
+    }
+    raw.to_string()
+}

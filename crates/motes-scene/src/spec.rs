@@ -1,0 +1,413 @@
+//! The scene file as written: serde structures that mirror the TOML, before any checking.
+//!
+//! Every table denies unknown keys (so misspellings are caught), and the values worth checking
+//! keep their place in the file (`Spanned`) so a bad one can be underlined.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A 3-vector: `[x, y, z]`.
+pub type V3 = [f32; 3];
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    #[serde(default, rename = "emitter")]
+    pub emitters: Vec<EmitterSpec>,
+    #[serde(default, rename = "force")]
+    pub forces: Vec<ForceSpec>,
+    #[serde(default, rename = "collider")]
+    pub colliders: Vec<ColliderSpec>,
+    #[serde(default, rename = "kill")]
+    pub kills: Vec<KillSpec>,
+    pub initial: Option<InitialSpec>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    pub dt: Option<Spanned<f32>>,
+    pub substeps: Option<Spanned<u32>>,
+    pub duration: Option<Spanned<f32>>,
+    pub fps: Option<Spanned<f32>>,
+    pub seed: Option<u64>,
+    pub integrator: Option<Spanned<String>>,
+    pub capacity: Option<Spanned<u64>>,
+    pub contact_speed: Option<Spanned<f32>>,
+    pub trail: Option<Spanned<u32>>,
+}
+
+/// A number, or keys `[[t, value], ...]` over time.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum CurveSpec {
+    Constant(f32),
+    Keys(Vec<[f32; 2]>),
+}
+
+/// A number, or `{ mean, range }` (uniform), or `{ mean, deviation }` (normal).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum DistSpec {
+    Constant(f32),
+    Table(DistTable),
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct DistTable {
+    pub mean: CurveSpec,
+    pub range: Option<CurveSpec>,
+    pub deviation: Option<CurveSpec>,
+}
+
+/// `"#rrggbb"`, `"#rrggbbaa"` (sRGB, as colour pickers give) or `[r, g, b, a]` (linear).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum ColorSpec {
+    Hex(String),
+    Linear([f32; 4]),
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum ColorDistSpec {
+    One(ColorSpec),
+    Table(ColorDistTable),
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct ColorDistTable {
+    pub mean: ColorSpec,
+    #[serde(default)]
+    pub range: [f32; 4],
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    Point,
+    Line {
+        a: V3,
+        b: V3,
+    },
+    Box {
+        half: V3,
+        #[serde(default)]
+        surface: bool,
+    },
+    Sphere {
+        radius: Spanned<f32>,
+        #[serde(default)]
+        surface: bool,
+    },
+    Disk {
+        radius: Spanned<f32>,
+    },
+    Circle {
+        radius: Spanned<f32>,
+    },
+    Cone {
+        angle_deg: Spanned<f32>,
+    },
+    GenesisRing {
+        radius: Spanned<f32>,
+        growth: f32,
+    },
+}
+
+/// `"normal"` or an axis `[x, y, z]`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum DirectionSpec {
+    Named(String),
+    Axis(V3),
+}
+
+/// A fixed position, or keys `[{ t, value = [x, y, z] }, ...]`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum PositionSpec {
+    Fixed(V3),
+    Keys(Vec<PositionKey>),
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PositionKey {
+    pub t: f32,
+    pub value: V3,
+}
+
+/// `{ axis, angle_deg }`, or keys `[{ t, axis, angle_deg }, ...]`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum RotationSpec {
+    Fixed(AxisAngle),
+    Keys(Vec<RotationKey>),
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct AxisAngle {
+    pub axis: V3,
+    pub angle_deg: f32,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RotationKey {
+    pub t: f32,
+    pub axis: V3,
+    pub angle_deg: f32,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct BurstSpec {
+    #[serde(default)]
+    pub time: f32,
+    pub count: u32,
+    pub interval: Option<Spanned<f32>>,
+    pub cycles: Option<u32>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct EmitterSpec {
+    pub name: Option<String>,
+    pub shape: Option<ShapeSpec>,
+    pub position: Option<PositionSpec>,
+    pub rotation: Option<Spanned<RotationSpec>>,
+    pub scale: Option<CurveSpec>,
+    pub direction: Option<Spanned<DirectionSpec>>,
+    pub spread_deg: Option<Spanned<f32>>,
+    pub speed: Option<Spanned<DistSpec>>,
+    pub lifetime: Option<Spanned<DistSpec>>,
+    pub mass: Option<Spanned<DistSpec>>,
+    pub size: Option<Spanned<DistSpec>>,
+    pub rotation_deg: Option<Spanned<DistSpec>>,
+    pub spin_deg: Option<Spanned<DistSpec>>,
+    pub color: Option<ColorDistSpec>,
+    pub rate: Option<Spanned<CurveSpec>>,
+    #[serde(default)]
+    pub bursts: Vec<Spanned<BurstSpec>>,
+    pub max_alive: Option<u64>,
+    pub inherit_velocity: Option<f32>,
+    pub start: Option<f32>,
+    pub duration: Option<Spanned<f32>>,
+    pub color_over_life: Option<Spanned<Vec<ColorSpec>>>,
+    pub alpha_over_life: Option<Spanned<Vec<f32>>>,
+    pub size_over_life: Option<Spanned<Vec<f32>>>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ForceSpec {
+    pub gravity: Option<V3>,
+    pub acceleration: Option<V3>,
+    pub linear_drag: Option<Spanned<f32>>,
+    pub stokes_drag: Option<StokesSpec>,
+    pub quadratic_drag: Option<QuadraticSpec>,
+    pub lorentz: Option<LorentzSpec>,
+    pub attractor: Option<AttractorSpec>,
+    pub anchor_spring: Option<AnchorSpec>,
+    pub curl_noise: Option<CurlSpec>,
+    pub vortex: Option<VortexSpec>,
+    pub flow: Option<FlowSpec>,
+    pub spiral: Option<SpiralSpec>,
+    pub start: Option<f32>,
+    pub end: Option<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct StokesSpec {
+    pub viscosity: Spanned<f32>,
+    #[serde(default)]
+    pub wind: V3,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct QuadraticSpec {
+    pub c: Option<f32>,
+    pub density: Option<f32>,
+    #[serde(default)]
+    pub wind: V3,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct LorentzSpec {
+    pub charge: f32,
+    #[serde(default)]
+    pub e: V3,
+    #[serde(default)]
+    pub b: V3,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct AttractorSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub strength: f32,
+    pub softening: Option<Spanned<f32>>,
+    pub radius: Option<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct AnchorSpec {
+    #[serde(default)]
+    pub anchor: V3,
+    pub stiffness: Spanned<f32>,
+    #[serde(default)]
+    pub damping: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct CurlSpec {
+    pub amplitude: f32,
+    pub frequency: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub scroll: V3,
+    #[serde(default)]
+    pub seed: u32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct VortexSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub axis: Option<Spanned<V3>>,
+    pub strength: f32,
+    pub radius: Option<Spanned<f32>>,
+    /// `"polynomial"` (default) or `"power"`.
+    pub falloff: Option<Spanned<String>>,
+    /// α of the power falloff. Default 1.
+    pub alpha: Option<f32>,
+    /// d of the polynomial falloff. Default 0.
+    pub d: Option<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct FlowSpec {
+    pub uniform: Option<V3>,
+    pub rotation: Option<FlowRotationSpec>,
+    pub source: Option<FlowSourceSpec>,
+    pub strength: Option<Spanned<f32>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct FlowRotationSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub axis: Spanned<V3>,
+    pub angular_speed: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct FlowSourceSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub rate: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct SpiralSpec {
+    pub axis: Option<Spanned<V3>>,
+    pub rate: f32,
+    pub rate_variation: Option<f32>,
+    pub axis_variation_deg: Option<f32>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ColliderSpec {
+    pub plane: Option<PlaneSpec>,
+    pub sphere: Option<SphereColliderSpec>,
+    #[serde(rename = "box")]
+    pub aabb: Option<BoxColliderSpec>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    #[serde(default)]
+    pub point: V3,
+    pub normal: Spanned<V3>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct SphereColliderSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub radius: Spanned<f32>,
+    #[serde(default)]
+    pub container: bool,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct BoxColliderSpec {
+    pub min: Spanned<V3>,
+    pub max: V3,
+    #[serde(default)]
+    pub container: bool,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+pub struct KillSpec {
+    pub inside_box: Option<RegionBox>,
+    pub outside_box: Option<RegionBox>,
+    pub inside_sphere: Option<RegionSphere>,
+    pub outside_sphere: Option<RegionSphere>,
+    pub distance_from_source: Option<Spanned<f32>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct RegionBox {
+    pub min: Spanned<V3>,
+    pub max: V3,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSphere {
+    #[serde(default)]
+    pub center: V3,
+    pub radius: Spanned<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// A CSV file (relative to the scene file) with a header naming columns.
+    pub file: Spanned<String>,
+}
