@@ -285,17 +285,17 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         sys.emitters.push(em);
     }
     for f in &spec.forces {
-        if let Some(force) = force(f, ck) {
+        if let Some(force) = force(f.get_ref(), Some(f.span()), ck) {
             sys.forces.push(force);
         }
     }
     for c in &spec.colliders {
-        if let Some(c) = collider(c, ck) {
+        if let Some(c) = collider(c.get_ref(), Some(c.span()), ck) {
             sys.colliders.push(c);
         }
     }
     for k in &spec.kills {
-        if let Some(rule) = kill(k, ck) {
+        if let Some(rule) = kill(k.get_ref(), Some(k.span()), ck) {
             sys.kill_rules.push(rule);
         }
     }
@@ -379,10 +379,11 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         em.spin = scale_dist(ck.dist(s, "spin_deg", "degrees per second", None), 1f32.to_radians());
     }
     if let Some(c) = &e.color {
-        em.color = match c {
-            ColorDistSpec::One(c) => ColorDistribution { mean: ck.color(c, None).into(), range: Vec4::ZERO },
+        let at = span_of(c);
+        em.color = match c.get_ref() {
+            ColorDistSpec::One(x) => ColorDistribution { mean: ck.color(x, at).into(), range: Vec4::ZERO },
             ColorDistSpec::Table(t) => {
-                ColorDistribution { mean: ck.color(&t.mean, None).into(), range: Vec4::from_array(t.range) }
+                ColorDistribution { mean: ck.color(&t.mean, at).into(), range: Vec4::from_array(t.range) }
             }
         };
     }
@@ -493,7 +494,7 @@ fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
     t
 }
 
-fn force(f: &ForceSpec, ck: &mut Checker) -> Option<Force> {
+fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Force> {
     let mut kinds: Vec<ForceKind> = Vec::new();
     if let Some(g) = f.gravity {
         kinds.push(ForceKind::Gravity(ck.vec(g, "gravity", None)));
@@ -582,7 +583,7 @@ fn force(f: &ForceSpec, ck: &mut Checker) -> Option<Force> {
             fields.push(Field::Source { center: ck.vec(s.center, "center", None), rate: s.rate });
         }
         if fields.len() != 1 {
-            ck.error("a flow needs exactly one field: uniform, rotation or source", None, None);
+            ck.error("a flow needs exactly one field: uniform, rotation or source", at.clone(), None);
         }
         if let Some(field) = fields.first() {
             kinds.push(ForceKind::Flow(FlowField {
@@ -605,7 +606,7 @@ fn force(f: &ForceSpec, ck: &mut Checker) -> Option<Force> {
         0 => {
             ck.error(
                 "a [[force]] table needs one force",
-                None,
+                at.clone(),
                 Some("for example `gravity = [0, -9.81, 0]`; the forces are gravity, acceleration, linear_drag, stokes_drag, quadratic_drag, lorentz, attractor, anchor_spring, curl_noise, vortex, flow, spiral"),
             );
             None
@@ -613,7 +614,7 @@ fn force(f: &ForceSpec, ck: &mut Checker) -> Option<Force> {
         _ => {
             ck.error(
                 "a [[force]] table holds one force; this one holds several",
-                None,
+                at.clone(),
                 Some("start a new [[force]] table for each force"),
             );
             None
@@ -636,7 +637,7 @@ fn response(
     }
 }
 
-fn collider(c: &ColliderSpec, ck: &mut Checker) -> Option<Collider> {
+fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Collider> {
     let mut out = vec![];
     if let Some(p) = &c.plane {
         let shape = ColliderShape::Plane {
@@ -672,7 +673,7 @@ fn collider(c: &ColliderSpec, ck: &mut Checker) -> Option<Collider> {
         0 => {
             ck.error(
                 "a [[collider]] table needs one of plane, sphere or box",
-                None,
+                at.clone(),
                 Some("for example `plane = { normal = [0, 1, 0] }`"),
             );
             None
@@ -680,7 +681,7 @@ fn collider(c: &ColliderSpec, ck: &mut Checker) -> Option<Collider> {
         _ => {
             ck.error(
                 "a [[collider]] table holds one collider; this one holds several",
-                None,
+                at.clone(),
                 Some("start a new [[collider]] table for each"),
             );
             None
@@ -688,7 +689,7 @@ fn collider(c: &ColliderSpec, ck: &mut Checker) -> Option<Collider> {
     }
 }
 
-fn kill(k: &KillSpec, ck: &mut Checker) -> Option<KillRule> {
+fn kill(k: &KillSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<KillRule> {
     let mut out = vec![];
     let boxed = |ck: &mut Checker, r: &RegionBox| {
         let (min, max) = (Vec3::from_array(*r.min.get_ref()), Vec3::from_array(r.max));
@@ -727,7 +728,7 @@ fn kill(k: &KillSpec, ck: &mut Checker) -> Option<KillRule> {
         0 => {
             ck.error(
                 "a [[kill]] table needs one rule",
-                None,
+                at.clone(),
                 Some("inside_box, outside_box, inside_sphere, outside_sphere or distance_from_source"),
             );
             None
@@ -735,7 +736,7 @@ fn kill(k: &KillSpec, ck: &mut Checker) -> Option<KillRule> {
         _ => {
             ck.error(
                 "a [[kill]] table holds one rule; this one holds several",
-                None,
+                at.clone(),
                 Some("start a new [[kill]] table for each"),
             );
             None

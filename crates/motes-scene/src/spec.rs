@@ -17,11 +17,11 @@ pub struct SceneSpec {
     #[serde(default, rename = "emitter")]
     pub emitters: Vec<EmitterSpec>,
     #[serde(default, rename = "force")]
-    pub forces: Vec<ForceSpec>,
+    pub forces: Vec<Spanned<ForceSpec>>,
     #[serde(default, rename = "collider")]
-    pub colliders: Vec<ColliderSpec>,
+    pub colliders: Vec<Spanned<ColliderSpec>>,
     #[serde(default, rename = "kill")]
-    pub kills: Vec<KillSpec>,
+    pub kills: Vec<Spanned<KillSpec>>,
     pub initial: Option<InitialSpec>,
 }
 
@@ -191,7 +191,7 @@ pub struct EmitterSpec {
     pub size: Option<Spanned<DistSpec>>,
     pub rotation_deg: Option<Spanned<DistSpec>>,
     pub spin_deg: Option<Spanned<DistSpec>>,
-    pub color: Option<ColorDistSpec>,
+    pub color: Option<Spanned<ColorDistSpec>>,
     pub rate: Option<Spanned<CurveSpec>>,
     #[serde(default)]
     pub bursts: Vec<Spanned<BurstSpec>>,

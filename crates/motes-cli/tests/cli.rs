@@ -1,0 +1,202 @@
+//! The `motes` binary end to end: built-in scenes, exit codes, exports read back by other
+//! readers, initial state from CSV.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn motes(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_motes")).args(args).output().unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("motes-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn issue_3_builtin_scenes_run_and_summarise_each_frame() {
+    for name in ["fountain", "box", "snow", "lorentz", "vortex"] {
+        let out = motes(&["run", name, "--duration", "0.2", "--fps", "10"]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        // Header, two frame lines, the throughput line.
+        let lines: Vec<&str> = stdout.lines().collect();
+        assert_eq!(lines.len(), 4, "{name}: {stdout}");
+        assert!(lines[0].contains("alive") && lines[0].contains("kinetic"));
+        assert!(lines[3].contains("particle-steps/s"));
+    }
+    let list = motes(&["scenes"]);
+    assert!(String::from_utf8_lossy(&list.stdout).lines().count() >= 5);
+}
+
+#[test]
+fn issue_3_exit_codes() {
+    assert_eq!(motes(&["run", "no-such-scene"]).status.code(), Some(2));
+    assert_eq!(motes(&["run", "fountain", "--duration", "-1"]).status.code(), Some(2));
+    assert_eq!(motes(&["validate", "box"]).status.code(), Some(0));
+    assert_eq!(motes(&["info", "fountain"]).status.code(), Some(0));
+    // A blow-up while running is a failure, exit code 1, with the likely cause.
+    let d = temp_dir("blowup");
+    let scene = d.join("stiff.toml");
+    std::fs::write(
+        &scene,
+        "[simulation]\ndt = 0.5\nintegrator = \"euler\"\nduration = 400\n\n[[emitter]]\nbursts = [{ count = 1 }]\nlifetime = inf\n\n[[force]]\nlinear_drag = 50\n",
+    )
+    .unwrap();
+    let out = motes(&["run", scene.to_str().unwrap(), "-q"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("stability limit"));
+}
+
+fn export(format: &str, dir: &Path) {
+    let out = motes(&[
+        "export",
+        "fountain",
+        "--format",
+        format,
+        "--out",
+        dir.to_str().unwrap(),
+        "--duration",
+        "1",
+        "--fps",
+        "5",
+        "-q",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn issue_3_csv_export_parses_and_matches_the_simulation() {
+    let d = temp_dir("csv");
+    export("csv", &d);
+    let mut files: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 5, "one file per frame: {files:?}");
+    // The same run in the library, to compare the last frame column by column.
+    let mut scene = motes_scene::load("fountain").unwrap();
+    let steps = (1.0 / scene.system.settings.dt as f64).round() as usize;
+    for _ in 0..steps {
+        scene.system.step().unwrap();
+    }
+    let p = scene.system.particles();
+    let mut rd = csv::Reader::from_path(files.last().unwrap()).unwrap();
+    let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(&header[..3], ["x", "y", "z"]);
+    let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), p.len());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for (i, r) in rows.iter().enumerate() {
+        let f = |name: &str| r[col(name)].parse::<f32>().unwrap();
+        assert_eq!(f("x"), p.positions()[i].x);
+        assert_eq!(f("vy"), p.velocities()[i].y);
+        assert_eq!(f("a"), p.colors()[i].w);
+        assert_eq!(f("lifetime"), p.lifetimes()[i]);
+        assert_eq!(r[col("id")].parse::<u64>().unwrap(), p.ids()[i]);
+    }
+}
+
+#[test]
+fn issue_3_ply_export_reads_back_with_a_ply_reader() {
+    use ply_rs::parser::Parser;
+    use ply_rs::ply::{DefaultElement, Property};
+    let d = temp_dir("ply");
+    export("ply", &d);
+    let mut files: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 5);
+    let mut scene = motes_scene::load("fountain").unwrap();
+    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
+        scene.system.step().unwrap();
+    }
+    let p = scene.system.particles();
+    let mut f = std::fs::File::open(files.last().unwrap()).unwrap();
+    let ply = Parser::<DefaultElement>::new().read_ply(&mut f).unwrap();
+    let verts = &ply.payload["vertex"];
+    assert_eq!(verts.len(), p.len());
+    let get = |e: &DefaultElement, k: &str| match e[k] {
+        Property::Float(v) => v as f64,
+        Property::Double(v) => v,
+        Property::UInt(v) => v as f64,
+        ref other => panic!("unexpected {other:?}"),
+    };
+    for (i, v) in verts.iter().enumerate() {
+        assert_eq!(get(v, "x") as f32, p.positions()[i].x);
+        assert_eq!(get(v, "vz") as f32, p.velocities()[i].z);
+        assert_eq!(get(v, "mass") as f32, p.masses()[i]);
+        assert_eq!(get(v, "r") as f32, p.colors()[i].x);
+        assert_eq!(get(v, "id") as u64, p.ids()[i]);
+        assert_eq!(get(v, "tag") as u32, p.tags()[i]);
+    }
+}
+
+#[test]
+fn issue_3_vtp_and_usda_exports_are_complete() {
+    let d = temp_dir("vtp");
+    export("vtp", &d);
+    let pvd = std::fs::read_to_string(d.join("fountain.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 5);
+    let vtp = std::fs::read_to_string(d.join("fountain.00004.vtp")).unwrap();
+    for name in ["Points", "velocity", "color", "lifetime", "id"] {
+        assert!(vtp.contains(&format!("Name=\"{name}\"")), "{name} missing");
+    }
+    let d = temp_dir("usda");
+    export("usda", &d);
+    let usda = std::fs::read_to_string(d.join("fountain.usda")).unwrap();
+    assert!(usda.starts_with("#usda 1.0"));
+    assert!(usda.contains("def Points \"Particles\""));
+    assert_eq!(usda.matches("point3f[] points.timeSamples").count(), 1);
+    // No temporary files left behind.
+    for dir in [d] {
+        assert!(std::fs::read_dir(dir).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
+    }
+}
+
+#[test]
+fn issue_3_initial_state_from_csv_reproduces_the_same_run_as_code() {
+    use motes::prelude::*;
+    let d = temp_dir("initial");
+    let mut csv = String::from("x,y,z,vx,vy,vz,mass\n");
+    for i in 0..50 {
+        let f = i as f32;
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            f * 0.1,
+            1.0 + f * 0.01,
+            -f * 0.05,
+            1.0 - f * 0.02,
+            2.0,
+            0.5,
+            1.0 + f * 0.01
+        ));
+    }
+    std::fs::write(d.join("start.csv"), &csv).unwrap();
+    std::fs::write(
+        d.join("scene.toml"),
+        "[simulation]\ndt = 0.01\n\n[initial]\nfile = \"start.csv\"\n\n[[force]]\ngravity = [0, -9.81, 0]\n\n[[collider]]\nplane = { normal = [0, 1, 0], resilience = 0.5 }\n",
+    )
+    .unwrap();
+    let mut from_file = motes_scene::load_file(&d.join("scene.toml")).unwrap().system;
+    let mut by_hand = ParticleSystem::new(Settings { dt: 0.01, capacity: 100_000, ..Default::default() });
+    by_hand.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
+    by_hand.colliders.push(Collider {
+        resilience: 0.5,
+        ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+    });
+    for i in 0..50 {
+        let f = i as f32;
+        by_hand.add_particle(NewParticle {
+            position: Vec3::new(f * 0.1, 1.0 + f * 0.01, -f * 0.05),
+            velocity: Vec3::new(1.0 - f * 0.02, 2.0, 0.5),
+            mass: 1.0 + f * 0.01,
+            ..Default::default()
+        });
+    }
+    for _ in 0..300 {
+        from_file.step().unwrap();
+        by_hand.step().unwrap();
+    }
+    assert_eq!(from_file.particles().positions(), by_hand.particles().positions());
+    assert_eq!(from_file.particles().velocities(), by_hand.particles().velocities());
+}
