@@ -148,9 +148,7 @@ fn issue_3_vtp_and_usda_exports_are_complete() {
     assert!(usda.contains("def Points \"Particles\""));
     assert_eq!(usda.matches("point3f[] points.timeSamples").count(), 1);
     // No temporary files left behind.
-    for dir in [d] {
-        assert!(std::fs::read_dir(dir).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
-    }
+    assert!(std::fs::read_dir(&d).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
 }
 
 #[test]
