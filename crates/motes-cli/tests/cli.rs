@@ -198,3 +198,33 @@ fn issue_3_initial_state_from_csv_reproduces_the_same_run_as_code() {
     assert_eq!(from_file.particles().positions(), by_hand.particles().positions());
     assert_eq!(from_file.particles().velocities(), by_hand.particles().velocities());
 }
+
+#[test]
+fn issue_3_vtp_export_reads_back_with_a_vtk_reader() {
+    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece};
+    let d = temp_dir("vtkio");
+    export("vtp", &d);
+    let mut scene = motes_scene::load("fountain").unwrap();
+    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
+        scene.system.step().unwrap();
+    }
+    let p = scene.system.particles();
+    let vtk = vtkio::Vtk::import(d.join("fountain.00004.vtp")).expect("vtkio reads the file");
+    let DataSet::PolyData { pieces, .. } = vtk.data else { panic!("not poly data") };
+    let Piece::Inline(piece) = &pieces[0] else { panic!("not inline") };
+    let IOBuffer::F32(points) = &piece.points else { panic!("points are not f32") };
+    assert_eq!(points.len(), 3 * p.len());
+    for (i, x) in p.positions().iter().enumerate() {
+        assert_eq!(&points[3 * i..3 * i + 3], &x.to_array());
+    }
+    let array = |name: &str| {
+        piece.data.point.iter().find_map(|a| match a {
+            Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+            _ => None,
+        })
+    };
+    let Some(IOBuffer::F32(vel)) = array("velocity") else { panic!("no velocity") };
+    assert_eq!(vel[3 * 7 + 1], p.velocities()[7].y);
+    let Some(IOBuffer::U64(ids)) = array("id") else { panic!("no id") };
+    assert_eq!(ids, p.ids());
+}
