@@ -151,7 +151,13 @@ impl EmitterState {
     /// The state of emitter number `index` in a scene seeded with `seed`.
     #[must_use]
     pub fn new(seed: u64, index: usize) -> Self {
-        EmitterState { rng: Stream::new(seed, index as u64), alive: 0, emitted: 0, dropped: 0, offsets: Vec::new() }
+        EmitterState::restored(Stream::new(seed, index as u64), 0, 0, 0)
+    }
+
+    /// A state from its saved parts (see `snapshot.rs`).
+    #[must_use]
+    pub fn restored(rng: Stream, alive: usize, emitted: u64, dropped: u64) -> Self {
+        EmitterState { rng, alive, emitted, dropped, offsets: Vec::new() }
     }
 }
 

@@ -37,6 +37,18 @@ impl Stream {
         Stream { pcg: Pcg32::new(state, mix64(index) | 1) }
     }
 
+    /// The generator's state and stream, to save it (see [`Stream::from_parts`]).
+    #[must_use]
+    pub fn parts(&self) -> (u64, u64) {
+        (self.pcg.state(), self.pcg.stream())
+    }
+
+    /// A stream restored from [`Stream::parts`]; it continues exactly where the saved one was.
+    #[must_use]
+    pub fn from_parts(state: u64, stream: u64) -> Self {
+        Stream { pcg: Pcg32::from_state(state, stream) }
+    }
+
     /// 32 random bits.
     pub fn next_u32(&mut self) -> u32 {
         rand_core::Rng::next_u32(&mut self.pcg)

@@ -1,0 +1,296 @@
+//! Snapshots of a system's whole running state, for checkpoints that resume bit for bit.
+//!
+//! A snapshot holds the particle columns (optional ones included), every emitter's random
+//! stream and counters, and the clock; not the configuration, which the scene provides again.
+//! The format is little-endian binary: a magic word, a version, the data, and an FNV-1a
+//! checksum of all that precedes it. A truncated, corrupt or foreign snapshot is refused.
+
+use crate::emitter::EmitterState;
+use crate::particles::Particles;
+use crate::rng::Stream;
+use crate::system::ParticleSystem;
+use glam::{Vec3, Vec4};
+
+const MAGIC: &[u8; 8] = b"MOTESNAP";
+/// Version of the snapshot layout; bumped whenever it changes.
+pub const SNAPSHOT_VERSION: u32 = 1;
+
+/// Why a snapshot could not be restored.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SnapshotError {
+    /// Not a motes snapshot at all.
+    NotASnapshot,
+    /// Written by another version of the layout.
+    Version(u32),
+    /// Cut short, or longer than it says.
+    Truncated,
+    /// The checksum does not match: the data was altered.
+    Corrupt,
+    /// It does not fit this system (another scene, another capacity).
+    Mismatch(String),
+}
+
+impl std::fmt::Display for SnapshotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SnapshotError::NotASnapshot => write!(f, "not a motes checkpoint (wrong magic number)"),
+            SnapshotError::Version(v) => {
+                write!(f, "checkpoint layout version {v}, this build reads version {SNAPSHOT_VERSION}")
+            }
+            SnapshotError::Truncated => write!(f, "the checkpoint is truncated"),
+            SnapshotError::Corrupt => write!(f, "the checkpoint's checksum does not match: it is corrupt"),
+            SnapshotError::Mismatch(m) => write!(f, "the checkpoint does not fit this scene: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for SnapshotError {}
+
+/// FNV-1a, 64 bits.
+#[must_use]
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f32s(&mut self, v: &[f32]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|x| self.u32(x.to_bits()));
+    }
+    fn v3s(&mut self, v: &[Vec3]) {
+        self.u64(v.len() as u64);
+        v.iter().flat_map(|x| x.to_array()).for_each(|x| self.u32(x.to_bits()));
+    }
+    fn v4s(&mut self, v: &[Vec4]) {
+        self.u64(v.len() as u64);
+        v.iter().flat_map(|x| x.to_array()).for_each(|x| self.u32(x.to_bits()));
+    }
+}
+
+struct Reader<'a>(&'a [u8]);
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], SnapshotError> {
+        if self.0.len() < n {
+            return Err(SnapshotError::Truncated);
+        }
+        let (a, b) = self.0.split_at(n);
+        self.0 = b;
+        Ok(a)
+    }
+    fn u8(&mut self) -> Result<u8, SnapshotError> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, SnapshotError> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+    }
+    fn u64(&mut self) -> Result<u64, SnapshotError> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    fn len(&mut self, unit: usize) -> Result<usize, SnapshotError> {
+        let n = self.u64()? as usize;
+        if n.checked_mul(unit).is_none_or(|b| b > self.0.len()) {
+            return Err(SnapshotError::Truncated);
+        }
+        Ok(n)
+    }
+    fn f32s(&mut self) -> Result<Vec<f32>, SnapshotError> {
+        let n = self.len(4)?;
+        (0..n).map(|_| self.u32().map(f32::from_bits)).collect()
+    }
+    fn v3s(&mut self) -> Result<Vec<Vec3>, SnapshotError> {
+        let n = self.len(12)?;
+        (0..n)
+            .map(|_| {
+                Ok(Vec3::new(f32::from_bits(self.u32()?), f32::from_bits(self.u32()?), f32::from_bits(self.u32()?)))
+            })
+            .collect()
+    }
+    fn v4s(&mut self) -> Result<Vec<Vec4>, SnapshotError> {
+        let n = self.len(16)?;
+        (0..n)
+            .map(|_| {
+                Ok(Vec4::new(
+                    f32::from_bits(self.u32()?),
+                    f32::from_bits(self.u32()?),
+                    f32::from_bits(self.u32()?),
+                    f32::from_bits(self.u32()?),
+                ))
+            })
+            .collect()
+    }
+}
+
+impl ParticleSystem {
+    /// The running state as bytes (see the module docs).
+    #[must_use]
+    pub fn snapshot(&self) -> Vec<u8> {
+        let mut w = Writer(Vec::with_capacity(64 + self.particles.len() * 80));
+        w.0.extend_from_slice(MAGIC);
+        w.u32(SNAPSHOT_VERSION);
+        w.u64(self.substep_index);
+        self.particles.write_snapshot(&mut |kind, data| match data {
+            Column::U64(v) => {
+                w.u8(kind);
+                w.u64(v.len() as u64);
+                v.iter().for_each(|x| w.u64(*x));
+            }
+            Column::U32(v) => {
+                w.u8(kind);
+                w.u64(v.len() as u64);
+                v.iter().for_each(|x| w.u32(*x));
+            }
+            Column::F32(v) => {
+                w.u8(kind);
+                w.f32s(v);
+            }
+            Column::V3(v) => {
+                w.u8(kind);
+                w.v3s(v);
+            }
+            Column::V4(v) => {
+                w.u8(kind);
+                w.v4s(v);
+            }
+        });
+        w.u8(0xFF);
+        w.u64(self.emitter_states.len() as u64);
+        for s in &self.emitter_states {
+            let (state, stream) = s.rng.parts();
+            w.u64(state);
+            w.u64(stream);
+            w.u64(s.alive as u64);
+            w.u64(s.emitted);
+            w.u64(s.dropped);
+        }
+        let sum = fnv1a(&w.0);
+        w.u64(sum);
+        w.0
+    }
+
+    /// Replaces the running state with a snapshot's. The configuration (emitters, forces, …)
+    /// must be the one the snapshot was taken with; only what can be checked is checked.
+    pub fn restore(&mut self, bytes: &[u8]) -> Result<(), SnapshotError> {
+        if bytes.len() < 8 + 4 || &bytes[..8] != MAGIC {
+            return Err(SnapshotError::NotASnapshot);
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != SNAPSHOT_VERSION {
+            return Err(SnapshotError::Version(version));
+        }
+        if bytes.len() < 20 {
+            return Err(SnapshotError::Truncated);
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        if fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+            return Err(SnapshotError::Corrupt);
+        }
+        let mut r = Reader(&body[12..]);
+        let substep_index = r.u64()?;
+        let particles = Particles::read_snapshot(&mut r, self.settings.capacity)?;
+        let n = r.len(40)?;
+        if n > self.emitters.len() {
+            return Err(SnapshotError::Mismatch(format!("it has {n} emitters, the scene {}", self.emitters.len())));
+        }
+        let mut states = Vec::with_capacity(n);
+        for _ in 0..n {
+            let rng = Stream::from_parts(r.u64()?, r.u64()?);
+            states.push(EmitterState::restored(rng, r.u64()? as usize, r.u64()?, r.u64()?));
+        }
+        if !r.0.is_empty() {
+            return Err(SnapshotError::Truncated);
+        }
+        self.particles = particles;
+        self.emitter_states = states;
+        self.substep_index = substep_index;
+        self.events.clear();
+        Ok(())
+    }
+}
+
+/// A column handed to the snapshot writer.
+pub(crate) enum Column<'a> {
+    U64(&'a [u64]),
+    U32(&'a [u32]),
+    F32(&'a [f32]),
+    V3(&'a [Vec3]),
+    V4(&'a [Vec4]),
+}
+
+impl Particles {
+    fn write_snapshot(&self, out: &mut dyn FnMut(u8, Column<'_>)) {
+        let (pos, vel, force, mass, birth, life, color, size, rot, spin, tag, id) = self.all_columns();
+        out(1, Column::U64(&[self.capacity() as u64, self.next_id(), self.earliest_death_bits()]));
+        out(2, Column::V3(pos));
+        out(3, Column::V3(vel));
+        out(4, Column::V3(force));
+        out(5, Column::F32(mass));
+        out(6, Column::F32(birth));
+        out(7, Column::F32(life));
+        out(8, Column::V4(color));
+        out(9, Column::F32(size));
+        out(10, Column::F32(rot));
+        out(11, Column::F32(spin));
+        out(12, Column::U32(tag));
+        out(13, Column::U64(id));
+        if let (Some(c), Some(s)) = (self.base_colors(), self.base_sizes()) {
+            out(14, Column::V4(c));
+            out(15, Column::F32(s));
+        }
+        if let Some((k, head, hist)) = self.history_parts() {
+            out(16, Column::U64(&[k as u64, head as u64]));
+            out(17, Column::V3(hist));
+        }
+    }
+
+    fn read_snapshot(r: &mut Reader<'_>, capacity: usize) -> Result<Particles, SnapshotError> {
+        let mut p = Particles::with_capacity(capacity);
+        let mut parts = crate::particles::SnapshotParts::default();
+        loop {
+            let kind = r.u8()?;
+            match kind {
+                0xFF => break,
+                1 | 13 | 16 => {
+                    let n = r.len(8)?;
+                    let v: Vec<u64> = (0..n).map(|_| r.u64()).collect::<Result<_, _>>()?;
+                    match kind {
+                        1 => parts.header = v,
+                        13 => parts.id = v,
+                        _ => parts.history_header = v,
+                    }
+                }
+                12 => {
+                    let n = r.len(4)?;
+                    parts.tag = (0..n).map(|_| r.u32()).collect::<Result<_, _>>()?;
+                }
+                2 => parts.pos = r.v3s()?,
+                3 => parts.vel = r.v3s()?,
+                4 => parts.force = r.v3s()?,
+                17 => parts.history = Some(r.v3s()?),
+                8 => parts.color = r.v4s()?,
+                14 => parts.base_color = Some(r.v4s()?),
+                5 => parts.mass = r.f32s()?,
+                6 => parts.birth = r.f32s()?,
+                7 => parts.lifetime = r.f32s()?,
+                9 => parts.size = r.f32s()?,
+                10 => parts.rotation = r.f32s()?,
+                11 => parts.spin = r.f32s()?,
+                15 => parts.base_size = Some(r.f32s()?),
+                other => return Err(SnapshotError::Mismatch(format!("unknown column kind {other}"))),
+            }
+        }
+        p.restore_parts(parts).map_err(SnapshotError::Mismatch)?;
+        Ok(p)
+    }
+}
