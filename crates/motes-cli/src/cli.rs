@@ -58,6 +58,15 @@ pub struct RunArgs {
     /// Print nothing but errors and the final line.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write a checkpoint every N frames (and at the end, and when interrupted).
+    #[arg(long, value_name = "N")]
+    pub checkpoint_every: Option<u64>,
+    /// Where checkpoints go. Default: SCENE.checkpoint in the current folder.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue from a checkpoint written by an earlier run of the same scene.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug)]

@@ -17,8 +17,8 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         std::path::Path::new(&a.sim.scene).file_stem().map_or("frame".to_string(), |s| s.to_string_lossy().to_string());
     let start = Instant::now();
     let (done, stopped) = pool.install(|| {
-        frames::run_frames(&mut scene, a.quiet, &interrupted, |fs, sys| {
-            let p = sys.particles();
+        frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
+            let p = scene.system.particles();
             let name = |ext: &str| format!("{stem}.{:05}.{ext}", fs.index);
             let write = |file: &str, bytes: &[u8]| {
                 let path = a.out.join(file);

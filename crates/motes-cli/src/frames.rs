@@ -2,7 +2,7 @@
 
 use crate::cli::SimArgs;
 use crate::error::CliError;
-use motes::{ParticleSystem, StepStats};
+use motes::StepStats;
 use motes_scene::Scene;
 use std::io::IsTerminal;
 use std::sync::Arc;
@@ -72,12 +72,12 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
 /// whether the run was interrupted.
 pub fn run_frames(
     scene: &mut Scene,
+    first_frame: usize,
     quiet: bool,
     interrupted: &AtomicBool,
-    mut on_frame: impl FnMut(&FrameStats, &ParticleSystem) -> Result<(), CliError>,
+    mut on_frame: impl FnMut(&FrameStats, &mut Scene) -> Result<(), CliError>,
 ) -> Result<(usize, bool), CliError> {
-    let sys = &mut scene.system;
-    let dt = sys.settings.dt as f64;
+    let dt = scene.system.settings.dt as f64;
     let frames = (scene.duration as f64 * scene.fps as f64).round().max(1.0) as usize;
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(frames as u64);
@@ -87,8 +87,12 @@ pub fn run_frames(
         );
         b
     });
-    let mut steps_done: u64 = 0;
-    for k in 0..frames {
+    let mut steps_done: u64 = (scene.system.time() / dt).round() as u64;
+    if let Some(b) = &bar {
+        b.set_position(first_frame.min(frames) as u64);
+    }
+    for k in first_frame..frames {
+        let sys = &mut scene.system;
         let target = (((k + 1) as f64 / scene.fps as f64) / dt).round().max(steps_done as f64 + 1.0) as u64;
         let mut fs = FrameStats { index: k, ..Default::default() };
         while steps_done < target {
@@ -102,7 +106,7 @@ pub fn run_frames(
         }
         fs.time = sys.time();
         fs.alive = sys.particles().len();
-        on_frame(&fs, sys)?;
+        on_frame(&fs, scene)?;
         if let Some(b) = &bar {
             b.set_message(format!("{} alive", fs.alive));
             b.inc(1);

@@ -1,6 +1,7 @@
 //! `motes`: thin glue from the command line to the library crates. Parses arguments, runs the
 //! command, maps the outcome to an exit code: 0 ok, 2 bad input, 1 failure while running.
 
+mod checkpoint;
 mod cli;
 mod error;
 mod export;

@@ -1,5 +1,6 @@
 //! `motes run`, `motes validate`, `motes info`.
 
+use crate::checkpoint;
 use crate::cli::RunArgs;
 use crate::error::CliError;
 use crate::frames::{self, FrameStats};
@@ -10,6 +11,24 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut scene = frames::load(&a.sim, a.quiet)?;
     let pool = frames::pool(a.sim.threads)?;
     let interrupted = frames::interrupt_flag();
+    if a.checkpoint_every == Some(0) {
+        return Err(CliError::Usage("--checkpoint-every must be at least 1".into()));
+    }
+    let ckp_path = a.checkpoint.clone().unwrap_or_else(|| {
+        let stem =
+            std::path::Path::new(&a.sim.scene).file_stem().map_or("scene".into(), |s| s.to_string_lossy().to_string());
+        std::path::PathBuf::from(format!("{stem}.checkpoint"))
+    });
+    let first = match &a.resume {
+        Some(path) => {
+            let done = checkpoint::resume(path, &mut scene)?;
+            if !a.quiet {
+                eprintln!("resuming {} from frame {done} (t = {:.4} s)", a.sim.scene, scene.system.time());
+            }
+            done as usize
+        }
+        None => 0,
+    };
     let mut out = std::io::stdout();
     if !a.quiet {
         let _ = writeln!(
@@ -20,8 +39,10 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     let start = Instant::now();
     let mut total = FrameStats::default();
+    let every = a.checkpoint_every;
+    let mut last_written = None;
     let (done, stopped) = pool.install(|| {
-        frames::run_frames(&mut scene, a.quiet, &interrupted, |fs, sys| {
+        frames::run_frames(&mut scene, first, a.quiet, &interrupted, |fs, scene| {
             total.particle_steps += fs.particle_steps;
             total.steps += fs.steps;
             if !a.quiet {
@@ -35,22 +56,41 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
                     fs.born,
                     fs.died,
                     fs.collisions,
-                    sys.kinetic_energy()
+                    scene.system.kinetic_energy()
                 );
+            }
+            let frames_done = fs.index as u64 + 1;
+            if every.is_some_and(|n| frames_done % n == 0) {
+                checkpoint::write(&ckp_path, scene, frames_done)?;
+                last_written = Some(frames_done);
             }
             Ok(())
         })
     })?;
+    if every.is_some() && last_written != Some(done as u64) {
+        checkpoint::write(&ckp_path, &scene, done as u64)?;
+    }
     let secs = start.elapsed().as_secs_f64();
     let _ = writeln!(
         out,
-        "{done} frames, {} steps, {:.3e} particle-steps in {secs:.3} s: {:.3e} particle-steps/s",
+        "{} frames, {} steps, {:.3e} particle-steps in {secs:.3} s: {:.3e} particle-steps/s",
+        done - first.min(done),
         total.steps,
         total.particle_steps,
         total.particle_steps / secs.max(1e-9)
     );
     if stopped {
-        return Err(CliError::Run(format!("interrupted after frame {done}; nothing was left half-written")));
+        let how = if every.is_some() {
+            format!(
+                "checkpoint written to {}; resume with: motes run {} --resume {}",
+                ckp_path.display(),
+                a.sim.scene,
+                ckp_path.display()
+            )
+        } else {
+            "run with --checkpoint-every N to be able to resume".to_string()
+        };
+        return Err(CliError::Run(format!("interrupted after frame {done}; {how}")));
     }
     Ok(())
 }

@@ -228,3 +228,107 @@ fn issue_3_vtp_export_reads_back_with_a_vtk_reader() {
     let Some(IOBuffer::U64(ids)) = array("id") else { panic!("no id") };
     assert_eq!(ids, p.ids());
 }
+
+#[test]
+fn issue_3_resumed_cli_run_is_bit_identical_to_an_uninterrupted_one() {
+    let d = temp_dir("resume");
+    let full = d.join("full.ckp");
+    let half = d.join("half.ckp");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    // Uninterrupted: 2 s, checkpoint only at the end.
+    let out =
+        motes(&["run", "fountain", "--duration", "2", "-q", "--checkpoint-every", "1000", "--checkpoint", &s(&full)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The first second, then resumed to 2 s.
+    let out =
+        motes(&["run", "fountain", "--duration", "1", "-q", "--checkpoint-every", "7", "--checkpoint", &s(&half)]);
+    assert!(out.status.success());
+    let out = motes(&[
+        "run",
+        "fountain",
+        "--duration",
+        "2",
+        "-q",
+        "--resume",
+        &s(&half),
+        "--checkpoint-every",
+        "1000",
+        "--checkpoint",
+        &s(&half),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (a, b) = (std::fs::read(&full).unwrap(), std::fs::read(&half).unwrap());
+    assert!(a.len() > 10_000);
+    assert!(a == b, "the resumed run's final state differs from the uninterrupted run's");
+    // A checkpoint of another scene, or a damaged one, is refused with exit code 2.
+    let other = motes(&["run", "box", "--resume", &s(&full)]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("another scene"));
+    let mut damaged = a.clone();
+    let mid = damaged.len() / 2;
+    damaged[mid] ^= 1;
+    std::fs::write(d.join("damaged.ckp"), &damaged).unwrap();
+    let bad = motes(&["run", "fountain", "--resume", &s(&d.join("damaged.ckp"))]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("corrupt"));
+    std::fs::write(d.join("short.ckp"), &a[..a.len() / 3]).unwrap();
+    assert_eq!(motes(&["run", "fountain", "--resume", &s(&d.join("short.ckp"))]).status.code(), Some(2));
+}
+
+#[cfg(unix)]
+#[test]
+fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume() {
+    let d = temp_dir("interrupt");
+    let out_dir = d.join("frames");
+    let child = Command::new(env!("CARGO_BIN_EXE_motes"))
+        .args(["export", "box", "--format", "csv", "--out", out_dir.to_str().unwrap(), "--duration", "10000", "-q"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until some frames exist, then Ctrl-C.
+    let t0 = std::time::Instant::now();
+    while std::fs::read_dir(&out_dir).map_or(0, |r| r.count()) < 3 && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+    let files: Vec<_> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    assert!(files.len() >= 3);
+    for f in &files {
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        assert!(!name.contains(".tmp-"), "temporary file left behind: {name}");
+        let rows = csv::Reader::from_path(f).unwrap().records().count();
+        assert_eq!(rows, 1000, "{name} is incomplete");
+    }
+    // A run with checkpoints says how to resume.
+    let ckp = d.join("box.ckp");
+    let child = Command::new(env!("CARGO_BIN_EXE_motes"))
+        .args([
+            "run",
+            "box",
+            "--duration",
+            "10000",
+            "-q",
+            "--checkpoint-every",
+            "5",
+            "--checkpoint",
+            ckp.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !ckp.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr.contains("--resume"), "{stderr}");
+    // The checkpoint it names resumes (a duration already reached runs no more frames).
+    let resumed = motes(&["run", "box", "--duration", "0.1", "--resume", ckp.to_str().unwrap(), "-q"]);
+    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+}
