@@ -60,7 +60,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
                 );
             }
             let frames_done = fs.index as u64 + 1;
-            if every.is_some_and(|n| frames_done % n == 0) {
+            if every.is_some_and(|n| frames_done.is_multiple_of(n)) {
                 checkpoint::write(&ckp_path, scene, frames_done)?;
                 last_written = Some(frames_done);
             }
