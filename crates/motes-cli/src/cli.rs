@@ -67,6 +67,10 @@ pub struct RunArgs {
     /// Continue from a checkpoint written by an earlier run of the same scene.
     #[arg(long, value_name = "FILE")]
     pub resume: Option<PathBuf>,
+    /// Afterwards, time the bare library loop on the same scene for as many steps and report
+    /// this command's overhead over it.
+    #[arg(long)]
+    pub bench: bool,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug)]

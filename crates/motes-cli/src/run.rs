@@ -79,6 +79,23 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         total.particle_steps,
         total.particle_steps / secs.max(1e-9)
     );
+    if a.bench && !stopped {
+        let mut bare = frames::load(&a.sim, true)?.system;
+        let t = Instant::now();
+        let mut particle_steps = 0.0;
+        pool.install(|| {
+            for _ in 0..total.steps {
+                particle_steps += bare.step().map(|s| s.alive as f64).unwrap_or(0.0);
+            }
+        });
+        let bare_secs = t.elapsed().as_secs_f64();
+        let (ours, lib) = (total.particle_steps / secs, particle_steps / bare_secs);
+        let _ = writeln!(
+            out,
+            "bare library loop: {lib:.3e} particle-steps/s; motes run: {ours:.3e}; overhead {:+.1} %",
+            (lib / ours - 1.0) * 100.0
+        );
+    }
     if stopped {
         let how = if every.is_some() {
             format!(

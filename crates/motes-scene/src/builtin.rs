@@ -14,6 +14,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
     ),
     ("snow", "snow falling with spirals and a light wind onto the ground", include_str!("../../../scenes/snow.toml")),
     (
+        "million",
+        "a million particles bouncing in a unit box (throughput)",
+        include_str!("../../../scenes/million.toml"),
+    ),
+    (
         "lorentz",
         "charged particles spiralling in a magnetic field (Lorentz force)",
         include_str!("../../../scenes/lorentz.toml"),
