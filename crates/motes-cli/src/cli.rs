@@ -107,7 +107,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Export(a) => crate::export::export(&a),
         Command::Scenes => {
             for (name, about, _) in motes_scene::BUILTIN {
-                println!("{name:<10} {about}");
+                out!("{name:<10} {about}");
             }
             Ok(())
         }

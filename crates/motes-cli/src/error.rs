@@ -11,6 +11,8 @@ pub enum CliError {
     Usage(String),
     /// Something failed while running (a blow-up, a write error): exit code 1.
     Run(String),
+    /// The reader of our output went away (`| head`): stop quietly, exit code 0.
+    PipeClosed,
 }
 
 impl CliError {
@@ -18,6 +20,7 @@ impl CliError {
         match self {
             CliError::Scene(_) | CliError::Usage(_) => 2,
             CliError::Run(_) => 1,
+            CliError::PipeClosed => 0,
         }
     }
 
@@ -32,6 +35,7 @@ impl CliError {
             }
             CliError::Usage(m) => eprintln!("motes: {m}"),
             CliError::Run(m) => eprintln!("motes: {m}"),
+            CliError::PipeClosed => {}
         }
     }
 }

@@ -47,7 +47,7 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         write_atomic(&path, usda.finish().as_bytes())
             .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
     }
-    println!("{done} frames exported to {} in {:.3} s", a.out.display(), start.elapsed().as_secs_f64());
+    out!("{done} frames exported to {} in {:.3} s", a.out.display(), start.elapsed().as_secs_f64());
     if stopped {
         return Err(CliError::Run(format!("interrupted after frame {done}; every file written is complete")));
     }

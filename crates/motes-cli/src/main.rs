@@ -1,6 +1,15 @@
 //! `motes`: thin glue from the command line to the library crates. Parses arguments, runs the
 //! command, maps the outcome to an exit code: 0 ok, 2 bad input, 1 failure while running.
 
+/// `println!` that treats a closed pipe (`motes scenes | head`) as the end of the output, not as
+/// a crash.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 mod checkpoint;
 mod cli;
 mod error;

@@ -46,8 +46,8 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             total.particle_steps += fs.particle_steps;
             total.steps += fs.steps;
             if !a.quiet {
-                // Writing to a closed pipe (`| head`) is not a crash: stop printing.
-                let _ = writeln!(
+                // A closed pipe (`| head`) ends the run quietly; it is not a crash.
+                writeln!(
                     out,
                     "{:>6} {:>10.4} {:>9} {:>8} {:>8} {:>10} {:>14.6e}",
                     fs.index,
@@ -57,7 +57,8 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
                     fs.died,
                     fs.collisions,
                     scene.system.kinetic_energy()
-                );
+                )
+                .map_err(|_| CliError::PipeClosed)?;
             }
             let frames_done = fs.index as u64 + 1;
             if every.is_some_and(|n| frames_done.is_multiple_of(n)) {
@@ -118,7 +119,7 @@ pub fn validate(scene: &str) -> Result<(), CliError> {
         eprintln!("{w}");
     }
     let sys = &s.system;
-    println!(
+    out!(
         "{}: ok: {} emitters, {} forces, {} colliders, {} kill rules, {} initial particles; {} s at {} fps, dt {} s, integrator {}, {} warnings",
         s.file,
         sys.emitters.len(),
@@ -138,8 +139,8 @@ pub fn validate(scene: &str) -> Result<(), CliError> {
 pub fn info(scene: &str) -> Result<(), CliError> {
     let s = motes_scene::load(scene)?;
     let sys = &s.system;
-    println!("scene {}", s.file);
-    println!(
+    out!("scene {}", s.file);
+    out!(
         "  simulation: {} s, dt {} s × {} sub-steps, {} fps, seed {}, integrator {}, capacity {}",
         s.duration,
         sys.settings.dt,
@@ -157,20 +158,21 @@ pub fn info(scene: &str) -> Result<(), CliError> {
         let steady =
             if life.is_finite() { rate as f64 * life as f64 } else { rate as f64 * s.duration as f64 } + bursts as f64;
         expected += steady;
-        println!(
+        out!(
             "  emitter {k} \"{}\": {:?}, rate {rate}/s, lifetime ≈ {life} s, bursts {bursts}: ≈ {steady:.0} alive",
-            e.name, e.shape
+            e.name,
+            e.shape
         );
     }
     for f in &sys.forces {
-        println!("  force: {}", f.kind.name());
+        out!("  force: {}", f.kind.name());
     }
     for c in &sys.colliders {
-        println!("  collider: {:?} (resilience {}, friction {})", c.shape, c.resilience, c.friction);
+        out!("  collider: {:?} (resilience {}, friction {})", c.shape, c.resilience, c.friction);
     }
     let alive = expected.min(sys.settings.capacity as f64);
     // Hot and cold columns: 3 Vec3 + 9 scalars + id ≈ 80 bytes per particle.
     let bytes = sys.settings.capacity as f64 * 80.0;
-    println!("  expected alive ≈ {alive:.0}; memory for the capacity ≈ {:.1} MiB", bytes / (1024.0 * 1024.0));
+    out!("  expected alive ≈ {alive:.0}; memory for the capacity ≈ {:.1} MiB", bytes / (1024.0 * 1024.0));
     Ok(())
 }

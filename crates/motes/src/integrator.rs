@@ -65,6 +65,12 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// Buffers for systems of up to `n` particles, allocated now.
+    #[must_use]
+    pub fn for_len(n: usize) -> Self {
+        Scratch { bufs: std::array::from_fn(|_| vec![Vec3::ZERO; n]) }
+    }
+
     fn take(&mut self, n: usize) -> [&mut [Vec3]; 6] {
         for b in &mut self.bufs {
             if b.len() < n {

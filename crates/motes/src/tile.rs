@@ -185,7 +185,7 @@ pub(crate) fn for_each_tile(ctx: &StepCtx<'_>, cols: Tile<'_>, outputs: &mut [Ti
 }
 
 thread_local! {
-    static SCRATCH: RefCell<(Scratch, Vec<Vec3>)> = RefCell::new((Scratch::default(), Vec::with_capacity(TILE)));
+    static SCRATCH: RefCell<(Scratch, Vec<Vec3>)> = RefCell::new((Scratch::for_len(TILE), Vec::with_capacity(TILE)));
 }
 
 /// The per-particle stages of one step on one tile: integrate (whose derivative evaluations
