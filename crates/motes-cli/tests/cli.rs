@@ -332,3 +332,29 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
     let resumed = motes(&["run", "box", "--duration", "0.1", "--resume", ckp.to_str().unwrap(), "-q"]);
     assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
 }
+
+#[test]
+fn issue_3_initial_state_from_an_exported_ply_frame() {
+    let d = temp_dir("ply-initial");
+    export("ply", &d);
+    let frame = d.join("fountain.00004.ply");
+    std::fs::write(
+        d.join("restart.toml"),
+        format!(
+            "[simulation]\ncapacity = 10000\n\n[initial]\nfile = \"{}\"\n",
+            frame.file_name().unwrap().to_string_lossy()
+        ),
+    )
+    .unwrap();
+    let loaded = motes_scene::load_file(&d.join("restart.toml")).unwrap().system;
+    let mut scene = motes_scene::load("fountain").unwrap();
+    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
+        scene.system.step().unwrap();
+    }
+    let (a, b) = (loaded.particles(), scene.system.particles());
+    assert_eq!(a.len(), b.len());
+    assert_eq!(a.positions(), b.positions());
+    assert_eq!(a.velocities(), b.velocities());
+    assert_eq!(a.masses(), b.masses());
+    assert_eq!(a.lifetimes(), b.lifetimes());
+}

@@ -112,7 +112,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         let path = dir.clone().unwrap_or_default().join(rel);
         if let Err(e) = initial::load_into(&path, &mut system) {
             ck.findings.push(Finding::error(format!("{}: {e}", path.display()), Some(init.file.span())).with_help(
-                "the initial state is a CSV file with a header naming its columns: x, y, z (required), vx, vy, vz, mass, r, g, b, a, size, lifetime",
+                "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin",
             ));
         }
     }

@@ -408,6 +408,6 @@ pub struct RegionSphere {
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
-    /// A CSV file (relative to the scene file) with a header naming columns.
+    /// A CSV or PLY file (relative to the scene file) whose columns are named.
     pub file: Spanned<String>,
 }
