@@ -15,9 +15,15 @@ const OPTIONAL: [&str; 12] = ["vx", "vy", "vz", "mass", "r", "g", "b", "a", "siz
 fn particle(xyz: [f32; 3], opt: [Option<f32>; 12], line: usize) -> Result<NewParticle, String> {
     let d = NewParticle::default();
     let o = |k: usize, default: f32| opt[k].unwrap_or(default);
-    for (k, v) in xyz.iter().chain(opt.iter().flatten()).enumerate() {
-        if !v.is_finite() && !(k >= 3 && *v == f32::INFINITY) {
-            return Err(format!("row {line}: {v} is not finite"));
+    // Every value finite, except that a lifetime may be `inf` (immortal).
+    let lifetime = 9;
+    let named = ["x", "y", "z"].into_iter().zip(xyz.map(Some)).chain(OPTIONAL.into_iter().zip(opt));
+    for (k, (name, v)) in named.enumerate() {
+        if let Some(v) = v
+            && !v.is_finite()
+            && !(k == 3 + lifetime && v == f32::INFINITY)
+        {
+            return Err(format!("row {line}, column `{name}`: {v} is not finite"));
         }
     }
     let p = NewParticle {
