@@ -62,6 +62,7 @@ fn orders_of_convergence_on_a_harmonic_oscillator() {
     for (integ, order, dts) in cases {
         let errs: Vec<f64> = dts.iter().map(|&dt| oscillator_error(integ, dt, 4.0)).collect();
         let p = slope(dts, &errs);
+        eprintln!("{integ:?}: measured order {p:.3}");
         assert!((p - order).abs() <= 0.2, "{integ:?}: measured order {p:.3}, expected {order} (errors {errs:?})");
     }
 }
