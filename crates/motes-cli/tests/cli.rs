@@ -50,6 +50,15 @@ fn issue_3_exit_codes() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("stability limit"));
 }
 
+/// The library's own run of the exported scene, to compare files with, column by column.
+fn fountain_after_one_second() -> motes_scene::Scene {
+    let mut scene = motes_scene::load("fountain").unwrap();
+    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
+        scene.system.step().unwrap();
+    }
+    scene
+}
+
 fn export(format: &str, dir: &Path) {
     let out = motes(&[
         "export",
@@ -75,11 +84,7 @@ fn issue_3_csv_export_parses_and_matches_the_simulation() {
     files.sort();
     assert_eq!(files.len(), 5, "one file per frame: {files:?}");
     // The same run in the library, to compare the last frame column by column.
-    let mut scene = motes_scene::load("fountain").unwrap();
-    let steps = (1.0 / scene.system.settings.dt as f64).round() as usize;
-    for _ in 0..steps {
-        scene.system.step().unwrap();
-    }
+    let scene = fountain_after_one_second();
     let p = scene.system.particles();
     let mut rd = csv::Reader::from_path(files.last().unwrap()).unwrap();
     let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
@@ -106,10 +111,7 @@ fn issue_3_ply_export_reads_back_with_a_ply_reader() {
     let mut files: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
     assert_eq!(files.len(), 5);
-    let mut scene = motes_scene::load("fountain").unwrap();
-    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
-        scene.system.step().unwrap();
-    }
+    let scene = fountain_after_one_second();
     let p = scene.system.particles();
     let mut f = std::fs::File::open(files.last().unwrap()).unwrap();
     let ply = Parser::<DefaultElement>::new().read_ply(&mut f).unwrap();
@@ -204,10 +206,7 @@ fn issue_3_vtp_export_reads_back_with_a_vtk_reader() {
     use vtkio::model::{Attribute, DataSet, IOBuffer, Piece};
     let d = temp_dir("vtkio");
     export("vtp", &d);
-    let mut scene = motes_scene::load("fountain").unwrap();
-    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
-        scene.system.step().unwrap();
-    }
+    let scene = fountain_after_one_second();
     let p = scene.system.particles();
     let vtk = vtkio::Vtk::import(d.join("fountain.00004.vtp")).expect("vtkio reads the file");
     let DataSet::PolyData { pieces, .. } = vtk.data else { panic!("not poly data") };
@@ -347,10 +346,7 @@ fn issue_3_initial_state_from_an_exported_ply_frame() {
     )
     .unwrap();
     let loaded = motes_scene::load_file(&d.join("restart.toml")).unwrap().system;
-    let mut scene = motes_scene::load("fountain").unwrap();
-    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
-        scene.system.step().unwrap();
-    }
+    let scene = fountain_after_one_second();
     let (a, b) = (loaded.particles(), scene.system.particles());
     assert_eq!(a.len(), b.len());
     assert_eq!(a.positions(), b.positions());
