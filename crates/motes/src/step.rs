@@ -40,11 +40,9 @@ impl ParticleSystem {
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
         let outcome = self.advance(t0, t1 - t0, newborns);
-        self.remove_killed_by_contact(t1);
-        self.apply_over_life(t1);
-        self.record_history();
-        self.substep_index += 1;
         if let Some(i) = outcome.bad {
+            // Reported before any removal moves the particle's index.
+            self.substep_index += 1;
             return Err(BlowUp {
                 time: self.time(),
                 particle: ParticleId(self.particles.ids()[i]),
@@ -53,6 +51,10 @@ impl ParticleSystem {
                 cause: self.diagnose(i),
             });
         }
+        self.remove_killed_by_contact(t1);
+        self.apply_over_life(t1);
+        self.record_history();
+        self.substep_index += 1;
         #[cfg(any(debug_assertions, feature = "validate"))]
         if let Err(e) = self.particles.check_invariants() {
             panic!("invariant broken after step {}: {e}", self.substep_index);
