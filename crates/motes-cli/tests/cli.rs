@@ -354,3 +354,27 @@ fn issue_3_initial_state_from_an_exported_ply_frame() {
     assert_eq!(a.masses(), b.masses());
     assert_eq!(a.lifetimes(), b.lifetimes());
 }
+
+#[test]
+fn issue_3_same_scene_and_seed_same_bits_at_one_and_two_threads() {
+    let d = temp_dir("threads");
+    let ckp = |n: &str| d.join(format!("t{n}.ckp"));
+    for n in ["1", "2"] {
+        let path = ckp(n);
+        let out = motes(&[
+            "run",
+            "vortex",
+            "--duration",
+            "0.5",
+            "--threads",
+            n,
+            "-q",
+            "--checkpoint-every",
+            "1000",
+            "--checkpoint",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    assert!(std::fs::read(ckp("1")).unwrap() == std::fs::read(ckp("2")).unwrap(), "1 and 2 threads differ");
+}
