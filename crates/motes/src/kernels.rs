@@ -383,15 +383,18 @@ pub(crate) fn box_container_response_one(p: &mut Vec3, v: &mut Vec3, r: &BoxResp
 
 #[inline(always)]
 fn box_axis_response(x: &mut f32, v: &mut f32, lo: f32, hi: f32, e: f32, rest: f32) {
+    // As the general path: faster than `rest` into the wall, a bounce; slower, resting contact
+    // (normal speed zeroed); already moving back inside, the position is put on the wall and the
+    // velocity kept.
     let (mut x1, mut v1) = (*x, *v);
     let over = x1 > hi;
-    let stop = v1 <= rest;
-    x1 = if over { if stop { hi } else { hi - e * (x1 - hi) } } else { x1 };
-    v1 = if over { if stop { 0.0 } else { -e * v1 } } else { v1 };
+    let bounce = v1 > rest;
+    x1 = if over { if bounce { hi - e * (x1 - hi) } else { hi } } else { x1 };
+    v1 = if over { if bounce { -e * v1 } else { v1.min(0.0) } } else { v1 };
     let under = x1 < lo;
-    let stop = -v1 <= rest;
-    x1 = if under { if stop { lo } else { lo - e * (x1 - lo) } } else { x1 };
-    v1 = if under { if stop { 0.0 } else { -e * v1 } } else { v1 };
+    let bounce = -v1 > rest;
+    x1 = if under { if bounce { lo - e * (x1 - lo) } else { lo } } else { x1 };
+    v1 = if under { if bounce { -e * v1 } else { v1.max(0.0) } } else { v1 };
     *x = x1.max(lo).min(hi);
     *v = v1;
 }

@@ -7,7 +7,7 @@
 //! ```
 
 use crate::emitter::EmitStep;
-use crate::events::{DeathCause, DeathEvent};
+use crate::events::{CollisionEvent, DeathCause, DeathEvent};
 use crate::force::ForceClass;
 use crate::kill::KillRule;
 use crate::over_life::OverLife;
@@ -21,8 +21,8 @@ impl ParticleSystem {
     /// non-finite or runs away, naming the likely cause.
     pub fn step(&mut self) -> Result<StepStats, BlowUp> {
         self.events.clear();
-        for _ in 0..self.settings.substeps.max(1) {
-            self.substep()?;
+        for k in 0..self.settings.substeps.max(1) {
+            self.substep(k)?;
         }
         Ok(StepStats {
             time: self.time(),
@@ -33,13 +33,17 @@ impl ParticleSystem {
         })
     }
 
-    fn substep(&mut self) -> Result<(), BlowUp> {
+    /// Sub-step `k` of the current call to `step`.
+    fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
         self.plan_forces(t0);
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
-        let outcome = self.advance(t0, t1 - t0, newborns);
+        let newborns = self.kill_stillborn(t1, newborns);
+        // Event times count from the start of the call, not of the sub-step.
+        let offset = k as f32 * (t1 - t0);
+        let outcome = self.advance(t0, t1 - t0, newborns, offset);
         if let Some(i) = outcome.bad {
             // Reported before any removal moves the particle's index.
             self.substep_index += 1;
@@ -169,9 +173,28 @@ impl ParticleSystem {
         self.particles.len() - before
     }
 
+    /// Newborns whose lifetime ends before this step does die at once (they are born and die in
+    /// the same step, both recorded), so no particle outlives its lifetime. Returns how many
+    /// newborns remain.
+    fn kill_stillborn(&mut self, t1: f32, newborns: usize) -> usize {
+        let n = self.particles.len();
+        let first = n - newborns;
+        let mut left = newborns;
+        for i in (first..n).rev() {
+            let (birth, life) = (self.particles.births()[i], self.particles.lifetimes()[i]);
+            if t1 - birth > life {
+                self.record_death(i, birth + life.max(0.0), DeathCause::Age);
+                self.particles.swap_remove(i);
+                self.newborn_dt.swap_remove(i - first);
+                left -= 1;
+            }
+        }
+        left
+    }
+
     /// Stages per tile: integrate, modify velocities, collide and constrain. Old particles take
     /// the whole step; newborns only the part of it after their birth.
-    fn advance(&mut self, t0: f32, h: f32, newborns: usize) -> TileOutput {
+    fn advance(&mut self, t0: f32, h: f32, newborns: usize, event_offset: f32) -> TileOutput {
         let n = self.particles.len();
         let n_old = n - newborns;
         let tiles_old = n_old.div_ceil(TILE);
@@ -192,6 +215,7 @@ impl ParticleSystem {
         };
         let (old, mut new) = self.particles.tile_mut().split_at(n_old);
         new.dt = &self.newborn_dt;
+        self.tiles_used = tiles_old + tiles_new;
         let (out_old, out_new) = self.tile_out[..tiles_old + tiles_new].split_at_mut(tiles_old);
         let parallel = self.settings.parallel;
         for_each_tile(&ctx, old, out_old, parallel);
@@ -200,7 +224,9 @@ impl ParticleSystem {
         // Gather, in tile order.
         let mut total = TileOutput::default();
         for out in &self.tile_out[..tiles_old + tiles_new] {
-            self.events.collisions.extend_from_slice(&out.collisions);
+            self.events
+                .collisions
+                .extend(out.collisions.iter().map(|c| CollisionEvent { time: c.time + event_offset, ..*c }));
             total.bad = total.bad.or(out.bad);
         }
         total
@@ -209,10 +235,10 @@ impl ParticleSystem {
     /// Removes the particles that touched a killing collider this step.
     fn remove_killed_by_contact(&mut self, t1: f32) {
         let tiles = std::mem::take(&mut self.tile_out);
-        let any = tiles.iter().any(|o| !o.killed.is_empty());
-        if any {
+        let used = &tiles[..self.tiles_used];
+        if used.iter().any(|o| !o.killed.is_empty()) {
             self.dead.clear();
-            for out in &tiles {
+            for out in used {
                 self.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
             }
             let dead = std::mem::take(&mut self.dead);

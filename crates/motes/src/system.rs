@@ -116,6 +116,8 @@ pub struct ParticleSystem {
     pub(crate) plan: ForcePlan,
     pub(crate) newborn_dt: Vec<f32>,
     pub(crate) tile_out: Vec<TileOutput>,
+    /// Entries of `tile_out` the last advance wrote.
+    pub(crate) tiles_used: usize,
     pub(crate) dead: Vec<(usize, crate::events::DeathCause)>,
     /// Per-chunk results of the parallel age scan.
     pub(crate) scan_out: Vec<Vec<(usize, crate::events::DeathCause)>>,
@@ -141,6 +143,7 @@ impl ParticleSystem {
             plan: ForcePlan::default(),
             newborn_dt: Vec::with_capacity(capacity),
             tile_out: Vec::new(),
+            tiles_used: 0,
             dead: Vec::with_capacity(capacity.min(1 << 16)),
             scan_out: Vec::new(),
             sources: Vec::new(),

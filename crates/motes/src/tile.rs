@@ -597,6 +597,16 @@ fn collide_particle(
         start = q;
         end = q + r_after;
     }
+    // Out of bounces: if the last reflected segment still meets a solid, stop on it.
+    if let Some(hit) =
+        ctx.colliders.iter().filter_map(|c| c.shape.first_hit(start, end)).min_by(|a, b| a.s.total_cmp(&b.s))
+    {
+        end = start + (end - start) * hit.s;
+        let vn = v.dot(hit.normal);
+        if vn < 0.0 {
+            *v -= hit.normal * vn;
+        }
+    }
     *p1 = end;
     constrain(ctx, p1, v);
     None
@@ -612,20 +622,33 @@ fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3) {
             if d >= 0.0 {
                 continue;
             }
-            let n = c.shape.normal_at(*p);
-            *p += n * -d;
+            moved = true;
+            if let crate::collider::ColliderShape::Box { min, max, container: true } = c.shape {
+                // Beyond a container's corner the nearest point is found axis by axis.
+                for a in 0..3 {
+                    if p[a] > max[a] {
+                        p[a] = max[a];
+                        v[a] = v[a].min(0.0);
+                    } else if p[a] < min[a] {
+                        p[a] = min[a];
+                        v[a] = v[a].max(0.0);
+                    }
+                }
+                continue;
+            }
             let mut tries = 0;
-            d = c.shape.signed_distance(*p);
-            while d < 0.0 && tries < 4 {
-                *p += n * (f32::EPSILON * p.abs().max_element().max(1.0) * (1 << tries) as f32 - d);
+            while d < 0.0 && tries < 5 {
+                let n = c.shape.normal_at(*p);
+                let nudge =
+                    if tries == 0 { 0.0 } else { f32::EPSILON * p.abs().max_element().max(1.0) * (1 << tries) as f32 };
+                *p += n * (nudge - d);
+                let vn = v.dot(n);
+                if vn < 0.0 {
+                    *v -= n * vn;
+                }
                 d = c.shape.signed_distance(*p);
                 tries += 1;
             }
-            let vn = v.dot(n);
-            if vn < 0.0 {
-                *v -= n * vn;
-            }
-            moved = true;
         }
         if !moved {
             break;

@@ -135,7 +135,7 @@ fn hash_after(steps: usize, threads: usize) -> (u64, usize) {
 
 /// Golden hash of every column after 500 steps. If a change alters results on purpose, update
 /// it in the same commit and say why.
-const GOLDEN: u64 = 0xc259_9800_13e1_93e8;
+const GOLDEN: u64 = 0xd63c_b10d_78e0_ccb7;
 
 #[test]
 fn golden_hash_identical_at_one_and_two_threads() {
