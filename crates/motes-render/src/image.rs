@@ -1,0 +1,114 @@
+//! Images: linear-light, premultiplied RGBA in f32, tone-mapped and sRGB-encoded on output.
+
+use glam::Vec4;
+
+/// A floating-point image, row-major from the top-left, linear light, premultiplied alpha.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` pixels.
+    pub pixels: Vec<Vec4>,
+}
+
+/// How linear light is brought into [0, 1] before encoding.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ToneMap {
+    /// Clamp to [0, 1].
+    Clamp,
+    /// 1 − e^(−exposure·c): highlights roll off instead of clipping (good for additive glow).
+    Exponential {
+        /// Exposure multiplier. Default 1.
+        exposure: f32,
+    },
+}
+
+/// Linear to sRGB transfer, per channel.
+#[must_use]
+pub fn linear_to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+impl Image {
+    /// An image filled with `color` (straight alpha, linear).
+    #[must_use]
+    pub fn filled(width: u32, height: u32, color: Vec4) -> Self {
+        let pre = Vec4::new(color.x * color.w, color.y * color.w, color.z * color.w, color.w);
+        Image { width, height, pixels: vec![pre; (width * height) as usize] }
+    }
+
+    /// 8-bit sRGB RGBA, tone-mapped (alpha un-premultiplied).
+    #[must_use]
+    pub fn to_srgb8(&self, tone: ToneMap) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.pixels.len() * 4);
+        for p in &self.pixels {
+            let a = p.w.clamp(0.0, 1.0);
+            let mut rgb = if a > 0.0 { p.truncate() / a } else { glam::Vec3::ZERO };
+            rgb = match tone {
+                ToneMap::Clamp => rgb,
+                ToneMap::Exponential { exposure } => glam::Vec3::ONE - (-rgb * exposure).exp(),
+            };
+            for c in rgb.to_array() {
+                out.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
+            }
+            out.push((a * 255.0 + 0.5) as u8);
+        }
+        out
+    }
+}
+
+/// PNG bytes of 8-bit RGBA pixels.
+pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, width, height);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut w = enc.write_header().map_err(|e| e.to_string())?;
+        w.write_image_data(rgba).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// Decodes an 8-bit RGBA PNG (for golden tests and textures): width, height, pixels.
+pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), String> {
+    let mut dec = png::Decoder::new(std::io::Cursor::new(bytes));
+    dec.set_transformations(png::Transformations::EXPAND);
+    let mut reader = dec.read_info().map_err(|e| e.to_string())?;
+    let mut buf = vec![0; reader.output_buffer_size().ok_or("image too large")?];
+    let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    buf.truncate(info.buffer_size());
+    let rgba = match info.color_type {
+        png::ColorType::Rgba => buf,
+        png::ColorType::Rgb => buf.chunks(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect(),
+        png::ColorType::GrayscaleAlpha => buf.chunks(2).flat_map(|c| [c[0], c[0], c[0], c[1]]).collect(),
+        png::ColorType::Grayscale => buf.iter().flat_map(|&g| [g, g, g, 255]).collect(),
+        other => return Err(format!("unsupported PNG colour type {other:?}")),
+    };
+    Ok((info.width, info.height, rgba))
+}
+
+/// GIF bytes of frames of 8-bit RGBA pixels at `fps`, looping forever.
+pub fn encode_gif(width: u32, height: u32, frames: &[Vec<u8>], fps: f32) -> Result<Vec<u8>, String> {
+    let (w, h) = (
+        u16::try_from(width).map_err(|_| "GIF width above 65535")?,
+        u16::try_from(height).map_err(|_| "GIF height above 65535")?,
+    );
+    let mut out = Vec::new();
+    {
+        let mut enc = gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        let delay = (100.0 / fps.max(1.0)).round().max(1.0) as u16;
+        for f in frames {
+            let mut rgba = f.clone();
+            let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
+            frame.delay = delay;
+            enc.write_frame(&frame).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,181 @@
+//! Golden images (160×120, with a tolerance) and the lecture's two-transparent-objects test.
+//!
+//! A failing comparison writes the actual image and a difference image to
+//! `target/golden-failures/`. `MOTES_BLESS=1 cargo test -p motes-render` rewrites the goldens.
+
+use motes::prelude::*;
+use motes_render::*;
+use std::path::PathBuf;
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn camera() -> Camera {
+    Camera {
+        projection: Projection::Orthographic { height: 4.0 },
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        ..Default::default()
+    }
+}
+
+fn settings() -> RenderSettings {
+    RenderSettings { width: W, height: H, background: Vec4::new(0.02, 0.02, 0.03, 1.0), ..Default::default() }
+}
+
+fn store(ps: &[NewParticle]) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { capacity: 10_000, ..Default::default() });
+    for p in ps {
+        sys.add_particle(*p).unwrap();
+    }
+    sys
+}
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+/// Compares with the golden image `name`: mean difference ≤ 0.5/255 per channel and no pixel
+/// channel off by more than 8/255.
+fn check(name: &str, img: &Image, tone: ToneMap) {
+    let rgba = img.to_srgb8(tone);
+    let path = golden_dir().join(format!("{name}.png"));
+    if std::env::var_os("MOTES_BLESS").is_some() {
+        std::fs::write(&path, encode_png(img.width, img.height, &rgba).unwrap()).unwrap();
+        return;
+    }
+    let bytes = std::fs::read(&path)
+        .unwrap_or_else(|_| panic!("no golden {}; run with MOTES_BLESS=1 to create it", path.display()));
+    let (w, h, golden) = decode_png(&bytes).unwrap();
+    assert_eq!((w, h), (img.width, img.height), "{name}: size differs");
+    let (mean, worst) = difference(&rgba, &golden);
+    if mean > 0.5 || worst > 8 {
+        let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/golden-failures");
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(out.join(format!("{name}.actual.png")), encode_png(w, h, &rgba).unwrap()).unwrap();
+        let diff: Vec<u8> = rgba
+            .iter()
+            .zip(&golden)
+            .enumerate()
+            .map(|(i, (a, b))| if i % 4 == 3 { 255 } else { a.abs_diff(*b).saturating_mul(8) })
+            .collect();
+        std::fs::write(out.join(format!("{name}.diff.png")), encode_png(w, h, &diff).unwrap()).unwrap();
+        panic!("{name}: differs from the golden (mean {mean:.3}, worst {worst}); see {}", out.display());
+    }
+}
+
+fn sprite(x: f32, z: f32, color: Vec4, size: f32) -> NewParticle {
+    NewParticle { position: Vec3::new(x, 0.0, z), color, size, ..Default::default() }
+}
+
+/// Lecture 000: two transparent sprites, A in front of B. Whatever order they sit in the store,
+/// the sorted draw gives the same image: A over B.
+#[test]
+fn two_transparent_sprites_in_both_orders() {
+    let a = sprite(-0.3, 1.0, Vec4::new(1.0, 0.1, 0.1, 0.6), 1.6);
+    let b = sprite(0.3, -1.0, Vec4::new(0.1, 0.2, 1.0, 0.6), 1.6);
+    let ab = render(store(&[a, b]).particles(), &camera(), 0.0, &settings());
+    let ba = render(store(&[b, a]).particles(), &camera(), 0.0, &settings());
+    assert_eq!(ab.pixels, ba.pixels, "the sorted draw must not depend on store order");
+    check("two_sprites", &ab, ToneMap::Clamp);
+    // At the centre of the overlap both cover fully: C = αA·CA + (1 − αA)(αB·CB + (1 − αB)·CS).
+    let p = pixel(&ab, W / 2, H / 2);
+    let cs = Vec3::new(0.02, 0.02, 0.03);
+    let (ca, cb) = (Vec3::new(1.0, 0.1, 0.1), Vec3::new(0.1, 0.2, 1.0));
+    // The pixel centre (W/2 + ½, H/2 + ½) in metres (30 px/m), and each sprite's falloff there.
+    let q = glam::Vec2::new(0.5 / 30.0, -0.5 / 30.0);
+    let cov = |cx: f32| {
+        let u = 1.0 - (q - glam::Vec2::new(cx, 0.0)).length_squared() / (0.8f32 * 0.8);
+        u * u
+    };
+    let (aa, ab_) = (0.6 * cov(-0.3), 0.6 * cov(0.3));
+    let expected = ca * aa + (cb * ab_ + cs * (1.0 - ab_)) * (1.0 - aa);
+    assert!((p.truncate() - expected).length() < 1e-4, "overlap {p} vs formula {expected}");
+}
+
+/// Without sorting, drawing the far sprite last puts B over A: visibly different, as the notes
+/// show (formula 2 instead of formula 1).
+#[test]
+fn unsorted_draw_differs_visibly_from_sorted() {
+    let a = sprite(-0.3, 1.0, Vec4::new(1.0, 0.1, 0.1, 0.6), 1.6);
+    let b = sprite(0.3, -1.0, Vec4::new(0.1, 0.2, 1.0, 0.6), 1.6);
+    let sys = store(&[a, b]); // A first, so unsorted draws B over A.
+    let sorted = render(sys.particles(), &camera(), 0.0, &settings());
+    let unsorted = render(sys.particles(), &camera(), 0.0, &RenderSettings { sort: false, ..settings() });
+    let (s8, u8_) = (sorted.to_srgb8(ToneMap::Clamp), unsorted.to_srgb8(ToneMap::Clamp));
+    let (_, worst) = difference(&s8, &u8_);
+    // The whole overlap changes colour: hundreds of pixels by more than 4/255.
+    let changed = s8
+        .chunks(4)
+        .zip(u8_.chunks(4))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 4))
+        .count();
+    assert!(worst > 24 && changed > 300, "unsorted should look different: {changed} pixels changed, worst {worst}");
+    let (ps, pu) = (pixel(&sorted, W / 2, H / 2), pixel(&unsorted, W / 2, H / 2));
+    assert!(ps.x > pu.x && ps.z < pu.z, "sorted shows red in front ({ps}), unsorted blue ({pu})");
+}
+
+/// Additive glow: a cluster of orange sparks adds up to a hot core, tone-mapped.
+#[test]
+fn additive_glow() {
+    let mut rng = motes::rng::Stream::new(1, 1);
+    let ps: Vec<NewParticle> = (0..80)
+        .map(|_| {
+            let d = rng.unit_vector() * rng.unit() * 0.8;
+            sprite(d.x, d.z, Vec4::new(1.0, 0.45, 0.1, 0.5), 0.5)
+        })
+        .collect();
+    let s = RenderSettings { blend: Blend::Additive, tone: ToneMap::Exponential { exposure: 1.0 }, ..settings() };
+    let img = render(store(&ps).particles(), &camera(), 0.0, &s);
+    check("additive_glow", &img, s.tone);
+    assert!(pixel(&img, W / 2, H / 2).x > 2.0, "the core adds up beyond 1 before tone mapping");
+}
+
+/// Sparks stretched along their velocity (squash and stretch).
+#[test]
+fn stretched_sparks() {
+    let ps: Vec<NewParticle> = (0..12)
+        .map(|k| {
+            let a = k as f32 / 12.0 * std::f32::consts::TAU;
+            let dir = Vec3::new(a.cos(), a.sin(), 0.0);
+            NewParticle {
+                position: dir * 1.2,
+                velocity: dir * 6.0,
+                color: Vec4::new(1.0, 0.8, 0.4, 1.0),
+                size: 0.08,
+                ..Default::default()
+            }
+        })
+        .collect();
+    let s = RenderSettings { style: Style::Stretched { factor: 0.1 }, blend: Blend::Additive, ..settings() };
+    let img = render(store(&ps).particles(), &camera(), 0.0, &s);
+    check("stretched_sparks", &img, s.tone);
+    // The streak reaches back towards the centre: lit at 0.8 of the radius along a ray.
+    let (x, y) = ((W as f32 / 2.0 + 0.8 * 30.0) as u32, H / 2);
+    assert!(pixel(&img, x, y).x > 0.3);
+}
+
+/// Trails through the position history, fading with age.
+#[test]
+fn trails() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.02, capacity: 100, ..Default::default() });
+    sys.particles_mut().enable_history(12);
+    for k in 0..5 {
+        let y = -1.2 + 0.6 * k as f32;
+        sys.add_particle(NewParticle {
+            position: Vec3::new(-1.8, y, 0.0),
+            velocity: Vec3::new(6.0, 3.0, 0.0),
+            color: Vec4::new(0.3, 0.9, 1.0, 1.0),
+            size: 0.12,
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -30.0, 0.0)).into());
+    for _ in 0..12 {
+        sys.step().unwrap();
+    }
+    let s = RenderSettings { style: Style::Trail, ..settings() };
+    let img = render(sys.particles(), &camera(), 0.0, &s);
+    check("trails", &img, s.tone);
+}
