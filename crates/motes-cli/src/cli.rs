@@ -23,6 +23,8 @@ pub enum Command {
     },
     /// Simulate a scene and write every column of every frame for other tools.
     Export(ExportArgs),
+    /// Draw a scene: a still (.png), a numbered sequence (frames/%04d.png), a .gif or an .mp4.
+    Render(RenderArgs),
     /// List the built-in scenes.
     Scenes,
     /// Describe a scene: emitters, forces, colliders, expected particle counts and memory.
@@ -73,6 +75,33 @@ pub struct RunArgs {
     pub bench: bool,
 }
 
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Output: out.png (a still), frames/%04d.png (a sequence), out.gif or out.mp4 (needs ffmpeg).
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// For a still: the frame number to draw (default: the last).
+    #[arg(long)]
+    pub frame: Option<usize>,
+    /// For a still: the simulation time to draw, seconds.
+    #[arg(long, conflicts_with = "frame")]
+    pub time: Option<f32>,
+    /// Image size, WIDTHxHEIGHT in pixels (default: the scene's [render] size).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Number of frames, instead of the scene's duration × fps.
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Background colour, #rrggbb.
+    #[arg(long)]
+    pub background: Option<String>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 #[derive(ValueEnum, Clone, Copy, Debug)]
 pub enum FormatArg {
     /// Binary little-endian PLY, one file per frame (Blender, Houdini).
@@ -105,6 +134,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => crate::run::run(&a),
         Command::Validate { scene } => crate::run::validate(&scene),
         Command::Export(a) => crate::export::export(&a),
+        Command::Render(a) => crate::render::render(&a),
         Command::Scenes => {
             for (name, about, _) in motes_scene::BUILTIN {
                 out!("{name:<10} {about}");

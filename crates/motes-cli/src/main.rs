@@ -15,6 +15,7 @@ mod cli;
 mod error;
 mod export;
 mod frames;
+mod render;
 mod run;
 
 use clap::Parser;

@@ -378,3 +378,56 @@ fn issue_3_same_scene_and_seed_same_bits_at_one_and_two_threads() {
     }
     assert!(std::fs::read(ckp("1")).unwrap() == std::fs::read(ckp("2")).unwrap(), "1 and 2 threads differ");
 }
+
+#[test]
+fn issue_4_render_still_sequence_and_gif() {
+    let d = temp_dir("render");
+    let png = d.join("fountain.png");
+    let out = motes(&["render", "fountain", "-o", png.to_str().unwrap(), "--time", "1", "--size", "160x90", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (w, h, rgba) = motes_render::decode_png(&std::fs::read(&png).unwrap()).unwrap();
+    assert_eq!((w, h), (160, 90));
+    // Something was drawn: not every pixel is the background.
+    assert!(rgba.chunks(4).any(|p| p[0] > 60 || p[1] > 60 || p[2] > 60));
+    let pattern = d.join("seq/%03d.png");
+    let out = motes(&["render", "box", "-o", pattern.to_str().unwrap(), "--frames", "4", "--size", "80x60", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for k in 0..4 {
+        assert!(d.join(format!("seq/{k:03}.png")).exists());
+    }
+    let gif = d.join("vortex.gif");
+    let out = motes(&["render", "vortex", "-o", gif.to_str().unwrap(), "--frames", "5", "--size", "80x60", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut dec = gif::DecodeOptions::new().read_info(std::fs::File::open(&gif).unwrap()).unwrap();
+    let mut frames = 0;
+    while dec.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 5);
+    assert!(std::fs::read_dir(&d).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
+}
+
+#[test]
+fn issue_4_render_mp4_through_ffmpeg_or_a_clear_error() {
+    let d = temp_dir("mp4");
+    let mp4 = d.join("fountain.mp4");
+    let have_ffmpeg = Command::new("ffmpeg").arg("-version").output().is_ok_and(|o| o.status.success());
+    if have_ffmpeg {
+        let out =
+            motes(&["render", "fountain", "-o", mp4.to_str().unwrap(), "--frames", "10", "--size", "96x64", "-q"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let bytes = std::fs::read(&mp4).unwrap();
+        assert_eq!(&bytes[4..8], b"ftyp", "an MP4 file starts with an ftyp box");
+    } else {
+        assert!(std::env::var_os("MOTES_REQUIRE_FFMPEG").is_none(), "CI installs ffmpeg; it is missing");
+    }
+    // Without ffmpeg on the PATH: a clear error naming the Debian package and suggesting .gif.
+    let out = Command::new(env!("CARGO_BIN_EXE_motes"))
+        .args(["render", "fountain", "-o", mp4.to_str().unwrap(), "--frames", "2", "--size", "32x32", "-q"])
+        .env("PATH", d.to_str().unwrap())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr.contains("ffmpeg") && stderr.contains(".gif"), "{stderr}");
+}

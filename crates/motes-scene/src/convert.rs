@@ -234,6 +234,178 @@ pub(crate) struct Run {
     pub duration: f32,
     pub fps: f32,
     pub trail: u32,
+    pub render: RenderConfig,
+}
+
+/// How particles are drawn, as the scene's `[render]` table says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RenderStyle {
+    /// Squares of a fixed pixel size.
+    Points {
+        /// Side in pixels.
+        pixels: f32,
+    },
+    /// Round splats.
+    Splats,
+    /// Splats stretched along velocity over `seconds` of motion.
+    Stretched {
+        /// Seconds of motion the streak spans.
+        seconds: f32,
+    },
+    /// Splats with trails through the position history.
+    Trails,
+}
+
+/// The blend of `[render]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RenderBlend {
+    /// Alpha blending, sorted back to front.
+    Alpha,
+    /// Additive light.
+    Additive,
+    /// Opaque.
+    Opaque,
+}
+
+/// The scene's `[render]` table, checked. Units: pixels, metres, degrees, seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderConfig {
+    /// Image width in pixels. Default 640.
+    pub width: u32,
+    /// Image height in pixels. Default 360.
+    pub height: u32,
+    /// Background, linear RGBA. Default near-black.
+    pub background: Vec4,
+    /// Particle style. Default splats.
+    pub style: RenderStyle,
+    /// Blend. Default alpha.
+    pub blend: RenderBlend,
+    /// Multiplier on particle sizes. Default 1.
+    pub size_scale: f32,
+    /// Exposure of the exponential tone map (0: clamp). Default 0, or 1 for additive.
+    pub exposure: f32,
+    /// Camera eye, metres. Default (0, 2, 8).
+    pub eye: Vec3,
+    /// Camera target. Default (0, 1, 0).
+    pub target: Vec3,
+    /// Camera up. Default +Y.
+    pub up: Vec3,
+    /// Vertical field of view in degrees; `None` with `ortho_height` set. Default 45.
+    pub fov_deg: f32,
+    /// Orthographic view height in metres, instead of perspective.
+    pub ortho_height: Option<f32>,
+    /// Seconds per camera orbit about the target (0: fixed). Default 0.
+    pub orbit_period: f32,
+}
+
+impl Default for RenderConfig {
+    fn default() -> Self {
+        RenderConfig {
+            width: 640,
+            height: 360,
+            background: Vec4::new(0.01, 0.012, 0.02, 1.0),
+            style: RenderStyle::Splats,
+            blend: RenderBlend::Alpha,
+            size_scale: 1.0,
+            exposure: 0.0,
+            eye: Vec3::new(0.0, 2.0, 8.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fov_deg: 45.0,
+            ortho_height: None,
+            orbit_period: 0.0,
+        }
+    }
+}
+
+fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
+    let mut c = RenderConfig::default();
+    let size = |ck: &mut Checker, s: &Spanned<u32>, what: &str| {
+        let v = *s.get_ref();
+        if !(1..=16384).contains(&v) {
+            ck.error(format!("{what} must be between 1 and 16384 pixels, found {v}"), span_of(s), None);
+            return 64;
+        }
+        v
+    };
+    if let Some(w) = &r.width {
+        c.width = size(ck, w, "width");
+    }
+    if let Some(h) = &r.height {
+        c.height = size(ck, h, "height");
+    }
+    if let Some(b) = &r.background {
+        c.background = ck.color(b.get_ref(), span_of(b));
+    }
+    if let Some(s) = &r.style {
+        c.style = match s.get_ref().as_str() {
+            "points" => RenderStyle::Points { pixels: r.point_pixels.unwrap_or(1.0).max(1.0) },
+            "splats" => RenderStyle::Splats,
+            "stretched" => RenderStyle::Stretched { seconds: r.stretch.unwrap_or(0.05) },
+            "trails" => RenderStyle::Trails,
+            other => {
+                let styles = ["points", "splats", "stretched", "trails"];
+                let hint = crate::diagnostic::did_you_mean(other, styles)
+                    .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+                ck.error(
+                    format!("unknown style \"{other}\""),
+                    span_of(s),
+                    Some(&format!("{hint}the styles are points, splats, stretched, trails")),
+                );
+                RenderStyle::Splats
+            }
+        };
+    }
+    if let Some(b) = &r.blend {
+        c.blend = match b.get_ref().as_str() {
+            "alpha" => RenderBlend::Alpha,
+            "additive" => RenderBlend::Additive,
+            "opaque" => RenderBlend::Opaque,
+            other => {
+                ck.error(
+                    format!("unknown blend \"{other}\""),
+                    span_of(b),
+                    Some("the blends are alpha, additive, opaque"),
+                );
+                RenderBlend::Alpha
+            }
+        };
+        if c.blend == RenderBlend::Additive {
+            c.exposure = 1.0;
+        }
+    }
+    if let Some(s) = &r.size_scale {
+        c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");
+    }
+    if let Some(e) = &r.exposure {
+        c.exposure = ck.non_negative(e, "exposure");
+    }
+    if let Some(cam) = &r.camera {
+        if let Some(e) = cam.eye {
+            c.eye = ck.vec(e, "camera eye", None);
+        }
+        if let Some(t) = cam.target {
+            c.target = ck.vec(t, "camera target", None);
+        }
+        if let Some(u) = &cam.up {
+            c.up = ck.direction(u, "the camera's up");
+        }
+        if let Some(f) = &cam.fov_deg {
+            let v = ck.positive(f, "fov_deg", "degrees");
+            if v >= 180.0 {
+                ck.error(format!("fov_deg must be below 180, found {v}"), span_of(f), None);
+            }
+            c.fov_deg = v.min(179.0);
+        }
+        if let Some(h) = &cam.ortho_height {
+            c.ortho_height = Some(ck.positive(h, "ortho_height", "metres"));
+        }
+        c.orbit_period = cam.orbit_period.unwrap_or(0.0).max(0.0);
+        if (c.eye - c.target).length() < 1e-6 {
+            ck.error("the camera's eye and target are the same point", None, Some("move the eye away from the target"));
+        }
+    }
+    c
 }
 
 pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
@@ -300,7 +472,8 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         }
     }
     semantic_warnings(spec, &sys, ck);
-    (sys, Run { duration, fps, trail })
+    let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
+    (sys, Run { duration, fps, trail, render })
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {

@@ -39,6 +39,7 @@ mod initial;
 mod spec;
 
 pub use builtin::{BUILTIN, builtin};
+pub use convert::{RenderBlend, RenderConfig, RenderStyle};
 pub use diagnostic::{Finding, SceneError, Severity};
 
 use motes::ParticleSystem;
@@ -58,6 +59,8 @@ pub struct Scene {
     pub trail: u32,
     /// Warnings found while loading (the scene runs, but perhaps not as meant).
     pub warnings: Vec<Finding>,
+    /// How to draw it (`[render]`), checked; defaults when the file has none.
+    pub render: RenderConfig,
     /// Where the scene came from.
     pub file: String,
     /// The scene's text.
@@ -127,6 +130,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         fps: run.fps,
         trail: run.trail,
         warnings,
+        render: run.render,
         file: file.to_string(),
         text: shared,
     })

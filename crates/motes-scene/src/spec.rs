@@ -23,6 +23,34 @@ pub struct SceneSpec {
     #[serde(default, rename = "kill")]
     pub kills: Vec<Spanned<KillSpec>>,
     pub initial: Option<InitialSpec>,
+    pub render: Option<RenderSpec>,
+}
+
+/// How `motes render` draws the scene.
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSpec {
+    pub width: Option<Spanned<u32>>,
+    pub height: Option<Spanned<u32>>,
+    pub background: Option<Spanned<ColorSpec>>,
+    pub style: Option<Spanned<String>>,
+    pub blend: Option<Spanned<String>>,
+    pub size_scale: Option<Spanned<f32>>,
+    pub stretch: Option<f32>,
+    pub point_pixels: Option<f32>,
+    pub exposure: Option<Spanned<f32>>,
+    pub camera: Option<CameraSpec>,
+}
+
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    pub eye: Option<V3>,
+    pub target: Option<V3>,
+    pub up: Option<Spanned<V3>>,
+    pub fov_deg: Option<Spanned<f32>>,
+    pub ortho_height: Option<Spanned<f32>>,
+    pub orbit_period: Option<f32>,
 }
 
 #[derive(Deserialize, Debug, Default)]

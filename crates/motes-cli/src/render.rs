@@ -1,0 +1,225 @@
+//! `motes render`: a still, a numbered sequence, a GIF or an MP4 (through ffmpeg).
+
+use crate::cli::RenderArgs;
+use crate::error::CliError;
+use crate::frames;
+use motes_io::write_atomic;
+use motes_render::{Blend, Camera, Projection, RenderSettings, Style, ToneMap};
+use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+enum Output {
+    Still(PathBuf),
+    Sequence(String),
+    Gif(PathBuf),
+    Mp4(PathBuf),
+}
+
+fn output_kind(out: &Path) -> Result<Output, CliError> {
+    let s = out.to_string_lossy().to_string();
+    if s.contains('%') {
+        if !s.ends_with(".png") {
+            return Err(CliError::Usage(format!(
+                "a numbered sequence must be PNG files, like frames/%04d.png; got {s}"
+            )));
+        }
+        return Ok(Output::Sequence(s));
+    }
+    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("png") => Ok(Output::Still(out.to_path_buf())),
+        Some("gif") => Ok(Output::Gif(out.to_path_buf())),
+        Some("mp4") => Ok(Output::Mp4(out.to_path_buf())),
+        _ => Err(CliError::Usage(format!(
+            "cannot tell the output format of {s}: use .png, frames/%04d.png, .gif or .mp4"
+        ))),
+    }
+}
+
+/// `%04d` or `%d` in `pattern` replaced by `n`.
+fn numbered(pattern: &str, n: usize) -> String {
+    if let Some(i) = pattern.find('%') {
+        let rest = &pattern[i + 1..];
+        if let Some(d) = rest.find('d') {
+            let width: usize = rest[..d].trim_start_matches('0').parse().unwrap_or(0);
+            return format!("{}{n:0width$}{}", &pattern[..i], &rest[d + 1..]);
+        }
+    }
+    pattern.to_string()
+}
+
+fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings), CliError> {
+    let (mut width, mut height) = (c.width, c.height);
+    if let Some(size) = &a.size {
+        let parsed =
+            size.split_once(['x', 'X']).and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)));
+        match parsed {
+            Some((w, h)) if (1..=16384).contains(&w) && (1..=16384).contains(&h) => (width, height) = (w, h),
+            _ => return Err(CliError::Usage(format!("--size takes WIDTHxHEIGHT in pixels, like 640x360; got {size}"))),
+        }
+    }
+    let mut background = c.background;
+    if let Some(b) = &a.background {
+        let hex = b.strip_prefix('#').unwrap_or(b);
+        let byte = |i: usize| hex.get(i..i + 2).and_then(|h| u8::from_str_radix(h, 16).ok());
+        match (hex.len(), byte(0), byte(2), byte(4)) {
+            (6, Some(r), Some(g), Some(bl)) => {
+                let lin = |v: u8| {
+                    let c = v as f32 / 255.0;
+                    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+                };
+                background = motes::Vec4::new(lin(r), lin(g), lin(bl), 1.0);
+            }
+            _ => return Err(CliError::Usage(format!("--background takes a colour like #102030; got {b}"))),
+        }
+    }
+    let camera = Camera {
+        projection: match c.ortho_height {
+            Some(h) => Projection::Orthographic { height: h },
+            None => Projection::Perspective { fov_y_deg: c.fov_deg },
+        },
+        eye: c.eye,
+        target: c.target,
+        up: c.up,
+        orbit_period: c.orbit_period,
+        near: 0.05,
+    };
+    let s = RenderSettings {
+        width,
+        height,
+        background,
+        style: match c.style {
+            RenderStyle::Points { pixels } => Style::Point { pixels },
+            RenderStyle::Splats => Style::Splat,
+            RenderStyle::Stretched { seconds } => Style::Stretched { factor: seconds },
+            RenderStyle::Trails => Style::Trail,
+        },
+        blend: match c.blend {
+            RenderBlend::Alpha => Blend::Alpha,
+            RenderBlend::Additive => Blend::Additive,
+            RenderBlend::Opaque => Blend::Opaque,
+        },
+        size_scale: c.size_scale,
+        tone: if c.exposure > 0.0 { ToneMap::Exponential { exposure: c.exposure } } else { ToneMap::Clamp },
+        ..Default::default()
+    };
+    Ok((camera, s))
+}
+
+fn frame_rgba(scene: &Scene, camera: &Camera, s: &RenderSettings) -> Vec<u8> {
+    let img = motes_render::render(scene.system.particles(), camera, scene.system.time() as f32, s);
+    img.to_srgb8(s.tone)
+}
+
+pub fn render(a: &RenderArgs) -> Result<(), CliError> {
+    let mut scene = frames::load(&a.sim, a.quiet)?;
+    let out = output_kind(&a.out)?;
+    let (camera, s) = settings(&scene.render, a)?;
+    if matches!(s.style, Style::Trail) && scene.system.particles().history_len().is_none() {
+        scene.system.particles_mut().enable_history(8);
+    }
+    let pool = frames::pool(a.sim.threads)?;
+    let interrupted = frames::interrupt_flag();
+    let fps = scene.fps;
+    if let Some(n) = a.frames {
+        scene.duration = n as f32 / fps;
+    }
+    // A still is the frame at --time (or --frame), by default the last one.
+    let still_frame = match (&out, a.frame, a.time) {
+        (Output::Still(_), Some(f), _) => Some(f),
+        (Output::Still(_), None, Some(t)) => Some(((t * fps).round() as usize).max(1) - 1),
+        (Output::Still(_), None, None) => Some(((scene.duration * fps).round() as usize).max(1) - 1),
+        _ => None,
+    };
+    if let Some(f) = still_frame {
+        scene.duration = (f + 1) as f32 / fps;
+    }
+    let mut ffmpeg = match &out {
+        Output::Mp4(path) => Some(start_ffmpeg(path, s.width, s.height, fps)?),
+        _ => None,
+    };
+    let mut gif_frames: Vec<Vec<u8>> = Vec::new();
+    let mut written = 0usize;
+    let (done, stopped) = pool.install(|| {
+        frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
+            let write = |path: &Path, bytes: Vec<u8>| {
+                let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
+                write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+            };
+            match &out {
+                Output::Still(path) if Some(fs.index) == still_frame => write(path, frame_rgba(scene, &camera, &s))?,
+                Output::Still(_) => return Ok(()),
+                Output::Sequence(p) => {
+                    let path = PathBuf::from(numbered(p, fs.index));
+                    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                        std::fs::create_dir_all(dir)
+                            .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
+                    }
+                    write(&path, frame_rgba(scene, &camera, &s))?;
+                }
+                Output::Gif(_) => gif_frames.push(frame_rgba(scene, &camera, &s)),
+                Output::Mp4(_) => {
+                    let (child, _) = ffmpeg.as_mut().expect("started");
+                    let stdin = child.stdin.as_mut().expect("piped");
+                    stdin
+                        .write_all(&frame_rgba(scene, &camera, &s))
+                        .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
+                }
+            }
+            written += 1;
+            Ok(())
+        })
+    })?;
+    match &out {
+        Output::Gif(path) => {
+            let bytes = motes_render::encode_gif(s.width, s.height, &gif_frames, fps).map_err(CliError::Run)?;
+            write_atomic(path, &bytes).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+        }
+        Output::Mp4(path) => {
+            let (mut child, tmp) = ffmpeg.take().expect("started");
+            drop(child.stdin.take());
+            let status = child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
+            if !status.success() || stopped {
+                let _ = std::fs::remove_file(&tmp);
+                if stopped {
+                    return Err(CliError::Run(format!("interrupted after frame {done}; no video was written")));
+                }
+                return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
+            }
+            std::fs::rename(&tmp, path).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+        }
+        _ => {}
+    }
+    if !a.quiet {
+        let what = if written == 1 { "1 frame".to_string() } else { format!("{written} frames") };
+        out!("{what} rendered at {}x{} to {}", s.width, s.height, a.out.display());
+    }
+    if stopped {
+        return Err(CliError::Run(format!("interrupted after frame {done}; every file written is complete")));
+    }
+    Ok(())
+}
+
+/// ffmpeg reading raw RGBA frames on stdin, writing H.264 to a temporary file beside `path`.
+fn start_ffmpeg(path: &Path, w: u32, h: u32, fps: f32) -> Result<(std::process::Child, PathBuf), CliError> {
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}.mp4",
+        path.file_name().map_or("video".into(), |n| n.to_string_lossy()),
+        std::process::id()
+    ));
+    let child = Command::new("ffmpeg")
+        .args(["-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", &format!("{w}x{h}"), "-r", &fps.to_string(), "-i", "-"])
+        .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-movflags", "+faststart"])
+        .arg(&tmp)
+        .stdin(Stdio::piped())
+        .spawn()
+        .map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                CliError::Run("ffmpeg is not installed: install the Debian package `ffmpeg` (apt-get install ffmpeg), or render to a .gif instead".into())
+            } else {
+                CliError::Run(format!("cannot start ffmpeg: {e}"))
+            }
+        })?;
+    Ok((child, tmp))
+}
