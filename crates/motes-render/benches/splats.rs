@@ -25,12 +25,13 @@ fn main() {
     }
     let camera = Camera { eye: Vec3::new(0.0, 1.0, 6.0), target: Vec3::new(0.0, 1.0, 0.0), ..Default::default() };
     let s = RenderSettings { width: 1920, height: 1080, ..Default::default() };
-    // Warm up, then the best of three.
-    let _ = render_timed(sys.particles(), &camera, 0.0, &s);
+    // Warm up (the renderer keeps its buffers), then the best of three.
+    let mut renderer = Renderer::default();
+    let _ = renderer.draw(sys.particles(), &camera, 0.0, &s);
     let mut best = (f64::INFINITY, Timings::default());
     for _ in 0..3 {
         let t = Instant::now();
-        let (_, tm) = render_timed(sys.particles(), &camera, 0.0, &s);
+        let tm = renderer.draw(sys.particles(), &camera, 0.0, &s);
         let secs = t.elapsed().as_secs_f64();
         if secs < best.0 {
             best = (secs, tm);

@@ -51,7 +51,7 @@ impl Default for Camera {
 #[derive(Clone, Copy, Debug)]
 pub struct View {
     view: Mat4,
-    proj: Mat4,
+    view_proj: Mat4,
     /// Image size in pixels.
     pub width: u32,
     /// Image height in pixels.
@@ -105,7 +105,7 @@ impl Camera {
                 )
             }
         };
-        View { view, proj, width, height, scale, perspective, near: self.near }
+        View { view, view_proj: proj * view, width, height, scale, perspective, near: self.near }
     }
 }
 
@@ -113,12 +113,12 @@ impl View {
     /// Projects a world point; `None` behind the camera.
     #[must_use]
     pub fn project(&self, p: Vec3) -> Option<ScreenPoint> {
-        let v = self.view * Vec4::new(p.x, p.y, p.z, 1.0);
-        let depth = -v.z;
+        let c = self.view_proj * Vec4::new(p.x, p.y, p.z, 1.0);
+        // In a perspective projection the clip w is the view depth; orthographic needs the view z.
+        let depth = if self.perspective { c.w } else { -(self.view.row(2).dot(Vec4::new(p.x, p.y, p.z, 1.0))) };
         if self.perspective && depth < self.near {
             return None;
         }
-        let c = self.proj * v;
         let (nx, ny) = (c.x / c.w, c.y / c.w);
         let px_per_m = if self.perspective { self.scale / depth } else { self.scale };
         Some(ScreenPoint {

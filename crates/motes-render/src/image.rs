@@ -3,7 +3,7 @@
 use glam::Vec4;
 
 /// A floating-point image, row-major from the top-left, linear light, premultiplied alpha.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Image {
     /// Width in pixels.
     pub width: u32,
@@ -38,6 +38,15 @@ impl Image {
     pub fn filled(width: u32, height: u32, color: Vec4) -> Self {
         let pre = Vec4::new(color.x * color.w, color.y * color.w, color.z * color.w, color.w);
         Image { width, height, pixels: vec![pre; (width * height) as usize] }
+    }
+
+    /// Resizes to `width × height` (keeping the memory) and fills with `color`.
+    pub fn fill(&mut self, width: u32, height: u32, color: Vec4) {
+        let pre = Vec4::new(color.x * color.w, color.y * color.w, color.z * color.w, color.w);
+        self.width = width;
+        self.height = height;
+        self.pixels.clear();
+        self.pixels.resize((width * height) as usize, pre);
     }
 
     /// 8-bit sRGB RGBA, tone-mapped (alpha un-premultiplied).

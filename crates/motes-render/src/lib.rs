@@ -24,4 +24,4 @@ mod render;
 
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use image::{Image, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
-pub use render::{Blend, RenderSettings, Style, Timings, difference, pixel, render, render_timed};
+pub use render::{Blend, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};

@@ -94,7 +94,8 @@ struct Prim {
     square: bool,
 }
 
-const EMPTY: Prim = Prim { a: Vec2::ZERO, b: Vec2::ZERO, r: 0.0, color: Vec4::ZERO, depth: 0.0, square: false };
+/// A primitive that draws nothing (behind the camera).
+const HIDDEN: Prim = Prim { a: Vec2::ZERO, b: Vec2::ZERO, r: -1.0, color: Vec4::ZERO, depth: 0.0, square: false };
 
 /// Screen tiles are this many pixels square.
 const TILE: u32 = 32;
@@ -121,88 +122,89 @@ pub fn render(particles: &Particles, camera: &Camera, t: f32, s: &RenderSettings
 /// [`render`], with the time each phase took.
 #[must_use]
 pub fn render_timed(particles: &Particles, camera: &Camera, t: f32, s: &RenderSettings) -> (Image, Timings) {
-    let mut tm = Timings::default();
-    let clock = std::time::Instant::now();
-    let view = camera.view(t, s.width, s.height);
-    let prims = project(particles, &view, s);
-    tm.project = clock.elapsed().as_secs_f64();
+    let mut r = Renderer::default();
+    let tm = r.draw(particles, camera, t, s);
+    (r.image, tm)
+}
 
-    let clock = std::time::Instant::now();
-    // Draw order: far first. Keys are (depth, index) packed in a u64, so the unstable parallel
-    // sort is still deterministic (no two keys are equal) and equal depths keep store order.
-    let mut order: Vec<u64> = (0..prims.len() as u64)
-        .into_par_iter()
-        .map(|k| {
-            let key = if s.sort && s.blend != Blend::Additive { far_first_key(prims[k as usize].depth) } else { 0 };
-            ((key as u64) << 32) | k
-        })
-        .collect();
-    let prims: Vec<Prim> = if s.sort && s.blend != Blend::Additive {
-        order.par_sort_unstable();
-        // Gather once into draw order, so binning and blending read memory in sequence.
-        order.par_iter().map(|&o| prims[(o & 0xFFFF_FFFF) as usize]).collect()
-    } else {
-        prims
-    };
-    tm.sort = clock.elapsed().as_secs_f64();
+/// A renderer that keeps its buffers from frame to frame (no allocation, no fresh pages, once
+/// warm). [`render`] is the one-shot form.
+#[derive(Default, Debug)]
+pub struct Renderer {
+    prims: Vec<Prim>,
+    keys: Vec<u64>,
+    binned: Vec<Prim>,
+    start: Vec<usize>,
+    /// The last frame drawn.
+    pub image: Image,
+}
 
-    let clock = std::time::Instant::now();
-    let tiles_x = s.width.div_ceil(TILE);
-    let tiles_y = s.height.div_ceil(TILE);
-    // A counting sort by tile that keeps draw order inside each tile: every tile's copies lie
-    // together, so blending reads memory in sequence.
-    let ntiles = (tiles_x * tiles_y) as usize;
-    let tile_range = |p: &Prim| -> Option<(u32, u32, u32, u32)> {
-        let (lo, hi) = (p.a.min(p.b) - Vec2::splat(p.r), p.a.max(p.b) + Vec2::splat(p.r));
-        if hi.x < 0.0 || hi.y < 0.0 || lo.x >= s.width as f32 || lo.y >= s.height as f32 {
-            return None;
-        }
-        let tx0 = (lo.x.max(0.0) as u32) / TILE;
-        let ty0 = (lo.y.max(0.0) as u32) / TILE;
-        let tx1 = ((hi.x as u32) / TILE).min(tiles_x - 1);
-        let ty1 = ((hi.y as u32) / TILE).min(tiles_y - 1);
-        Some((tx0, ty0, tx1, ty1))
-    };
-    let mut start = vec![0usize; ntiles + 1];
-    for p in &prims {
-        if let Some((tx0, ty0, tx1, ty1)) = tile_range(p) {
-            for ty in ty0..=ty1 {
-                for tx in tx0..=tx1 {
-                    start[(ty * tiles_x + tx) as usize + 1] += 1;
-                }
+impl Renderer {
+    /// Draws a frame into [`Renderer::image`]; returns how long each phase took.
+    pub fn draw(&mut self, particles: &Particles, camera: &Camera, t: f32, s: &RenderSettings) -> Timings {
+        let mut tm = Timings::default();
+        let clock = std::time::Instant::now();
+        let view = camera.view(t, s.width, s.height);
+        project(particles, &view, s, &mut self.prims);
+        let prims = &self.prims;
+        tm.project = clock.elapsed().as_secs_f64();
+
+        let clock = std::time::Instant::now();
+        let tiles_x = s.width.div_ceil(TILE);
+        let tiles_y = s.height.div_ceil(TILE);
+        let ntiles = (tiles_x * tiles_y) as usize;
+        // One sort does the depth order and the binning: a key per (primitive, tile it touches)
+        // = tile, then depth far first, then the primitive's index. Keys are unique, so the
+        // unstable parallel sort is deterministic, and equal depths keep store order.
+        let tile_bits = usize::BITS - (ntiles.max(2) - 1).leading_zeros();
+        let depth_bits = 24u32;
+        let index_bits = 64 - tile_bits - depth_bits;
+        assert!(prims.len() < (1usize << index_bits), "too many particles for one frame");
+        let sorted = s.sort && s.blend != Blend::Additive;
+        self.keys.clear();
+        self.keys.par_extend(prims.par_iter().enumerate().flat_map_iter(|(k, p)| {
+            let depth = if sorted { (far_first_key(p.depth) >> (32 - depth_bits)) as u64 } else { 0 };
+            let base = (depth << index_bits) | k as u64;
+            tiles_of(p, s.width, s.height, tiles_x, tiles_y).map(move |t| ((t as u64) << (64 - tile_bits)) | base)
+        }));
+        self.keys.par_sort_unstable();
+        let keys = &self.keys;
+        tm.sort = clock.elapsed().as_secs_f64();
+
+        let clock = std::time::Instant::now();
+        let index_mask = (1u64 << index_bits) - 1;
+        self.binned.clear();
+        self.binned.par_extend(keys.par_iter().map(|&key| prims[(key & index_mask) as usize]));
+        let tile_of = |key: u64| (key >> (64 - tile_bits)) as usize;
+        self.start.clear();
+        self.start.extend((0..=ntiles).map(|t| keys.partition_point(|&key| tile_of(key) < t)));
+        tm.bin = clock.elapsed().as_secs_f64();
+
+        let clock = std::time::Instant::now();
+        let img = &mut self.image;
+        img.fill(s.width, s.height, s.background);
+        let (binned, start) = (&self.binned, &self.start);
+        let rows: Vec<&mut [Vec4]> = img.pixels.chunks_mut((s.width * TILE) as usize).collect();
+        rows.into_par_iter().enumerate().for_each(|(ty, band)| {
+            for tx in 0..tiles_x {
+                let t = (ty as u32 * tiles_x + tx) as usize;
+                blend_tile(band, tx, ty as u32, &binned[start[t]..start[t + 1]], s);
             }
-        }
+        });
+        tm.blend = clock.elapsed().as_secs_f64();
+        tm
     }
-    for t in 0..ntiles {
-        start[t + 1] += start[t];
-    }
-    let mut next = start.clone();
-    let mut binned = vec![EMPTY; start[ntiles]];
-    for p in &prims {
-        if let Some((tx0, ty0, tx1, ty1)) = tile_range(p) {
-            for ty in ty0..=ty1 {
-                for tx in tx0..=tx1 {
-                    let t = (ty * tiles_x + tx) as usize;
-                    binned[next[t]] = *p;
-                    next[t] += 1;
-                }
-            }
-        }
-    }
-    drop(prims);
-    tm.bin = clock.elapsed().as_secs_f64();
+}
 
-    let clock = std::time::Instant::now();
-    let mut img = Image::filled(s.width, s.height, s.background);
-    let rows: Vec<&mut [Vec4]> = img.pixels.chunks_mut((s.width * TILE) as usize).collect();
-    rows.into_par_iter().enumerate().for_each(|(ty, band)| {
-        for tx in 0..tiles_x {
-            let t = (ty as u32 * tiles_x + tx) as usize;
-            blend_tile(band, tx, ty as u32, &binned[start[t]..start[t + 1]], s);
-        }
-    });
-    tm.blend = clock.elapsed().as_secs_f64();
-    (img, tm)
+/// The tiles a primitive's bounding box touches, row by row.
+fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> impl Iterator<Item = u32> {
+    let (lo, hi) = (p.a.min(p.b) - Vec2::splat(p.r), p.a.max(p.b) + Vec2::splat(p.r));
+    let visible = p.r >= 0.0 && !(hi.x < 0.0 || hi.y < 0.0 || lo.x >= w as f32 || lo.y >= h as f32);
+    let (tx0, ty0) = ((lo.x.max(0.0) as u32) / TILE, (lo.y.max(0.0) as u32) / TILE);
+    let (tx1, ty1) =
+        (((hi.x.max(0.0) as u32) / TILE).min(tiles_x - 1), ((hi.y.max(0.0) as u32) / TILE).min(tiles_y - 1));
+    let (ty0, ty1) = if visible { (ty0, ty1 + 1) } else { (0, 0) };
+    (ty0..ty1).flat_map(move |ty| (tx0..=tx1).map(move |tx| ty * tiles_x + tx))
 }
 
 /// A key that sorts far depths first as unsigned integers.
@@ -211,32 +213,30 @@ fn far_first_key(depth: f32) -> u32 {
     !depth.max(0.0).to_bits()
 }
 
-fn project(p: &Particles, view: &View, s: &RenderSettings) -> Vec<Prim> {
+fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>) {
     let history = p.history_len().unwrap_or(0);
     if s.style == Style::Trail {
         // Several primitives per particle.
-        return (0..p.len())
-            .into_par_iter()
-            .flat_map_iter(|i| {
-                let mut out = Vec::new();
-                prims_of(p, i, view, s, history, &mut out);
-                out
-            })
-            .collect();
+        out.clear();
+        out.par_extend((0..p.len()).into_par_iter().flat_map_iter(|i| {
+            let mut v = Vec::new();
+            prims_of(p, i, view, s, history, &mut v);
+            v
+        }));
+        return;
     }
-    // One primitive per particle: built in chunks, no allocation per particle.
-    let chunks: Vec<Vec<Prim>> = (0..p.len())
-        .into_par_iter()
-        .chunks(8192)
-        .map(|idx| {
-            let mut out = Vec::with_capacity(idx.len());
-            for i in idx {
-                prims_of(p, i, view, s, history, &mut out);
-            }
-            out
-        })
-        .collect();
-    chunks.concat()
+    // One primitive per particle, written in place; particles behind the camera get a negative
+    // radius and touch no tile.
+    out.clear();
+    out.resize(p.len(), HIDDEN);
+    out.par_chunks_mut(8192).enumerate().for_each(|(c, chunk)| {
+        let mut one = Vec::with_capacity(1);
+        for (j, slot) in chunk.iter_mut().enumerate() {
+            one.clear();
+            prims_of(p, c * 8192 + j, view, s, history, &mut one);
+            *slot = one.first().copied().unwrap_or(HIDDEN);
+        }
+    });
 }
 
 fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: usize, out: &mut Vec<Prim>) {
@@ -297,7 +297,31 @@ fn coverage(p: &Prim, q: Vec2) -> f32 {
 }
 
 fn blend_tile(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
-    let w = s.width;
+    // One loop per blend mode, so the pixel loop does not branch on it.
+    match s.blend {
+        Blend::Alpha => blend_tile_with::<0>(band, tx, ty, list, s.width),
+        Blend::Additive => blend_tile_with::<1>(band, tx, ty, list, s.width),
+        Blend::Opaque => blend_tile_with::<2>(band, tx, ty, list, s.width),
+    }
+}
+
+#[inline(always)]
+fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
+    match MODE {
+        0 => {
+            let src = color * cov;
+            *dst = src + *dst * (1.0 - src.w);
+        }
+        1 => *dst += (color.truncate() * cov).extend(0.0),
+        _ => {
+            if cov >= 0.25 {
+                *dst = (color.truncate() / color.w.max(1e-6)).extend(1.0);
+            }
+        }
+    }
+}
+
+fn blend_tile_with<const MODE: u8>(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], w: u32) {
     let x0 = tx * TILE;
     let x1 = (x0 + TILE).min(w);
     let rows = (band.len() as u32) / w;
@@ -308,38 +332,28 @@ fn blend_tile(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], s: &RenderSett
         let px1 = ((hi.x.ceil() as i64).clamp(x0 as i64, x1 as i64)) as u32;
         let py0 = ((lo.y.floor() - y_base as f32).max(0.0) as u32).min(rows);
         let py1 = ((hi.y.ceil() - y_base as f32).clamp(0.0, rows as f32)) as u32;
-        let round = !p.square && p.a == p.b;
-        let inv_r2 = 1.0 / (p.r * p.r);
-        for y in py0..py1 {
-            let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
-            let dy = (y + y_base) as f32 + 0.5 - p.a.y;
-            for x in px0..px1 {
-                let cov = if round {
-                    // The common case, inline: (1 − (d/r)²)² inside the disc.
+        if !p.square && p.a == p.b {
+            // Round splats, the common case: (1 − (d/r)²)² inside the disc.
+            let inv_r2 = 1.0 / (p.r * p.r);
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let dy = (y + y_base) as f32 + 0.5 - p.a.y;
+                let dy2 = dy * dy;
+                for x in px0..px1 {
                     let dx = x as f32 + 0.5 - p.a.x;
-                    let u = 1.0 - (dx * dx + dy * dy) * inv_r2;
-                    if u > 0.0 { u * u } else { 0.0 }
-                } else {
-                    coverage(p, Vec2::new(x as f32 + 0.5, (y + y_base) as f32 + 0.5))
-                };
-                if cov <= 0.0 {
-                    continue;
+                    let u = 1.0 - (dx * dx + dy2) * inv_r2;
+                    if u > 0.0 {
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
+                    }
                 }
-                let dst = &mut row[x as usize];
-                match s.blend {
-                    Blend::Alpha => {
-                        let src = p.color * cov;
-                        *dst = src + *dst * (1.0 - src.w);
-                    }
-                    Blend::Additive => {
-                        let add = p.color.truncate() * cov;
-                        *dst += add.extend(0.0);
-                    }
-                    Blend::Opaque => {
-                        if cov >= 0.25 {
-                            let a = p.color.w.max(1e-6);
-                            *dst = (p.color.truncate() / a).extend(1.0);
-                        }
+            }
+        } else {
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                for x in px0..px1 {
+                    let cov = coverage(p, Vec2::new(x as f32 + 0.5, (y + y_base) as f32 + 0.5));
+                    if cov > 0.0 {
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, cov);
                     }
                 }
             }
