@@ -4,7 +4,7 @@ use crate::cli::RenderArgs;
 use crate::error::CliError;
 use crate::frames;
 use motes_io::write_atomic;
-use motes_render::{Blend, Camera, Projection, RenderSettings, Style, ToneMap};
+use motes_render::{Blend, Camera, Projection, RenderSettings, Renderer, Style, ToneMap};
 use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -107,9 +107,9 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
     Ok((camera, s))
 }
 
-fn frame_rgba(scene: &Scene, camera: &Camera, s: &RenderSettings) -> Vec<u8> {
-    let img = motes_render::render(scene.system.particles(), camera, scene.system.time() as f32, s);
-    img.to_srgb8(s.tone)
+fn frame_rgba(r: &mut Renderer, scene: &Scene, camera: &Camera, s: &RenderSettings) -> Vec<u8> {
+    r.draw(scene.system.particles(), camera, scene.system.time() as f32, s);
+    r.image.to_srgb8(s.tone)
 }
 
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
@@ -140,6 +140,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         _ => None,
     };
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
+    let mut renderer = Renderer::default();
     let mut written = 0usize;
     let (done, stopped) = pool.install(|| {
         frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
@@ -148,7 +149,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
             };
             match &out {
-                Output::Still(path) if Some(fs.index) == still_frame => write(path, frame_rgba(scene, &camera, &s))?,
+                Output::Still(path) if Some(fs.index) == still_frame => write(path, frame_rgba(&mut renderer, scene, &camera, &s))?,
                 Output::Still(_) => return Ok(()),
                 Output::Sequence(p) => {
                     let path = PathBuf::from(numbered(p, fs.index));
@@ -156,14 +157,14 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                         std::fs::create_dir_all(dir)
                             .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
                     }
-                    write(&path, frame_rgba(scene, &camera, &s))?;
+                    write(&path, frame_rgba(&mut renderer, scene, &camera, &s))?;
                 }
-                Output::Gif(_) => gif_frames.push(frame_rgba(scene, &camera, &s)),
+                Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &camera, &s)),
                 Output::Mp4(_) => {
                     let (child, _) = ffmpeg.as_mut().expect("started");
                     let stdin = child.stdin.as_mut().expect("piped");
                     stdin
-                        .write_all(&frame_rgba(scene, &camera, &s))
+                        .write_all(&frame_rgba(&mut renderer, scene, &camera, &s))
                         .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
                 }
             }
