@@ -149,7 +149,9 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
             };
             match &out {
-                Output::Still(path) if Some(fs.index) == still_frame => write(path, frame_rgba(&mut renderer, scene, &camera, &s))?,
+                Output::Still(path) if Some(fs.index) == still_frame => {
+                    write(path, frame_rgba(&mut renderer, scene, &camera, &s))?
+                }
                 Output::Still(_) => return Ok(()),
                 Output::Sequence(p) => {
                     let path = PathBuf::from(numbered(p, fs.index));
