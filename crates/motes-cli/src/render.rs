@@ -94,6 +94,10 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
             RenderStyle::Splats => Style::Splat,
             RenderStyle::Stretched { seconds } => Style::Stretched { factor: seconds },
             RenderStyle::Trails => Style::Trail,
+            RenderStyle::MetaballSurface { threshold } => {
+                Style::Metaballs(motes_render::BlobMode::Surface { threshold })
+            }
+            RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
         },
         blend: match c.blend {
             RenderBlend::Alpha => Blend::Alpha,

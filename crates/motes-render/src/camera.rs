@@ -110,6 +110,17 @@ impl Camera {
 }
 
 impl View {
+    /// The ray through pixel `(x, y)`: origin on the near plane, unit direction.
+    #[must_use]
+    pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
+        let inv = self.view_proj.inverse();
+        let (nx, ny) = (2.0 * x / self.width as f32 - 1.0, 1.0 - 2.0 * y / self.height as f32);
+        let a = inv * Vec4::new(nx, ny, -1.0, 1.0);
+        let b = inv * Vec4::new(nx, ny, 1.0, 1.0);
+        let (a, b) = (a.truncate() / a.w, b.truncate() / b.w);
+        (a, (b - a).normalize_or(Vec3::NEG_Z))
+    }
+
     /// Projects a world point; `None` behind the camera.
     #[must_use]
     pub fn project(&self, p: Vec3) -> Option<ScreenPoint> {

@@ -29,6 +29,8 @@ pub enum Style {
     },
     /// A splat with a trail through the particle's position history, fading with age.
     Trail,
+    /// Blobby objects: every particle a metaball of radius `size`, ray cast (lecture 000).
+    Metaballs(crate::metaballs::BlobMode),
 }
 
 /// How a particle's colour meets what is behind it.
@@ -145,6 +147,11 @@ impl Renderer {
         let mut tm = Timings::default();
         let clock = std::time::Instant::now();
         let view = camera.view(t, s.width, s.height);
+        if let Style::Metaballs(mode) = s.style {
+            self.image = crate::metaballs::render_blobs(particles, &view, s.size_scale, mode, s.background);
+            tm.blend = clock.elapsed().as_secs_f64();
+            return tm;
+        }
         project(particles, &view, s, &mut self.prims);
         let prims = &self.prims;
         tm.project = clock.elapsed().as_secs_f64();
@@ -255,6 +262,7 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
             out.push(Prim { a: here, b, r, color, depth: c.depth, square: false });
         }
+        Style::Metaballs(_) => {}
         Style::Trail => {
             out.push(Prim { a: here, b: here, r, color, depth: c.depth, square: false });
             let mut prev = (here, c.depth);

@@ -179,3 +179,63 @@ fn trails() {
     let img = render(sys.particles(), &camera(), 0.0, &s);
     check("trails", &img, s.tone);
 }
+
+fn blobs() -> ParticleSystem {
+    let colors = [Vec4::new(1.0, 0.3, 0.2, 1.0), Vec4::new(0.3, 0.8, 0.3, 1.0), Vec4::new(0.2, 0.4, 1.0, 1.0)];
+    let ps: Vec<NewParticle> = (0..6)
+        .map(|k| {
+            let a = k as f32 / 6.0 * std::f32::consts::TAU;
+            NewParticle {
+                position: Vec3::new(0.7 * a.cos(), 0.5 * a.sin(), 0.3 * (2.0 * a).sin()),
+                color: colors[k % 3],
+                size: 0.75,
+                ..Default::default()
+            }
+        })
+        .collect();
+    store(&ps)
+}
+
+fn blob_camera() -> Camera {
+    Camera { eye: Vec3::new(0.0, 0.4, 4.0), target: Vec3::ZERO, ..Default::default() }
+}
+
+/// Metaballs by root finding: a shaded implicit surface; where blobs merge the surface is one.
+#[test]
+fn metaballs_surface() {
+    let s = RenderSettings { style: Style::Metaballs(BlobMode::Surface { threshold: 0.3 }), ..settings() };
+    let img = render(blobs().particles(), &blob_camera(), 0.0, &s);
+    check("metaballs_surface", &img, s.tone);
+    // The centre of the ring is empty, the ring itself is covered.
+    let bg = Vec4::new(0.02, 0.02, 0.03, 1.0);
+    assert!((pixel(&img, W / 2, H / 2) - bg).length() < 1e-3, "the hole in the ring");
+    assert!(pixel(&img, W / 2 + 26, H / 2).w > 0.99);
+}
+
+/// Metaballs by accumulating density along each ray as opacity.
+#[test]
+fn metaballs_density() {
+    let s = RenderSettings { style: Style::Metaballs(BlobMode::Density { density: 4.0 }), ..settings() };
+    let img = render(blobs().particles(), &blob_camera(), 0.0, &s);
+    check("metaballs_density", &img, s.tone);
+    // Opacity grows with the path length through the field: soft edges of partial coverage,
+    // which the hard-edged surface mode does not have.
+    // Over a transparent background the alpha channel shows the accumulated opacity.
+    let clear = |style| RenderSettings { style, background: Vec4::ZERO, ..settings() };
+    let partial = |im: &Image| im.pixels.iter().filter(|p| p.w > 0.05 && p.w < 0.95).count();
+    let density =
+        render(blobs().particles(), &blob_camera(), 0.0, &clear(Style::Metaballs(BlobMode::Density { density: 4.0 })));
+    let surface = render(
+        blobs().particles(),
+        &blob_camera(),
+        0.0,
+        &clear(Style::Metaballs(BlobMode::Surface { threshold: 0.3 })),
+    );
+    assert!(
+        partial(&density) > 20 * partial(&surface).max(1),
+        "density {} vs surface {}",
+        partial(&density),
+        partial(&surface)
+    );
+    assert!(density.pixels.iter().any(|p| p.w > 0.9));
+}

@@ -254,6 +254,16 @@ pub enum RenderStyle {
     },
     /// Splats with trails through the position history.
     Trails,
+    /// Metaballs: the shaded implicit surface at `threshold`.
+    MetaballSurface {
+        /// Iso-value in (0, 1).
+        threshold: f32,
+    },
+    /// Metaballs: the field accumulated along each ray as opacity.
+    MetaballDensity {
+        /// Opacity per metre of unit field.
+        density: f32,
+    },
 }
 
 /// The blend of `[render]`.
@@ -343,14 +353,18 @@ fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
             "splats" => RenderStyle::Splats,
             "stretched" => RenderStyle::Stretched { seconds: r.stretch.unwrap_or(0.05) },
             "trails" => RenderStyle::Trails,
+            "metaballs" => RenderStyle::MetaballSurface { threshold: r.threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
+            "metaballs-density" => RenderStyle::MetaballDensity { density: r.density.unwrap_or(4.0).max(0.0) },
             other => {
-                let styles = ["points", "splats", "stretched", "trails"];
+                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density"];
                 let hint = crate::diagnostic::did_you_mean(other, styles)
                     .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
                 ck.error(
                     format!("unknown style \"{other}\""),
                     span_of(s),
-                    Some(&format!("{hint}the styles are points, splats, stretched, trails")),
+                    Some(&format!(
+                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density"
+                    )),
                 );
                 RenderStyle::Splats
             }

@@ -38,6 +38,8 @@ pub struct RenderSpec {
     pub size_scale: Option<Spanned<f32>>,
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
+    pub threshold: Option<f32>,
+    pub density: Option<f32>,
     pub exposure: Option<Spanned<f32>>,
     pub camera: Option<CameraSpec>,
 }
