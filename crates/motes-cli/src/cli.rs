@@ -88,7 +88,7 @@ pub struct RenderArgs {
     /// For a still: the simulation time to draw, seconds.
     #[arg(long, conflicts_with = "frame")]
     pub time: Option<f32>,
-    /// Image size, WIDTHxHEIGHT in pixels (default: the scene's [render] size).
+    /// Image size, WIDTHxHEIGHT in pixels (default: the size in the scene's render table).
     #[arg(long)]
     pub size: Option<String>,
     /// Number of frames, instead of the scene's duration × fps.

@@ -98,6 +98,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
                 Style::Metaballs(motes_render::BlobMode::Surface { threshold })
             }
             RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
+            RenderStyle::Sprites => Style::Sprite,
         },
         blend: match c.blend {
             RenderBlend::Alpha => Blend::Alpha,
@@ -106,6 +107,16 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         },
         size_scale: c.size_scale,
         tone: if c.exposure > 0.0 { ToneMap::Exponential { exposure: c.exposure } } else { ToneMap::Clamp },
+        texture: match &c.texture {
+            Some(path) => {
+                let bytes = std::fs::read(path)
+                    .map_err(|e| CliError::Usage(format!("cannot read the texture {}: {e}", path.display())))?;
+                let tex = motes_render::Texture::from_png(&bytes)
+                    .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
+                Some(std::sync::Arc::new(tex))
+            }
+            None => None,
+        },
         ..Default::default()
     };
     Ok((camera, s))

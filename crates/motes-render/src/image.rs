@@ -69,6 +69,56 @@ impl Image {
     }
 }
 
+/// A sprite texture: linear light, premultiplied alpha, sampled bilinearly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Texels, row-major from the top-left.
+    pub texels: Vec<Vec4>,
+}
+
+impl Texture {
+    /// A texture from 8-bit sRGB RGBA pixels (straight alpha), as PNG files hold them.
+    #[must_use]
+    pub fn from_srgb8(width: u32, height: u32, rgba: &[u8]) -> Self {
+        let lin = |c: u8| {
+            let c = c as f32 / 255.0;
+            if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+        };
+        let texels = rgba
+            .chunks_exact(4)
+            .map(|p| {
+                let a = p[3] as f32 / 255.0;
+                Vec4::new(lin(p[0]) * a, lin(p[1]) * a, lin(p[2]) * a, a)
+            })
+            .collect();
+        Texture { width, height, texels }
+    }
+
+    /// A texture from a PNG file's bytes.
+    pub fn from_png(bytes: &[u8]) -> Result<Self, String> {
+        let (w, h, rgba) = decode_png(bytes)?;
+        Ok(Texture::from_srgb8(w, h, &rgba))
+    }
+
+    /// Bilinear sample at `(u, v)` in [0, 1]² (clamped at the edges).
+    #[must_use]
+    pub fn sample(&self, u: f32, v: f32) -> Vec4 {
+        let x = (u * self.width as f32 - 0.5).clamp(0.0, (self.width - 1) as f32);
+        let y = (v * self.height as f32 - 0.5).clamp(0.0, (self.height - 1) as f32);
+        let (x0, y0) = (x as u32, y as u32);
+        let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
+        let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+        let t = |x: u32, y: u32| self.texels[(y * self.width + x) as usize];
+        let top = t(x0, y0).lerp(t(x1, y0), fx);
+        let bottom = t(x0, y1).lerp(t(x1, y1), fx);
+        top.lerp(bottom, fy)
+    }
+}
+
 /// PNG bytes of 8-bit RGBA pixels.
 pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();

@@ -24,6 +24,6 @@ mod metaballs;
 mod render;
 
 pub use camera::{Camera, Projection, ScreenPoint, View};
-pub use image::{Image, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
+pub use image::{Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
 pub use metaballs::BlobMode;
 pub use render::{Blend, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};

@@ -31,6 +31,9 @@ pub enum Style {
     Trail,
     /// Blobby objects: every particle a metaball of radius `size`, ray cast (lecture 000).
     Metaballs(crate::metaballs::BlobMode),
+    /// The settings' texture on a square of the particle's size, turned by its rotation and
+    /// tinted by its colour (a spark, a leaf, a smiley face).
+    Sprite,
 }
 
 /// How a particle's colour meets what is behind it.
@@ -45,7 +48,7 @@ pub enum Blend {
 }
 
 /// What to draw and how.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
     /// Width in pixels. Default 640.
     pub width: u32,
@@ -66,6 +69,8 @@ pub struct RenderSettings {
     pub sort: bool,
     /// Tone mapping on output. Default [`ToneMap::Clamp`].
     pub tone: ToneMap,
+    /// The texture of [`Style::Sprite`]; without one, sprites are plain squares. Default none.
+    pub texture: Option<std::sync::Arc<crate::image::Texture>>,
 }
 
 impl Default for RenderSettings {
@@ -80,6 +85,7 @@ impl Default for RenderSettings {
             min_radius_px: 0.7,
             sort: true,
             tone: ToneMap::Clamp,
+            texture: None,
         }
     }
 }
@@ -93,11 +99,25 @@ struct Prim {
     r: f32,
     color: Vec4,
     depth: f32,
-    square: bool,
+    /// Rotation of a sprite, radians.
+    rot: f32,
+    kind: Kind,
+}
+
+/// What a primitive's footprint is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// A disc or capsule with a soft rim.
+    Round,
+    /// A hard square (points).
+    Square,
+    /// A textured square, rotated.
+    Sprite,
 }
 
 /// A primitive that draws nothing (behind the camera).
-const HIDDEN: Prim = Prim { a: Vec2::ZERO, b: Vec2::ZERO, r: -1.0, color: Vec4::ZERO, depth: 0.0, square: false };
+const HIDDEN: Prim =
+    Prim { a: Vec2::ZERO, b: Vec2::ZERO, r: -1.0, color: Vec4::ZERO, depth: 0.0, rot: 0.0, kind: Kind::Round };
 
 /// Screen tiles are this many pixels square.
 const TILE: u32 = 32;
@@ -205,7 +225,9 @@ impl Renderer {
 
 /// The tiles a primitive's bounding box touches, row by row.
 fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> impl Iterator<Item = u32> {
-    let (lo, hi) = (p.a.min(p.b) - Vec2::splat(p.r), p.a.max(p.b) + Vec2::splat(p.r));
+    // A turned sprite reaches √2 of its half-side from the centre.
+    let reach = if p.kind == Kind::Sprite { p.r * 1.4143 } else { p.r };
+    let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
     let visible = p.r >= 0.0 && !(hi.x < 0.0 || hi.y < 0.0 || lo.x >= w as f32 || lo.y >= h as f32);
     let (tx0, ty0) = ((lo.x.max(0.0) as u32) / TILE, (lo.y.max(0.0) as u32) / TILE);
     let (tx1, ty1) =
@@ -253,18 +275,27 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
     let r = (0.5 * p.sizes()[i] * s.size_scale * c.px_per_m).max(s.min_radius_px);
     let here = Vec2::new(c.x, c.y);
     match s.style {
-        Style::Point { pixels } => {
-            out.push(Prim { a: here, b: here, r: 0.5 * pixels.max(1.0), color, depth: c.depth, square: true })
-        }
-        Style::Splat => out.push(Prim { a: here, b: here, r, color, depth: c.depth, square: false }),
+        Style::Point { pixels } => out.push(Prim {
+            a: here,
+            b: here,
+            r: 0.5 * pixels.max(1.0),
+            color,
+            depth: c.depth,
+            rot: 0.0,
+            kind: Kind::Square,
+        }),
+        Style::Splat => out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round }),
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
-            out.push(Prim { a: here, b, r, color, depth: c.depth, square: false });
+            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round });
         }
         Style::Metaballs(_) => {}
+        Style::Sprite => {
+            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: p.rotations()[i], kind: Kind::Sprite })
+        }
         Style::Trail => {
-            out.push(Prim { a: here, b: here, r, color, depth: c.depth, square: false });
+            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round });
             let mut prev = (here, c.depth);
             for (j, h) in p.history(i).enumerate().skip(1) {
                 let Some(q) = view.project(h) else { break };
@@ -276,7 +307,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
                     r: r * (0.4 + 0.6 * fade),
                     color: color * (0.6 * fade),
                     depth: 0.5 * (prev.1 + q.depth),
-                    square: false,
+                    rot: 0.0,
+                    kind: Kind::Round,
                 });
                 prev = (pt, q.depth);
             }
@@ -287,7 +319,7 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
 /// Coverage in [0, 1] of pixel centre `q` by capsule `p`.
 #[inline]
 fn coverage(p: &Prim, q: Vec2) -> f32 {
-    if p.square {
+    if p.kind != Kind::Round {
         let d = (q - p.a).abs();
         return if d.x <= p.r && d.y <= p.r { 1.0 } else { 0.0 };
     }
@@ -306,10 +338,11 @@ fn coverage(p: &Prim, q: Vec2) -> f32 {
 
 fn blend_tile(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
     // One loop per blend mode, so the pixel loop does not branch on it.
+    let tex = s.texture.as_deref();
     match s.blend {
-        Blend::Alpha => blend_tile_with::<0>(band, tx, ty, list, s.width),
-        Blend::Additive => blend_tile_with::<1>(band, tx, ty, list, s.width),
-        Blend::Opaque => blend_tile_with::<2>(band, tx, ty, list, s.width),
+        Blend::Alpha => blend_tile_with::<0>(band, tx, ty, list, s.width, tex),
+        Blend::Additive => blend_tile_with::<1>(band, tx, ty, list, s.width, tex),
+        Blend::Opaque => blend_tile_with::<2>(band, tx, ty, list, s.width, tex),
     }
 }
 
@@ -329,7 +362,14 @@ fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
     }
 }
 
-fn blend_tile_with<const MODE: u8>(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], w: u32) {
+fn blend_tile_with<const MODE: u8>(
+    band: &mut [Vec4],
+    tx: u32,
+    ty: u32,
+    list: &[Prim],
+    w: u32,
+    tex: Option<&crate::image::Texture>,
+) {
     let x0 = tx * TILE;
     let x1 = (x0 + TILE).min(w);
     let rows = (band.len() as u32) / w;
@@ -340,7 +380,36 @@ fn blend_tile_with<const MODE: u8>(band: &mut [Vec4], tx: u32, ty: u32, list: &[
         let px1 = ((hi.x.ceil() as i64).clamp(x0 as i64, x1 as i64)) as u32;
         let py0 = ((lo.y.floor() - y_base as f32).max(0.0) as u32).min(rows);
         let py1 = ((hi.y.ceil() - y_base as f32).clamp(0.0, rows as f32)) as u32;
-        if !p.square && p.a == p.b {
+        if p.kind == Kind::Sprite {
+            // A square of side 2r turned by the particle's rotation (its bounding box grows by √2).
+            let (sn, cs) = p.rot.sin_cos();
+            let inv_r = 1.0 / p.r;
+            let (px0, px1) = (
+                ((p.a.x - 1.42 * p.r).floor().max(x0 as f32)) as u32,
+                ((p.a.x + 1.42 * p.r).ceil().clamp(x0 as f32, x1 as f32)) as u32,
+            );
+            let (py0, py1) = (
+                ((p.a.y - 1.42 * p.r).floor() - y_base as f32).clamp(0.0, rows as f32) as u32,
+                ((p.a.y + 1.42 * p.r).ceil() - y_base as f32).clamp(0.0, rows as f32) as u32,
+            );
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let dy = (y + y_base) as f32 + 0.5 - p.a.y;
+                for x in px0.max(x0)..px1 {
+                    let dx = x as f32 + 0.5 - p.a.x;
+                    // Screen offset into the sprite's frame: rotate by −rot, scale to [−1, 1].
+                    let (u, v) = ((dx * cs + dy * sn) * inv_r, (-dx * sn + dy * cs) * inv_r);
+                    if u.abs() > 1.0 || v.abs() > 1.0 {
+                        continue;
+                    }
+                    let texel = tex.map_or(Vec4::ONE, |t| t.sample(0.5 * (u + 1.0), 0.5 * (v + 1.0)));
+                    let src = texel * p.color;
+                    if src.w > 0.0 || MODE == 1 {
+                        blend_pixel::<MODE>(&mut row[x as usize], src, 1.0);
+                    }
+                }
+            }
+        } else if p.kind == Kind::Round && p.a == p.b {
             // Round splats, the common case: (1 − (d/r)²)² inside the disc.
             let inv_r2 = 1.0 / (p.r * p.r);
             for y in py0..py1 {

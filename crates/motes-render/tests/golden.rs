@@ -239,3 +239,45 @@ fn metaballs_density() {
     );
     assert!(density.pixels.iter().any(|p| p.w > 0.9));
 }
+
+/// A smiley face, drawn procedurally into a texture (so the test needs no image file).
+fn smiley() -> Texture {
+    let n = 32u32;
+    let mut rgba = vec![0u8; (n * n * 4) as usize];
+    for y in 0..n {
+        for x in 0..n {
+            let (u, v) = ((x as f32 + 0.5) / n as f32 * 2.0 - 1.0, (y as f32 + 0.5) / n as f32 * 2.0 - 1.0);
+            let r = (u * u + v * v).sqrt();
+            let eye = ((u - 0.35).powi(2) + (v + 0.3).powi(2)).sqrt() < 0.12
+                || ((u + 0.35).powi(2) + (v + 0.3).powi(2)).sqrt() < 0.12;
+            let mouth = (r - 0.55).abs() < 0.08 && v > 0.15;
+            let px = &mut rgba[((y * n + x) * 4) as usize..][..4];
+            if r < 0.9 {
+                px.copy_from_slice(if eye || mouth { &[40, 20, 0, 255] } else { &[255, 210, 40, 255] });
+            }
+        }
+    }
+    Texture::from_srgb8(n, n, &rgba)
+}
+
+/// Textured sprites (a smiley face) turned by each particle's rotation and tinted by its colour.
+#[test]
+fn textured_sprites_with_rotation() {
+    let ps: Vec<NewParticle> = (0..3)
+        .map(|k| NewParticle {
+            position: Vec3::new(-1.3 + 1.3 * k as f32, 0.0, 0.0),
+            size: 1.0,
+            rotation: k as f32 * std::f32::consts::FRAC_PI_4,
+            color: [Vec4::ONE, Vec4::new(1.0, 0.6, 0.6, 1.0), Vec4::new(0.6, 0.8, 1.0, 0.7)][k],
+            ..Default::default()
+        })
+        .collect();
+    let s = RenderSettings { style: Style::Sprite, texture: Some(std::sync::Arc::new(smiley())), ..settings() };
+    let img = render(store(&ps).particles(), &camera(), 0.0, &s);
+    check("textured_sprites", &img, s.tone);
+    // The unturned face's left eye is dark, its cheek yellow.
+    let (cx, cy) = (W as f32 / 2.0 - 1.3 * 30.0, H as f32 / 2.0);
+    let eye = pixel(&img, (cx - 0.35 * 15.0) as u32, (cy - 0.3 * 15.0) as u32);
+    let cheek = pixel(&img, (cx + 0.6 * 15.0) as u32, (cy - 0.1 * 15.0) as u32);
+    assert!(eye.x < 0.1 && cheek.x > 0.5 && cheek.y > 0.4, "eye {eye}, cheek {cheek}");
+}

@@ -11,6 +11,8 @@ use toml::Spanned;
 /// Collects findings while converting.
 pub(crate) struct Checker {
     pub findings: Vec<Finding>,
+    /// The scene file's folder, for relative paths.
+    pub dir: Option<std::path::PathBuf>,
 }
 
 fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
@@ -264,6 +266,8 @@ pub enum RenderStyle {
         /// Opacity per metre of unit field.
         density: f32,
     },
+    /// Textured sprites (`texture`), turned by each particle's rotation.
+    Sprites,
 }
 
 /// The blend of `[render]`.
@@ -278,8 +282,10 @@ pub enum RenderBlend {
 }
 
 /// The scene's `[render]` table, checked. Units: pixels, metres, degrees, seconds.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderConfig {
+    /// The sprite texture (a PNG file, resolved against the scene's folder), for `sprites`.
+    pub texture: Option<std::path::PathBuf>,
     /// Image width in pixels. Default 640.
     pub width: u32,
     /// Image height in pixels. Default 360.
@@ -311,6 +317,7 @@ pub struct RenderConfig {
 impl Default for RenderConfig {
     fn default() -> Self {
         RenderConfig {
+            texture: None,
             width: 640,
             height: 360,
             background: Vec4::new(0.01, 0.012, 0.02, 1.0),
@@ -355,15 +362,16 @@ fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
             "trails" => RenderStyle::Trails,
             "metaballs" => RenderStyle::MetaballSurface { threshold: r.threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
             "metaballs-density" => RenderStyle::MetaballDensity { density: r.density.unwrap_or(4.0).max(0.0) },
+            "sprites" => RenderStyle::Sprites,
             other => {
-                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density"];
+                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
                 let hint = crate::diagnostic::did_you_mean(other, styles)
                     .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
                 ck.error(
                     format!("unknown style \"{other}\""),
                     span_of(s),
                     Some(&format!(
-                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density"
+                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
                     )),
                 );
                 RenderStyle::Splats
@@ -387,6 +395,17 @@ fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
         if c.blend == RenderBlend::Additive {
             c.exposure = 1.0;
         }
+    }
+    if let Some(t) = &r.texture {
+        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
+        if !path.is_file() {
+            ck.error(
+                format!("the texture {} does not exist", path.display()),
+                span_of(t),
+                Some("give a PNG file, relative to the scene file"),
+            );
+        }
+        c.texture = Some(path);
     }
     if let Some(s) = &r.size_scale {
         c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");

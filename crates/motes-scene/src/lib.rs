@@ -108,7 +108,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
     let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
-    let mut ck = convert::Checker { findings: Vec::new() };
+    let mut ck = convert::Checker { findings: Vec::new(), dir: dir.clone() };
     let (mut system, run) = convert::build(&spec, &mut ck);
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();

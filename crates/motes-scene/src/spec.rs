@@ -39,6 +39,7 @@ pub struct RenderSpec {
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
     pub threshold: Option<f32>,
+    pub texture: Option<Spanned<String>>,
     pub density: Option<f32>,
     pub exposure: Option<Spanned<f32>>,
     pub camera: Option<CameraSpec>,
