@@ -20,10 +20,14 @@
 
 mod camera;
 mod image;
+mod mesh;
 mod metaballs;
+mod raster;
 mod render;
 
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use image::{Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
+pub use mesh::Mesh;
 pub use metaballs::BlobMode;
+pub use raster::Prop;
 pub use render::{Blend, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};

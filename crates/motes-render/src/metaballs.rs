@@ -49,7 +49,7 @@ pub(crate) fn render_blobs(p: &Particles, view: &View, size_scale: f32, mode: Bl
         })
         .collect();
     let mut img = Image::filled(width, height, background);
-    let light = Vec3::new(-0.4, 0.8, 0.45).normalize();
+    let light = crate::raster::light_dir();
     img.pixels.par_chunks_mut(width as usize).enumerate().for_each(|(y, row)| {
         let mut near: Vec<usize> = Vec::new();
         for (x, px) in row.iter_mut().enumerate() {

@@ -157,6 +157,7 @@ pub struct Renderer {
     keys: Vec<u64>,
     binned: Vec<Prim>,
     start: Vec<usize>,
+    zbuf: Vec<f32>,
     /// The last frame drawn.
     pub image: Image,
 }
@@ -164,6 +165,19 @@ pub struct Renderer {
 impl Renderer {
     /// Draws a frame into [`Renderer::image`]; returns how long each phase took.
     pub fn draw(&mut self, particles: &Particles, camera: &Camera, t: f32, s: &RenderSettings) -> Timings {
+        self.draw_with_props(particles, &[], camera, t, s)
+    }
+
+    /// [`Renderer::draw`] with opaque props drawn first into a depth buffer that hides the
+    /// particles behind them.
+    pub fn draw_with_props(
+        &mut self,
+        particles: &Particles,
+        props: &[crate::raster::Prop],
+        camera: &Camera,
+        t: f32,
+        s: &RenderSettings,
+    ) -> Timings {
         let mut tm = Timings::default();
         let clock = std::time::Instant::now();
         let view = camera.view(t, s.width, s.height);
@@ -210,12 +224,17 @@ impl Renderer {
         let clock = std::time::Instant::now();
         let img = &mut self.image;
         img.fill(s.width, s.height, s.background);
+        self.zbuf.clear();
+        self.zbuf.resize((s.width * s.height) as usize, f32::INFINITY);
+        crate::raster::draw_props(props, &view, img, &mut self.zbuf);
         let (binned, start) = (&self.binned, &self.start);
-        let rows: Vec<&mut [Vec4]> = img.pixels.chunks_mut((s.width * TILE) as usize).collect();
-        rows.into_par_iter().enumerate().for_each(|(ty, band)| {
+        let band_len = (s.width * TILE) as usize;
+        let rows: Vec<(&mut [Vec4], &[f32])> =
+            img.pixels.chunks_mut(band_len).zip(self.zbuf.chunks(band_len)).collect();
+        rows.into_par_iter().enumerate().for_each(|(ty, (band, zband))| {
             for tx in 0..tiles_x {
                 let t = (ty as u32 * tiles_x + tx) as usize;
-                blend_tile(band, tx, ty as u32, &binned[start[t]..start[t + 1]], s);
+                blend_tile(band, zband, tx, ty as u32, &binned[start[t]..start[t + 1]], s);
             }
         });
         tm.blend = clock.elapsed().as_secs_f64();
@@ -336,13 +355,13 @@ fn coverage(p: &Prim, q: Vec2) -> f32 {
     u * u
 }
 
-fn blend_tile(band: &mut [Vec4], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
+fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
     // One loop per blend mode, so the pixel loop does not branch on it.
     let tex = s.texture.as_deref();
     match s.blend {
-        Blend::Alpha => blend_tile_with::<0>(band, tx, ty, list, s.width, tex),
-        Blend::Additive => blend_tile_with::<1>(band, tx, ty, list, s.width, tex),
-        Blend::Opaque => blend_tile_with::<2>(band, tx, ty, list, s.width, tex),
+        Blend::Alpha => blend_tile_with::<0>(band, z, tx, ty, list, s.width, tex),
+        Blend::Additive => blend_tile_with::<1>(band, z, tx, ty, list, s.width, tex),
+        Blend::Opaque => blend_tile_with::<2>(band, z, tx, ty, list, s.width, tex),
     }
 }
 
@@ -364,6 +383,7 @@ fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
 
 fn blend_tile_with<const MODE: u8>(
     band: &mut [Vec4],
+    z: &[f32],
     tx: u32,
     ty: u32,
     list: &[Prim],
@@ -394,8 +414,12 @@ fn blend_tile_with<const MODE: u8>(
             );
             for y in py0..py1 {
                 let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
                 let dy = (y + y_base) as f32 + 0.5 - p.a.y;
                 for x in px0.max(x0)..px1 {
+                    if zrow[x as usize] <= p.depth {
+                        continue;
+                    }
                     let dx = x as f32 + 0.5 - p.a.x;
                     // Screen offset into the sprite's frame: rotate by −rot, scale to [−1, 1].
                     let (u, v) = ((dx * cs + dy * sn) * inv_r, (-dx * sn + dy * cs) * inv_r);
@@ -414,12 +438,14 @@ fn blend_tile_with<const MODE: u8>(
             let inv_r2 = 1.0 / (p.r * p.r);
             for y in py0..py1 {
                 let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
                 let dy = (y + y_base) as f32 + 0.5 - p.a.y;
                 let dy2 = dy * dy;
                 for x in px0..px1 {
                     let dx = x as f32 + 0.5 - p.a.x;
                     let u = 1.0 - (dx * dx + dy2) * inv_r2;
-                    if u > 0.0 {
+                    // Hidden where a prop is nearer (the depth test against meshes).
+                    if u > 0.0 && zrow[x as usize] > p.depth {
                         blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
                     }
                 }
@@ -427,9 +453,10 @@ fn blend_tile_with<const MODE: u8>(
         } else {
             for y in py0..py1 {
                 let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
                 for x in px0..px1 {
                     let cov = coverage(p, Vec2::new(x as f32 + 0.5, (y + y_base) as f32 + 0.5));
-                    if cov > 0.0 {
+                    if cov > 0.0 && zrow[x as usize] > p.depth {
                         blend_pixel::<MODE>(&mut row[x as usize], p.color, cov);
                     }
                 }

@@ -281,3 +281,48 @@ fn textured_sprites_with_rotation() {
     let cheek = pixel(&img, (cx + 0.6 * 15.0) as u32, (cy - 0.1 * 15.0) as u32);
     assert!(eye.x < 0.1 && cheek.x > 0.5 && cheek.y > 0.4, "eye {eye}, cheek {cheek}");
 }
+
+fn checker() -> Texture {
+    let n = 64u32;
+    let rgba: Vec<u8> = (0..n * n)
+        .flat_map(|k| {
+            let (x, y) = (k % n, k / n);
+            if (x / 8 + y / 8) % 2 == 0 { [230, 80, 40, 255] } else { [240, 230, 210, 255] }
+        })
+        .collect();
+    Texture::from_srgb8(n, n, &rgba)
+}
+
+/// The generic sphere of lecture 001 (its (u, v) texture-mapped with a checker board), smooth
+/// shaded through the z-buffer rasteriser.
+#[test]
+fn textured_sphere_mesh_with_smooth_shading() {
+    let mesh = Mesh::sphere(1.4, 24, 16);
+    let prop = Prop { mesh, color: Vec4::ONE, texture: Some(std::sync::Arc::new(checker())) };
+    let cam = Camera { eye: Vec3::new(0.0, 1.2, 4.5), target: Vec3::ZERO, ..Default::default() };
+    let mut r = Renderer::default();
+    r.draw_with_props(store(&[]).particles(), &[prop], &cam, 0.0, &settings());
+    check("textured_sphere", &r.image, ToneMap::Clamp);
+    // Lit from the upper left: the upper-left limb is brighter than the lower-right.
+    let (ul, lr) = (pixel(&r.image, W / 2 - 18, H / 2 - 18), pixel(&r.image, W / 2 + 18, H / 2 + 18));
+    assert!(ul.truncate().length() > lr.truncate().length());
+}
+
+/// Particles are depth-tested against props: a particle behind a mesh is hidden, one in front
+/// is drawn (a fountain behind its basin stone).
+#[test]
+fn particles_are_hidden_behind_props() {
+    let stone = Prop::new(
+        Mesh::tapered_cylinder(0.6, 0.8, 1.0, 24).transformed(glam::Mat4::from_translation(Vec3::new(0.0, -0.4, 0.0))),
+        Vec4::new(0.5, 0.5, 0.5, 1.0),
+    );
+    let behind = sprite(0.0, -2.0, Vec4::new(1.0, 0.0, 0.0, 1.0), 0.4);
+    let in_front = sprite(0.0, 2.0, Vec4::new(0.0, 1.0, 0.0, 1.0), 0.4);
+    let mut r = Renderer::default();
+    for (p, visible) in [(behind, false), (in_front, true)] {
+        r.draw_with_props(store(&[p]).particles(), std::slice::from_ref(&stone), &camera(), 0.0, &settings());
+        let c = pixel(&r.image, W / 2, H / 2);
+        let shows = if visible { c.y > 0.5 } else { (c.x - c.y).abs() < 1e-3 };
+        assert!(shows, "particle visible={visible}: centre pixel {c}");
+    }
+}
