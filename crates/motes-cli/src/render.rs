@@ -4,8 +4,8 @@ use crate::cli::RenderArgs;
 use crate::error::CliError;
 use crate::frames;
 use motes_io::write_atomic;
-use motes_render::{Blend, Camera, Projection, RenderSettings, Renderer, Style, ToneMap};
-use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene};
+use motes_render::{Blend, Camera, Mesh, Projection, Prop, RenderSettings, Renderer, Style, ToneMap};
+use motes_scene::{PropShape, RenderBlend, RenderConfig, RenderStyle, Scene};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -122,9 +122,42 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
     Ok((camera, s))
 }
 
-fn frame_rgba(r: &mut Renderer, scene: &Scene, camera: &Camera, s: &RenderSettings) -> Vec<u8> {
-    r.draw(scene.system.particles(), camera, scene.system.time() as f32, s);
+fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, s: &RenderSettings) -> Vec<u8> {
+    r.draw_with_props(scene.system.particles(), props, camera, scene.system.time() as f32, s);
     r.image.to_srgb8(s.tone)
+}
+
+fn glam_translation(v: motes::Vec3) -> motes_render::Mat4 {
+    motes_render::Mat4::from_translation(v)
+}
+
+/// The scene's props as meshes in world space.
+fn props(scene: &Scene) -> Result<Vec<Prop>, CliError> {
+    scene
+        .props
+        .iter()
+        .map(|p| {
+            let mesh = match p.shape {
+                PropShape::Sphere { radius, slices, stacks } => Mesh::sphere(radius, slices, stacks),
+                PropShape::Cylinder { radius, height, taper, slices } => {
+                    Mesh::tapered_cylinder(radius, height, taper, slices)
+                }
+                PropShape::Torus { major, minor, slices, stacks } => Mesh::torus(major, minor, slices, stacks),
+            };
+            let texture = match &p.texture {
+                Some(path) => {
+                    let bytes = std::fs::read(path)
+                        .map_err(|e| CliError::Usage(format!("cannot read the texture {}: {e}", path.display())))?;
+                    Some(std::sync::Arc::new(
+                        motes_render::Texture::from_png(&bytes)
+                            .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?,
+                    ))
+                }
+                None => None,
+            };
+            Ok(Prop { mesh: mesh.transformed(glam_translation(p.position)), color: p.color, texture })
+        })
+        .collect()
 }
 
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
@@ -156,6 +189,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     };
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut renderer = Renderer::default();
+    let props = props(&scene)?;
     let mut written = 0usize;
     let (done, stopped) = pool.install(|| {
         frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
@@ -165,7 +199,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             };
             match &out {
                 Output::Still(path) if Some(fs.index) == still_frame => {
-                    write(path, frame_rgba(&mut renderer, scene, &camera, &s))?
+                    write(path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?
                 }
                 Output::Still(_) => return Ok(()),
                 Output::Sequence(p) => {
@@ -174,14 +208,14 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                         std::fs::create_dir_all(dir)
                             .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
                     }
-                    write(&path, frame_rgba(&mut renderer, scene, &camera, &s))?;
+                    write(&path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?;
                 }
-                Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &camera, &s)),
+                Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &props, &camera, &s)),
                 Output::Mp4(_) => {
                     let (child, _) = ffmpeg.as_mut().expect("started");
                     let stdin = child.stdin.as_mut().expect("piped");
                     stdin
-                        .write_all(&frame_rgba(&mut renderer, scene, &camera, &s))
+                        .write_all(&frame_rgba(&mut renderer, scene, &props, &camera, &s))
                         .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
                 }
             }

@@ -237,6 +237,56 @@ pub(crate) struct Run {
     pub fps: f32,
     pub trail: u32,
     pub render: RenderConfig,
+    pub props: Vec<PropConfig>,
+}
+
+/// The shape of a prop's mesh (metres; the mesh's axis is +Y).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PropShape {
+    /// The generic sphere of slices × stacks.
+    Sphere {
+        /// Radius.
+        radius: f32,
+        /// Slices around the axis. Default 24.
+        slices: u32,
+        /// Stacks pole to pole. Default 16.
+        stacks: u32,
+    },
+    /// The tapered cylinder (taper 1 a cylinder, 0 a cone) standing on its base.
+    Cylinder {
+        /// Base radius.
+        radius: f32,
+        /// Height.
+        height: f32,
+        /// Top radius over base radius. Default 1.
+        taper: f32,
+        /// Slices around the axis. Default 24.
+        slices: u32,
+    },
+    /// A torus about +Y.
+    Torus {
+        /// Radius of the centre circle.
+        major: f32,
+        /// Radius of the tube.
+        minor: f32,
+        /// Slices around the axis. Default 32.
+        slices: u32,
+        /// Stacks around the tube. Default 12.
+        stacks: u32,
+    },
+}
+
+/// A prop of `[[prop]]`, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropConfig {
+    /// The mesh's shape.
+    pub shape: PropShape,
+    /// Where its origin sits, metres.
+    pub position: Vec3,
+    /// Base colour, linear RGBA. Default light grey.
+    pub color: Vec4,
+    /// Texture file (resolved against the scene's folder), sampled at the mesh's (u, v).
+    pub texture: Option<std::path::PathBuf>,
 }
 
 /// How particles are drawn, as the scene's `[render]` table says.
@@ -506,7 +556,8 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     }
     semantic_warnings(spec, &sys, ck);
     let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
-    (sys, Run { duration, fps, trail, render })
+    let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
+    (sys, Run { duration, fps, trail, render, props })
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
@@ -989,4 +1040,55 @@ fn semantic_warnings(spec: &SceneSpec, sys: &ParticleSystem, ck: &mut Checker) {
             );
         }
     }
+}
+
+fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<PropConfig> {
+    let at = span_of(p);
+    let p = p.get_ref();
+    let position = ck.vec(p.position, "prop position", at.clone());
+    let shape = match &p.mesh {
+        MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {
+            radius: ck.positive(radius, "the prop radius", "metres"),
+            slices: slices.unwrap_or(24).max(3),
+            stacks: stacks.unwrap_or(16).max(2),
+        },
+        MeshSpec::Cylinder { radius, height, taper, slices } => PropShape::Cylinder {
+            radius: ck.positive(radius, "the prop radius", "metres"),
+            height: ck.positive(height, "the prop height", "metres"),
+            taper: taper.unwrap_or(1.0).max(0.0),
+            slices: slices.unwrap_or(24).max(3),
+        },
+        MeshSpec::Torus { major, minor, slices, stacks } => PropShape::Torus {
+            major: ck.positive(major, "the torus major radius", "metres"),
+            minor: ck.positive(minor, "the torus minor radius", "metres"),
+            slices: slices.unwrap_or(32).max(3),
+            stacks: stacks.unwrap_or(12).max(3),
+        },
+    };
+    let color = p.color.as_ref().map_or(Vec4::new(0.6, 0.6, 0.62, 1.0), |c| ck.color(c.get_ref(), span_of(c)));
+    let texture = p.texture.as_ref().map(|t| {
+        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
+        if !path.is_file() {
+            ck.error(
+                format!("the texture {} does not exist", path.display()),
+                span_of(t),
+                Some("give a PNG file, relative to the scene file"),
+            );
+        }
+        path
+    });
+    if let Some(c) = &p.collider {
+        match shape {
+            PropShape::Sphere { radius, .. } => {
+                let shape = ColliderShape::Sphere { center: position, radius, container: false };
+                sys.colliders.push(response(ck, &c.resilience, &c.friction, c.kill, shape));
+            }
+            _ => ck.error(
+                "only sphere props can also be colliders",
+                at.clone(),
+                Some("the core collides with planes, spheres and boxes: add a [[collider]] of one of those beside the prop"),
+            ),
+        }
+    }
+    Some(PropConfig { shape, position, color, texture })
 }

@@ -39,7 +39,7 @@ mod initial;
 mod spec;
 
 pub use builtin::{BUILTIN, builtin};
-pub use convert::{RenderBlend, RenderConfig, RenderStyle};
+pub use convert::{PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
 pub use diagnostic::{Finding, SceneError, Severity};
 
 use motes::ParticleSystem;
@@ -61,6 +61,8 @@ pub struct Scene {
     pub warnings: Vec<Finding>,
     /// How to draw it (`[render]`), checked; defaults when the file has none.
     pub render: RenderConfig,
+    /// Mesh props (`[[prop]]`), drawn by the renderer; sphere props may also be colliders.
+    pub props: Vec<PropConfig>,
     /// Where the scene came from.
     pub file: String,
     /// The scene's text.
@@ -131,6 +133,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         trail: run.trail,
         warnings,
         render: run.render,
+        props: run.props,
         file: file.to_string(),
         text: shared,
     })

@@ -24,6 +24,37 @@ pub struct SceneSpec {
     pub kills: Vec<Spanned<KillSpec>>,
     pub initial: Option<InitialSpec>,
     pub render: Option<RenderSpec>,
+    #[serde(default, rename = "prop")]
+    pub props: Vec<Spanned<PropSpec>>,
+}
+
+/// A mesh prop: drawn by `motes render`, optionally also a collider.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PropSpec {
+    pub mesh: MeshSpec,
+    #[serde(default)]
+    pub position: V3,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub texture: Option<Spanned<String>>,
+    pub collider: Option<PropColliderSpec>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeshSpec {
+    Sphere { radius: Spanned<f32>, slices: Option<u32>, stacks: Option<u32> },
+    Cylinder { radius: Spanned<f32>, height: Spanned<f32>, taper: Option<f32>, slices: Option<u32> },
+    Torus { major: Spanned<f32>, minor: Spanned<f32>, slices: Option<u32>, stacks: Option<u32> },
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PropColliderSpec {
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
 }
 
 /// How `motes render` draws the scene.
