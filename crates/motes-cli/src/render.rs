@@ -84,6 +84,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         up: c.up,
         orbit_period: c.orbit_period,
         near: 0.05,
+        eye_path: (!c.eye_path.is_empty()).then(|| motes::Curve::keys(c.eye_path.iter().copied())),
     };
     let s = RenderSettings {
         width,

@@ -17,9 +17,13 @@ pub enum Projection {
     },
 }
 
-/// A look-at camera; with `orbit_period` it circles the target about `up`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A look-at camera; with `orbit_period` it circles the target about `up`; with `eye_path` its
+/// eye moves along keyframes.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
+    /// Keyframed eye positions over simulation time (linear between keys); when set it replaces
+    /// `eye`. Default none.
+    pub eye_path: Option<motes::Curve<Vec3>>,
     /// Projection. Default perspective, 45°.
     pub projection: Projection,
     /// Eye position in metres (at time 0 when orbiting). Default (0, 2, 8).
@@ -43,6 +47,7 @@ impl Default for Camera {
             up: Vec3::Y,
             orbit_period: 0.0,
             near: 0.05,
+            eye_path: None,
         }
     }
 }
@@ -60,6 +65,11 @@ pub struct View {
     scale: f32,
     perspective: bool,
     near: f32,
+    /// The camera's frame in world space, for rays.
+    eye: Vec3,
+    right: Vec3,
+    up: Vec3,
+    forward: Vec3,
 }
 
 /// A point on screen: pixel coordinates, view depth (metres) and pixels per metre there.
@@ -79,11 +89,11 @@ impl Camera {
     /// The camera at simulation time `t` for a `width × height` image.
     #[must_use]
     pub fn view(&self, t: f32, width: u32, height: u32) -> View {
-        let mut eye = self.eye;
+        let mut eye = self.eye_path.as_ref().map_or(self.eye, |p| p.eval(t));
         if self.orbit_period > 0.0 {
             let angle = std::f32::consts::TAU * t / self.orbit_period;
             let up = self.up.normalize_or(Vec3::Y);
-            eye = self.target + glam::Quat::from_axis_angle(up, angle) * (self.eye - self.target);
+            eye = self.target + glam::Quat::from_axis_angle(up, angle) * (eye - self.target);
         }
         let view = glam::camera::rh::view::look_at_mat4(eye, self.target, self.up);
         let aspect = width as f32 / height.max(1) as f32;
@@ -105,7 +115,22 @@ impl Camera {
                 )
             }
         };
-        View { view, view_proj: proj * view, width, height, scale, perspective, near: self.near }
+        let forward = (self.target - eye).normalize_or(Vec3::NEG_Z);
+        let right = forward.cross(self.up).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        View {
+            view,
+            view_proj: proj * view,
+            width,
+            height,
+            scale,
+            perspective,
+            near: self.near,
+            eye,
+            right,
+            up,
+            forward,
+        }
     }
 }
 
@@ -113,12 +138,16 @@ impl View {
     /// The ray through pixel `(x, y)`: origin on the near plane, unit direction.
     #[must_use]
     pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
-        let inv = self.view_proj.inverse();
-        let (nx, ny) = (2.0 * x / self.width as f32 - 1.0, 1.0 - 2.0 * y / self.height as f32);
-        let a = inv * Vec4::new(nx, ny, -1.0, 1.0);
-        let b = inv * Vec4::new(nx, ny, 1.0, 1.0);
-        let (a, b) = (a.truncate() / a.w, b.truncate() / b.w);
-        (a, (b - a).normalize_or(Vec3::NEG_Z))
+        // Pixel offsets from the centre in metres at unit distance (perspective) or at the
+        // image plane (orthographic), built in the camera's own frame: exact, unlike inverting a
+        // projection with a far plane a million metres away.
+        let (dx, dy) = ((x - 0.5 * self.width as f32) / self.scale, (0.5 * self.height as f32 - y) / self.scale);
+        if self.perspective {
+            let dir = (self.forward + self.right * dx + self.up * dy).normalize();
+            (self.eye + dir * (self.near / dir.dot(self.forward)), dir)
+        } else {
+            (self.eye + self.right * dx + self.up * dy, self.forward)
+        }
     }
 
     /// Projects a world point; `None` behind the camera.
@@ -138,5 +167,44 @@ impl View {
             depth,
             px_per_m,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rays start at the eye (on the near plane), so the eye can be read back from a view.
+    fn eye_of(c: &Camera, t: f32) -> Vec3 {
+        let v = c.view(t, 100, 100);
+        let (o, d) = v.ray(50.0, 50.0);
+        o - d * c.near
+    }
+
+    /// A ray through a pixel passes through whatever projects to that pixel.
+    #[test]
+    fn rays_invert_projection() {
+        let c = Camera { eye: Vec3::new(1.0, 2.0, 6.0), target: Vec3::new(0.0, 0.5, 0.0), ..Default::default() };
+        let v = c.view(0.0, 160, 120);
+        let p = Vec3::new(0.7, -0.3, 0.4);
+        let s = v.project(p).unwrap();
+        let (o, d) = v.ray(s.x, s.y);
+        let closest = o + d * (p - o).dot(d);
+        assert!((closest - p).length() < 1e-4, "ray misses by {}", (closest - p).length());
+    }
+
+    #[test]
+    fn keyframed_eye_path_and_orbit() {
+        let path = motes::Curve::keys([(0.0, Vec3::new(0.0, 0.0, 5.0)), (2.0, Vec3::new(5.0, 0.0, 0.0))]);
+        let c = Camera { target: Vec3::ZERO, eye_path: Some(path), ..Default::default() };
+        assert!((eye_of(&c, 0.0) - Vec3::new(0.0, 0.0, 5.0)).length() < 1e-3);
+        assert!((eye_of(&c, 1.0) - Vec3::new(2.5, 0.0, 2.5)).length() < 1e-3);
+        assert!((eye_of(&c, 3.0) - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-3);
+        // A quarter orbit about +Y turns the eye from +Z to +X.
+        let o = Camera { eye: Vec3::new(0.0, 0.0, 5.0), target: Vec3::ZERO, orbit_period: 4.0, ..Default::default() };
+        assert!((eye_of(&o, 1.0) - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-3);
+        // The target projects to the centre whatever the time.
+        let p = o.view(1.0, 100, 100).project(Vec3::ZERO).unwrap();
+        assert!((p.x - 50.0).abs() < 1e-3 && (p.y - 50.0).abs() < 1e-3);
     }
 }

@@ -362,6 +362,8 @@ pub struct RenderConfig {
     pub ortho_height: Option<f32>,
     /// Seconds per camera orbit about the target (0: fixed). Default 0.
     pub orbit_period: f32,
+    /// Keyframed eye positions `(time, eye)`, linear between keys. Default none.
+    pub eye_path: Vec<(f32, Vec3)>,
 }
 
 impl Default for RenderConfig {
@@ -381,6 +383,7 @@ impl Default for RenderConfig {
             fov_deg: 45.0,
             ortho_height: None,
             orbit_period: 0.0,
+            eye_path: Vec::new(),
         }
     }
 }
@@ -484,6 +487,16 @@ fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
             c.ortho_height = Some(ck.positive(h, "ortho_height", "metres"));
         }
         c.orbit_period = cam.orbit_period.unwrap_or(0.0).max(0.0);
+        if let Some(path) = &cam.path {
+            if path.get_ref().is_empty() {
+                ck.error("the camera path has no keys", span_of(path), Some("give [{ t = 0, eye = [x, y, z] }, ...]"));
+            }
+            c.eye_path = path
+                .get_ref()
+                .iter()
+                .map(|k| (ck.finite(k.t, "path time", span_of(path)), ck.vec(k.eye, "path eye", span_of(path))))
+                .collect();
+        }
         if (c.eye - c.target).length() < 1e-6 {
             ck.error("the camera's eye and target are the same point", None, Some("move the eye away from the target"));
         }

@@ -85,6 +85,14 @@ pub struct CameraSpec {
     pub fov_deg: Option<Spanned<f32>>,
     pub ortho_height: Option<Spanned<f32>>,
     pub orbit_period: Option<f32>,
+    pub path: Option<Spanned<Vec<EyeKey>>>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct EyeKey {
+    pub t: f32,
+    pub eye: V3,
 }
 
 #[derive(Deserialize, Debug, Default)]
