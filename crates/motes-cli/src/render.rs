@@ -184,13 +184,13 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     if let Some(f) = still_frame {
         scene.duration = (f + 1) as f32 / fps;
     }
+    let mut gif_frames: Vec<Vec<u8>> = Vec::new();
+    let mut renderer = Renderer::default();
+    let props = props(&scene)?;
     let mut ffmpeg = match &out {
         Output::Mp4(path) => Some(start_ffmpeg(path, s.width, s.height, fps)?),
         _ => None,
     };
-    let mut gif_frames: Vec<Vec<u8>> = Vec::new();
-    let mut renderer = Renderer::default();
-    let props = props(&scene)?;
     let mut written = 0usize;
     let (done, stopped) = pool.install(|| {
         frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
@@ -213,8 +213,8 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 }
                 Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &props, &camera, &s)),
                 Output::Mp4(_) => {
-                    let (child, _) = ffmpeg.as_mut().expect("started");
-                    let stdin = child.stdin.as_mut().expect("piped");
+                    let f = ffmpeg.as_mut().expect("started");
+                    let stdin = f.child.stdin.as_mut().expect("piped");
                     stdin
                         .write_all(&frame_rgba(&mut renderer, scene, &props, &camera, &s))
                         .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
@@ -230,17 +230,18 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             write_atomic(path, &bytes).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
         }
         Output::Mp4(path) => {
-            let (mut child, tmp) = ffmpeg.take().expect("started");
-            drop(child.stdin.take());
-            let status = child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
-            if !status.success() || stopped {
-                let _ = std::fs::remove_file(&tmp);
-                if stopped {
-                    return Err(CliError::Run(format!("interrupted after frame {done}; no video was written")));
-                }
+            let mut f = ffmpeg.take().expect("started");
+            drop(f.child.stdin.take());
+            let status = f.child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
+            if stopped {
+                return Err(CliError::Run(format!("interrupted after frame {done}; no video was written")));
+            }
+            if !status.success() {
                 return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
             }
-            std::fs::rename(&tmp, path).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+            std::fs::rename(&f.tmp, path)
+                .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+            f.done = true;
         }
         _ => {}
     }
@@ -254,18 +255,55 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A running ffmpeg and its temporary output: unless the video was completed, dropping it stops
+/// ffmpeg and removes the temporary file, whatever error ended the render.
+struct Ffmpeg {
+    child: std::process::Child,
+    tmp: PathBuf,
+    done: bool,
+}
+
+impl Drop for Ffmpeg {
+    fn drop(&mut self) {
+        if !self.done {
+            drop(self.child.stdin.take());
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
 /// ffmpeg reading raw RGBA frames on stdin, writing H.264 to a temporary file beside `path`.
-fn start_ffmpeg(path: &Path, w: u32, h: u32, fps: f32) -> Result<(std::process::Child, PathBuf), CliError> {
+fn start_ffmpeg(path: &Path, w: u32, h: u32, fps: f32) -> Result<Ffmpeg, CliError> {
     let tmp = path.with_file_name(format!(
         ".{}.tmp-{}.mp4",
         path.file_name().map_or("video".into(), |n| n.to_string_lossy()),
         std::process::id()
     ));
-    let child = Command::new("ffmpeg")
-        .args(["-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", &format!("{w}x{h}"), "-r", &fps.to_string(), "-i", "-"])
-        .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-movflags", "+faststart"])
-        .arg(&tmp)
-        .stdin(Stdio::piped())
+    let mut cmd = Command::new("ffmpeg");
+    cmd.args([
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgba",
+        "-s",
+        &format!("{w}x{h}"),
+        "-r",
+        &fps.to_string(),
+        "-i",
+        "-",
+    ])
+    .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-movflags", "+faststart"])
+    .arg(&tmp)
+    .stdin(Stdio::piped());
+    // Its own process group, so Ctrl-C reaches motes (which finishes the frame) and not ffmpeg.
+    #[cfg(unix)]
+    std::os::unix::process::CommandExt::process_group(&mut cmd, 0);
+    let child = cmd
         .spawn()
         .map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
@@ -274,5 +312,5 @@ fn start_ffmpeg(path: &Path, w: u32, h: u32, fps: f32) -> Result<(std::process::
                 CliError::Run(format!("cannot start ffmpeg: {e}"))
             }
         })?;
-    Ok((child, tmp))
+    Ok(Ffmpeg { child, tmp, done: false })
 }

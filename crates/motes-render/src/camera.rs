@@ -95,7 +95,18 @@ impl Camera {
             let up = self.up.normalize_or(Vec3::Y);
             eye = self.target + glam::Quat::from_axis_angle(up, angle) * (eye - self.target);
         }
-        let view = glam::camera::rh::view::look_at_mat4(eye, self.target, self.up);
+        // A degenerate look-at (eye on the target, or looking along `up`) falls back to a
+        // sensible frame instead of NaNs.
+        let mut target = self.target;
+        if (target - eye).length_squared() < 1e-12 {
+            target = eye + Vec3::NEG_Z;
+        }
+        let fwd = (target - eye).normalize();
+        let mut up_hint = self.up.normalize_or(Vec3::Y);
+        if fwd.cross(up_hint).length_squared() < 1e-10 {
+            up_hint = if fwd.z.abs() < 0.9 { Vec3::Z } else { Vec3::X };
+        }
+        let view = glam::camera::rh::view::look_at_mat4(eye, target, up_hint);
         let aspect = width as f32 / height.max(1) as f32;
         let (proj, scale, perspective) = match self.projection {
             Projection::Perspective { fov_y_deg } => {
@@ -115,8 +126,8 @@ impl Camera {
                 )
             }
         };
-        let forward = (self.target - eye).normalize_or(Vec3::NEG_Z);
-        let right = forward.cross(self.up).normalize_or(Vec3::X);
+        let forward = fwd;
+        let right = forward.cross(up_hint).normalize_or(Vec3::X);
         let up = right.cross(forward);
         View {
             view,
@@ -148,6 +159,12 @@ impl View {
         } else {
             (self.eye + self.right * dx + self.up * dy, self.forward)
         }
+    }
+
+    /// True for a perspective projection.
+    #[must_use]
+    pub fn is_perspective(&self) -> bool {
+        self.perspective
     }
 
     /// Projects a world point; `None` behind the camera.

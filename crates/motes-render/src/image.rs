@@ -136,7 +136,7 @@ pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, Strin
 /// Decodes an 8-bit RGBA PNG (for golden tests and textures): width, height, pixels.
 pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), String> {
     let mut dec = png::Decoder::new(std::io::Cursor::new(bytes));
-    dec.set_transformations(png::Transformations::EXPAND);
+    dec.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = dec.read_info().map_err(|e| e.to_string())?;
     let mut buf = vec![0; reader.output_buffer_size().ok_or("image too large")?];
     let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
@@ -166,6 +166,7 @@ pub fn encode_gif(width: u32, height: u32, frames: &[Vec<u8>], fps: f32) -> Resu
             let mut rgba = f.clone();
             let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
             frame.delay = delay;
+            frame.dispose = gif::DisposalMethod::Background;
             enc.write_frame(&frame).map_err(|e| e.to_string())?;
         }
     }

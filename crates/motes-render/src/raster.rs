@@ -36,6 +36,7 @@ pub(crate) fn light_dir() -> Vec3 {
 pub(crate) fn draw_props(props: &[Prop], view: &View, img: &mut Image, zbuf: &mut [f32]) {
     let (w, h) = (img.width as i32, img.height as i32);
     let light = light_dir();
+    let perspective = view.is_perspective();
     for prop in props {
         let m = &prop.mesh;
         let screen: Vec<Option<(Vec2, f32)>> =
@@ -60,14 +61,17 @@ pub(crate) fn draw_props(props: &[Prop], view: &View, img: &mut Image, zbuf: &mu
                     if wa < 0.0 || wb < 0.0 || wc < 0.0 {
                         continue;
                     }
-                    // Perspective-correct: interpolate attribute/z and 1/z.
-                    let inv_z = wa * inv_a + wb * inv_b + wc * inv_c;
-                    let z = 1.0 / inv_z;
+                    // Perspective-correct: interpolate attribute/z and 1/z (orthographic: linear).
+                    let (z, pa, pb, pc) = if perspective {
+                        let z = 1.0 / (wa * inv_a + wb * inv_b + wc * inv_c);
+                        (z, wa * inv_a * z, wb * inv_b * z, wc * inv_c * z)
+                    } else {
+                        (wa * za + wb * zb + wc * zc, wa, wb, wc)
+                    };
                     let idx = (y * w + x) as usize;
-                    if z >= zbuf[idx] {
+                    if z.is_nan() || z >= zbuf[idx] {
                         continue;
                     }
-                    let (pa, pb, pc) = (wa * inv_a * z, wb * inv_b * z, wc * inv_c * z);
                     let n = (m.normals[i0] * pa + m.normals[i1] * pb + m.normals[i2] * pc).normalize_or(Vec3::Y);
                     let mut albedo = prop.color.truncate();
                     if let Some(tex) = &prop.texture {

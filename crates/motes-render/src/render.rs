@@ -181,8 +181,16 @@ impl Renderer {
         let mut tm = Timings::default();
         let clock = std::time::Instant::now();
         let view = camera.view(t, s.width, s.height);
+        if s.width == 0 || s.height == 0 {
+            self.image.fill(s.width, s.height, s.background);
+            return tm;
+        }
         if let Style::Metaballs(mode) = s.style {
-            self.image = crate::metaballs::render_blobs(particles, &view, s.size_scale, mode, s.background);
+            self.image.fill(s.width, s.height, s.background);
+            self.zbuf.clear();
+            self.zbuf.resize((s.width * s.height) as usize, f32::INFINITY);
+            crate::raster::draw_props(props, &view, &mut self.image, &mut self.zbuf);
+            crate::metaballs::render_blobs(particles, &view, s.size_scale, mode, &mut self.image, &self.zbuf);
             tm.blend = clock.elapsed().as_secs_f64();
             return tm;
         }
@@ -198,9 +206,10 @@ impl Renderer {
         // = tile, then depth far first, then the primitive's index. Keys are unique, so the
         // unstable parallel sort is deterministic, and equal depths keep store order.
         let tile_bits = usize::BITS - (ntiles.max(2) - 1).leading_zeros();
-        let depth_bits = 24u32;
+        let index_bits = (usize::BITS - prims.len().max(1).leading_zeros()).max(1);
+        // Depth keeps what the tile and index leave, at most 24 bits (16-bit mantissa).
+        let depth_bits = (64 - tile_bits - index_bits).min(24);
         let index_bits = 64 - tile_bits - depth_bits;
-        assert!(prims.len() < (1usize << index_bits), "too many particles for one frame");
         let sorted = s.sort && s.blend != Blend::Additive;
         self.keys.clear();
         self.keys.par_extend(prims.par_iter().enumerate().flat_map_iter(|(k, p)| {
@@ -290,7 +299,8 @@ fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>) 
 fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: usize, out: &mut Vec<Prim>) {
     let Some(c) = view.project(p.positions()[i]) else { return };
     let col = p.colors()[i];
-    let color = Vec4::new(col.x * col.w, col.y * col.w, col.z * col.w, col.w);
+    let a = col.w.clamp(0.0, 1.0);
+    let color = Vec4::new(col.x * a, col.y * a, col.z * a, a);
     let r = (0.5 * p.sizes()[i] * s.size_scale * c.px_per_m).max(s.min_radius_px);
     let here = Vec2::new(c.x, c.y);
     match s.style {
@@ -372,10 +382,13 @@ fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
             let src = color * cov;
             *dst = src + *dst * (1.0 - src.w);
         }
-        1 => *dst += (color.truncate() * cov).extend(0.0),
+        1 => {
+            let add = color * cov;
+            *dst = (dst.truncate() + add.truncate()).extend((dst.w + add.w).min(1.0));
+        }
         _ => {
-            if cov >= 0.25 {
-                *dst = (color.truncate() / color.w.max(1e-6)).extend(1.0);
+            if cov >= 0.25 && color.w > 1e-3 {
+                *dst = (color.truncate() / color.w).extend(1.0);
             }
         }
     }

@@ -326,3 +326,45 @@ fn particles_are_hidden_behind_props() {
         assert!(shows, "particle visible={visible}: centre pixel {c}");
     }
 }
+
+/// Regressions from review (issue 4): a camera looking straight down still draws; a zero-size
+/// image is empty, not a panic; additive light over a transparent background keeps its alpha.
+#[test]
+fn issue_4_degenerate_cameras_sizes_and_additive_alpha() {
+    let sys = store(&[sprite(0.0, 0.0, Vec4::new(1.0, 0.5, 0.2, 1.0), 1.0)]);
+    let down = Camera { eye: Vec3::new(0.0, 10.0, 0.0), target: Vec3::ZERO, ..Default::default() };
+    let img = render(sys.particles(), &down, 0.0, &settings());
+    assert!(pixel(&img, W / 2, H / 2).x > 0.5, "looking straight down along up");
+    let same = Camera { eye: Vec3::ZERO, target: Vec3::ZERO, ..Default::default() };
+    let img = render(sys.particles(), &same, 0.0, &settings());
+    assert!(img.pixels.iter().all(|p| p.is_finite()));
+    let empty = render(sys.particles(), &camera(), 0.0, &RenderSettings { width: 0, height: 0, ..settings() });
+    assert!(empty.pixels.is_empty());
+    let clear = RenderSettings { blend: Blend::Additive, background: Vec4::ZERO, ..settings() };
+    let img = render(sys.particles(), &camera(), 0.0, &clear);
+    let c = pixel(&img, W / 2, H / 2);
+    assert!(c.w > 0.9 && c.x > 0.9, "additive light over transparency: {c}");
+}
+
+/// Orthographic props interpolate depth linearly: a particle in front of a tilted plane is not
+/// hidden by it.
+#[test]
+fn issue_4_orthographic_props_depth() {
+    // A big square from z = −4 (left) to z = +2 (right), seen orthographically along −Z.
+    let mesh = Mesh {
+        positions: vec![
+            Vec3::new(-3.0, -3.0, -4.0),
+            Vec3::new(3.0, -3.0, 2.0),
+            Vec3::new(3.0, 3.0, 2.0),
+            Vec3::new(-3.0, 3.0, -4.0),
+        ],
+        normals: vec![Vec3::Z; 4],
+        uvs: vec![glam::Vec2::ZERO; 4],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    };
+    // At x = 0 the plane is at z = −1; a particle at z = −0.5 is in front of it.
+    let sys = store(&[sprite(0.0, -0.5, Vec4::new(0.0, 1.0, 0.0, 1.0), 0.3)]);
+    let mut r = Renderer::default();
+    r.draw_with_props(sys.particles(), &[Prop::new(mesh, Vec4::new(0.5, 0.0, 0.0, 1.0))], &camera(), 0.0, &settings());
+    assert!(pixel(&r.image, W / 2, H / 2).y > 0.5, "the particle in front is hidden");
+}
