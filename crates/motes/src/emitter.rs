@@ -222,7 +222,13 @@ impl Emitter {
                     state.alive += 1;
                     state.emitted += 1;
                     step.remaining.push((step.t1 - birth).clamp(0.0, step.t1 - step.t0));
-                    step.births.push(crate::events::BirthEvent { id, emitter: step.tag });
+                    step.births.push(crate::events::BirthEvent {
+                        id,
+                        emitter: step.tag,
+                        position: p.position,
+                        velocity: p.velocity,
+                        color: p.color,
+                    });
                 }
                 None => state.dropped += 1,
             }
@@ -232,7 +238,17 @@ impl Emitter {
 
     /// One newborn at emitter time `tau`, its birth time left to the caller.
     fn sample_particle(&self, tau: f32, tag: u32, rng: &mut Stream) -> NewParticle {
-        let pose = self.transform.pose(tau);
+        self.sample_particle_at(tau, tag, None, rng)
+    }
+
+    /// A newborn at emitter time `tau`; with `at`, the emitter's origin is moved there (a
+    /// sub-emitter fired by another particle) and its own motion is not inherited.
+    pub(crate) fn sample_particle_at(&self, tau: f32, tag: u32, at: Option<Vec3>, rng: &mut Stream) -> NewParticle {
+        let mut pose = self.transform.pose(tau);
+        if let Some(p) = at {
+            pose.translation = p;
+            pose.velocity = Vec3::ZERO;
+        }
         let (local, normal) = self.shape.sample(tau, rng);
         let axis = match self.direction {
             Direction::Normal => normal,

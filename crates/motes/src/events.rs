@@ -10,6 +10,8 @@ use glam::Vec3;
 pub struct CollisionEvent {
     /// The particle.
     pub id: ParticleId,
+    /// Its tag (emitter index).
+    pub tag: u32,
     /// Index of the collider in the system's list.
     pub collider: u32,
     /// Seconds from the start of the step to the impact.
@@ -46,6 +48,8 @@ pub struct DeathEvent {
     pub position: Vec3,
     /// Its velocity then, m/s.
     pub velocity: Vec3,
+    /// Its colour then (linear RGBA).
+    pub color: glam::Vec4,
     /// Why.
     pub cause: DeathCause,
 }
@@ -57,6 +61,12 @@ pub struct BirthEvent {
     pub id: ParticleId,
     /// The emitter that made it.
     pub emitter: u32,
+    /// Where it was born, metres.
+    pub position: Vec3,
+    /// Its initial velocity, m/s.
+    pub velocity: Vec3,
+    /// Its birth colour (linear RGBA).
+    pub color: glam::Vec4,
 }
 
 /// Everything that happened in the last call to `step` (all its sub-steps).

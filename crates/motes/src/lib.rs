@@ -70,6 +70,7 @@ pub mod shape;
 pub mod snapshot;
 pub mod spiral;
 mod step;
+pub mod sub_emitter;
 pub mod system;
 mod tile;
 pub mod transform;
@@ -95,6 +96,7 @@ pub use particles::{NewParticle, ParticleId, Particles};
 pub use shape::Shape;
 pub use snapshot::SnapshotError;
 pub use spiral::Spiral;
+pub use sub_emitter::{SubEmitter, Trigger};
 pub use system::{BlowUp, ParticleSystem, Settings, StepStats};
 pub use transform::{AnimatedTransform, Pose};
 pub use vortex::{Falloff, Vortex};
@@ -105,6 +107,6 @@ pub mod prelude {
         AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve,
         Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule,
         LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, QuadraticDrag, Quat,
-        Region, Scratch, Settings, Shape, Spiral, StokesDrag, Vec3, Vec4, Vortex,
+        Region, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3, Vec4, Vortex,
     };
 }

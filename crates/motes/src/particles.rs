@@ -723,6 +723,7 @@ impl Particles {
             size: &self.size,
             spin,
             id: &self.id,
+            tag: &self.tag,
             dt: &[],
         }
     }

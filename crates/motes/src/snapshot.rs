@@ -13,7 +13,7 @@ use glam::{Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 1;
+pub const SNAPSHOT_VERSION: u32 = 2;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -174,6 +174,12 @@ impl ParticleSystem {
             w.u64(s.emitted);
             w.u64(s.dropped);
         }
+        w.u64(self.sub_rngs.len() as u64);
+        for r in &self.sub_rngs {
+            let (state, stream) = r.parts();
+            w.u64(state);
+            w.u64(stream);
+        }
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
@@ -208,11 +214,17 @@ impl ParticleSystem {
             let rng = Stream::from_parts(r.u64()?, r.u64()?);
             states.push(EmitterState::restored(rng, r.u64()? as usize, r.u64()?, r.u64()?));
         }
+        let m = r.len(16)?;
+        let mut sub_rngs = Vec::with_capacity(m);
+        for _ in 0..m {
+            sub_rngs.push(Stream::from_parts(r.u64()?, r.u64()?));
+        }
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
         }
         self.particles = particles;
         self.emitter_states = states;
+        self.sub_rngs = sub_rngs;
         self.substep_index = substep_index;
         self.events.clear();
         Ok(())

@@ -37,6 +37,7 @@ impl ParticleSystem {
     fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
+        let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
         self.plan_forces(t0);
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
@@ -56,6 +57,7 @@ impl ParticleSystem {
             });
         }
         self.remove_killed_by_contact(t1);
+        self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
         self.record_history();
         self.substep_index += 1;
@@ -150,6 +152,7 @@ impl ParticleSystem {
             time,
             position: p.positions()[i],
             velocity: p.velocities()[i],
+            color: p.colors()[i],
             cause,
         });
     }
@@ -308,4 +311,113 @@ fn age_scan(
         dead.extend_from_slice(out);
     }
     next
+}
+
+impl ParticleSystem {
+    /// Stage: sub-emitters fire from this sub-step's births, deaths and collisions (and from the
+    /// ages of living parents), in a fixed order: sub-emitter by sub-emitter, event by event.
+    /// New particles are born at `t1` where their trigger happened; births they cause can fire
+    /// birth-triggered sub-emitters in turn (up to eight generations in one step).
+    fn fire_sub_emitters(&mut self, t0: f32, t1: f32, (births0, deaths0, collisions0): (usize, usize, usize)) {
+        use crate::sub_emitter::Trigger;
+        if self.sub_emitters.is_empty() {
+            return;
+        }
+        while self.sub_rngs.len() < self.sub_emitters.len() {
+            let k = self.sub_rngs.len() as u64;
+            self.sub_rngs.push(crate::rng::Stream::new(self.settings.seed, 0x5B00_0000 + k));
+        }
+        while self.emitter_states.len() < self.emitters.len() {
+            let k = self.emitter_states.len();
+            self.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
+        }
+        // (sub-emitter, position, velocity, colour) of every firing, in order; the buffer is kept.
+        let mut fire = std::mem::take(&mut self.sub_fire);
+        fire.clear();
+        let (deaths1, collisions1) = (self.events.deaths.len(), self.events.collisions.len());
+        for (k, s) in self.sub_emitters.iter().enumerate() {
+            match s.trigger {
+                Trigger::Death => {
+                    for d in &self.events.deaths[deaths0..deaths1] {
+                        if d.tag == s.parent {
+                            fire.push((k, d.position, d.velocity, d.color));
+                        }
+                    }
+                }
+                Trigger::Collision => {
+                    for c in &self.events.collisions[collisions0..collisions1] {
+                        if c.tag == s.parent {
+                            fire.push((k, c.point, c.normal * c.normal_speed, glam::Vec4::ONE));
+                        }
+                    }
+                }
+                Trigger::Periodic { interval } if interval > 0.0 => {
+                    let p = &self.particles;
+                    for i in 0..p.len() {
+                        let b = p.births()[i];
+                        if p.tags()[i] == s.parent && ((t1 - b) / interval).floor() > ((t0 - b) / interval).floor() {
+                            fire.push((k, p.positions()[i], p.velocities()[i], p.colors()[i]));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        self.spawn_from(&fire, t1);
+        // Births, including those just made, for as many generations as the chain has.
+        let mut from = births0;
+        for _ in 0..8 {
+            let to = self.events.births.len();
+            if from == to {
+                break;
+            }
+            fire.clear();
+            for (k, s) in self.sub_emitters.iter().enumerate() {
+                if s.trigger == Trigger::Birth {
+                    for b in &self.events.births[from..to] {
+                        if b.emitter == s.parent {
+                            fire.push((k, b.position, b.velocity, b.color));
+                        }
+                    }
+                }
+            }
+            self.spawn_from(&fire, t1);
+            from = to;
+        }
+        self.sub_fire = fire;
+    }
+
+    fn spawn_from(&mut self, fire: &[(usize, glam::Vec3, glam::Vec3, glam::Vec4)], t1: f32) {
+        for &(k, pos, vel, color) in fire {
+            let s = self.sub_emitters[k];
+            let rng = &mut self.sub_rngs[k];
+            if s.probability < 1.0 && rng.unit() >= s.probability {
+                continue;
+            }
+            let Some(e) = self.emitters.get(s.child as usize) else { continue };
+            let state = &mut self.emitter_states[s.child as usize];
+            for _ in 0..s.count {
+                let mut p = e.sample_particle_at(t1 - e.start, s.child, Some(pos), &mut state.rng);
+                p.birth = t1;
+                p.velocity += vel * s.inherit_velocity;
+                if s.inherit_color {
+                    p.color = color;
+                }
+                match self.particles.push(p) {
+                    Some(id) => {
+                        state.alive += 1;
+                        state.emitted += 1;
+                        self.events.births.push(crate::events::BirthEvent {
+                            id,
+                            emitter: s.child,
+                            position: p.position,
+                            velocity: p.velocity,
+                            color: p.color,
+                        });
+                    }
+                    None => state.dropped += 1,
+                }
+            }
+        }
+    }
 }

@@ -107,8 +107,14 @@ pub struct ParticleSystem {
     pub kill_rules: Vec<KillRule>,
     /// Over-life modifiers for particles no emitter made (each emitter has its own).
     pub over_life: OverLife,
+    /// Emitters fired by other emitters' particles.
+    pub sub_emitters: Vec<crate::sub_emitter::SubEmitter>,
     pub(crate) particles: Particles,
     pub(crate) emitter_states: Vec<EmitterState>,
+    /// One random stream per sub-emitter (its firing probability).
+    pub(crate) sub_rngs: Vec<crate::rng::Stream>,
+    /// Scratch: this step's sub-emitter firings.
+    pub(crate) sub_fire: Vec<(usize, Vec3, Vec3, glam::Vec4)>,
     pub(crate) events: Events,
     /// Sub-steps taken since time 0.
     pub(crate) substep_index: u64,
@@ -136,6 +142,9 @@ impl ParticleSystem {
             colliders: Vec::new(),
             kill_rules: Vec::new(),
             over_life: OverLife::default(),
+            sub_emitters: Vec::new(),
+            sub_rngs: Vec::new(),
+            sub_fire: Vec::new(),
             particles: Particles::with_capacity(capacity),
             emitter_states: Vec::new(),
             events: Events::default(),

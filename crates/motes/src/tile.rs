@@ -92,6 +92,7 @@ pub(crate) struct Tile<'a> {
     /// Spins, or empty when no particle spins.
     pub spin: &'a [f32],
     pub id: &'a [u64],
+    pub tag: &'a [u32],
     /// Per-particle step lengths (newborns), or empty for the shared `h`.
     pub dt: &'a [f32],
 }
@@ -112,6 +113,7 @@ impl<'a> Tile<'a> {
         let (s0, s1) = self.size.split_at(mid);
         let (w0, w1) = if self.spin.is_empty() { (&[][..], &[][..]) } else { self.spin.split_at(mid) };
         let (i0, i1) = self.id.split_at(mid);
+        let (g0, g1) = self.tag.split_at(mid);
         let (d0, d1) = if self.dt.is_empty() { (&[][..], &[][..]) } else { self.dt.split_at(mid) };
         (
             Tile {
@@ -124,6 +126,7 @@ impl<'a> Tile<'a> {
                 size: s0,
                 spin: w0,
                 id: i0,
+                tag: g0,
                 dt: d0,
             },
             Tile {
@@ -136,6 +139,7 @@ impl<'a> Tile<'a> {
                 size: s1,
                 spin: w1,
                 id: i1,
+                tag: g1,
                 dt: d1,
             },
         )
@@ -379,7 +383,15 @@ fn collide_and_constrain<D: StepSize>(
         flag_candidates(c, prev, tile.pos, flags);
     }
     for_each_flagged(flags, |i| {
-        let killed = collide_particle(ctx, prev[i], &mut tile.pos[i], &mut tile.vel[i], dt.at(i), tile.id[i], out);
+        let killed = collide_particle(
+            ctx,
+            prev[i],
+            &mut tile.pos[i],
+            &mut tile.vel[i],
+            dt.at(i),
+            (tile.id[i], tile.tag[i]),
+            out,
+        );
         if let Some(c) = killed {
             out.killed.push((tile.first + i, c));
         }
@@ -410,6 +422,7 @@ fn collide_with_one_plane(
         let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
         out.collisions.push(CollisionEvent {
             id: ParticleId(tile.id[i]),
+            tag: tile.tag[i],
             collider: 0,
             time: s * h,
             point: p0 + (p1 - p0) * s,
@@ -469,7 +482,17 @@ fn collide_with_box_container(
     let flags = &mut flags[..n];
     kernels::flag_outside_box(tile.pos, min, max, flags);
     for_each_flagged(flags, |i| {
-        box_container_events(prev[i], tile.pos[i], tile.vel[i], min, max, ctx.rest_speed, h, tile.id[i], out);
+        box_container_events(
+            prev[i],
+            tile.pos[i],
+            tile.vel[i],
+            min,
+            max,
+            ctx.rest_speed,
+            h,
+            (tile.id[i], tile.tag[i]),
+            out,
+        );
     });
     let r = kernels::BoxResponse { min, max, resilience: c.resilience, rest: ctx.rest_speed };
     if count_flagged(flags) * 8 > n {
@@ -492,7 +515,7 @@ fn integrate_and_collide_in_box(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, r: kerne
     kernels::flag_box_exits(tile.pos, tile.vel, ah, h, r.min, r.max, flags);
     for_each_flagged(flags, |i| {
         let (p0, v) = (tile.pos[i], tile.vel[i] + ah);
-        box_container_events(p0, p0 + v * h, v, r.min, r.max, r.rest, h, tile.id[i], out);
+        box_container_events(p0, p0 + v * h, v, r.min, r.max, r.rest, h, (tile.id[i], tile.tag[i]), out);
     });
     kernels::bounce_in_box(tile.pos, tile.vel, ah, h, r);
     for (rot, w) in tile.rotation.iter_mut().zip(tile.spin) {
@@ -511,7 +534,7 @@ fn box_container_events(
     max: Vec3,
     rest: f32,
     h: f32,
-    id: u64,
+    (id, tag): (u64, u32),
     out: &mut TileOutput,
 ) {
     let d = p1 - p0;
@@ -532,6 +555,7 @@ fn box_container_events(
         normal[a] = sign;
         out.collisions.push(CollisionEvent {
             id: ParticleId(id),
+            tag,
             collider: 0,
             time: s * h,
             point: p0 + d * s,
@@ -548,7 +572,7 @@ fn collide_particle(
     p1: &mut Vec3,
     v: &mut Vec3,
     dt: f32,
-    id: u64,
+    (id, tag): (u64, u32),
     out: &mut TileOutput,
 ) -> Option<u32> {
     let (mut start, mut end) = (p0, *p1);
@@ -575,6 +599,7 @@ fn collide_particle(
         if !contact || c.kill {
             out.collisions.push(CollisionEvent {
                 id: ParticleId(id),
+                tag,
                 collider: ci as u32,
                 time: step_start + done * dt,
                 point: q,
