@@ -431,3 +431,19 @@ fn issue_4_render_mp4_through_ffmpeg_or_a_clear_error() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr.contains("ffmpeg") && stderr.contains(".gif"), "{stderr}");
 }
+
+#[test]
+fn issue_6_fireworks_scene_bursts_each_rocket_into_its_sparks() {
+    let mut scene = motes_scene::load("fireworks").unwrap();
+    let names: Vec<&str> = scene.system.emitters.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(names, ["rockets", "sparks", "crackle"]);
+    let (mut rockets, mut sparks) = (0, 0);
+    for _ in 0..1200 {
+        scene.system.step().unwrap();
+        let ev = scene.system.events();
+        rockets += ev.deaths.iter().filter(|d| d.tag == 0).count();
+        sparks += ev.births.iter().filter(|b| b.emitter == 1).count();
+    }
+    assert_eq!(rockets, 15);
+    assert_eq!(sparks, 15 * 120);
+}

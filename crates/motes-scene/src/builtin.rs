@@ -14,6 +14,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
     ),
     ("snow", "snow falling with spirals and a light wind onto the ground", include_str!("../../../scenes/snow.toml")),
     (
+        "fireworks",
+        "rockets bursting into sparks that crackle (sub-emitters, three generations)",
+        include_str!("../../../scenes/fireworks.toml"),
+    ),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

@@ -570,6 +570,31 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     semantic_warnings(spec, &sys, ck);
     let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
+    for s in &spec.sub_emitters {
+        if let Some(sub) = sub_emitter(s.get_ref(), &sys, ck) {
+            sys.sub_emitters.push(sub);
+        }
+    }
+    // An emitter that nothing makes emit (no rate, no bursts, no sub-emitter firing it).
+    for (k, e) in spec.emitters.iter().enumerate() {
+        if sys.sub_emitters.iter().any(|s| s.child as usize == k) || !e.bursts.is_empty() {
+            continue;
+        }
+        let name = &sys.emitters[k].name;
+        match &e.rate {
+            Some(r) if matches!(r.get_ref(), CurveSpec::Constant(v) if *v == 0.0) => ck.error(
+                "rate is zero and there are no bursts: this emitter never emits",
+                span_of(r),
+                Some("give a rate in particles per second, or bursts, or fire it from a [[sub_emitter]]"),
+            ),
+            None => ck.warn(
+                format!("emitter \"{name}\" has neither a rate nor bursts, so it emits nothing"),
+                None,
+                "add `rate = 100` (particles per second), `bursts = [{ count = 100 }]`, or fire it from a [[sub_emitter]]",
+            ),
+            _ => {}
+        }
+    }
     (sys, Run { duration, fps, trail, render, props })
 }
 
@@ -669,12 +694,6 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
                 span_of(r),
                 Some("rate is in particles per second"),
             );
-        } else if lowest == 0.0 && em.rate.is_constant() && e.bursts.is_empty() {
-            ck.error(
-                "rate is zero and there are no bursts: this emitter never emits",
-                span_of(r),
-                Some("give a rate in particles per second, or bursts"),
-            );
         }
     }
     for b in &e.bursts {
@@ -704,13 +723,6 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
     }
     if let Some(s) = &e.size_over_life {
         em.over_life.size = ck.ramp(s.get_ref(), "size_over_life", span_of(s));
-    }
-    if e.rate.is_none() && e.bursts.is_empty() {
-        ck.warn(
-            format!("emitter \"{}\" has neither a rate nor bursts, so it emits nothing", em.name),
-            None,
-            "add `rate = 100` (particles per second) or `bursts = [{ count = 100 }]`",
-        );
     }
     em
 }
@@ -1104,4 +1116,58 @@ fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Op
         }
     }
     Some(PropConfig { shape, position, color, texture })
+}
+
+fn sub_emitter(s: &SubEmitterSpec, sys: &ParticleSystem, ck: &mut Checker) -> Option<motes::SubEmitter> {
+    let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
+    let find = |ck: &mut Checker, n: &Spanned<String>, role: &str| {
+        let found = names.iter().position(|m| m == n.get_ref());
+        if found.is_none() {
+            let hint = match crate::diagnostic::did_you_mean(n.get_ref(), names.iter().copied()) {
+                Some(m) => format!("did you mean \"{m}\"? the emitters are {}", names.join(", ")),
+                None => format!(
+                    "the emitters are {}",
+                    if names.is_empty() { "(none)".to_string() } else { names.join(", ") }
+                ),
+            };
+            ck.error(format!("the {role} \"{}\" is not the name of an emitter", n.get_ref()), span_of(n), Some(&hint));
+        }
+        found
+    };
+    let parent = find(ck, &s.parent, "parent");
+    let child = find(ck, &s.child, "child");
+    let trigger = match s.on.as_ref().map(|o| (o.get_ref().as_str(), o)) {
+        None | Some(("death", _)) => motes::Trigger::Death,
+        Some(("birth", _)) => motes::Trigger::Birth,
+        Some(("collision", _)) => motes::Trigger::Collision,
+        Some(("periodic", o)) => match &s.interval {
+            Some(i) => motes::Trigger::Periodic { interval: ck.positive(i, "interval", "seconds") },
+            None => {
+                ck.error(
+                    "a periodic sub-emitter needs an interval",
+                    span_of(o),
+                    Some("add `interval = 0.1` (seconds)"),
+                );
+                motes::Trigger::Death
+            }
+        },
+        Some((other, o)) => {
+            ck.error(
+                format!("unknown trigger \"{other}\""),
+                span_of(o),
+                Some("the triggers are birth, death, collision, periodic"),
+            );
+            motes::Trigger::Death
+        }
+    };
+    let d = motes::SubEmitter::default();
+    Some(motes::SubEmitter {
+        parent: parent? as u32,
+        child: child? as u32,
+        trigger,
+        count: s.count.unwrap_or(d.count),
+        probability: ck.unit_interval(&s.probability, "probability", 1.0),
+        inherit_velocity: s.inherit_velocity.unwrap_or(0.0),
+        inherit_color: s.inherit_color,
+    })
 }

@@ -26,6 +26,24 @@ pub struct SceneSpec {
     pub render: Option<RenderSpec>,
     #[serde(default, rename = "prop")]
     pub props: Vec<Spanned<PropSpec>>,
+    #[serde(default, rename = "sub_emitter")]
+    pub sub_emitters: Vec<Spanned<SubEmitterSpec>>,
+}
+
+/// An emitter fired by another emitter's particles; emitters are named by their `name`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SubEmitterSpec {
+    pub parent: Spanned<String>,
+    pub child: Spanned<String>,
+    /// `"birth"`, `"death"` (default), `"collision"` or `"periodic"` (with `interval`).
+    pub on: Option<Spanned<String>>,
+    pub interval: Option<Spanned<f32>>,
+    pub count: Option<u32>,
+    pub probability: Option<Spanned<f32>>,
+    pub inherit_velocity: Option<f32>,
+    #[serde(default)]
+    pub inherit_color: bool,
 }
 
 /// A mesh prop: drawn by `motes render`, optionally also a collider.
