@@ -553,7 +553,31 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         sys.emitters.push(em);
     }
     for f in &spec.forces {
-        if let Some(force) = force(f.get_ref(), Some(f.span()), ck) {
+        if let Some(mut force) = force(f.get_ref(), Some(f.span()), ck) {
+            if let Some(c) = &f.get_ref().carrier {
+                let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
+                match names.iter().position(|n| n == c.get_ref()) {
+                    Some(k) if matches!(force.kind, ForceKind::PointAttractor(_) | ForceKind::Vortex(_)) => {
+                        force.carrier = Some(k as u32)
+                    }
+                    Some(_) => ck.error(
+                        "only an attractor or a vortex can be carried by particles",
+                        span_of(c),
+                        Some("a carried force is centred on each carrying particle"),
+                    ),
+                    None => {
+                        let hint = crate::diagnostic::did_you_mean(c.get_ref(), names.iter().copied())
+                            .map_or(format!("the emitters are {}", names.join(", ")), |m| {
+                                format!("did you mean \"{m}\"?")
+                            });
+                        ck.error(
+                            format!("the carrier \"{}\" is not the name of an emitter", c.get_ref()),
+                            span_of(c),
+                            Some(&hint),
+                        );
+                    }
+                }
+            }
             sys.forces.push(force);
         }
     }
@@ -884,7 +908,7 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
         }));
     }
     match kinds.len() {
-        1 => Some(Force { kind: kinds.pop().expect("one"), start: f.start, end: f.end }),
+        1 => Some(Force { kind: kinds.pop().expect("one"), start: f.start, end: f.end, carrier: None }),
         0 => {
             ck.error(
                 "a [[force]] table needs one force",

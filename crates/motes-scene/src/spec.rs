@@ -309,6 +309,8 @@ pub struct ForceSpec {
     pub spiral: Option<SpiralSpec>,
     pub start: Option<f32>,
     pub end: Option<f32>,
+    /// Name of the emitter whose particles carry this force (attractor or vortex).
+    pub carrier: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize, Debug)]

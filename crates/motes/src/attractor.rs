@@ -30,8 +30,9 @@ impl PointAttractor {
         for ((f, x), m) in force.iter_mut().zip(pos).zip(mass) {
             let d = self.center - *x;
             let r2 = d.length_squared();
-            if r2 <= r2_max {
-                let s = r2 + eps2;
+            let s = r2 + eps2;
+            // At the centre itself (its own carrier, or ε = 0) there is no direction: no force.
+            if r2 <= r2_max && s > 0.0 {
                 *f += d * (self.strength * m / (s * s.sqrt()));
             }
         }

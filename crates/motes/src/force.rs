@@ -29,11 +29,15 @@ pub struct Force {
     pub start: Option<f32>,
     /// Simulation time (seconds) from which it no longer acts. Default: never stops.
     pub end: Option<f32>,
+    /// A second-order force (lecture 000): carried by every living particle of this emitter,
+    /// centred on it, acting on all the others while it lives. Only point attractors and
+    /// vortices have a centre to carry; other kinds ignore it. Default none.
+    pub carrier: Option<u32>,
 }
 
 impl From<ForceKind> for Force {
     fn from(kind: ForceKind) -> Self {
-        Force { kind, start: None, end: None }
+        Force { kind, start: None, end: None, carrier: None }
     }
 }
 

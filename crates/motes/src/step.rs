@@ -75,7 +75,27 @@ impl ParticleSystem {
         plan.accumulating.clear();
         plan.kinematic.clear();
         plan.modifiers.clear();
-        for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0)) {
+        plan.carried.clear();
+        for f in self.forces.iter().filter(|f| f.active_at(t0)) {
+            let Some(tag) = f.carrier else { continue };
+            // One instance per living carrier, centred on it (a second-order system).
+            let p = &self.particles;
+            for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
+                match &f.kind {
+                    crate::force::ForceKind::PointAttractor(a) => {
+                        plan.carried.push(crate::force::ForceKind::PointAttractor(crate::attractor::PointAttractor {
+                            center: *x,
+                            ..*a
+                        }))
+                    }
+                    crate::force::ForceKind::Vortex(v) => {
+                        plan.carried.push(crate::force::ForceKind::Vortex(crate::vortex::Vortex { center: *x, ..*v }))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0) && f.carrier.is_none()) {
             match f.kind.class() {
                 ForceClass::Uniform => plan.uniform += f.kind.uniform_acceleration(),
                 ForceClass::Accumulating => plan.accumulating.push(i),

@@ -35,6 +35,21 @@ pub(crate) struct ForcePlan {
     pub kinematic: Vec<usize>,
     /// Indices of velocity modifiers (spiral) and flows (which also set velocities).
     pub modifiers: Vec<usize>,
+    /// Second-order forces: one instance per carrying particle, centred on it.
+    pub carried: Vec<ForceKind>,
+}
+
+impl ForcePlan {
+    /// True if any force adds into the accumulator.
+    pub(crate) fn has_accumulating(&self) -> bool {
+        !self.accumulating.is_empty()
+            || self.carried.iter().any(|f| f.class() == crate::force::ForceClass::Accumulating)
+    }
+
+    /// True if any kinematic field changes dx/dt.
+    pub(crate) fn has_kinematic(&self) -> bool {
+        !self.kinematic.is_empty() || self.carried.iter().any(|f| f.class() == crate::force::ForceClass::Kinematic)
+    }
 }
 
 /// What every tile of one step shares.
@@ -63,8 +78,8 @@ impl StepCtx<'_> {
         rest_speed: f32,
     ) -> Option<kernels::BoxResponse> {
         let simple = integrator == Integrator::SymplecticEuler
-            && plan.accumulating.is_empty()
-            && plan.kinematic.is_empty()
+            && !plan.has_accumulating()
+            && !plan.has_kinematic()
             && plan.modifiers.is_empty();
         match colliders {
             [c] if simple && !c.kill && c.friction == 0.0 => match c.shape {
@@ -252,7 +267,7 @@ impl OdeSystem for TileSystem<'_, '_, '_> {
         let plan = self.ctx.plan;
         let tile = &mut *self.tile;
         dx.copy_from_slice(tile.vel);
-        if plan.accumulating.is_empty() {
+        if !plan.has_accumulating() {
             dv.fill(plan.uniform);
         } else {
             clear_forces(tile.force);
@@ -261,8 +276,8 @@ impl OdeSystem for TileSystem<'_, '_, '_> {
                 *a = *f / *m + plan.uniform;
             }
         }
-        for &k in &plan.kinematic {
-            match &self.ctx.forces[k].kind {
+        for kind in plan.kinematic.iter().map(|&k| &self.ctx.forces[k].kind).chain(plan.carried.iter()) {
+            match kind {
                 ForceKind::Vortex(v) => v.apply(tile.pos, dx),
                 ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
                 _ => {}
@@ -283,6 +298,9 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
     for &k in &ctx.plan.accumulating {
         ctx.forces[k].kind.accumulate(t, &inputs, tile.force);
     }
+    for carried in &ctx.plan.carried {
+        carried.accumulate(t, &inputs, tile.force);
+    }
 }
 
 /// Stage: advance positions and velocities with the system's integrator; spin rotations.
@@ -291,10 +309,11 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
     match dt.uniform() {
         // Symplectic Euler without kinematic fields, one step for all: the same arithmetic as
         // the general path below, fused into one pass over the columns.
-        Some(h) if ctx.integrator == Integrator::SymplecticEuler && plan.kinematic.is_empty() => {
-            if plan.accumulating.is_empty() {
+        Some(h) if ctx.integrator == Integrator::SymplecticEuler && !plan.has_kinematic() => {
+            if !plan.has_accumulating() {
                 kernels::uniform_symplectic(tile.pos, tile.vel, plan.uniform * h, h);
             } else if let [k] = plan.accumulating[..]
+                && plan.carried.is_empty()
                 && let ForceKind::LinearDrag(d) = &ctx.forces[k].kind
             {
                 // Gravity and drag, the commonest effect: accumulate and integrate in one pass.

@@ -78,6 +78,7 @@ fn everything_scene() -> ParticleSystem {
         kind: ForceKind::Acceleration(Vec3::new(0.0, 2.0, 0.0)),
         start: Some(1.0),
         end: Some(2.0),
+        carrier: None,
     });
     sys.colliders = vec![
         Collider {

@@ -148,7 +148,7 @@ fn uniform_accelerations_ignore_mass() {
 #[test]
 fn force_time_window() {
     let mut sys = single(Vec3::ZERO, Vec3::ZERO, 1.0, 0.01, Integrator::SymplecticEuler, vec![]);
-    sys.forces.push(Force { kind: ForceKind::Acceleration(Vec3::X), start: Some(0.5), end: Some(1.0) });
+    sys.forces.push(Force { kind: ForceKind::Acceleration(Vec3::X), start: Some(0.5), end: Some(1.0), carrier: None });
     run(&mut sys, 200);
     let v = sys.particles().velocities()[0].x;
     assert!((v - 0.5).abs() < 1e-4, "Δv = {v}, expected a·0.5 s");
@@ -227,4 +227,56 @@ fn curl_noise_accelerates_by_its_field() {
     let expected = noise.acceleration_at(x0, 0.0) * 1e-3;
     assert!((sys.particles().velocities()[0] - expected).length() < 1e-6 * (1.0 + expected.length()));
     assert!(expected.length() > 0.0);
+}
+
+/// A second-order system (lecture 000): an attractor carried by a particle pulls the others
+/// towards wherever its carrier is, while the carrier lives; when it dies the pull stops.
+#[test]
+fn issue_6_second_order_attractor_follows_its_carrier() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.01, capacity: 16, parallel: false, ..Default::default() });
+    // Emitter 0 makes one carrier at (2, 0, 0), moving along +y, living 0.5 s.
+    sys.emitters.push(Emitter {
+        transform: AnimatedTransform::at(Vec3::new(2.0, 0.0, 0.0)),
+        direction: Direction::Axis(Vec3::Y),
+        speed: 1.0.into(),
+        lifetime: 0.5.into(),
+        bursts: vec![Burst { count: 1, ..Default::default() }],
+        ..Default::default()
+    });
+    let k = 3.0;
+    sys.forces.push(Force {
+        kind: ForceKind::PointAttractor(PointAttractor {
+            center: Vec3::ZERO,
+            strength: k,
+            softening: 0.0,
+            radius: 0.0,
+        }),
+        start: None,
+        end: None,
+        carrier: Some(0),
+    });
+    sys.add_particle(NewParticle::default()).unwrap(); // the probe, at rest at the origin
+    sys.step().unwrap(); // the carrier is born in this step
+    let probe = |s: &ParticleSystem| {
+        let i = s.particles().tags().iter().position(|&t| t == motes::particles::NO_EMITTER).unwrap();
+        (s.particles().positions()[i], s.particles().velocities()[i])
+    };
+    for _ in 0..20 {
+        let carrier = sys.particles().positions()[sys.particles().tags().iter().position(|&t| t == 0).unwrap()];
+        let (x, v0) = probe(&sys);
+        sys.step().unwrap();
+        let (_, v1) = probe(&sys);
+        // Δv = k·d/|d|³·Δt towards the carrier's position at the start of the step.
+        let d = carrier - x;
+        let expected = d * (k / d.length().powi(3)) * 0.01;
+        assert!(((v1 - v0) - expected).length() < 1e-5, "Δv {} vs {expected}", v1 - v0);
+    }
+    for _ in 0..40 {
+        sys.step().unwrap();
+    }
+    // The carrier has died: the probe coasts.
+    assert!(sys.particles().tags().iter().all(|&t| t != 0));
+    let (_, v0) = probe(&sys);
+    sys.step().unwrap();
+    assert_eq!(probe(&sys).1, v0);
 }
