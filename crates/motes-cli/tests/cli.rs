@@ -447,3 +447,73 @@ fn issue_6_fireworks_scene_bursts_each_rocket_into_its_sparks() {
     assert_eq!(rockets, 15);
     assert_eq!(sparks, 15 * 120);
 }
+
+/// The classic scenes of issue 6, each checked for the property that would catch it going wrong.
+#[test]
+fn issue_6_classic_scenes_behave() {
+    let run = |name: &str, steps: usize, mut each: Box<dyn FnMut(&motes::ParticleSystem)>| {
+        let mut scene = motes_scene::load(name).unwrap();
+        for _ in 0..steps {
+            scene.system.step().unwrap();
+            each(&scene.system);
+        }
+        scene.system
+    };
+    // Genesis: births lie on the ring whose geodesic radius grows at 1.6 m/s on the 5 m sphere.
+    run(
+        "genesis",
+        300,
+        Box::new(|s| {
+            let t = s.time() as f32;
+            for b in &s.events().births {
+                let theta = (b.position.y / 5.0).clamp(-1.0, 1.0).acos();
+                assert!((5.0 * theta - 1.6 * t).abs() < 0.05, "ring at {} m, expected {}", 5.0 * theta, 1.6 * t);
+            }
+        }),
+    );
+    // Smoke rises: after 6 s the older puffs are well above the chimney.
+    let smoke = run("smoke", 600, Box::new(|_| {}));
+    let p = smoke.particles();
+    let now = smoke.time() as f32;
+    let old: Vec<f32> = (0..p.len()).filter(|&i| p.age(i, now) > 3.0).map(|i| p.positions()[i].y).collect();
+    assert!(!old.is_empty() && old.iter().sum::<f32>() / old.len() as f32 > 1.5);
+    // Welding sparks bounce off the plate and never go below it.
+    let hits = std::rc::Rc::new(std::cell::Cell::new(0usize));
+    let counter = hits.clone();
+    run(
+        "sparks",
+        1000,
+        Box::new(move |s| {
+            counter.set(counter.get() + s.events().collisions.len());
+            assert!(s.particles().positions().iter().all(|x| x.y >= 0.0));
+        }),
+    );
+    assert!(hits.get() > 1000, "sparks should bounce off the plate, {} hits", hits.get());
+    // The waterfall pours over the ledge: nothing inside the ledge, water falling beyond it.
+    let ledge = motes::ColliderShape::Box {
+        min: motes::Vec3::new(-2.0, 0.0, -1.0),
+        max: motes::Vec3::new(0.0, 2.0, 1.0),
+        container: false,
+    };
+    let falls = run(
+        "waterfall",
+        750,
+        Box::new(move |s| {
+            assert!(s.particles().positions().iter().all(|x| ledge.signed_distance(*x) >= 0.0));
+        }),
+    );
+    let poured = falls.particles().positions().iter().filter(|x| x.x > 0.1 && x.y < 1.5).count();
+    assert!(poured > 500, "only {poured} drops fell over the edge");
+    // Rain: every drop's impact fires six splash droplets from the ground.
+    run(
+        "rain",
+        1000,
+        Box::new(|s| {
+            let ev = s.events();
+            let impacts = ev.collisions.iter().filter(|c| c.tag == 0).count();
+            let splashes: Vec<_> = ev.births.iter().filter(|b| b.emitter == 1).collect();
+            assert_eq!(splashes.len(), 6 * impacts);
+            assert!(splashes.iter().all(|b| b.position.y.abs() < 1e-4));
+        }),
+    );
+}

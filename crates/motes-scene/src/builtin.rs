@@ -19,6 +19,23 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/fireworks.toml"),
     ),
     (
+        "genesis",
+        "the Genesis effect: a growing ring of sources on a sphere firing along its normals",
+        include_str!("../../../scenes/genesis.toml"),
+    ),
+    (
+        "smoke",
+        "smoke rising with buoyancy and curl-noise turbulence, puffs growing and fading",
+        include_str!("../../../scenes/smoke.toml"),
+    ),
+    ("sparks", "welding sparks bouncing off a plate as stretched streaks", include_str!("../../../scenes/sparks.toml")),
+    ("waterfall", "water sliding over a ledge and falling into a pool", include_str!("../../../scenes/waterfall.toml")),
+    (
+        "rain",
+        "rain hitting the ground and splashing (collision sub-emitter)",
+        include_str!("../../../scenes/rain.toml"),
+    ),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

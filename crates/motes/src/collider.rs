@@ -173,7 +173,9 @@ impl ColliderShape {
                 let (mut enter, mut exit, mut axis) = (f32::NEG_INFINITY, f32::INFINITY, usize::MAX);
                 for a in 0..3 {
                     if d[a] == 0.0 {
-                        if p0[a] < min[a] || p0[a] > max[a] {
+                        // Moving parallel to this slab: outside it, or sliding along one of its
+                        // faces, the segment never enters.
+                        if p0[a] <= min[a] || p0[a] >= max[a] {
                             return None;
                         }
                         continue;
@@ -187,7 +189,8 @@ impl ColliderShape {
                     }
                     exit = exit.min(far);
                 }
-                if axis == usize::MAX || enter > exit || enter > 1.0 || exit <= 0.0 {
+                // A negative entry means the start is already on or in the box: not an entry.
+                if axis == usize::MAX || enter > exit || enter > 1.0 || exit <= 0.0 || enter < 0.0 {
                     return None;
                 }
                 let enter = enter.max(0.0);

@@ -136,7 +136,7 @@ fn hash_after(steps: usize, threads: usize) -> (u64, usize) {
 
 /// Golden hash of every column after 500 steps. If a change alters results on purpose, update
 /// it in the same commit and say why.
-const GOLDEN: u64 = 0xd63c_b10d_78e0_ccb7;
+const GOLDEN: u64 = 0x291f_484a_93c7_42e8;
 
 #[test]
 fn golden_hash_identical_at_one_and_two_threads() {

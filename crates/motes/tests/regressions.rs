@@ -137,3 +137,24 @@ fn issue_2_box_fast_path_keeps_inward_velocity() {
         assert!((pf - pg).length() < 1e-4 && (vf - vg).length() < 1e-4, "{integ:?}: fast {pf} {vf}, general {pg} {vg}");
     }
 }
+
+/// Sliding along the top of a solid box is not an entry through its side faces: without
+/// friction the particle keeps its speed (the waterfall's ledge).
+#[test]
+fn issue_6_sliding_on_a_solid_box_keeps_its_speed() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.004, capacity: 4, parallel: false, ..Default::default() });
+    sys.forces.push(ForceKind::Gravity(G).into());
+    let ledge = ColliderShape::Box { min: Vec3::new(-2.0, 0.0, -1.0), max: Vec3::new(0.0, 2.0, 1.0), container: false };
+    sys.colliders.push(Collider { resilience: 0.1, friction: 0.0, ..Collider::new(ledge) });
+    sys.add_particle(NewParticle {
+        position: Vec3::new(-1.8, 2.06, 0.0),
+        velocity: Vec3::new(1.8, 0.0, 0.0),
+        ..Default::default()
+    });
+    for _ in 0..200 {
+        sys.step().unwrap();
+    }
+    let (p, v) = (sys.particles().positions()[0], sys.particles().velocities()[0]);
+    assert!((v.x - 1.8).abs() < 1e-4, "slowed to {v}");
+    assert!(p.y >= 2.0 && p.x > -1.0, "at {p}");
+}
