@@ -104,6 +104,33 @@ pub struct Emitter {
     pub duration: Option<f32>,
     /// Colour, alpha and size over the life of this emitter's particles. Default none.
     pub over_life: crate::over_life::OverLife,
+    /// A hierarchical system (Sims's Particle Dreams): with `Some(k)` the emitter runs once per
+    /// living particle of emitter `k`, its transform taken in that particle's frame (origin at
+    /// the particle, +Y along its velocity), and its particles keep following that frame as the
+    /// parent moves and turns, their own velocities relative to it. Default `None`.
+    pub attach: Option<u32>,
+}
+
+/// The frame of a parent particle that an attached emitter works in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Frame {
+    /// Origin, metres.
+    pub origin: Vec3,
+    /// Orientation (+Y to the parent's heading).
+    pub rotation: glam::Quat,
+    /// The parent's velocity, m/s.
+    pub velocity: Vec3,
+    /// The parent's id.
+    pub parent: u64,
+}
+
+impl Frame {
+    /// The frame of a particle at `origin` moving at `velocity` (+Y along the velocity; the
+    /// identity while it is at rest).
+    pub(crate) fn of(origin: Vec3, velocity: Vec3, parent: u64) -> Self {
+        let heading = velocity.normalize_or(Vec3::Y);
+        Frame { origin, rotation: glam::Quat::from_rotation_arc(Vec3::Y, heading), velocity, parent }
+    }
 }
 
 impl Default for Emitter {
@@ -128,6 +155,7 @@ impl Default for Emitter {
             start: 0.0,
             duration: None,
             over_life: crate::over_life::OverLife::default(),
+            attach: None,
         }
     }
 }
@@ -197,6 +225,18 @@ impl Emitter {
 
     /// Emits this step's particles into `particles`.
     pub(crate) fn emit(&self, state: &mut EmitterState, particles: &mut Particles, step: EmitStep<'_>) {
+        self.emit_in(state, particles, step, None);
+    }
+
+    /// [`Emitter::emit`], in a parent particle's frame when `frame` is given (the births it
+    /// makes then record their parent).
+    pub(crate) fn emit_in(
+        &self,
+        state: &mut EmitterState,
+        particles: &mut Particles,
+        step: EmitStep<'_>,
+        frame: Option<Frame>,
+    ) {
         let Some((a, b)) = self.active(step.t0, step.t1) else { return };
         let rng = &mut state.rng;
         let mut offsets = std::mem::take(&mut state.offsets);
@@ -215,10 +255,13 @@ impl Emitter {
         offsets.sort_by(f32::total_cmp);
         let room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
         for &tau in offsets.iter().take(room) {
-            let p = self.sample_particle(tau, step.tag, rng);
+            let p = self.sample_particle_in(tau, step.tag, frame.as_ref(), rng);
             let birth = self.start + tau;
             match particles.push(NewParticle { birth, ..p }) {
                 Some(id) => {
+                    if let Some(f) = &frame {
+                        particles.set_parent(particles.len() - 1, f.parent);
+                    }
                     state.alive += 1;
                     state.emitted += 1;
                     step.remaining.push((step.t1 - birth).clamp(0.0, step.t1 - step.t0));
@@ -237,16 +280,21 @@ impl Emitter {
     }
 
     /// One newborn at emitter time `tau`, its birth time left to the caller.
-    fn sample_particle(&self, tau: f32, tag: u32, rng: &mut Stream) -> NewParticle {
-        self.sample_particle_at(tau, tag, None, rng)
-    }
-
     /// A newborn at emitter time `tau`; with `at`, the emitter's origin is moved there (a
     /// sub-emitter fired by another particle) and its own motion is not inherited.
     pub(crate) fn sample_particle_at(&self, tau: f32, tag: u32, at: Option<Vec3>, rng: &mut Stream) -> NewParticle {
+        let frame =
+            at.map(|origin| Frame { origin, rotation: glam::Quat::IDENTITY, velocity: Vec3::ZERO, parent: u64::MAX });
+        self.sample_particle_in(tau, tag, frame.as_ref(), rng)
+    }
+
+    /// A newborn at emitter time `tau`, the emitter's transform taken inside `frame` if given.
+    fn sample_particle_in(&self, tau: f32, tag: u32, frame: Option<&Frame>, rng: &mut Stream) -> NewParticle {
         let mut pose = self.transform.pose(tau);
-        if let Some(p) = at {
-            pose.translation = p;
+        if let Some(f) = frame {
+            pose.translation = f.origin + f.rotation * pose.translation;
+            pose.rotation = f.rotation * pose.rotation;
+            // Velocities of attached systems are relative to the parent's frame.
             pose.velocity = Vec3::ZERO;
         }
         let (local, normal) = self.shape.sample(tau, rng);

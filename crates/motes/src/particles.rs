@@ -88,6 +88,7 @@ pub(crate) struct SnapshotParts {
     pub base_size: Option<Vec<f32>>,
     pub history_header: Vec<u64>,
     pub history: Option<Vec<Vec3>>,
+    pub parent: Option<Vec<u64>>,
 }
 
 /// Birth values of the attributes that over-life modifiers rewrite.
@@ -124,6 +125,9 @@ pub struct Particles {
     /// the age scan is skipped while the step ends before it.
     earliest_death: f32,
     // Optional.
+    /// The id of the particle whose frame each particle follows (hierarchical systems);
+    /// `u64::MAX` for none.
+    parent: Option<Vec<u64>>,
     base: Option<BaseColumns>,
     history: Option<History>,
 }
@@ -234,6 +238,7 @@ impl Particles {
             spinning: false,
             spin_dirty: false,
             earliest_death: f32::INFINITY,
+            parent: None,
             base: None,
             history: None,
         }
@@ -285,6 +290,9 @@ impl Particles {
         if let Some(h) = &mut self.history {
             h.pos.extend(std::iter::repeat_n(p.position, h.k));
         }
+        if let Some(par) = &mut self.parent {
+            par.push(u64::MAX);
+        }
         Some(ParticleId(id))
     }
 
@@ -294,6 +302,9 @@ impl Particles {
     /// If `index` is out of bounds.
     pub fn swap_remove(&mut self, index: usize) {
         for_each_column!(self, c => { c.swap_remove(index); });
+        if let Some(par) = &mut self.parent {
+            par.swap_remove(index);
+        }
         if let Some(b) = &mut self.base {
             b.color.swap_remove(index);
             b.size.swap_remove(index);
@@ -316,6 +327,11 @@ impl Particles {
                 c.swap_remove(i);
             }
         });
+        if let Some(par) = &mut self.parent {
+            descending.clone().for_each(|i| {
+                par.swap_remove(i);
+            });
+        }
         if let Some(b) = &mut self.base {
             descending.clone().for_each(|i| {
                 b.color.swap_remove(i);
@@ -338,6 +354,9 @@ impl Particles {
     /// Removes every particle (ids keep counting up).
     pub fn clear(&mut self) {
         for_each_column!(self, c => c.clear());
+        if let Some(par) = &mut self.parent {
+            par.clear();
+        }
         if let Some(b) = &mut self.base {
             b.color.clear();
             b.size.clear();
@@ -370,6 +389,33 @@ impl Particles {
             size.extend_from_slice(&self.size);
             self.base = Some(BaseColumns { color, size });
         }
+    }
+
+    /// Keeps a parent id per particle from now on (for hierarchical systems).
+    pub fn enable_parents(&mut self) {
+        if self.parent.is_none() {
+            let mut v = Vec::with_capacity(self.capacity);
+            v.resize(self.len(), u64::MAX);
+            self.parent = Some(v);
+        }
+    }
+
+    /// The id of the particle whose frame particle `index` follows, if any.
+    #[must_use]
+    pub fn parent_of(&self, index: usize) -> Option<ParticleId> {
+        self.parent.as_ref().and_then(|p| (p[index] != u64::MAX).then_some(ParticleId(p[index])))
+    }
+
+    pub(crate) fn set_parent(&mut self, index: usize, parent: u64) {
+        self.enable_parents();
+        if let Some(p) = &mut self.parent {
+            p[index] = parent;
+        }
+    }
+
+    pub(crate) fn parents_and_motion_mut(&mut self) -> Option<(&[u64], &mut [Vec3], &mut [Vec3])> {
+        let p = self.parent.as_deref()?;
+        Some((p, &mut self.pos, &mut self.vel))
     }
 
     /// Positions kept per particle by the history, if enabled.
@@ -558,6 +604,9 @@ impl Particles {
             h.write_usize(hist.head);
             v3(h, &hist.pos);
         }
+        if let Some(par) = &self.parent {
+            par.iter().for_each(|&x| h.write_u64(x));
+        }
     }
 
     /// Every mandatory column, for the snapshot writer.
@@ -587,6 +636,10 @@ impl Particles {
 
     pub(crate) fn earliest_death_bits(&self) -> u64 {
         self.earliest_death.to_bits() as u64
+    }
+
+    pub(crate) fn parent_column(&self) -> Option<&[u64]> {
+        self.parent.as_deref()
     }
 
     pub(crate) fn history_parts(&self) -> Option<(usize, usize, &[Vec3])> {
@@ -650,6 +703,15 @@ impl Particles {
             (None, None) => None,
             _ => return Err("its birth-value columns are malformed".into()),
         };
+        self.parent = match s.parent {
+            Some(p) if p.len() == n => {
+                let mut v = p;
+                v.reserve(cap - n);
+                Some(v)
+            }
+            None => None,
+            Some(_) => return Err("its parent column is malformed".into()),
+        };
         self.history = match (s.history_header.as_slice(), s.history) {
             ([k, head], Some(pos)) if *k > 0 && pos.len() == n * *k as usize && *head < *k => {
                 Some(History { k: *k as usize, head: *head as usize, pos })
@@ -686,6 +748,9 @@ impl Particles {
             && (b.color.len() != n || b.size.len() != n)
         {
             return Err("base columns out of step with the store".into());
+        }
+        if self.parent.as_ref().is_some_and(|p| p.len() != n) {
+            return Err("parent column out of step with the store".into());
         }
         if let Some(h) = &self.history
             && h.pos.len() != n * h.k

@@ -13,7 +13,7 @@ use glam::{Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 2;
+pub const SNAPSHOT_VERSION: u32 = 3;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -264,6 +264,9 @@ impl Particles {
             out(16, Column::U64(&[k as u64, head as u64]));
             out(17, Column::V3(hist));
         }
+        if let Some(par) = self.parent_column() {
+            out(18, Column::U64(par));
+        }
     }
 
     fn read_snapshot(r: &mut Reader<'_>, capacity: usize) -> Result<Particles, SnapshotError> {
@@ -273,13 +276,14 @@ impl Particles {
             let kind = r.u8()?;
             match kind {
                 0xFF => break,
-                1 | 13 | 16 => {
+                1 | 13 | 16 | 18 => {
                     let n = r.len(8)?;
                     let v: Vec<u64> = (0..n).map(|_| r.u64()).collect::<Result<_, _>>()?;
                     match kind {
                         1 => parts.header = v,
                         13 => parts.id = v,
-                        _ => parts.history_header = v,
+                        16 => parts.history_header = v,
+                        _ => parts.parent = Some(v),
                     }
                 }
                 12 => {

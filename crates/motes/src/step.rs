@@ -56,6 +56,7 @@ impl ParticleSystem {
                 cause: self.diagnose(i),
             });
         }
+        self.follow_parents();
         self.remove_killed_by_contact(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
@@ -186,12 +187,47 @@ impl ParticleSystem {
         }
         self.newborn_dt.clear();
         let before = self.particles.len();
+        self.frames.clear();
         for (k, (e, s)) in self.emitters.iter().zip(self.emitter_states.iter_mut()).enumerate() {
-            e.emit(
-                s,
-                &mut self.particles,
-                EmitStep { t0, t1, tag: k as u32, remaining: &mut self.newborn_dt, births: &mut self.events.births },
-            );
+            match e.attach {
+                None => e.emit(
+                    s,
+                    &mut self.particles,
+                    EmitStep {
+                        t0,
+                        t1,
+                        tag: k as u32,
+                        remaining: &mut self.newborn_dt,
+                        births: &mut self.events.births,
+                    },
+                ),
+                Some(parent) => {
+                    // One run of the emitter per living parent, in the parent's frame.
+                    let p = &self.particles;
+                    let start = self.frames.len();
+                    for i in 0..before {
+                        if p.tags()[i] == parent {
+                            self.frames
+                                .push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
+                        }
+                    }
+                    for j in start..self.frames.len() {
+                        let frame = self.frames[j].1;
+                        e.emit_in(
+                            s,
+                            &mut self.particles,
+                            EmitStep {
+                                t0,
+                                t1,
+                                tag: k as u32,
+                                remaining: &mut self.newborn_dt,
+                                births: &mut self.events.births,
+                            },
+                            Some(frame),
+                        );
+                    }
+                }
+            }
         }
         self.particles.len() - before
     }
@@ -439,5 +475,51 @@ impl ParticleSystem {
                 }
             }
         }
+    }
+}
+
+impl ParticleSystem {
+    /// Stage: particles of attached (hierarchical) systems move with their parent's frame —
+    /// translated with it and turned as its heading turns — as in a scene graph. Parents are
+    /// those recorded before this sub-step's integration; a particle whose parent died stays
+    /// where it is, in the world.
+    fn follow_parents(&mut self) {
+        if self.frames.is_empty() {
+            return;
+        }
+        let frames = std::mem::take(&mut self.frames);
+        // Old and new frames of every parent, looked up by id.
+        let mut moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)> = std::mem::take(&mut self.moved);
+        moved.clear();
+        {
+            let p = &self.particles;
+            for &(i, old) in &frames {
+                if i < p.len() && p.ids()[i] == old.parent {
+                    moved.push((
+                        old.parent,
+                        old,
+                        crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], old.parent),
+                    ));
+                }
+            }
+        }
+        moved.sort_unstable_by_key(|m| m.0);
+        moved.dedup_by_key(|m| m.0);
+        if let Some((parents, pos, vel)) = self.particles.parents_and_motion_mut() {
+            for ((&parent, x), v) in parents.iter().zip(pos.iter_mut()).zip(vel.iter_mut()) {
+                if parent == u64::MAX {
+                    continue;
+                }
+                if let Ok(k) = moved.binary_search_by_key(&parent, |m| m.0) {
+                    let (_, old, new) = moved[k];
+                    let turn = new.rotation * old.rotation.inverse();
+                    *x = new.origin + turn * (*x - old.origin);
+                    *v = turn * *v;
+                }
+            }
+        }
+        self.moved = moved;
+        self.frames = frames;
+        self.frames.clear();
     }
 }

@@ -113,6 +113,10 @@ pub struct ParticleSystem {
     pub(crate) emitter_states: Vec<EmitterState>,
     /// One random stream per sub-emitter (its firing probability).
     pub(crate) sub_rngs: Vec<crate::rng::Stream>,
+    /// Scratch: (index, frame) of every parent of an attached emitter, before integration.
+    pub(crate) frames: Vec<(usize, crate::emitter::Frame)>,
+    /// Scratch: old and new frames of the parents, by id.
+    pub(crate) moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)>,
     /// Scratch: this step's sub-emitter firings.
     pub(crate) sub_fire: Vec<(usize, Vec3, Vec3, glam::Vec4)>,
     pub(crate) events: Events,
@@ -145,6 +149,8 @@ impl ParticleSystem {
             sub_emitters: Vec::new(),
             sub_rngs: Vec::new(),
             sub_fire: Vec::new(),
+            frames: Vec::new(),
+            moved: Vec::new(),
             particles: Particles::with_capacity(capacity),
             emitter_states: Vec::new(),
             events: Events::default(),

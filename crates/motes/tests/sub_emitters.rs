@@ -168,3 +168,54 @@ fn issue_6_collision_and_periodic_triggers() {
     // Drops fall 2 m in √(4/9.81) ≈ 0.64 s: two periodic firings (0.25 s, 0.5 s) each.
     assert_eq!(trail, 20 * 2);
 }
+
+/// A hierarchical system (Sims's Particle Dreams): a child system attached to each parent
+/// particle follows its frame — moved with it and turned with its heading — like a scene graph.
+#[test]
+fn issue_6_attached_systems_follow_their_parent_frame() {
+    let mut sys = ParticleSystem::new(Settings {
+        dt: 0.005,
+        seed: 2,
+        capacity: 1000,
+        integrator: Integrator::Rk4,
+        ..Default::default()
+    });
+    // Emitter 0: one charged parent circling in a magnetic field (its heading turns).
+    sys.emitters.push(Emitter {
+        direction: Direction::Axis(Vec3::X),
+        speed: 2.0.into(),
+        lifetime: 100.0.into(),
+        bursts: vec![Burst { count: 1, ..Default::default() }],
+        ..Default::default()
+    });
+    // Emitter 1, attached: a burst of still children 0.5 m along the parent's local +X.
+    sys.emitters.push(Emitter {
+        attach: Some(0),
+        transform: AnimatedTransform::at(Vec3::new(0.5, 0.0, 0.0)),
+        speed: 0.0.into(),
+        lifetime: 100.0.into(),
+        bursts: vec![Burst { time: 0.1, count: 3, ..Default::default() }],
+        ..Default::default()
+    });
+    // The field turns the moving parent; the children, at rest in its frame, feel no v×B.
+    sys.forces.push(ForceKind::Lorentz(Lorentz { charge: 1.0, e: Vec3::ZERO, b: Vec3::new(0.0, 0.0, 1.0) }).into());
+    let mut offsets = vec![];
+    for _ in 0..600 {
+        sys.step().unwrap();
+        let p = sys.particles();
+        let Some(parent) = (0..p.len()).find(|&i| p.tags()[i] == 0) else { continue };
+        let (x, v) = (p.positions()[parent], p.velocities()[parent]);
+        let heading = v.normalize();
+        for i in (0..p.len()).filter(|&i| p.tags()[i] == 1) {
+            assert_eq!(p.parent_of(i).map(|id| id.0), Some(p.ids()[parent]));
+            let d = p.positions()[i] - x;
+            offsets.push((d.length(), d.normalize().dot(heading)));
+        }
+    }
+    assert!(offsets.len() > 1000);
+    // Rigid: 0.5 m away, at a constant angle to the turning heading (local +X is ⟂ to +Y).
+    for (dist, cos) in offsets {
+        assert!((dist - 0.5).abs() < 1e-3, "child at {dist} m from its parent");
+        assert!(cos.abs() < 1e-3, "child's bearing drifted: cos = {cos}");
+    }
+}
