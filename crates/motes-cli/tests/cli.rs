@@ -517,3 +517,25 @@ fn issue_6_classic_scenes_behave() {
         }),
     );
 }
+
+#[test]
+fn issue_6_clouds_carry_their_droplets() {
+    let mut scene = motes_scene::load("clouds").unwrap();
+    for _ in 0..500 {
+        scene.system.step().unwrap();
+    }
+    let p = scene.system.particles();
+    let index_of = |id: motes::ParticleId| p.ids().iter().position(|&x| x == id.0);
+    let mut droplets = 0;
+    for i in 0..p.len() {
+        if p.tags()[i] != 1 {
+            continue;
+        }
+        let parent = index_of(p.parent_of(i).expect("droplets have a cloud")).expect("clouds are immortal");
+        assert_eq!(p.tags()[parent], 0);
+        // Within the cloud's churn radius even though the cloud has drifted ~8 m.
+        assert!((p.positions()[i] - p.positions()[parent]).length() < 2.5);
+        droplets += 1;
+    }
+    assert!(droplets > 500, "{droplets} droplets");
+}

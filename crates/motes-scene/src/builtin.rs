@@ -36,6 +36,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/rain.toml"),
     ),
     (
+        "clouds",
+        "clouds as a particle hierarchy: drifting parents carrying churning droplets",
+        include_str!("../../../scenes/clouds.toml"),
+    ),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

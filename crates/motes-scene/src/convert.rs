@@ -594,6 +594,20 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     semantic_warnings(spec, &sys, ck);
     let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
+    // Attached (hierarchical) emitters, by name, now that every emitter is known.
+    let names: Vec<String> = sys.emitters.iter().map(|e| e.name.clone()).collect();
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let Some(a) = &e.attach else { continue };
+        match names.iter().position(|n| n == a.get_ref()) {
+            Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
+            Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
+            None => {
+                let hint = crate::diagnostic::did_you_mean(a.get_ref(), names.iter().map(String::as_str))
+                    .map_or(format!("the emitters are {}", names.join(", ")), |m| format!("did you mean \"{m}\"?"));
+                ck.error(format!("\"{}\" is not the name of an emitter", a.get_ref()), span_of(a), Some(&hint));
+            }
+        }
+    }
     for s in &spec.sub_emitters {
         if let Some(sub) = sub_emitter(s.get_ref(), &sys, ck) {
             sys.sub_emitters.push(sub);
@@ -601,7 +615,10 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     }
     // An emitter that nothing makes emit (no rate, no bursts, no sub-emitter firing it).
     for (k, e) in spec.emitters.iter().enumerate() {
-        if sys.sub_emitters.iter().any(|s| s.child as usize == k) || !e.bursts.is_empty() {
+        if sys.sub_emitters.iter().any(|s| s.child as usize == k)
+            || !e.bursts.is_empty()
+            || e.attach.is_some() && e.rate.is_some()
+        {
             continue;
         }
         let name = &sys.emitters[k].name;

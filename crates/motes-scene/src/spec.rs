@@ -290,6 +290,8 @@ pub struct EmitterSpec {
     pub color_over_life: Option<Spanned<Vec<ColorSpec>>>,
     pub alpha_over_life: Option<Spanned<Vec<f32>>>,
     pub size_over_life: Option<Spanned<Vec<f32>>>,
+    /// Name of the emitter whose particles carry this one as a child system.
+    pub attach: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize, Debug, Default)]
