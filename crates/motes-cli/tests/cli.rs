@@ -539,3 +539,35 @@ fn issue_6_clouds_carry_their_droplets() {
     }
     assert!(droplets > 500, "{droplets} droplets");
 }
+
+/// The fountain after fountain.cpp: no drop below the water inside the basin, and the pattern of
+/// steps × rays is rotationally symmetric in distribution (a χ² test over the 16 rays).
+#[test]
+fn issue_6_fountain_stays_above_the_water_and_is_rotationally_symmetric() {
+    let mut scene = motes_scene::load("fountain").unwrap();
+    let rays = 16usize;
+    let mut counts = vec![0usize; rays];
+    for _ in 0..1500 {
+        scene.system.step().unwrap();
+        for x in scene.system.particles().positions() {
+            let r = (x.x * x.x + x.z * x.z).sqrt();
+            assert!(r > 2.4 || x.y >= 0.15 - 1e-5, "a drop below the water inside the basin at {x}");
+        }
+        for b in &scene.system.events().births {
+            let az = b.velocity.z.atan2(b.velocity.x).rem_euclid(std::f32::consts::TAU);
+            let ray = az / std::f32::consts::TAU * rays as f32;
+            let nearest = ray.round();
+            // Each drop leaves along one of the rays: on the outer ring (27° from the vertical)
+            // the 1.5° spread moves the azimuth by at most 3.3°, a seventh of the ray spacing.
+            let elevation = (b.velocity.y / b.velocity.length()).clamp(-1.0, 1.0).acos().to_degrees();
+            if elevation > 22.0 {
+                assert!((ray - nearest).abs() * 360.0 / rays as f32 <= 4.0, "azimuth {az} is between rays");
+            }
+            counts[nearest as usize % rays] += 1;
+        }
+    }
+    let n: usize = counts.iter().sum();
+    let expected = n as f64 / rays as f64;
+    let chi2: f64 = counts.iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum();
+    assert!(n > 4000 && chi2 < 37.7, "χ² = {chi2:.1} over {n} drops: {counts:?}");
+}

@@ -672,6 +672,16 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
                 }
                 Shape::Cone { angle: a.min(180.0).to_radians() }
             }
+            ShapeSpec::Fountain { steps, rays, step_deg } => {
+                if *steps == 0 || *rays == 0 {
+                    ck.error("a fountain needs at least one step and one ray", span_of(step_deg), None);
+                }
+                Shape::Fountain {
+                    steps: (*steps).max(1),
+                    rays: (*rays).max(1),
+                    step_angle: ck.non_negative(step_deg, "step_deg").to_radians(),
+                }
+            }
             ShapeSpec::GenesisRing { radius, growth } => Shape::GenesisRing {
                 radius: ck.positive(radius, "the Genesis sphere radius", "metres"),
                 growth: ck.finite(*growth, "growth", None),

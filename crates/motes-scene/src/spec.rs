@@ -205,6 +205,11 @@ pub enum ShapeSpec {
         radius: Spanned<f32>,
         growth: f32,
     },
+    Fountain {
+        steps: u32,
+        rays: u32,
+        step_deg: Spanned<f32>,
+    },
 }
 
 /// `"normal"` or an axis `[x, y, z]`.

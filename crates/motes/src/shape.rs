@@ -59,6 +59,17 @@ pub enum Shape {
         /// Growth of the ring's arc radius (geodesic distance from the pole), m/s.
         growth: f32,
     },
+    /// The nozzle of fountain.cpp (lecture 001): the origin, with normals on a lattice of
+    /// `steps` rings × `rays` directions — ring k (from 1) leaves `k × step_angle` radians from
+    /// the vertical, its rays evenly spaced around the axis.
+    Fountain {
+        /// Rings of rays.
+        steps: u32,
+        /// Rays per ring.
+        rays: u32,
+        /// Angle between successive rings, radians.
+        step_angle: f32,
+    },
 }
 
 impl Shape {
@@ -88,6 +99,12 @@ impl Shape {
                 (n * radius, n)
             }
             Shape::Cone { angle } => (Vec3::ZERO, rng.cone(Vec3::Y, angle)),
+            Shape::Fountain { steps, rays, step_angle } => {
+                let k = 1 + (rng.unit() * steps.max(1) as f32) as u32 % steps.max(1);
+                let j = (rng.unit() * rays.max(1) as f32) as u32 % rays.max(1);
+                let (el, az) = (k as f32 * step_angle, TAU * j as f32 / rays.max(1) as f32);
+                (Vec3::ZERO, Vec3::new(el.sin() * az.cos(), el.cos(), el.sin() * az.sin()))
+            }
             Shape::GenesisRing { radius, growth } => {
                 let theta = Self::genesis_polar_angle(radius, growth, t);
                 let phi = TAU * rng.unit();
