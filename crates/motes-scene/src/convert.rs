@@ -1,232 +1,14 @@
 //! From the file's structures to a `motes::ParticleSystem`, checking every value on the way.
 //! Problems are collected, not thrown one at a time, so a person sees all of them at once.
 
-use crate::diagnostic::Finding;
 use crate::spec::*;
 use motes::prelude::*;
 use motes::{Burst, ColorDistribution, Key};
 use std::ops::Range;
 use toml::Spanned;
 
-/// Collects findings while converting.
-pub(crate) struct Checker {
-    pub findings: Vec<Finding>,
-    /// The scene file's folder, for relative paths.
-    pub dir: Option<std::path::PathBuf>,
-}
-
-fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
-    Some(s.span())
-}
-
-impl Checker {
-    fn error(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: Option<&str>) {
-        let mut f = Finding::error(msg, span);
-        if let Some(h) = help {
-            f = f.with_help(h);
-        }
-        self.findings.push(f);
-    }
-
-    fn warn(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: &str) {
-        self.findings.push(Finding::warning(msg, span).with_help(help));
-    }
-
-    /// A finite number, else an error (and a harmless stand-in).
-    fn finite(&mut self, v: f32, what: &str, span: Option<Range<usize>>) -> f32 {
-        if v.is_finite() {
-            v
-        } else {
-            self.error(
-                format!("{what} must be a finite number, found {v}"),
-                span,
-                Some("use an ordinary number such as 1.0"),
-            );
-            1.0
-        }
-    }
-
-    fn positive(&mut self, s: &Spanned<f32>, what: &str, unit: &str) -> f32 {
-        let v = self.finite(*s.get_ref(), what, span_of(s));
-        if v <= 0.0 {
-            self.error(
-                format!("{what} must be positive, found {v}"),
-                span_of(s),
-                Some(&format!("give {what} in {unit}, greater than 0")),
-            );
-            return 1.0;
-        }
-        v
-    }
-
-    fn non_negative(&mut self, s: &Spanned<f32>, what: &str) -> f32 {
-        let v = self.finite(*s.get_ref(), what, span_of(s));
-        if v < 0.0 {
-            self.error(format!("{what} must not be negative, found {v}"), span_of(s), None);
-            return 0.0;
-        }
-        v
-    }
-
-    fn unit_interval(&mut self, s: &Option<Spanned<f32>>, what: &str, default: f32) -> f32 {
-        let Some(s) = s else { return default };
-        let v = self.finite(*s.get_ref(), what, span_of(s));
-        if !(0.0..=1.0).contains(&v) {
-            self.error(format!("{what} must lie in [0, 1], found {v}"), span_of(s), Some("0 is none, 1 is full"));
-            return default;
-        }
-        v
-    }
-
-    fn direction(&mut self, s: &Spanned<V3>, what: &str) -> Vec3 {
-        let v = Vec3::from_array(*s.get_ref());
-        if !v.is_finite() {
-            self.error(format!("{what} must have finite components, found {v}"), span_of(s), None);
-            return Vec3::Y;
-        }
-        if v.length() < 1e-12 {
-            self.error(
-                format!("{what} has length zero"),
-                span_of(s),
-                Some("give a direction such as [0, 1, 0]; it is normalised for you"),
-            );
-            return Vec3::Y;
-        }
-        v.normalize()
-    }
-
-    fn vec(&mut self, v: V3, what: &str, span: Option<Range<usize>>) -> Vec3 {
-        let v = Vec3::from_array(v);
-        if !v.is_finite() {
-            self.error(format!("{what} must have finite components, found {v}"), span, None);
-            return Vec3::ZERO;
-        }
-        v
-    }
-
-    fn curve(&mut self, c: &CurveSpec, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
-        match c {
-            CurveSpec::Constant(v) => Curve::Constant(self.finite(*v, what, span)),
-            CurveSpec::Keys(keys) => {
-                if keys.is_empty() {
-                    self.error(
-                        format!("{what} has no keys"),
-                        span,
-                        Some("give at least one [time, value] pair, or a plain number"),
-                    );
-                    return Curve::Constant(0.0);
-                }
-                let mut out = Vec::with_capacity(keys.len());
-                for [t, v] in keys {
-                    out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
-                }
-                Curve::keys(out)
-            }
-        }
-    }
-
-    /// A distribution; `lower` is the smallest mean allowed (exclusive when `strict`).
-    fn dist(&mut self, s: &Spanned<DistSpec>, what: &str, unit: &str, lower: Option<(f32, bool)>) -> Distribution {
-        let span = span_of(s);
-        let d = match s.get_ref() {
-            // An infinite lifetime is an immortal particle.
-            DistSpec::Constant(v) if what == "lifetime" && *v == f32::INFINITY => Distribution::Constant(*v),
-            DistSpec::Constant(v) => Distribution::Constant(self.finite(*v, what, span.clone())),
-            DistSpec::Table(t) => {
-                let mean = self.curve(&t.mean, what, span.clone());
-                match (&t.range, &t.deviation) {
-                    (Some(_), Some(_)) => {
-                        self.error(
-                            format!("{what} has both `range` (uniform) and `deviation` (normal)"),
-                            span.clone(),
-                            Some("keep one: `range` for mean ± range, `deviation` for a normal distribution"),
-                        );
-                        Distribution::Constant(0.0)
-                    }
-                    (Some(r), None) => Distribution::Uniform { mean, range: self.curve(r, what, span.clone()) },
-                    (None, Some(d)) => Distribution::Normal { mean, deviation: self.curve(d, what, span.clone()) },
-                    (None, None) => Distribution::Uniform { mean, range: 0.0.into() },
-                }
-            }
-        };
-        let min_mean = match &d {
-            Distribution::Constant(v) => *v,
-            Distribution::Uniform { mean, .. } | Distribution::Normal { mean, .. } => match mean {
-                Curve::Constant(v) => *v,
-                Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
-            },
-        };
-        if let Some((lo, strict)) = lower
-            && (min_mean < lo || (strict && min_mean <= lo))
-        {
-            let cmp = if strict { "greater than" } else { "at least" };
-            self.error(
-                format!("{what} must be {cmp} {lo} {unit}, found a mean of {min_mean}"),
-                span,
-                Some(&format!("{what} is in {unit}")),
-            );
-        }
-        d
-    }
-
-    fn color(&mut self, c: &ColorSpec, span: Option<Range<usize>>) -> Vec4 {
-        match c {
-            ColorSpec::Linear(v) => {
-                let v = Vec4::from_array(*v);
-                if !v.is_finite() {
-                    self.error("colour components must be finite", span, None);
-                    return Vec4::ONE;
-                }
-                v
-            }
-            ColorSpec::Hex(s) => match parse_hex(s) {
-                Some(v) => v,
-                None => {
-                    self.error(
-                        format!("`{s}` is not a colour"),
-                        span,
-                        Some("write \"#rrggbb\" or \"#rrggbbaa\" (sRGB hex), or [r, g, b, a] in linear light"),
-                    );
-                    Vec4::ONE
-                }
-            },
-        }
-    }
-
-    fn ramp<T: Copy + motes::curve::Lerp>(
-        &mut self,
-        items: &[T],
-        what: &str,
-        span: Option<Range<usize>>,
-    ) -> Option<Curve<T>> {
-        match items.len() {
-            0 => {
-                self.error(
-                    format!("{what} is a ramp with no stops"),
-                    span,
-                    Some("give at least one value; stops are spread evenly over the life"),
-                );
-                None
-            }
-            1 => Some(Curve::Constant(items[0])),
-            n => Some(Curve::Keys(
-                items.iter().enumerate().map(|(i, &v)| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
-            )),
-        }
-    }
-}
-
-/// `#rrggbb` or `#rrggbbaa`, sRGB-encoded, to linear RGBA.
-fn parse_hex(s: &str) -> Option<Vec4> {
-    let h = s.strip_prefix('#')?;
-    if !(h.len() == 6 || h.len() == 8) || !h.chars().all(|c| c.is_ascii_hexdigit()) {
-        return None;
-    }
-    let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok().map(|b| b as f32 / 255.0);
-    let lin = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
-    let a = if h.len() == 8 { byte(6)? } else { 1.0 };
-    Some(Vec4::new(lin(byte(0)?), lin(byte(2)?), lin(byte(4)?), a))
-}
+use crate::checker::{Checker, span_of};
+use crate::render_config::{PropConfig, RenderConfig, prop, render_config};
 
 /// The names of the integrators, as scene files spell them.
 pub const INTEGRATORS: [&str; 6] = ["euler", "midpoint", "heun", "rk4", "symplectic-euler", "velocity-verlet"];
@@ -238,270 +20,6 @@ pub(crate) struct Run {
     pub trail: u32,
     pub render: RenderConfig,
     pub props: Vec<PropConfig>,
-}
-
-/// The shape of a prop's mesh (metres; the mesh's axis is +Y).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum PropShape {
-    /// The generic sphere of slices × stacks.
-    Sphere {
-        /// Radius.
-        radius: f32,
-        /// Slices around the axis. Default 24.
-        slices: u32,
-        /// Stacks pole to pole. Default 16.
-        stacks: u32,
-    },
-    /// The tapered cylinder (taper 1 a cylinder, 0 a cone) standing on its base.
-    Cylinder {
-        /// Base radius.
-        radius: f32,
-        /// Height.
-        height: f32,
-        /// Top radius over base radius. Default 1.
-        taper: f32,
-        /// Slices around the axis. Default 24.
-        slices: u32,
-    },
-    /// A torus about +Y.
-    Torus {
-        /// Radius of the centre circle.
-        major: f32,
-        /// Radius of the tube.
-        minor: f32,
-        /// Slices around the axis. Default 32.
-        slices: u32,
-        /// Stacks around the tube. Default 12.
-        stacks: u32,
-    },
-}
-
-/// A prop of `[[prop]]`, checked.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PropConfig {
-    /// The mesh's shape.
-    pub shape: PropShape,
-    /// Where its origin sits, metres.
-    pub position: Vec3,
-    /// Base colour, linear RGBA. Default light grey.
-    pub color: Vec4,
-    /// Texture file (resolved against the scene's folder), sampled at the mesh's (u, v).
-    pub texture: Option<std::path::PathBuf>,
-}
-
-/// How particles are drawn, as the scene's `[render]` table says.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum RenderStyle {
-    /// Squares of a fixed pixel size.
-    Points {
-        /// Side in pixels.
-        pixels: f32,
-    },
-    /// Round splats.
-    Splats,
-    /// Splats stretched along velocity over `seconds` of motion.
-    Stretched {
-        /// Seconds of motion the streak spans.
-        seconds: f32,
-    },
-    /// Splats with trails through the position history.
-    Trails,
-    /// Metaballs: the shaded implicit surface at `threshold`.
-    MetaballSurface {
-        /// Iso-value in (0, 1).
-        threshold: f32,
-    },
-    /// Metaballs: the field accumulated along each ray as opacity.
-    MetaballDensity {
-        /// Opacity per metre of unit field.
-        density: f32,
-    },
-    /// Textured sprites (`texture`), turned by each particle's rotation.
-    Sprites,
-}
-
-/// The blend of `[render]`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RenderBlend {
-    /// Alpha blending, sorted back to front.
-    Alpha,
-    /// Additive light.
-    Additive,
-    /// Opaque.
-    Opaque,
-}
-
-/// The scene's `[render]` table, checked. Units: pixels, metres, degrees, seconds.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RenderConfig {
-    /// The sprite texture (a PNG file, resolved against the scene's folder), for `sprites`.
-    pub texture: Option<std::path::PathBuf>,
-    /// Image width in pixels. Default 640.
-    pub width: u32,
-    /// Image height in pixels. Default 360.
-    pub height: u32,
-    /// Background, linear RGBA. Default near-black.
-    pub background: Vec4,
-    /// Particle style. Default splats.
-    pub style: RenderStyle,
-    /// Blend. Default alpha.
-    pub blend: RenderBlend,
-    /// Multiplier on particle sizes. Default 1.
-    pub size_scale: f32,
-    /// Exposure of the exponential tone map (0: clamp). Default 0, or 1 for additive.
-    pub exposure: f32,
-    /// Camera eye, metres. Default (0, 2, 8).
-    pub eye: Vec3,
-    /// Camera target. Default (0, 1, 0).
-    pub target: Vec3,
-    /// Camera up. Default +Y.
-    pub up: Vec3,
-    /// Vertical field of view in degrees; `None` with `ortho_height` set. Default 45.
-    pub fov_deg: f32,
-    /// Orthographic view height in metres, instead of perspective.
-    pub ortho_height: Option<f32>,
-    /// Seconds per camera orbit about the target (0: fixed). Default 0.
-    pub orbit_period: f32,
-    /// Keyframed eye positions `(time, eye)`, linear between keys. Default none.
-    pub eye_path: Vec<(f32, Vec3)>,
-}
-
-impl Default for RenderConfig {
-    fn default() -> Self {
-        RenderConfig {
-            texture: None,
-            width: 640,
-            height: 360,
-            background: Vec4::new(0.01, 0.012, 0.02, 1.0),
-            style: RenderStyle::Splats,
-            blend: RenderBlend::Alpha,
-            size_scale: 1.0,
-            exposure: 0.0,
-            eye: Vec3::new(0.0, 2.0, 8.0),
-            target: Vec3::new(0.0, 1.0, 0.0),
-            up: Vec3::Y,
-            fov_deg: 45.0,
-            ortho_height: None,
-            orbit_period: 0.0,
-            eye_path: Vec::new(),
-        }
-    }
-}
-
-fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
-    let mut c = RenderConfig::default();
-    let size = |ck: &mut Checker, s: &Spanned<u32>, what: &str| {
-        let v = *s.get_ref();
-        if !(1..=16384).contains(&v) {
-            ck.error(format!("{what} must be between 1 and 16384 pixels, found {v}"), span_of(s), None);
-            return 64;
-        }
-        v
-    };
-    if let Some(w) = &r.width {
-        c.width = size(ck, w, "width");
-    }
-    if let Some(h) = &r.height {
-        c.height = size(ck, h, "height");
-    }
-    if let Some(b) = &r.background {
-        c.background = ck.color(b.get_ref(), span_of(b));
-    }
-    if let Some(s) = &r.style {
-        c.style = match s.get_ref().as_str() {
-            "points" => RenderStyle::Points { pixels: r.point_pixels.unwrap_or(1.0).max(1.0) },
-            "splats" => RenderStyle::Splats,
-            "stretched" => RenderStyle::Stretched { seconds: r.stretch.unwrap_or(0.05) },
-            "trails" => RenderStyle::Trails,
-            "metaballs" => RenderStyle::MetaballSurface { threshold: r.threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
-            "metaballs-density" => RenderStyle::MetaballDensity { density: r.density.unwrap_or(4.0).max(0.0) },
-            "sprites" => RenderStyle::Sprites,
-            other => {
-                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
-                let hint = crate::diagnostic::did_you_mean(other, styles)
-                    .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
-                ck.error(
-                    format!("unknown style \"{other}\""),
-                    span_of(s),
-                    Some(&format!(
-                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
-                    )),
-                );
-                RenderStyle::Splats
-            }
-        };
-    }
-    if let Some(b) = &r.blend {
-        c.blend = match b.get_ref().as_str() {
-            "alpha" => RenderBlend::Alpha,
-            "additive" => RenderBlend::Additive,
-            "opaque" => RenderBlend::Opaque,
-            other => {
-                ck.error(
-                    format!("unknown blend \"{other}\""),
-                    span_of(b),
-                    Some("the blends are alpha, additive, opaque"),
-                );
-                RenderBlend::Alpha
-            }
-        };
-        if c.blend == RenderBlend::Additive {
-            c.exposure = 1.0;
-        }
-    }
-    if let Some(t) = &r.texture {
-        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
-        if !path.is_file() {
-            ck.error(
-                format!("the texture {} does not exist", path.display()),
-                span_of(t),
-                Some("give a PNG file, relative to the scene file"),
-            );
-        }
-        c.texture = Some(path);
-    }
-    if let Some(s) = &r.size_scale {
-        c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");
-    }
-    if let Some(e) = &r.exposure {
-        c.exposure = ck.non_negative(e, "exposure");
-    }
-    if let Some(cam) = &r.camera {
-        if let Some(e) = cam.eye {
-            c.eye = ck.vec(e, "camera eye", None);
-        }
-        if let Some(t) = cam.target {
-            c.target = ck.vec(t, "camera target", None);
-        }
-        if let Some(u) = &cam.up {
-            c.up = ck.direction(u, "the camera's up");
-        }
-        if let Some(f) = &cam.fov_deg {
-            let v = ck.positive(f, "fov_deg", "degrees");
-            if v >= 180.0 {
-                ck.error(format!("fov_deg must be below 180, found {v}"), span_of(f), None);
-            }
-            c.fov_deg = v.min(179.0);
-        }
-        if let Some(h) = &cam.ortho_height {
-            c.ortho_height = Some(ck.positive(h, "ortho_height", "metres"));
-        }
-        c.orbit_period = cam.orbit_period.unwrap_or(0.0).max(0.0);
-        if let Some(path) = &cam.path {
-            if path.get_ref().is_empty() {
-                ck.error("the camera path has no keys", span_of(path), Some("give [{ t = 0, eye = [x, y, z] }, ...]"));
-            }
-            c.eye_path = path
-                .get_ref()
-                .iter()
-                .map(|k| (ck.finite(k.t, "path time", span_of(path)), ck.vec(k.eye, "path eye", span_of(path))))
-                .collect();
-        }
-        if (c.eye - c.target).length() < 1e-6 {
-            ck.error("the camera's eye and target are the same point", None, Some("move the eye away from the target"));
-        }
-    }
-    c
 }
 
 pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
@@ -555,8 +73,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     for f in &spec.forces {
         if let Some(mut force) = force(f.get_ref(), Some(f.span()), ck) {
             if let Some(c) = &f.get_ref().carrier {
-                let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
-                match names.iter().position(|n| n == c.get_ref()) {
+                match emitter_named(&sys, c, "carrier", ck) {
                     Some(k) if matches!(force.kind, ForceKind::PointAttractor(_) | ForceKind::Vortex(_)) => {
                         force.carrier = Some(k as u32)
                     }
@@ -565,17 +82,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
                         span_of(c),
                         Some("a carried force is centred on each carrying particle"),
                     ),
-                    None => {
-                        let hint = crate::diagnostic::did_you_mean(c.get_ref(), names.iter().copied())
-                            .map_or(format!("the emitters are {}", names.join(", ")), |m| {
-                                format!("did you mean \"{m}\"?")
-                            });
-                        ck.error(
-                            format!("the carrier \"{}\" is not the name of an emitter", c.get_ref()),
-                            span_of(c),
-                            Some(&hint),
-                        );
-                    }
+                    None => {}
                 }
             }
             sys.forces.push(force);
@@ -595,17 +102,12 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
     // Attached (hierarchical) emitters, by name, now that every emitter is known.
-    let names: Vec<String> = sys.emitters.iter().map(|e| e.name.clone()).collect();
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(a) = &e.attach else { continue };
-        match names.iter().position(|n| n == a.get_ref()) {
+        match emitter_named(&sys, a, "parent system", ck) {
             Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
             Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
-            None => {
-                let hint = crate::diagnostic::did_you_mean(a.get_ref(), names.iter().map(String::as_str))
-                    .map_or(format!("the emitters are {}", names.join(", ")), |m| format!("did you mean \"{m}\"?"));
-                ck.error(format!("\"{}\" is not the name of an emitter", a.get_ref()), span_of(a), Some(&hint));
-            }
+            None => {}
         }
     }
     for s in &spec.sub_emitters {
@@ -955,7 +457,7 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
     }
 }
 
-fn response(
+pub(crate) fn response(
     ck: &mut Checker,
     resilience: &Option<Spanned<f32>>,
     friction: &Option<Spanned<f32>>,
@@ -1118,75 +620,29 @@ fn semantic_warnings(spec: &SceneSpec, sys: &ParticleSystem, ck: &mut Checker) {
     }
 }
 
-fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<PropConfig> {
-    let at = span_of(p);
-    let p = p.get_ref();
-    let position = ck.vec(p.position, "prop position", at.clone());
-    let shape = match &p.mesh {
-        MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {
-            radius: ck.positive(radius, "the prop radius", "metres"),
-            slices: slices.unwrap_or(24).max(3),
-            stacks: stacks.unwrap_or(16).max(2),
-        },
-        MeshSpec::Cylinder { radius, height, taper, slices } => PropShape::Cylinder {
-            radius: ck.positive(radius, "the prop radius", "metres"),
-            height: ck.positive(height, "the prop height", "metres"),
-            taper: taper.unwrap_or(1.0).max(0.0),
-            slices: slices.unwrap_or(24).max(3),
-        },
-        MeshSpec::Torus { major, minor, slices, stacks } => PropShape::Torus {
-            major: ck.positive(major, "the torus major radius", "metres"),
-            minor: ck.positive(minor, "the torus minor radius", "metres"),
-            slices: slices.unwrap_or(32).max(3),
-            stacks: stacks.unwrap_or(12).max(3),
-        },
-    };
-    let color = p.color.as_ref().map_or(Vec4::new(0.6, 0.6, 0.62, 1.0), |c| ck.color(c.get_ref(), span_of(c)));
-    let texture = p.texture.as_ref().map(|t| {
-        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
-        if !path.is_file() {
-            ck.error(
-                format!("the texture {} does not exist", path.display()),
-                span_of(t),
-                Some("give a PNG file, relative to the scene file"),
-            );
-        }
-        path
-    });
-    if let Some(c) = &p.collider {
-        match shape {
-            PropShape::Sphere { radius, .. } => {
-                let shape = ColliderShape::Sphere { center: position, radius, container: false };
-                sys.colliders.push(response(ck, &c.resilience, &c.friction, c.kill, shape));
-            }
-            _ => ck.error(
-                "only sphere props can also be colliders",
-                at.clone(),
-                Some("the core collides with planes, spheres and boxes: add a [[collider]] of one of those beside the prop"),
-            ),
-        }
+/// The index of the emitter called `name` (the scene's `role` for it), or an error at its place
+/// that suggests the nearest name.
+fn emitter_named(sys: &ParticleSystem, name: &Spanned<String>, role: &str, ck: &mut Checker) -> Option<usize> {
+    let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
+    let found = names.iter().position(|m| m == name.get_ref());
+    if found.is_none() {
+        let list = if names.is_empty() { "(none)".to_string() } else { names.join(", ") };
+        let hint = match crate::diagnostic::did_you_mean(name.get_ref(), names.iter().copied()) {
+            Some(m) => format!("did you mean \"{m}\"? the emitters are {list}"),
+            None => format!("the emitters are {list}"),
+        };
+        ck.error(
+            format!("the {role} \"{}\" is not the name of an emitter", name.get_ref()),
+            span_of(name),
+            Some(&hint),
+        );
     }
-    Some(PropConfig { shape, position, color, texture })
+    found
 }
 
 fn sub_emitter(s: &SubEmitterSpec, sys: &ParticleSystem, ck: &mut Checker) -> Option<motes::SubEmitter> {
-    let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
-    let find = |ck: &mut Checker, n: &Spanned<String>, role: &str| {
-        let found = names.iter().position(|m| m == n.get_ref());
-        if found.is_none() {
-            let hint = match crate::diagnostic::did_you_mean(n.get_ref(), names.iter().copied()) {
-                Some(m) => format!("did you mean \"{m}\"? the emitters are {}", names.join(", ")),
-                None => format!(
-                    "the emitters are {}",
-                    if names.is_empty() { "(none)".to_string() } else { names.join(", ") }
-                ),
-            };
-            ck.error(format!("the {role} \"{}\" is not the name of an emitter", n.get_ref()), span_of(n), Some(&hint));
-        }
-        found
-    };
-    let parent = find(ck, &s.parent, "parent");
-    let child = find(ck, &s.child, "child");
+    let parent = emitter_named(sys, &s.parent, "parent", ck);
+    let child = emitter_named(sys, &s.child, "child", ck);
     let trigger = match s.on.as_ref().map(|o| (o.get_ref().as_str(), o)) {
         None | Some(("death", _)) => motes::Trigger::Death,
         Some(("birth", _)) => motes::Trigger::Birth,

@@ -33,14 +33,16 @@
 #![warn(missing_docs)]
 
 mod builtin;
+mod checker;
 mod convert;
 pub mod diagnostic;
 mod initial;
+mod render_config;
 mod spec;
 
 pub use builtin::{BUILTIN, builtin};
-pub use convert::{PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
 pub use diagnostic::{Finding, SceneError, Severity};
+pub use render_config::{PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
 
 use motes::ParticleSystem;
 use std::path::{Path, PathBuf};
@@ -110,7 +112,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
     let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
-    let mut ck = convert::Checker { findings: Vec::new(), dir: dir.clone() };
+    let mut ck = checker::Checker { findings: Vec::new(), dir: dir.clone() };
     let (mut system, run) = convert::build(&spec, &mut ck);
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();

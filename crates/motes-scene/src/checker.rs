@@ -1,0 +1,235 @@
+//! Checking values as they come out of the file: finite, positive, in range, non-degenerate;
+//! each problem becomes a finding at the value's place in the file.
+
+use crate::diagnostic::Finding;
+use crate::spec::*;
+use motes::Key;
+use motes::prelude::*;
+use std::ops::Range;
+use toml::Spanned;
+
+/// Collects findings while converting.
+pub(crate) struct Checker {
+    pub findings: Vec<Finding>,
+    /// The scene file's folder, for relative paths.
+    pub dir: Option<std::path::PathBuf>,
+}
+
+pub(crate) fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+    Some(s.span())
+}
+
+impl Checker {
+    pub(crate) fn error(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: Option<&str>) {
+        let mut f = Finding::error(msg, span);
+        if let Some(h) = help {
+            f = f.with_help(h);
+        }
+        self.findings.push(f);
+    }
+
+    pub(crate) fn warn(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: &str) {
+        self.findings.push(Finding::warning(msg, span).with_help(help));
+    }
+
+    /// A finite number, else an error (and a harmless stand-in).
+    pub(crate) fn finite(&mut self, v: f32, what: &str, span: Option<Range<usize>>) -> f32 {
+        if v.is_finite() {
+            v
+        } else {
+            self.error(
+                format!("{what} must be a finite number, found {v}"),
+                span,
+                Some("use an ordinary number such as 1.0"),
+            );
+            1.0
+        }
+    }
+
+    pub(crate) fn positive(&mut self, s: &Spanned<f32>, what: &str, unit: &str) -> f32 {
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if v <= 0.0 {
+            self.error(
+                format!("{what} must be positive, found {v}"),
+                span_of(s),
+                Some(&format!("give {what} in {unit}, greater than 0")),
+            );
+            return 1.0;
+        }
+        v
+    }
+
+    pub(crate) fn non_negative(&mut self, s: &Spanned<f32>, what: &str) -> f32 {
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if v < 0.0 {
+            self.error(format!("{what} must not be negative, found {v}"), span_of(s), None);
+            return 0.0;
+        }
+        v
+    }
+
+    pub(crate) fn unit_interval(&mut self, s: &Option<Spanned<f32>>, what: &str, default: f32) -> f32 {
+        let Some(s) = s else { return default };
+        let v = self.finite(*s.get_ref(), what, span_of(s));
+        if !(0.0..=1.0).contains(&v) {
+            self.error(format!("{what} must lie in [0, 1], found {v}"), span_of(s), Some("0 is none, 1 is full"));
+            return default;
+        }
+        v
+    }
+
+    pub(crate) fn direction(&mut self, s: &Spanned<V3>, what: &str) -> Vec3 {
+        let v = Vec3::from_array(*s.get_ref());
+        if !v.is_finite() {
+            self.error(format!("{what} must have finite components, found {v}"), span_of(s), None);
+            return Vec3::Y;
+        }
+        if v.length() < 1e-12 {
+            self.error(
+                format!("{what} has length zero"),
+                span_of(s),
+                Some("give a direction such as [0, 1, 0]; it is normalised for you"),
+            );
+            return Vec3::Y;
+        }
+        v.normalize()
+    }
+
+    pub(crate) fn vec(&mut self, v: V3, what: &str, span: Option<Range<usize>>) -> Vec3 {
+        let v = Vec3::from_array(v);
+        if !v.is_finite() {
+            self.error(format!("{what} must have finite components, found {v}"), span, None);
+            return Vec3::ZERO;
+        }
+        v
+    }
+
+    pub(crate) fn curve(&mut self, c: &CurveSpec, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
+        match c {
+            CurveSpec::Constant(v) => Curve::Constant(self.finite(*v, what, span)),
+            CurveSpec::Keys(keys) => {
+                if keys.is_empty() {
+                    self.error(
+                        format!("{what} has no keys"),
+                        span,
+                        Some("give at least one [time, value] pair, or a plain number"),
+                    );
+                    return Curve::Constant(0.0);
+                }
+                let mut out = Vec::with_capacity(keys.len());
+                for [t, v] in keys {
+                    out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
+                }
+                Curve::keys(out)
+            }
+        }
+    }
+
+    /// A distribution; `lower` is the smallest mean allowed (exclusive when `strict`).
+    pub(crate) fn dist(
+        &mut self,
+        s: &Spanned<DistSpec>,
+        what: &str,
+        unit: &str,
+        lower: Option<(f32, bool)>,
+    ) -> Distribution {
+        let span = span_of(s);
+        let d = match s.get_ref() {
+            // An infinite lifetime is an immortal particle.
+            DistSpec::Constant(v) if what == "lifetime" && *v == f32::INFINITY => Distribution::Constant(*v),
+            DistSpec::Constant(v) => Distribution::Constant(self.finite(*v, what, span.clone())),
+            DistSpec::Table(t) => {
+                let mean = self.curve(&t.mean, what, span.clone());
+                match (&t.range, &t.deviation) {
+                    (Some(_), Some(_)) => {
+                        self.error(
+                            format!("{what} has both `range` (uniform) and `deviation` (normal)"),
+                            span.clone(),
+                            Some("keep one: `range` for mean ± range, `deviation` for a normal distribution"),
+                        );
+                        Distribution::Constant(0.0)
+                    }
+                    (Some(r), None) => Distribution::Uniform { mean, range: self.curve(r, what, span.clone()) },
+                    (None, Some(d)) => Distribution::Normal { mean, deviation: self.curve(d, what, span.clone()) },
+                    (None, None) => Distribution::Uniform { mean, range: 0.0.into() },
+                }
+            }
+        };
+        let min_mean = match &d {
+            Distribution::Constant(v) => *v,
+            Distribution::Uniform { mean, .. } | Distribution::Normal { mean, .. } => match mean {
+                Curve::Constant(v) => *v,
+                Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
+            },
+        };
+        if let Some((lo, strict)) = lower
+            && (min_mean < lo || (strict && min_mean <= lo))
+        {
+            let cmp = if strict { "greater than" } else { "at least" };
+            self.error(
+                format!("{what} must be {cmp} {lo} {unit}, found a mean of {min_mean}"),
+                span,
+                Some(&format!("{what} is in {unit}")),
+            );
+        }
+        d
+    }
+
+    pub(crate) fn color(&mut self, c: &ColorSpec, span: Option<Range<usize>>) -> Vec4 {
+        match c {
+            ColorSpec::Linear(v) => {
+                let v = Vec4::from_array(*v);
+                if !v.is_finite() {
+                    self.error("colour components must be finite", span, None);
+                    return Vec4::ONE;
+                }
+                v
+            }
+            ColorSpec::Hex(s) => match parse_hex(s) {
+                Some(v) => v,
+                None => {
+                    self.error(
+                        format!("`{s}` is not a colour"),
+                        span,
+                        Some("write \"#rrggbb\" or \"#rrggbbaa\" (sRGB hex), or [r, g, b, a] in linear light"),
+                    );
+                    Vec4::ONE
+                }
+            },
+        }
+    }
+
+    pub(crate) fn ramp<T: Copy + motes::curve::Lerp>(
+        &mut self,
+        items: &[T],
+        what: &str,
+        span: Option<Range<usize>>,
+    ) -> Option<Curve<T>> {
+        match items.len() {
+            0 => {
+                self.error(
+                    format!("{what} is a ramp with no stops"),
+                    span,
+                    Some("give at least one value; stops are spread evenly over the life"),
+                );
+                None
+            }
+            1 => Some(Curve::Constant(items[0])),
+            n => Some(Curve::Keys(
+                items.iter().enumerate().map(|(i, &v)| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
+            )),
+        }
+    }
+}
+
+/// `#rrggbb` or `#rrggbbaa`, sRGB-encoded, to linear RGBA.
+fn parse_hex(s: &str) -> Option<Vec4> {
+    let h = s.strip_prefix('#')?;
+    if !(h.len() == 6 || h.len() == 8) || !h.chars().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok().map(|b| b as f32 / 255.0);
+    let lin = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+    let a = if h.len() == 8 { byte(6)? } else { 1.0 };
+    Some(Vec4::new(lin(byte(0)?), lin(byte(2)?), lin(byte(4)?), a))
+}

@@ -1,0 +1,322 @@
+//! The scene's `[render]` table and `[[prop]]` meshes, checked into plain configuration for
+//! the renderer (this crate does not depend on it).
+
+use crate::checker::{Checker, span_of};
+use crate::spec::*;
+use motes::prelude::*;
+use toml::Spanned;
+
+/// The shape of a prop's mesh (metres; the mesh's axis is +Y).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PropShape {
+    /// The generic sphere of slices × stacks.
+    Sphere {
+        /// Radius.
+        radius: f32,
+        /// Slices around the axis. Default 24.
+        slices: u32,
+        /// Stacks pole to pole. Default 16.
+        stacks: u32,
+    },
+    /// The tapered cylinder (taper 1 a cylinder, 0 a cone) standing on its base.
+    Cylinder {
+        /// Base radius.
+        radius: f32,
+        /// Height.
+        height: f32,
+        /// Top radius over base radius. Default 1.
+        taper: f32,
+        /// Slices around the axis. Default 24.
+        slices: u32,
+    },
+    /// A torus about +Y.
+    Torus {
+        /// Radius of the centre circle.
+        major: f32,
+        /// Radius of the tube.
+        minor: f32,
+        /// Slices around the axis. Default 32.
+        slices: u32,
+        /// Stacks around the tube. Default 12.
+        stacks: u32,
+    },
+}
+
+/// A prop of `[[prop]]`, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropConfig {
+    /// The mesh's shape.
+    pub shape: PropShape,
+    /// Where its origin sits, metres.
+    pub position: Vec3,
+    /// Base colour, linear RGBA. Default light grey.
+    pub color: Vec4,
+    /// Texture file (resolved against the scene's folder), sampled at the mesh's (u, v).
+    pub texture: Option<std::path::PathBuf>,
+}
+
+/// How particles are drawn, as the scene's `[render]` table says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RenderStyle {
+    /// Squares of a fixed pixel size.
+    Points {
+        /// Side in pixels.
+        pixels: f32,
+    },
+    /// Round splats.
+    Splats,
+    /// Splats stretched along velocity over `seconds` of motion.
+    Stretched {
+        /// Seconds of motion the streak spans.
+        seconds: f32,
+    },
+    /// Splats with trails through the position history.
+    Trails,
+    /// Metaballs: the shaded implicit surface at `threshold`.
+    MetaballSurface {
+        /// Iso-value in (0, 1).
+        threshold: f32,
+    },
+    /// Metaballs: the field accumulated along each ray as opacity.
+    MetaballDensity {
+        /// Opacity per metre of unit field.
+        density: f32,
+    },
+    /// Textured sprites (`texture`), turned by each particle's rotation.
+    Sprites,
+}
+
+/// The blend of `[render]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RenderBlend {
+    /// Alpha blending, sorted back to front.
+    Alpha,
+    /// Additive light.
+    Additive,
+    /// Opaque.
+    Opaque,
+}
+
+/// The scene's `[render]` table, checked. Units: pixels, metres, degrees, seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderConfig {
+    /// The sprite texture (a PNG file, resolved against the scene's folder), for `sprites`.
+    pub texture: Option<std::path::PathBuf>,
+    /// Image width in pixels. Default 640.
+    pub width: u32,
+    /// Image height in pixels. Default 360.
+    pub height: u32,
+    /// Background, linear RGBA. Default near-black.
+    pub background: Vec4,
+    /// Particle style. Default splats.
+    pub style: RenderStyle,
+    /// Blend. Default alpha.
+    pub blend: RenderBlend,
+    /// Multiplier on particle sizes. Default 1.
+    pub size_scale: f32,
+    /// Exposure of the exponential tone map (0: clamp). Default 0, or 1 for additive.
+    pub exposure: f32,
+    /// Camera eye, metres. Default (0, 2, 8).
+    pub eye: Vec3,
+    /// Camera target. Default (0, 1, 0).
+    pub target: Vec3,
+    /// Camera up. Default +Y.
+    pub up: Vec3,
+    /// Vertical field of view in degrees; `None` with `ortho_height` set. Default 45.
+    pub fov_deg: f32,
+    /// Orthographic view height in metres, instead of perspective.
+    pub ortho_height: Option<f32>,
+    /// Seconds per camera orbit about the target (0: fixed). Default 0.
+    pub orbit_period: f32,
+    /// Keyframed eye positions `(time, eye)`, linear between keys. Default none.
+    pub eye_path: Vec<(f32, Vec3)>,
+}
+
+impl Default for RenderConfig {
+    fn default() -> Self {
+        RenderConfig {
+            texture: None,
+            width: 640,
+            height: 360,
+            background: Vec4::new(0.01, 0.012, 0.02, 1.0),
+            style: RenderStyle::Splats,
+            blend: RenderBlend::Alpha,
+            size_scale: 1.0,
+            exposure: 0.0,
+            eye: Vec3::new(0.0, 2.0, 8.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fov_deg: 45.0,
+            ortho_height: None,
+            orbit_period: 0.0,
+            eye_path: Vec::new(),
+        }
+    }
+}
+
+pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
+    let mut c = RenderConfig::default();
+    let size = |ck: &mut Checker, s: &Spanned<u32>, what: &str| {
+        let v = *s.get_ref();
+        if !(1..=16384).contains(&v) {
+            ck.error(format!("{what} must be between 1 and 16384 pixels, found {v}"), span_of(s), None);
+            return 64;
+        }
+        v
+    };
+    if let Some(w) = &r.width {
+        c.width = size(ck, w, "width");
+    }
+    if let Some(h) = &r.height {
+        c.height = size(ck, h, "height");
+    }
+    if let Some(b) = &r.background {
+        c.background = ck.color(b.get_ref(), span_of(b));
+    }
+    if let Some(s) = &r.style {
+        c.style = match s.get_ref().as_str() {
+            "points" => RenderStyle::Points { pixels: r.point_pixels.unwrap_or(1.0).max(1.0) },
+            "splats" => RenderStyle::Splats,
+            "stretched" => RenderStyle::Stretched { seconds: r.stretch.unwrap_or(0.05) },
+            "trails" => RenderStyle::Trails,
+            "metaballs" => RenderStyle::MetaballSurface { threshold: r.threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
+            "metaballs-density" => RenderStyle::MetaballDensity { density: r.density.unwrap_or(4.0).max(0.0) },
+            "sprites" => RenderStyle::Sprites,
+            other => {
+                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
+                let hint = crate::diagnostic::did_you_mean(other, styles)
+                    .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+                ck.error(
+                    format!("unknown style \"{other}\""),
+                    span_of(s),
+                    Some(&format!(
+                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
+                    )),
+                );
+                RenderStyle::Splats
+            }
+        };
+    }
+    if let Some(b) = &r.blend {
+        c.blend = match b.get_ref().as_str() {
+            "alpha" => RenderBlend::Alpha,
+            "additive" => RenderBlend::Additive,
+            "opaque" => RenderBlend::Opaque,
+            other => {
+                ck.error(
+                    format!("unknown blend \"{other}\""),
+                    span_of(b),
+                    Some("the blends are alpha, additive, opaque"),
+                );
+                RenderBlend::Alpha
+            }
+        };
+        if c.blend == RenderBlend::Additive {
+            c.exposure = 1.0;
+        }
+    }
+    if let Some(t) = &r.texture {
+        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
+        if !path.is_file() {
+            ck.error(
+                format!("the texture {} does not exist", path.display()),
+                span_of(t),
+                Some("give a PNG file, relative to the scene file"),
+            );
+        }
+        c.texture = Some(path);
+    }
+    if let Some(s) = &r.size_scale {
+        c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");
+    }
+    if let Some(e) = &r.exposure {
+        c.exposure = ck.non_negative(e, "exposure");
+    }
+    if let Some(cam) = &r.camera {
+        if let Some(e) = cam.eye {
+            c.eye = ck.vec(e, "camera eye", None);
+        }
+        if let Some(t) = cam.target {
+            c.target = ck.vec(t, "camera target", None);
+        }
+        if let Some(u) = &cam.up {
+            c.up = ck.direction(u, "the camera's up");
+        }
+        if let Some(f) = &cam.fov_deg {
+            let v = ck.positive(f, "fov_deg", "degrees");
+            if v >= 180.0 {
+                ck.error(format!("fov_deg must be below 180, found {v}"), span_of(f), None);
+            }
+            c.fov_deg = v.min(179.0);
+        }
+        if let Some(h) = &cam.ortho_height {
+            c.ortho_height = Some(ck.positive(h, "ortho_height", "metres"));
+        }
+        c.orbit_period = cam.orbit_period.unwrap_or(0.0).max(0.0);
+        if let Some(path) = &cam.path {
+            if path.get_ref().is_empty() {
+                ck.error("the camera path has no keys", span_of(path), Some("give [{ t = 0, eye = [x, y, z] }, ...]"));
+            }
+            c.eye_path = path
+                .get_ref()
+                .iter()
+                .map(|k| (ck.finite(k.t, "path time", span_of(path)), ck.vec(k.eye, "path eye", span_of(path))))
+                .collect();
+        }
+        if (c.eye - c.target).length() < 1e-6 {
+            ck.error("the camera's eye and target are the same point", None, Some("move the eye away from the target"));
+        }
+    }
+    c
+}
+
+pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<PropConfig> {
+    let at = span_of(p);
+    let p = p.get_ref();
+    let position = ck.vec(p.position, "prop position", at.clone());
+    let shape = match &p.mesh {
+        MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {
+            radius: ck.positive(radius, "the prop radius", "metres"),
+            slices: slices.unwrap_or(24).max(3),
+            stacks: stacks.unwrap_or(16).max(2),
+        },
+        MeshSpec::Cylinder { radius, height, taper, slices } => PropShape::Cylinder {
+            radius: ck.positive(radius, "the prop radius", "metres"),
+            height: ck.positive(height, "the prop height", "metres"),
+            taper: taper.unwrap_or(1.0).max(0.0),
+            slices: slices.unwrap_or(24).max(3),
+        },
+        MeshSpec::Torus { major, minor, slices, stacks } => PropShape::Torus {
+            major: ck.positive(major, "the torus major radius", "metres"),
+            minor: ck.positive(minor, "the torus minor radius", "metres"),
+            slices: slices.unwrap_or(32).max(3),
+            stacks: stacks.unwrap_or(12).max(3),
+        },
+    };
+    let color = p.color.as_ref().map_or(Vec4::new(0.6, 0.6, 0.62, 1.0), |c| ck.color(c.get_ref(), span_of(c)));
+    let texture = p.texture.as_ref().map(|t| {
+        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
+        if !path.is_file() {
+            ck.error(
+                format!("the texture {} does not exist", path.display()),
+                span_of(t),
+                Some("give a PNG file, relative to the scene file"),
+            );
+        }
+        path
+    });
+    if let Some(c) = &p.collider {
+        match shape {
+            PropShape::Sphere { radius, .. } => {
+                let shape = ColliderShape::Sphere { center: position, radius, container: false };
+                sys.colliders.push(crate::convert::response(ck, &c.resilience, &c.friction, c.kill, shape));
+            }
+            _ => ck.error(
+                "only sphere props can also be colliders",
+                at.clone(),
+                Some("the core collides with planes, spheres and boxes: add a [[collider]] of one of those beside the prop"),
+            ),
+        }
+    }
+    Some(PropConfig { shape, position, color, texture })
+}
