@@ -57,6 +57,7 @@ pub mod distribution;
 pub mod drag;
 pub mod emitter;
 pub mod events;
+pub mod fire;
 pub mod flow;
 pub mod force;
 pub mod integrator;
