@@ -20,6 +20,20 @@ pub(crate) fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
 }
 
 impl Checker {
+    /// The path of a file the scene names, resolved against the scene's folder; an error if it
+    /// does not exist.
+    pub(crate) fn existing_file(&mut self, name: &Spanned<String>, what: &str) -> std::path::PathBuf {
+        let path = self.dir.clone().unwrap_or_default().join(name.get_ref());
+        if !path.is_file() {
+            self.error(
+                format!("the {what} {} does not exist", path.display()),
+                span_of(name),
+                Some("give a PNG file, relative to the scene file"),
+            );
+        }
+        path
+    }
+
     pub(crate) fn error(&mut self, msg: impl Into<String>, span: Option<Range<usize>>, help: Option<&str>) {
         let mut f = Finding::error(msg, span);
         if let Some(h) = help {

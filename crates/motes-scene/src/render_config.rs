@@ -216,15 +216,7 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
         }
     }
     if let Some(t) = &r.texture {
-        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
-        if !path.is_file() {
-            ck.error(
-                format!("the texture {} does not exist", path.display()),
-                span_of(t),
-                Some("give a PNG file, relative to the scene file"),
-            );
-        }
-        c.texture = Some(path);
+        c.texture = Some(ck.existing_file(t, "texture"));
     }
     if let Some(s) = &r.size_scale {
         c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");
@@ -294,17 +286,7 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
         },
     };
     let color = p.color.as_ref().map_or(Vec4::new(0.6, 0.6, 0.62, 1.0), |c| ck.color(c.get_ref(), span_of(c)));
-    let texture = p.texture.as_ref().map(|t| {
-        let path = ck.dir.clone().unwrap_or_default().join(t.get_ref());
-        if !path.is_file() {
-            ck.error(
-                format!("the texture {} does not exist", path.display()),
-                span_of(t),
-                Some("give a PNG file, relative to the scene file"),
-            );
-        }
-        path
-    });
+    let texture = p.texture.as_ref().map(|t| ck.existing_file(t, "texture"));
     if let Some(c) = &p.collider {
         match shape {
             PropShape::Sphere { radius, .. } => {

@@ -224,13 +224,7 @@ impl Emitter {
     }
 
     /// Emits this step's particles into `particles`.
-    pub(crate) fn emit(&self, state: &mut EmitterState, particles: &mut Particles, step: EmitStep<'_>) {
-        self.emit_in(state, particles, step, None);
-    }
-
-    /// [`Emitter::emit`], in a parent particle's frame when `frame` is given (the births it
-    /// makes then record their parent).
-    pub(crate) fn emit_in(
+    pub(crate) fn emit(
         &self,
         state: &mut EmitterState,
         particles: &mut Particles,

@@ -189,44 +189,26 @@ impl ParticleSystem {
         let before = self.particles.len();
         self.frames.clear();
         for (k, (e, s)) in self.emitters.iter().zip(self.emitter_states.iter_mut()).enumerate() {
-            match e.attach {
-                None => e.emit(
-                    s,
-                    &mut self.particles,
-                    EmitStep {
-                        t0,
-                        t1,
-                        tag: k as u32,
-                        remaining: &mut self.newborn_dt,
-                        births: &mut self.events.births,
-                    },
-                ),
-                Some(parent) => {
-                    // One run of the emitter per living parent, in the parent's frame.
-                    let p = &self.particles;
-                    let start = self.frames.len();
-                    for i in 0..before {
-                        if p.tags()[i] == parent {
-                            self.frames
-                                .push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
-                        }
-                    }
-                    for j in start..self.frames.len() {
-                        let frame = self.frames[j].1;
-                        e.emit_in(
-                            s,
-                            &mut self.particles,
-                            EmitStep {
-                                t0,
-                                t1,
-                                tag: k as u32,
-                                remaining: &mut self.newborn_dt,
-                                births: &mut self.events.births,
-                            },
-                            Some(frame),
-                        );
-                    }
+            // An attached emitter runs once per living parent, in the parent's frame; any other
+            // emitter once, in the world.
+            let start = self.frames.len();
+            if let Some(parent) = e.attach {
+                let p = &self.particles;
+                for i in (0..before).filter(|&i| p.tags()[i] == parent) {
+                    self.frames.push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
                 }
+            }
+            let runs = if e.attach.is_some() { self.frames.len() - start } else { 1 };
+            for r in 0..runs {
+                let frame = e.attach.map(|_| self.frames[start + r].1);
+                let step = EmitStep {
+                    t0,
+                    t1,
+                    tag: k as u32,
+                    remaining: &mut self.newborn_dt,
+                    births: &mut self.events.births,
+                };
+                e.emit(s, &mut self.particles, step, frame);
             }
         }
         self.particles.len() - before
