@@ -504,6 +504,22 @@ fn issue_6_classic_scenes_behave() {
     );
     let poured = falls.particles().positions().iter().filter(|x| x.x > 0.1 && x.y < 1.5).count();
     assert!(poured > 500, "only {poured} drops fell over the edge");
+    // Fire: flames sampled every step, never inside the ring of stones or under the ground,
+    // warm below the smoke height and grey above it.
+    let fire = run(
+        "fire",
+        120,
+        Box::new(|s| {
+            let p = s.particles();
+            let smoke = s.fires[0].smoke_height;
+            assert!(s.time() < 1.0 || p.len() > 5000, "{} fire particles", p.len());
+            for (x, c) in p.positions().iter().zip(p.colors()) {
+                assert!(s.colliders.iter().all(|k| k.shape.signed_distance(*x) >= 0.0), "fire inside a stone at {x}");
+                assert!(if x.y > smoke { c.x == c.y && c.y == c.z } else { c.x > c.z });
+            }
+        }),
+    );
+    assert_eq!(fire.fire_state(0).unwrap().flames.len(), 7);
     // Rain: every drop's impact fires six splash droplets from the ground.
     run(
         "rain",

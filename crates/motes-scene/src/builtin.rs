@@ -12,6 +12,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         "particles.c of lecture 001: particles bouncing in a box under gravity",
         include_str!("../../../scenes/box.toml"),
     ),
+    (
+        "fire",
+        "Lamorlette and Foster's fire: B-spline flames sampled by density, breaking away, smoking",
+        include_str!("../../../scenes/fire.toml"),
+    ),
     ("snow", "snow falling with spirals and a light wind onto the ground", include_str!("../../../scenes/snow.toml")),
     (
         "fireworks",

@@ -115,6 +115,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
             sys.sub_emitters.push(sub);
         }
     }
+    sys.fires = spec.fires.iter().map(|f| crate::fire_config::fire(f, ck)).collect();
     // An emitter that nothing makes emit (no rate, no bursts, no sub-emitter firing it).
     for (k, e) in spec.emitters.iter().enumerate() {
         if sys.sub_emitters.iter().any(|s| s.child as usize == k)

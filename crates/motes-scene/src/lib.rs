@@ -36,6 +36,7 @@ mod builtin;
 mod checker;
 mod convert;
 pub mod diagnostic;
+mod fire_config;
 mod initial;
 mod render_config;
 mod spec;

@@ -28,6 +28,37 @@ pub struct SceneSpec {
     pub props: Vec<Spanned<PropSpec>>,
     #[serde(default, rename = "sub_emitter")]
     pub sub_emitters: Vec<Spanned<SubEmitterSpec>>,
+    #[serde(default, rename = "fire")]
+    pub fires: Vec<Spanned<FireSpec>>,
+}
+
+/// A Lamorlette–Foster fire (`[[fire]]`); every key is optional (see `motes::FireSource`).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct FireSpec {
+    pub position: Option<V3>,
+    pub flames: Option<Spanned<u32>>,
+    pub spread: Option<Spanned<f32>>,
+    pub spine_points: Option<Spanned<u32>>,
+    pub spawn_interval: Option<Spanned<f32>>,
+    pub spine_lifetime: Option<Spanned<f32>>,
+    pub wind: Option<V3>,
+    pub buoyancy: Option<Spanned<f32>>,
+    pub cooling: Option<Spanned<f32>>,
+    pub diffusion: Option<Spanned<f32>>,
+    pub height: Option<Spanned<f32>>,
+    pub break_rate: Option<Spanned<f32>>,
+    /// Profile radius over the spine, base to tip: stops spread evenly.
+    pub radius: Option<Spanned<Vec<f32>>>,
+    pub samples: Option<Spanned<u32>>,
+    pub margin: Option<Spanned<f32>>,
+    pub falloff: Option<Spanned<f32>>,
+    pub brightness: Option<Spanned<f32>>,
+    /// Basis colour over the spine, base to tip: stops spread evenly.
+    pub color: Option<Spanned<Vec<ColorSpec>>>,
+    pub smoke_height: Option<Spanned<f32>>,
+    pub smoke_color: Option<Spanned<ColorSpec>>,
+    pub size: Option<Spanned<f32>>,
 }
 
 /// An emitter fired by another emitter's particles; emitters are named by their `name`.

@@ -85,6 +85,7 @@ pub use distribution::{ColorDistribution, Distribution};
 pub use drag::{LinearDrag, QuadraticDrag, StokesDrag};
 pub use emitter::{Burst, Direction, Emitter, EmitterState};
 pub use events::{BirthEvent, CollisionEvent, DeathCause, DeathEvent, Events};
+pub use fire::{FireSource, FireState, Flame, Piece, Spine, SpineMotion};
 pub use flow::{Field, FlowField};
 pub use force::{Force, ForceClass, ForceKind};
 pub use glam::{Quat, Vec3, Vec4};

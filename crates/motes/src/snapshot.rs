@@ -1,11 +1,12 @@
 //! Snapshots of a system's whole running state, for checkpoints that resume bit for bit.
 //!
 //! A snapshot holds the particle columns (optional ones included), every emitter's random
-//! stream and counters, and the clock; not the configuration, which the scene provides again.
+//! stream and counters, every fire's spines and pieces, and the clock; not the configuration, which the scene provides again.
 //! The format is little-endian binary: a magic word, a version, the data, and an FNV-1a
 //! checksum of all that precedes it. A truncated, corrupt or foreign snapshot is refused.
 
 use crate::emitter::EmitterState;
+use crate::fire::{FireState, Piece, Spine};
 use crate::particles::Particles;
 use crate::rng::Stream;
 use crate::system::ParticleSystem;
@@ -13,7 +14,7 @@ use glam::{Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 3;
+pub const SNAPSHOT_VERSION: u32 = 4;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -180,6 +181,25 @@ impl ParticleSystem {
             w.u64(state);
             w.u64(stream);
         }
+        w.u64(self.fire_states.len() as u64);
+        for f in &self.fire_states {
+            let (state, stream) = f.rng.parts();
+            w.u64(state);
+            w.u64(stream);
+            w.f32s(&f.next_spawn);
+            w.u64(f.flames.len() as u64);
+            for (base, spine) in &f.flames {
+                w.v3s(&[*base]);
+                w.v3s(&spine.points);
+                w.f32s(&spine.births);
+            }
+            w.u64(f.pieces.len() as u64);
+            for p in &f.pieces {
+                w.v3s(&p.spine.points);
+                w.f32s(&p.spine.births);
+                w.f32s(&[p.broke_at, p.lifespan, p.s0]);
+            }
+        }
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
@@ -219,12 +239,48 @@ impl ParticleSystem {
         for _ in 0..m {
             sub_rngs.push(Stream::from_parts(r.u64()?, r.u64()?));
         }
+        let nf = r.len(24)?;
+        if nf > self.fires.len() {
+            return Err(SnapshotError::Mismatch(format!("it has {nf} fires, the scene {}", self.fires.len())));
+        }
+        let mut fire_states = Vec::with_capacity(nf);
+        for _ in 0..nf {
+            let rng = Stream::from_parts(r.u64()?, r.u64()?);
+            let next_spawn = r.f32s()?;
+            let spine = |r: &mut Reader<'_>| -> Result<Spine, SnapshotError> {
+                let points = r.v3s()?;
+                let births = r.f32s()?;
+                if points.len() != births.len() {
+                    return Err(SnapshotError::Corrupt);
+                }
+                Ok(Spine { points, births })
+            };
+            let n = r.len(16)?;
+            let mut flames = Vec::with_capacity(n);
+            for _ in 0..n {
+                let base = r.v3s()?.first().copied().ok_or(SnapshotError::Corrupt)?;
+                flames.push((base, spine(&mut r)?));
+            }
+            let n = r.len(16)?;
+            let mut pieces = Vec::with_capacity(n);
+            for _ in 0..n {
+                let s = spine(&mut r)?;
+                let t = r.f32s()?;
+                let [broke_at, lifespan, s0] = t[..] else { return Err(SnapshotError::Corrupt) };
+                pieces.push(Piece { spine: s, broke_at, lifespan, s0 });
+            }
+            if next_spawn.len() != flames.len() {
+                return Err(SnapshotError::Corrupt);
+            }
+            fire_states.push(FireState { flames, pieces, next_spawn, rng });
+        }
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
         }
         self.particles = particles;
         self.emitter_states = states;
         self.sub_rngs = sub_rngs;
+        self.fire_states = fire_states;
         self.substep_index = substep_index;
         self.events.clear();
         Ok(())

@@ -1,9 +1,11 @@
 //! One step: the main loop of lecture 000, each stage a named function, called in order here.
 //!
 //! ```text
-//! kill expired → emit → per tile { integrate (clear forces → accumulate forces → derivative,
-//! once per evaluation) → modify velocities → collide and constrain } → remove killed by contact
-//! → over-life modifiers → record history → publish events and check health
+//! clear fire particles → plan forces → kill expired → emit → kill stillborn → per tile
+//! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
+//! velocities → collide and constrain } → follow parents → remove killed by contact → fire
+//! sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) → record
+//! history → publish events and check health
 //! ```
 
 use crate::emitter::EmitStep;
@@ -38,6 +40,7 @@ impl ParticleSystem {
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
+        self.clear_fire_particles();
         self.plan_forces(t0);
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
@@ -60,6 +63,7 @@ impl ParticleSystem {
         self.remove_killed_by_contact(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
+        self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
         self.substep_index += 1;
         #[cfg(any(debug_assertions, feature = "validate"))]

@@ -109,6 +109,10 @@ pub struct ParticleSystem {
     pub over_life: OverLife,
     /// Emitters fired by other emitters' particles.
     pub sub_emitters: Vec<crate::sub_emitter::SubEmitter>,
+    /// Fires (Lamorlette and Foster's flames), sampled into particles every step.
+    pub fires: Vec<crate::fire::FireSource>,
+    pub(crate) fire_states: Vec<crate::fire::FireState>,
+    pub(crate) fire_scratch: crate::fire::FireScratch,
     pub(crate) particles: Particles,
     pub(crate) emitter_states: Vec<EmitterState>,
     /// One random stream per sub-emitter (its firing probability).
@@ -147,6 +151,9 @@ impl ParticleSystem {
             kill_rules: Vec::new(),
             over_life: OverLife::default(),
             sub_emitters: Vec::new(),
+            fires: Vec::new(),
+            fire_states: Vec::new(),
+            fire_scratch: Default::default(),
             sub_rngs: Vec::new(),
             sub_fire: Vec::new(),
             frames: Vec::new(),
@@ -192,6 +199,12 @@ impl ParticleSystem {
     #[must_use]
     pub fn emitter_state(&self, index: usize) -> Option<&EmitterState> {
         self.emitter_states.get(index)
+    }
+
+    /// The running state of fire `index`, once it has run.
+    #[must_use]
+    pub fn fire_state(&self, index: usize) -> Option<&crate::fire::FireState> {
+        self.fire_states.get(index)
     }
 
     /// The length of one sub-step, seconds.
