@@ -556,6 +556,62 @@ fn issue_6_clouds_carry_their_droplets() {
     assert!(droplets > 500, "{droplets} droplets");
 }
 
+/// Particle Dreams: the sparkles stay with their comets while the comets wander metres away, and
+/// the sparkles orbit their comets (the carried vortex): the angle of each sparkle about its
+/// comet's vertical axis advances, on average, in the vortex's sense.
+#[test]
+fn issue_6_dreams_sparkles_travel_with_and_orbit_their_comets() {
+    let mut scene = motes_scene::load("dreams").unwrap();
+    let mut last: std::collections::HashMap<u64, f32> = std::collections::HashMap::new();
+    let (mut turned, mut samples, mut sparkles, mut far) = (0.0f64, 0usize, 0usize, 0usize);
+    let comets = |s: &motes::ParticleSystem| -> std::collections::BTreeMap<u64, motes::Vec3> {
+        let p = s.particles();
+        (0..p.len()).filter(|&i| p.tags()[i] == 0).map(|i| (p.ids()[i], p.positions()[i])).collect()
+    };
+    scene.system.step().unwrap();
+    let start = comets(&scene.system);
+    assert_eq!(start.len(), 12);
+    let mut farthest = std::collections::BTreeMap::new();
+    for _ in 0..600 {
+        scene.system.step().unwrap();
+        let p = scene.system.particles();
+        let index_of = |id: motes::ParticleId| p.ids().iter().position(|&x| x == id.0);
+        let mut now = std::collections::HashMap::new();
+        for i in 0..p.len() {
+            if p.tags()[i] != 1 {
+                continue;
+            }
+            let parent = index_of(p.parent_of(i).expect("sparkles have a comet")).expect("comets are immortal");
+            let d = p.positions()[i] - p.positions()[parent];
+            far += usize::from(d.length() > 0.6);
+            let angle = d.z.atan2(d.x);
+            if let Some(a) = last.get(&p.ids()[i]) {
+                // Wrapped to (−π, π]; the vortex turns z towards x (rotation about +y).
+                let da = (angle - a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+                turned += f64::from(-da);
+                samples += 1;
+            }
+            now.insert(p.ids()[i], angle);
+            sparkles += 1;
+        }
+        last = now;
+        for (id, x) in comets(&scene.system) {
+            let d = (x - start[&id]).length();
+            let m = farthest.entry(id).or_insert(0.0f32);
+            *m = m.max(d);
+        }
+    }
+    assert!(sparkles > 100_000, "{sparkles} sparkle-steps");
+    // A few are swept off by another comet's vortex when two comets pass close; without
+    // the hierarchy they would be metres behind.
+    assert!(far * 10 < sparkles, "{far} of {sparkles} sparkle-steps over 0.6 m from their comet");
+    let rate = turned / samples as f64 / 0.01;
+    assert!(rate > 1.0, "sparkles orbit their comets at {rate} rad/s");
+    // Meanwhile the comets themselves wandered far more than the sparkles' orbit.
+    let moved = farthest.values().copied().fold(f32::INFINITY, f32::min);
+    assert!(moved > 1.0, "comets moved only {moved} m");
+}
+
 /// The fountain after fountain.cpp: no drop below the water inside the basin, and the pattern of
 /// steps × rays is rotationally symmetric in distribution (a χ² test over the 16 rays).
 #[test]

@@ -158,6 +158,8 @@ pub struct Renderer {
     binned: Vec<Prim>,
     start: Vec<usize>,
     zbuf: Vec<f32>,
+    /// Per-chunk primitives of trails (several per particle).
+    chunks: Vec<Vec<Prim>>,
     /// The last frame drawn.
     pub image: Image,
 }
@@ -194,7 +196,7 @@ impl Renderer {
             tm.blend = clock.elapsed().as_secs_f64();
             return tm;
         }
-        project(particles, &view, s, &mut self.prims);
+        project(particles, &view, s, &mut self.prims, &mut self.chunks);
         let prims = &self.prims;
         tm.project = clock.elapsed().as_secs_f64();
 
@@ -202,33 +204,61 @@ impl Renderer {
         let tiles_x = s.width.div_ceil(TILE);
         let tiles_y = s.height.div_ceil(TILE);
         let ntiles = (tiles_x * tiles_y) as usize;
-        // One sort does the depth order and the binning: a key per (primitive, tile it touches)
-        // = tile, then depth far first, then the primitive's index. Keys are unique, so the
-        // unstable parallel sort is deterministic, and equal depths keep store order.
-        let tile_bits = usize::BITS - (ntiles.max(2) - 1).leading_zeros();
-        let index_bits = (usize::BITS - prims.len().max(1).leading_zeros()).max(1);
-        // Depth keeps what the tile and index leave, at most 24 bits (16-bit mantissa).
-        let depth_bits = (64 - tile_bits - index_bits).min(24);
-        let index_bits = 64 - tile_bits - depth_bits;
         let sorted = s.sort && s.blend != Blend::Additive;
-        self.keys.clear();
-        self.keys.par_extend(prims.par_iter().enumerate().flat_map_iter(|(k, p)| {
-            let depth = if sorted { (far_first_key(p.depth) >> (32 - depth_bits)) as u64 } else { 0 };
-            let base = (depth << index_bits) | k as u64;
-            tiles_of(p, s.width, s.height, tiles_x, tiles_y).map(move |t| ((t as u64) << (64 - tile_bits)) | base)
-        }));
-        self.keys.par_sort_unstable();
-        let keys = &self.keys;
-        tm.sort = clock.elapsed().as_secs_f64();
+        if sorted {
+            // One sort does the depth order and the binning: a key per (primitive, tile it touches)
+            // = tile, then depth far first, then the primitive's index. Keys are unique, so the
+            // unstable parallel sort is deterministic, and equal depths keep store order.
+            let tile_bits = usize::BITS - (ntiles.max(2) - 1).leading_zeros();
+            let index_bits = (usize::BITS - prims.len().max(1).leading_zeros()).max(1);
+            // Depth keeps what the tile and index leave, at most 24 bits (16-bit mantissa).
+            let depth_bits = (64 - tile_bits - index_bits).min(24);
+            let index_bits = 64 - tile_bits - depth_bits;
+            self.keys.clear();
+            self.keys.par_extend(prims.par_iter().enumerate().flat_map_iter(|(k, p)| {
+                let depth = (far_first_key(p.depth) >> (32 - depth_bits)) as u64;
+                let base = (depth << index_bits) | k as u64;
+                tiles_of(p, s.width, s.height, tiles_x, tiles_y).map(move |t| ((t as u64) << (64 - tile_bits)) | base)
+            }));
+            self.keys.par_sort_unstable();
+            let keys = &self.keys;
+            tm.sort = clock.elapsed().as_secs_f64();
 
-        let clock = std::time::Instant::now();
-        let index_mask = (1u64 << index_bits) - 1;
-        self.binned.clear();
-        self.binned.par_extend(keys.par_iter().map(|&key| prims[(key & index_mask) as usize]));
-        let tile_of = |key: u64| (key >> (64 - tile_bits)) as usize;
-        self.start.clear();
-        self.start.extend((0..=ntiles).map(|t| keys.partition_point(|&key| tile_of(key) < t)));
-        tm.bin = clock.elapsed().as_secs_f64();
+            let clock = std::time::Instant::now();
+            let index_mask = (1u64 << index_bits) - 1;
+            self.binned.clear();
+            self.binned.par_extend(keys.par_iter().map(|&key| prims[(key & index_mask) as usize]));
+            let tile_of = |key: u64| (key >> (64 - tile_bits)) as usize;
+            self.start.clear();
+            self.start.extend((0..=ntiles).map(|t| keys.partition_point(|&key| tile_of(key) < t)));
+            tm.bin = clock.elapsed().as_secs_f64();
+        } else {
+            // Unsorted (additive light does not depend on order): a counting sort by tile, in
+            // store order within each tile, so the sums, and the bits, are the same every run.
+            tm.sort = 0.0;
+            self.start.clear();
+            self.start.resize(ntiles + 1, 0);
+            for p in prims {
+                for t in tiles_of(p, s.width, s.height, tiles_x, tiles_y) {
+                    self.start[t as usize + 1] += 1;
+                }
+            }
+            for t in 0..ntiles {
+                self.start[t + 1] += self.start[t];
+            }
+            self.keys.clear();
+            self.keys.extend(self.start[..ntiles].iter().map(|&x| x as u64));
+            self.binned.clear();
+            self.binned.resize(self.start[ntiles], HIDDEN);
+            for p in prims {
+                for t in tiles_of(p, s.width, s.height, tiles_x, tiles_y) {
+                    let slot = &mut self.keys[t as usize];
+                    self.binned[*slot as usize] = *p;
+                    *slot += 1;
+                }
+            }
+            tm.bin = clock.elapsed().as_secs_f64();
+        }
 
         let clock = std::time::Instant::now();
         let img = &mut self.image;
@@ -270,16 +300,24 @@ fn far_first_key(depth: f32) -> u32 {
     !depth.max(0.0).to_bits()
 }
 
-fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>) {
+fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, chunks: &mut Vec<Vec<Prim>>) {
     let history = p.history_len().unwrap_or(0);
     if s.style == Style::Trail {
         // Several primitives per particle.
         out.clear();
-        out.par_extend((0..p.len()).into_par_iter().flat_map_iter(|i| {
-            let mut v = Vec::new();
-            prims_of(p, i, view, s, history, &mut v);
-            v
-        }));
+        // Per-chunk buffers kept from frame to frame (fresh pages every frame cost more than
+        // the projection), then concatenated in chunk order.
+        chunks.resize_with(p.len().div_ceil(8192), Vec::new);
+        chunks.par_iter_mut().enumerate().for_each(|(c, v)| {
+            v.clear();
+            for i in c * 8192..((c + 1) * 8192).min(p.len()) {
+                prims_of(p, i, view, s, history, v);
+            }
+        });
+        out.reserve(chunks.iter().map(Vec::len).sum());
+        for v in chunks.iter() {
+            out.extend_from_slice(v);
+        }
         return;
     }
     // One primitive per particle, written in place; particles behind the camera get a negative
@@ -324,26 +362,86 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: p.rotations()[i], kind: Kind::Sprite })
         }
         Style::Trail => {
-            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round });
-            let mut prev = (here, c.depth);
+            // Segments shorter than a pixel or so are merged into one capsule with the same
+            // light: each segment's colour weighted by its footprint (πr² + 2rL), over the
+            // merged footprint. The head's disc joins the first capsule when that is short;
+            // long trails are drawn head and segment by segment.
+            let head = Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round };
+            let mut head_pending = true;
+            let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
+            let flush = |run: &TrailRun, out: &mut Vec<Prim>, head_pending: &mut bool| {
+                if std::mem::take(head_pending) {
+                    if run.len <= 2.0 * MERGE_PX {
+                        let mut merged = run.clone();
+                        merged.light += color * footprint(r, 0.0);
+                        merged.rsum += r;
+                        merged.n += 1;
+                        out.extend(merged.prim());
+                        return;
+                    }
+                    out.push(head);
+                }
+                out.extend(run.prim());
+            };
             for (j, h) in p.history(i).enumerate().skip(1) {
                 let Some(q) = view.project(h) else { break };
                 let fade = 1.0 - j as f32 / history as f32;
                 let pt = Vec2::new(q.x, q.y);
-                out.push(Prim {
-                    a: prev.0,
-                    b: pt,
-                    r: r * (0.4 + 0.6 * fade),
-                    color: color * (0.6 * fade),
-                    depth: 0.5 * (prev.1 + q.depth),
-                    rot: 0.0,
-                    kind: Kind::Round,
-                });
-                prev = (pt, q.depth);
+                let (rj, lj) = (r * (0.4 + 0.6 * fade), (pt - run.end.0).length());
+                run.light += color * (0.6 * fade) * footprint(rj, lj);
+                run.len += lj;
+                run.rsum += rj;
+                run.n += 1;
+                run.end = (pt, q.depth);
+                if run.len >= MERGE_PX {
+                    flush(&run, out, &mut head_pending);
+                    run = TrailRun { start: run.end, end: run.end, ..TrailRun::default() };
+                }
+            }
+            if run.n > 0 || head_pending {
+                flush(&run, out, &mut head_pending);
             }
         }
     }
 }
+
+/// Area of a capsule of radius `r` and length `len`, pixels².
+fn footprint(r: f32, len: f32) -> f32 {
+    std::f32::consts::PI * r * r + 2.0 * r * len
+}
+
+/// Consecutive trail segments being merged into one capsule.
+#[derive(Clone, Default)]
+struct TrailRun {
+    start: (Vec2, f32),
+    end: (Vec2, f32),
+    /// Σ colour × footprint of the merged segments.
+    light: Vec4,
+    len: f32,
+    rsum: f32,
+    n: u32,
+}
+
+impl TrailRun {
+    fn prim(&self) -> Option<Prim> {
+        if self.n == 0 {
+            return None;
+        }
+        let r = self.rsum / self.n as f32;
+        Some(Prim {
+            a: self.start.0,
+            b: self.end.0,
+            r,
+            color: self.light / footprint(r, self.len).max(1e-12),
+            depth: 0.5 * (self.start.1 + self.end.1),
+            rot: 0.0,
+            kind: Kind::Round,
+        })
+    }
+}
+
+/// Trail segments are merged until they are at least this long, pixels.
+const MERGE_PX: f32 = 1.5;
 
 /// Coverage in [0, 1] of pixel centre `q` by capsule `p`.
 #[inline]
@@ -369,9 +467,9 @@ fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: 
     // One loop per blend mode, so the pixel loop does not branch on it.
     let tex = s.texture.as_deref();
     match s.blend {
-        Blend::Alpha => blend_tile_with::<0>(band, z, tx, ty, list, s.width, tex),
-        Blend::Additive => blend_tile_with::<1>(band, z, tx, ty, list, s.width, tex),
-        Blend::Opaque => blend_tile_with::<2>(band, z, tx, ty, list, s.width, tex),
+        Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, tex),
+        Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, tex),
+        Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, tex),
     }
 }
 
@@ -397,8 +495,7 @@ fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
 fn blend_tile_with<const MODE: u8>(
     band: &mut [Vec4],
     z: &[f32],
-    tx: u32,
-    ty: u32,
+    (tx, ty): (u32, u32),
     list: &[Prim],
     w: u32,
     tex: Option<&crate::image::Texture>,
@@ -458,6 +555,25 @@ fn blend_tile_with<const MODE: u8>(
                     let dx = x as f32 + 0.5 - p.a.x;
                     let u = 1.0 - (dx * dx + dy2) * inv_r2;
                     // Hidden where a prop is nearer (the depth test against meshes).
+                    if u > 0.0 && zrow[x as usize] > p.depth {
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
+                    }
+                }
+            }
+        } else if p.kind == Kind::Round {
+            // Capsules (trails, streaks): the same coverage as `coverage`, with the divisions
+            // hoisted out of the pixel loop.
+            let ab = p.b - p.a;
+            let inv_len2 = 1.0 / ab.length_squared();
+            let inv_r2 = 1.0 / (p.r * p.r);
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
+                let qy = (y + y_base) as f32 + 0.5 - p.a.y;
+                for x in px0..px1 {
+                    let q = Vec2::new(x as f32 + 0.5 - p.a.x, qy);
+                    let t = (q.dot(ab) * inv_len2).clamp(0.0, 1.0);
+                    let u = 1.0 - (q - ab * t).length_squared() * inv_r2;
                     if u > 0.0 && zrow[x as usize] > p.depth {
                         blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
                     }

@@ -46,6 +46,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/clouds.toml"),
     ),
     (
+        "dreams",
+        "Particle Dreams: comets on curling paths, each carrying sparkles that orbit it (a hierarchy)",
+        include_str!("../../../scenes/dreams.toml"),
+    ),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

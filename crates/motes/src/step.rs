@@ -305,7 +305,8 @@ impl ParticleSystem {
         let Some(cols) = self.particles.over_life_view() else { return };
         // Each particle follows its emitter's modifiers (by tag), or the system's.
         let (emitters, fallback) = (&self.emitters, &self.over_life);
-        OverLife::apply_by_tag(now, cols, |tag| emitters.get(tag as usize).map_or(fallback, |e| &e.over_life));
+        let of = |tag: u32| emitters.get(tag as usize).map_or(fallback, |e| &e.over_life);
+        OverLife::apply_by_tag_parallel(now, cols, &of, self.settings.parallel);
     }
 
     /// Stage: push current positions into the trail history, if one is kept.
