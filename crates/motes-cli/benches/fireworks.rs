@@ -8,13 +8,15 @@ use motes_render::{Blend, Camera, RenderSettings, Renderer, Style};
 use std::time::Instant;
 
 fn main() {
-    // The built-in scene with ten times the rockets' sparks and a larger store.
+    // The built-in scene with more rockets, each bursting into `MOTES_BENCH_SPARKS` sparks
+    // (default 3300, for about 100,000 live), and a larger store.
+    let sparks: u32 = std::env::var("MOTES_BENCH_SPARKS").ok().and_then(|s| s.parse().ok()).unwrap_or(3300);
     let text = motes_scene::builtin("fireworks").expect("built-in");
     let text = text
         .replace("capacity = 20000", "capacity = 400000")
         .replace("count = 3, interval = 0.7", "count = 6, interval = 0.35")
         .replace("cycles = 5", "cycles = 12")
-        .replace("count = 120", "count = 3300");
+        .replace("count = 120", &format!("count = {sparks}"));
     let mut scene = motes_scene::load_str("bench:fireworks-100k", &text, None).expect("scene loads");
     let r = &scene.render;
     let camera = Camera { eye: r.eye, target: r.target, up: r.up, ..Default::default() };
@@ -30,7 +32,7 @@ fn main() {
     let mut renderer = Renderer::default();
     let frame_dt = 1.0 / f64::from(scene.fps);
     // Run until the show is in full swing.
-    while scene.system.particles().len() < 100_000 {
+    while scene.system.particles().len() < 100_000.min(30 * sparks as usize) {
         scene.system.step().expect("no blow-up");
         assert!(scene.system.time() < 5.0, "the show never reached 100,000 live particles");
     }
