@@ -1,0 +1,32 @@
+//! # motes-interact — particles that act on each other
+//!
+//! Lecture 001 sorts forces into three classes: independent of other particles (the core's
+//! [`motes::ForceKind`]), coupled through a mesh (springs, [`springs`]), and pairwise, O(n²)
+//! unless made cheaper by spatial boxes and neighbour lists ([`cells`], [`verlet_list`],
+//! [`pair`], [`gravity`], [`barnes_hut`]).
+//!
+//! Scientific work needs more precision than effects: positions, velocities and accumulators
+//! here are `f64` ([`glam::DVec3`]); the direct n-body kernel also has an `f32` form that runs on
+//! the machine's AVX2/AVX-512 units ([`gravity::accelerations_f32`]).
+//!
+//! [`md::Md`] puts them together: a system of particles with pairwise forces on a Verlet list,
+//! integrated by velocity Verlet, with its diagnostics (kinetic and potential energy, momentum,
+//! angular momentum). Same input, same bits, whatever the thread count.
+
+#![warn(missing_docs)]
+
+// pub mod barnes_hut;
+pub mod cells;
+pub mod diagnostics;
+// pub mod gravity;
+// pub mod implicit;
+pub mod lattice;
+pub mod md;
+pub mod pair;
+// pub mod springs;
+pub mod verlet_list;
+
+pub use cells::{CellList, Domain};
+pub use md::Md;
+pub use pair::{PairForce, PairKind};
+pub use verlet_list::VerletList;

@@ -1,0 +1,263 @@
+//! A system of interacting particles integrated by velocity Verlet: pairwise forces on a Verlet
+//! neighbour list (or over all pairs when a force has no cutoff), in f64.
+//!
+//! Forces are summed with Newton's third law over the half list, in fixed chunks of particles
+//! with a buffer each, reduced in chunk order: the result does not depend on the thread count.
+
+use crate::cells::Domain;
+use crate::diagnostics;
+use crate::pair::{PairForce, PairKind, Weight};
+use crate::verlet_list::VerletList;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Chunks of the force sum (fixed, so the sums are the same on any number of threads).
+const CHUNKS: usize = 8;
+
+/// Interacting particles and their forces.
+#[derive(Clone, Debug)]
+pub struct Md {
+    /// Positions.
+    pub pos: Vec<DVec3>,
+    /// Velocities.
+    pub vel: Vec<DVec3>,
+    /// Forces of the last evaluation.
+    pub force: Vec<DVec3>,
+    /// Masses.
+    pub mass: Vec<f64>,
+    /// Charges (for Coulomb forces).
+    pub charge: Vec<f64>,
+    /// Stable ids (they follow the particles through [`Md::reorder_by_cell`]).
+    pub id: Vec<u64>,
+    /// Open or periodic.
+    pub domain: Domain,
+    /// The pairwise forces, all summed on one neighbour list.
+    pub pairs: Vec<PairForce>,
+    /// A uniform acceleration (gravity), m/s². Default zero.
+    pub gravity: DVec3,
+    /// Time step.
+    pub dt: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Potential energy of the last evaluation.
+    pub potential: f64,
+    /// The neighbour list (its skin is the list's `skin`).
+    pub list: VerletList,
+    buffers: Vec<Vec<DVec3>>,
+}
+
+impl Md {
+    /// A system with unit masses, no charges, ids 0..n, and a neighbour list with `skin`; forces
+    /// are evaluated once so that the first step can start.
+    #[must_use]
+    pub fn new(pos: Vec<DVec3>, vel: Vec<DVec3>, domain: Domain, pairs: Vec<PairForce>, dt: f64, skin: f64) -> Self {
+        let n = pos.len();
+        assert_eq!(vel.len(), n, "one velocity per position");
+        let cutoff = pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
+        let mut md = Md {
+            pos,
+            vel,
+            force: vec![DVec3::ZERO; n],
+            mass: vec![1.0; n],
+            charge: vec![0.0; n],
+            id: (0..n as u64).collect(),
+            domain,
+            pairs,
+            gravity: DVec3::ZERO,
+            dt,
+            steps: 0,
+            potential: 0.0,
+            list: VerletList::new(cutoff, skin),
+            buffers: Vec::new(),
+        };
+        md.compute_forces();
+        md
+    }
+
+    /// Evaluates every force at the current positions into [`Md::force`] and [`Md::potential`].
+    pub fn compute_forces(&mut self) {
+        let n = self.pos.len();
+        let cutoff = self.pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
+        let all_pairs = !cutoff.is_finite();
+        if !all_pairs && !self.pairs.is_empty() {
+            self.list.cutoff = cutoff;
+            self.list.update(&self.pos, &self.domain);
+        }
+        self.buffers.resize_with(CHUNKS, Vec::new);
+        let per = n.div_ceil(CHUNKS).max(1);
+        let (pos, mass, charge, pairs, domain, list) =
+            (&self.pos, &self.mass, &self.charge, &self.pairs, &self.domain, &self.list);
+        let energies: Vec<f64> = self
+            .buffers
+            .par_iter_mut()
+            .enumerate()
+            .map(|(c, buf)| {
+                buf.clear();
+                buf.resize(n, DVec3::ZERO);
+                let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
+                let mut energy = 0.0;
+                // The common case, one Lennard-Jones law on the list, has its own loop.
+                if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
+                    (all_pairs, &pairs[..])
+                {
+                    let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
+                    for i in lo..hi {
+                        let xi = pos[i];
+                        let mut fi = DVec3::ZERO;
+                        for &j in list.of(i) {
+                            let j = j as usize;
+                            let d = domain.delta(xi, pos[j]);
+                            let r2 = d.length_squared();
+                            if r2 < lj.rc2 {
+                                let (s, u) = lj.eval(r2);
+                                energy += u;
+                                let f = d * s;
+                                fi += f;
+                                buf[j] -= f;
+                            }
+                        }
+                        buf[i] += fi;
+                    }
+                    return energy;
+                }
+                for i in lo..hi {
+                    let xi = pos[i];
+                    let mut fi = DVec3::ZERO;
+                    let mut pair = |j: usize| {
+                        let d = domain.delta(xi, pos[j]);
+                        let r2 = d.length_squared();
+                        let mut s = 0.0;
+                        for p in pairs {
+                            let w = match p.weight() {
+                                Weight::None => 1.0,
+                                Weight::Charge => charge[i] * charge[j],
+                                Weight::Mass => mass[i] * mass[j],
+                            };
+                            let (sp, u) = p.eval(r2, w);
+                            s += sp;
+                            energy += u;
+                        }
+                        let f = d * s;
+                        fi += f;
+                        buf[j] -= f;
+                    };
+                    if all_pairs {
+                        (i + 1..n).for_each(&mut pair);
+                    } else {
+                        list.of(i).iter().for_each(|&j| pair(j as usize));
+                    }
+                    buf[i] += fi;
+                }
+                energy
+            })
+            .collect();
+        self.potential = energies.iter().sum();
+        let (buffers, gravity) = (&self.buffers, self.gravity);
+        self.force.par_iter_mut().zip(&self.mass).enumerate().with_min_len(4096).for_each(|(k, (f, m))| {
+            let mut sum = gravity * *m;
+            for b in buffers {
+                sum += b[k];
+            }
+            *f = sum;
+        });
+        self.potential -= self.pos.iter().zip(&self.mass).map(|(x, m)| m * gravity.dot(*x)).sum::<f64>();
+    }
+
+    /// One velocity-Verlet step: half kick, drift (wrapped into a periodic box), forces, half
+    /// kick.
+    pub fn step(&mut self) {
+        let h = 0.5 * self.dt;
+        let dt = self.dt;
+        let domain = self.domain;
+        self.vel.par_iter_mut().zip(&self.force).zip(&self.mass).with_min_len(4096).for_each(|((v, f), m)| {
+            *v += *f * (h / m);
+        });
+        self.pos.par_iter_mut().zip(&self.vel).with_min_len(4096).for_each(|(x, v)| *x = domain.wrap(*x + *v * dt));
+        // A wrapped particle moved by ~L against the list's reference: the minimum image in
+        // the staleness test sees its true displacement.
+        self.compute_forces();
+        self.vel.par_iter_mut().zip(&self.force).zip(&self.mass).with_min_len(4096).for_each(|((v, f), m)| {
+            *v += *f * (h / m);
+        });
+        self.steps += 1;
+    }
+
+    /// Kinetic energy Σ ½mv².
+    #[must_use]
+    pub fn kinetic_energy(&self) -> f64 {
+        diagnostics::kinetic_energy(&self.vel, &self.mass)
+    }
+
+    /// Kinetic plus potential energy.
+    #[must_use]
+    pub fn total_energy(&self) -> f64 {
+        self.kinetic_energy() + self.potential
+    }
+
+    /// Total momentum Σ mv.
+    #[must_use]
+    pub fn momentum(&self) -> DVec3 {
+        diagnostics::momentum(&self.vel, &self.mass)
+    }
+
+    /// Angular momentum about the origin (open domains).
+    #[must_use]
+    pub fn angular_momentum(&self) -> DVec3 {
+        diagnostics::angular_momentum(&self.pos, &self.vel, &self.mass)
+    }
+
+    /// Puts particles in cell order for memory locality, permuting every column through one
+    /// hook; ids follow their particles. Forces are evaluated again (same values, new order).
+    pub fn reorder_by_cell(&mut self) {
+        if self.list.builds == 0 || self.list.len() != self.pos.len() {
+            self.list.build(&self.pos, &self.domain);
+        }
+        let order: Vec<u32> = self.list.cells().order().to_vec();
+        self.permute(&order);
+        self.list = VerletList::new(self.list.cutoff, self.list.skin);
+        self.compute_forces();
+    }
+
+    /// The one hook that permutes every column: new index k holds old particle `order[k]`.
+    fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            let old = std::mem::take(v);
+            v.extend(order.iter().map(|&k| old[k as usize]));
+        }
+        apply(&mut self.pos, order);
+        apply(&mut self.vel, order);
+        apply(&mut self.force, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.charge, order);
+        apply(&mut self.id, order);
+    }
+}
+
+/// The 12-6 Lennard-Jones law written out for the force loop (the same arithmetic as
+/// [`PairForce::eval`], with the shift computed once).
+#[derive(Clone, Copy)]
+struct LjConstants {
+    sigma2: f64,
+    epsilon: f64,
+    rc2: f64,
+    shift: f64,
+}
+
+impl LjConstants {
+    fn new(epsilon: f64, sigma: f64, cutoff: f64, shift: bool) -> Self {
+        let mut k = LjConstants { sigma2: sigma * sigma, epsilon, rc2: cutoff * cutoff, shift: 0.0 };
+        if shift && cutoff.is_finite() {
+            k.shift = k.eval(k.rc2).1;
+        }
+        k
+    }
+
+    #[inline(always)]
+    fn eval(&self, r2: f64) -> (f64, f64) {
+        let inv_r2 = 1.0 / r2;
+        let s2 = self.sigma2 * inv_r2;
+        let s6 = s2 * s2 * s2;
+        let s12 = s6 * s6;
+        (24.0 * self.epsilon * (s6 - 2.0 * s12) * inv_r2, 4.0 * self.epsilon * (s12 - s6) - self.shift)
+    }
+}

@@ -1,0 +1,121 @@
+//! Verlet neighbour lists: every pair closer than cutoff + skin, found with a cell list and kept
+//! until some particle has moved more than half the skin since the list was built (then no pair
+//! can have come within the cutoff unseen).
+
+use crate::cells::{CellList, Domain};
+use glam::DVec3;
+
+/// A half neighbour list (each pair once, `j > i`), in compressed rows.
+#[derive(Clone, Debug, Default)]
+pub struct VerletList {
+    /// Interaction cutoff.
+    pub cutoff: f64,
+    /// Extra radius kept in the list.
+    pub skin: f64,
+    start: Vec<u32>,
+    neighbors: Vec<u32>,
+    reference: Vec<DVec3>,
+    cells: CellList,
+    /// Per chunk of particles: their neighbours, and each one's count.
+    chunks: Vec<(Vec<u32>, Vec<u32>)>,
+    /// How many times the list has been built.
+    pub builds: usize,
+}
+
+impl VerletList {
+    /// An empty list for `cutoff` with `skin`.
+    #[must_use]
+    pub fn new(cutoff: f64, skin: f64) -> Self {
+        VerletList { cutoff, skin, ..Default::default() }
+    }
+
+    /// True when the list must be rebuilt: never built, the particle count changed, or some
+    /// particle moved more than skin/2 since the last build.
+    #[must_use]
+    pub fn stale(&self, pos: &[DVec3], domain: &Domain) -> bool {
+        if self.reference.len() != pos.len() || self.builds == 0 {
+            return true;
+        }
+        let limit = 0.25 * self.skin * self.skin;
+        pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > limit)
+    }
+
+    /// Rebuilds if [`VerletList::stale`]; returns whether it did.
+    pub fn update(&mut self, pos: &[DVec3], domain: &Domain) -> bool {
+        if !self.stale(pos, domain) {
+            return false;
+        }
+        self.build(pos, domain);
+        true
+    }
+
+    /// Builds the list now: chunks of particles in parallel, joined in order (the same list on
+    /// any number of threads).
+    pub fn build(&mut self, pos: &[DVec3], domain: &Domain) {
+        use rayon::prelude::*;
+        let reach = self.cutoff + self.skin;
+        self.cells.build_fine(pos, reach, 2, domain);
+        let r2 = reach * reach;
+        let per = 2048;
+        self.chunks.resize_with(pos.len().div_ceil(per), Default::default);
+        let cells = &self.cells;
+        self.chunks.par_iter_mut().enumerate().for_each(|(c, (neighbors, counts))| {
+            neighbors.clear();
+            counts.clear();
+            for i in c * per..((c + 1) * per).min(pos.len()) {
+                let x = pos[i];
+                let first = neighbors.len();
+                cells.for_each_candidate(x, domain, |j| {
+                    if j as usize > i && domain.delta(x, pos[j as usize]).length_squared() <= r2 {
+                        neighbors.push(j);
+                    }
+                });
+                neighbors[first..].sort_unstable();
+                counts.push((neighbors.len() - first) as u32);
+            }
+        });
+        self.start.clear();
+        self.neighbors.clear();
+        self.start.push(0);
+        for (neighbors, counts) in &self.chunks {
+            self.neighbors.extend_from_slice(neighbors);
+            for &k in counts {
+                let last = *self.start.last().expect("starts with 0");
+                self.start.push(last + k);
+            }
+        }
+        self.reference.clear();
+        self.reference.extend_from_slice(pos);
+        self.builds += 1;
+    }
+
+    /// The neighbours `j > i` of particle `i`, ascending.
+    #[must_use]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.neighbors[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Pairs in the list.
+    #[must_use]
+    pub fn pairs(&self) -> usize {
+        self.neighbors.len()
+    }
+
+    /// Particles the list was built for.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+
+    /// True when built for no particles.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The cell list of the last build (its [`CellList::order`] sorts particles by cell).
+    #[must_use]
+    pub fn cells(&self) -> &CellList {
+        &self.cells
+    }
+}

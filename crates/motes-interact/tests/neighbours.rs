@@ -1,0 +1,84 @@
+//! The cell list and the Verlet list return exactly the brute-force neighbour sets (issue 5),
+//! over random clouds, open and periodic, at several densities and radii.
+
+use glam::DVec3;
+use motes::rng::Stream;
+use motes_interact::{CellList, Domain, VerletList};
+
+fn cloud(n: usize, side: f64, seed: u64) -> Vec<DVec3> {
+    let mut rng = Stream::new(seed, 5);
+    (0..n).map(|_| DVec3::new(rng.unit() as f64, rng.unit() as f64, rng.unit() as f64) * side).collect()
+}
+
+fn brute(pos: &[DVec3], x: DVec3, r: f64, d: &Domain) -> Vec<u32> {
+    (0..pos.len() as u32).filter(|&j| d.delta(x, pos[j as usize]).length_squared() <= r * r).collect()
+}
+
+#[test]
+fn issue_5_cell_list_queries_match_brute_force() {
+    for (seed, n, side, r, periodic) in
+        [(1, 500, 10.0, 1.0, false), (2, 500, 10.0, 1.0, true), (3, 2000, 5.0, 0.7, true), (4, 300, 4.0, 1.9, true), (5, 100, 3.0, 2.5, false), (6, 800, 8.0, 3.1, true)]
+    {
+        let pos = cloud(n, side, seed);
+        let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
+        let mut cells = CellList::default();
+        cells.build(&pos, r, &domain);
+        let mut out = Vec::new();
+        let mut rng = Stream::new(seed, 9);
+        for k in 0..200 {
+            // Query at particles and at random points, some outside an open cloud.
+            let x = if k % 2 == 0 {
+                pos[k % n]
+            } else {
+                DVec3::new(rng.unit() as f64, rng.unit() as f64, rng.unit() as f64) * (side * 1.2) - DVec3::splat(0.1 * side)
+            };
+            cells.query(&pos, x, r, &domain, &mut out);
+            assert_eq!(out, brute(&pos, x, r, &domain), "seed {seed}, query {k} at {x}");
+        }
+        // The cell order is a permutation.
+        let mut order = cells.order().to_vec();
+        order.sort_unstable();
+        assert_eq!(order, (0..n as u32).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() {
+    for (seed, periodic) in [(7, false), (8, true)] {
+        let side = 8.0;
+        let mut pos = cloud(1200, side, seed);
+        let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
+        let (cutoff, skin) = (1.2, 0.3);
+        let mut list = VerletList::new(cutoff, skin);
+        list.update(&pos, &domain);
+        let mut rng = Stream::new(seed, 11);
+        for round in 0..40 {
+            // Every pair within the cutoff is in the list (and the list holds only pairs within
+            // cutoff + skin of their positions at the build).
+            for i in 0..pos.len() {
+                let within: Vec<u32> = brute(&pos, pos[i], cutoff, &domain).into_iter().filter(|&j| j as usize > i).collect();
+                let listed = list.of(i);
+                for j in &within {
+                    assert!(listed.binary_search(j).is_ok(), "round {round}: pair ({i}, {j}) missing");
+                }
+            }
+            if round == 0 {
+                for i in 0..pos.len() {
+                    let reach: Vec<u32> =
+                        brute(&pos, pos[i], cutoff + skin, &domain).into_iter().filter(|&j| j as usize > i).collect();
+                    assert_eq!(list.of(i), &reach[..], "built list is exactly the pairs within cutoff + skin");
+                }
+            }
+            // Small random moves: a rebuild exactly when someone passed skin/2.
+            let before = pos.clone();
+            for x in &mut pos {
+                *x = domain.wrap(*x + DVec3::new(rng.signed() as f64, rng.signed() as f64, rng.signed() as f64) * 0.02);
+            }
+            let moved_far = list.stale(&pos, &domain);
+            let rebuilt = list.update(&pos, &domain);
+            assert_eq!(moved_far, rebuilt);
+            let _ = before;
+        }
+        assert!(list.builds > 1 && list.builds < 40, "{} builds over 40 rounds", list.builds);
+    }
+}

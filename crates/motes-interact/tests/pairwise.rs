@@ -1,0 +1,131 @@
+//! Pairwise forces (issue 5): total momentum conserved to 1e-6 (relative) over 1000 steps for
+//! each law; the Lennard-Jones melt's energy drift against Δt and against LAMMPS.
+
+use glam::DVec3;
+use motes::rng::Stream;
+use motes_interact::lattice::{fcc, maxwell_boltzmann};
+use motes_interact::{Domain, Md, PairForce, PairKind};
+
+/// A jittered 6×6×6 grid of spacing 0.5 in [0, 3)³ (no two particles closer than 0.3) with
+/// random velocities.
+fn jittered_grid(speed: f64, seed: u64) -> (Vec<DVec3>, Vec<DVec3>) {
+    let mut rng = Stream::new(seed, 3);
+    let mut v3 = |s: f64| DVec3::new(rng.signed() as f64, rng.signed() as f64, rng.signed() as f64) * s;
+    let mut pos = Vec::new();
+    for z in 0..6 {
+        for y in 0..6 {
+            for x in 0..6 {
+                pos.push((DVec3::new(x as f64, y as f64, z as f64) + DVec3::splat(0.5)) * 0.5 + v3(0.05));
+            }
+        }
+    }
+    let vel: Vec<DVec3> = (0..pos.len()).map(|_| v3(speed)).collect();
+    (pos, vel)
+}
+
+/// Momentum of a cloud whose net momentum is large (so the relative error is meaningful), over
+/// 1000 velocity-Verlet steps, for every pairwise law, open and periodic.
+#[test]
+fn issue_5_total_momentum_is_conserved_by_every_pairwise_force() {
+    let laws = [
+        PairForce { cutoff: 1.5, ..PairForce::new(PairKind::InverseSquare { k: 0.02, softening: 0.1 }) },
+        PairForce::new(PairKind::Coulomb { k_e: 0.05, softening: 0.1 }),
+        PairForce::new(PairKind::Gravity { g: 0.05, softening: 0.1 }),
+        PairForce::lennard_jones(1.0, 0.5, 1.25, true),
+        PairForce { cutoff: 1.5, ..PairForce::new(PairKind::Mie { epsilon: 0.1, sigma: 0.5, c: 1.0, m: 9.0, n: 5.0 }) },
+    ];
+    for (k, law) in laws.into_iter().enumerate() {
+        for periodic in [false, true] {
+            if periodic && !law.cutoff.is_finite() {
+                continue;
+            }
+            let (pos, mut vel) = jittered_grid(0.3, 10 + k as u64);
+            vel.iter_mut().for_each(|v| *v += DVec3::new(1.0, 0.5, -0.25));
+            let domain = if periodic {
+                Domain::periodic_cube(3.0)
+            } else {
+                Domain::open()
+            };
+            let mut md = Md::new(pos, vel, domain, vec![law], 1e-3, 0.3);
+            let mut rng = Stream::new(4, 4);
+            md.mass.iter_mut().for_each(|m| *m = 0.5 + rng.unit() as f64);
+            md.charge.iter_mut().enumerate().for_each(|(i, q)| *q = if i % 2 == 0 { 1.0 } else { -0.7 });
+            md.compute_forces();
+            let p0 = md.momentum();
+            let mut worst_force = 0.0f64;
+            for _ in 0..1000 {
+                md.step();
+                worst_force = worst_force.max(md.force.iter().map(|f| f.length()).fold(0.0, f64::max));
+            }
+            let err = (md.momentum() - p0).length() / p0.length();
+            assert!(worst_force > 1e-3, "law {k}: the force did something");
+            assert!(err < 1e-6, "law {k} periodic {periodic}: momentum drifted by {err:e}");
+        }
+    }
+}
+
+fn melt(cells: usize, dt: f64, shift: bool) -> Md {
+    let (pos, side) = fcc(cells, 0.8442);
+    let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
+    let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, shift);
+    Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], dt, 0.3)
+}
+
+/// Largest |E(t) − E(0)| per atom over `time` reduced units.
+fn energy_error(md: &mut Md, time: f64) -> f64 {
+    let n = md.pos.len() as f64;
+    let e0 = md.total_energy();
+    let mut worst = 0.0f64;
+    for _ in 0..(time / md.dt).round() as usize {
+        md.step();
+        worst = worst.max((md.total_energy() - e0).abs());
+    }
+    worst / n
+}
+
+/// With the energy-shifted potential, velocity Verlet's energy error falls at least 2.5× when
+/// Δt is halved (second order: 4×), on a 256-atom melt.
+#[test]
+fn issue_5_lj_melt_energy_error_falls_with_the_step() {
+    let coarse = energy_error(&mut melt(4, 0.005, true), 2.0);
+    let fine = energy_error(&mut melt(4, 0.0025, true), 2.0);
+    assert!(coarse / fine >= 2.5, "error {coarse:e} at Δt = 0.005, {fine:e} at 0.0025");
+}
+
+/// The LAMMPS melt benchmark itself: 32,000 atoms, plain cutoff, Δt = 0.005. The energy at step
+/// 0 matches LAMMPS's (−4.6134 per atom), and the drift over 1000 steps is no larger than
+/// LAMMPS's (−4.6202 − (−4.6134) = −0.0068 per atom). Run in release (`scripts/check` does).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "32,000 atoms × 1000 steps: run with --release")]
+fn issue_5_lj_melt_matches_lammps() {
+    let mut md = melt(20, 0.005, false);
+    let n = md.pos.len() as f64;
+    assert_eq!(md.pos.len(), 32_000);
+    let e0 = md.total_energy() / n;
+    assert!((e0 - -4.6134).abs() < 5e-4, "step 0: {e0} per atom, LAMMPS −4.6134");
+    for _ in 0..1000 {
+        md.step();
+    }
+    let e1000 = md.total_energy() / n;
+    let drift = (e1000 - e0).abs();
+    assert!(drift <= 0.0068, "drift {drift} per atom over 1000 steps, LAMMPS 0.0068 ({e0} → {e1000})");
+    // Momentum stays zero.
+    assert!(md.momentum().length() / n < 1e-10);
+}
+
+/// Reordering by cell permutes the particles without changing the physics: the same forces for
+/// the same ids.
+#[test]
+fn issue_5_reordering_by_cell_keeps_ids_and_forces() {
+    let mut md = melt(3, 0.005, true);
+    for _ in 0..20 {
+        md.step();
+    }
+    let before: std::collections::HashMap<u64, DVec3> = md.id.iter().copied().zip(md.force.iter().copied()).collect();
+    let e = md.potential;
+    md.reorder_by_cell();
+    assert!((md.potential - e).abs() < 1e-9 * e.abs());
+    for (id, f) in md.id.iter().zip(&md.force) {
+        assert!((before[id] - *f).length() < 1e-9, "particle {id}");
+    }
+}
