@@ -1,49 +1,132 @@
 //! Interacting-particle throughput (issue 5), each beside a baseline in the same run:
-//! the Lennard-Jones melt (32,000 atoms, LAMMPS's benchmark) on all threads and on one.
+//! - the Lennard-Jones melt (32,000 atoms, LAMMPS's benchmark) on all threads and on one;
+//! - direct n-body gravity, f32, N = 16,384: the vector kernel against the f64 reference loop;
+//! - Barnes–Hut, N = 50,000, θ = 0.5, particle-steps/s (tree build included), against direct;
+//! - a 100 × 100 cloth, backward Euler: time per step and CG iterations.
 //!
 //! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look).
 
+use glam::DVec3;
+use motes::rng::Stream;
+use motes_interact::barnes_hut::Octree;
+use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
+use motes_interact::implicit::Implicit;
 use motes_interact::lattice::{fcc, maxwell_boltzmann};
+use motes_interact::springs::SpringNet;
 use motes_interact::{Domain, Md, PairForce};
 use std::time::Instant;
+
+fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = (f64::INFINITY, None);
+    for _ in 0..runs {
+        let t = Instant::now();
+        let out = f();
+        let s = t.elapsed().as_secs_f64();
+        if s < best.0 {
+            best = (s, Some(out));
+        }
+    }
+    (best.0, best.1.expect("one run"))
+}
 
 fn lj_melt(steps: usize) -> f64 {
     let (pos, side) = fcc(20, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
     let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
     let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
-    let tb = Instant::now();
-    for _ in 0..5 {
-        md.list.build(&md.pos, &md.domain);
-    }
-    let build_ms = tb.elapsed().as_secs_f64() * 200.0;
-    let tb = Instant::now();
-    for _ in 0..5 {
-        md.compute_forces();
-    }
-    let force_ms = tb.elapsed().as_secs_f64() * 200.0;
+    let builds = md.list.builds;
     let t = Instant::now();
     for _ in 0..steps {
         md.step();
     }
     let rate = (md.pos.len() * steps) as f64 / t.elapsed().as_secs_f64();
     println!(
-        "  {} threads: list build {build_ms:.1} ms, force pass {force_ms:.1} ms ({} pairs), {} builds in {steps} steps",
+        "  {} threads: {rate:.3e} atom-steps/s, {} pairs in the list, {} rebuilds in {steps} steps",
         rayon::current_num_threads(),
         md.list.pairs(),
-        md.list.builds - 6
+        md.list.builds - builds
     );
     rate
 }
 
+fn cloud(n: usize) -> (Vec<DVec3>, Vec<f64>) {
+    let mut rng = Stream::new(5, 5);
+    let pos = (0..n)
+        .map(|_| {
+            let u = (rng.unit() as f64).max(1e-6);
+            let r = (u.powf(-2.0 / 3.0) - 1.0).max(1e-6).powf(-0.5).min(20.0);
+            rng.unit_vector().as_dvec3() * r
+        })
+        .collect();
+    (pos, vec![1.0 / n as f64; n])
+}
+
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let steps = ((200.0 * scale) as usize).max(10);
     let threads = rayon::current_num_threads();
+
+    let steps = ((200.0 * scale) as usize).max(10);
+    println!("lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005:");
     let all = lj_melt(steps);
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps));
+    println!("  {:.2}× from threads; LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6)", all / one);
+
+    let n = 16_384;
+    let (pos, mass) = cloud(n);
+    let b = Bodies32 {
+        x: pos.iter().map(|p| p.x as f32).collect(),
+        y: pos.iter().map(|p| p.y as f32).collect(),
+        z: pos.iter().map(|p| p.z as f32).collect(),
+        m: mass.iter().map(|&m| m as f32).collect(),
+    };
+    let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+    let (t32, ()) = best_of(3, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az));
+    let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let (t32_one, ()) = pool1.install(|| best_of(2, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az)));
+    let mut acc = vec![DVec3::ZERO; n];
+    let (t64, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
+    let inter = (n * n) as f64;
     println!(
-        "lj melt, 32000 atoms, {steps} steps: {all:.3e} atom-steps/s on {threads} threads, {one:.3e} on 1 ({:.2}×); LAMMPS OpenMP 5.07e6 on 2 threads (target 5.1e6)",
-        all / one
+        "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); a vectorised C kernel 6.4e9, REBOUND 3.1e8 (target 5e9)",
+        inter / t32,
+        inter / t32_one,
+        inter / t64,
+        t64 / t32
+    );
+
+    let n = ((50_000.0 * scale) as usize).max(5000);
+    let (pos, mass) = cloud(n);
+    let mut tree = Octree::default();
+    let mut acc = vec![DVec3::ZERO; n];
+    let (tbh, ()) = best_of(3, || {
+        tree.build(&pos, &mass);
+        tree.accelerations(1.0, 0.5, 1e-3, &mut acc);
+    });
+    let (tbuild, ()) = best_of(3, || tree.build(&pos, &mass));
+    println!("  tree build {:.1} ms, forces {:.1} ms", 1e3 * tbuild, 1e3 * (tbh - tbuild));
+    let (tdirect, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
+    println!(
+        "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); REBOUND's tree 1.0e5 (target 1e6)",
+        n as f64 / tbh,
+        n as f64 / tdirect,
+        tdirect / tbh
+    );
+
+    let mut cloth = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
+    cloth.gravity = DVec3::new(0.0, -9.81, 0.0);
+    let mut imp = Implicit::default();
+    imp.tolerance = 1e-6;
+    let steps = ((20.0 * scale) as usize).max(3);
+    let t = Instant::now();
+    let mut iterations = 0;
+    for _ in 0..steps {
+        imp.step(&mut cloth, 1.0 / 60.0);
+        iterations += imp.iterations;
+    }
+    println!(
+        "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m: {:.1} ms per step, {} CG iterations per step",
+        cloth.springs.len(),
+        1e3 * t.elapsed().as_secs_f64() / steps as f64,
+        iterations / steps
     );
 }

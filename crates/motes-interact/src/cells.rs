@@ -200,7 +200,13 @@ impl CellList {
         // Neighbour coordinates wrap by at most one grid length: no division per cell.
         let wrapped = |v: usize, d: isize, n: usize| {
             let w = v as isize + d;
-            (if w < 0 { w + n as isize } else if w >= n as isize { w - n as isize } else { w }) as usize
+            (if w < 0 {
+                w + n as isize
+            } else if w >= n as isize {
+                w - n as isize
+            } else {
+                w
+            }) as usize
         };
         let (nx, ny) = (self.dims[0], self.dims[1]);
         for dz in range(2) {

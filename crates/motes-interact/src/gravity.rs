@@ -1,1 +1,224 @@
+//! Direct-summation n-body gravitation, a_i = Σ_j G·m_j·(x_j − x_i)/(|x_j − x_i|² + ε²)^{3/2}.
+//!
+//! Two forms: [`accelerations_f64`], the reference (f64, plain loops), and
+//! [`accelerations_f32`], laid out for the vector units: bodies as columns, sixteen targets in two
+//! AVX2 registers against each broadcast source, reciprocal square roots refined by one Newton
+//! step, products fused (FMA), chosen at run time (`is_x86_feature_detected!`); elsewhere one
+//! target at a time in eight explicit lane accumulators. Targets are independent, so the result
+//! is the same on any number of threads (the AVX2 and portable paths round differently).
 
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Bodies in columns, f32.
+#[derive(Clone, Debug, Default)]
+pub struct Bodies32 {
+    /// x coordinates.
+    pub x: Vec<f32>,
+    /// y coordinates.
+    pub y: Vec<f32>,
+    /// z coordinates.
+    pub z: Vec<f32>,
+    /// Masses.
+    pub m: Vec<f32>,
+}
+
+impl Bodies32 {
+    /// Number of bodies.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+}
+
+/// Accelerations by direct summation in f64 (the reference), softening `eps`.
+pub fn accelerations_f64(pos: &[DVec3], mass: &[f64], g: f64, eps: f64, acc: &mut [DVec3]) {
+    let eps2 = eps * eps;
+    acc.par_iter_mut().enumerate().with_min_len(64).for_each(|(i, a)| {
+        let xi = pos[i];
+        let mut sum = DVec3::ZERO;
+        for (xj, mj) in pos.iter().zip(mass) {
+            let d = *xj - xi;
+            let r2 = d.length_squared() + eps2;
+            if r2 > 0.0 {
+                let inv = 1.0 / r2.sqrt();
+                sum += d * (mj * inv * inv * inv);
+            }
+        }
+        *a = sum * g;
+    });
+}
+
+/// Gravitational potential energy −Σ_{i<j} G·m_i·m_j/√(r² + ε²), f64.
+#[must_use]
+pub fn potential_energy_f64(pos: &[DVec3], mass: &[f64], g: f64, eps: f64) -> f64 {
+    let eps2 = eps * eps;
+    (0..pos.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut u = 0.0;
+            for j in i + 1..pos.len() {
+                u -= g * mass[i] * mass[j] / ((pos[j] - pos[i]).length_squared() + eps2).sqrt();
+            }
+            u
+        })
+        .collect::<Vec<f64>>()
+        .iter()
+        .sum()
+}
+
+/// Targets per parallel task.
+const BLOCK: usize = 256;
+
+/// Accelerations by direct summation in f32 into `ax`, `ay`, `az`, softening `eps` (> 0 keeps
+/// the self term zero without a branch).
+pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mut [f32], az: &mut [f32]) {
+    let n = b.len();
+    assert!(ax.len() == n && ay.len() == n && az.len() == n, "one acceleration per body");
+    let eps2 = (eps * eps).max(f32::MIN_POSITIVE);
+    let wide = wide_available();
+    ax.par_chunks_mut(BLOCK).zip(ay.par_chunks_mut(BLOCK)).zip(az.par_chunks_mut(BLOCK)).enumerate().for_each(
+        |(c, ((ax, ay), az))| {
+            let i0 = c * BLOCK;
+            let mut i = i0;
+            #[cfg(target_arch = "x86_64")]
+            if wide {
+                while i + 16 <= i0 + ax.len() {
+                    // SAFETY: AVX2 and FMA are present (checked at run time) and i + 16 ≤ n.
+                    let (x, y, z) = unsafe { avx2::targets16(b, i, eps2) };
+                    for k in 0..16 {
+                        ax[i - i0 + k] = g * x[k];
+                        ay[i - i0 + k] = g * y[k];
+                        az[i - i0 + k] = g * z[k];
+                    }
+                    i += 16;
+                }
+            }
+            let _ = wide;
+            while i < i0 + ax.len() {
+                let (x, y, z) = portable_target(b, i, eps2);
+                ax[i - i0] = g * x;
+                ay[i - i0] = g * y;
+                az[i - i0] = g * z;
+                i += 1;
+            }
+        },
+    );
+}
+
+fn wide_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// One target against every source, with eight explicit lane accumulators (the compiler will
+/// not reassociate a float sum by itself) so that the loop vectorises on any target.
+fn portable_target(b: &Bodies32, i: usize, eps2: f32) -> (f32, f32, f32) {
+    const L: usize = 8;
+    let (xi, yi, zi) = (b.x[i], b.y[i], b.z[i]);
+    let (mut sx, mut sy, mut sz) = ([0f32; L], [0f32; L], [0f32; L]);
+    let n = b.len();
+    let full = n / L * L;
+    for j0 in (0..full).step_by(L) {
+        for k in 0..L {
+            let j = j0 + k;
+            let (dx, dy, dz) = (b.x[j] - xi, b.y[j] - yi, b.z[j] - zi);
+            let r2 = dx * dx + dy * dy + dz * dz + eps2;
+            let inv = 1.0 / r2.sqrt();
+            let s = b.m[j] * inv * inv * inv;
+            sx[k] += dx * s;
+            sy[k] += dy * s;
+            sz[k] += dz * s;
+        }
+    }
+    for j in full..n {
+        let (dx, dy, dz) = (b.x[j] - xi, b.y[j] - yi, b.z[j] - zi);
+        let r2 = dx * dx + dy * dy + dz * dz + eps2;
+        let inv = 1.0 / r2.sqrt();
+        let s = b.m[j] * inv * inv * inv;
+        sx[0] += dx * s;
+        sy[0] += dy * s;
+        sz[0] += dz * s;
+    }
+    (sx.iter().sum(), sy.iter().sum(), sz.iter().sum())
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::Bodies32;
+    use std::arch::x86_64::*;
+
+    /// Sixteen targets i..i + 16 (two registers of eight) against every source: each source is
+    /// broadcast once for both, 1/√r² from the 12-bit estimate and one Newton step (relative
+    /// error ~2e-7), products fused.
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available and `i + 16 ≤ b.len()`.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn targets16(b: &Bodies32, i: usize, eps2: f32) -> ([f32; 16], [f32; 16], [f32; 16]) {
+        debug_assert!(i + 16 <= b.len());
+        // SAFETY: i + 16 ≤ len (the caller's contract).
+        let (x0, y0, z0, x1, y1, z1) = unsafe {
+            (
+                _mm256_loadu_ps(b.x.as_ptr().add(i)),
+                _mm256_loadu_ps(b.y.as_ptr().add(i)),
+                _mm256_loadu_ps(b.z.as_ptr().add(i)),
+                _mm256_loadu_ps(b.x.as_ptr().add(i + 8)),
+                _mm256_loadu_ps(b.y.as_ptr().add(i + 8)),
+                _mm256_loadu_ps(b.z.as_ptr().add(i + 8)),
+            )
+        };
+        let zero = _mm256_setzero_ps();
+        let (mut ax0, mut ay0, mut az0, mut ax1, mut ay1, mut az1) = (zero, zero, zero, zero, zero, zero);
+        let e2 = _mm256_set1_ps(eps2);
+        let half = _mm256_set1_ps(0.5);
+        let three_halves = _mm256_set1_ps(1.5);
+        let (xs, ys, zs, ms) = (&b.x[..], &b.y[..b.x.len()], &b.z[..b.x.len()], &b.m[..b.x.len()]);
+        for j in 0..xs.len() {
+            let (bx, by, bz, bm) =
+                (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
+            // A macro, not a closure: closures do not inherit the function's target features.
+            macro_rules! interact {
+                ($xi:expr, $yi:expr, $zi:expr, $ax:ident, $ay:ident, $az:ident) => {{
+                    let dx = _mm256_sub_ps(bx, $xi);
+                    let dy = _mm256_sub_ps(by, $yi);
+                    let dz = _mm256_sub_ps(bz, $zi);
+                    let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
+                    // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²).
+                    let y = _mm256_rsqrt_ps(r2);
+                    let y =
+                        _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
+                    let s = _mm256_mul_ps(bm, _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
+                    $ax = _mm256_fmadd_ps(dx, s, $ax);
+                    $ay = _mm256_fmadd_ps(dy, s, $ay);
+                    $az = _mm256_fmadd_ps(dz, s, $az);
+                }};
+            }
+            interact!(x0, y0, z0, ax0, ay0, az0);
+            interact!(x1, y1, z1, ax1, ay1, az1);
+        }
+        let (mut x, mut y, mut z) = ([0f32; 16], [0f32; 16], [0f32; 16]);
+        // SAFETY: each array holds 16 floats; the stores write 8 at offsets 0 and 8.
+        unsafe {
+            _mm256_storeu_ps(x.as_mut_ptr(), ax0);
+            _mm256_storeu_ps(x.as_mut_ptr().add(8), ax1);
+            _mm256_storeu_ps(y.as_mut_ptr(), ay0);
+            _mm256_storeu_ps(y.as_mut_ptr().add(8), ay1);
+            _mm256_storeu_ps(z.as_mut_ptr(), az0);
+            _mm256_storeu_ps(z.as_mut_ptr().add(8), az1);
+        }
+        (x, y, z)
+    }
+}

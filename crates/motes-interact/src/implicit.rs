@@ -1,1 +1,156 @@
+//! Backward Euler for stiff springs (Baraff and Witkin 1998): solve
+//! (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients, matrix-free over the
+//! springs' 3×3 Jacobian blocks, then v += Δv, x += h·v. Pinned particles are filtered out of
+//! the solve (their Δv is zero). Stable at stiffness and step size where explicit Euler
+//! explodes.
 
+use crate::springs::SpringNet;
+use glam::{DMat3, DVec3};
+
+/// Buffers and settings of the implicit step, kept between steps.
+#[derive(Clone, Debug)]
+pub struct Implicit {
+    /// Stop when the residual is below this fraction of the right-hand side. Default 1e-8.
+    pub tolerance: f64,
+    /// At most this many CG iterations. Default 500.
+    pub max_iterations: usize,
+    /// Iterations of the last solve.
+    pub iterations: usize,
+    /// Per spring: ∂f_a/∂x_a and ∂f_a/∂v_a (the other three blocks follow by sign).
+    blocks: Vec<(DMat3, DMat3)>,
+    force: Vec<DVec3>,
+    b: Vec<DVec3>,
+    x: Vec<DVec3>,
+    r: Vec<DVec3>,
+    p: Vec<DVec3>,
+    ap: Vec<DVec3>,
+}
+
+impl Default for Implicit {
+    fn default() -> Self {
+        Implicit {
+            tolerance: 1e-8,
+            max_iterations: 500,
+            iterations: 0,
+            blocks: Vec::new(),
+            force: Vec::new(),
+            b: Vec::new(),
+            x: Vec::new(),
+            r: Vec::new(),
+            p: Vec::new(),
+            ap: Vec::new(),
+        }
+    }
+}
+
+impl Implicit {
+    /// One backward-Euler step of `h` seconds.
+    pub fn step(&mut self, net: &mut SpringNet, h: f64) {
+        let n = net.pos.len();
+        net.forces(&mut self.force);
+        // Jacobian blocks of each spring, the transverse stiffness dropped under compression
+        // so that the system stays positive definite.
+        self.blocks.clear();
+        for s in &net.springs {
+            let d = net.pos[s.a as usize] - net.pos[s.b as usize];
+            let l = d.length().max(1e-12);
+            let u = d / l;
+            let uu = outer(u, u);
+            let transverse = (1.0 - s.rest / l).max(0.0);
+            let k = -(uu + (DMat3::IDENTITY - uu) * transverse) * s.ks;
+            let dv = -uu * s.kd;
+            self.blocks.push((k, dv));
+        }
+        // b = h·(f₀ + h·K·v₀), filtered.
+        let mut kv = std::mem::take(&mut self.ap);
+        apply_blocks(net, &self.blocks, |b| b.0, &net.vel, &mut kv);
+        self.b.clear();
+        self.b.extend((0..n).map(|i| if net.pinned[i] { DVec3::ZERO } else { (self.force[i] + kv[i] * h) * h }));
+        self.ap = kv;
+        // CG on A·Δv = b, A = M − h·D − h²·K.
+        self.x.clear();
+        self.x.resize(n, DVec3::ZERO);
+        self.r.clear();
+        self.r.extend_from_slice(&self.b);
+        self.p.clear();
+        self.p.extend_from_slice(&self.b);
+        let b_norm = dot(&self.b, &self.b).sqrt();
+        let mut rr = dot(&self.r, &self.r);
+        self.iterations = 0;
+        while rr.sqrt() > self.tolerance * b_norm.max(1e-300) && self.iterations < self.max_iterations {
+            let mut ap = std::mem::take(&mut self.ap);
+            multiply(net, &self.blocks, h, &self.p, &mut ap);
+            let alpha = rr / dot(&self.p, &ap);
+            for ((x, r), (p, q)) in self.x.iter_mut().zip(&mut self.r).zip(self.p.iter().zip(&ap)) {
+                *x += *p * alpha;
+                *r -= *q * alpha;
+            }
+            let rr_new = dot(&self.r, &self.r);
+            let beta = rr_new / rr;
+            for (p, r) in self.p.iter_mut().zip(&self.r) {
+                *p = *r + *p * beta;
+            }
+            rr = rr_new;
+            self.ap = ap;
+            self.iterations += 1;
+        }
+        for i in 0..n {
+            if net.pinned[i] {
+                net.vel[i] = DVec3::ZERO;
+                continue;
+            }
+            net.vel[i] += self.x[i];
+            net.pos[i] += net.vel[i] * h;
+        }
+    }
+}
+
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
+}
+
+/// out = J·v for the Jacobian whose spring blocks `pick` selects (block B on a: +B(v_a − v_b),
+/// on b: −B(v_a − v_b)), pinned rows zero.
+fn apply_blocks(
+    net: &SpringNet,
+    blocks: &[(DMat3, DMat3)],
+    pick: impl Fn(&(DMat3, DMat3)) -> DMat3,
+    v: &[DVec3],
+    out: &mut Vec<DVec3>,
+) {
+    out.clear();
+    out.resize(v.len(), DVec3::ZERO);
+    for (s, blk) in net.springs.iter().zip(blocks) {
+        let (a, b) = (s.a as usize, s.b as usize);
+        let m = pick(blk);
+        let y = m * (v[a] - v[b]);
+        out[a] += y;
+        out[b] -= y;
+    }
+    for (o, &p) in out.iter_mut().zip(&net.pinned) {
+        if p {
+            *o = DVec3::ZERO;
+        }
+    }
+}
+
+/// out = (M − h·D − h²·K)·p (D includes the air drag's −drag·I), with pinned entries filtered (treated as zero in and out).
+fn multiply(net: &SpringNet, blocks: &[(DMat3, DMat3)], h: f64, p: &[DVec3], out: &mut Vec<DVec3>) {
+    out.clear();
+    out.resize(p.len(), DVec3::ZERO);
+    let filtered = |i: usize| if net.pinned[i] { DVec3::ZERO } else { p[i] };
+    for (s, (k, d)) in net.springs.iter().zip(blocks) {
+        let (a, b) = (s.a as usize, s.b as usize);
+        let rel = filtered(a) - filtered(b);
+        let y = (*d * h + *k * (h * h)) * rel;
+        out[a] -= y;
+        out[b] += y;
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if net.pinned[i] { DVec3::ZERO } else { *o + filtered(i) * (net.mass[i] + h * net.drag) };
+    }
+}

@@ -15,15 +15,15 @@
 
 #![warn(missing_docs)]
 
-// pub mod barnes_hut;
+pub mod barnes_hut;
 pub mod cells;
 pub mod diagnostics;
-// pub mod gravity;
-// pub mod implicit;
+pub mod gravity;
+pub mod implicit;
 pub mod lattice;
 pub mod md;
 pub mod pair;
-// pub mod springs;
+pub mod springs;
 pub mod verlet_list;
 
 pub use cells::{CellList, Domain};

@@ -13,6 +13,8 @@ use rayon::prelude::*;
 
 /// Chunks of the force sum (fixed, so the sums are the same on any number of threads).
 const CHUNKS: usize = 8;
+/// Systems smaller than this run serially in one chunk.
+const SERIAL_BELOW: usize = 2048;
 
 /// Interacting particles and their forces.
 #[derive(Clone, Debug)]
@@ -83,83 +85,90 @@ impl Md {
             self.list.cutoff = cutoff;
             self.list.update(&self.pos, &self.domain);
         }
-        self.buffers.resize_with(CHUNKS, Vec::new);
-        let per = n.div_ceil(CHUNKS).max(1);
+        // Small systems in one chunk, serially (thread hand-offs would cost more than the sum).
+        let chunks = if n < SERIAL_BELOW { 1 } else { CHUNKS };
+        self.buffers.resize_with(chunks, Vec::new);
+        self.buffers.truncate(chunks);
+        let per = n.div_ceil(chunks).max(1);
         let (pos, mass, charge, pairs, domain, list) =
             (&self.pos, &self.mass, &self.charge, &self.pairs, &self.domain, &self.list);
-        let energies: Vec<f64> = self
-            .buffers
-            .par_iter_mut()
-            .enumerate()
-            .map(|(c, buf)| {
-                buf.clear();
-                buf.resize(n, DVec3::ZERO);
-                let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
-                let mut energy = 0.0;
-                // The common case, one Lennard-Jones law on the list, has its own loop.
-                if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
-                    (all_pairs, &pairs[..])
-                {
-                    let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
-                    for i in lo..hi {
-                        let xi = pos[i];
-                        let mut fi = DVec3::ZERO;
-                        for &j in list.of(i) {
-                            let j = j as usize;
-                            let d = domain.delta(xi, pos[j]);
-                            let r2 = d.length_squared();
-                            if r2 < lj.rc2 {
-                                let (s, u) = lj.eval(r2);
-                                energy += u;
-                                let f = d * s;
-                                fi += f;
-                                buf[j] -= f;
-                            }
-                        }
-                        buf[i] += fi;
-                    }
-                    return energy;
-                }
+        let chunk = |(c, buf): (usize, &mut Vec<DVec3>)| {
+            buf.clear();
+            buf.resize(n, DVec3::ZERO);
+            let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
+            let mut energy = 0.0;
+            // The common case, one Lennard-Jones law on the list, has its own loop.
+            if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
+                (all_pairs, &pairs[..])
+            {
+                let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
                 for i in lo..hi {
                     let xi = pos[i];
                     let mut fi = DVec3::ZERO;
-                    let mut pair = |j: usize| {
+                    for &j in list.of(i) {
+                        let j = j as usize;
                         let d = domain.delta(xi, pos[j]);
                         let r2 = d.length_squared();
-                        let mut s = 0.0;
-                        for p in pairs {
-                            let w = match p.weight() {
-                                Weight::None => 1.0,
-                                Weight::Charge => charge[i] * charge[j],
-                                Weight::Mass => mass[i] * mass[j],
-                            };
-                            let (sp, u) = p.eval(r2, w);
-                            s += sp;
+                        if r2 < lj.rc2 {
+                            let (s, u) = lj.eval(r2);
                             energy += u;
+                            let f = d * s;
+                            fi += f;
+                            buf[j] -= f;
                         }
-                        let f = d * s;
-                        fi += f;
-                        buf[j] -= f;
-                    };
-                    if all_pairs {
-                        (i + 1..n).for_each(&mut pair);
-                    } else {
-                        list.of(i).iter().for_each(|&j| pair(j as usize));
                     }
                     buf[i] += fi;
                 }
-                energy
-            })
-            .collect();
-        self.potential = energies.iter().sum();
+                return energy;
+            }
+            for i in lo..hi {
+                let xi = pos[i];
+                let mut fi = DVec3::ZERO;
+                let mut pair = |j: usize| {
+                    let d = domain.delta(xi, pos[j]);
+                    let r2 = d.length_squared();
+                    let mut s = 0.0;
+                    for p in pairs {
+                        let w = match p.weight() {
+                            Weight::None => 1.0,
+                            Weight::Charge => charge[i] * charge[j],
+                            Weight::Mass => mass[i] * mass[j],
+                        };
+                        let (sp, u) = p.eval(r2, w);
+                        s += sp;
+                        energy += u;
+                    }
+                    let f = d * s;
+                    fi += f;
+                    buf[j] -= f;
+                };
+                if all_pairs {
+                    (i + 1..n).for_each(&mut pair);
+                } else {
+                    list.of(i).iter().for_each(|&j| pair(j as usize));
+                }
+                buf[i] += fi;
+            }
+            energy
+        };
+        self.potential = if chunks == 1 {
+            chunk((0, &mut self.buffers[0]))
+        } else {
+            self.buffers.par_iter_mut().enumerate().map(chunk).collect::<Vec<f64>>().iter().sum()
+        };
         let (buffers, gravity) = (&self.buffers, self.gravity);
-        self.force.par_iter_mut().zip(&self.mass).enumerate().with_min_len(4096).for_each(|(k, (f, m))| {
+        let reduce = |(k, (f, m)): (usize, (&mut DVec3, &f64))| {
             let mut sum = gravity * *m;
             for b in buffers {
                 sum += b[k];
             }
             *f = sum;
-        });
+        };
+        if chunks == 1 {
+            self.force.iter_mut().zip(&self.mass).enumerate().for_each(reduce);
+        } else {
+            self.force.par_iter_mut().zip(&self.mass).enumerate().with_min_len(4096).for_each(reduce);
+        }
         self.potential -= self.pos.iter().zip(&self.mass).map(|(x, m)| m * gravity.dot(*x)).sum::<f64>();
     }
 
@@ -169,16 +178,16 @@ impl Md {
         let h = 0.5 * self.dt;
         let dt = self.dt;
         let domain = self.domain;
-        self.vel.par_iter_mut().zip(&self.force).zip(&self.mass).with_min_len(4096).for_each(|((v, f), m)| {
-            *v += *f * (h / m);
-        });
-        self.pos.par_iter_mut().zip(&self.vel).with_min_len(4096).for_each(|(x, v)| *x = domain.wrap(*x + *v * dt));
+        kick(&mut self.vel, &self.force, &self.mass, h);
+        if self.pos.len() < SERIAL_BELOW {
+            self.pos.iter_mut().zip(&self.vel).for_each(|(x, v)| *x = domain.wrap(*x + *v * dt));
+        } else {
+            self.pos.par_iter_mut().zip(&self.vel).with_min_len(4096).for_each(|(x, v)| *x = domain.wrap(*x + *v * dt));
+        }
         // A wrapped particle moved by ~L against the list's reference: the minimum image in
         // the staleness test sees its true displacement.
         self.compute_forces();
-        self.vel.par_iter_mut().zip(&self.force).zip(&self.mass).with_min_len(4096).for_each(|((v, f), m)| {
-            *v += *f * (h / m);
-        });
+        kick(&mut self.vel, &self.force, &self.mass, h);
         self.steps += 1;
     }
 
@@ -230,6 +239,16 @@ impl Md {
         apply(&mut self.mass, order);
         apply(&mut self.charge, order);
         apply(&mut self.id, order);
+    }
+}
+
+/// v += F/m · h.
+fn kick(vel: &mut [DVec3], force: &[DVec3], mass: &[f64], h: f64) {
+    let one = |((v, f), m): ((&mut DVec3, &DVec3), &f64)| *v += *f * (h / m);
+    if vel.len() < SERIAL_BELOW {
+        vel.iter_mut().zip(force).zip(mass).for_each(one);
+    } else {
+        vel.par_iter_mut().zip(force).zip(mass).with_min_len(4096).for_each(one);
     }
 }
 

@@ -1,1 +1,212 @@
+//! Damped springs and spring networks (lectures 001 and 002): ropes, cloth with structural,
+//! shear and bend springs, 3D lattices; pinned particles; explicit stepping. The implicit step
+//! is in [`crate::implicit`].
+//!
+//! A spring between a and b with d = x_a − x_b, rest length s, stiffness k_s (N/m) and damping
+//! k_d (N·s/m) pushes a by f_a = −(k_s(|d| − s) + k_d(ḋ·d)/|d|)·d/|d|, and b by −f_a.
 
+use glam::DVec3;
+
+/// One damped spring.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spring {
+    /// First particle.
+    pub a: u32,
+    /// Second particle.
+    pub b: u32,
+    /// Rest length, metres.
+    pub rest: f64,
+    /// Stiffness k_s, N/m.
+    pub ks: f64,
+    /// Damping k_d, N·s/m.
+    pub kd: f64,
+}
+
+impl Spring {
+    /// The force on `a` (b feels its negative).
+    #[inline]
+    #[must_use]
+    pub fn force(&self, xa: DVec3, xb: DVec3, va: DVec3, vb: DVec3) -> DVec3 {
+        let d = xa - xb;
+        let l = d.length();
+        if l <= 1e-12 {
+            return DVec3::ZERO;
+        }
+        let n = d / l;
+        -(self.ks * (l - self.rest) + self.kd * (va - vb).dot(n)) * n
+    }
+}
+
+/// Particles joined by springs, with pins and gravity.
+#[derive(Clone, Debug, Default)]
+pub struct SpringNet {
+    /// Positions, metres.
+    pub pos: Vec<DVec3>,
+    /// Velocities, m/s.
+    pub vel: Vec<DVec3>,
+    /// Masses, kg.
+    pub mass: Vec<f64>,
+    /// Pinned particles do not move.
+    pub pinned: Vec<bool>,
+    /// The springs.
+    pub springs: Vec<Spring>,
+    /// Uniform acceleration, m/s². Default zero.
+    pub gravity: DVec3,
+    /// Linear air drag on every particle, N·s/m. Default 0.
+    pub drag: f64,
+}
+
+impl SpringNet {
+    /// Adds a particle; returns its index.
+    pub fn add(&mut self, x: DVec3, mass: f64) -> u32 {
+        self.pos.push(x);
+        self.vel.push(DVec3::ZERO);
+        self.mass.push(mass);
+        self.pinned.push(false);
+        (self.pos.len() - 1) as u32
+    }
+
+    /// Joins a and b at their current distance.
+    pub fn join(&mut self, a: u32, b: u32, ks: f64, kd: f64) {
+        let rest = (self.pos[a as usize] - self.pos[b as usize]).length();
+        self.springs.push(Spring { a, b, rest, ks, kd });
+    }
+
+    /// Every force (springs, gravity, drag) into `out`.
+    pub fn forces(&self, out: &mut Vec<DVec3>) {
+        out.clear();
+        out.extend(self.mass.iter().zip(&self.vel).map(|(m, v)| self.gravity * *m - *v * self.drag));
+        for s in &self.springs {
+            let (a, b) = (s.a as usize, s.b as usize);
+            let f = s.force(self.pos[a], self.pos[b], self.vel[a], self.vel[b]);
+            out[a] += f;
+            out[b] -= f;
+        }
+    }
+
+    /// One explicit (forward) Euler step: x += h·v, v += h·f/m, from the same state.
+    pub fn step_explicit_euler(&mut self, h: f64, scratch: &mut Vec<DVec3>) {
+        self.forces(scratch);
+        for (i, f) in scratch.iter().enumerate() {
+            if self.pinned[i] {
+                self.vel[i] = DVec3::ZERO;
+                continue;
+            }
+            self.pos[i] += self.vel[i] * h;
+            self.vel[i] += *f * (h / self.mass[i]);
+        }
+    }
+
+    /// One symplectic Euler step: v += h·f/m, then x += h·v.
+    pub fn step_symplectic_euler(&mut self, h: f64, scratch: &mut Vec<DVec3>) {
+        self.forces(scratch);
+        for (i, f) in scratch.iter().enumerate() {
+            if self.pinned[i] {
+                self.vel[i] = DVec3::ZERO;
+                continue;
+            }
+            self.vel[i] += *f * (h / self.mass[i]);
+            self.pos[i] += self.vel[i] * h;
+        }
+    }
+
+    /// Kinetic energy plus the springs' elastic energy ½k_s(|d| − s)², minus m·g·x.
+    #[must_use]
+    pub fn energy(&self) -> f64 {
+        let ke: f64 = self.vel.iter().zip(&self.mass).map(|(v, m)| 0.5 * m * v.length_squared()).sum();
+        let elastic: f64 = self
+            .springs
+            .iter()
+            .map(|s| {
+                let l = (self.pos[s.a as usize] - self.pos[s.b as usize]).length();
+                0.5 * s.ks * (l - s.rest) * (l - s.rest)
+            })
+            .sum();
+        let weight: f64 = self.pos.iter().zip(&self.mass).map(|(x, m)| -m * self.gravity.dot(*x)).sum();
+        ke + elastic + weight
+    }
+
+    /// A rope of `n` particles from `start` to `end`, total mass `mass`, the first pinned.
+    #[must_use]
+    pub fn rope(start: DVec3, end: DVec3, n: usize, mass: f64, ks: f64, kd: f64) -> Self {
+        let mut net = SpringNet::default();
+        for k in 0..n {
+            net.add(start.lerp(end, k as f64 / (n - 1).max(1) as f64), mass / n as f64);
+        }
+        for k in 1..n as u32 {
+            net.join(k - 1, k, ks, kd);
+        }
+        net.pinned[0] = true;
+        net
+    }
+
+    /// A cloth of `w` × `h` particles spaced `spacing` in the xy plane from `origin`, with
+    /// structural (grid), shear (diagonal) and bend (every other particle) springs; the top row
+    /// (largest y) is pinned at its two corners.
+    #[must_use]
+    pub fn cloth(origin: DVec3, w: usize, h: usize, spacing: f64, mass: f64, ks: f64, kd: f64) -> Self {
+        let mut net = SpringNet::default();
+        for y in 0..h {
+            for x in 0..w {
+                net.add(origin + DVec3::new(x as f64 * spacing, y as f64 * spacing, 0.0), mass / (w * h) as f64);
+            }
+        }
+        let at = |x: usize, y: usize| (y * w + x) as u32;
+        for y in 0..h {
+            for x in 0..w {
+                if x + 1 < w {
+                    net.join(at(x, y), at(x + 1, y), ks, kd);
+                }
+                if y + 1 < h {
+                    net.join(at(x, y), at(x, y + 1), ks, kd);
+                }
+                if x + 1 < w && y + 1 < h {
+                    net.join(at(x, y), at(x + 1, y + 1), ks, kd);
+                    net.join(at(x + 1, y), at(x, y + 1), ks, kd);
+                }
+                if x + 2 < w {
+                    net.join(at(x, y), at(x + 2, y), ks * 0.2, kd);
+                }
+                if y + 2 < h {
+                    net.join(at(x, y), at(x, y + 2), ks * 0.2, kd);
+                }
+            }
+        }
+        net.pinned[at(0, h - 1) as usize] = true;
+        net.pinned[at(w - 1, h - 1) as usize] = true;
+        net
+    }
+
+    /// A jelly cube: an `n`³ lattice spaced `spacing` from `origin`, joined to its 26
+    /// neighbours (edges, face and body diagonals).
+    #[must_use]
+    pub fn lattice(origin: DVec3, n: usize, spacing: f64, mass: f64, ks: f64, kd: f64) -> Self {
+        let mut net = SpringNet::default();
+        let at = |x: usize, y: usize, z: usize| ((z * n + y) * n + x) as u32;
+        for z in 0..n {
+            for y in 0..n {
+                for x in 0..n {
+                    net.add(origin + DVec3::new(x as f64, y as f64, z as f64) * spacing, mass / (n * n * n) as f64);
+                }
+            }
+        }
+        for z in 0..n {
+            for y in 0..n {
+                for x in 0..n {
+                    for (dx, dy, dz) in (0..27).map(|k| (k % 3, (k / 3) % 3, k / 9)) {
+                        let (ox, oy, oz) = (x + dx, y + dy, z + dz);
+                        // Each pair once: offsets in {0, 1, 2} − 1, taken with a positive first
+                        // non-zero component.
+                        let o = (dx as i32 - 1, dy as i32 - 1, dz as i32 - 1);
+                        let positive = o.2 > 0 || (o.2 == 0 && (o.1 > 0 || (o.1 == 0 && o.0 > 0)));
+                        if !positive || ox < 1 || oy < 1 || oz < 1 || ox > n || oy > n || oz > n {
+                            continue;
+                        }
+                        net.join(at(x, y, z), at(ox - 1, oy - 1, oz - 1), ks, kd);
+                    }
+                }
+            }
+        }
+        net
+    }
+}

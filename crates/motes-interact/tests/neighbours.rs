@@ -16,9 +16,14 @@ fn brute(pos: &[DVec3], x: DVec3, r: f64, d: &Domain) -> Vec<u32> {
 
 #[test]
 fn issue_5_cell_list_queries_match_brute_force() {
-    for (seed, n, side, r, periodic) in
-        [(1, 500, 10.0, 1.0, false), (2, 500, 10.0, 1.0, true), (3, 2000, 5.0, 0.7, true), (4, 300, 4.0, 1.9, true), (5, 100, 3.0, 2.5, false), (6, 800, 8.0, 3.1, true)]
-    {
+    for (seed, n, side, r, periodic) in [
+        (1, 500, 10.0, 1.0, false),
+        (2, 500, 10.0, 1.0, true),
+        (3, 2000, 5.0, 0.7, true),
+        (4, 300, 4.0, 1.9, true),
+        (5, 100, 3.0, 2.5, false),
+        (6, 800, 8.0, 3.1, true),
+    ] {
         let pos = cloud(n, side, seed);
         let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
         let mut cells = CellList::default();
@@ -30,7 +35,8 @@ fn issue_5_cell_list_queries_match_brute_force() {
             let x = if k % 2 == 0 {
                 pos[k % n]
             } else {
-                DVec3::new(rng.unit() as f64, rng.unit() as f64, rng.unit() as f64) * (side * 1.2) - DVec3::splat(0.1 * side)
+                DVec3::new(rng.unit() as f64, rng.unit() as f64, rng.unit() as f64) * (side * 1.2)
+                    - DVec3::splat(0.1 * side)
             };
             cells.query(&pos, x, r, &domain, &mut out);
             assert_eq!(out, brute(&pos, x, r, &domain), "seed {seed}, query {k} at {x}");
@@ -56,7 +62,8 @@ fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() 
             // Every pair within the cutoff is in the list (and the list holds only pairs within
             // cutoff + skin of their positions at the build).
             for i in 0..pos.len() {
-                let within: Vec<u32> = brute(&pos, pos[i], cutoff, &domain).into_iter().filter(|&j| j as usize > i).collect();
+                let within: Vec<u32> =
+                    brute(&pos, pos[i], cutoff, &domain).into_iter().filter(|&j| j as usize > i).collect();
                 let listed = list.of(i);
                 for j in &within {
                     assert!(listed.binary_search(j).is_ok(), "round {round}: pair ({i}, {j}) missing");

@@ -41,11 +41,7 @@ fn issue_5_total_momentum_is_conserved_by_every_pairwise_force() {
             }
             let (pos, mut vel) = jittered_grid(0.3, 10 + k as u64);
             vel.iter_mut().for_each(|v| *v += DVec3::new(1.0, 0.5, -0.25));
-            let domain = if periodic {
-                Domain::periodic_cube(3.0)
-            } else {
-                Domain::open()
-            };
+            let domain = if periodic { Domain::periodic_cube(3.0) } else { Domain::open() };
             let mut md = Md::new(pos, vel, domain, vec![law], 1e-3, 0.3);
             let mut rng = Stream::new(4, 4);
             md.mass.iter_mut().for_each(|m| *m = 0.5 + rng.unit() as f64);
@@ -92,24 +88,42 @@ fn issue_5_lj_melt_energy_error_falls_with_the_step() {
     assert!(coarse / fine >= 2.5, "error {coarse:e} at Δt = 0.005, {fine:e} at 0.0025");
 }
 
+/// Pairs closer than `rc` (the list holds every one of them).
+fn pairs_inside(md: &Md, rc: f64) -> usize {
+    (0..md.pos.len())
+        .map(|i| {
+            md.list.of(i).iter().filter(|&&j| md.domain.delta(md.pos[i], md.pos[j as usize]).length() < rc).count()
+        })
+        .sum()
+}
+
 /// The LAMMPS melt benchmark itself: 32,000 atoms, plain cutoff, Δt = 0.005. The energy at step
-/// 0 matches LAMMPS's (−4.6134 per atom), and the drift over 1000 steps is no larger than
-/// LAMMPS's (−4.6202 − (−4.6134) = −0.0068 per atom). Run in release (`scripts/check` does).
+/// 0 matches LAMMPS's (−4.6134 per atom) and so does the energy at step 1000 (−4.6202), within
+/// 5e-4. With the plain cutoff the force is the gradient of the *shifted* potential, so what the
+/// integrator conserves is E − N_inside·U(rc); its drift (the integration error) must be no larger
+/// than LAMMPS's total drift (0.0068 per atom); the rest of the plain-cutoff change is
+/// N_inside·U(rc), pairs crossing the cutoff as the crystal melts. Run in release.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "32,000 atoms × 1000 steps: run with --release")]
 fn issue_5_lj_melt_matches_lammps() {
     let mut md = melt(20, 0.005, false);
     let n = md.pos.len() as f64;
     assert_eq!(md.pos.len(), 32_000);
+    let u_rc = 4.0 * (2.5f64.powi(-12) - 2.5f64.powi(-6));
+    let conserved = |md: &Md| (md.total_energy() - pairs_inside(md, 2.5) as f64 * u_rc) / n;
     let e0 = md.total_energy() / n;
+    let c0 = conserved(&md);
     assert!((e0 - -4.6134).abs() < 5e-4, "step 0: {e0} per atom, LAMMPS −4.6134");
     for _ in 0..1000 {
         md.step();
     }
     let e1000 = md.total_energy() / n;
-    let drift = (e1000 - e0).abs();
-    assert!(drift <= 0.0068, "drift {drift} per atom over 1000 steps, LAMMPS 0.0068 ({e0} → {e1000})");
-    // Momentum stays zero.
+    let integration = (conserved(&md) - c0).abs();
+    println!(
+        "plain-cutoff E: {e0:.5} → {e1000:.5} per atom (LAMMPS −4.6134 → −4.6202); integration error {integration:.2e}"
+    );
+    assert!((e1000 - -4.6202).abs() < 5e-4, "step 1000: {e1000} per atom, LAMMPS −4.6202");
+    assert!(integration <= 0.0068, "integration drift {integration} per atom over 1000 steps, LAMMPS's total 0.0068");
     assert!(md.momentum().length() / n < 1e-10);
 }
 

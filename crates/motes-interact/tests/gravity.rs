@@ -1,0 +1,134 @@
+//! n-body gravitation (issue 5): a two-body Kepler orbit with velocity Verlet, Barnes–Hut against
+//! direct summation, and the f32 vector kernel against the f64 reference.
+
+use glam::DVec3;
+use motes::rng::Stream;
+use motes_interact::barnes_hut::Octree;
+use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
+use motes_interact::{Domain, Md, PairForce, PairKind};
+
+/// Two bodies of mass ½ (G = 1, so μ = 1) on an orbit with a = 1, e = 0.5, starting at apoapsis.
+fn kepler(steps_per_orbit: f64) -> Md {
+    let (a, e) = (1.0f64, 0.5f64);
+    let r = a * (1.0 + e);
+    let v = ((1.0 - e) / (a * (1.0 + e))).sqrt();
+    let pos = vec![DVec3::new(-0.5 * r, 0.0, 0.0), DVec3::new(0.5 * r, 0.0, 0.0)];
+    let vel = vec![DVec3::new(0.0, -0.5 * v, 0.0), DVec3::new(0.0, 0.5 * v, 0.0)];
+    let g = PairForce::new(PairKind::Gravity { g: 1.0, softening: 0.0 });
+    let mut md = Md::new(pos, vel, Domain::open(), vec![g], std::f64::consts::TAU / steps_per_orbit, 0.0);
+    md.mass = vec![0.5, 0.5];
+    md.compute_forces();
+    md
+}
+
+/// Kepler's third law: T = 2π√(a³/μ) = 2π. Measured between successive periapsis passages (the
+/// radial velocity changing sign, interpolated); the energy error stays bounded over 1000 orbits
+/// (its last-100-orbit maximum no larger than 1.1× its first-100 maximum: no secular drift), and
+/// its amplitude falls about 4× when Δt is halved. Run in release (10⁷ steps).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "10⁷ steps: run with --release")]
+fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
+    let mut md = kepler(1e4);
+    let e0 = md.total_energy();
+    let radial = |md: &Md| (md.pos[1] - md.pos[0]).dot(md.vel[1] - md.vel[0]);
+    let mut last = radial(&md);
+    let mut passages = Vec::new();
+    let (mut first100, mut last100) = (0.0f64, 0.0f64);
+    for step in 1..=10_000_000u64 {
+        md.step();
+        let now = radial(&md);
+        if last < 0.0 && now >= 0.0 {
+            // Linear interpolation of the zero crossing within the step.
+            passages.push((step as f64 - now / (now - last)) * md.dt);
+        }
+        last = now;
+        let err = (md.total_energy() - e0).abs() / e0.abs();
+        if step <= 1_000_000 {
+            first100 = first100.max(err);
+        }
+        if step > 9_000_000 {
+            last100 = last100.max(err);
+        }
+    }
+    let periods: Vec<f64> = passages.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(periods.len() >= 998, "{} orbits", periods.len());
+    let mean = periods.iter().sum::<f64>() / periods.len() as f64;
+    let rel = (mean - std::f64::consts::TAU).abs() / std::f64::consts::TAU;
+    assert!(rel < 1e-4, "period {mean}, Kepler 2π: relative error {rel:e}");
+    assert!(last100 <= 1.1 * first100, "energy error grew: {first100:e} → {last100:e}");
+    assert!(first100 < 1e-5, "energy error {first100:e}");
+    // Halving Δt: the amplitude over ten orbits falls about 4× (second order).
+    let amplitude = |steps: f64| {
+        let mut md = kepler(steps);
+        let e0 = md.total_energy();
+        let mut worst = 0.0f64;
+        for _ in 0..(10.0 * steps) as usize {
+            md.step();
+            worst = worst.max((md.total_energy() - e0).abs());
+        }
+        worst
+    };
+    let ratio = amplitude(2e3) / amplitude(4e3);
+    assert!((3.5..4.5).contains(&ratio), "amplitude ratio {ratio} when Δt halves");
+}
+
+fn plummer(n: usize, seed: u64) -> (Vec<DVec3>, Vec<f64>) {
+    let mut rng = Stream::new(seed, 2);
+    let pos = (0..n)
+        .map(|_| {
+            // Plummer radii r = (u^(−2/3) − 1)^(−1/2), capped at 20.
+            let u = (rng.unit() as f64).max(1e-6);
+            let r = (u.powf(-2.0 / 3.0) - 1.0).max(1e-6).powf(-0.5).min(20.0);
+            rng.unit_vector().as_dvec3() * r
+        })
+        .collect();
+    let mass = (0..n).map(|_| 1.0 / n as f64 * (0.5 + rng.unit() as f64)).collect();
+    (pos, mass)
+}
+
+/// Barnes–Hut at θ = 0.5 against direct summation: median relative force error below 1 %,
+/// maximum below 5 %, and the median falls as θ falls.
+#[test]
+fn issue_5_barnes_hut_matches_direct_summation() {
+    let (pos, mass) = plummer(4000, 7);
+    let eps = 1e-3;
+    let mut direct = vec![DVec3::ZERO; pos.len()];
+    accelerations_f64(&pos, &mass, 1.0, eps, &mut direct);
+    let mut tree = Octree::default();
+    tree.build(&pos, &mass);
+    let mut medians = Vec::new();
+    for theta in [0.8, 0.5, 0.3] {
+        let mut bh = vec![DVec3::ZERO; pos.len()];
+        tree.accelerations(1.0, theta, eps, &mut bh);
+        let mut errs: Vec<f64> = bh.iter().zip(&direct).map(|(a, b)| (*a - *b).length() / b.length()).collect();
+        errs.sort_by(f64::total_cmp);
+        let (median, max) = (errs[errs.len() / 2], errs[errs.len() - 1]);
+        if theta == 0.5 {
+            assert!(median < 0.01 && max < 0.05, "θ = 0.5: median {median:e}, max {max:e}");
+        }
+        medians.push(median);
+    }
+    assert!(medians[0] > medians[1] && medians[1] > medians[2], "error falls with θ: {medians:?}");
+}
+
+/// The f32 kernel (AVX-512 where present) agrees with the f64 reference.
+#[test]
+fn issue_5_f32_direct_kernel_matches_f64() {
+    let (pos, mass) = plummer(1000, 3);
+    let mut reference = vec![DVec3::ZERO; pos.len()];
+    accelerations_f64(&pos, &mass, 1.0, 0.01, &mut reference);
+    let b = Bodies32 {
+        x: pos.iter().map(|p| p.x as f32).collect(),
+        y: pos.iter().map(|p| p.y as f32).collect(),
+        z: pos.iter().map(|p| p.z as f32).collect(),
+        m: mass.iter().map(|&m| m as f32).collect(),
+    };
+    let n = pos.len();
+    let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+    accelerations_f32(&b, 1.0, 0.01, &mut ax, &mut ay, &mut az);
+    for i in 0..n {
+        let a = DVec3::new(ax[i] as f64, ay[i] as f64, az[i] as f64);
+        let err = (a - reference[i]).length() / reference[i].length();
+        assert!(err < 1e-4, "body {i}: relative error {err:e}");
+    }
+}

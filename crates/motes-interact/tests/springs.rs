@@ -1,0 +1,87 @@
+//! Springs and implicit integration (issue 5).
+
+use glam::DVec3;
+use motes_interact::implicit::Implicit;
+use motes_interact::springs::SpringNet;
+
+/// One spring hanging under gravity settles at extension m·g/k, with every integrator.
+#[test]
+fn issue_5_hanging_spring_settles_at_mg_over_k() {
+    let (m, g, k, rest) = (0.3, 9.81, 40.0, 1.0);
+    for method in ["symplectic", "implicit"] {
+        let mut net = SpringNet::default();
+        let top = net.add(DVec3::ZERO, 1.0);
+        let bob = net.add(DVec3::new(0.0, -rest, 0.0), m);
+        net.join(top, bob, k, 0.8);
+        net.pinned[0] = true;
+        net.gravity = DVec3::new(0.0, -g, 0.0);
+        let (mut scratch, mut imp) = (Vec::new(), Implicit::default());
+        for _ in 0..20_000 {
+            match method {
+                "symplectic" => net.step_symplectic_euler(1e-3, &mut scratch),
+                _ => imp.step(&mut net, 1e-3),
+            }
+        }
+        let extension = (net.pos[1] - net.pos[0]).length() - rest;
+        let want = m * g / k;
+        assert!((extension - want).abs() < 1e-4 * want.max(1.0), "{method}: extension {extension}, m·g/k = {want}");
+        assert!(net.vel[1].length() < 1e-6, "{method}: at rest");
+    }
+}
+
+/// A cloth at a stiffness and step where explicit Euler explodes stays bounded with backward
+/// Euler (both halves asserted), and its energy does not grow.
+#[test]
+fn issue_5_stiff_cloth_explodes_explicitly_and_stays_bounded_implicitly() {
+    let make = || {
+        let mut c = SpringNet::cloth(DVec3::ZERO, 12, 12, 0.1, 0.5, 2000.0, 0.5);
+        c.gravity = DVec3::new(0.0, -9.81, 0.0);
+        c
+    };
+    let h = 0.01;
+    let bounded = |c: &SpringNet| c.pos.iter().all(|x| x.is_finite() && x.length() < 10.0);
+    let mut explicit = make();
+    let mut scratch = Vec::new();
+    let mut blew = false;
+    for _ in 0..500 {
+        explicit.step_explicit_euler(h, &mut scratch);
+        if !bounded(&explicit) {
+            blew = true;
+            break;
+        }
+    }
+    assert!(blew, "explicit Euler was expected to explode at k = 2000 N/m, h = 10 ms");
+    let mut implicit = make();
+    let mut imp = Implicit::default();
+    let e0 = implicit.energy();
+    for step in 0..500 {
+        imp.step(&mut implicit, h);
+        assert!(bounded(&implicit), "implicit cloth left the box at step {step}");
+        assert!(implicit.energy() <= e0 + 1e-9, "backward Euler only loses energy");
+    }
+    // It hangs: the loose top edge between the pins sags, the cloth stretches down, the pinned
+    // corners have not moved.
+    assert!(implicit.pos[12 * 11 + 6].y < 1.1 - 1e-3, "top edge at {}", implicit.pos[12 * 11 + 6].y);
+    assert!(implicit.pos[0].y < -1e-3, "bottom corner at {}", implicit.pos[0].y);
+    assert_eq!(implicit.pos[12 * 11], DVec3::new(0.0, 1.1, 0.0));
+}
+
+/// The builders: a rope's springs are at rest length, the jelly lattice joins 26 neighbours in
+/// the interior, and a free jelly cube keeps its momentum (springs are internal forces).
+#[test]
+fn issue_5_spring_networks_are_built_at_rest_and_conserve_momentum() {
+    let rope = SpringNet::rope(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), 11, 1.0, 100.0, 0.1);
+    assert_eq!(rope.springs.len(), 10);
+    assert!(rope.springs.iter().all(|s| (s.rest - 0.2).abs() < 1e-12));
+    let mut jelly = SpringNet::lattice(DVec3::ZERO, 4, 0.25, 1.0, 500.0, 0.5);
+    // Edges 3·(n − 1)·n², face diagonals 6·(n − 1)²·n, body diagonals 4·(n − 1)³.
+    assert_eq!(jelly.springs.len(), 3 * 3 * 16 + 6 * 9 * 4 + 4 * 27);
+    jelly.vel.iter_mut().enumerate().for_each(|(i, v)| *v = DVec3::new((i % 3) as f64, 1.0, -((i % 5) as f64)) * 0.3);
+    let p0: DVec3 = jelly.vel.iter().zip(&jelly.mass).map(|(v, m)| *v * *m).sum();
+    let mut imp = Implicit::default();
+    for _ in 0..200 {
+        imp.step(&mut jelly, 0.005);
+    }
+    let p1: DVec3 = jelly.vel.iter().zip(&jelly.mass).map(|(v, m)| *v * *m).sum();
+    assert!((p1 - p0).length() < 1e-9 * p0.length().max(1.0), "momentum {p0} → {p1}");
+}
