@@ -6,7 +6,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 /// Bodies per leaf.
-const LEAF: usize = 8;
+const LEAF: usize = 32;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct Node {
@@ -111,7 +111,10 @@ impl Octree {
             let n = &self.nodes[stack[top] as usize];
             let d = n.com - x;
             let r2 = d.length_squared();
-            if n.leaf {
+            if n.side * n.side < theta2 * r2 {
+                let inv = 1.0 / (r2 + eps2).sqrt();
+                acc += d * (n.mass * inv * inv * inv);
+            } else if n.leaf {
                 for &k in &self.order[n.first as usize..(n.first + n.count) as usize] {
                     let d = self.pos[k as usize] - x;
                     let r2 = d.length_squared() + eps2;
@@ -120,9 +123,6 @@ impl Octree {
                         acc += d * (self.mass[k as usize] * inv * inv * inv);
                     }
                 }
-            } else if n.side * n.side < theta2 * r2 {
-                let inv = 1.0 / (r2 + eps2).sqrt();
-                acc += d * (n.mass * inv * inv * inv);
             } else {
                 for c in n.first..n.first + n.count {
                     stack[top] = c;
@@ -133,10 +133,83 @@ impl Octree {
         acc
     }
 
-    /// Accelerations of every body (G times [`Octree::acceleration_at`]), in parallel.
+    /// Accelerations of every body, G = `g`, in parallel. The tree is walked once per leaf for
+    /// all its bodies together (Barnes 1990): a cell is taken as a point mass when its side is
+    /// below θ times its centre of mass's distance to the leaf's bounding box (so at least as
+    /// accurate as the per-body criterion of [`Octree::acceleration_at`]); the list of point
+    /// masses and bodies is then summed for the leaf's bodies, eight at a time, by the f32 vector
+    /// kernel of [`crate::gravity`] (coordinates relative to the leaf, so f32 keeps ~1e-7 of
+    /// the distances that matter; the tree's own error is ~1e-3).
     pub fn accelerations(&self, g: f64, theta: f64, eps: f64, acc: &mut [DVec3]) {
-        acc.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, a)| {
-            *a = self.acceleration_at(self.pos[i], theta, eps) * g;
-        });
+        let leaves: Vec<&Node> = self.nodes.iter().filter(|n| n.leaf).collect();
+        // Accelerations in tree order: each leaf's bodies are a contiguous run of `order`.
+        let mut in_order = vec![DVec3::ZERO; self.order.len()];
+        let mut runs: Vec<(&Node, &mut [DVec3])> = Vec::with_capacity(leaves.len());
+        let mut rest: &mut [DVec3] = &mut in_order;
+        let mut at = 0usize;
+        let mut sorted = leaves.clone();
+        sorted.sort_by_key(|n| n.first);
+        for leaf in sorted {
+            let skip = leaf.first as usize - at;
+            let (_, tail) = std::mem::take(&mut rest).split_at_mut(skip);
+            let (mine, tail) = tail.split_at_mut(leaf.count as usize);
+            runs.push((leaf, mine));
+            rest = tail;
+            at = (leaf.first + leaf.count) as usize;
+        }
+        let eps2 = eps * eps;
+        let theta2 = theta * theta;
+        runs.into_par_iter().with_min_len(8).for_each_init(
+            || (crate::gravity::Bodies32::default(), Vec::<u32>::new()),
+            |(list, stack), (leaf, out)| {
+                let bodies = &self.order[leaf.first as usize..(leaf.first + leaf.count) as usize];
+                let lo = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::INFINITY), DVec3::min);
+                let hi = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
+                // The list in f32 relative to the leaf's centre, so that nearby bodies keep
+                // their digits; summed by the vector kernel.
+                let centre = 0.5 * (lo + hi);
+                let push = |list: &mut crate::gravity::Bodies32, y: DVec3, m: f64| {
+                    let r = y - centre;
+                    list.x.push(r.x as f32);
+                    list.y.push(r.y as f32);
+                    list.z.push(r.z as f32);
+                    list.m.push(m as f32);
+                };
+                list.x.clear();
+                list.y.clear();
+                list.z.clear();
+                list.m.clear();
+                stack.clear();
+                stack.push(0);
+                while let Some(k) = stack.pop() {
+                    let n = &self.nodes[k as usize];
+                    let gap = n.com - n.com.clamp(lo, hi);
+                    // Any cell, leaf or not, that looks small enough is one point mass.
+                    if n.side * n.side < theta2 * gap.length_squared() {
+                        push(list, n.com, n.mass);
+                    } else if n.leaf {
+                        for &j in &self.order[n.first as usize..(n.first + n.count) as usize] {
+                            push(list, self.pos[j as usize], self.mass[j as usize]);
+                        }
+                    } else {
+                        stack.extend(n.first..n.first + n.count);
+                    }
+                }
+                for (chunk, outs) in bodies.chunks(8).zip(out.chunks_mut(8)) {
+                    let mut t = ([0f32; 8], [0f32; 8], [0f32; 8]);
+                    for (k, &b) in chunk.iter().enumerate() {
+                        let r = self.pos[b as usize] - centre;
+                        (t.0[k], t.1[k], t.2[k]) = (r.x as f32, r.y as f32, r.z as f32);
+                    }
+                    let sums = crate::gravity::sum_on_targets(t, chunk.len(), list, eps2 as f32);
+                    for (a, s) in outs.iter_mut().zip(sums) {
+                        *a = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64) * g;
+                    }
+                }
+            },
+        );
+        for (&k, a) in self.order.iter().zip(&in_order) {
+            acc[k as usize] = *a;
+        }
     }
 }

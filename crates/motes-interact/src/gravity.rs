@@ -112,6 +112,36 @@ pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mu
     );
 }
 
+/// Σ_j m_j·(s_j − t)/(|s_j − t|² + ε²)^{3/2} for up to eight targets `t` (the first `count`
+/// entries of `tx`, `ty`, `tz`) over sources in columns `s` (G = 1), into `out`. The vector
+/// path of [`accelerations_f32`] for other solvers (Barnes–Hut's interaction lists).
+pub fn sum_on_targets(t: ([f32; 8], [f32; 8], [f32; 8]), count: usize, s: &Bodies32, eps2: f32) -> [[f32; 3]; 8] {
+    let mut out = [[0f32; 3]; 8];
+    #[cfg(target_arch = "x86_64")]
+    if wide_available() {
+        // SAFETY: AVX2 and FMA are present (checked at run time).
+        let (x, y, z) = unsafe { avx2::targets8(t, s, eps2) };
+        for k in 0..count.min(8) {
+            out[k] = [x[k], y[k], z[k]];
+        }
+        return out;
+    }
+    for k in 0..count.min(8) {
+        let (mut ax, mut ay, mut az) = (0f32, 0f32, 0f32);
+        for j in 0..s.len() {
+            let (dx, dy, dz) = (s.x[j] - t.0[k], s.y[j] - t.1[k], s.z[j] - t.2[k]);
+            let r2 = dx * dx + dy * dy + dz * dz + eps2;
+            let inv = if r2 > 0.0 { 1.0 / r2.sqrt() } else { 0.0 };
+            let w = s.m[j] * inv * inv * inv;
+            ax += dx * w;
+            ay += dy * w;
+            az += dz * w;
+        }
+        out[k] = [ax, ay, az];
+    }
+    out
+}
+
 fn wide_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
@@ -159,6 +189,51 @@ fn portable_target(b: &Bodies32, i: usize, eps2: f32) -> (f32, f32, f32) {
 mod avx2 {
     use super::Bodies32;
     use std::arch::x86_64::*;
+
+    /// Eight targets against the sources `s`, as in [`targets16`]; a zero distance (a body and
+    /// itself without softening) contributes nothing.
+    ///
+    /// # Safety
+    /// AVX2 and FMA must be available.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn targets8(
+        t: ([f32; 8], [f32; 8], [f32; 8]),
+        s: &Bodies32,
+        eps2: f32,
+    ) -> ([f32; 8], [f32; 8], [f32; 8]) {
+        // SAFETY: each array holds 8 floats.
+        let (xi, yi, zi) =
+            unsafe { (_mm256_loadu_ps(t.0.as_ptr()), _mm256_loadu_ps(t.1.as_ptr()), _mm256_loadu_ps(t.2.as_ptr())) };
+        let (mut ax, mut ay, mut az) = (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
+        let e2 = _mm256_set1_ps(eps2);
+        let half = _mm256_set1_ps(0.5);
+        let three_halves = _mm256_set1_ps(1.5);
+        let zero = _mm256_setzero_ps();
+        let n = s.x.len();
+        let (xs, ys, zs, ms) = (&s.x[..n], &s.y[..n], &s.z[..n], &s.m[..n]);
+        for j in 0..n {
+            let dx = _mm256_sub_ps(_mm256_set1_ps(xs[j]), xi);
+            let dy = _mm256_sub_ps(_mm256_set1_ps(ys[j]), yi);
+            let dz = _mm256_sub_ps(_mm256_set1_ps(zs[j]), zi);
+            let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
+            let y = _mm256_rsqrt_ps(r2);
+            let y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
+            // rsqrt(0) is ∞: mask those lanes to zero.
+            let y = _mm256_and_ps(y, _mm256_cmp_ps::<_CMP_GT_OQ>(r2, zero));
+            let w = _mm256_mul_ps(_mm256_set1_ps(ms[j]), _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
+            ax = _mm256_fmadd_ps(dx, w, ax);
+            ay = _mm256_fmadd_ps(dy, w, ay);
+            az = _mm256_fmadd_ps(dz, w, az);
+        }
+        let (mut x, mut y, mut z) = ([0f32; 8], [0f32; 8], [0f32; 8]);
+        // SAFETY: each array holds 8 floats.
+        unsafe {
+            _mm256_storeu_ps(x.as_mut_ptr(), ax);
+            _mm256_storeu_ps(y.as_mut_ptr(), ay);
+            _mm256_storeu_ps(z.as_mut_ptr(), az);
+        }
+        (x, y, z)
+    }
 
     /// Sixteen targets i..i + 16 (two registers of eight) against every source: each source is
     /// broadcast once for both, 1/√r² from the 12-bit estimate and one Newton step (relative
