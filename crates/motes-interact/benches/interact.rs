@@ -115,7 +115,7 @@ fn main() {
     let mut cloth = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
     cloth.gravity = DVec3::new(0.0, -9.81, 0.0);
     let mut imp = Implicit::default();
-    imp.tolerance = 1e-6;
+    imp.tolerance = 1e-3;
     let steps = ((20.0 * scale) as usize).max(3);
     let t = Instant::now();
     let mut iterations = 0;
@@ -124,7 +124,7 @@ fn main() {
         iterations += imp.iterations;
     }
     println!(
-        "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m: {:.1} ms per step, {} CG iterations per step",
+        "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m, CG to 1e-3: {:.1} ms per step, {} CG iterations per step",
         cloth.springs.len(),
         1e3 * t.elapsed().as_secs_f64() / steps as f64,
         iterations / steps

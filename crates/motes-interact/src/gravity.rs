@@ -126,7 +126,7 @@ pub fn sum_on_targets(t: ([f32; 8], [f32; 8], [f32; 8]), count: usize, s: &Bodie
         }
         return out;
     }
-    for k in 0..count.min(8) {
+    for (k, o) in out.iter_mut().enumerate().take(count.min(8)) {
         let (mut ax, mut ay, mut az) = (0f32, 0f32, 0f32);
         for j in 0..s.len() {
             let (dx, dy, dz) = (s.x[j] - t.0[k], s.y[j] - t.1[k], s.z[j] - t.2[k]);
@@ -137,7 +137,7 @@ pub fn sum_on_targets(t: ([f32; 8], [f32; 8], [f32; 8]), count: usize, s: &Bodie
             ay += dy * w;
             az += dz * w;
         }
-        out[k] = [ax, ay, az];
+        *o = [ax, ay, az];
     }
     out
 }
