@@ -2,7 +2,8 @@
 //! (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients, matrix-free over the
 //! springs' 3×3 Jacobian blocks, then v += Δv, x += h·v. Pinned particles are filtered out of
 //! the solve (their Δv is zero). Stable at stiffness and step size where explicit Euler
-//! explodes.
+//! explodes. Aerodynamic drag enters explicitly (in f₀); springs past the tear strain break
+//! after the step.
 
 use crate::springs::SpringNet;
 use glam::{DMat3, DVec3};
@@ -102,6 +103,7 @@ impl Implicit {
             net.vel[i] += self.x[i];
             net.pos[i] += net.vel[i] * h;
         }
+        net.tear();
     }
 }
 

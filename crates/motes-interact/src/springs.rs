@@ -54,6 +54,44 @@ pub struct SpringNet {
     pub gravity: DVec3,
     /// Linear air drag on every particle, N·s/m. Default 0.
     pub drag: f64,
+    /// Triangles of the surface (cloth), for aerodynamic drag.
+    pub triangles: Vec<[u32; 3]>,
+    /// The air: wind velocity (m/s), density ρ (kg/m³) and drag coefficient C_d. A triangle of
+    /// area A moving at u relative to the wind, with unit normal n, feels
+    /// F = −½·ρ·C_d·A·|u|·(u·n)·n, a third on each corner. Default no air (ρ = 0).
+    pub air: Air,
+    /// Springs stretched beyond this strain (|d|/rest − 1) break after a step. Default none.
+    pub tear_strain: Option<f64>,
+}
+
+/// The air around a cloth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Air {
+    /// Wind velocity, m/s.
+    pub wind: DVec3,
+    /// Density ρ, kg/m³ (1.2 for air at sea level). Default 0: no aerodynamic force.
+    pub density: f64,
+    /// Drag coefficient C_d of a flat plate. Default 1.
+    pub drag_coefficient: f64,
+}
+
+impl Default for Air {
+    fn default() -> Self {
+        Air { wind: DVec3::ZERO, density: 0.0, drag_coefficient: 1.0 }
+    }
+}
+
+/// The aerodynamic force on a triangle with corners `x` moving at `v` in `air`.
+#[must_use]
+pub fn triangle_drag(x: [DVec3; 3], v: [DVec3; 3], air: &Air) -> DVec3 {
+    let cross = (x[1] - x[0]).cross(x[2] - x[0]);
+    let twice_area = cross.length();
+    if twice_area <= 1e-18 || air.density == 0.0 {
+        return DVec3::ZERO;
+    }
+    let n = cross / twice_area;
+    let u = (v[0] + v[1] + v[2]) / 3.0 - air.wind;
+    -0.5 * air.density * air.drag_coefficient * (0.5 * twice_area) * u.length() * u.dot(n) * n
 }
 
 impl SpringNet {
@@ -82,6 +120,28 @@ impl SpringNet {
             out[a] += f;
             out[b] -= f;
         }
+        if self.air.density != 0.0 {
+            for t in &self.triangles {
+                let [a, b, c] = t.map(|k| k as usize);
+                let f = triangle_drag(
+                    [self.pos[a], self.pos[b], self.pos[c]],
+                    [self.vel[a], self.vel[b], self.vel[c]],
+                    &self.air,
+                ) / 3.0;
+                out[a] += f;
+                out[b] += f;
+                out[c] += f;
+            }
+        }
+    }
+
+    /// Breaks the springs stretched beyond [`SpringNet::tear_strain`]; returns how many broke.
+    pub fn tear(&mut self) -> usize {
+        let Some(limit) = self.tear_strain else { return 0 };
+        let before = self.springs.len();
+        let pos = &self.pos;
+        self.springs.retain(|s| (pos[s.a as usize] - pos[s.b as usize]).length() <= s.rest * (1.0 + limit));
+        before - self.springs.len()
     }
 
     /// One explicit (forward) Euler step: x += h·v, v += h·f/m, from the same state.
@@ -95,6 +155,7 @@ impl SpringNet {
             self.pos[i] += self.vel[i] * h;
             self.vel[i] += *f * (h / self.mass[i]);
         }
+        self.tear();
     }
 
     /// One symplectic Euler step: v += h·f/m, then x += h·v.
@@ -108,6 +169,7 @@ impl SpringNet {
             self.vel[i] += *f * (h / self.mass[i]);
             self.pos[i] += self.vel[i] * h;
         }
+        self.tear();
     }
 
     /// Kinetic energy plus the springs' elastic energy ½k_s(|d| − s)², minus m·g·x.
@@ -142,7 +204,8 @@ impl SpringNet {
 
     /// A cloth of `w` × `h` particles spaced `spacing` in the xy plane from `origin`, with
     /// structural (grid), shear (diagonal) and bend (every other particle) springs; the top row
-    /// (largest y) is pinned at its two corners.
+    /// (largest y) is pinned at its two corners. Its triangles (two per grid square) feel the
+    /// [`SpringNet::air`].
     #[must_use]
     pub fn cloth(origin: DVec3, w: usize, h: usize, spacing: f64, mass: f64, ks: f64, kd: f64) -> Self {
         let mut net = SpringNet::default();
@@ -163,6 +226,8 @@ impl SpringNet {
                 if x + 1 < w && y + 1 < h {
                     net.join(at(x, y), at(x + 1, y + 1), ks, kd);
                     net.join(at(x + 1, y), at(x, y + 1), ks, kd);
+                    net.triangles.push([at(x, y), at(x + 1, y), at(x + 1, y + 1)]);
+                    net.triangles.push([at(x, y), at(x + 1, y + 1), at(x, y + 1)]);
                 }
                 if x + 2 < w {
                     net.join(at(x, y), at(x + 2, y), ks * 0.2, kd);

@@ -85,3 +85,50 @@ fn issue_5_spring_networks_are_built_at_rest_and_conserve_momentum() {
     let p1: DVec3 = jelly.vel.iter().zip(&jelly.mass).map(|(v, m)| *v * *m).sum();
     assert!((p1 - p0).length() < 1e-9 * p0.length().max(1.0), "momentum {p0} → {p1}");
 }
+
+/// Aerodynamic drag on a flat plate square to the wind is ½·ρ·C_d·A·|w|² along the wind, and
+/// nothing edge-on; a flag pinned along one edge is pushed downstream by the wind.
+#[test]
+fn issue_5_flag_in_wind_feels_plate_drag_and_streams_downstream() {
+    use motes_interact::springs::{Air, triangle_drag};
+    let air = Air { wind: DVec3::new(0.0, 0.0, 8.0), density: 1.2, drag_coefficient: 1.1 };
+    let tri = [DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0)];
+    let f = triangle_drag(tri, [DVec3::ZERO; 3], &air);
+    let want = 0.5 * 1.2 * 1.1 * 1.0 * 64.0;
+    assert!((f - DVec3::new(0.0, 0.0, want)).length() < 1e-9 * want, "{f} vs {want}");
+    let edge_on = triangle_drag([DVec3::ZERO, DVec3::X, DVec3::Z], [DVec3::ZERO; 3], &air);
+    assert!(edge_on.length() < 1e-12);
+    // The flag: 16 × 10 in the xy plane, pinned along its left edge, wind along +z.
+    let mut flag = SpringNet::cloth(DVec3::ZERO, 16, 10, 0.1, 0.3, 800.0, 0.2);
+    flag.pinned.iter_mut().enumerate().for_each(|(i, p)| *p = i % 16 == 0);
+    flag.gravity = DVec3::new(0.0, -9.81, 0.0);
+    flag.air = air;
+    let mut imp = Implicit::default();
+    imp.tolerance = 1e-6;
+    for _ in 0..300 {
+        imp.step(&mut flag, 1.0 / 200.0);
+    }
+    let mean_z = flag.pos.iter().map(|x| x.z).sum::<f64>() / flag.pos.len() as f64;
+    assert!(mean_z > 0.2, "the flag streams downstream: mean z {mean_z}");
+    assert!(flag.pos.iter().enumerate().filter(|(i, _)| i % 16 == 0).all(|(_, x)| x.z == 0.0), "the pole holds");
+}
+
+/// A rope loaded past its tear strain breaks, and what hangs below the break falls freely.
+#[test]
+fn issue_5_overstretched_rope_tears() {
+    let mut rope = SpringNet::rope(DVec3::ZERO, DVec3::new(0.0, -1.0, 0.0), 6, 0.05, 50.0, 0.1);
+    rope.gravity = DVec3::new(0.0, -9.81, 0.0);
+    rope.mass[5] = 5.0; // a heavy weight: 49 N on springs that stretch 0.2 m per 10 N
+    rope.tear_strain = Some(0.5);
+    let mut imp = Implicit::default();
+    let mut broke_at = None;
+    for step in 0..400 {
+        imp.step(&mut rope, 1e-3);
+        if broke_at.is_none() && rope.springs.len() < 5 {
+            broke_at = Some(step);
+        }
+    }
+    assert!(broke_at.is_some(), "the rope should have torn");
+    // The weight is in free fall since the break: its speed grew by g per second.
+    assert!(rope.vel[5].y < -1.0, "weight falling at {}", rope.vel[5].y);
+}
