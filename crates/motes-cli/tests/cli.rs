@@ -643,3 +643,89 @@ fn issue_6_fountain_stays_above_the_water_and_is_rotationally_symmetric() {
     let chi2: f64 = counts.iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum();
     assert!(n > 4000 && chi2 < 37.7, "χ² = {chi2:.1} over {n} drops: {counts:?}");
 }
+
+/// The interacting scenes of issue 5, each run briefly and checked for its physics.
+#[test]
+fn issue_5_interaction_scenes_behave() {
+    let steps = |scene: &mut motes_scene::Scene, n: usize| {
+        for _ in 0..n {
+            scene.system.step().unwrap();
+        }
+    };
+    let nearest_low = |sys: &motes::ParticleSystem| {
+        let x = sys.particles().positions();
+        let mut d: Vec<f32> = (0..x.len())
+            .map(|i| (0..x.len()).filter(|&j| j != i).map(|j| (x[i] - x[j]).length()).fold(f32::INFINITY, f32::min))
+            .collect();
+        d.sort_by(f32::total_cmp);
+        d[d.len() / 20]
+    };
+    // particles.c with repulsion: close pairs are pushed apart, compared with the same scene
+    // with the interaction removed (5th percentile of nearest-neighbour distances).
+    let mut plain = motes_scene::load("repulsion").unwrap();
+    plain.system.interactions.clear();
+    let mut repelled = motes_scene::load("repulsion").unwrap();
+    steps(&mut plain, 1500);
+    steps(&mut repelled, 1500);
+    let (a, b) = (nearest_low(&plain.system), nearest_low(&repelled.system));
+    assert!(b > 1.3 * a, "5th-percentile nearest-neighbour distance {b} with repulsion, {a} without");
+    // The galaxy (fewer bodies here): momentum is nearly conserved by the tree's forces and the
+    // two centres fall towards each other.
+    let text = motes_scene::builtin("galaxy")
+        .unwrap()
+        .replace("bodies = 6000", "bodies = 600")
+        .replace("bodies = 4000", "bodies = 400");
+    let mut galaxy = motes_scene::load_str("galaxy-small", &text, None).unwrap();
+    let momentum = |s: &motes::ParticleSystem| {
+        let p = s.particles();
+        p.velocities().iter().zip(p.masses()).map(|(v, m)| *v * *m).sum::<motes::Vec3>()
+    };
+    let heavy = |s: &motes::ParticleSystem| {
+        let p = s.particles();
+        let mut k: Vec<usize> = (0..p.len()).collect();
+        k.sort_by(|&a, &b| p.masses()[b].total_cmp(&p.masses()[a]));
+        (p.positions()[k[0]] - p.positions()[k[1]]).length()
+    };
+    let (p0, d0) = (momentum(&galaxy.system), heavy(&galaxy.system));
+    steps(&mut galaxy, 100);
+    let total_mass: f32 = galaxy.system.particles().masses().iter().sum();
+    assert!(
+        (momentum(&galaxy.system) - p0).length() < 0.01 * total_mass,
+        "momentum {p0} → {}",
+        momentum(&galaxy.system)
+    );
+    assert!(heavy(&galaxy.system) < d0 - 0.1, "the cores approach: {d0} → {}", heavy(&galaxy.system));
+    // The rope: its pin holds, its free end swings down, its springs barely stretch.
+    let mut rope = motes_scene::load("rope").unwrap();
+    let pin = rope.system.particles().positions()[0];
+    steps(&mut rope, 2000);
+    let p = rope.system.particles();
+    assert_eq!(p.positions()[0], pin);
+    let length: f32 = p.positions().windows(2).map(|w| (w[1] - w[0]).length()).sum();
+    assert!((length - 2.0).abs() < 0.1, "rope length {length}");
+    assert!(p.positions()[39].y < pin.y - 0.5, "the free end fell to {}", p.positions()[39].y);
+    // The jelly cube lands on the plane and keeps its shape.
+    let mut jelly = motes_scene::load("jelly").unwrap();
+    let mut touched = f32::INFINITY;
+    for _ in 0..30 {
+        steps(&mut jelly, 100);
+        touched = touched.min(jelly.system.particles().positions().iter().map(|p| p.y).fold(f32::INFINITY, f32::min));
+    }
+    assert!(touched < 0.02, "it landed: lowest at {touched}");
+    let x = jelly.system.particles().positions();
+    assert!(x.iter().all(|p| p.y >= -1e-4), "nothing below the plane");
+    let (lo, hi) =
+        x.iter().fold((motes::Vec3::splat(f32::INFINITY), motes::Vec3::splat(f32::NEG_INFINITY)), |(l, h), p| {
+            (l.min(*p), h.max(*p))
+        });
+    let extent = hi - lo;
+    assert!(extent.min_element() > 0.7 && extent.max_element() < 1.3, "it keeps its shape: {extent}");
+    // The flag: the pole holds and the cloth streams downstream.
+    let mut flag = motes_scene::load("flag").unwrap();
+    let pole: Vec<motes::Vec3> = flag.system.particles().positions().iter().step_by(24).copied().collect();
+    steps(&mut flag, 2000);
+    let x = flag.system.particles().positions();
+    assert!(x.iter().step_by(24).zip(&pole).all(|(a, b)| a == b), "the pole holds");
+    let mean_z = x.iter().map(|p| p.z).sum::<f32>() / x.len() as f32;
+    assert!(mean_z > 0.1, "the flag streams downstream: mean z {mean_z}");
+}

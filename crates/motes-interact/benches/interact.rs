@@ -64,69 +64,78 @@ fn cloud(n: usize) -> (Vec<DVec3>, Vec<f64>) {
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let threads = rayon::current_num_threads();
+    // MOTES_BENCH_ONLY=lj|direct|tree|cloth runs one of them.
+    let only = std::env::var("MOTES_BENCH_ONLY").unwrap_or_default();
+    let run = |name: &str| only.is_empty() || only == name;
 
-    let steps = ((200.0 * scale) as usize).max(10);
-    println!("lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005:");
-    let all = lj_melt(steps);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps));
-    println!("  {:.2}× from threads; LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6)", all / one);
-
-    let n = 16_384;
-    let (pos, mass) = cloud(n);
-    let b = Bodies32 {
-        x: pos.iter().map(|p| p.x as f32).collect(),
-        y: pos.iter().map(|p| p.y as f32).collect(),
-        z: pos.iter().map(|p| p.z as f32).collect(),
-        m: mass.iter().map(|&m| m as f32).collect(),
-    };
-    let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
-    let (t32, ()) = best_of(3, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az));
-    let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let (t32_one, ()) = pool1.install(|| best_of(2, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az)));
-    let mut acc = vec![DVec3::ZERO; n];
-    let (t64, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
-    let inter = (n * n) as f64;
-    println!(
-        "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); a vectorised C kernel 6.4e9, REBOUND 3.1e8 (target 5e9)",
-        inter / t32,
-        inter / t32_one,
-        inter / t64,
-        t64 / t32
-    );
-
-    let n = ((50_000.0 * scale) as usize).max(5000);
-    let (pos, mass) = cloud(n);
-    let mut tree = Octree::default();
-    let mut acc = vec![DVec3::ZERO; n];
-    let (tbh, ()) = best_of(3, || {
-        tree.build(&pos, &mass);
-        tree.accelerations(1.0, 0.5, 1e-3, &mut acc);
-    });
-    let (tbuild, ()) = best_of(3, || tree.build(&pos, &mass));
-    println!("  tree build {:.1} ms, forces {:.1} ms", 1e3 * tbuild, 1e3 * (tbh - tbuild));
-    let (tdirect, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
-    println!(
-        "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); REBOUND's tree 1.0e5 (target 1e6)",
-        n as f64 / tbh,
-        n as f64 / tdirect,
-        tdirect / tbh
-    );
-
-    let mut cloth = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
-    cloth.gravity = DVec3::new(0.0, -9.81, 0.0);
-    let mut imp = Implicit::default();
-    imp.tolerance = 1e-3;
-    let steps = ((20.0 * scale) as usize).max(3);
-    let t = Instant::now();
-    let mut iterations = 0;
-    for _ in 0..steps {
-        imp.step(&mut cloth, 1.0 / 60.0);
-        iterations += imp.iterations;
+    if run("lj") {
+        let steps = ((200.0 * scale) as usize).max(10);
+        println!("lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005:");
+        let all = lj_melt(steps);
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps));
+        println!("  {:.2}× from threads; LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6)", all / one);
     }
-    println!(
-        "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m, CG to 1e-3: {:.1} ms per step, {} CG iterations per step",
-        cloth.springs.len(),
-        1e3 * t.elapsed().as_secs_f64() / steps as f64,
-        iterations / steps
-    );
+    if run("direct") {
+        let n = 16_384;
+        let (pos, mass) = cloud(n);
+        let b = Bodies32 {
+            x: pos.iter().map(|p| p.x as f32).collect(),
+            y: pos.iter().map(|p| p.y as f32).collect(),
+            z: pos.iter().map(|p| p.z as f32).collect(),
+            m: mass.iter().map(|&m| m as f32).collect(),
+        };
+        let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+        let (t32, ()) = best_of(3, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az));
+        let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let (t32_one, ()) =
+            pool1.install(|| best_of(2, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az)));
+        let mut acc = vec![DVec3::ZERO; n];
+        let (t64, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
+        let inter = (n * n) as f64;
+        println!(
+            "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); a vectorised C kernel 6.4e9, REBOUND 3.1e8 (target 5e9)",
+            inter / t32,
+            inter / t32_one,
+            inter / t64,
+            t64 / t32
+        );
+    }
+    if run("tree") {
+        let n = ((50_000.0 * scale) as usize).max(5000);
+        let (pos, mass) = cloud(n);
+        let mut tree = Octree::default();
+        let mut acc = vec![DVec3::ZERO; n];
+        let (tbh, ()) = best_of(3, || {
+            tree.build(&pos, &mass);
+            tree.accelerations(1.0, 0.5, 1e-3, &mut acc);
+        });
+        let (tbuild, ()) = best_of(3, || tree.build(&pos, &mass));
+        println!("  tree build {:.1} ms, forces {:.1} ms", 1e3 * tbuild, 1e3 * (tbh - tbuild));
+        let (tdirect, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
+        println!(
+            "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); REBOUND's tree 1.0e5 (target 1e6)",
+            n as f64 / tbh,
+            n as f64 / tdirect,
+            tdirect / tbh
+        );
+    }
+    if run("cloth") {
+        let mut cloth = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
+        cloth.gravity = DVec3::new(0.0, -9.81, 0.0);
+        let mut imp = Implicit::default();
+        imp.tolerance = 1e-3;
+        let steps = ((20.0 * scale) as usize).max(3);
+        let t = Instant::now();
+        let mut iterations = 0;
+        for _ in 0..steps {
+            imp.step(&mut cloth, 1.0 / 60.0);
+            iterations += imp.iterations;
+        }
+        println!(
+            "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m, CG to 1e-3: {:.1} ms per step, {} CG iterations per step",
+            cloth.springs.len(),
+            1e3 * t.elapsed().as_secs_f64() / steps as f64,
+            iterations / steps
+        );
+    }
 }

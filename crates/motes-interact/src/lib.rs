@@ -20,6 +20,7 @@ pub mod cells;
 pub mod diagnostics;
 pub mod gravity;
 pub mod implicit;
+pub mod in_system;
 pub mod lattice;
 pub mod md;
 pub mod pair;

@@ -78,97 +78,16 @@ impl Md {
 
     /// Evaluates every force at the current positions into [`Md::force`] and [`Md::potential`].
     pub fn compute_forces(&mut self) {
-        let n = self.pos.len();
-        let cutoff = self.pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
-        let all_pairs = !cutoff.is_finite();
-        if !all_pairs && !self.pairs.is_empty() {
-            self.list.cutoff = cutoff;
-            self.list.update(&self.pos, &self.domain);
-        }
-        // Small systems in one chunk, serially (thread hand-offs would cost more than the sum).
-        let chunks = if n < SERIAL_BELOW { 1 } else { CHUNKS };
-        self.buffers.resize_with(chunks, Vec::new);
-        self.buffers.truncate(chunks);
-        let per = n.div_ceil(chunks).max(1);
-        let (pos, mass, charge, pairs, domain, list) =
-            (&self.pos, &self.mass, &self.charge, &self.pairs, &self.domain, &self.list);
-        let chunk = |(c, buf): (usize, &mut Vec<DVec3>)| {
-            buf.clear();
-            buf.resize(n, DVec3::ZERO);
-            let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
-            let mut energy = 0.0;
-            // The common case, one Lennard-Jones law on the list, has its own loop.
-            if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
-                (all_pairs, &pairs[..])
-            {
-                let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
-                for i in lo..hi {
-                    let xi = pos[i];
-                    let mut fi = DVec3::ZERO;
-                    for &j in list.of(i) {
-                        let j = j as usize;
-                        let d = domain.delta(xi, pos[j]);
-                        let r2 = d.length_squared();
-                        if r2 < lj.rc2 {
-                            let (s, u) = lj.eval(r2);
-                            energy += u;
-                            let f = d * s;
-                            fi += f;
-                            buf[j] -= f;
-                        }
-                    }
-                    buf[i] += fi;
-                }
-                return energy;
-            }
-            for i in lo..hi {
-                let xi = pos[i];
-                let mut fi = DVec3::ZERO;
-                let mut pair = |j: usize| {
-                    let d = domain.delta(xi, pos[j]);
-                    let r2 = d.length_squared();
-                    let mut s = 0.0;
-                    for p in pairs {
-                        let w = match p.weight() {
-                            Weight::None => 1.0,
-                            Weight::Charge => charge[i] * charge[j],
-                            Weight::Mass => mass[i] * mass[j],
-                        };
-                        let (sp, u) = p.eval(r2, w);
-                        s += sp;
-                        energy += u;
-                    }
-                    let f = d * s;
-                    fi += f;
-                    buf[j] -= f;
-                };
-                if all_pairs {
-                    (i + 1..n).for_each(&mut pair);
-                } else {
-                    list.of(i).iter().for_each(|&j| pair(j as usize));
-                }
-                buf[i] += fi;
-            }
-            energy
+        let gravity = self.gravity;
+        self.force.iter_mut().zip(&self.mass).for_each(|(f, m)| *f = gravity * *m);
+        let p = PairInputs {
+            pos: &self.pos,
+            mass: &self.mass,
+            charge: &self.charge,
+            domain: &self.domain,
+            pairs: &self.pairs,
         };
-        self.potential = if chunks == 1 {
-            chunk((0, &mut self.buffers[0]))
-        } else {
-            self.buffers.par_iter_mut().enumerate().map(chunk).collect::<Vec<f64>>().iter().sum()
-        };
-        let (buffers, gravity) = (&self.buffers, self.gravity);
-        let reduce = |(k, (f, m)): (usize, (&mut DVec3, &f64))| {
-            let mut sum = gravity * *m;
-            for b in buffers {
-                sum += b[k];
-            }
-            *f = sum;
-        };
-        if chunks == 1 {
-            self.force.iter_mut().zip(&self.mass).enumerate().for_each(reduce);
-        } else {
-            self.force.par_iter_mut().zip(&self.mass).enumerate().with_min_len(4096).for_each(reduce);
-        }
+        self.potential = pair_forces(&p, &mut self.list, &mut self.buffers, &mut self.force);
         self.potential -= self.pos.iter().zip(&self.mass).map(|(x, m)| m * gravity.dot(*x)).sum::<f64>();
     }
 
@@ -240,6 +159,122 @@ impl Md {
         apply(&mut self.charge, order);
         apply(&mut self.id, order);
     }
+}
+
+/// What a pair sum reads.
+pub struct PairInputs<'a> {
+    /// Positions.
+    pub pos: &'a [DVec3],
+    /// Masses (for gravity).
+    pub mass: &'a [f64],
+    /// Charges (for Coulomb).
+    pub charge: &'a [f64],
+    /// Open or periodic.
+    pub domain: &'a Domain,
+    /// The laws, summed on one neighbour list.
+    pub pairs: &'a [PairForce],
+}
+
+/// Adds every pairwise force into `force` (Newton's third law, on `list` rebuilt as needed, or
+/// over all pairs when a law has no cutoff), in fixed chunks with a buffer each from `buffers`,
+/// reduced in chunk order; returns the potential energy.
+pub fn pair_forces(
+    p: &PairInputs<'_>,
+    list: &mut VerletList,
+    buffers: &mut Vec<Vec<DVec3>>,
+    force: &mut [DVec3],
+) -> f64 {
+    let PairInputs { pos, mass, charge, domain, pairs } = *p;
+    let n = pos.len();
+    let cutoff = pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
+    let all_pairs = !cutoff.is_finite();
+    if !all_pairs && !pairs.is_empty() {
+        list.cutoff = cutoff;
+        list.update(pos, domain);
+    }
+    let list = &*list;
+    // Small systems in one chunk, serially (thread hand-offs would cost more than the sum).
+    let chunks = if n < SERIAL_BELOW { 1 } else { CHUNKS };
+    buffers.resize_with(chunks, Vec::new);
+    buffers.truncate(chunks);
+    let per = n.div_ceil(chunks).max(1);
+    let chunk = |(c, buf): (usize, &mut Vec<DVec3>)| {
+        buf.clear();
+        buf.resize(n, DVec3::ZERO);
+        let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
+        let mut energy = 0.0;
+        // The common case, one Lennard-Jones law on the list, has its own loop.
+        if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
+            (all_pairs, pairs)
+        {
+            let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
+            for i in lo..hi {
+                let xi = pos[i];
+                let mut fi = DVec3::ZERO;
+                for &j in list.of(i) {
+                    let j = j as usize;
+                    let d = domain.delta(xi, pos[j]);
+                    let r2 = d.length_squared();
+                    // Branch-free: about a third of the listed pairs are beyond the cutoff,
+                    // in no predictable order.
+                    let (s, u) = lj.eval(r2);
+                    let (s, u) = if r2 < lj.rc2 { (s, u) } else { (0.0, 0.0) };
+                    energy += u;
+                    let f = d * s;
+                    fi += f;
+                    buf[j] -= f;
+                }
+                buf[i] += fi;
+            }
+            return energy;
+        }
+        for i in lo..hi {
+            let xi = pos[i];
+            let mut fi = DVec3::ZERO;
+            let mut pair = |j: usize| {
+                let d = domain.delta(xi, pos[j]);
+                let r2 = d.length_squared();
+                let mut s = 0.0;
+                for p in pairs {
+                    let w = match p.weight() {
+                        Weight::None => 1.0,
+                        Weight::Charge => charge[i] * charge[j],
+                        Weight::Mass => mass[i] * mass[j],
+                    };
+                    let (sp, u) = p.eval(r2, w);
+                    s += sp;
+                    energy += u;
+                }
+                let f = d * s;
+                fi += f;
+                buf[j] -= f;
+            };
+            if all_pairs {
+                (i + 1..n).for_each(&mut pair);
+            } else {
+                list.of(i).iter().for_each(|&j| pair(j as usize));
+            }
+            buf[i] += fi;
+        }
+        energy
+    };
+    let potential = if chunks == 1 {
+        chunk((0, &mut buffers[0]))
+    } else {
+        buffers.par_iter_mut().enumerate().map(chunk).collect::<Vec<f64>>().iter().sum()
+    };
+    let buffers = &*buffers;
+    let reduce = |(k, f): (usize, &mut DVec3)| {
+        for b in buffers {
+            *f += b[k];
+        }
+    };
+    if chunks == 1 {
+        force.iter_mut().enumerate().for_each(reduce);
+    } else {
+        force.par_iter_mut().enumerate().with_min_len(4096).for_each(reduce);
+    }
+    potential
 }
 
 /// v += F/m · h.

@@ -51,6 +51,19 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/dreams.toml"),
     ),
     (
+        "repulsion",
+        "particles.c's box with its inverse-square repulsion on (pairwise, Verlet list)",
+        include_str!("../../../scenes/repulsion.toml"),
+    ),
+    ("galaxy", "two disk galaxies colliding under Barnes–Hut gravity", include_str!("../../../scenes/galaxy.toml")),
+    (
+        "rope",
+        "a rope of damped springs pinned at one end, swinging under gravity",
+        include_str!("../../../scenes/rope.toml"),
+    ),
+    ("jelly", "a jelly cube of springs dropped on a plane", include_str!("../../../scenes/jelly.toml")),
+    ("flag", "a flag of cloth springs pinned to its pole, in the wind", include_str!("../../../scenes/flag.toml")),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

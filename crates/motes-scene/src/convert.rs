@@ -116,6 +116,9 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         }
     }
     sys.fires = spec.fires.iter().map(|f| crate::fire_config::fire(f, ck)).collect();
+    for (k, i) in spec.interactions.iter().enumerate() {
+        crate::interaction_config::interaction(i, k, &mut sys, ck);
+    }
     // An emitter that nothing makes emit (no rate, no bursts, no sub-emitter firing it).
     for (k, e) in spec.emitters.iter().enumerate() {
         if sys.sub_emitters.iter().any(|s| s.child as usize == k)

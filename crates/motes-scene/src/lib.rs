@@ -38,6 +38,7 @@ mod convert;
 pub mod diagnostic;
 mod fire_config;
 mod initial;
+mod interaction_config;
 mod render_config;
 mod spec;
 

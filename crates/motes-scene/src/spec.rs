@@ -30,6 +30,111 @@ pub struct SceneSpec {
     pub sub_emitters: Vec<Spanned<SubEmitterSpec>>,
     #[serde(default, rename = "fire")]
     pub fires: Vec<Spanned<FireSpec>>,
+    #[serde(default, rename = "interaction")]
+    pub interactions: Vec<Spanned<InteractionSpec>>,
+}
+
+/// A force between particles (`[[interaction]]`): one of `pair`, `tree_gravity`, `springs`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionSpec {
+    pub pair: Option<PairSpec>,
+    pub tree_gravity: Option<TreeGravitySpec>,
+    pub springs: Option<SpringsSpec>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PairSpec {
+    pub law: LawSpec,
+    pub cutoff: Option<Spanned<f64>>,
+    pub skin: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum LawSpec {
+    InverseSquare { k: f64, softening: Option<f64> },
+    Gravity { g: f64, softening: Option<f64> },
+    LennardJones { epsilon: f64, sigma: f64, shift: Option<bool> },
+    Mie { epsilon: f64, sigma: f64, c: f64, m: f64, n: f64 },
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct TreeGravitySpec {
+    pub g: Option<f64>,
+    pub theta: Option<Spanned<f64>>,
+    pub softening: Option<f64>,
+    #[serde(default)]
+    pub disks: Vec<Spanned<DiskSpec>>,
+}
+
+/// A rotating disk of bodies about a central mass (a galaxy).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct DiskSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub velocity: Option<V3>,
+    pub normal: Option<V3>,
+    pub radius: Spanned<f32>,
+    pub bodies: u32,
+    pub mass: Spanned<f32>,
+    pub central_mass: Option<f32>,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
+    pub seed: Option<u64>,
+}
+
+/// A spring network that also creates its particles.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SpringsSpec {
+    /// `{ start, end, points }`.
+    pub rope: Option<RopeSpec>,
+    /// `{ origin, width, height, spacing }` in the xy plane.
+    pub cloth: Option<ClothSpec>,
+    /// `{ origin, n, spacing }`: a jelly cube.
+    pub lattice: Option<LatticeSpec>,
+    pub stiffness: Spanned<f64>,
+    pub damping: Option<f64>,
+    pub mass: Spanned<f64>,
+    /// `"first"`, `"top-corners"`, `"left-edge"` or `"none"`.
+    pub pin: Option<Spanned<String>>,
+    pub wind: Option<V3>,
+    pub air_density: Option<f64>,
+    pub drag_coefficient: Option<f64>,
+    pub tear_strain: Option<f64>,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RopeSpec {
+    pub start: V3,
+    pub end: V3,
+    pub points: u32,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct ClothSpec {
+    #[serde(default)]
+    pub origin: V3,
+    pub width: u32,
+    pub height: u32,
+    pub spacing: f64,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    #[serde(default)]
+    pub origin: V3,
+    pub n: u32,
+    pub spacing: f64,
 }
 
 /// A Lamorlette–Foster fire (`[[fire]]`); every key is optional (see `motes::FireSource`).

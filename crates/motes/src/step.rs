@@ -1,9 +1,11 @@
 //! One step: the main loop of lecture 000, each stage a named function, called in order here.
 //!
 //! ```text
-//! clear fire particles → plan forces → kill expired → emit → kill stillborn → per tile
+//! clear fire particles → plan forces → kill expired → emit → kill stillborn → interactions
+//! (forces between particles, once) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
-//! velocities → collide and constrain } → follow parents → remove killed by contact → fire
+//! velocities → collide and constrain } → follow parents → interaction constraints (pins)
+//! → remove killed by contact → fire
 //! sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) → record
 //! history → publish events and check health
 //! ```
@@ -45,6 +47,7 @@ impl ParticleSystem {
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
         let newborns = self.kill_stillborn(t1, newborns);
+        self.interact(t0);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
         let outcome = self.advance(t0, t1 - t0, newborns, offset);
@@ -60,6 +63,7 @@ impl ParticleSystem {
             });
         }
         self.follow_parents();
+        self.constrain_interactions();
         self.remove_killed_by_contact(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
@@ -71,6 +75,34 @@ impl ParticleSystem {
             panic!("invariant broken after step {}: {e}", self.substep_index);
         }
         Ok(())
+    }
+
+    /// Stage: the interactions' forces at the start of the step, into the external column.
+    fn interact(&mut self, t0: f32) {
+        self.plan.external = !self.interactions.is_empty();
+        if self.interactions.is_empty() {
+            return;
+        }
+        let mut ext = std::mem::take(&mut self.external);
+        ext.clear();
+        ext.resize(self.particles.len(), glam::Vec3::ZERO);
+        let mut energy = 0.0;
+        for i in &mut self.interactions {
+            energy += i.forces(&self.particles, t0, &mut ext).unwrap_or(0.0);
+        }
+        self.interaction_energy = energy;
+        self.external = ext;
+    }
+
+    /// Stage: the interactions' constraints after integration (pins, tearing).
+    fn constrain_interactions(&mut self) {
+        if self.interactions.is_empty() {
+            return;
+        }
+        let cols = self.particles.columns_mut();
+        for i in &mut self.interactions {
+            i.constrain(cols.pos, cols.vel, cols.id);
+        }
     }
 
     /// Sorts the forces active at `t0` into the groups the stages apply.
@@ -257,6 +289,7 @@ impl ParticleSystem {
             colliders: &self.colliders,
             rest_speed,
             fused_box: StepCtx::box_fusion(self.settings.integrator, &self.plan, &self.colliders, rest_speed),
+            external: if self.plan.external { &self.external } else { &[] },
         };
         let (old, mut new) = self.particles.tile_mut().split_at(n_old);
         new.dt = &self.newborn_dt;

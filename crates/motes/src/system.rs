@@ -111,6 +111,12 @@ pub struct ParticleSystem {
     pub sub_emitters: Vec<crate::sub_emitter::SubEmitter>,
     /// Fires (Lamorlette and Foster's flames), sampled into particles every step.
     pub fires: Vec<crate::fire::FireSource>,
+    /// Forces between particles (springs, pairwise laws, n-body gravity), once per sub-step.
+    pub interactions: Vec<Box<dyn crate::interaction::Interaction>>,
+    /// Potential energy of the interactions at the start of the last sub-step, J.
+    pub(crate) interaction_energy: f64,
+    /// The interactions' forces of this sub-step, one per particle.
+    pub(crate) external: Vec<Vec3>,
     pub(crate) fire_states: Vec<crate::fire::FireState>,
     pub(crate) fire_scratch: crate::fire::FireScratch,
     pub(crate) particles: Particles,
@@ -152,6 +158,9 @@ impl ParticleSystem {
             over_life: OverLife::default(),
             sub_emitters: Vec::new(),
             fires: Vec::new(),
+            interactions: Vec::new(),
+            interaction_energy: 0.0,
+            external: Vec::new(),
             fire_states: Vec::new(),
             fire_scratch: Default::default(),
             sub_rngs: Vec::new(),
@@ -199,6 +208,12 @@ impl ParticleSystem {
     #[must_use]
     pub fn emitter_state(&self, index: usize) -> Option<&EmitterState> {
         self.emitter_states.get(index)
+    }
+
+    /// Potential energy of the interactions (J) at the start of the last sub-step.
+    #[must_use]
+    pub fn interaction_energy(&self) -> f64 {
+        self.interaction_energy
     }
 
     /// The running state of fire `index`, once it has run.

@@ -37,12 +37,15 @@ pub(crate) struct ForcePlan {
     pub modifiers: Vec<usize>,
     /// Second-order forces: one instance per carrying particle, centred on it.
     pub carried: Vec<ForceKind>,
+    /// Interactions' forces are in the external column this step.
+    pub external: bool,
 }
 
 impl ForcePlan {
     /// True if any force adds into the accumulator.
     pub(crate) fn has_accumulating(&self) -> bool {
-        !self.accumulating.is_empty()
+        self.external
+            || !self.accumulating.is_empty()
             || self.carried.iter().any(|f| f.class() == crate::force::ForceClass::Accumulating)
     }
 
@@ -67,6 +70,8 @@ pub(crate) struct StepCtx<'a> {
     /// Set when the step is symplectic Euler under uniform accelerations alone, inside one
     /// frictionless box container (particles.c): integration and collision then run fused.
     pub fused_box: Option<kernels::BoxResponse>,
+    /// The interactions' forces, one per particle of the store (empty when none).
+    pub external: &'a [Vec3],
 }
 
 impl StepCtx<'_> {
@@ -301,6 +306,11 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
     for carried in &ctx.plan.carried {
         carried.accumulate(t, &inputs, tile.force);
     }
+    if let Some(ext) = ctx.external.get(tile.first..tile.first + tile.force.len()) {
+        for (f, e) in tile.force.iter_mut().zip(ext) {
+            *f += *e;
+        }
+    }
 }
 
 /// Stage: advance positions and velocities with the system's integrator; spin rotations.
@@ -314,6 +324,7 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
                 kernels::uniform_symplectic(tile.pos, tile.vel, plan.uniform * h, h);
             } else if let [k] = plan.accumulating[..]
                 && plan.carried.is_empty()
+                && !plan.external
                 && let ForceKind::LinearDrag(d) = &ctx.forces[k].kind
             {
                 // Gravity and drag, the commonest effect: accumulate and integrate in one pass.

@@ -1,0 +1,213 @@
+//! The interacting forces as [`motes::Interaction`]s, so that an effects [`motes::ParticleSystem`]
+//! — emitters, colliders, kill rules, the renderer — can have springs, pairwise laws and n-body
+//! gravity. Positions are read from the store (f32) into f64, forces computed in f64 and written
+//! back as f32 (the f64 [`crate::md::Md`] is the choice for scientific runs).
+
+use crate::barnes_hut::Octree;
+use crate::cells::Domain;
+use crate::md::{PairInputs, pair_forces};
+use crate::pair::PairForce;
+use crate::springs::{Air, Spring, triangle_drag};
+use crate::verlet_list::VerletList;
+use glam::{DVec3, Vec3};
+use motes::Interaction;
+use motes::particles::Particles;
+
+/// A pairwise law between every two particles of the system (open domain), on a Verlet list.
+#[derive(Clone, Debug)]
+pub struct PairInteraction {
+    /// The law with its cutoff (finite: a neighbour list; infinite: all pairs).
+    pub law: PairForce,
+    list: VerletList,
+    buffers: Vec<Vec<DVec3>>,
+    pos: Vec<DVec3>,
+    mass: Vec<f64>,
+    charge: Vec<f64>,
+    force: Vec<DVec3>,
+}
+
+impl PairInteraction {
+    /// `law` on a list with `skin` (metres).
+    #[must_use]
+    pub fn new(law: PairForce, skin: f64) -> Self {
+        PairInteraction {
+            law,
+            list: VerletList::new(law.cutoff, skin),
+            buffers: Vec::new(),
+            pos: Vec::new(),
+            mass: Vec::new(),
+            charge: Vec::new(),
+            force: Vec::new(),
+        }
+    }
+}
+
+/// Copies positions and masses out of the store into f64 columns.
+fn read(p: &Particles, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
+    pos.clear();
+    pos.extend(p.positions().iter().map(|x| x.as_dvec3()));
+    mass.clear();
+    mass.extend(p.masses().iter().map(|&m| m as f64));
+}
+
+impl Interaction for PairInteraction {
+    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+        read(p, &mut self.pos, &mut self.mass);
+        self.force.clear();
+        self.force.resize(self.pos.len(), DVec3::ZERO);
+        // The store has no charges: Coulomb's law sees none (use `Md` for charged particles).
+        self.charge.resize(self.pos.len(), 0.0);
+        let inputs = PairInputs {
+            pos: &self.pos,
+            mass: &self.mass,
+            charge: &self.charge,
+            domain: &Domain::open(),
+            pairs: std::slice::from_ref(&self.law),
+        };
+        let u = pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force);
+        for (f, g) in force.iter_mut().zip(&self.force) {
+            *f += g.as_vec3();
+        }
+        Some(u)
+    }
+
+    fn clone_box(&self) -> Box<dyn Interaction> {
+        Box::new(self.clone())
+    }
+}
+
+/// Newton's gravitation between every two particles by Barnes–Hut.
+#[derive(Clone, Debug)]
+pub struct TreeGravity {
+    /// The gravitational constant G (m³/(kg·s²), or 1 in reduced units).
+    pub g: f64,
+    /// Opening angle θ.
+    pub theta: f64,
+    /// Softening length, metres.
+    pub softening: f64,
+    tree: Octree,
+    pos: Vec<DVec3>,
+    mass: Vec<f64>,
+    acc: Vec<DVec3>,
+}
+
+impl TreeGravity {
+    /// Gravity with constant `g`, opening angle `theta` and `softening`.
+    #[must_use]
+    pub fn new(g: f64, theta: f64, softening: f64) -> Self {
+        TreeGravity { g, theta, softening, tree: Octree::default(), pos: Vec::new(), mass: Vec::new(), acc: Vec::new() }
+    }
+}
+
+impl Interaction for TreeGravity {
+    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+        read(p, &mut self.pos, &mut self.mass);
+        self.tree.build(&self.pos, &self.mass);
+        self.acc.clear();
+        self.acc.resize(self.pos.len(), DVec3::ZERO);
+        self.tree.accelerations(self.g, self.theta, self.softening, &mut self.acc);
+        for ((f, a), m) in force.iter_mut().zip(&self.acc).zip(&self.mass) {
+            *f += (*a * *m).as_vec3();
+        }
+        None
+    }
+
+    fn clone_box(&self) -> Box<dyn Interaction> {
+        Box::new(self.clone())
+    }
+}
+
+/// Springs between particles named by id (so that they survive the store's reordering), with
+/// pins, aerodynamic drag on triangles and tearing.
+#[derive(Clone, Debug, Default)]
+pub struct SpringInteraction {
+    /// Springs; `a` and `b` are particle ids.
+    pub springs: Vec<Spring>,
+    /// Triangles by particle id, for the air.
+    pub triangles: Vec<[u32; 3]>,
+    /// Ids of pinned particles, with where they are held.
+    pub pins: Vec<(u64, Vec3)>,
+    /// The air around the triangles.
+    pub air: Air,
+    /// Springs past this strain break. Default none.
+    pub tear_strain: Option<f64>,
+    index: Vec<u32>,
+}
+
+impl SpringInteraction {
+    /// Springs and triangles between particle ids, pinned ids held at their positions.
+    #[must_use]
+    pub fn new(
+        springs: Vec<Spring>,
+        triangles: Vec<[u32; 3]>,
+        pins: Vec<(u64, Vec3)>,
+        air: Air,
+        tear_strain: Option<f64>,
+    ) -> Self {
+        SpringInteraction { springs, triangles, pins, air, tear_strain, index: Vec::new() }
+    }
+
+    /// Index by id (ids absent: `u32::MAX`).
+    fn map_ids(&mut self, ids: &[u64]) {
+        let top = ids.iter().copied().max().map_or(0, |m| m as usize + 1);
+        self.index.clear();
+        self.index.resize(top, u32::MAX);
+        for (k, &id) in ids.iter().enumerate() {
+            self.index[id as usize] = k as u32;
+        }
+    }
+
+    fn at(&self, id: u32) -> Option<usize> {
+        self.index.get(id as usize).filter(|&&k| k != u32::MAX).map(|&k| k as usize)
+    }
+}
+
+impl Interaction for SpringInteraction {
+    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+        self.map_ids(p.ids());
+        let (x, v) = (p.positions(), p.velocities());
+        let mut energy = 0.0;
+        for s in &self.springs {
+            let (Some(a), Some(b)) = (self.at(s.a), self.at(s.b)) else { continue };
+            let f = s.force(x[a].as_dvec3(), x[b].as_dvec3(), v[a].as_dvec3(), v[b].as_dvec3());
+            force[a] += f.as_vec3();
+            force[b] -= f.as_vec3();
+            let stretch = (x[a] - x[b]).length() as f64 - s.rest;
+            energy += 0.5 * s.ks * stretch * stretch;
+        }
+        if self.air.density != 0.0 {
+            for t in &self.triangles {
+                let (Some(a), Some(b), Some(c)) = (self.at(t[0]), self.at(t[1]), self.at(t[2])) else { continue };
+                let corners = [x[a].as_dvec3(), x[b].as_dvec3(), x[c].as_dvec3()];
+                let f = (triangle_drag(corners, [v[a].as_dvec3(), v[b].as_dvec3(), v[c].as_dvec3()], &self.air) / 3.0)
+                    .as_vec3();
+                force[a] += f;
+                force[b] += f;
+                force[c] += f;
+            }
+        }
+        Some(energy)
+    }
+
+    fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], ids: &[u64]) {
+        self.map_ids(ids);
+        for &(id, x) in &self.pins {
+            if let Some(k) = self.at(id as u32) {
+                pos[k] = x;
+                vel[k] = Vec3::ZERO;
+            }
+        }
+        if let Some(limit) = self.tear_strain {
+            let index = &self.index;
+            let at = |id: u32| index.get(id as usize).filter(|&&k| k != u32::MAX).map(|&k| k as usize);
+            self.springs.retain(|s| match (at(s.a), at(s.b)) {
+                (Some(a), Some(b)) => ((pos[a] - pos[b]).length() as f64) <= s.rest * (1.0 + limit),
+                _ => false,
+            });
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn Interaction> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,70 @@
+//! Interactions inside an effects `ParticleSystem` (issue 5): a spring between two particles
+//! oscillates at ω = √(k/μ); pairwise forces give the same bits on one thread and on two.
+
+use glam::Vec3;
+use motes::prelude::*;
+use motes_interact::in_system::{PairInteraction, SpringInteraction};
+use motes_interact::pair::{PairForce, PairKind};
+use motes_interact::springs::{Air, Spring};
+
+#[test]
+fn issue_5_spring_in_a_particle_system_oscillates_at_its_frequency() {
+    let (k, m, rest) = (50.0f64, 0.2f32, 1.0f64);
+    let dt = 1e-4f32;
+    let mut sys = ParticleSystem::new(Settings { dt, capacity: 4, parallel: false, ..Default::default() });
+    let a = sys.add_particle(NewParticle {
+        position: Vec3::new(-0.6, 0.0, 0.0),
+        mass: m,
+        lifetime: f32::INFINITY,
+        ..Default::default()
+    });
+    let b = sys.add_particle(NewParticle {
+        position: Vec3::new(0.6, 0.0, 0.0),
+        mass: m,
+        lifetime: f32::INFINITY,
+        ..Default::default()
+    });
+    let spring = Spring { a: a.unwrap().0 as u32, b: b.unwrap().0 as u32, rest, ks: k, kd: 0.0 };
+    sys.interactions.push(Box::new(SpringInteraction::new(vec![spring], vec![], vec![], Air::default(), None)));
+    // Time between successive maxima of the separation: the period 2π√(μ/k), μ = m/2.
+    let sep = |s: &ParticleSystem| (s.particles().positions()[1] - s.particles().positions()[0]).length();
+    let (mut prev, mut rising, mut maxima) = (sep(&sys), false, Vec::new());
+    for step in 0..40_000 {
+        sys.step().unwrap();
+        let now = sep(&sys);
+        if rising && now < prev {
+            maxima.push(step as f64 * dt as f64);
+        }
+        rising = now > prev;
+        prev = now;
+    }
+    let period = (maxima[maxima.len() - 1] - maxima[0]) / (maxima.len() - 1) as f64;
+    let want = std::f64::consts::TAU * (0.5 * m as f64 / k).sqrt();
+    assert!((period - want).abs() < 1e-3 * want, "period {period}, √(μ/k) gives {want}");
+    // Newton's third law: the centre of mass stays put.
+    let c = (sys.particles().positions()[0] + sys.particles().positions()[1]) * 0.5;
+    assert!(c.length() < 1e-5);
+}
+
+#[test]
+fn issue_5_pairwise_forces_in_a_system_are_deterministic_across_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed: 4, capacity: 5000, ..Default::default() });
+            sys.emitters.push(Emitter {
+                shape: Shape::Box { half: Vec3::ONE, surface: false },
+                bursts: vec![Burst { time: 0.0, count: 4000, interval: 1.0, cycles: 1 }],
+                lifetime: Distribution::Constant(f32::INFINITY),
+                ..Default::default()
+            });
+            let law = PairForce { cutoff: 0.2, ..PairForce::new(PairKind::InverseSquare { k: 1e-3, softening: 0.01 }) };
+            sys.interactions.push(Box::new(PairInteraction::new(law, 0.05)));
+            for _ in 0..50 {
+                sys.step().unwrap();
+            }
+            sys.particles().positions().to_vec()
+        })
+    };
+    assert_eq!(run(1), run(2));
+}

@@ -1,0 +1,212 @@
+//! `[[interaction]]` tables: forces between particles (pairwise laws, Barnes–Hut gravity,
+//! spring networks) as `motes_interact` interactions; disks and spring networks also create
+//! their particles.
+
+use crate::checker::{Checker, span_of};
+use crate::spec::{InteractionSpec, LawSpec, SpringsSpec, TreeGravitySpec};
+use glam::{DVec3, Vec3, Vec4};
+use motes::particles::NewParticle;
+use motes::{Interaction, ParticleSystem};
+use motes_interact::in_system::{PairInteraction, SpringInteraction, TreeGravity};
+use motes_interact::pair::{PairForce, PairKind};
+use motes_interact::springs::{Air, SpringNet};
+use toml::Spanned;
+
+/// Tag of the particles interaction `k` creates: clear of emitters' and fires' tags.
+fn tag(k: usize) -> u32 {
+    (u32::MAX / 2) + k as u32
+}
+
+/// Adds the interaction a table describes (and its particles) to `sys`.
+pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) {
+    let at = span_of(spec);
+    let s = spec.get_ref();
+    let count = s.pair.is_some() as usize + s.tree_gravity.is_some() as usize + s.springs.is_some() as usize;
+    if count != 1 {
+        ck.error(
+            if count == 0 { "an [[interaction]] table needs one interaction" } else { "an [[interaction]] table holds one interaction; this one holds several" },
+            at,
+            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }"),
+        );
+        return;
+    }
+    let boxed: Box<dyn Interaction> = if let Some(p) = &s.pair {
+        let kind = match p.law {
+            LawSpec::InverseSquare { k, softening } => {
+                PairKind::InverseSquare { k, softening: softening.unwrap_or(0.0) }
+            }
+            LawSpec::Gravity { g, softening } => PairKind::Gravity { g, softening: softening.unwrap_or(0.0) },
+            LawSpec::LennardJones { epsilon, sigma, .. } => PairKind::LennardJones { epsilon, sigma },
+            LawSpec::Mie { epsilon, sigma, c, m, n } => PairKind::Mie { epsilon, sigma, c, m, n },
+        };
+        let shift = matches!(p.law, LawSpec::LennardJones { shift: Some(true), .. });
+        let cutoff = p.cutoff.as_ref().map_or(f64::INFINITY, |c| positive(ck, c, "the cutoff"));
+        let skin = p.skin.as_ref().map_or(0.1 * cutoff.min(10.0), |c| positive(ck, c, "the skin"));
+        if !cutoff.is_finite() && sys.settings.capacity > 20_000 {
+            ck.warn(
+                "a pairwise law without a cutoff sums over all pairs: O(n²) per step",
+                at,
+                "give `cutoff` in metres, or use tree_gravity for gravitation",
+            );
+        }
+        Box::new(PairInteraction::new(PairForce { kind, cutoff, shift }, skin))
+    } else if let Some(g) = &s.tree_gravity {
+        Box::new(tree_gravity(g, k, sys, ck))
+    } else {
+        let Some(springs) = &s.springs else { return };
+        match spring_network(springs, k, sys, ck) {
+            Some(i) => Box::new(i),
+            None => return,
+        }
+    };
+    sys.interactions.push(boxed);
+}
+
+fn positive(ck: &mut Checker, v: &Spanned<f64>, what: &str) -> f64 {
+    let x = *v.get_ref();
+    if !(x.is_finite() && x > 0.0) {
+        ck.error(format!("{what} must be a positive number of metres, found {x}"), span_of(v), None);
+        return 1.0;
+    }
+    x
+}
+
+fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> TreeGravity {
+    let theta = g.theta.as_ref().map_or(0.5, |t| {
+        let v = *t.get_ref();
+        if !(v > 0.0 && v < 2.0) {
+            ck.error(
+                format!("the opening angle θ must be in (0, 2), found {v}"),
+                span_of(t),
+                Some("0.5 is the usual choice"),
+            );
+        }
+        v
+    });
+    let big_g = g.g.unwrap_or(1.0);
+    for d in &g.disks {
+        let spec = d.get_ref();
+        let radius = *spec.radius.get_ref();
+        let mass = *spec.mass.get_ref();
+        if !(radius.is_finite() && radius > 0.0 && mass.is_finite() && mass > 0.0) {
+            ck.error("a disk needs a positive radius and mass", span_of(d), None);
+            continue;
+        }
+        let centre = Vec3::from(spec.center);
+        let drift = spec.velocity.map_or(Vec3::ZERO, Vec3::from);
+        let normal = spec.normal.map_or(Vec3::Y, Vec3::from).normalize_or(Vec3::Y);
+        let (u, w) = normal.any_orthonormal_pair();
+        let central = spec.central_mass.unwrap_or(mass);
+        let color = spec.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
+        let size = spec.size.unwrap_or(0.02);
+        let mut rng = motes::rng::Stream::new(spec.seed.unwrap_or(1), 0xd15c + k as u64);
+        let add = |sys: &mut ParticleSystem, x: Vec3, v: Vec3, m: f32| {
+            sys.add_particle(NewParticle {
+                position: x,
+                velocity: v,
+                mass: m,
+                lifetime: f32::INFINITY,
+                color,
+                size,
+                tag: tag(k),
+                ..Default::default()
+            });
+        };
+        add(sys, centre, drift, central);
+        let n = spec.bodies.max(1);
+        let m = mass / n as f32;
+        for _ in 0..n {
+            // Uniform in area; circular speed from the mass inside r (central + disk share).
+            let r = radius * rng.unit().sqrt().max(0.05);
+            let a = std::f32::consts::TAU * rng.unit();
+            let radial = u * a.cos() + w * a.sin();
+            let inside = central + mass * (r / radius).powi(2);
+            let speed = (big_g as f32 * inside / r).sqrt();
+            add(sys, centre + radial * r, drift + normal.cross(radial) * speed, m);
+        }
+    }
+    TreeGravity::new(big_g, theta, g.softening.unwrap_or(0.01))
+}
+
+fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<SpringInteraction> {
+    let ks = *s.stiffness.get_ref();
+    let mass = *s.mass.get_ref();
+    if !(ks > 0.0 && mass > 0.0) {
+        ck.error("springs need a positive stiffness (N/m) and mass (kg)", span_of(&s.stiffness), None);
+        return None;
+    }
+    let kd = s.damping.unwrap_or(0.0);
+    let v = |a: [f32; 3]| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64);
+    let (net, width) = match (&s.rope, &s.cloth, &s.lattice) {
+        (Some(r), None, None) => (SpringNet::rope(v(r.start), v(r.end), r.points.max(2) as usize, mass, ks, kd), 0),
+        (None, Some(c), None) => (
+            SpringNet::cloth(v(c.origin), c.width.max(2) as usize, c.height.max(2) as usize, c.spacing, mass, ks, kd),
+            c.width.max(2) as usize,
+        ),
+        (None, None, Some(l)) => (SpringNet::lattice(v(l.origin), l.n.max(2) as usize, l.spacing, mass, ks, kd), 0),
+        _ => {
+            ck.error(
+                "springs need exactly one of rope, cloth, lattice",
+                span_of(&s.stiffness),
+                Some("rope = { start, end, points }, cloth = { origin, width, height, spacing } or lattice = { origin, n, spacing }"),
+            );
+            return None;
+        }
+    };
+    let mut pinned = net.pinned.clone();
+    if let Some(p) = &s.pin {
+        match p.get_ref().as_str() {
+            "none" => pinned.iter_mut().for_each(|x| *x = false),
+            "first" => {
+                pinned.iter_mut().for_each(|x| *x = false);
+                pinned[0] = true;
+            }
+            "top-corners" => {}
+            "left-edge" if width > 0 => pinned.iter_mut().enumerate().for_each(|(i, x)| *x = i % width == 0),
+            other => ck.error(
+                format!("unknown pin \"{other}\""),
+                span_of(p),
+                Some("pins are first, top-corners, left-edge (cloth), none"),
+            ),
+        }
+    }
+    let color = s.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
+    let size = s.size.unwrap_or(0.03);
+    let mut ids = Vec::with_capacity(net.pos.len());
+    for (x, m) in net.pos.iter().zip(&net.mass) {
+        let id = sys.add_particle(NewParticle {
+            position: x.as_vec3(),
+            mass: *m as f32,
+            lifetime: f32::INFINITY,
+            color,
+            size,
+            tag: tag(k),
+            ..Default::default()
+        });
+        match id {
+            Some(id) => ids.push(id.0 as u32),
+            None => {
+                ck.error(
+                    "the spring network does not fit the system's capacity",
+                    span_of(&s.mass),
+                    Some("raise [simulation] capacity"),
+                );
+                return None;
+            }
+        }
+    }
+    let springs = net
+        .springs
+        .iter()
+        .map(|sp| motes_interact::springs::Spring { a: ids[sp.a as usize], b: ids[sp.b as usize], ..*sp })
+        .collect();
+    let triangles = net.triangles.iter().map(|t| t.map(|i| ids[i as usize])).collect();
+    let pins =
+        pinned.iter().enumerate().filter(|(_, p)| **p).map(|(i, _)| (ids[i] as u64, net.pos[i].as_vec3())).collect();
+    let air = Air {
+        wind: s.wind.map_or(DVec3::ZERO, v),
+        density: s.air_density.unwrap_or(if s.wind.is_some() { 1.2 } else { 0.0 }),
+        drag_coefficient: s.drag_coefficient.unwrap_or(1.0),
+    };
+    Some(SpringInteraction::new(springs, triangles, pins, air, s.tear_strain))
+}
