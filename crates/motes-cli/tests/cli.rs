@@ -720,6 +720,19 @@ fn issue_5_interaction_scenes_behave() {
         });
     let extent = hi - lo;
     assert!(extent.min_element() > 0.7 && extent.max_element() < 1.3, "it keeps its shape: {extent}");
+    // The LJ melt (4,000 atoms): the crystal melts and its temperature falls from 1.44 to about
+    // 0.7 as kinetic energy becomes potential (LAMMPS's run settles there too); the atoms stay in
+    // the periodic box and the total momentum stays zero.
+    let mut melt = motes_scene::load("lj-melt").unwrap();
+    steps(&mut melt, 300);
+    let p = melt.system.particles();
+    let ke: f32 = p.velocities().iter().map(|v| 0.5 * v.length_squared()).sum();
+    let t = 2.0 * ke / (3.0 * (p.len() - 1) as f32);
+    assert!((0.55..0.9).contains(&t), "temperature {t} after 300 steps");
+    let side = (4000.0f32 / 0.8442).cbrt();
+    assert!(p.positions().iter().all(|x| x.min_element() >= 0.0 && x.max_element() <= side));
+    let momentum: motes::Vec3 = p.velocities().iter().copied().sum();
+    assert!(momentum.length() < 0.05, "momentum {momentum}");
     // The flag: the pole holds and the cloth streams downstream.
     let mut flag = motes_scene::load("flag").unwrap();
     let pole: Vec<motes::Vec3> = flag.system.particles().positions().iter().step_by(24).copied().collect();

@@ -13,11 +13,15 @@ use glam::{DVec3, Vec3};
 use motes::Interaction;
 use motes::particles::Particles;
 
-/// A pairwise law between every two particles of the system (open domain), on a Verlet list.
+/// A pairwise law between every two particles of the system, on a Verlet list, in an open
+/// domain or a periodic box (minimum image; particles leaving the box re-enter on the other
+/// side, a constraint applied after each step).
 #[derive(Clone, Debug)]
 pub struct PairInteraction {
     /// The law with its cutoff (finite: a neighbour list; infinite: all pairs).
     pub law: PairForce,
+    /// Open (default) or periodic.
+    pub domain: Domain,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -32,6 +36,7 @@ impl PairInteraction {
     pub fn new(law: PairForce, skin: f64) -> Self {
         PairInteraction {
             law,
+            domain: Domain::open(),
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -61,7 +66,7 @@ impl Interaction for PairInteraction {
             pos: &self.pos,
             mass: &self.mass,
             charge: &self.charge,
-            domain: &Domain::open(),
+            domain: &self.domain,
             pairs: std::slice::from_ref(&self.law),
         };
         let u = pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force);
@@ -69,6 +74,14 @@ impl Interaction for PairInteraction {
             *f += g.as_vec3();
         }
         Some(u)
+    }
+
+    fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) {
+        if self.domain.periodic {
+            for x in pos {
+                *x = self.domain.wrap(x.as_dvec3()).as_vec3();
+            }
+        }
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {

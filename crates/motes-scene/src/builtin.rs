@@ -55,6 +55,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         "particles.c's box with its inverse-square repulsion on (pairwise, Verlet list)",
         include_str!("../../../scenes/repulsion.toml"),
     ),
+    (
+        "lj-melt",
+        "the Lennard-Jones melt: an fcc crystal melting in a periodic box (4,000 atoms)",
+        include_str!("../../../scenes/lj-melt.toml"),
+    ),
     ("galaxy", "two disk galaxies colliding under Barnes–Hut gravity", include_str!("../../../scenes/galaxy.toml")),
     (
         "rope",

@@ -45,11 +45,48 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         if !cutoff.is_finite() && sys.settings.capacity > 20_000 {
             ck.warn(
                 "a pairwise law without a cutoff sums over all pairs: O(n²) per step",
-                at,
+                at.clone(),
                 "give `cutoff` in metres, or use tree_gravity for gravitation",
             );
         }
-        Box::new(PairInteraction::new(PairForce { kind, cutoff, shift }, skin))
+        let mut pair = PairInteraction::new(PairForce { kind, cutoff, shift }, skin);
+        if let Some(l) = &p.periodic {
+            pair.domain = motes_interact::Domain::periodic_cube(positive(ck, l, "the periodic box side"));
+        }
+        if let Some(f) = &p.fcc {
+            let (pos, side) = motes_interact::lattice::fcc(f.cells.max(1) as usize, f.density);
+            let vel = motes_interact::lattice::maxwell_boltzmann(pos.len(), f.temperature, f.seed.unwrap_or(87287));
+            let color = f.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
+            for (x, v) in pos.iter().zip(&vel) {
+                let added = sys.add_particle(NewParticle {
+                    position: x.as_vec3(),
+                    velocity: v.as_vec3(),
+                    mass: 1.0,
+                    lifetime: f32::INFINITY,
+                    color,
+                    size: f.size.unwrap_or(0.5),
+                    tag: tag(k),
+                    ..Default::default()
+                });
+                if added.is_none() {
+                    ck.error(
+                        "the lattice does not fit the system's capacity",
+                        at.clone(),
+                        Some("raise [simulation] capacity"),
+                    );
+                    break;
+                }
+            }
+            pair.domain = motes_interact::Domain::periodic_cube(side);
+        }
+        if pair.domain.periodic && cutoff.is_finite() && 2.0 * (cutoff + skin) > pair.domain.size().x {
+            ck.error(
+                "the periodic box is smaller than twice the cutoff plus skin: the minimum image would miss pairs",
+                at.clone(),
+                Some("make the box larger or the cutoff smaller"),
+            );
+        }
+        Box::new(pair)
     } else if let Some(g) = &s.tree_gravity {
         Box::new(tree_gravity(g, k, sys, ck))
     } else {

@@ -49,6 +49,23 @@ pub struct PairSpec {
     pub law: LawSpec,
     pub cutoff: Option<Spanned<f64>>,
     pub skin: Option<Spanned<f64>>,
+    /// A periodic cube of this side from the origin, metres.
+    pub periodic: Option<Spanned<f64>>,
+    /// Fill a periodic cube with an fcc lattice (which sets the side).
+    pub fcc: Option<FccSpec>,
+}
+
+/// An fcc lattice of `cells`³ unit cells at number density `density`, velocities at `temperature`
+/// (k_B = 1, unit masses).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct FccSpec {
+    pub cells: u32,
+    pub density: f64,
+    pub temperature: f64,
+    pub seed: Option<u64>,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
 }
 
 #[derive(Deserialize, Debug, Clone)]
