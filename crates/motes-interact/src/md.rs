@@ -45,6 +45,9 @@ pub struct Md {
     pub potential: f64,
     /// The neighbour list (its skin is the list's `skin`).
     pub list: VerletList,
+    /// Put particles in cell order at every list rebuild (systems of 2048 or more). Default true.
+    pub sort_by_cell: bool,
+    sort_cells: crate::cells::CellList,
     buffers: Vec<Vec<DVec3>>,
 }
 
@@ -70,6 +73,8 @@ impl Md {
             steps: 0,
             potential: 0.0,
             list: VerletList::new(cutoff, skin),
+            sort_by_cell: true,
+            sort_cells: crate::cells::CellList::default(),
             buffers: Vec::new(),
         };
         md.compute_forces();
@@ -78,6 +83,20 @@ impl Md {
 
     /// Evaluates every force at the current positions into [`Md::force`] and [`Md::potential`].
     pub fn compute_forces(&mut self) {
+        // Before the list is rebuilt, put the particles in cell order (ids follow): the build
+        // and the force pass then walk memory nearly in order.
+        let cutoff = self.pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
+        if self.sort_by_cell
+            && cutoff.is_finite()
+            && self.pos.len() >= SERIAL_BELOW
+            && self.list.stale(&self.pos, &self.domain)
+        {
+            let mut cells = std::mem::take(&mut self.sort_cells);
+            cells.build(&self.pos, cutoff + self.list.skin, &self.domain);
+            let order = cells.order().to_vec();
+            self.permute(&order);
+            self.sort_cells = cells;
+        }
         let gravity = self.gravity;
         self.force.iter_mut().zip(&self.mass).for_each(|(f, m)| *f = gravity * *m);
         let p = PairInputs {
