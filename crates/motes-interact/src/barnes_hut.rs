@@ -13,8 +13,9 @@ struct Node {
     /// Centre of mass and total mass.
     com: DVec3,
     mass: f64,
-    /// Side of the cell.
+    /// Side of the cell, and its lower corner.
     side: f64,
+    lo: DVec3,
     /// Children: `first..first + count` in `nodes` when internal; bodies
     /// `first..first + count` of `order` when a leaf.
     first: u32,
@@ -61,7 +62,8 @@ impl Octree {
         }
         let com = if m > 0.0 { com / m } else { lo + DVec3::splat(0.5 * side) };
         if order.len() <= LEAF || depth > 40 {
-            self.nodes[node] = Node { com, mass: m, side, first: offset as u32, count: order.len() as u32, leaf: true };
+            self.nodes[node] =
+                Node { com, mass: m, side, lo, first: offset as u32, count: order.len() as u32, leaf: true };
             return;
         }
         // Partition the bodies by octant (a counting sort on the octant index, stable).
@@ -86,7 +88,8 @@ impl Octree {
         let children: Vec<usize> = (0..8).filter(|&o| counts[o] > 0).collect();
         let first = self.nodes.len();
         self.nodes.extend(std::iter::repeat_n(Node::default(), children.len()));
-        self.nodes[node] = Node { com, mass: m, side, first: first as u32, count: children.len() as u32, leaf: false };
+        self.nodes[node] =
+            Node { com, mass: m, side, lo, first: first as u32, count: children.len() as u32, leaf: false };
         for (c, &o) in children.iter().enumerate() {
             let off = DVec3::new((o & 1) as f64, ((o >> 1) & 1) as f64, ((o >> 2) & 1) as f64) * (0.5 * side);
             let (a, b) = (starts[o], starts[o + 1]);
@@ -111,7 +114,10 @@ impl Octree {
             let n = &self.nodes[stack[top] as usize];
             let d = n.com - x;
             let r2 = d.length_squared();
-            if n.side * n.side < theta2 * r2 {
+            // A cell that holds the target is always opened (at large θ its centre of mass
+            // could otherwise look far enough).
+            let inside = (x - n.lo).min_element() >= 0.0 && (n.lo + DVec3::splat(n.side) - x).min_element() >= 0.0;
+            if !inside && n.side * n.side < theta2 * r2 {
                 let inv = 1.0 / (r2 + eps2).sqrt();
                 acc += d * (n.mass * inv * inv * inv);
             } else if n.leaf {
@@ -184,8 +190,11 @@ impl Octree {
                 while let Some(k) = stack.pop() {
                     let n = &self.nodes[k as usize];
                     let gap = n.com - n.com.clamp(lo, hi);
-                    // Any cell, leaf or not, that looks small enough is one point mass.
-                    if n.side * n.side < theta2 * gap.length_squared() {
+                    // Any cell, leaf or not, that looks small enough is one point mass, unless its
+                    // box overlaps the leaf's (it may hold the leaf's own bodies).
+                    let hi_n = n.lo + DVec3::splat(n.side);
+                    let overlaps = (hi - n.lo).min_element() >= 0.0 && (hi_n - lo).min_element() >= 0.0;
+                    if !overlaps && n.side * n.side < theta2 * gap.length_squared() {
                         push(list, n.com, n.mass);
                     } else if n.leaf {
                         for &j in &self.order[n.first as usize..(n.first + n.count) as usize] {
@@ -201,7 +210,7 @@ impl Octree {
                         let r = self.pos[b as usize] - centre;
                         (t.0[k], t.1[k], t.2[k]) = (r.x as f32, r.y as f32, r.z as f32);
                     }
-                    let sums = crate::gravity::sum_on_targets(t, chunk.len(), list, eps2 as f32);
+                    let sums = crate::gravity::sum_on_targets(t, chunk.len(), list, (eps2 as f32).max(1e-20));
                     for (a, s) in outs.iter_mut().zip(sums) {
                         *a = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64) * g;
                     }

@@ -81,7 +81,8 @@ const BLOCK: usize = 256;
 pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mut [f32], az: &mut [f32]) {
     let n = b.len();
     assert!(ax.len() == n && ay.len() == n && az.len() == n, "one acceleration per body");
-    let eps2 = (eps * eps).max(f32::MIN_POSITIVE);
+    // At least 1e-20: the self term's 1/r³ then stays finite in f32 (0·1e30, not 0·∞).
+    let eps2 = (eps * eps).max(1e-20);
     let wide = wide_available();
     ax.par_chunks_mut(BLOCK).zip(ay.par_chunks_mut(BLOCK)).zip(az.par_chunks_mut(BLOCK)).enumerate().for_each(
         |(c, ((ax, ay), az))| {

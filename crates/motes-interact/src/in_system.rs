@@ -48,16 +48,17 @@ impl PairInteraction {
 }
 
 /// Copies positions and masses out of the store into f64 columns.
-fn read(p: &Particles, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
+fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
     pos.clear();
-    pos.extend(p.positions().iter().map(|x| x.as_dvec3()));
+    // Newborns may be outside a periodic box until the step's wrap: wrap them here.
+    pos.extend(p.positions().iter().map(|x| domain.wrap(x.as_dvec3())));
     mass.clear();
     mass.extend(p.masses().iter().map(|&m| m as f64));
 }
 
 impl Interaction for PairInteraction {
     fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
-        read(p, &mut self.pos, &mut self.mass);
+        read(p, &self.domain, &mut self.pos, &mut self.mass);
         self.force.clear();
         self.force.resize(self.pos.len(), DVec3::ZERO);
         // The store has no charges: Coulomb's law sees none (use `Md` for charged particles).
@@ -114,7 +115,7 @@ impl TreeGravity {
 
 impl Interaction for TreeGravity {
     fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
-        read(p, &mut self.pos, &mut self.mass);
+        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
         self.tree.build(&self.pos, &self.mass);
         self.acc.clear();
         self.acc.resize(self.pos.len(), DVec3::ZERO);
@@ -145,6 +146,8 @@ pub struct SpringInteraction {
     /// Springs past this strain break. Default none.
     pub tear_strain: Option<f64>,
     index: Vec<u32>,
+    /// One more than the largest id the network names.
+    top: u64,
 }
 
 impl SpringInteraction {
@@ -157,16 +160,26 @@ impl SpringInteraction {
         air: Air,
         tear_strain: Option<f64>,
     ) -> Self {
-        SpringInteraction { springs, triangles, pins, air, tear_strain, index: Vec::new() }
+        let top = springs
+            .iter()
+            .flat_map(|s| [s.a, s.b])
+            .chain(triangles.iter().flatten().copied())
+            .map(u64::from)
+            .chain(pins.iter().map(|p| p.0))
+            .max()
+            .map_or(0, |m| m + 1);
+        SpringInteraction { springs, triangles, pins, air, tear_strain, index: Vec::new(), top }
     }
 
-    /// Index by id (ids absent: `u32::MAX`).
+    /// Index by id for the ids the network names (others: `u32::MAX`): the map is as large as
+    /// the largest of them, however many particles are born later.
     fn map_ids(&mut self, ids: &[u64]) {
-        let top = ids.iter().copied().max().map_or(0, |m| m as usize + 1);
         self.index.clear();
-        self.index.resize(top, u32::MAX);
+        self.index.resize(self.top as usize, u32::MAX);
         for (k, &id) in ids.iter().enumerate() {
-            self.index[id as usize] = k as u32;
+            if id < self.top {
+                self.index[id as usize] = k as u32;
+            }
         }
     }
 

@@ -253,6 +253,10 @@ pub fn pair_forces(
             let mut pair = |j: usize| {
                 let d = domain.delta(xi, pos[j]);
                 let r2 = d.length_squared();
+                if r2 == 0.0 {
+                    // Two particles on the same spot: no direction, no force (and no NaN).
+                    return;
+                }
                 let mut s = 0.0;
                 for p in pairs {
                     let w = match p.weight() {

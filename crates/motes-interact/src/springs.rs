@@ -188,9 +188,11 @@ impl SpringNet {
         ke + elastic + weight
     }
 
-    /// A rope of `n` particles from `start` to `end`, total mass `mass`, the first pinned.
+    /// A rope of `n` (at least 2) particles from `start` to `end`, total mass `mass`, the first
+    /// pinned.
     #[must_use]
     pub fn rope(start: DVec3, end: DVec3, n: usize, mass: f64, ks: f64, kd: f64) -> Self {
+        let n = n.max(2);
         let mut net = SpringNet::default();
         for k in 0..n {
             net.add(start.lerp(end, k as f64 / (n - 1).max(1) as f64), mass / n as f64);
@@ -202,12 +204,13 @@ impl SpringNet {
         net
     }
 
-    /// A cloth of `w` × `h` particles spaced `spacing` in the xy plane from `origin`, with
+    /// A cloth of `w` × `h` (each at least 2) particles spaced `spacing` in the xy plane from `origin`, with
     /// structural (grid), shear (diagonal) and bend (every other particle) springs; the top row
     /// (largest y) is pinned at its two corners. Its triangles (two per grid square) feel the
     /// [`SpringNet::air`].
     #[must_use]
     pub fn cloth(origin: DVec3, w: usize, h: usize, spacing: f64, mass: f64, ks: f64, kd: f64) -> Self {
+        let (w, h) = (w.max(2), h.max(2));
         let mut net = SpringNet::default();
         for y in 0..h {
             for x in 0..w {

@@ -22,6 +22,14 @@ pub(crate) fn fire(spec: &Spanned<FireSpec>, ck: &mut Checker) -> FireSource {
             ck.error(format!("{what} must be at least 1"), span_of(n), None);
             default
         }
+        Some(n) if *n.get_ref() > 1_000_000 => {
+            ck.error(
+                format!("{what} is {}, more than a fire can sample (at most 1,000,000)", n.get_ref()),
+                span_of(n),
+                None,
+            );
+            default
+        }
         Some(n) => *n.get_ref(),
         None => default,
     };
@@ -54,7 +62,7 @@ pub(crate) fn fire(spec: &Spanned<FireSpec>, ck: &mut Checker) -> FireSource {
     };
     let height = pos(ck, &f.height, "the break-away height", "metres", d.height);
     let smoke_height = pos(ck, &f.smoke_height, "the smoke height", "metres", d.smoke_height);
-    FireSource {
+    let fire = FireSource {
         position: f.position.map_or(d.position, |p| ck.vec(p, "fire position", at.clone())),
         flames: count(ck, &f.flames, "flames", d.flames),
         spread: nonneg(ck, &f.spread, "spread", d.spread),
@@ -73,5 +81,16 @@ pub(crate) fn fire(spec: &Spanned<FireSpec>, ck: &mut Checker) -> FireSource {
         smoke_height,
         smoke_color: f.smoke_color.as_ref().map_or(d.smoke_color, |c| ck.color(c.get_ref(), span_of(c))),
         size: pos(ck, &f.size, "the fire particle size", "metres", d.size),
+    };
+    if u64::from(fire.flames) * u64::from(fire.samples) > 20_000_000 {
+        ck.error(
+            format!(
+                "{} flames × {} samples is more candidates per step than a fire can hold",
+                fire.flames, fire.samples
+            ),
+            at,
+            Some("keep flames × samples under 20,000,000"),
+        );
     }
+    fire
 }

@@ -31,6 +31,26 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         return;
     }
     let boxed: Box<dyn Interaction> = if let Some(p) = &s.pair {
+        let law_ok = match p.law {
+            LawSpec::InverseSquare { k, softening } | LawSpec::Gravity { g: k, softening } => {
+                in_range(ck, k, (f64::NEG_INFINITY, f64::INFINITY), false, "the law's strength", at.clone())
+                    & in_range(ck, softening.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the softening", at.clone())
+            }
+            LawSpec::LennardJones { epsilon, sigma, .. } => {
+                in_range(ck, epsilon, (0.0, f64::INFINITY), true, "epsilon", at.clone())
+                    & in_range(ck, sigma, (0.0, f64::INFINITY), true, "sigma", at.clone())
+            }
+            LawSpec::Mie { epsilon, sigma, c, m, n } => {
+                in_range(ck, epsilon, (0.0, f64::INFINITY), true, "epsilon", at.clone())
+                    & in_range(ck, sigma, (0.0, f64::INFINITY), true, "sigma", at.clone())
+                    & in_range(ck, c, (f64::NEG_INFINITY, f64::INFINITY), false, "c", at.clone())
+                    & in_range(ck, m, (1.0, f64::INFINITY), true, "the exponent m", at.clone())
+                    & in_range(ck, n, (1.0, f64::INFINITY), true, "the exponent n", at.clone())
+            }
+        };
+        if !law_ok {
+            return;
+        }
         let kind = match p.law {
             LawSpec::InverseSquare { k, softening } => {
                 PairKind::InverseSquare { k, softening: softening.unwrap_or(0.0) }
@@ -54,6 +74,13 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
             pair.domain = motes_interact::Domain::periodic_cube(positive(ck, l, "the periodic box side"));
         }
         if let Some(f) = &p.fcc {
+            let ok = in_range(ck, f.cells as f64, (1.0, 64.0), false, "fcc cells", at.clone())
+                && in_range(ck, f.density, (0.0, 1e6), true, "the fcc density", at.clone())
+                && in_range(ck, f.temperature, (0.0, f64::INFINITY), false, "the fcc temperature", at.clone())
+                && fits(ck, sys, 4 * u64::from(f.cells).pow(3), "the fcc crystal", at.clone());
+            if !ok {
+                return;
+            }
             let (pos, side) = motes_interact::lattice::fcc(f.cells.max(1) as usize, f.density);
             let vel = motes_interact::lattice::maxwell_boltzmann(pos.len(), f.temperature, f.seed.unwrap_or(87287));
             let color = f.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
@@ -99,6 +126,38 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
     sys.interactions.push(boxed);
 }
 
+/// `v` when finite and in [lo, hi] (lo excluded when `open_lo`); an error at `at` otherwise.
+fn in_range(
+    ck: &mut Checker,
+    v: f64,
+    (lo, hi): (f64, f64),
+    open_lo: bool,
+    what: &str,
+    at: Option<std::ops::Range<usize>>,
+) -> bool {
+    let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
+    if !ok {
+        let low = if open_lo { format!("greater than {lo}") } else { format!("at least {lo}") };
+        let high = if hi.is_finite() { format!(" and at most {hi}") } else { String::new() };
+        ck.error(format!("{what} must be a finite number {low}{high}, found {v}"), at, None);
+    }
+    ok
+}
+
+/// Whether `count` more particles fit the system; an error at `at` if not.
+fn fits(ck: &mut Checker, sys: &ParticleSystem, count: u64, what: &str, at: Option<std::ops::Range<usize>>) -> bool {
+    let room = sys.settings.capacity.saturating_sub(sys.particles().len()) as u64;
+    if count > room {
+        ck.error(
+            format!("{what} makes {count} particles, but the system has room for {room}"),
+            at,
+            Some("raise [simulation] capacity, or make it smaller"),
+        );
+        return false;
+    }
+    true
+}
+
 fn positive(ck: &mut Checker, v: &Spanned<f64>, what: &str) -> f64 {
     let x = *v.get_ref();
     if !(x.is_finite() && x > 0.0) {
@@ -121,12 +180,28 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
         v
     });
     let big_g = g.g.unwrap_or(1.0);
+    in_range(ck, big_g, (0.0, f64::INFINITY), false, "G", None);
+    in_range(ck, g.softening.unwrap_or(0.01), (0.0, f64::INFINITY), false, "the softening", None);
+    let big_g = if big_g.is_finite() { big_g.max(0.0) } else { 1.0 };
     for d in &g.disks {
         let spec = d.get_ref();
         let radius = *spec.radius.get_ref();
         let mass = *spec.mass.get_ref();
         if !(radius.is_finite() && radius > 0.0 && mass.is_finite() && mass > 0.0) {
             ck.error("a disk needs a positive radius and mass", span_of(d), None);
+            continue;
+        }
+        let central_ok = in_range(
+            ck,
+            spec.central_mass.unwrap_or(mass) as f64,
+            (0.0, f64::INFINITY),
+            false,
+            "the central mass",
+            span_of(d),
+        );
+        let bodies_ok = in_range(ck, spec.bodies as f64, (1.0, f64::INFINITY), false, "a disk's bodies", span_of(d))
+            && fits(ck, sys, u64::from(spec.bodies) + 1, "the disk", span_of(d));
+        if !(central_ok && bodies_ok) {
             continue;
         }
         let centre = Vec3::from(spec.center);
@@ -138,7 +213,8 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
         let size = spec.size.unwrap_or(0.02);
         let mut rng = motes::rng::Stream::new(spec.seed.unwrap_or(1), 0xd15c + k as u64);
         let add = |sys: &mut ParticleSystem, x: Vec3, v: Vec3, m: f32| {
-            sys.add_particle(NewParticle {
+            // Room was checked above.
+            let _ = sys.add_particle(NewParticle {
                 position: x,
                 velocity: v,
                 mass: m,
@@ -168,19 +244,55 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
 fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<SpringInteraction> {
     let ks = *s.stiffness.get_ref();
     let mass = *s.mass.get_ref();
-    if !(ks > 0.0 && mass > 0.0) {
-        ck.error("springs need a positive stiffness (N/m) and mass (kg)", span_of(&s.stiffness), None);
+    let at = span_of(&s.stiffness);
+    let ok = in_range(ck, ks, (0.0, f64::INFINITY), true, "the stiffness (N/m)", at.clone())
+        & in_range(ck, mass, (0.0, f64::INFINITY), true, "the mass (kg)", span_of(&s.mass))
+        & in_range(ck, s.damping.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the damping (N·s/m)", at.clone())
+        & in_range(ck, s.tear_strain.unwrap_or(1.0), (0.0, f64::INFINITY), true, "the tear strain", at.clone())
+        & in_range(ck, s.air_density.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the air density", at.clone())
+        & in_range(
+            ck,
+            s.drag_coefficient.unwrap_or(1.0),
+            (0.0, f64::INFINITY),
+            false,
+            "the drag coefficient",
+            at.clone(),
+        );
+    let (count, spacing) = match (&s.rope, &s.cloth, &s.lattice) {
+        (Some(r), None, None) => (u64::from(r.points), 1.0),
+        (None, Some(c), None) => (u64::from(c.width) * u64::from(c.height), c.spacing),
+        (None, None, Some(l)) => (u64::from(l.n).pow(3), l.spacing),
+        _ => (2, 1.0),
+    };
+    let sizes_ok = match (&s.rope, &s.cloth, &s.lattice) {
+        (Some(r), None, None) => {
+            in_range(ck, r.points as f64, (2.0, f64::INFINITY), false, "a rope's points", at.clone())
+        }
+        (None, Some(c), None) => in_range(
+            ck,
+            c.width.min(c.height) as f64,
+            (2.0, f64::INFINITY),
+            false,
+            "a cloth's width and height",
+            at.clone(),
+        ),
+        (None, None, Some(l)) => in_range(ck, l.n as f64, (2.0, f64::INFINITY), false, "a lattice's n", at.clone()),
+        _ => true,
+    };
+    let spacing_ok = in_range(ck, spacing, (0.0, f64::INFINITY), true, "the spacing (m)", at.clone());
+    let valid = ok && sizes_ok && spacing_ok;
+    if !valid || !fits(ck, sys, count, "the spring network", at.clone()) {
         return None;
     }
     let kd = s.damping.unwrap_or(0.0);
     let v = |a: [f32; 3]| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64);
     let (net, width) = match (&s.rope, &s.cloth, &s.lattice) {
-        (Some(r), None, None) => (SpringNet::rope(v(r.start), v(r.end), r.points.max(2) as usize, mass, ks, kd), 0),
+        (Some(r), None, None) => (SpringNet::rope(v(r.start), v(r.end), r.points as usize, mass, ks, kd), 0),
         (None, Some(c), None) => (
-            SpringNet::cloth(v(c.origin), c.width.max(2) as usize, c.height.max(2) as usize, c.spacing, mass, ks, kd),
-            c.width.max(2) as usize,
+            SpringNet::cloth(v(c.origin), c.width as usize, c.height as usize, c.spacing, mass, ks, kd),
+            c.width as usize,
         ),
-        (None, None, Some(l)) => (SpringNet::lattice(v(l.origin), l.n.max(2) as usize, l.spacing, mass, ks, kd), 0),
+        (None, None, Some(l)) => (SpringNet::lattice(v(l.origin), l.n as usize, l.spacing, mass, ks, kd), 0),
         _ => {
             ck.error(
                 "springs need exactly one of rope, cloth, lattice",

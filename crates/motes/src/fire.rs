@@ -354,12 +354,20 @@ impl FireState {
             let dead = spine.births.iter().take_while(|&&b| t1 - b >= src.spine_lifetime).count();
             spine.points.drain(..dead);
             spine.births.drain(..dead);
-            while *next <= t1 {
+            // At most a flame's worth of spawns per step; the clock then skips ahead (an f32 clock
+            // late in a long run might not advance by a tiny interval at all).
+            let interval = src.spawn_interval.max(1e-4);
+            let mut spawned = 0;
+            while *next <= t1 && spawned <= src.spine_points {
                 if spine.points.len() < src.spine_points as usize {
                     spine.points.push(*base);
                     spine.births.push(*next);
                 }
-                *next += src.spawn_interval.max(1e-4);
+                *next += interval;
+                spawned += 1;
+            }
+            if *next <= t1 {
+                *next = t1 + interval;
             }
             let top = spine.points.first().map_or(0.0, |p| p.y - base.y);
             if top > src.height && rng.unit() < 1.0 - (-src.break_rate * dt).exp() {
