@@ -302,6 +302,25 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
             return None;
         }
     };
+    // Explicit stepping of springs is stable while h·ω < 2; ω ≤ √(Σk/m) at the stiffest particle
+    // is the estimate (Gershgorin's, without its factor 2, which is rarely reached).
+    let mut stiffness = vec![0.0f64; net.pos.len()];
+    for sp in &net.springs {
+        stiffness[sp.a as usize] += sp.ks;
+        stiffness[sp.b as usize] += sp.ks;
+    }
+    let omega = stiffness.iter().zip(&net.mass).map(|(k, m)| (k / m).sqrt()).fold(0.0, f64::max);
+    let h = f64::from(sys.substep_dt());
+    if h * omega > 2.0 {
+        ck.warn(
+            format!(
+                "these springs are too stiff for the time step: h·ω = {:.1} (ω ≈ {omega:.0} rad/s, h = {h} s) and explicit stepping is stable only below 2",
+                h * omega
+            ),
+            at.clone(),
+            &format!("lower the stiffness, add mass, or set [simulation] dt (or substeps) so that the step is below {:.2e} s", 2.0 / omega),
+        );
+    }
     let mut pinned = net.pinned.clone();
     if let Some(p) = &s.pin {
         match p.get_ref().as_str() {
