@@ -7,11 +7,10 @@
 //! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look).
 
 use glam::DVec3;
-use motes::rng::Stream;
 use motes_interact::barnes_hut::Octree;
 use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
 use motes_interact::implicit::Implicit;
-use motes_interact::lattice::{fcc, maxwell_boltzmann};
+use motes_interact::lattice::{fcc, maxwell_boltzmann, plummer};
 use motes_interact::springs::SpringNet;
 use motes_interact::{Domain, Md, PairForce};
 use std::time::Instant;
@@ -49,18 +48,6 @@ fn lj_melt(steps: usize) -> f64 {
     rate
 }
 
-fn cloud(n: usize) -> (Vec<DVec3>, Vec<f64>) {
-    let mut rng = Stream::new(5, 5);
-    let pos = (0..n)
-        .map(|_| {
-            let u = (rng.unit() as f64).max(1e-6);
-            let r = (u.powf(-2.0 / 3.0) - 1.0).max(1e-6).powf(-0.5).min(20.0);
-            rng.unit_vector().as_dvec3() * r
-        })
-        .collect();
-    (pos, vec![1.0 / n as f64; n])
-}
-
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let threads = rayon::current_num_threads();
@@ -77,13 +64,8 @@ fn main() {
     }
     if run("direct") {
         let n = 16_384;
-        let (pos, mass) = cloud(n);
-        let b = Bodies32 {
-            x: pos.iter().map(|p| p.x as f32).collect(),
-            y: pos.iter().map(|p| p.y as f32).collect(),
-            z: pos.iter().map(|p| p.z as f32).collect(),
-            m: mass.iter().map(|&m| m as f32).collect(),
-        };
+        let (pos, mass) = plummer(n, 5);
+        let b = Bodies32::from_f64(&pos, &mass);
         let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
         let (t32, ()) = best_of(3, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az));
         let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
@@ -102,7 +84,7 @@ fn main() {
     }
     if run("tree") {
         let n = ((50_000.0 * scale) as usize).max(5000);
-        let (pos, mass) = cloud(n);
+        let (pos, mass) = plummer(n, 5);
         let mut tree = Octree::default();
         let mut acc = vec![DVec3::ZERO; n];
         let (tbh, ()) = best_of(3, || {

@@ -24,6 +24,17 @@ pub struct Bodies32 {
 }
 
 impl Bodies32 {
+    /// The f32 columns of f64 positions and masses.
+    #[must_use]
+    pub fn from_f64(pos: &[DVec3], mass: &[f64]) -> Self {
+        Bodies32 {
+            x: pos.iter().map(|p| p.x as f32).collect(),
+            y: pos.iter().map(|p| p.y as f32).collect(),
+            z: pos.iter().map(|p| p.z as f32).collect(),
+            m: mass.iter().map(|&m| m as f32).collect(),
+        }
+    }
+
     /// Number of bodies.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -120,8 +131,8 @@ pub fn sum_on_targets(t: ([f32; 8], [f32; 8], [f32; 8]), count: usize, s: &Bodie
     let mut out = [[0f32; 3]; 8];
     #[cfg(target_arch = "x86_64")]
     if wide_available() {
-        // SAFETY: AVX2 and FMA are present (checked at run time).
-        let (x, y, z) = unsafe { avx2::targets8(t, s, eps2) };
+        // SAFETY: AVX2 and FMA are present (checked at run time); ε² is floored at 1e-20.
+        let (x, y, z) = unsafe { avx2::targets8(t, s, eps2.max(1e-20)) };
         for k in 0..count.min(8) {
             out[k] = [x[k], y[k], z[k]];
         }
@@ -191,11 +202,31 @@ mod avx2 {
     use super::Bodies32;
     use std::arch::x86_64::*;
 
-    /// Eight targets against the sources `s`, as in [`targets16`]; a zero distance (a body and
-    /// itself without softening) contributes nothing.
+    /// One source (a tuple of broadcast x, y, z, m) on eight targets `xi, yi, zi`, into the
+    /// accumulators: 1/√r² from the 12-bit estimate and one Newton step (relative error ~2e-7),
+    /// products fused. A macro, not a closure: closures do not inherit target features.
+    macro_rules! interact {
+        ($k:expr, $src:expr, ($xi:expr, $yi:expr, $zi:expr), $ax:ident, $ay:ident, $az:ident) => {{
+            let (e2, half, three_halves) = $k;
+            let (bx, by, bz, bm) = $src;
+            let dx = _mm256_sub_ps(bx, $xi);
+            let dy = _mm256_sub_ps(by, $yi);
+            let dz = _mm256_sub_ps(bz, $zi);
+            let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
+            // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²).
+            let y = _mm256_rsqrt_ps(r2);
+            let y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
+            let s = _mm256_mul_ps(bm, _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
+            $ax = _mm256_fmadd_ps(dx, s, $ax);
+            $ay = _mm256_fmadd_ps(dy, s, $ay);
+            $az = _mm256_fmadd_ps(dz, s, $az);
+        }};
+    }
+
+    /// Eight targets against the sources `s`, as in [`targets16`].
     ///
     /// # Safety
-    /// AVX2 and FMA must be available.
+    /// AVX2 and FMA must be available; `eps2 ≥ 1e-20` (a body and itself then add 0·1e30 = 0).
     #[target_feature(enable = "avx2,fma")]
     pub(super) unsafe fn targets8(
         t: ([f32; 8], [f32; 8], [f32; 8]),
@@ -206,25 +237,12 @@ mod avx2 {
         let (xi, yi, zi) =
             unsafe { (_mm256_loadu_ps(t.0.as_ptr()), _mm256_loadu_ps(t.1.as_ptr()), _mm256_loadu_ps(t.2.as_ptr())) };
         let (mut ax, mut ay, mut az) = (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
-        let e2 = _mm256_set1_ps(eps2);
-        let half = _mm256_set1_ps(0.5);
-        let three_halves = _mm256_set1_ps(1.5);
-        let zero = _mm256_setzero_ps();
+        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(0.5), _mm256_set1_ps(1.5));
         let n = s.x.len();
         let (xs, ys, zs, ms) = (&s.x[..n], &s.y[..n], &s.z[..n], &s.m[..n]);
         for j in 0..n {
-            let dx = _mm256_sub_ps(_mm256_set1_ps(xs[j]), xi);
-            let dy = _mm256_sub_ps(_mm256_set1_ps(ys[j]), yi);
-            let dz = _mm256_sub_ps(_mm256_set1_ps(zs[j]), zi);
-            let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
-            let y = _mm256_rsqrt_ps(r2);
-            let y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
-            // rsqrt(0) is ∞: mask those lanes to zero.
-            let y = _mm256_and_ps(y, _mm256_cmp_ps::<_CMP_GT_OQ>(r2, zero));
-            let w = _mm256_mul_ps(_mm256_set1_ps(ms[j]), _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
-            ax = _mm256_fmadd_ps(dx, w, ax);
-            ay = _mm256_fmadd_ps(dy, w, ay);
-            az = _mm256_fmadd_ps(dz, w, az);
+            let b = (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
+            interact!(k, b, (xi, yi, zi), ax, ay, az);
         }
         let (mut x, mut y, mut z) = ([0f32; 8], [0f32; 8], [0f32; 8]);
         // SAFETY: each array holds 8 floats.
@@ -237,11 +255,10 @@ mod avx2 {
     }
 
     /// Sixteen targets i..i + 16 (two registers of eight) against every source: each source is
-    /// broadcast once for both, 1/√r² from the 12-bit estimate and one Newton step (relative
-    /// error ~2e-7), products fused.
+    /// broadcast once for both.
     ///
     /// # Safety
-    /// AVX2 and FMA must be available and `i + 16 ≤ b.len()`.
+    /// AVX2 and FMA must be available, `i + 16 ≤ b.len()` and `eps2 ≥ 1e-20`.
     #[target_feature(enable = "avx2,fma")]
     pub(super) unsafe fn targets16(b: &Bodies32, i: usize, eps2: f32) -> ([f32; 16], [f32; 16], [f32; 16]) {
         debug_assert!(i + 16 <= b.len());
@@ -258,32 +275,12 @@ mod avx2 {
         };
         let zero = _mm256_setzero_ps();
         let (mut ax0, mut ay0, mut az0, mut ax1, mut ay1, mut az1) = (zero, zero, zero, zero, zero, zero);
-        let e2 = _mm256_set1_ps(eps2);
-        let half = _mm256_set1_ps(0.5);
-        let three_halves = _mm256_set1_ps(1.5);
+        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(0.5), _mm256_set1_ps(1.5));
         let (xs, ys, zs, ms) = (&b.x[..], &b.y[..b.x.len()], &b.z[..b.x.len()], &b.m[..b.x.len()]);
         for j in 0..xs.len() {
-            let (bx, by, bz, bm) =
-                (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
-            // A macro, not a closure: closures do not inherit the function's target features.
-            macro_rules! interact {
-                ($xi:expr, $yi:expr, $zi:expr, $ax:ident, $ay:ident, $az:ident) => {{
-                    let dx = _mm256_sub_ps(bx, $xi);
-                    let dy = _mm256_sub_ps(by, $yi);
-                    let dz = _mm256_sub_ps(bz, $zi);
-                    let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
-                    // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²).
-                    let y = _mm256_rsqrt_ps(r2);
-                    let y =
-                        _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
-                    let s = _mm256_mul_ps(bm, _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
-                    $ax = _mm256_fmadd_ps(dx, s, $ax);
-                    $ay = _mm256_fmadd_ps(dy, s, $ay);
-                    $az = _mm256_fmadd_ps(dz, s, $az);
-                }};
-            }
-            interact!(x0, y0, z0, ax0, ay0, az0);
-            interact!(x1, y1, z1, ax1, ay1, az1);
+            let src = (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
+            interact!(k, src, (x0, y0, z0), ax0, ay0, az0);
+            interact!(k, src, (x1, y1, z1), ax1, ay1, az1);
         }
         let (mut x, mut y, mut z) = ([0f32; 16], [0f32; 16], [0f32; 16]);
         // SAFETY: each array holds 16 floats; the stores write 8 at offsets 0 and 8.

@@ -39,3 +39,20 @@ pub fn maxwell_boltzmann(n: usize, t: f64, seed: u64) -> Vec<DVec3> {
     v.iter_mut().for_each(|x| *x *= k);
     v
 }
+
+/// A Plummer sphere of `n` bodies (scale radius 1, radii capped at 20) with masses uniform in
+/// [0.5, 1.5)/n, drawn from stream `seed`: a centrally concentrated cloud for gravity.
+#[must_use]
+pub fn plummer(n: usize, seed: u64) -> (Vec<DVec3>, Vec<f64>) {
+    let mut rng = Stream::new(seed, 2);
+    let pos = (0..n)
+        .map(|_| {
+            // Plummer radii r = (u^(−2/3) − 1)^(−1/2).
+            let u = (rng.unit() as f64).max(1e-6);
+            let r = (u.powf(-2.0 / 3.0) - 1.0).max(1e-6).powf(-0.5).min(20.0);
+            rng.unit_vector().as_dvec3() * r
+        })
+        .collect();
+    let mass = (0..n).map(|_| 1.0 / n as f64 * (0.5 + rng.unit() as f64)).collect();
+    (pos, mass)
+}

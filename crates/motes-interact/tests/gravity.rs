@@ -2,9 +2,9 @@
 //! direct summation, and the f32 vector kernel against the f64 reference.
 
 use glam::DVec3;
-use motes::rng::Stream;
 use motes_interact::barnes_hut::Octree;
 use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
+use motes_interact::lattice::plummer;
 use motes_interact::{Domain, Md, PairForce, PairKind};
 
 /// Two bodies of mass ½ (G = 1, so μ = 1) on an orbit with a = 1, e = 0.5, starting at apoapsis.
@@ -72,20 +72,6 @@ fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
     assert!((3.5..4.5).contains(&ratio), "amplitude ratio {ratio} when Δt halves");
 }
 
-fn plummer(n: usize, seed: u64) -> (Vec<DVec3>, Vec<f64>) {
-    let mut rng = Stream::new(seed, 2);
-    let pos = (0..n)
-        .map(|_| {
-            // Plummer radii r = (u^(−2/3) − 1)^(−1/2), capped at 20.
-            let u = (rng.unit() as f64).max(1e-6);
-            let r = (u.powf(-2.0 / 3.0) - 1.0).max(1e-6).powf(-0.5).min(20.0);
-            rng.unit_vector().as_dvec3() * r
-        })
-        .collect();
-    let mass = (0..n).map(|_| 1.0 / n as f64 * (0.5 + rng.unit() as f64)).collect();
-    (pos, mass)
-}
-
 /// Barnes–Hut at θ = 0.5 against direct summation: median relative force error below 1 %,
 /// maximum below 5 %, and the median falls as θ falls.
 #[test]
@@ -117,12 +103,7 @@ fn issue_5_f32_direct_kernel_matches_f64() {
     let (pos, mass) = plummer(1000, 3);
     let mut reference = vec![DVec3::ZERO; pos.len()];
     accelerations_f64(&pos, &mass, 1.0, 0.01, &mut reference);
-    let b = Bodies32 {
-        x: pos.iter().map(|p| p.x as f32).collect(),
-        y: pos.iter().map(|p| p.y as f32).collect(),
-        z: pos.iter().map(|p| p.z as f32).collect(),
-        m: mass.iter().map(|&m| m as f32).collect(),
-    };
+    let b = Bodies32::from_f64(&pos, &mass);
     let n = pos.len();
     let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
     accelerations_f32(&b, 1.0, 0.01, &mut ax, &mut ay, &mut az);

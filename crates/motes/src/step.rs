@@ -79,7 +79,6 @@ impl ParticleSystem {
 
     /// Stage: the interactions' forces at the start of the step, into the external column.
     fn interact(&mut self, t0: f32) {
-        self.plan.external = !self.interactions.is_empty();
         if self.interactions.is_empty() {
             return;
         }
@@ -113,6 +112,7 @@ impl ParticleSystem {
         plan.kinematic.clear();
         plan.modifiers.clear();
         plan.carried.clear();
+        plan.external = !self.interactions.is_empty();
         for f in self.forces.iter().filter(|f| f.active_at(t0)) {
             let Some(tag) = f.carrier else { continue };
             // One instance per living carrier, centred on it (a second-order system).
