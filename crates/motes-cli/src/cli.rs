@@ -27,6 +27,9 @@ pub enum Command {
     Render(RenderArgs),
     /// List the built-in scenes.
     Scenes,
+    /// Open the live viewer and editor: the scene running in a window, every parameter on a
+    /// slider, physics plotted as it runs.
+    View(ViewArgs),
     /// Describe a scene: emitters, forces, colliders, expected particle counts and memory.
     Info {
         /// A scene file, or the name of a built-in scene.
@@ -129,6 +132,31 @@ pub struct ExportArgs {
     pub quiet: bool,
 }
 
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// A scene file, or the name of a built-in scene (see `motes scenes`). Default: fountain.
+    #[arg(default_value = "fountain")]
+    pub scene: String,
+    /// Run this many frames (one output frame of the scene each, in lock step), then exit.
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// With --frames: write the window's last frame to this PNG file.
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    /// With --frames: print the frame rate and the simulation's share of the frame.
+    #[arg(long, requires = "frames")]
+    pub report: bool,
+    /// Window size, WIDTHxHEIGHT in points (default 1280x800).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or("expected WIDTHxHEIGHT, e.g. 1280x800")?;
+    let n = |x: &str| x.trim().parse::<u32>().map_err(|_| format!("`{x}` is not a whole number of points"));
+    Ok((n(w)?, n(h)?))
+}
+
 pub fn dispatch(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => crate::run::run(&a),
@@ -142,5 +170,13 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Command::Info { scene } => crate::run::info(&scene),
+        Command::View(a) => motes_view::run(motes_view::ViewOptions {
+            scene: a.scene,
+            frames: a.frames,
+            screenshot: a.screenshot,
+            report: a.report,
+            size: a.size.map(|(w, h)| [w as f32, h as f32]),
+        })
+        .map_err(CliError::Run),
     }
 }

@@ -40,6 +40,7 @@ mod fire_config;
 mod initial;
 mod interaction_config;
 mod render_config;
+pub mod schema;
 mod spec;
 
 pub use builtin::{BUILTIN, builtin};

@@ -50,6 +50,7 @@
 #![warn(missing_docs)]
 
 pub mod attractor;
+mod carry_over;
 pub mod collider;
 pub mod curl_noise;
 pub mod curve;

@@ -380,6 +380,17 @@ impl Particles {
         }
     }
 
+    /// True when the parent column is kept (see [`Particles::enable_parents`]).
+    #[must_use]
+    pub fn has_parents(&self) -> bool {
+        self.parent.is_some()
+    }
+
+    /// Changes the most particles alive at once; live particles above it are kept.
+    pub(crate) fn set_capacity(&mut self, capacity: usize) {
+        self.capacity = capacity;
+    }
+
     /// The id of the particle whose frame particle `index` follows, if any.
     #[must_use]
     pub fn parent_of(&self, index: usize) -> Option<ParticleId> {

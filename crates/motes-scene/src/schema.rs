@@ -1,0 +1,389 @@
+//! What each key of a scene file means to a person editing it: unit, the documented range a
+//! slider should span, and a line of help; the choices of the keys that take a word; and
+//! templates for new emitters, forces, colliders and the rest. The live editor builds its panel
+//! from the scene's own tables and this description, not from code written per field.
+//!
+//! Ranges are the useful span for a slider, not limits: a value outside them is still accepted
+//! where the loader accepts it (the loader's checks are the limits).
+
+/// What a numeric key means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeyInfo {
+    /// SI unit (or "" for a pure number).
+    pub unit: &'static str,
+    /// Slider range, in the unit.
+    pub min: f64,
+    /// Slider range, in the unit.
+    pub max: f64,
+    /// A logarithmic slider suits the key (it spans decades).
+    pub log: bool,
+    /// A line of help.
+    pub doc: &'static str,
+}
+
+const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'static str) -> KeyInfo {
+    KeyInfo { unit, min, max, log, doc }
+}
+
+/// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most
+/// specific first (see [`key_info`]).
+const KEYS: &[(&str, KeyInfo)] = &[
+    // [simulation]
+    ("simulation.dt", k("s", 1e-5, 0.1, true, "time advanced by one step")),
+    ("simulation.substeps", k("", 1.0, 64.0, false, "sub-steps per step, each dt/substeps")),
+    ("simulation.duration", k("s", 0.1, 120.0, true, "how long `motes run` and `motes render` run")),
+    ("simulation.fps", k("1/s", 1.0, 120.0, false, "output frames per second")),
+    ("simulation.seed", k("", 0.0, 1000.0, false, "seed every random stream derives from")),
+    ("simulation.capacity", k("particles", 100.0, 2e6, true, "most particles alive at once")),
+    ("simulation.contact_speed", k("m/s", 0.0, 2.0, false, "impacts slower than this rest instead of bouncing")),
+    ("simulation.trail", k("positions", 0.0, 64.0, false, "positions of history kept per particle")),
+    // [[emitter]]
+    ("emitter.rate", k("particles/s", 0.0, 20000.0, true, "births per second (Poisson)")),
+    ("emitter.spread_deg", k("°", 0.0, 180.0, false, "half-angle of the cone of launch directions")),
+    ("emitter.speed", k("m/s", 0.0, 50.0, false, "launch speed")),
+    ("emitter.lifetime", k("s", 0.01, 60.0, true, "seconds a particle lives")),
+    ("emitter.mass", k("kg", 0.001, 100.0, true, "particle mass")),
+    ("emitter.size", k("m", 0.001, 2.0, true, "particle diameter")),
+    ("emitter.rotation_deg", k("°", -180.0, 180.0, false, "initial sprite rotation")),
+    ("emitter.spin_deg", k("°/s", -720.0, 720.0, false, "sprite spin")),
+    ("emitter.color", k("", 0.0, 1.0, false, "colour: per-channel spread (linear)")),
+    ("emitter.mean", k("", 0.0, 50.0, false, "mean of the distribution")),
+    ("emitter.range", k("", 0.0, 20.0, false, "half-width of the uniform distribution")),
+    ("emitter.deviation", k("", 0.0, 20.0, false, "standard deviation of the normal distribution")),
+    ("emitter.max_alive", k("particles", 0.0, 1e6, true, "births wait while this many are alive")),
+    ("emitter.inherit_velocity", k("", 0.0, 1.0, false, "share of the emitter's own velocity given to births")),
+    ("emitter.start", k("s", 0.0, 60.0, false, "time the emitter starts")),
+    ("emitter.duration", k("s", 0.0, 60.0, false, "seconds the emitter runs")),
+    ("emitter.scale", k("", 0.01, 10.0, true, "scale of the emitter's shape")),
+    ("emitter.alpha_over_life", k("", 0.0, 1.0, false, "opacity over the particle's life")),
+    ("emitter.size_over_life", k("", 0.0, 4.0, false, "size factor over the particle's life")),
+    ("emitter.radius", k("m", 0.0, 10.0, false, "shape radius")),
+    ("emitter.half", k("m", 0.0, 10.0, false, "box half-extents")),
+    ("emitter.angle_deg", k("°", 0.0, 180.0, false, "cone half-angle, or rotation angle")),
+    ("emitter.growth", k("m/s", 0.0, 5.0, false, "ring growth")),
+    ("emitter.steps", k("", 1.0, 20.0, false, "fountain steps")),
+    ("emitter.rays", k("", 1.0, 64.0, false, "fountain rays")),
+    ("emitter.step_deg", k("°", 0.0, 45.0, false, "fountain step angle")),
+    ("emitter.time", k("s", 0.0, 60.0, false, "burst time")),
+    ("emitter.count", k("particles", 0.0, 100000.0, true, "particles per burst")),
+    ("emitter.interval", k("s", 0.0, 10.0, false, "seconds between bursts")),
+    ("emitter.cycles", k("", 0.0, 100.0, false, "bursts (0: forever)")),
+    ("emitter.t", k("s", 0.0, 60.0, false, "key time")),
+    ("emitter.position", k("m", -20.0, 20.0, false, "emitter position")),
+    ("emitter.value", k("m", -20.0, 20.0, false, "key value")),
+    ("emitter.axis", k("", -1.0, 1.0, false, "axis")),
+    ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
+    ("emitter.a", k("m", -20.0, 20.0, false, "line start")),
+    ("emitter.b", k("m", -20.0, 20.0, false, "line end")),
+    // [[force]]
+    ("force.gravity", k("m/s²", -20.0, 20.0, false, "uniform gravity (an acceleration)")),
+    ("force.acceleration", k("m/s²", -20.0, 20.0, false, "uniform acceleration")),
+    ("force.linear_drag", k("kg/s", 0.0, 5.0, false, "f = −b·v")),
+    ("force.viscosity", k("Pa·s", 0.0, 0.1, false, "Stokes drag 6πηr(w − v)")),
+    ("force.wind", k("m/s", -20.0, 20.0, false, "fluid velocity")),
+    ("force.c", k("", 0.0, 2.0, false, "drag coefficient")),
+    ("force.density", k("kg/m³", 0.0, 1000.0, false, "fluid density")),
+    ("force.charge", k("C", -10.0, 10.0, false, "particle charge")),
+    ("force.e", k("V/m", -10.0, 10.0, false, "electric field")),
+    ("force.b", k("T", -10.0, 10.0, false, "magnetic field")),
+    ("force.center", k("m", -20.0, 20.0, false, "centre")),
+    ("force.anchor", k("m", -20.0, 20.0, false, "anchor point")),
+    ("force.strength", k("", -100.0, 100.0, false, "strength (attractor: m³/s²; vortex: rad/s)")),
+    ("force.softening", k("m", 0.0, 2.0, false, "softening length")),
+    ("force.radius", k("m", 0.0, 20.0, false, "radius of influence")),
+    ("force.stiffness", k("N/m", 0.0, 1000.0, true, "spring stiffness")),
+    ("force.damping", k("kg/s", 0.0, 50.0, false, "spring damping")),
+    ("force.amplitude", k("m/s²", 0.0, 50.0, false, "curl-noise amplitude")),
+    ("force.frequency", k("1/m", 0.01, 10.0, true, "curl-noise spatial frequency")),
+    ("force.scroll", k("m/s", -5.0, 5.0, false, "curl-noise scroll velocity")),
+    ("force.seed", k("", 0.0, 1000.0, false, "noise seed")),
+    ("force.axis", k("", -1.0, 1.0, false, "axis")),
+    ("force.alpha", k("", 0.0, 3.0, false, "power falloff exponent")),
+    ("force.d", k("", 0.0, 3.0, false, "polynomial falloff exponent")),
+    ("force.uniform", k("m/s", -20.0, 20.0, false, "uniform flow")),
+    ("force.angular_speed", k("rad/s", -20.0, 20.0, false, "rotation of the flow")),
+    ("force.flow.strength", k("1/s", 0.0, 20.0, false, "how fast particles take the flow's velocity")),
+    ("force.source.rate", k("m³/s", -20.0, 20.0, false, "source flow rate")),
+    ("force.rate", k("rad/s", -20.0, 20.0, false, "spiral rate")),
+    ("force.rate_variation", k("", 0.0, 1.0, false, "spiral rate variation")),
+    ("force.axis_variation_deg", k("°", 0.0, 90.0, false, "spiral axis variation")),
+    ("force.start", k("s", 0.0, 60.0, false, "time the force starts")),
+    ("force.end", k("s", 0.0, 60.0, false, "time the force stops")),
+    // [[collider]], [[kill]], [[prop]]
+    ("resilience", k("", 0.0, 1.0, false, "restitution: normal speed kept after a bounce")),
+    ("friction", k("", 0.0, 1.0, false, "tangential speed lost in a bounce")),
+    ("collider.point", k("m", -20.0, 20.0, false, "a point on the plane")),
+    ("collider.normal", k("", -1.0, 1.0, false, "plane normal, into free space")),
+    ("collider.center", k("m", -20.0, 20.0, false, "centre")),
+    ("collider.radius", k("m", 0.0, 20.0, false, "radius")),
+    ("collider.min", k("m", -20.0, 20.0, false, "minimum corner")),
+    ("collider.max", k("m", -20.0, 20.0, false, "maximum corner")),
+    ("kill.min", k("m", -50.0, 50.0, false, "minimum corner")),
+    ("kill.max", k("m", -50.0, 50.0, false, "maximum corner")),
+    ("kill.center", k("m", -50.0, 50.0, false, "centre")),
+    ("kill.radius", k("m", 0.0, 50.0, false, "radius")),
+    ("kill.distance_from_source", k("m", 0.0, 50.0, false, "die this far from the emitter")),
+    ("prop.position", k("m", -20.0, 20.0, false, "prop position")),
+    ("prop.radius", k("m", 0.0, 10.0, false, "radius")),
+    ("prop.height", k("m", 0.0, 10.0, false, "height")),
+    ("prop.taper", k("", 0.0, 1.0, false, "top radius over base radius")),
+    ("prop.major", k("m", 0.0, 10.0, false, "torus centre-circle radius")),
+    ("prop.minor", k("m", 0.0, 5.0, false, "torus tube radius")),
+    ("prop.slices", k("", 3.0, 64.0, false, "slices")),
+    ("prop.stacks", k("", 2.0, 64.0, false, "stacks")),
+    // [[sub_emitter]]
+    ("sub_emitter.interval", k("s", 0.0, 5.0, false, "seconds between periodic firings")),
+    ("sub_emitter.count", k("particles", 0.0, 1000.0, false, "children per firing")),
+    ("sub_emitter.probability", k("", 0.0, 1.0, false, "chance a firing happens")),
+    ("sub_emitter.inherit_velocity", k("", 0.0, 1.0, false, "share of the parent's velocity")),
+    // [[fire]]
+    ("fire.position", k("m", -20.0, 20.0, false, "base of the fire")),
+    ("fire.flames", k("", 1.0, 64.0, false, "flames")),
+    ("fire.spread", k("m", 0.0, 5.0, false, "radius the flame bases spread over")),
+    ("fire.spine_points", k("", 2.0, 64.0, false, "points per spine")),
+    ("fire.spawn_interval", k("s", 0.001, 0.5, true, "seconds between spine points")),
+    ("fire.spine_lifetime", k("s", 0.05, 5.0, false, "seconds a spine point lives")),
+    ("fire.wind", k("m/s", -10.0, 10.0, false, "wind")),
+    ("fire.buoyancy", k("m/s", 0.0, 10.0, false, "buoyancy speed at birth")),
+    ("fire.cooling", k("s", 0.01, 5.0, false, "buoyancy decay time")),
+    ("fire.diffusion", k("m/√s", 0.0, 1.0, false, "random walk")),
+    ("fire.height", k("m", 0.0, 10.0, false, "flames break above this height")),
+    ("fire.break_rate", k("1/s", 0.0, 20.0, false, "rate of break-aways")),
+    ("fire.radius", k("m", 0.0, 2.0, false, "profile radius, base to tip")),
+    ("fire.samples", k("", 1.0, 2000.0, true, "candidate samples per flame")),
+    ("fire.margin", k("m", 0.0, 1.0, false, "sampling box margin")),
+    ("fire.falloff", k("m", 0.001, 1.0, true, "density falloff")),
+    ("fire.brightness", k("", 0.0, 10.0, false, "k of the alpha k·D/n")),
+    ("fire.smoke_height", k("m", 0.0, 20.0, false, "smoke above this height")),
+    ("fire.size", k("m", 0.001, 1.0, true, "fire particle size")),
+    // [[interaction]]
+    ("interaction.cutoff", k("m", 0.0, 10.0, false, "pairs farther apart do not interact")),
+    ("interaction.skin", k("m", 0.0, 1.0, false, "Verlet list skin")),
+    ("interaction.periodic", k("m", 0.0, 100.0, false, "side of the periodic box")),
+    ("interaction.k", k("N·m²", -1.0, 1.0, false, "inverse-square strength (positive repels)")),
+    ("interaction.softening", k("m", 0.0, 1.0, false, "softening length")),
+    ("interaction.g", k("m³/(kg·s²)", 0.0, 10.0, false, "gravitational constant")),
+    ("interaction.epsilon", k("J", 0.0, 10.0, false, "well depth")),
+    ("interaction.sigma", k("m", 0.01, 5.0, false, "zero-crossing distance")),
+    ("interaction.m", k("", 1.0, 24.0, false, "repulsive exponent")),
+    ("interaction.n", k("", 1.0, 24.0, false, "attractive exponent")),
+    ("interaction.theta", k("", 0.0, 1.5, false, "Barnes–Hut opening angle")),
+    ("interaction.stiffness", k("N/m", 1.0, 1e5, true, "spring stiffness")),
+    ("interaction.damping", k("kg/s", 0.0, 50.0, false, "spring damping")),
+    ("interaction.mass", k("kg", 0.001, 10.0, true, "mass of each particle")),
+    ("interaction.wind", k("m/s", -20.0, 20.0, false, "wind")),
+    ("interaction.air_density", k("kg/m³", 0.0, 5.0, false, "air density")),
+    ("interaction.drag_coefficient", k("", 0.0, 3.0, false, "per-triangle drag coefficient")),
+    ("interaction.tear_strain", k("", 0.0, 5.0, false, "springs tear above this strain")),
+    ("interaction.spacing", k("m", 0.001, 2.0, true, "rest spacing")),
+    ("interaction.density", k("1/m³", 0.01, 2.0, false, "number density")),
+    ("interaction.temperature", k("", 0.0, 5.0, false, "initial temperature (k_B = 1)")),
+    ("interaction.radius", k("m", 0.0, 100.0, false, "disk radius")),
+    ("interaction.bodies", k("", 1.0, 100000.0, true, "bodies in the disk")),
+    ("interaction.central_mass", k("kg", 0.0, 1000.0, false, "central mass")),
+    ("interaction.size", k("m", 0.001, 1.0, true, "particle size")),
+    ("interaction.origin", k("m", -20.0, 20.0, false, "corner the network starts from")),
+    ("interaction.width", k("particles", 2.0, 200.0, false, "cloth points across")),
+    ("interaction.height", k("particles", 2.0, 200.0, false, "cloth points down")),
+    ("interaction.start", k("m", -20.0, 20.0, false, "rope start")),
+    ("interaction.end", k("m", -20.0, 20.0, false, "rope end")),
+    ("interaction.points", k("particles", 2.0, 500.0, false, "rope points")),
+    ("interaction.cells", k("", 1.0, 40.0, false, "fcc unit cells per side (4 atoms each)")),
+    ("interaction.center", k("m", -100.0, 100.0, false, "disk centre")),
+    ("interaction.normal", k("", -1.0, 1.0, false, "disk normal")),
+    ("interaction.velocity", k("m/s", -10.0, 10.0, false, "disk velocity")),
+    ("interaction.seed", k("", 0.0, 1000.0, false, "seed of the bodies' placement")),
+    // [render]
+    ("render.width", k("px", 64.0, 3840.0, false, "image width")),
+    ("render.height", k("px", 64.0, 2160.0, false, "image height")),
+    ("render.size_scale", k("", 0.1, 10.0, true, "drawn size over the particle's size")),
+    ("render.stretch", k("s", 0.0, 0.5, false, "motion stretch")),
+    ("render.point_pixels", k("px", 1.0, 16.0, false, "point size")),
+    ("render.threshold", k("", 0.0, 1.0, false, "metaball iso level")),
+    ("render.density", k("", 0.0, 20.0, false, "metaball density")),
+    ("render.exposure", k("", 0.0, 10.0, false, "exposure")),
+    ("render.fov_deg", k("°", 5.0, 120.0, false, "field of view")),
+    ("render.ortho_height", k("m", 0.1, 100.0, true, "orthographic view height")),
+    ("render.orbit_period", k("s", 0.0, 120.0, false, "camera orbit period (0: still)")),
+    ("render.eye", k("m", -50.0, 50.0, false, "camera position")),
+    ("render.target", k("m", -50.0, 50.0, false, "camera target")),
+    ("render.up", k("", -1.0, 1.0, false, "camera up")),
+    ("render.t", k("s", 0.0, 60.0, false, "key time")),
+];
+
+/// What the key `key` means inside the table `parent` of the top-level section `section`
+/// (`"emitter"`, `"force"`, `"simulation"`, …). `parent` may be empty.
+#[must_use]
+pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
+    let find = |name: &str| KEYS.iter().find(|(n, _)| *n == name).map(|(_, i)| *i);
+    find(&format!("{section}.{parent}.{key}")).or_else(|| find(&format!("{section}.{key}"))).or_else(|| find(key))
+}
+
+/// The words a key accepts, when it takes one of a few.
+#[must_use]
+pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
+    Some(match (section, key) {
+        ("simulation", "integrator") => &crate::convert::INTEGRATORS,
+        ("render", "style") => {
+            &["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"]
+        }
+        ("render", "blend") => &["alpha", "additive", "opaque"],
+        ("force", "falloff") => &["polynomial", "power"],
+        ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
+        ("interaction", "pin") => &["none", "first", "top-corners", "left-edge"],
+        ("emitter", "direction") => &["normal"],
+        _ => return None,
+    })
+}
+
+/// Starting points for new entries of a section: (name, TOML body of one table).
+#[must_use]
+pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
+    match section {
+        "emitter" => &[
+            (
+                "point",
+                "shape = \"point\"\nrate = 200\nspeed = { mean = 3.0, range = 0.5 }\nlifetime = { mean = 2.0, range = 0.3 }\ncolor = \"#ffd27f\"\n",
+            ),
+            (
+                "cone",
+                "shape = { cone = { angle_deg = 15 } }\nrate = 400\nspeed = { mean = 5.0, range = 1.0 }\nlifetime = { mean = 2.0, range = 0.3 }\ncolor = \"#7fb2ff\"\n",
+            ),
+            (
+                "sphere",
+                "shape = { sphere = { radius = 0.5 } }\nrate = 300\nspeed = 1.0\nlifetime = 2.0\ncolor = \"#b2ff7f\"\n",
+            ),
+            ("box", "shape = { box = { half = [1, 0.1, 1] } }\nrate = 300\nspeed = 0.5\nlifetime = 3.0\n"),
+            ("disk", "shape = { disk = { radius = 1.0 } }\nrate = 300\nspeed = 2.0\nlifetime = 2.0\n"),
+        ],
+        "force" => &[
+            ("gravity", "gravity = [0, -9.81, 0]\n"),
+            ("linear drag", "linear_drag = 0.1\n"),
+            ("quadratic drag", "quadratic_drag = { c = 0.47, density = 1.2 }\n"),
+            ("vortex", "vortex = { center = [0, 0, 0], axis = [0, 1, 0], strength = 3.0, radius = 2.0 }\n"),
+            ("attractor", "attractor = { center = [0, 1, 0], strength = 5.0, softening = 0.2 }\n"),
+            ("curl noise", "curl_noise = { amplitude = 3.0, frequency = 0.8 }\n"),
+            ("wind (Stokes)", "stokes_drag = { viscosity = 0.01, wind = [2, 0, 0] }\n"),
+        ],
+        "collider" => &[
+            ("ground plane", "plane = { point = [0, 0, 0], normal = [0, 1, 0], resilience = 0.5, friction = 0.1 }\n"),
+            ("sphere", "sphere = { center = [0, 1, 0], radius = 0.5, resilience = 0.6 }\n"),
+            ("box container", "box = { min = [-1, -1, -1], max = [1, 1, 1], container = true, resilience = 0.9 }\n"),
+        ],
+        "kill" => &[
+            ("outside a sphere", "outside_sphere = { center = [0, 0, 0], radius = 20 }\n"),
+            ("below the ground", "inside_box = { min = [-100, -100, -100], max = [100, -1, 100] }\n"),
+        ],
+        "interaction" => &[(
+            "repulsion",
+            "pair = { law = { inverse_square = { k = 0.02, softening = 0.02 } }, cutoff = 0.3, skin = 0.05 }\n",
+        )],
+        _ => &[],
+    }
+}
+
+/// Keys an entry of `section` may have, with the value a new one starts from (TOML text):
+/// the editor offers the ones an entry lacks.
+#[must_use]
+pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
+    match section {
+        "simulation" => &[
+            ("dt", "0.016666"),
+            ("substeps", "1"),
+            ("duration", "10.0"),
+            ("fps", "30.0"),
+            ("seed", "0"),
+            ("integrator", "\"symplectic-euler\""),
+            ("capacity", "100000"),
+            ("contact_speed", "0.0"),
+            ("trail", "0"),
+        ],
+        "emitter" => &[
+            ("name", "\"emitter\""),
+            ("rate", "100.0"),
+            ("speed", "1.0"),
+            ("spread_deg", "0.0"),
+            ("lifetime", "1.0"),
+            ("mass", "1.0"),
+            ("size", "0.05"),
+            ("color", "\"#ffffff\""),
+            ("position", "[0.0, 0.0, 0.0]"),
+            ("direction", "[0.0, 1.0, 0.0]"),
+            ("color_over_life", "[\"#ffffff\", \"#ffffff00\"]"),
+            ("alpha_over_life", "[1.0, 0.0]"),
+            ("size_over_life", "[1.0, 1.0]"),
+            ("rotation_deg", "0.0"),
+            ("spin_deg", "0.0"),
+            ("max_alive", "10000"),
+            ("inherit_velocity", "0.0"),
+            ("start", "0.0"),
+            ("duration", "10.0"),
+        ],
+        "force" => &[("start", "0.0"), ("end", "10.0")],
+        "render" => &[
+            ("size_scale", "1.0"),
+            ("blend", "\"alpha\""),
+            ("style", "\"sprites\""),
+            ("background", "\"#101218\""),
+            ("exposure", "1.0"),
+            ("point_pixels", "1.0"),
+        ],
+        _ => &[],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every number in every built-in scene has a unit and a slider range in the description.
+    #[test]
+    fn issue_7_every_number_of_the_builtin_scenes_is_described() {
+        fn walk(section: &str, parent: &str, key: &str, v: &toml::Value, missing: &mut Vec<String>) {
+            match v {
+                toml::Value::Integer(_) | toml::Value::Float(_) => {
+                    let (p, k) =
+                        if matches!(key, "mean" | "range" | "deviation") { ("", parent) } else { (parent, key) };
+                    if key_info(section, p, k).is_none() {
+                        missing.push(format!("{section}.{parent}.{key}"));
+                    }
+                }
+                toml::Value::Array(a) => a.iter().for_each(|x| walk(section, parent, key, x, missing)),
+                toml::Value::Table(t) => t.iter().for_each(|(k, x)| walk(section, key, k, x, missing)),
+                _ => {}
+            }
+        }
+        let mut missing = Vec::new();
+        for (name, _, text) in crate::BUILTIN {
+            let doc: toml::Table = toml::from_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            for (section, v) in &doc {
+                match v {
+                    toml::Value::Array(entries) => {
+                        entries.iter().for_each(|e| walk(section, "", section, e, &mut missing));
+                    }
+                    other => walk(section, "", section, other, &mut missing),
+                }
+            }
+        }
+        missing.sort();
+        missing.dedup();
+        assert!(missing.is_empty(), "keys without a description: {missing:?}");
+    }
+
+    /// Every template and every optional key's starting value loads as part of a scene.
+    #[test]
+    fn issue_7_templates_and_defaults_load() {
+        for section in ["emitter", "force", "collider", "kill", "interaction"] {
+            for (name, body) in templates(section) {
+                let text = format!("[[{section}]]\n{body}");
+                crate::load_str(name, &text, None).unwrap_or_else(|e| panic!("{section} {name}: {}", e.plain()));
+            }
+        }
+        for section in ["simulation", "emitter", "render"] {
+            let body: String = optional_keys(section).iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+            let head = if section == "emitter" { "[[emitter]]" } else { &format!("[{section}]") };
+            let text = format!("{head}\n{body}");
+            crate::load_str(section, &text, None).unwrap_or_else(|e| panic!("{section}: {}", e.plain()));
+        }
+    }
+}

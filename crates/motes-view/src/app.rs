@@ -1,0 +1,774 @@
+//! The viewer's window: transport bar, editor panel, the scene, the plots and a status bar,
+//! and particles.c's menu as keys.
+
+use crate::camera::ViewCamera;
+use crate::document::{Change, SceneDocument, Seg};
+use crate::gizmos::{self, Lines};
+use crate::gl_view::{DrawList, GlView, push_sprites};
+use crate::plots::Plots;
+use crate::worker::{Command, Worker};
+use eframe::egui::{self, Key, Ui};
+use eframe::egui_glow;
+use glam::Vec3;
+use motes::ParticleSystem;
+use motes_scene::{RenderBlend, RenderConfig};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// What the scene looks like, from its last good load (the worker owns the running system).
+struct SceneLook {
+    /// The configuration at time 0, for gizmos.
+    config: ParticleSystem,
+    render: RenderConfig,
+    props: Vec<f32>,
+    duration: f32,
+    fps: f32,
+    /// A length that sizes gizmos and walking, metres.
+    extent: f32,
+}
+
+/// The scripted run of `--frames N`: the simulation advances one output frame per drawn frame
+/// (in lock step, so the picture is reproducible), then the window's last frame is saved.
+pub struct Script {
+    /// Frames still to run.
+    pub frames_left: u64,
+    /// Where to write the last frame, PNG.
+    pub screenshot: Option<PathBuf>,
+    /// Print frame rate and the simulation's share.
+    pub report: bool,
+    started: Option<Instant>,
+    frames_done: u64,
+    sim_seconds: f64,
+    particles: u64,
+    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    requested: bool,
+}
+
+impl Script {
+    /// A script of `frames` frames.
+    #[must_use]
+    pub fn new(frames: u64, screenshot: Option<PathBuf>, report: bool) -> Self {
+        Script {
+            frames_left: frames,
+            screenshot,
+            report,
+            started: None,
+            frames_done: 0,
+            sim_seconds: 0.0,
+            particles: 0,
+            shot: Arc::default(),
+            requested: false,
+        }
+    }
+}
+
+/// Switches of particles.c's menu that hide part of the scene and bring it back.
+#[derive(Default)]
+struct Stash {
+    gravity: Vec<(usize, toml_edit::Value)>,
+    resilience: Vec<(Vec<Seg>, Option<toml_edit::Value>)>,
+    repulsion: Option<String>,
+}
+
+/// The live viewer and editor.
+pub struct ViewerApp {
+    /// The scene being edited.
+    pub doc: SceneDocument,
+    look: SceneLook,
+    /// The simulation thread.
+    pub worker: Worker,
+    camera: ViewCamera,
+    gl: Option<Arc<Mutex<(GlView, DrawList)>>>,
+    order: Vec<(f32, u32)>,
+    plots: Plots,
+    /// The loader's message for the document as it stands, when it does not load.
+    pub load_error: Option<String>,
+    warnings: Vec<String>,
+    message: String,
+    show_gizmos: bool,
+    show_velocities: bool,
+    show_plots: bool,
+    point_scale: f32,
+    speed: f32,
+    seek_to: f64,
+    seeking: bool,
+    seen_until: f64,
+    stash: Stash,
+    save_path: String,
+    last_disk_check: Instant,
+    frame_times: std::collections::VecDeque<f64>,
+    last_frame: Option<Instant>,
+    /// The `--frames` run, if any.
+    pub script: Option<Script>,
+    show_keys: bool,
+}
+
+impl ViewerApp {
+    /// The viewer for a scene document; `gl` is the window's context (none in tests).
+    pub fn new(doc: SceneDocument, gl: Option<&Arc<eframe::glow::Context>>, play: bool) -> Result<Self, String> {
+        let scene = load(&doc)?;
+        let look = look_of(&scene);
+        let camera = camera_of(&look.render);
+        let warnings = scene.warnings_plain();
+        let worker = Worker::start(scene.system, play);
+        let gl = match gl {
+            Some(gl) => match GlView::new(gl) {
+                Ok(v) => Some(Arc::new(Mutex::new((v, DrawList::default())))),
+                Err(e) => return Err(format!("cannot set up OpenGL drawing: {e}")),
+            },
+            None => None,
+        };
+        let save_path = doc.path.as_ref().map_or("scene.toml".to_string(), |p| p.display().to_string());
+        Ok(ViewerApp {
+            doc,
+            look,
+            worker,
+            camera,
+            gl,
+            order: Vec::new(),
+            plots: Plots::default(),
+            load_error: None,
+            warnings,
+            message: String::new(),
+            show_gizmos: true,
+            show_velocities: false,
+            show_plots: true,
+            point_scale: 1.0,
+            speed: 1.0,
+            seek_to: 0.0,
+            seeking: false,
+            seen_until: 0.0,
+            stash: Stash::default(),
+            save_path,
+            last_disk_check: Instant::now(),
+            frame_times: Default::default(),
+            last_frame: None,
+            script: None,
+            show_keys: false,
+        })
+    }
+
+    /// Applies panel changes to the document and the running simulation.
+    pub fn apply(&mut self, changes: Vec<Change>) {
+        if changes.is_empty() {
+            return;
+        }
+        for c in changes {
+            if let Err(e) = self.doc.apply(c) {
+                self.message = format!("edit refused: {e}");
+            }
+        }
+        self.rebuild(false);
+    }
+
+    /// Rebuilds the scene from the document and hands it to the simulation (carrying the
+    /// running state over, or restarting). A document that does not load leaves the simulation
+    /// as it was and shows the loader's message.
+    pub fn rebuild(&mut self, restart: bool) {
+        match load(&self.doc) {
+            Ok(scene) => {
+                self.warnings = scene.warnings_plain();
+                self.look = look_of(&scene);
+                self.load_error = None;
+                self.worker.send(Command::Replace { system: Box::new(scene.system), restart });
+                if restart {
+                    self.plots.clear();
+                }
+            }
+            Err(e) => self.load_error = Some(e),
+        }
+    }
+
+    /// Undoes the last edit.
+    pub fn undo(&mut self) {
+        if self.doc.undo() {
+            self.rebuild(false);
+            self.message = "undone".into();
+        }
+    }
+
+    /// Redoes the last undone edit.
+    pub fn redo(&mut self) {
+        if self.doc.redo() {
+            self.rebuild(false);
+            self.message = "redone".into();
+        }
+    }
+
+    /// Saves the document to the path in the save field.
+    pub fn save(&mut self) {
+        let path = PathBuf::from(self.save_path.trim());
+        self.message = match self.doc.save_as(&path) {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(e) => format!("cannot save {}: {e}", path.display()),
+        };
+    }
+
+    /// The whole window's contents (also what the UI tests drive).
+    pub fn show(&mut self, ui: &mut Ui) {
+        let ctx = ui.ctx().clone();
+        self.plots.extend(self.worker.take_samples());
+        if let Some(last) = self.plots.last() {
+            self.seen_until = self.seen_until.max(last.time);
+        }
+        self.watch_file();
+        self.keys(&ctx);
+        egui::Panel::top("transport").show(ui, |ui| self.transport(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
+        if self.show_plots {
+            egui::Panel::bottom("plots").resizable(true).show(ui, |ui| self.plots.show(ui));
+        }
+        egui::Panel::left("editor").resizable(true).default_size(330.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                if let Some(e) = &self.load_error {
+                    ui.colored_label(egui::Color32::from_rgb(255, 110, 100), e);
+                    ui.separator();
+                }
+                for w in &self.warnings {
+                    ui.colored_label(egui::Color32::from_rgb(240, 200, 90), w);
+                }
+                let changes = crate::panel::editor(ui, &self.doc);
+                self.apply(changes);
+            });
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.viewport(ui));
+        if self.show_keys {
+            egui::Window::new("Keys").open(&mut self.show_keys).show(&ctx, |ui| {
+                ui.label(KEYS_HELP);
+            });
+        }
+    }
+
+    fn transport(&mut self, ui: &mut Ui) {
+        let status = self.worker.status();
+        ui.horizontal(|ui| {
+            if status.playing {
+                if ui.button("Pause").clicked() {
+                    self.worker.send(Command::Pause);
+                }
+            } else if ui.button("Play").clicked() {
+                self.worker.send(Command::Play);
+            }
+            if ui.button("Step").on_hover_text("one step (S)").clicked() {
+                self.worker.send(Command::Step(1));
+            }
+            if ui.button("Restart").on_hover_text("from time 0 (R)").clicked() {
+                self.worker.send(Command::Restart);
+                self.plots.clear();
+            }
+            let speed = ui.add(egui::Slider::new(&mut self.speed, 0.05..=10.0).logarithmic(true).text("speed ×"));
+            if speed.changed() {
+                self.worker.send(Command::Speed(self.speed));
+            }
+            let now = self.worker.with_frame(|f| f.time);
+            if !self.seeking {
+                self.seek_to = now;
+            }
+            let end = (self.look.duration as f64).max(self.seen_until).max(now).max(0.1);
+            let time = ui.add(egui::Slider::new(&mut self.seek_to, 0.0..=end).text("time s").max_decimals(2));
+            self.seeking = time.dragged();
+            let by_hand = time.has_focus() || time.clicked() || time.drag_stopped();
+            if time.drag_stopped() || (time.changed() && by_hand && !time.dragged()) {
+                self.worker.send(Command::Seek(self.seek_to));
+            }
+            ui.separator();
+            if ui.add_enabled(self.doc.can_undo(), egui::Button::new("Undo")).clicked() {
+                self.undo();
+            }
+            if ui.add_enabled(self.doc.can_redo(), egui::Button::new("Redo")).clicked() {
+                self.redo();
+            }
+            ui.add(egui::TextEdit::singleline(&mut self.save_path).desired_width(160.0));
+            if ui.button("Save").on_hover_text("write the scene to this file (Ctrl+S)").clicked() {
+                self.save();
+            }
+            ui.separator();
+            ui.checkbox(&mut self.show_gizmos, "gizmos");
+            ui.checkbox(&mut self.show_velocities, "velocities");
+            ui.checkbox(&mut self.show_plots, "plots");
+            if ui.checkbox(&mut self.camera.walk, "walk").changed() && !self.camera.walk {
+                self.camera.distance = self.look.extent;
+            }
+            if ui.button("Reset camera").clicked() {
+                self.camera = camera_of(&self.look.render);
+            }
+            if ui.button("Keys").clicked() {
+                self.show_keys = !self.show_keys;
+            }
+        });
+    }
+
+    fn status_bar(&mut self, ui: &mut Ui) {
+        let status = self.worker.status();
+        let (time, alive) = self.worker.with_frame(|f| (f.time, f.positions.len()));
+        let fps = if self.frame_times.is_empty() {
+            0.0
+        } else {
+            self.frame_times.len() as f64 / self.frame_times.iter().sum::<f64>().max(1e-9)
+        };
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!("t = {time:.3} s"));
+            ui.separator();
+            ui.label(format!("{alive} particles"));
+            ui.separator();
+            ui.label(format!("{fps:.0} frames/s"));
+            ui.separator();
+            ui.label(format!("step {:.2} ms", self.plots.mean_step_seconds(30) * 1e3));
+            ui.separator();
+            ui.label(if status.playing { format!("playing ×{:.2}", status.speed) } else { "paused".into() });
+            if !status.seek.is_empty() {
+                ui.separator();
+                ui.label(&status.seek);
+            }
+            if let Some(c) = status.checkpoints.last() {
+                ui.separator();
+                ui.label(format!("{} checkpoints to {c:.1} s", status.checkpoints.len()));
+            }
+            if self.doc.dirty {
+                ui.separator();
+                ui.label("edited, not saved");
+            }
+            if !self.message.is_empty() {
+                ui.separator();
+                ui.label(&self.message);
+            }
+            if let Some(b) = &status.blow_up {
+                ui.separator();
+                ui.colored_label(egui::Color32::from_rgb(255, 110, 100), b);
+            }
+        });
+    }
+
+    fn watch_file(&mut self) {
+        if self.last_disk_check.elapsed().as_secs_f32() < 0.5 {
+            return;
+        }
+        self.last_disk_check = Instant::now();
+        if let Some(text) = self.doc.changed_on_disk() {
+            match self.doc.replace_text(&text) {
+                Ok(()) => {
+                    self.doc.dirty = false;
+                    self.rebuild(false);
+                    self.message = format!("reloaded {} from disk", self.doc.name);
+                }
+                Err(e) => self.load_error = Some(e),
+            }
+        }
+    }
+
+    fn keys(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (pressed, ctrl) = ctx.input(|i| {
+            let keys = [
+                Key::Space,
+                Key::S,
+                Key::R,
+                Key::G,
+                Key::E,
+                Key::P,
+                Key::Plus,
+                Key::Equals,
+                Key::Minus,
+                Key::OpenBracket,
+                Key::CloseBracket,
+                Key::Comma,
+                Key::Period,
+                Key::Tab,
+                Key::F,
+                Key::V,
+                Key::Z,
+                Key::Y,
+            ];
+            (keys.into_iter().filter(|k| i.key_pressed(*k)).collect::<Vec<_>>(), i.modifiers.command)
+        });
+        for k in pressed {
+            match (k, ctrl) {
+                (Key::Z, true) => self.undo(),
+                (Key::Y, true) => self.redo(),
+                (Key::S, true) => self.save(),
+                (Key::Space, _) => {
+                    let playing = self.worker.status().playing;
+                    self.worker.send(if playing { Command::Pause } else { Command::Play });
+                }
+                (Key::S, false) => self.worker.send(Command::Step(1)),
+                (Key::R, false) => {
+                    self.worker.send(Command::Restart);
+                    self.plots.clear();
+                }
+                (Key::G, false) => self.toggle_gravity(),
+                (Key::E, false) => self.toggle_restitution(),
+                (Key::P, false) => self.toggle_repulsion(),
+                (Key::Plus | Key::Equals, false) => self.scale_particles(2.0),
+                (Key::Minus, false) => self.scale_particles(0.5),
+                (Key::OpenBracket, false) => self.point_scale = (self.point_scale / 1.25).max(0.05),
+                (Key::CloseBracket, false) => self.point_scale = (self.point_scale * 1.25).min(50.0),
+                (Key::Comma, false) => self.set_speed(self.speed / 1.5),
+                (Key::Period, false) => self.set_speed(self.speed * 1.5),
+                (Key::Tab, false) => self.camera.walk = !self.camera.walk,
+                (Key::F, false) => self.camera = camera_of(&self.look.render),
+                (Key::V, false) => self.show_velocities = !self.show_velocities,
+                _ => {}
+            }
+        }
+    }
+
+    fn set_speed(&mut self, s: f32) {
+        self.speed = s.clamp(0.05, 10.0);
+        self.worker.send(Command::Speed(self.speed));
+    }
+
+    fn entries(&self, section: &str) -> usize {
+        match self.doc.root().get(section) {
+            Some(toml_edit::Item::ArrayOfTables(a)) => a.len(),
+            _ => 0,
+        }
+    }
+
+    /// particles.c's gravity switch: zero every gravity force (kept to bring back), or bring
+    /// them back, or add Earth's when the scene has none.
+    pub fn toggle_gravity(&mut self) {
+        let mut changes = Vec::new();
+        if self.stash.gravity.is_empty() {
+            for i in 0..self.entries("force") {
+                let path = vec![Seg::Key("force".into()), Seg::Index(i), Seg::Key("gravity".into())];
+                if let Some(v) = self.doc.get(&path).cloned() {
+                    self.stash.gravity.push((i, v));
+                    changes.push(Change::Set(path, "[0, 0, 0]".parse().expect("a vector")));
+                }
+            }
+            if changes.is_empty() {
+                changes.push(Change::Append("force".into(), "gravity = [0, -9.81, 0]\n".into()));
+                self.message = "gravity added".into();
+            } else {
+                self.message = "gravity off (G)".into();
+            }
+        } else {
+            for (i, v) in std::mem::take(&mut self.stash.gravity) {
+                changes.push(Change::Set(vec![Seg::Key("force".into()), Seg::Index(i), Seg::Key("gravity".into())], v));
+            }
+            self.message = "gravity on (G)".into();
+        }
+        self.apply(changes);
+    }
+
+    /// particles.c's restitution switch: every collider's resilience to 0 and back.
+    pub fn toggle_restitution(&mut self) {
+        let mut changes = Vec::new();
+        if self.stash.resilience.is_empty() {
+            for i in 0..self.entries("collider") {
+                for kind in ["plane", "sphere", "box"] {
+                    let base = vec![Seg::Key("collider".into()), Seg::Index(i), Seg::Key(kind.into())];
+                    if self.doc.get(&base).is_none() {
+                        continue;
+                    }
+                    let mut path = base;
+                    path.push(Seg::Key("resilience".into()));
+                    self.stash.resilience.push((path.clone(), self.doc.get(&path).cloned()));
+                    changes.push(Change::Set(path, toml_edit::Value::from(0.0)));
+                }
+            }
+            self.message = "restitution off (E)".into();
+        } else {
+            for (path, old) in std::mem::take(&mut self.stash.resilience) {
+                changes.push(match old {
+                    Some(v) => Change::Set(path, v),
+                    None => Change::Remove(path),
+                });
+            }
+            self.message = "restitution on (E)".into();
+        }
+        self.apply(changes);
+    }
+
+    /// particles.c's repulsion switch: remove the pairwise interactions (kept to bring back),
+    /// or add them back, or add particles.c's repulsion.
+    pub fn toggle_repulsion(&mut self) {
+        let mut changes = Vec::new();
+        let pairs: Vec<usize> = (0..self.entries("interaction"))
+            .filter(|&i| {
+                self.doc.get(&[Seg::Key("interaction".into()), Seg::Index(i), Seg::Key("pair".into())]).is_some()
+            })
+            .collect();
+        if let Some(&i) = pairs.last() {
+            let pair = self.doc.get(&[Seg::Key("interaction".into()), Seg::Index(i), Seg::Key("pair".into())]);
+            self.stash.repulsion = pair.map(|v| format!("pair = {v}\n"));
+            changes.push(Change::Remove(vec![Seg::Key("interaction".into()), Seg::Index(i)]));
+            self.message = "repulsion off (P)".into();
+        } else {
+            let body = self
+                .stash
+                .repulsion
+                .take()
+                .unwrap_or_else(|| motes_scene::schema::templates("interaction")[0].1.to_string());
+            changes.push(Change::Append("interaction".into(), body));
+            self.message = "repulsion on (P)".into();
+        }
+        self.apply(changes);
+    }
+
+    /// particles.c's more/fewer particles: every emitter's rate and bursts scaled (and the
+    /// capacity with them), then a restart so bursts at time 0 take effect.
+    pub fn scale_particles(&mut self, factor: f64) {
+        let mut changes = Vec::new();
+        for i in 0..self.entries("emitter") {
+            let base = vec![Seg::Key("emitter".into()), Seg::Index(i)];
+            let mut rate = base.clone();
+            rate.push(Seg::Key("rate".into()));
+            if let Some(r) = self.doc.get(&rate).and_then(|v| v.as_float().or(v.as_integer().map(|x| x as f64))) {
+                changes.push(Change::Set(rate, toml_edit::Value::from(r * factor)));
+            }
+            let mut bursts = base.clone();
+            bursts.push(Seg::Key("bursts".into()));
+            let n = self.doc.get(&bursts).and_then(|v| v.as_array()).map_or(0, toml_edit::Array::len);
+            for b in 0..n {
+                let mut count = bursts.clone();
+                count.extend([Seg::Index(b), Seg::Key("count".into())]);
+                if let Some(c) = self.doc.get(&count).and_then(toml_edit::Value::as_integer) {
+                    changes
+                        .push(Change::Set(count, toml_edit::Value::from(((c as f64 * factor).round() as i64).max(1))));
+                }
+            }
+        }
+        let cap = vec![Seg::Key("simulation".into()), Seg::Key("capacity".into())];
+        if factor > 1.0
+            && let Some(c) = self.doc.get(&cap).and_then(toml_edit::Value::as_integer)
+        {
+            changes.push(Change::Set(cap, toml_edit::Value::from((c as f64 * factor) as i64)));
+        }
+        for c in changes {
+            let _ = self.doc.apply(c);
+        }
+        self.rebuild(true);
+        self.message = format!("particles ×{factor} (restarted)");
+    }
+
+    fn viewport(&mut self, ui: &mut Ui) {
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        self.camera_input(ui, &response, rect);
+        let look = &self.look;
+        let eye = self.camera.eye();
+        let aspect = rect.width() / rect.height().max(1.0);
+        let alpha = matches!(look.render.blend, RenderBlend::Alpha);
+        let bg = look.render.background;
+        let srgb = |x: f32| x.clamp(0.0, 1.0).powf(1.0 / 2.2);
+        let background = [srgb(bg.x), srgb(bg.y), srgb(bg.z), 1.0];
+        let mut lines = Lines::default();
+        let time = self.worker.with_frame(|f| f.time) as f32;
+        if self.show_gizmos {
+            gizmos::scene_lines(&mut lines, &look.config, time, look.extent);
+        }
+        if self.show_velocities {
+            self.worker.with_frame(|f| gizmos::velocity_lines(&mut lines, f, 0.1, 20_000));
+        }
+        let Some(gl) = &self.gl else {
+            self.paint_without_gl(ui, rect, background);
+            return;
+        };
+        {
+            let mut guard = gl.lock().expect("draw list lock");
+            let list = &mut guard.1;
+            list.projection = self.camera.projection(aspect);
+            list.view = self.camera.view();
+            list.background = background;
+            list.additive = matches!(look.render.blend, RenderBlend::Additive);
+            list.size_scale = look.render.size_scale * self.point_scale;
+            list.min_pixels = 0.75 * self.point_scale.sqrt();
+            list.lines = lines.0;
+            list.triangles.clone_from(&look.props);
+            let order = &mut self.order;
+            let sprites = &mut list.sprites;
+            self.worker.with_frame(|f| push_sprites(sprites, order, f, eye, alpha));
+        }
+        let gl = gl.clone();
+        let callback = egui::PaintCallback {
+            rect,
+            callback: Arc::new(egui_glow::CallbackFn::new(move |info, painter| {
+                let guard = gl.lock().expect("draw list lock");
+                let px = info.viewport_in_pixels();
+                guard.0.paint(painter.gl(), &guard.1, [px.width_px as f32, px.height_px as f32]);
+            })),
+        };
+        ui.painter().add(callback);
+        self.script_frame(ui.ctx());
+    }
+
+    /// Without OpenGL (tests, headless): particles as discs on egui's painter.
+    fn paint_without_gl(&mut self, ui: &mut Ui, rect: egui::Rect, bg: [f32; 4]) {
+        let painter = ui.painter_at(rect);
+        let to8 = |x: f32| (x.clamp(0.0, 1.0) * 255.0) as u8;
+        painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(to8(bg[0]), to8(bg[1]), to8(bg[2])));
+        let cam = self.camera;
+        let scale = self.look.render.size_scale * self.point_scale;
+        self.worker.with_frame(|f| {
+            for i in (0..f.positions.len()).step_by(f.positions.len().div_ceil(20_000).max(1)) {
+                let Some((x, y, depth)) = cam.project(f.positions[i], rect.width(), rect.height()) else { continue };
+                let r = (0.5 * f.sizes[i] * scale / depth * rect.height()
+                    / (2.0 * (cam.fov_deg.to_radians() * 0.5).tan()))
+                .max(1.0);
+                let c = f.colors[i];
+                let colour = egui::Color32::from_rgba_unmultiplied(
+                    to8(c.x.powf(1.0 / 2.2)),
+                    to8(c.y.powf(1.0 / 2.2)),
+                    to8(c.z.powf(1.0 / 2.2)),
+                    to8(c.w),
+                );
+                painter.circle_filled(rect.min + egui::vec2(x, y), r, colour);
+            }
+        });
+        self.script_frame(ui.ctx());
+    }
+
+    fn camera_input(&mut self, ui: &Ui, response: &egui::Response, rect: egui::Rect) {
+        let d = response.drag_delta();
+        if response.dragged_by(egui::PointerButton::Primary) && !ui.input(|i| i.modifiers.shift) {
+            self.camera.turn(d.x * 0.008, d.y * 0.008);
+        } else if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (response.dragged_by(egui::PointerButton::Primary) && ui.input(|i| i.modifiers.shift))
+        {
+            self.camera.pan(d.x / rect.height(), d.y / rect.height());
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.camera.zoom((-scroll * 0.003).exp());
+            }
+        }
+        if self.camera.walk && !ui.ctx().egui_wants_keyboard_input() {
+            let dt = ui.input(|i| i.stable_dt).min(0.1);
+            let step = self.look.extent * 0.6 * dt;
+            let (f, r, u) = ui.input(|i| {
+                let axis = |a: Key, b: Key| f32::from(i.key_down(a)) - f32::from(i.key_down(b));
+                (axis(Key::W, Key::S), axis(Key::D, Key::A), axis(Key::Q, Key::Z))
+            });
+            if f != 0.0 || r != 0.0 || u != 0.0 {
+                self.camera.walk_by(f * step, r * step, u * step);
+                ui.ctx().request_repaint();
+            }
+        }
+    }
+
+    /// Frame timing, and the scripted run's lock step, screenshot and exit.
+    fn script_frame(&mut self, ctx: &egui::Context) {
+        let now = Instant::now();
+        if let Some(last) = self.last_frame {
+            self.frame_times.push_back(now.duration_since(last).as_secs_f64());
+            if self.frame_times.len() > 60 {
+                self.frame_times.pop_front();
+            }
+        }
+        self.last_frame = Some(now);
+        let Some(script) = &mut self.script else {
+            ctx.request_repaint_after(std::time::Duration::from_millis(250));
+            return;
+        };
+        ctx.request_repaint();
+        if script.frames_left > 0 {
+            if script.started.is_none() {
+                script.started = Some(Instant::now());
+            }
+            let steps =
+                ((1.0 / (self.look.fps.max(1.0) * self.look.config.settings.dt.max(1e-9))).round() as u32).max(1);
+            let t0 = Instant::now();
+            self.worker.send(Command::Step(steps));
+            self.worker.sync();
+            script.sim_seconds += t0.elapsed().as_secs_f64();
+            script.particles += self.worker.with_frame(|f| f.positions.len()) as u64;
+            script.frames_left -= 1;
+            script.frames_done += 1;
+            return;
+        }
+        if script.report && !script.requested {
+            let wall = script.started.map_or(0.0, |s| s.elapsed().as_secs_f64()).max(1e-9);
+            let n = script.frames_done.max(1) as f64;
+            println!(
+                "{} frames in {wall:.2} s: {:.1} frames/s with {:.0} particles on average; simulation {:.1} ms per frame ({:.0} % of the frame)",
+                script.frames_done,
+                n / wall,
+                script.particles as f64 / n,
+                script.sim_seconds / n * 1e3,
+                100.0 * script.sim_seconds / wall
+            );
+        }
+        match &script.screenshot {
+            None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            Some(path) => {
+                if !script.requested {
+                    script.requested = true;
+                    let slot = script.shot.clone();
+                    let ctx2 = ctx.clone();
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(
+                        move |image| {
+                            *slot.lock().expect("screenshot slot") = Some(image);
+                            ctx2.request_repaint();
+                        },
+                    )));
+                } else if let Some(image) = script.shot.lock().expect("screenshot slot").take() {
+                    match write_png(path, &image) {
+                        Ok(()) => println!("wrote {}", path.display()),
+                        Err(e) => eprintln!("error: cannot write {}: {e}", path.display()),
+                    }
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            }
+        }
+    }
+}
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+        self.show(ui);
+    }
+
+    fn on_exit(&mut self, gl: Option<&eframe::glow::Context>) {
+        if let (Some(gl), Some(view)) = (gl, &self.gl) {
+            view.lock().expect("draw list lock").0.destroy(gl);
+        }
+    }
+}
+
+const KEYS_HELP: &str = "Space  play / pause\nS  one step\nR  restart\nG  gravity on / off\nE  restitution on / off\nP  repulsion on / off\n+ / −  more / fewer particles (restarts)\n[ / ]  smaller / larger points\n, / .  slower / faster\nTab  walk mode (W A S D, Q Z up and down, drag to look)\nF  reset the camera\nV  velocity vectors\nCtrl+Z / Ctrl+Y  undo / redo\nCtrl+S  save\nDrag: orbit · Shift-drag or right-drag: pan · wheel: zoom";
+
+fn load(doc: &SceneDocument) -> Result<motes_scene::Scene, String> {
+    let dir = doc.path.as_ref().and_then(|p| p.parent().map(std::path::Path::to_path_buf));
+    motes_scene::load_str(&doc.name, &doc.text(), dir).map_err(|e| e.plain())
+}
+
+fn look_of(scene: &motes_scene::Scene) -> SceneLook {
+    let r = &scene.render;
+    let extent = ((r.eye - r.target).length() * 0.5).max(0.5);
+    SceneLook {
+        config: scene.system.clone(),
+        render: r.clone(),
+        props: gizmos::prop_triangles(&scene.props),
+        duration: scene.duration,
+        fps: scene.fps,
+        extent,
+    }
+}
+
+fn camera_of(r: &RenderConfig) -> ViewCamera {
+    let eye = if r.eye == r.target { r.target + Vec3::new(0.0, 0.0, 5.0) } else { r.eye };
+    ViewCamera::looking(eye, r.target, r.fov_deg)
+}
+
+/// Writes the window's image as a PNG, atomically.
+fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Result<()> {
+    let [w, h] = image.size;
+    let mut bytes = Vec::with_capacity(w * h * 4);
+    for p in &image.pixels {
+        bytes.extend_from_slice(&p.to_srgba_unmultiplied());
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(std::io::Error::other)?;
+        writer.write_image_data(&bytes).map_err(std::io::Error::other)?;
+    }
+    crate::document::write_atomic(path, &out)
+}

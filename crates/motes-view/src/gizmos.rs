@@ -1,0 +1,184 @@
+//! Lines and meshes that show what is not a particle: colliders and kill regions as
+//! wireframes, emitter shapes as gizmos, velocity vectors, and the scene's props as shaded
+//! triangles.
+
+use glam::{Quat, Vec3, Vec4};
+use motes::{ColliderShape, KillRule, ParticleSystem, Region, Shape};
+use motes_scene::{PropConfig, PropShape};
+use std::f32::consts::TAU;
+
+/// Line vertices (x, y, z, r, g, b, a), two per segment.
+#[derive(Default)]
+pub struct Lines(pub Vec<f32>);
+
+impl Lines {
+    /// One segment.
+    pub fn segment(&mut self, a: Vec3, b: Vec3, c: Vec4) {
+        self.0.extend_from_slice(&[a.x, a.y, a.z, c.x, c.y, c.z, c.w, b.x, b.y, b.z, c.x, c.y, c.z, c.w]);
+    }
+
+    /// A circle about `axis`.
+    pub fn circle(&mut self, center: Vec3, axis: Vec3, radius: f32, c: Vec4) {
+        let q = Quat::from_rotation_arc(Vec3::Y, axis.normalize_or(Vec3::Y));
+        let at = |k: u32| {
+            center + q * (Vec3::new((TAU * k as f32 / 48.0).cos(), 0.0, (TAU * k as f32 / 48.0).sin()) * radius)
+        };
+        for k in 0..48 {
+            self.segment(at(k), at(k + 1), c);
+        }
+    }
+
+    /// The twelve edges of a box.
+    pub fn aabb(&mut self, min: Vec3, max: Vec3, c: Vec4) {
+        let corner = |i: u32| {
+            Vec3::new(
+                if i & 1 == 0 { min.x } else { max.x },
+                if i & 2 == 0 { min.y } else { max.y },
+                if i & 4 == 0 { min.z } else { max.z },
+            )
+        };
+        for i in 0..8u32 {
+            for bit in [1, 2, 4] {
+                if i & bit == 0 {
+                    self.segment(corner(i), corner(i | bit), c);
+                }
+            }
+        }
+    }
+
+    /// Three great circles.
+    pub fn sphere(&mut self, center: Vec3, radius: f32, c: Vec4) {
+        for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+            self.circle(center, axis, radius, c);
+        }
+    }
+}
+
+const COLLIDER: Vec4 = Vec4::new(0.55, 0.6, 0.7, 0.8);
+const KILL: Vec4 = Vec4::new(0.9, 0.3, 0.3, 0.6);
+const EMITTER: Vec4 = Vec4::new(1.0, 0.85, 0.2, 0.9);
+const VELOCITY: Vec4 = Vec4::new(0.3, 0.9, 1.0, 0.7);
+
+/// Colliders, kill regions and emitter gizmos of the system at time `t`; `extent` sizes the
+/// drawing of unbounded things (planes), metres.
+pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
+    for c in &sys.colliders {
+        match c.shape {
+            ColliderShape::Plane { point, normal } => {
+                let q = Quat::from_rotation_arc(Vec3::Y, normal.normalize_or(Vec3::Y));
+                let n = 10;
+                for k in 0..=n {
+                    let s = extent * (2.0 * k as f32 / n as f32 - 1.0);
+                    out.segment(
+                        point + q * Vec3::new(s, 0.0, -extent),
+                        point + q * Vec3::new(s, 0.0, extent),
+                        COLLIDER,
+                    );
+                    out.segment(
+                        point + q * Vec3::new(-extent, 0.0, s),
+                        point + q * Vec3::new(extent, 0.0, s),
+                        COLLIDER,
+                    );
+                }
+            }
+            ColliderShape::Sphere { center, radius, .. } => out.sphere(center, radius, COLLIDER),
+            ColliderShape::Box { min, max, .. } => out.aabb(min, max, COLLIDER),
+        }
+    }
+    for k in &sys.kill_rules {
+        match k {
+            KillRule::Enter(r) | KillRule::Leave(r) => match *r {
+                Region::Box { min, max } => {
+                    out.aabb(min.max(Vec3::splat(-extent * 4.0)), max.min(Vec3::splat(extent * 4.0)), KILL)
+                }
+                Region::Sphere { center, radius } => out.sphere(center, radius.min(extent * 4.0), KILL),
+            },
+            _ => {}
+        }
+    }
+    for e in &sys.emitters {
+        if e.attach.is_some() {
+            continue;
+        }
+        let pose = e.transform.pose(t);
+        let p = |v: Vec3| pose.point(v);
+        let axis = pose.direction(Vec3::Y);
+        match e.shape {
+            Shape::Point | Shape::Fountain { .. } => {
+                let s = 0.05 * extent;
+                for d in [Vec3::X, Vec3::Y, Vec3::Z] {
+                    out.segment(p(-d * s), p(d * s), EMITTER);
+                }
+            }
+            Shape::Line { a, b } => out.segment(p(a), p(b), EMITTER),
+            Shape::Box { half, .. } => {
+                let corner = |i: u32| {
+                    p(Vec3::new(
+                        if i & 1 == 0 { -half.x } else { half.x },
+                        if i & 2 == 0 { -half.y } else { half.y },
+                        if i & 4 == 0 { -half.z } else { half.z },
+                    ))
+                };
+                for i in 0..8u32 {
+                    for bit in [1, 2, 4] {
+                        if i & bit == 0 {
+                            out.segment(corner(i), corner(i | bit), EMITTER);
+                        }
+                    }
+                }
+            }
+            Shape::Sphere { radius, .. } | Shape::GenesisRing { radius, .. } => {
+                out.sphere(p(Vec3::ZERO), radius * pose.scale, EMITTER);
+            }
+            Shape::Disk { radius } | Shape::Circle { radius } => {
+                out.circle(p(Vec3::ZERO), axis, radius * pose.scale, EMITTER)
+            }
+            Shape::Cone { angle } => {
+                let len = 0.15 * extent;
+                let r = len * angle.tan().min(4.0);
+                let tip = p(Vec3::ZERO);
+                out.circle(tip + axis * len, axis, r, EMITTER);
+                let q = Quat::from_rotation_arc(Vec3::Y, axis);
+                for k in 0..4 {
+                    let a = TAU * k as f32 / 4.0;
+                    out.segment(tip, tip + axis * len + q * Vec3::new(a.cos() * r, 0.0, a.sin() * r), EMITTER);
+                }
+            }
+        }
+    }
+}
+
+/// A velocity vector per particle (every `stride`-th), `seconds` of motion long.
+pub fn velocity_lines(out: &mut Lines, frame: &crate::worker::Frame, seconds: f32, most: usize) {
+    let n = frame.positions.len();
+    let stride = n.div_ceil(most.max(1)).max(1);
+    for i in (0..n).step_by(stride) {
+        let p = frame.positions[i];
+        out.segment(p, p + frame.velocities[i] * seconds, VELOCITY);
+    }
+}
+
+/// The props as shaded triangles (x, y, z, nx, ny, nz, r, g, b per vertex).
+pub fn prop_triangles(props: &[PropConfig]) -> Vec<f32> {
+    let mut out = Vec::new();
+    for prop in props {
+        let mesh = match prop.shape {
+            PropShape::Sphere { radius, slices, stacks } => motes_render::Mesh::sphere(radius, slices, stacks),
+            PropShape::Cylinder { radius, height, taper, slices } => {
+                motes_render::Mesh::tapered_cylinder(radius, height, taper, slices)
+            }
+            PropShape::Torus { major, minor, slices, stacks } => {
+                motes_render::Mesh::torus(major, minor, slices, stacks)
+            }
+        };
+        let c = prop.color;
+        for tri in &mesh.triangles {
+            for &v in tri {
+                let p = mesh.positions[v as usize] + prop.position;
+                let n = mesh.normals[v as usize];
+                out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, c.x, c.y, c.z]);
+            }
+        }
+    }
+    out
+}
