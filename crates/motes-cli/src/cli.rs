@@ -146,6 +146,10 @@ pub struct ViewArgs {
     /// With --frames: print the frame rate and the simulation's share of the frame.
     #[arg(long, requires = "frames")]
     pub report: bool,
+    /// With --frames: let the simulation play on its own thread at real time instead of one
+    /// output frame per drawn frame (the window does not wait for it).
+    #[arg(long, requires = "frames")]
+    pub free: bool,
     /// Window size, WIDTHxHEIGHT in points (default 1280x800).
     #[arg(long, value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
@@ -170,13 +174,18 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Command::Info { scene } => crate::run::info(&scene),
-        Command::View(a) => motes_view::run(motes_view::ViewOptions {
-            scene: a.scene,
-            frames: a.frames,
-            screenshot: a.screenshot,
-            report: a.report,
-            size: a.size.map(|(w, h)| [w as f32, h as f32]),
-        })
-        .map_err(CliError::Run),
+        Command::View(a) => {
+            // A bad scene is bad input (exit code 2), reported before any window opens.
+            motes_scene::load(&a.scene).map_err(|e| CliError::Scene(Box::new(e)))?;
+            motes_view::run(motes_view::ViewOptions {
+                scene: a.scene,
+                frames: a.frames,
+                screenshot: a.screenshot,
+                report: a.report,
+                free: a.free,
+                size: a.size.map(|(w, h)| [w as f32, h as f32]),
+            })
+            .map_err(CliError::Run)
+        }
     }
 }

@@ -37,28 +37,36 @@ pub struct Script {
     pub screenshot: Option<PathBuf>,
     /// Print frame rate and the simulation's share.
     pub report: bool,
+    /// Let the simulation play on its own thread instead of one output frame per drawn frame
+    /// (shows that drawing does not wait for the simulation).
+    pub free: bool,
     started: Option<Instant>,
+    sim_time_at_start: f64,
     frames_done: u64,
     sim_seconds: f64,
     particles: u64,
     shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     requested: bool,
+    reported: bool,
 }
 
 impl Script {
     /// A script of `frames` frames.
     #[must_use]
-    pub fn new(frames: u64, screenshot: Option<PathBuf>, report: bool) -> Self {
+    pub fn new(frames: u64, screenshot: Option<PathBuf>, report: bool, free: bool) -> Self {
         Script {
             frames_left: frames,
             screenshot,
             report,
+            free,
             started: None,
+            sim_time_at_start: 0.0,
             frames_done: 0,
             sim_seconds: 0.0,
             particles: 0,
             shot: Arc::default(),
             requested: false,
+            reported: false,
         }
     }
 }
@@ -196,6 +204,11 @@ impl ViewerApp {
         }
     }
 
+    /// Puts a path in the save field.
+    pub fn save_path_set(&mut self, path: &std::path::Path) {
+        self.save_path = path.display().to_string();
+    }
+
     /// Saves the document to the path in the save field.
     pub fn save(&mut self) {
         let path = PathBuf::from(self.save_path.trim());
@@ -279,7 +292,8 @@ impl ViewerApp {
             if ui.add_enabled(self.doc.can_redo(), egui::Button::new("Redo")).clicked() {
                 self.redo();
             }
-            ui.add(egui::TextEdit::singleline(&mut self.save_path).desired_width(160.0));
+            let l = ui.label("save to");
+            ui.add(egui::TextEdit::singleline(&mut self.save_path).desired_width(160.0)).labelled_by(l.id);
             if ui.button("Save").on_hover_text("write the scene to this file (Ctrl+S)").clicked() {
                 self.save();
             }
@@ -580,7 +594,11 @@ impl ViewerApp {
             list.triangles.clone_from(&look.props);
             let order = &mut self.order;
             let sprites = &mut list.sprites;
-            self.worker.with_frame(|f| push_sprites(sprites, order, f, eye, alpha));
+            let widest = self.worker.with_frame(|f| push_sprites(sprites, order, f, eye, alpha));
+            // Diameter/distance → radius in pixels: × focal length in pixels / 2.
+            let focal =
+                rect.height() * ui.ctx().pixels_per_point() / (2.0 * (self.camera.fov_deg.to_radians() * 0.5).tan());
+            list.max_pixels = 0.5 * widest * list.size_scale * focal;
         }
         let gl = gl.clone();
         let callback = egui::PaintCallback {
@@ -666,6 +684,17 @@ impl ViewerApp {
             return;
         };
         ctx.request_repaint();
+        if script.frames_left > 0 && script.free {
+            if script.started.is_none() {
+                script.started = Some(Instant::now());
+                script.sim_time_at_start = self.worker.with_frame(|f| f.time);
+                self.worker.send(Command::Play);
+            }
+            script.particles += self.worker.with_frame(|f| f.positions.len()) as u64;
+            script.frames_left -= 1;
+            script.frames_done += 1;
+            return;
+        }
         if script.frames_left > 0 {
             if script.started.is_none() {
                 script.started = Some(Instant::now());
@@ -681,7 +710,21 @@ impl ViewerApp {
             script.frames_done += 1;
             return;
         }
-        if script.report && !script.requested {
+        let report = script.report && !script.reported;
+        script.reported = true;
+        if report && script.free {
+            let wall = script.started.map_or(0.0, |s| s.elapsed().as_secs_f64()).max(1e-9);
+            let n = script.frames_done.max(1) as f64;
+            let simulated = self.worker.with_frame(|f| f.time) - script.sim_time_at_start;
+            println!(
+                "{} frames in {wall:.2} s: {:.1} frames/s drawn with {:.0} particles on average while the simulation ran on its own thread at {:.2}× real time ({:.2} ms per step)",
+                script.frames_done,
+                n / wall,
+                script.particles as f64 / n,
+                simulated / wall,
+                self.plots.mean_step_seconds(200) * 1e3
+            );
+        } else if report {
             let wall = script.started.map_or(0.0, |s| s.elapsed().as_secs_f64()).max(1e-9);
             let n = script.frames_done.max(1) as f64;
             println!(

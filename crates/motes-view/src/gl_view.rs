@@ -23,6 +23,8 @@ pub struct DrawList {
     pub size_scale: f32,
     /// Smallest drawn radius, pixels.
     pub min_pixels: f32,
+    /// Largest drawn radius, pixels (decides between point sprites and quads).
+    pub max_pixels: f32,
     /// Line segments: x, y, z, r, g, b, a per vertex, two vertices each.
     pub lines: Vec<f32>,
     /// Shaded triangles: x, y, z, nx, ny, nz, r, g, b per vertex.
@@ -48,18 +50,27 @@ uniform mat4 u_proj;
 uniform float u_scale;
 uniform float u_min_px;
 uniform vec2 u_viewport;
+uniform float u_points;
 out vec2 v_uv;
 out vec4 v_color;
 void main() {
     vec2 corners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
-    vec2 c = corners[gl_VertexID];
     vec4 vp = u_view * vec4(a_pos_size.xyz, 1.0);
     float r = 0.5 * a_pos_size.w * u_scale;
     float px = r * u_proj[1][1] * u_viewport.y * 0.5 / max(-vp.z, 1e-6);
-    float boost = px < u_min_px ? u_min_px / max(px, 1e-6) : 1.0;
-    vp.xy += c * r * boost;
-    gl_Position = u_proj * vp;
-    v_uv = c;
+    if (u_points > 0.5) {
+        // One vertex per particle: a point sprite of the particle's size in pixels.
+        gl_Position = u_proj * vp;
+        gl_PointSize = 2.0 * max(px, u_min_px);
+        v_uv = vec2(0.0);
+    } else {
+        // A camera-facing quad, for particles too large for points.
+        vec2 c = corners[gl_VertexID];
+        float boost = px < u_min_px ? u_min_px / max(px, 1e-6) : 1.0;
+        vp.xy += c * r * boost;
+        gl_Position = u_proj * vp;
+        v_uv = c;
+    }
     v_color = a_color;
 }
 "#;
@@ -68,9 +79,11 @@ const SPRITE_FS: &str = r#"
 in vec2 v_uv;
 in vec4 v_color;
 uniform float u_additive;
+uniform float u_points;
 out vec4 o_color;
 void main() {
-    float d = dot(v_uv, v_uv);
+    vec2 uv = u_points > 0.5 ? gl_PointCoord * 2.0 - 1.0 : v_uv;
+    float d = dot(uv, uv);
     if (d > 1.0) discard;
     float a = clamp(v_color.a, 0.0, 1.0) * (1.0 - smoothstep(0.35, 1.0, d));
     vec3 srgb = pow(max(v_color.rgb, vec3(0.0)), vec3(1.0 / 2.2));
@@ -227,9 +240,19 @@ impl GlView {
                 gl.uniform_2_f32(loc("u_viewport").as_ref(), size[0], size[1]);
                 gl.uniform_1_f32(loc("u_additive").as_ref(), if list.additive { 1.0 } else { 0.0 });
                 upload(gl, self.sprites, &list.sprites);
-                attrib(gl, 0, 4, 8, 0, true);
-                attrib(gl, 1, 4, 8, 4, true);
-                gl.draw_arrays_instanced(glow::TRIANGLE_STRIP, 0, 4, (list.sprites.len() / 8) as i32);
+                let n = (list.sprites.len() / 8) as i32;
+                // Point sprites cost one vertex per particle; quads when some are too big for points.
+                let points = list.max_pixels.max(list.min_pixels) < POINT_LIMIT;
+                gl.uniform_1_f32(loc("u_points").as_ref(), if points { 1.0 } else { 0.0 });
+                attrib(gl, 0, 4, 8, 0, !points);
+                attrib(gl, 1, 4, 8, 4, !points);
+                if points {
+                    gl.enable(glow::PROGRAM_POINT_SIZE);
+                    gl.draw_arrays(glow::POINTS, 0, n);
+                    gl.disable(glow::PROGRAM_POINT_SIZE);
+                } else {
+                    gl.draw_arrays_instanced(glow::TRIANGLE_STRIP, 0, 4, n);
+                }
                 gl.vertex_attrib_divisor(0, 0);
                 gl.vertex_attrib_divisor(1, 0);
             }
@@ -242,6 +265,10 @@ impl GlView {
         }
     }
 }
+
+/// Radius in pixels below which particles are drawn as point sprites (GL implementations
+/// support point sizes of at least 64 pixels in practice; Mesa's up to 255).
+const POINT_LIMIT: f32 = 30.0;
 
 unsafe fn upload(gl: &glow::Context, buffer: glow::Buffer, data: &[f32]) {
     unsafe {
@@ -260,15 +287,17 @@ unsafe fn attrib(gl: &glow::Context, index: u32, size: i32, stride: i32, offset:
 }
 
 /// Appends the particles of a frame to `out` as sprites, back to front when `sort` (for alpha
-/// blending), using `order` as scratch.
+/// blending), using `order` as scratch. Returns the largest diameter over distance to `eye`.
 pub fn push_sprites(
     out: &mut Vec<f32>,
     order: &mut Vec<(f32, u32)>,
     frame: &crate::worker::Frame,
     eye: Vec3,
     sort: bool,
-) {
+) -> f32 {
     out.clear();
+    let widest =
+        frame.positions.iter().zip(&frame.sizes).map(|(p, s)| s / (*p - eye).length().max(1e-3)).fold(0.0f32, f32::max);
     let n = frame.positions.len();
     out.reserve(n * 8);
     let mut push = |i: usize| {
@@ -286,4 +315,5 @@ pub fn push_sprites(
     } else {
         (0..n).for_each(push);
     }
+    widest
 }

@@ -39,6 +39,8 @@ pub struct ViewOptions {
     pub screenshot: Option<PathBuf>,
     /// Print the frame rate and the simulation's share of the frame at the end.
     pub report: bool,
+    /// With `frames`: let the simulation play on its own thread rather than in lock step.
+    pub free: bool,
     /// Window size in points. Default 1280 × 800.
     pub size: Option<[f32; 2]>,
 }
@@ -81,7 +83,7 @@ pub fn run(options: ViewOptions) -> Result<(), String> {
         Box::new(move |cc| {
             let mut app = ViewerApp::new(doc, cc.gl.as_ref(), !scripted)?;
             if let Some(n) = options.frames {
-                app.script = Some(Script::new(n, options.screenshot.clone(), options.report));
+                app.script = Some(Script::new(n, options.screenshot.clone(), options.report, options.free));
             }
             let ctx = cc.egui_ctx.clone();
             app.worker.on_frame(move || ctx.request_repaint());

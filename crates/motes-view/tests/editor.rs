@@ -1,0 +1,202 @@
+//! The editor without a display (egui_kittest over AccessKit): a slider changes the scene's
+//! parameter and the simulation's next steps, undo restores it, save and load round-trip, a
+//! hand-edited file with an error is reported with its line and column, particles.c's keys.
+
+use eframe::egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use motes_view::document::Seg;
+use motes_view::worker::Command;
+use motes_view::{SceneDocument, ViewerApp};
+
+const SCENE: &str = r#"# a small fountain with drag
+[simulation]
+dt = 0.01
+seed = 3
+capacity = 2000
+
+[[emitter]]
+name = "jet"
+shape = { cone = { angle_deg = 20 } }
+rate = 400
+speed = { mean = 4.0, range = 0.5 }
+lifetime = 3.0
+
+[[force]]
+gravity = [0, -9.81, 0]
+
+[[force]]
+linear_drag = 0.5   # the knob under test
+"#;
+
+fn harness(app: ViewerApp) -> Harness<'static, ViewerApp> {
+    let mut h = Harness::builder()
+        .with_size(eframe::egui::vec2(1200.0, 800.0))
+        .build_ui_state(|ui, app: &mut ViewerApp| app.show(ui), app);
+    h.run_steps(2);
+    h
+}
+
+fn positions(app: &ViewerApp) -> Vec<[u32; 3]> {
+    app.worker.sync();
+    app.worker.with_frame(|f| f.positions.iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect())
+}
+
+/// The system the app should be running: `before` steps of `old`, carried into `new`, then
+/// `after` steps.
+fn reference(old: &str, new: &str, before: u32, after: u32) -> Vec<[u32; 3]> {
+    let mut sys = motes_scene::load_str("old", old, None).unwrap().system;
+    for _ in 0..before {
+        sys.step().unwrap();
+    }
+    let mut next = motes_scene::load_str("new", new, None).unwrap().system;
+    next.carry_over_from(sys);
+    for _ in 0..after {
+        next.step().unwrap();
+    }
+    next.particles().positions().iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect()
+}
+
+fn drag_path() -> Vec<Seg> {
+    vec![Seg::Key("force".into()), Seg::Index(1), Seg::Key("linear_drag".into())]
+}
+
+#[test]
+fn issue_7_slider_changes_the_scene_and_the_next_steps_and_undo_restores_it() {
+    let doc = SceneDocument::parse("test.toml", SCENE, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    h.state().worker.send(Command::Step(50));
+    h.state().worker.sync();
+
+    h.get_by_role_and_label(Role::Slider, "linear_drag").set_value_accesskit(2.0);
+    h.run_steps(2);
+    let value = h.state().doc.get(&drag_path()).and_then(toml_edit::Value::as_float);
+    assert_eq!(value, Some(2.0), "the document holds the new value");
+    let edited = h.state().doc.text();
+    assert!(edited.contains("linear_drag = 2.0   # the knob under test"), "comments kept: {edited}");
+
+    h.state().worker.send(Command::Step(40));
+    assert_eq!(positions(h.state()), reference(SCENE, &edited, 50, 40), "the next steps run with the new drag");
+    assert_ne!(positions(h.state()), reference(SCENE, SCENE, 50, 40), "and differ from the unedited run");
+
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.text(), SCENE, "undo restores the text");
+    h.state().worker.send(Command::Restart);
+    h.state().worker.send(Command::Step(30));
+    let mut plain = motes_scene::load_str("s", SCENE, None).unwrap().system;
+    for _ in 0..30 {
+        plain.step().unwrap();
+    }
+    let expect: Vec<[u32; 3]> =
+        plain.particles().positions().iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect();
+    assert_eq!(positions(h.state()), expect, "and the simulation runs the original scene again");
+
+    h.get_by_label("Redo").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.text(), edited);
+}
+
+#[test]
+fn issue_7_save_writes_a_scene_that_loads_back_the_same() {
+    let dir = std::env::temp_dir().join(format!("motes-view-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = SceneDocument::parse("test.toml", SCENE, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    h.get_by_role_and_label(Role::Slider, "rate").set_value_accesskit(650.0);
+    h.run_steps(2);
+    let path = dir.join("saved.toml");
+    h.state_mut().save_path_set(&path);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let saved = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(saved, h.state().doc.text());
+    assert!(!h.state().doc.dirty);
+    let leftovers: Vec<_> =
+        std::fs::read_dir(&dir).unwrap().filter_map(Result::ok).filter(|e| e.file_name() != "saved.toml").collect();
+    assert!(leftovers.is_empty(), "nothing half-written is left: {leftovers:?}");
+    // Loads back to exactly the same scene: the same particles, bit for bit.
+    let mut a = motes_scene::load(path.to_str().unwrap()).unwrap().system;
+    let mut b = motes_scene::load_str("edited", &h.state().doc.text(), None).unwrap().system;
+    assert_eq!(a.emitters[0].rate.eval(0.0), 650.0);
+    for _ in 0..60 {
+        a.step().unwrap();
+        b.step().unwrap();
+    }
+    assert_eq!(a.particles().positions(), b.particles().positions());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every built-in scene survives the editor's document: saved unedited, it is the same text.
+#[test]
+fn issue_7_every_builtin_scene_round_trips_through_the_document() {
+    for (name, _, text) in motes_scene::BUILTIN {
+        let doc = SceneDocument::parse(name, text, None).unwrap();
+        assert_eq!(doc.text(), *text, "{name}");
+    }
+}
+
+#[test]
+fn issue_7_a_hand_edited_file_is_reloaded_and_its_errors_shown_with_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("motes-view-watch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, SCENE).unwrap();
+    let doc = motes_view::open_document(path.to_str().unwrap()).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    std::fs::write(&path, SCENE.replace("rate = 400", "rate = -5")).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    h.run_steps(2);
+    let err = h.state().load_error.clone().expect("the bad file is reported");
+    assert!(err.contains("scene.toml:10:8"), "{err}");
+    h.get_by_label_contains("scene.toml:10:8");
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    std::fs::write(&path, SCENE.replace("rate = 400", "rate = 800")).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    h.run_steps(2);
+    assert!(h.state().load_error.is_none());
+    assert!(h.state().doc.text().contains("rate = 800"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn issue_7_particles_c_keys_switch_gravity_restitution_and_repulsion() {
+    let doc = motes_view::open_document("box").unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    let gravity = vec![Seg::Key("force".into()), Seg::Index(0), Seg::Key("gravity".into())];
+    let text = |h: &Harness<'_, ViewerApp>| {
+        let mut v = h.state().doc.get(&gravity).cloned();
+        v.as_mut().map(|v| {
+            v.decor_mut().clear();
+            v.to_string()
+        })
+    };
+    assert_eq!(text(&h), Some("[0, -1, 0]".to_string()));
+    h.key_press(eframe::egui::Key::G);
+    h.run_steps(2);
+    assert_eq!(text(&h), Some("[0, 0, 0]".to_string()));
+    h.key_press(eframe::egui::Key::G);
+    h.run_steps(2);
+    assert_eq!(text(&h), Some("[0, -1, 0]".to_string()));
+
+    h.key_press(eframe::egui::Key::E);
+    h.run_steps(2);
+    assert!(h.state().doc.text().contains("resilience = 0.0"));
+    h.key_press(eframe::egui::Key::E);
+    h.run_steps(2);
+    assert!(h.state().doc.text().contains("resilience = 0.9"));
+
+    h.key_press(eframe::egui::Key::P);
+    h.run_steps(2);
+    assert!(h.state().doc.text().contains("inverse_square"));
+    h.state().worker.sync();
+    assert!(h.state().load_error.is_none());
+    h.key_press(eframe::egui::Key::P);
+    h.run_steps(2);
+    assert!(!h.state().doc.text().contains("inverse_square"));
+}
