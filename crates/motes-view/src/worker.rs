@@ -336,8 +336,10 @@ impl Sim {
 
     fn maybe_checkpoint(&mut self) {
         let t = self.system.time();
-        let due =
-            self.checkpoints.last().map_or(t >= self.checkpoint_every, |(last, _)| t - last >= self.checkpoint_every);
+        // Half a step of slack: the clock is a sum of f32 steps.
+        let slack = 0.5 * self.system.settings.dt as f64;
+        let next = self.checkpoints.last().map_or(0.0, |(last, _)| *last) + self.checkpoint_every;
+        let due = t + slack >= next;
         if !due {
             return;
         }

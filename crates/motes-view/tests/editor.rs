@@ -200,3 +200,108 @@ fn issue_7_particles_c_keys_switch_gravity_restitution_and_repulsion() {
     h.run_steps(2);
     assert!(!h.state().doc.text().contains("inverse_square"));
 }
+
+fn run_plain(text: &str, steps: u32) -> Vec<[u32; 3]> {
+    let mut sys = motes_scene::load_str("s", text, None).unwrap().system;
+    for _ in 0..steps {
+        sys.step().unwrap();
+    }
+    sys.particles().positions().iter().map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect()
+}
+
+/// A seek lands on the same particles as a straight run, from a checkpoint or from the start,
+/// and says which.
+#[test]
+fn issue_7_seeking_back_restores_a_checkpoint_or_reruns_and_lands_on_the_same_bits() {
+    let doc = SceneDocument::parse("test.toml", SCENE, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let h = harness(app);
+    let w = &h.state().worker;
+    w.send(Command::Step(150));
+    w.send(Command::Seek(1.2));
+    assert_eq!(positions(h.state()), run_plain(SCENE, 120));
+    assert!(
+        w.status().seek.contains("from the checkpoint at 1.00 s"),
+        "{} {:?}",
+        w.status().seek,
+        w.status().checkpoints
+    );
+    w.send(Command::Seek(0.5));
+    assert_eq!(positions(h.state()), run_plain(SCENE, 50));
+    assert!(w.status().seek.contains("re-ran from the start"), "{}", w.status().seek);
+    w.send(Command::Seek(0.8));
+    assert_eq!(positions(h.state()), run_plain(SCENE, 80));
+    assert!(w.status().seek.contains("stepped on"), "{}", w.status().seek);
+}
+
+/// Forces and emitters are added from the templates and removed, and the simulation follows.
+#[test]
+fn issue_7_forces_and_emitters_are_added_and_removed_from_the_panel() {
+    let doc = SceneDocument::parse("test.toml", SCENE, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    h.get_by_label("+ add force").click_accesskit();
+    h.run_steps(4);
+    h.get_by_label("vortex").click_accesskit();
+    h.run_steps(2);
+    assert!(h.state().doc.text().contains("[[force]]\nvortex = {"), "{}", h.state().doc.text());
+    assert!(h.state().load_error.is_none());
+    let forces = motes_scene::load_str("t", &h.state().doc.text(), None).unwrap().system.forces.len();
+    assert_eq!(forces, 3);
+
+    h.get_by_label("+ add emitter").click_accesskit();
+    h.run_steps(2);
+    h.get_by_label("sphere").click_accesskit();
+    h.run_steps(2);
+    let emitters = motes_scene::load_str("t", &h.state().doc.text(), None).unwrap().system.emitters.len();
+    assert_eq!(emitters, 2);
+    h.state().worker.send(Command::Step(20));
+    h.state().worker.sync();
+    // The new emitter's particles carry its tag 1: the running system has both emitters.
+    let before = h.state().worker.with_frame(|f| f.positions.len());
+    assert!(before > 0);
+
+    // Remove the linear drag (force 2): the third "remove" button from the top is force 2's
+    // (emitter 1, force 1, force 2, ...).
+    let removes = h.get_all_by_label("remove").count();
+    assert!(removes >= 4, "{removes}");
+    h.get_all_by_label("remove").nth(2).unwrap().click_accesskit();
+    h.run_steps(2);
+    let text = h.state().doc.text();
+    assert!(!text.contains("linear_drag"), "{text}");
+    assert!(text.contains("vortex"));
+}
+
+/// The window does not wait for the simulation: with steps far slower than a frame, frames
+/// keep coming.
+#[test]
+fn issue_7_the_interface_does_not_wait_for_a_slow_simulation() {
+    let slow = r#"
+[simulation]
+dt = 0.01
+capacity = 300000
+[[emitter]]
+shape = { sphere = { radius = 1.0 } }
+bursts = [{ time = 0, count = 300000 }]
+lifetime = 100.0
+[[force]]
+curl_noise = { amplitude = 1.0, frequency = 0.5 }
+"#;
+    let doc = SceneDocument::parse("slow.toml", slow, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    h.state().worker.send(Command::Play);
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let started = std::time::Instant::now();
+    let frames = 10;
+    for _ in 0..frames {
+        h.step();
+    }
+    let per_frame = started.elapsed().as_secs_f64() / frames as f64;
+    h.state().worker.send(Command::Pause);
+    h.state().worker.sync();
+    let samples = h.state().worker.take_samples();
+    let step = samples.iter().map(|s| s.step_seconds).sum::<f64>() / samples.len().max(1) as f64;
+    assert!(!samples.is_empty());
+    assert!(per_frame < step, "a frame took {per_frame:.3} s, a step {step:.3} s: the window waited");
+}
