@@ -19,11 +19,37 @@ pub struct KeyInfo {
     pub log: bool,
     /// A line of help.
     pub doc: &'static str,
+    /// The key takes whole numbers only.
+    pub integer: bool,
 }
 
 const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'static str) -> KeyInfo {
-    KeyInfo { unit, min, max, log, doc }
+    KeyInfo { unit, min, max, log, doc, integer: false }
 }
+
+/// Keys that take whole numbers (the scene format's u32 and u64 fields).
+const INTEGER_KEYS: &[&str] = &[
+    "substeps",
+    "seed",
+    "capacity",
+    "trail",
+    "steps",
+    "rays",
+    "count",
+    "cycles",
+    "max_alive",
+    "slices",
+    "stacks",
+    "flames",
+    "spine_points",
+    "samples",
+    "bodies",
+    "cells",
+    "points",
+    "width",
+    "height",
+    "n",
+];
 
 /// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most
 /// specific first (see [`key_info`]).
@@ -216,7 +242,11 @@ const KEYS: &[(&str, KeyInfo)] = &[
 #[must_use]
 pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
     let find = |name: &str| KEYS.iter().find(|(n, _)| *n == name).map(|(_, i)| *i);
-    find(&format!("{section}.{parent}.{key}")).or_else(|| find(&format!("{section}.{key}"))).or_else(|| find(key))
+    let info =
+        find(&format!("{section}.{parent}.{key}")).or_else(|| find(&format!("{section}.{key}"))).or_else(|| find(key));
+    // `n` is a whole number in a lattice, an exponent in a Mie law.
+    let integer = INTEGER_KEYS.contains(&key) && !(key == "n" && parent == "mie");
+    info.map(|i| KeyInfo { integer, ..i })
 }
 
 /// The words a key accepts, when it takes one of a few.
@@ -320,6 +350,37 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
             ("duration", "10.0"),
         ],
         "force" => &[("start", "0.0"), ("end", "10.0")],
+        "collider.plane" => &[("resilience", "0.5"), ("friction", "0.0"), ("kill", "false")],
+        "collider.sphere" | "collider.box" => {
+            &[("resilience", "0.5"), ("friction", "0.0"), ("kill", "false"), ("container", "false")]
+        }
+        "fire" => &[
+            ("position", "[0.0, 0.0, 0.0]"),
+            ("flames", "6"),
+            ("spread", "0.3"),
+            ("spine_points", "12"),
+            ("spawn_interval", "0.03"),
+            ("spine_lifetime", "0.6"),
+            ("wind", "[0.0, 0.0, 0.0]"),
+            ("buoyancy", "2.0"),
+            ("cooling", "0.5"),
+            ("diffusion", "0.1"),
+            ("height", "1.0"),
+            ("break_rate", "2.0"),
+            ("samples", "200"),
+            ("falloff", "0.05"),
+            ("brightness", "1.0"),
+            ("smoke_height", "2.0"),
+            ("size", "0.05"),
+        ],
+        "sub_emitter" => &[
+            ("on", "\"death\""),
+            ("interval", "0.1"),
+            ("count", "10"),
+            ("probability", "1.0"),
+            ("inherit_velocity", "0.0"),
+            ("inherit_color", "false"),
+        ],
         "render" => &[
             ("size_scale", "1.0"),
             ("blend", "\"alpha\""),
@@ -379,6 +440,21 @@ mod tests {
                 crate::load_str(name, &text, None).unwrap_or_else(|e| panic!("{section} {name}: {}", e.plain()));
             }
         }
+        for (kind, body) in
+            [("plane", "normal = [0, 1, 0]"), ("sphere", "radius = 1.0"), ("box", "min = [0, 0, 0], max = [1, 1, 1]")]
+        {
+            let extra: Vec<String> =
+                optional_keys(&format!("collider.{kind}")).iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let text = format!("[[collider]]\n{kind} = {{ {body}, {} }}\n", extra.join(", "));
+            crate::load_str(kind, &text, None).unwrap_or_else(|e| panic!("collider {kind}: {}", e.plain()));
+        }
+        let fire: String = optional_keys("fire").iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+        crate::load_str("fire", &format!("[[fire]]\n{fire}"), None).unwrap_or_else(|e| panic!("fire: {}", e.plain()));
+        let sub: String = optional_keys("sub_emitter").iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+        let text = format!(
+            "[[emitter]]\nname = \"a\"\n[[emitter]]\nname = \"b\"\n[[sub_emitter]]\nparent = \"a\"\nchild = \"b\"\n{sub}"
+        );
+        crate::load_str("sub", &text, None).unwrap_or_else(|e| panic!("sub_emitter: {}", e.plain()));
         for section in ["simulation", "emitter", "render"] {
             let body: String = optional_keys(section).iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
             let head = if section == "emitter" { "[[emitter]]" } else { &format!("[{section}]") };

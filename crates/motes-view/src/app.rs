@@ -47,7 +47,10 @@ pub struct Script {
     particles: u64,
     shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     requested: bool,
+    requested_at: Option<Instant>,
     reported: bool,
+    /// Why the scripted run failed, if it did (read after the window closes).
+    pub failure: Arc<Mutex<Option<String>>>,
 }
 
 impl Script {
@@ -66,7 +69,9 @@ impl Script {
             particles: 0,
             shot: Arc::default(),
             requested: false,
+            requested_at: None,
             reported: false,
+            failure: Arc::default(),
         }
     }
 }
@@ -110,6 +115,14 @@ pub struct ViewerApp {
     /// The `--frames` run, if any.
     pub script: Option<Script>,
     show_keys: bool,
+    last_rebuild: Instant,
+    rebuild_pending: bool,
+    /// The value the last single edit set (a drag sets the same one again and again).
+    last_target: Option<String>,
+    /// The `[[interaction]]` tables as last sent to the simulation.
+    interactions_text: String,
+    /// The file's text when it changed on disk while there were unsaved edits.
+    disk_text: Option<String>,
 }
 
 impl ViewerApp {
@@ -127,6 +140,7 @@ impl ViewerApp {
             },
             None => None,
         };
+        let interactions_text = interactions_text(&doc);
         let save_path = doc.path.as_ref().map_or("scene.toml".to_string(), |p| p.display().to_string());
         Ok(ViewerApp {
             doc,
@@ -154,32 +168,70 @@ impl ViewerApp {
             last_frame: None,
             script: None,
             show_keys: false,
+            last_rebuild: Instant::now() - std::time::Duration::from_secs(1),
+            rebuild_pending: false,
+            last_target: None,
+            interactions_text,
+            disk_text: None,
         })
     }
 
-    /// Applies panel changes to the document and the running simulation.
+    /// Applies panel changes to the document (one undo step) and the running simulation.
     pub fn apply(&mut self, changes: Vec<Change>) {
+        self.apply_changes(changes, true);
+    }
+
+    /// [`ViewerApp::apply`]; `forget_switches` when entries may have moved under the switches.
+    fn apply_changes(&mut self, changes: Vec<Change>, forget_switches: bool) {
         if changes.is_empty() {
             return;
         }
-        for c in changes {
-            if let Err(e) = self.doc.apply(c) {
-                self.message = format!("edit refused: {e}");
-            }
+        if forget_switches && changes.iter().any(|c| !matches!(c, Change::Set(..))) {
+            // Entries moved: the switches' remembered places are no longer right.
+            self.stash = Stash::default();
         }
-        self.rebuild(false);
+        // Only a value being dragged is throttled; anything else applies at once.
+        let target = match changes.as_slice() {
+            [Change::Set(path, _)] => Some(crate::document::path_text(path)),
+            _ => None,
+        };
+        let dragging = target.is_some() && target == self.last_target;
+        self.last_target = target;
+        if let Err(e) = self.doc.apply_all(changes) {
+            self.message = format!("edit refused: {e}");
+        }
+        if dragging {
+            self.request_rebuild();
+        } else {
+            self.rebuild(false);
+        }
+    }
+
+    /// Rebuilds now, or, while edits come faster than ten a second (a slider being dragged),
+    /// at the next frame a tenth of a second after the last rebuild.
+    fn request_rebuild(&mut self) {
+        if self.last_rebuild.elapsed().as_secs_f32() >= 0.1 {
+            self.rebuild(false);
+        } else {
+            self.rebuild_pending = true;
+        }
     }
 
     /// Rebuilds the scene from the document and hands it to the simulation (carrying the
     /// running state over, or restarting). A document that does not load leaves the simulation
     /// as it was and shows the loader's message.
     pub fn rebuild(&mut self, restart: bool) {
+        self.rebuild_pending = false;
+        self.last_rebuild = Instant::now();
         match load(&self.doc) {
             Ok(scene) => {
                 self.warnings = scene.warnings_plain();
                 self.look = look_of(&scene);
                 self.load_error = None;
-                self.worker.send(Command::Replace { system: Box::new(scene.system), restart });
+                let interactions = interactions_text(&self.doc);
+                let keep_interactions = !restart && interactions == self.interactions_text;
+                self.interactions_text = interactions;
+                self.worker.send(Command::Replace { system: Box::new(scene.system), restart, keep_interactions });
                 if restart {
                     self.plots.clear();
                 }
@@ -190,6 +242,7 @@ impl ViewerApp {
 
     /// Undoes the last edit.
     pub fn undo(&mut self) {
+        self.stash = Stash::default();
         if self.doc.undo() {
             self.rebuild(false);
             self.message = "undone".into();
@@ -198,6 +251,7 @@ impl ViewerApp {
 
     /// Redoes the last undone edit.
     pub fn redo(&mut self) {
+        self.stash = Stash::default();
         if self.doc.redo() {
             self.rebuild(false);
             self.message = "redone".into();
@@ -226,6 +280,12 @@ impl ViewerApp {
             self.seen_until = self.seen_until.max(last.time);
         }
         self.watch_file();
+        if self.rebuild_pending && self.last_rebuild.elapsed().as_secs_f32() >= 0.1 {
+            self.rebuild(false);
+        }
+        if self.rebuild_pending {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
         self.keys(&ctx);
         egui::Panel::top("transport").show(ui, |ui| self.transport(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_bar(ui));
@@ -297,6 +357,14 @@ impl ViewerApp {
             if ui.button("Save").on_hover_text("write the scene to this file (Ctrl+S)").clicked() {
                 self.save();
             }
+            if let Some(text) = self.disk_text.clone()
+                && ui
+                    .button("Reload from disk")
+                    .on_hover_text("take the file's version, dropping the unsaved edits")
+                    .clicked()
+            {
+                self.reload_from(text);
+            }
             ui.separator();
             ui.checkbox(&mut self.show_gizmos, "gizmos");
             ui.checkbox(&mut self.show_velocities, "velocities");
@@ -360,14 +428,29 @@ impl ViewerApp {
         }
         self.last_disk_check = Instant::now();
         if let Some(text) = self.doc.changed_on_disk() {
-            match self.doc.replace_text(&text) {
-                Ok(()) => {
-                    self.doc.dirty = false;
-                    self.rebuild(false);
+            if self.doc.dirty {
+                // Unsaved edits here: do not throw them away; offer the file's version.
+                self.disk_text = Some(text);
+                self.message = format!("{} changed on disk; your unsaved edits are kept", self.doc.name);
+            } else {
+                self.reload_from(text);
+            }
+        }
+    }
+
+    /// Takes the file's text from disk (one undo step).
+    fn reload_from(&mut self, text: String) {
+        self.disk_text = None;
+        self.stash = Stash::default();
+        match self.doc.replace_text(&text) {
+            Ok(()) => {
+                self.doc.dirty = false;
+                self.rebuild(false);
+                if self.load_error.is_none() {
                     self.message = format!("reloaded {} from disk", self.doc.name);
                 }
-                Err(e) => self.load_error = Some(e),
             }
+            Err(e) => self.load_error = Some(e),
         }
     }
 
@@ -407,7 +490,7 @@ impl ViewerApp {
                     let playing = self.worker.status().playing;
                     self.worker.send(if playing { Command::Pause } else { Command::Play });
                 }
-                (Key::S, false) => self.worker.send(Command::Step(1)),
+                (Key::S, false) if !self.camera.walk => self.worker.send(Command::Step(1)),
                 (Key::R, false) => {
                     self.worker.send(Command::Restart);
                     self.plots.clear();
@@ -465,7 +548,7 @@ impl ViewerApp {
             }
             self.message = "gravity on (G)".into();
         }
-        self.apply(changes);
+        self.apply_changes(changes, false);
     }
 
     /// particles.c's restitution switch: every collider's resilience to 0 and back.
@@ -494,7 +577,7 @@ impl ViewerApp {
             }
             self.message = "restitution on (E)".into();
         }
-        self.apply(changes);
+        self.apply_changes(changes, false);
     }
 
     /// particles.c's repulsion switch: remove the pairwise interactions (kept to bring back),
@@ -520,7 +603,7 @@ impl ViewerApp {
             changes.push(Change::Append("interaction".into(), body));
             self.message = "repulsion on (P)".into();
         }
-        self.apply(changes);
+        self.apply_changes(changes, false);
     }
 
     /// particles.c's more/fewer particles: every emitter's rate and bursts scaled (and the
@@ -550,10 +633,10 @@ impl ViewerApp {
         if factor > 1.0
             && let Some(c) = self.doc.get(&cap).and_then(toml_edit::Value::as_integer)
         {
-            changes.push(Change::Set(cap, toml_edit::Value::from((c as f64 * factor) as i64)));
+            changes.push(Change::Set(cap, toml_edit::Value::from(((c as f64 * factor) as i64).min(20_000_000))));
         }
-        for c in changes {
-            let _ = self.doc.apply(c);
+        if let Err(e) = self.doc.apply_all(changes) {
+            self.message = format!("edit refused: {e}");
         }
         self.rebuild(true);
         self.message = format!("particles ×{factor} (restarted)");
@@ -582,12 +665,13 @@ impl ViewerApp {
             return;
         };
         {
-            let mut guard = gl.lock().expect("draw list lock");
+            let mut guard = crate::worker::lock(gl);
             let list = &mut guard.1;
             list.projection = self.camera.projection(aspect);
             list.view = self.camera.view();
             list.background = background;
             list.additive = matches!(look.render.blend, RenderBlend::Additive);
+            list.opaque = matches!(look.render.blend, RenderBlend::Opaque);
             list.size_scale = look.render.size_scale * self.point_scale;
             list.min_pixels = 0.75 * self.point_scale.sqrt();
             list.lines = lines.0;
@@ -604,7 +688,7 @@ impl ViewerApp {
         let callback = egui::PaintCallback {
             rect,
             callback: Arc::new(egui_glow::CallbackFn::new(move |info, painter| {
-                let guard = gl.lock().expect("draw list lock");
+                let guard = crate::worker::lock(&gl);
                 let px = info.viewport_in_pixels();
                 guard.0.paint(painter.gl(), &guard.1, [px.width_px as f32, px.height_px as f32]);
             })),
@@ -745,15 +829,23 @@ impl ViewerApp {
                     let ctx2 = ctx.clone();
                     ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(
                         move |image| {
-                            *slot.lock().expect("screenshot slot") = Some(image);
+                            *crate::worker::lock(&slot) = Some(image);
                             ctx2.request_repaint();
                         },
                     )));
-                } else if let Some(image) = script.shot.lock().expect("screenshot slot").take() {
+                    script.requested_at = Some(Instant::now());
+                } else if let Some(image) = crate::worker::lock(&script.shot).take() {
                     match write_png(path, &image) {
                         Ok(()) => println!("wrote {}", path.display()),
-                        Err(e) => eprintln!("error: cannot write {}: {e}", path.display()),
+                        Err(e) => {
+                            *crate::worker::lock(&script.failure) =
+                                Some(format!("cannot write {}: {e}", path.display()))
+                        }
                     }
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                } else if script.requested_at.is_some_and(|t| t.elapsed().as_secs() >= 20) {
+                    *crate::worker::lock(&script.failure) =
+                        Some("the window gave no screenshot within 20 s (is OpenGL working?)".into());
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             }
@@ -768,12 +860,17 @@ impl eframe::App for ViewerApp {
 
     fn on_exit(&mut self, gl: Option<&eframe::glow::Context>) {
         if let (Some(gl), Some(view)) = (gl, &self.gl) {
-            view.lock().expect("draw list lock").0.destroy(gl);
+            crate::worker::lock(view).0.destroy(gl);
         }
     }
 }
 
 const KEYS_HELP: &str = "Space  play / pause\nS  one step\nR  restart\nG  gravity on / off\nE  restitution on / off\nP  repulsion on / off\n+ / −  more / fewer particles (restarts)\n[ / ]  smaller / larger points\n, / .  slower / faster\nTab  walk mode (W A S D, Q Z up and down, drag to look)\nF  reset the camera\nV  velocity vectors\nCtrl+Z / Ctrl+Y  undo / redo\nCtrl+S  save\nDrag: orbit · Shift-drag or right-drag: pan · wheel: zoom";
+
+/// The scene's `[[interaction]]` tables as text (to tell whether an edit touched them).
+fn interactions_text(doc: &SceneDocument) -> String {
+    doc.root().get("interaction").map(ToString::to_string).unwrap_or_default()
+}
 
 fn load(doc: &SceneDocument) -> Result<motes_scene::Scene, String> {
     let dir = doc.path.as_ref().and_then(|p| p.parent().map(std::path::Path::to_path_buf));

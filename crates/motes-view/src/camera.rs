@@ -3,6 +3,9 @@
 
 use glam::{Mat4, Vec3};
 
+/// The steepest the camera looks up or down, radians (just short of straight).
+const PITCH_LIMIT: f32 = std::f32::consts::FRAC_PI_2 - 1e-3;
+
 /// Orbit about `target`, or walk from `eye`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewCamera {
@@ -30,7 +33,8 @@ impl ViewCamera {
             target,
             distance,
             yaw: d.x.atan2(d.z),
-            pitch: (d.y / distance).clamp(-1.0, 1.0).asin(),
+            // Straight down (or up) would leave look-at without a sideways direction.
+            pitch: (d.y / distance).clamp(-1.0, 1.0).asin().clamp(-PITCH_LIMIT, PITCH_LIMIT),
             fov_deg,
             walk: false,
         }
@@ -62,7 +66,7 @@ impl ViewCamera {
 
     /// Turns the orbit (or the walker's head) by these angles, radians.
     pub fn turn(&mut self, dyaw: f32, dpitch: f32) {
-        let limit = std::f32::consts::FRAC_PI_2 - 1e-3;
+        let limit = PITCH_LIMIT;
         if self.walk {
             // Turn the head: the eye stays, the target moves.
             let eye = self.eye();
@@ -119,6 +123,13 @@ mod tests {
         assert!((c.eye() - Vec3::new(2.6, 1.8, 3.6)).length() < 1e-4);
         let (x, y, _) = c.project(c.target, 640.0, 480.0).unwrap();
         assert!((x - 320.0).abs() < 1e-2 && (y - 240.0).abs() < 1e-2);
+    }
+
+    #[test]
+    fn issue_7_a_top_down_scene_camera_gives_a_finite_view() {
+        let c = ViewCamera::looking(Vec3::new(0.0, 10.0, 0.0), Vec3::ZERO, 45.0);
+        assert!(c.view().to_cols_array().iter().all(|x| x.is_finite()));
+        assert!(c.project(Vec3::new(0.5, 0.0, 0.5), 640.0, 480.0).is_some());
     }
 
     #[test]

@@ -106,20 +106,34 @@ impl SceneDocument {
         get_in_table(self.doc.as_table(), path)
     }
 
-    /// Applies a change, keeping the text before it for undo (a run of changes to the same
-    /// value within a second is one undo step, so a slider drag undoes at once).
+    /// Applies one change (see [`SceneDocument::apply_all`]).
     pub fn apply(&mut self, change: Change) -> Result<(), String> {
+        self.apply_all(vec![change])
+    }
+
+    /// Applies changes together as one undo step, all or none. A lone `Set` of the same value
+    /// as the step before, within a second, joins that step (a slider drag undoes at once).
+    pub fn apply_all(&mut self, changes: Vec<Change>) -> Result<(), String> {
+        if changes.is_empty() {
+            return Ok(());
+        }
         let before = self.text();
-        let target = change.target();
-        let coalesce = self.last.as_ref().is_some_and(|(t, at)| *t == target && at.elapsed().as_secs_f32() < 1.0);
+        let target = match changes.as_slice() {
+            [c @ Change::Set(..)] => Some(c.target()),
+            _ => None,
+        };
+        let coalesce = target.is_some()
+            && self.last.as_ref().is_some_and(|(t, at)| Some(t) == target.as_ref() && at.elapsed().as_secs_f32() < 1.0);
         let mut doc = self.doc.clone();
-        apply_to(&mut doc, &change)?;
+        for c in &changes {
+            apply_to(&mut doc, c)?;
+        }
         self.doc = doc;
         if !coalesce {
             self.undo.push(before);
         }
         self.redo.clear();
-        self.last = Some((target, Instant::now()));
+        self.last = target.map(|t| (t, Instant::now()));
         self.dirty = true;
         Ok(())
     }
@@ -269,6 +283,12 @@ fn apply_to(doc: &mut DocumentMut, change: &Change) -> Result<(), String> {
     match change {
         Change::Set(path, value) => {
             let (last, parents) = path.split_last().ok_or("empty path")?;
+            // A key of a table the file does not have yet (`[simulation]`, `[render]`): make it.
+            if let [Seg::Key(section)] = parents
+                && !doc.as_table().contains_key(section)
+            {
+                doc.as_table_mut().insert(section, Item::Table(Table::new()));
+            }
             let mut slot = Slot::Table(doc.as_table_mut());
             for seg in parents {
                 slot = descend(slot, seg).ok_or_else(|| format!("no {}", path_text(path)))?;

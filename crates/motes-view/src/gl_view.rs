@@ -19,6 +19,8 @@ pub struct DrawList {
     pub sprites: Vec<f32>,
     /// Additive light instead of alpha blending.
     pub additive: bool,
+    /// Opaque discs: no blending, depth written (nearest wins).
+    pub opaque: bool,
     /// Drawn diameter over the particle's.
     pub size_scale: f32,
     /// Smallest drawn radius, pixels.
@@ -79,13 +81,14 @@ const SPRITE_FS: &str = r#"
 in vec2 v_uv;
 in vec4 v_color;
 uniform float u_additive;
+uniform float u_opaque;
 uniform float u_points;
 out vec4 o_color;
 void main() {
     vec2 uv = u_points > 0.5 ? gl_PointCoord * 2.0 - 1.0 : v_uv;
     float d = dot(uv, uv);
     if (d > 1.0) discard;
-    float a = clamp(v_color.a, 0.0, 1.0) * (1.0 - smoothstep(0.35, 1.0, d));
+    float a = u_opaque > 0.5 ? 1.0 : clamp(v_color.a, 0.0, 1.0) * (1.0 - smoothstep(0.35, 1.0, d));
     vec3 srgb = pow(max(v_color.rgb, vec3(0.0)), vec3(1.0 / 2.2));
     o_color = vec4(srgb * a, a * (1.0 - u_additive));
 }
@@ -232,13 +235,19 @@ impl GlView {
             }
             // Particles: depth-tested against the props, not writing depth (they blend).
             if !list.sprites.is_empty() {
-                gl.depth_mask(false);
+                if list.opaque {
+                    gl.disable(glow::BLEND);
+                    gl.depth_mask(true);
+                } else {
+                    gl.depth_mask(false);
+                }
                 uniforms(self.sprite);
                 let loc = |n: &str| gl.get_uniform_location(self.sprite, n);
                 gl.uniform_1_f32(loc("u_scale").as_ref(), list.size_scale);
                 gl.uniform_1_f32(loc("u_min_px").as_ref(), list.min_pixels);
                 gl.uniform_2_f32(loc("u_viewport").as_ref(), size[0], size[1]);
                 gl.uniform_1_f32(loc("u_additive").as_ref(), if list.additive { 1.0 } else { 0.0 });
+                gl.uniform_1_f32(loc("u_opaque").as_ref(), if list.opaque { 1.0 } else { 0.0 });
                 upload(gl, self.sprites, &list.sprites);
                 let n = (list.sprites.len() / 8) as i32;
                 // Point sprites cost one vertex per particle; quads when some are too big for points.

@@ -77,18 +77,26 @@ pub fn run(options: ViewOptions) -> Result<(), String> {
         ..Default::default()
     };
     let scripted = options.frames.is_some();
+    let failure: std::sync::Arc<std::sync::Mutex<Option<String>>> = std::sync::Arc::default();
+    let failed = failure.clone();
     let result = eframe::run_native(
         "motes view",
         native,
         Box::new(move |cc| {
             let mut app = ViewerApp::new(doc, cc.gl.as_ref(), !scripted)?;
             if let Some(n) = options.frames {
-                app.script = Some(Script::new(n, options.screenshot.clone(), options.report, options.free));
+                let mut script = Script::new(n, options.screenshot.clone(), options.report, options.free);
+                script.failure = failed;
+                app.script = Some(script);
             }
             let ctx = cc.egui_ctx.clone();
             app.worker.on_frame(move || ctx.request_repaint());
             Ok(Box::new(app))
         }),
     );
-    result.map_err(|e| format!("the viewer failed: {e}"))
+    result.map_err(|e| format!("the viewer failed: {e}"))?;
+    match worker::lock(&failure).take() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
 }

@@ -54,9 +54,17 @@ pub fn editor(ui: &mut Ui, doc: &SceneDocument) -> Vec<Change> {
                     |ui| {
                         let path = vec![Seg::Key(section.to_string())];
                         table_ui(ui, &mut ctx, &path, section, table);
-                        missing_keys_ui(ui, &mut ctx, &path, table);
+                        missing_keys_ui(ui, &mut ctx, section, &path, table);
                     },
                 );
+            }
+            None if !schema::optional_keys(section).is_empty() && matches!(section, "simulation" | "render") => {
+                // A table the file does not have: its keys can still be added.
+                ui.horizontal(|ui| {
+                    ui.label(egui::RichText::new(title).weak());
+                    let path = vec![Seg::Key(section.to_string())];
+                    missing_keys_ui(ui, &mut ctx, section, &path, &Table::new());
+                });
             }
             _ if !schema::templates(section).is_empty() => {
                 ui.horizontal(|ui| {
@@ -86,7 +94,8 @@ fn entry_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, index: usize, table: &Table) {
         |ui| {
             table_ui(ui, ctx, &path, section, table);
             ui.horizontal(|ui| {
-                missing_keys_ui(ui, ctx, &path, table);
+                let section = ctx.section;
+                missing_keys_ui(ui, ctx, section, &path, table);
                 if ui.small_button("remove").on_hover_text(format!("remove this {section}")).clicked() {
                     ctx.changes.push(Change::Remove(path.clone()));
                 }
@@ -111,9 +120,13 @@ fn add_menu(ui: &mut Ui, ctx: &mut Ctx<'_>) {
     });
 }
 
-/// "+ key" for the documented keys a table lacks.
-fn missing_keys_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], table: &Table) {
-    let missing: Vec<_> = schema::optional_keys(ctx.section).iter().filter(|(k, _)| !table.contains_key(k)).collect();
+/// "+ key" for the documented keys (of `kind`, see `schema::optional_keys`) a table lacks.
+fn missing_keys_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, kind: &str, path: &[Seg], table: &Table) {
+    missing_keys_menu(ui, ctx, kind, path, &|k| table.contains_key(k));
+}
+
+fn missing_keys_menu(ui: &mut Ui, ctx: &mut Ctx<'_>, kind: &str, path: &[Seg], has: &dyn Fn(&str) -> bool) {
+    let missing: Vec<_> = schema::optional_keys(kind).iter().filter(|(k, _)| !has(k)).collect();
     if missing.is_empty() {
         return;
     }
@@ -226,6 +239,8 @@ fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &st
                     p.push(Seg::Key(k.to_string()));
                     value_ui(ui, ctx, &p, key, k, x);
                 }
+                let kind = format!("{}.{key}", ctx.section);
+                missing_keys_menu(ui, ctx, &kind, path, &|k| t.contains_key(k));
             });
         }
         Value::Datetime(d) => {
@@ -237,7 +252,8 @@ fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &st
 /// A slider over the documented range (values outside it are kept), or a number field when the
 /// key has none; infinity gets a switch. Returns the new value when changed.
 fn number_widget(ui: &mut Ui, v: &Value, info: Option<KeyInfo>, labelled_by: egui::Id) -> Option<Value> {
-    let integer = matches!(v, Value::Integer(_));
+    // Whole numbers where the format wants them; elsewhere a number written `400` may become 400.5.
+    let integer = info.map_or(matches!(v, Value::Integer(_)), |i| i.integer);
     let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(0.0);
     if x.is_infinite() {
         ui.label("∞");

@@ -7,9 +7,9 @@
 //!
 //! Seeking uses determinism: going back restores the nearest checkpoint before the target (a
 //! copy of the whole system kept every second of simulated time, thinned when there are many)
-//! or, when there is none, re-runs from the start; going forward steps on. An edit drops the
-//! checkpoints (they hold the scene as it was), so a seek back after an edit re-runs the edited
-//! scene from the start; the status bar says which was done.
+//! or, when there is none, re-runs from the start; going forward steps on. Edits are recorded
+//! with their time and replayed by any re-run, so the timeline is one history: an edit made
+//! after seeking back replaces the future it branches from. The status bar says what was done.
 
 use glam::{DVec3, Vec3, Vec4};
 use motes::ParticleSystem;
@@ -32,12 +32,16 @@ pub enum Command {
     /// Go to this simulation time, seconds.
     Seek(f64),
     /// The scene was edited: carry the running state into this system (built from the edited
-    /// scene at time 0), or restart with it when `restart`.
+    /// scene at time 0), or restart with it when `restart`. The edit is recorded at the current
+    /// time, so a seek back and forth replays it.
     Replace {
         /// The edited scene's system at time 0.
         system: Box<ParticleSystem>,
         /// Restart instead of carrying the running state over.
         restart: bool,
+        /// The interactions did not change: keep the running ones (their state, such as torn
+        /// springs and neighbour lists) instead of the rebuilt ones.
+        keep_interactions: bool,
     },
     /// Answer on the channel once every earlier command is done (tests, `--frames`).
     Sync(Sender<()>),
@@ -150,24 +154,24 @@ impl Worker {
 
     /// Calls `f` whenever a new frame is published (to wake the window).
     pub fn on_frame(&self, f: impl Fn() + Send + 'static) {
-        *self.shared.repaint.lock().expect("repaint lock") = Some(Box::new(f));
+        *lock(&self.shared.repaint) = Some(Box::new(f));
     }
 
     /// Reads the newest frame.
     pub fn with_frame<R>(&self, f: impl FnOnce(&Frame) -> R) -> R {
-        f(&self.shared.frame.lock().expect("frame lock"))
+        f(&lock(&self.shared.frame))
     }
 
     /// Takes the diagnostics of the steps since the last call.
     #[must_use]
     pub fn take_samples(&self) -> Vec<Sample> {
-        std::mem::take(&mut *self.shared.samples.lock().expect("samples lock"))
+        std::mem::take(&mut *lock(&self.shared.samples))
     }
 
     /// The worker's status.
     #[must_use]
     pub fn status(&self) -> Status {
-        self.shared.status.lock().expect("status lock").clone()
+        lock(&self.shared.status).clone()
     }
 }
 
@@ -182,11 +186,34 @@ impl Drop for Worker {
 
 /// Most checkpoints kept; past it every other one goes and the spacing doubles.
 const MAX_CHECKPOINTS: usize = 24;
+/// Memory the checkpoints may take together, bytes (estimated).
+const CHECKPOINT_BUDGET: usize = 512 << 20;
 
-struct Sim {
-    initial: ParticleSystem,
+/// An edit made at `time`: from then on the simulation runs `config` (a system at time 0)
+/// with the running state carried over.
+struct Edit {
+    time: f64,
+    config: ParticleSystem,
+    keep_interactions: bool,
+}
+
+/// A copy of the system on the timeline, with how many edits it has seen.
+struct Checkpoint {
+    time: f64,
     system: ParticleSystem,
-    checkpoints: Vec<(f64, ParticleSystem)>,
+    edits_applied: usize,
+}
+
+/// The timeline is the scene at time 0 (`origin`) plus the edits made along the way, each at
+/// its time: re-running from 0 replays them, so every state the window showed can be reached
+/// again, bit for bit, from the start or from any checkpoint.
+struct Sim {
+    origin: ParticleSystem,
+    edits: Vec<Edit>,
+    /// Edits already applied to `system`.
+    applied: usize,
+    system: ParticleSystem,
+    checkpoints: Vec<Checkpoint>,
     checkpoint_every: f64,
     playing: bool,
     speed: f32,
@@ -194,10 +221,17 @@ struct Sim {
     serial: u64,
 }
 
+/// Locks a mutex even if a panicking thread left it poisoned (the data are plain values).
+pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 impl Sim {
     fn new(system: ParticleSystem, playing: bool, shared: Arc<Shared>) -> Sim {
         let mut sim = Sim {
-            initial: system.clone(),
+            origin: system.clone(),
+            edits: Vec::new(),
+            applied: 0,
             system,
             checkpoints: Vec::new(),
             checkpoint_every: 1.0,
@@ -208,6 +242,11 @@ impl Sim {
         };
         sim.publish();
         sim
+    }
+
+    /// The configuration running now (the last edit's, or the origin's), at time 0.
+    fn current_config(&self) -> &ParticleSystem {
+        self.edits[..self.applied].last().map_or(&self.origin, |e| &e.config)
     }
 
     fn run(mut self, rx: Receiver<Command>) {
@@ -236,29 +275,20 @@ impl Sim {
                     }
                     Command::Speed(s) => self.speed = s.clamp(0.01, 100.0),
                     Command::Restart => {
-                        self.system = self.initial.clone();
-                        self.checkpoints.clear();
-                        self.status(|s| s.seek = "restarted from time 0".into());
+                        let config = self.current_config().clone();
+                        self.restart_with(config);
+                        self.status(|s| s.seek = "restarted from time 0 with the scene as it is now".into());
                         self.publish();
                     }
                     Command::Seek(t) => {
                         self.seek(t);
                         self.publish();
                     }
-                    Command::Replace { system, restart } => {
-                        self.initial = (*system).clone();
+                    Command::Replace { system, restart, keep_interactions } => {
                         if restart {
-                            self.system = *system;
-                            self.checkpoints.clear();
+                            self.restart_with(*system);
                         } else {
-                            let mut next = *system;
-                            next.carry_over_from(std::mem::replace(
-                                &mut self.system,
-                                ParticleSystem::new(Default::default()),
-                            ));
-                            self.system = next;
-                            // The history before the edit is the old scene's; a seek back re-runs the new one.
-                            self.checkpoints.clear();
+                            self.edit(*system, keep_interactions);
                         }
                         self.publish();
                     }
@@ -297,15 +327,55 @@ impl Sim {
         }
     }
 
-    fn status(&self, f: impl FnOnce(&mut Status)) {
-        f(&mut self.shared.status.lock().expect("status lock"));
+    fn restart_with(&mut self, config: ParticleSystem) {
+        self.origin = config.clone();
+        self.system = config;
+        self.edits.clear();
+        self.applied = 0;
+        self.checkpoints.clear();
+        self.checkpoint_every = 1.0;
+        self.status(|s| s.checkpoints.clear());
     }
 
-    /// One step with its diagnostics; false (and the cause reported) if it blew up.
+    /// An edit now: the future of the old timeline (later edits, later checkpoints) is dropped,
+    /// the edit recorded at the current time and applied.
+    fn edit(&mut self, config: ParticleSystem, keep_interactions: bool) {
+        let t = self.system.time();
+        self.edits.truncate(self.applied);
+        self.checkpoints.retain(|c| c.time <= t + 1e-9);
+        self.edits.push(Edit { time: t, config, keep_interactions });
+        self.apply_due_edits();
+        self.report_checkpoints();
+    }
+
+    /// Applies the recorded edits whose time has come (after a step, a restore or a restart).
+    fn apply_due_edits(&mut self) {
+        while let Some(e) = self.edits.get(self.applied) {
+            if e.time > self.system.time() + 1e-9 {
+                break;
+            }
+            let mut next = e.config.clone();
+            let mut old = std::mem::replace(&mut self.system, ParticleSystem::new(Default::default()));
+            if e.keep_interactions {
+                next.interactions = std::mem::take(&mut old.interactions);
+            }
+            next.carry_over_from(old);
+            self.system = next;
+            self.applied += 1;
+        }
+    }
+
+    fn status(&self, f: impl FnOnce(&mut Status)) {
+        f(&mut lock(&self.shared.status));
+    }
+
+    /// One step with its diagnostics; false (and the cause reported) if it blew up. A panic
+    /// inside the library is caught and reported the same way rather than taking the window down.
     fn step_once(&mut self) -> bool {
         let started = Instant::now();
-        match self.system.step() {
-            Ok(stats) => {
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.system.step()));
+        match result {
+            Ok(Ok(stats)) => {
                 let sample = Sample {
                     time: stats.time,
                     alive: stats.alive,
@@ -318,17 +388,30 @@ impl Sim {
                     step_seconds: started.elapsed().as_secs_f64(),
                     dt: self.system.settings.dt as f64,
                 };
-                let mut samples = self.shared.samples.lock().expect("samples lock");
+                let mut samples = lock(&self.shared.samples);
                 if samples.len() < 100_000 {
                     samples.push(sample);
                 }
                 drop(samples);
+                self.apply_due_edits();
                 self.maybe_checkpoint();
                 true
             }
-            Err(blow_up) => {
+            Ok(Err(blow_up)) => {
                 let message = blow_up.to_string();
                 self.status(|s| s.blow_up = Some(message));
+                false
+            }
+            Err(panic) => {
+                let what = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_string()))
+                    .unwrap_or_default();
+                self.status(|s| {
+                    s.blow_up =
+                        Some(format!("internal error in the step ({what}); restart the scene (R) and please report it"))
+                });
                 false
             }
         }
@@ -338,13 +421,16 @@ impl Sim {
         let t = self.system.time();
         // Half a step of slack: the clock is a sum of f32 steps.
         let slack = 0.5 * self.system.settings.dt as f64;
-        let next = self.checkpoints.last().map_or(0.0, |(last, _)| *last) + self.checkpoint_every;
-        let due = t + slack >= next;
-        if !due {
+        let next = self.checkpoints.last().map_or(0.0, |c| c.time) + self.checkpoint_every;
+        if t + slack < next {
             return;
         }
-        self.checkpoints.push((t, self.system.clone()));
-        if self.checkpoints.len() > MAX_CHECKPOINTS {
+        self.checkpoints.push(Checkpoint { time: t, system: self.system.clone(), edits_applied: self.applied });
+        // Keep within the count and the memory budget: thin to every other, spacing doubled.
+        let p = self.system.particles();
+        let per_copy = 64 + p.len() * (96 + 12 * p.history_len().unwrap_or(0));
+        let most = (CHECKPOINT_BUDGET / per_copy.max(1)).clamp(2, MAX_CHECKPOINTS);
+        if self.checkpoints.len() > most {
             let mut k = 0;
             self.checkpoints.retain(|_| {
                 k += 1;
@@ -352,27 +438,36 @@ impl Sim {
             });
             self.checkpoint_every *= 2.0;
         }
-        let times: Vec<f64> = self.checkpoints.iter().map(|(t, _)| *t).collect();
+        self.report_checkpoints();
+    }
+
+    fn report_checkpoints(&self) {
+        let times: Vec<f64> = self.checkpoints.iter().map(|c| c.time).collect();
         self.status(|s| s.checkpoints = times);
     }
 
     fn seek(&mut self, target: f64) {
         let now = self.system.time();
         let how = if target < now - 1e-9 {
-            match self.checkpoints.iter().rev().find(|(t, _)| *t <= target + 1e-9) {
-                Some((t, sys)) => {
-                    let t = *t;
-                    self.system = sys.clone();
+            match self.checkpoints.iter().rev().find(|c| c.time <= target + 1e-9) {
+                Some(c) => {
+                    let t = c.time;
+                    self.system = c.system.clone();
+                    self.applied = c.edits_applied;
                     format!("seek to {target:.2} s: from the checkpoint at {t:.2} s")
                 }
                 None => {
-                    self.system = self.initial.clone();
+                    self.system = self.origin.clone();
+                    self.applied = 0;
                     format!("seek to {target:.2} s: re-ran from the start")
                 }
             }
         } else {
             format!("seek to {target:.2} s: stepped on from {now:.2} s")
         };
+        self.apply_due_edits();
+        let edits =
+            if self.edits.is_empty() { String::new() } else { format!(", replaying {} edits", self.edits.len()) };
         let started = self.system.time();
         let dt = self.system.settings.dt as f64;
         while self.system.time() + dt * 0.5 <= target {
@@ -381,14 +476,14 @@ impl Sim {
             }
         }
         let ran = self.system.time() - started;
-        self.status(|s| s.seek = format!("{how} ({ran:.2} s simulated)"));
+        self.status(|s| s.seek = format!("{how} ({ran:.2} s simulated{edits})"));
     }
 
     fn publish(&mut self) {
         self.serial += 1;
         {
             let p = self.system.particles();
-            let mut f = self.shared.frame.lock().expect("frame lock");
+            let mut f = lock(&self.shared.frame);
             f.time = self.system.time();
             f.positions.clear();
             f.positions.extend_from_slice(p.positions());
@@ -400,13 +495,13 @@ impl Sim {
             f.sizes.extend_from_slice(p.sizes());
             f.serial = self.serial;
         }
-        if let Some(f) = &*self.shared.repaint.lock().expect("repaint lock") {
+        if let Some(f) = &*lock(&self.shared.repaint) {
             f();
         }
     }
 }
 
-/// Potential energy: Σ −m·g·x for the uniform gravity forces active now, plus the interactions'.
+/// Potential energy: Σ −m·g·x for the uniform gravity and acceleration forces active now, plus the interactions..
 #[must_use]
 pub fn potential_energy(sys: &ParticleSystem) -> f64 {
     let t = sys.time() as f32;
@@ -415,7 +510,7 @@ pub fn potential_energy(sys: &ParticleSystem) -> f64 {
         .iter()
         .filter(|f| f.active_at(t) && f.carrier.is_none())
         .filter_map(|f| match f.kind {
-            motes::ForceKind::Gravity(g) => Some(g),
+            motes::ForceKind::Gravity(g) | motes::ForceKind::Acceleration(g) => Some(g),
             _ => None,
         })
         .sum();

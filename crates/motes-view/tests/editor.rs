@@ -117,15 +117,14 @@ fn issue_7_save_writes_a_scene_that_loads_back_the_same() {
     let leftovers: Vec<_> =
         std::fs::read_dir(&dir).unwrap().filter_map(Result::ok).filter(|e| e.file_name() != "saved.toml").collect();
     assert!(leftovers.is_empty(), "nothing half-written is left: {leftovers:?}");
-    // Loads back to exactly the same scene: the same particles, bit for bit.
-    let mut a = motes_scene::load(path.to_str().unwrap()).unwrap().system;
-    let mut b = motes_scene::load_str("edited", &h.state().doc.text(), None).unwrap().system;
-    assert_eq!(a.emitters[0].rate.eval(0.0), 650.0);
-    for _ in 0..60 {
-        a.step().unwrap();
-        b.step().unwrap();
-    }
-    assert_eq!(a.particles().positions(), b.particles().positions());
+    // Loads back to exactly the scene the window runs: the file from disk, stepped on its own,
+    // gives the bits the window's simulation gives after a restart.
+    let reloaded = motes_scene::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(reloaded.system.emitters[0].rate.eval(0.0), 650.0);
+    h.state().worker.send(Command::Restart);
+    h.state().worker.send(Command::Step(60));
+    assert_eq!(positions(h.state()), run_plain(&saved, 60));
+    assert_ne!(run_plain(&saved, 60), run_plain(SCENE, 60), "the edit is in the file");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -180,6 +179,10 @@ fn issue_7_particles_c_keys_switch_gravity_restitution_and_repulsion() {
     h.key_press(eframe::egui::Key::G);
     h.run_steps(2);
     assert_eq!(text(&h), Some("[0, 0, 0]".to_string()));
+    // The simulation runs without gravity from here: the same bits as the edited text.
+    let box_text = motes_scene::builtin("box").unwrap();
+    h.state().worker.send(Command::Step(30));
+    assert_eq!(positions(h.state()), reference(box_text, &h.state().doc.text(), 0, 30));
     h.key_press(eframe::egui::Key::G);
     h.run_steps(2);
     assert_eq!(text(&h), Some("[0, -1, 0]".to_string()));
@@ -199,6 +202,50 @@ fn issue_7_particles_c_keys_switch_gravity_restitution_and_repulsion() {
     h.key_press(eframe::egui::Key::P);
     h.run_steps(2);
     assert!(!h.state().doc.text().contains("inverse_square"));
+
+    // More particles: the box's burst doubles (and the capacity), and the scene restarts.
+    h.key_press(eframe::egui::Key::Plus);
+    h.run_steps(2);
+    assert!(h.state().doc.text().contains("count = 2000"), "{}", h.state().doc.text());
+    h.state().worker.send(Command::Step(1));
+    h.state().worker.sync();
+    assert_eq!(h.state().worker.with_frame(|f| f.positions.len()), 2000);
+    h.key_press(eframe::egui::Key::Minus);
+    h.run_steps(2);
+    h.state().worker.send(Command::Step(1));
+    h.state().worker.sync();
+    assert_eq!(h.state().worker.with_frame(|f| f.positions.len()), 1000);
+    // Speed: faster and slower.
+    h.key_press(eframe::egui::Key::Period);
+    h.run_steps(1);
+    h.state().worker.sync();
+    assert!((h.state().worker.status().speed - 1.5).abs() < 1e-6);
+    // One undo step per key press: undoing "fewer" gives "more" back whole.
+    h.state_mut().undo();
+    assert!(h.state().doc.text().contains("count = 2000") && h.state().doc.text().contains("capacity = 2000"));
+}
+
+/// After seeking back past an edit, running forward replays the edit at its time: one history.
+#[test]
+fn issue_7_a_seek_across_an_edit_replays_it() {
+    let doc = SceneDocument::parse("test.toml", SCENE, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    h.state().worker.send(Command::Step(130));
+    h.get_by_role_and_label(Role::Slider, "linear_drag").set_value_accesskit(2.0);
+    h.run_steps(2);
+    let edited = h.state().doc.text();
+    h.state().worker.send(Command::Step(70));
+    let at_2 = positions(h.state());
+    assert_eq!(at_2, reference(SCENE, &edited, 130, 70));
+    let w = &h.state().worker;
+    w.send(Command::Seek(0.6));
+    assert_eq!(positions(h.state()), run_plain(SCENE, 60), "before the edit: the scene as it was");
+    w.send(Command::Seek(2.0));
+    assert_eq!(positions(h.state()), at_2, "past it: the edit replayed at 1.3 s");
+    w.send(Command::Seek(1.7));
+    assert_eq!(positions(h.state()), reference(SCENE, &edited, 130, 40));
+    assert!(w.status().seek.contains("checkpoint"), "{}", w.status().seek);
 }
 
 fn run_plain(text: &str, steps: u32) -> Vec<[u32; 3]> {
@@ -255,11 +302,11 @@ fn issue_7_forces_and_emitters_are_added_and_removed_from_the_panel() {
     h.run_steps(2);
     let emitters = motes_scene::load_str("t", &h.state().doc.text(), None).unwrap().system.emitters.len();
     assert_eq!(emitters, 2);
+    let with_both = h.state().doc.text();
     h.state().worker.send(Command::Step(20));
-    h.state().worker.sync();
-    // The new emitter's particles carry its tag 1: the running system has both emitters.
-    let before = h.state().worker.with_frame(|f| f.positions.len());
-    assert!(before > 0);
+    // The running system has the vortex and both emitters: the same bits as the edited text
+    // stepped on its own (the edits came at time 0).
+    assert_eq!(positions(h.state()), run_plain(&with_both, 20));
 
     // Remove the linear drag (force 2): the third "remove" button from the top is force 2's
     // (emitter 1, force 1, force 2, ...).
@@ -270,6 +317,8 @@ fn issue_7_forces_and_emitters_are_added_and_removed_from_the_panel() {
     let text = h.state().doc.text();
     assert!(!text.contains("linear_drag"), "{text}");
     assert!(text.contains("vortex"));
+    h.state().worker.send(Command::Step(20));
+    assert_eq!(positions(h.state()), reference(&with_both, &text, 20, 20), "and the drag is gone from the simulation");
 }
 
 /// The window does not wait for the simulation: with steps far slower than a frame, frames

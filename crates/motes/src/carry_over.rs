@@ -5,6 +5,8 @@
 //! next step on and nothing restarts: the particles (ids, colours, histories), the clock, each
 //! emitter's random stream and counters, the sub-emitters' streams and the fires' flames.
 
+use crate::emitter::EmitterState;
+use crate::particles::NO_EMITTER;
 use crate::system::ParticleSystem;
 
 impl ParticleSystem {
@@ -12,18 +14,22 @@ impl ParticleSystem {
     ///
     /// - The clock keeps its time in seconds: with another `dt` or `substeps` the sub-step
     ///   count is the nearest one to the old time.
-    /// - Emitters, sub-emitters and fires keep their state by index; those the new
-    ///   configuration added start fresh, those it dropped are forgotten (their particles live
-    ///   on, with the over-life modifiers of whichever emitter now has their tag, if any).
+    /// - Emitters are matched by name, then (for the unmatched, so that renaming one keeps
+    ///   its particles) by index; a matched emitter keeps its random stream and counters and its
+    ///   particles their tag (renumbered if it moved). Particles of emitters that are gone live
+    ///   on as nobody's (the system's over-life modifiers apply). New emitters start fresh.
+    /// - Sub-emitters and fires keep their state by index; added ones start fresh, dropped
+    ///   ones are forgotten.
     /// - The optional particle columns the new configuration needs (trail history, birth
-    ///   colours and sizes, parents) are added; the capacity becomes the new one (particles
-    ///   above it stay alive, births wait until there is room).
+    ///   colours and sizes, parents) are added. The capacity becomes the new one, but never less
+    ///   than the particles alive (births wait until there is room below the new capacity).
     /// - Interactions are not carried: the new ones find the particles by id.
     pub fn carry_over_from(&mut self, mut old: ParticleSystem) {
         let time = old.time();
+        let map = match_emitters(&old, self);
         let fresh = std::mem::replace(&mut self.particles, old.particles);
         let p = &mut self.particles;
-        p.set_capacity(fresh.capacity());
+        p.set_capacity(fresh.capacity().max(p.len()));
         if let Some(k) = fresh.history_len() {
             p.enable_history(k);
         }
@@ -33,13 +39,24 @@ impl ParticleSystem {
         if fresh.has_parents() {
             p.enable_parents();
         }
+        for t in p.tags_mut() {
+            if let Some(m) = map.get(*t as usize) {
+                *t = m.map_or(NO_EMITTER, |k| k as u32);
+            }
+        }
         let h = self.substep_dt() as f64;
         self.substep_index = if h > 0.0 { (time / h).round() as u64 } else { 0 };
-        old.emitter_states.truncate(self.emitters.len());
-        self.emitter_states = old.emitter_states;
-        for (k, s) in self.emitter_states.iter_mut().enumerate() {
+        let mut states: Vec<EmitterState> =
+            (0..self.emitters.len()).map(|k| EmitterState::new(self.settings.seed, k)).collect();
+        for (i, s) in old.emitter_states.into_iter().enumerate() {
+            if let Some(Some(k)) = map.get(i) {
+                states[*k] = s;
+            }
+        }
+        for (k, s) in states.iter_mut().enumerate() {
             s.alive = self.particles.tags().iter().filter(|&&t| t as usize == k).count();
         }
+        self.emitter_states = states;
         old.sub_rngs.truncate(self.sub_emitters.len());
         self.sub_rngs = old.sub_rngs;
         old.fire_states.truncate(self.fires.len());
@@ -47,4 +64,32 @@ impl ParticleSystem {
         self.interaction_energy = 0.0;
         self.external.clear();
     }
+}
+
+/// For each old emitter, the new emitter that continues it: same name first, then same index.
+fn match_emitters(old: &ParticleSystem, new: &ParticleSystem) -> Vec<Option<usize>> {
+    let mut map = vec![None; old.emitters.len()];
+    let mut taken = vec![false; new.emitters.len()];
+    for (i, e) in old.emitters.iter().enumerate() {
+        if e.name.is_empty() {
+            continue;
+        }
+        if let Some(k) = new.emitters.iter().position(|n| n.name == e.name)
+            && !taken[k]
+        {
+            map[i] = Some(k);
+            taken[k] = true;
+        }
+    }
+    for (i, m) in map.iter_mut().enumerate() {
+        let named_elsewhere = |k: usize| {
+            let name = &new.emitters[k].name;
+            !name.is_empty() && old.emitters.iter().any(|o| &o.name == name)
+        };
+        if m.is_none() && i < new.emitters.len() && !taken[i] && !named_elsewhere(i) {
+            *m = Some(i);
+            taken[i] = true;
+        }
+    }
+    map
 }

@@ -277,17 +277,17 @@ impl Default for FireSource {
 }
 
 impl FireSource {
-    /// The tag of the particles of fire number `index`: counted down from `u32::MAX`, clear of
-    /// every emitter's tag.
+    /// The tag of the particles of fire number `index`: counted down from `u32::MAX − 1`, clear
+    /// of every emitter's tag and of [`crate::particles::NO_EMITTER`] (particles added by hand).
     #[must_use]
     pub fn tag(index: usize) -> u32 {
-        u32::MAX - index as u32
+        u32::MAX - 1 - index as u32
     }
 
     /// Whether `tag` belongs to the particles of one of `count` fires.
     #[must_use]
     pub fn is_fire_tag(tag: u32, count: usize) -> bool {
-        count > 0 && tag >= u32::MAX - (count as u32 - 1)
+        count > 0 && tag != u32::MAX && tag >= u32::MAX - count as u32
     }
 }
 

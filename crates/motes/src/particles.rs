@@ -386,6 +386,11 @@ impl Particles {
         self.parent.is_some()
     }
 
+    /// The tags, to renumber them (live editing).
+    pub(crate) fn tags_mut(&mut self) -> &mut [u32] {
+        &mut self.tag
+    }
+
     /// Changes the most particles alive at once; live particles above it are kept.
     pub(crate) fn set_capacity(&mut self, capacity: usize) {
         self.capacity = capacity;
