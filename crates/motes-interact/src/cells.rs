@@ -224,6 +224,69 @@ impl CellList {
         }
     }
 
+    /// True when particle `k` is the `k`-th in cell order for every `k` (the particles were
+    /// sorted by this grid's cells): then a particle's later neighbours are exactly those in
+    /// its own cell after it and in cells of higher index.
+    #[must_use]
+    pub fn in_cell_order(&self) -> bool {
+        self.items.iter().enumerate().all(|(k, &i)| k == i as usize)
+    }
+
+    /// The cell particle `i` was binned in.
+    #[must_use]
+    pub fn cell_of(&self, i: usize) -> usize {
+        self.cell_of[i] as usize
+    }
+
+    /// The particles of cell `c`, as a range of positions in cell order.
+    #[must_use]
+    pub fn cell_range(&self, c: usize) -> std::ops::Range<usize> {
+        self.start[c] as usize..self.start[c + 1] as usize
+    }
+
+    /// The cells of `c`'s stencil with an index of at least `c`, ascending, each with the shift
+    /// that brings its particles next to `c` (a box length across a periodic face, else zero),
+    /// into `out`. False, with `out` empty, when the grid is too coarse on some periodic axis
+    /// for shifts to be unique (one cell across): use the minimum image instead.
+    pub fn upper_stencil(&self, c: usize, l: DVec3, out: &mut Vec<(u32, DVec3)>) -> bool {
+        out.clear();
+        if self.periodic && self.dims.contains(&1) {
+            return false;
+        }
+        let (nx, ny) = (self.dims[0], self.dims[1]);
+        let coords = [c % nx, (c / nx) % ny, c / (nx * ny)];
+        let reach = self.reach.max(1) as isize;
+        // One axis: the neighbour coordinate and the shift, or none off an open grid.
+        let step = |k: usize, d: isize| -> Option<(usize, f64)> {
+            let n = self.dims[k] as isize;
+            let w = coords[k] as isize + d;
+            if (0..n).contains(&w) {
+                Some((w as usize, 0.0))
+            } else if !self.periodic {
+                None
+            } else if w < 0 {
+                Some(((w + n) as usize, -[l.x, l.y, l.z][k]))
+            } else {
+                Some(((w - n) as usize, [l.x, l.y, l.z][k]))
+            }
+        };
+        for dz in -reach..=reach {
+            let Some((z, sz)) = step(2, dz) else { continue };
+            for dy in -reach..=reach {
+                let Some((y, sy)) = step(1, dy) else { continue };
+                for dx in -reach..=reach {
+                    let Some((x, sx)) = step(0, dx) else { continue };
+                    let cell = (z * ny + y) * nx + x;
+                    if cell >= c {
+                        out.push((cell as u32, DVec3::new(sx, sy, sz)));
+                    }
+                }
+            }
+        }
+        out.sort_unstable_by_key(|e| e.0);
+        true
+    }
+
     /// Every particle within `radius` (≤ the build radius) of `x`, by the domain's distance, into
     /// `out` in ascending index order.
     pub fn query(&self, pos: &[DVec3], x: DVec3, radius: f64, domain: &Domain, out: &mut Vec<u32>) {

@@ -92,7 +92,9 @@ impl Md {
             && self.list.stale(&self.pos, &self.domain)
         {
             let mut cells = std::mem::take(&mut self.sort_cells);
-            cells.build(&self.pos, cutoff + self.list.skin, &self.domain);
+            // The list's own grid (half-reach cells): the build then finds the particles in its
+            // cell order and takes its fast path.
+            cells.build_fine(&self.pos, cutoff + self.list.skin, 2, &self.domain);
             let order = cells.order().to_vec();
             self.permute(&order);
             self.sort_cells = cells;
@@ -217,36 +219,38 @@ pub fn pair_forces(
     buffers.resize_with(chunks, Vec::new);
     buffers.truncate(chunks);
     let per = n.div_ceil(chunks).max(1);
-    let chunk = |(c, buf): (usize, &mut Vec<DVec3>)| {
-        buf.clear();
-        buf.resize(n, DVec3::ZERO);
+    // Chunk c holds rows lo..hi and writes only to particles lo..=top (its rows' neighbours
+    // are later particles): its buffer covers just that span, so clearing and reducing touch
+    // a few chunks' worth of memory rather than chunks × n.
+    let span = |c: usize| -> (usize, usize) {
         let (lo, hi) = ((c * per).min(n), ((c + 1) * per).min(n));
-        let mut energy = 0.0;
-        // The common case, one Lennard-Jones law on the list, has its own loop.
-        if let (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) =
-            (all_pairs, pairs)
-        {
-            let lj = LjConstants::new(*epsilon, *sigma, *cutoff, *shift);
-            for i in lo..hi {
-                let xi = pos[i];
-                let mut fi = DVec3::ZERO;
-                for &j in list.of(i) {
-                    let j = j as usize;
-                    let d = domain.delta(xi, pos[j]);
-                    let r2 = d.length_squared();
-                    // Branch-free: about a third of the listed pairs are beyond the cutoff,
-                    // in no predictable order.
-                    let (s, u) = lj.eval(r2);
-                    let (s, u) = if r2 < lj.rc2 { (s, u) } else { (0.0, 0.0) };
-                    energy += u;
-                    let f = d * s;
-                    fi += f;
-                    buf[j] -= f;
-                }
-                buf[i] += fi;
-            }
-            return energy;
+        let top = if all_pairs || lo == hi {
+            n
+        } else {
+            (lo..hi).filter_map(|i| list.of(i).last()).map(|&j| j as usize + 1).max().unwrap_or(hi).max(hi)
+        };
+        (lo, top)
+    };
+    let lj_only = match (all_pairs, pairs) {
+        (false, [PairForce { kind: PairKind::LennardJones { epsilon, sigma }, cutoff, shift }]) => {
+            Some(LjConstants::new(*epsilon, *sigma, *cutoff, *shift))
         }
+        _ => None,
+    };
+    let chunk = |(c, buf): (usize, &mut Vec<DVec3>)| {
+        let (lo, top) = span(c);
+        let hi = ((c + 1) * per).min(n);
+        buf.clear();
+        buf.resize(top - lo, DVec3::ZERO);
+        // The common case, one Lennard-Jones law on the list, has its own loop.
+        if let Some(lj) = &lj_only {
+            return if domain.periodic {
+                lj_rows::<true>(lo, hi, pos, list, buf, lj, domain.size())
+            } else {
+                lj_rows::<false>(lo, hi, pos, list, buf, lj, domain.size())
+            };
+        }
+        let mut energy = 0.0;
         for i in lo..hi {
             let xi = pos[i];
             let mut fi = DVec3::ZERO;
@@ -270,14 +274,14 @@ pub fn pair_forces(
                 }
                 let f = d * s;
                 fi += f;
-                buf[j] -= f;
+                buf[j - lo] -= f;
             };
             if all_pairs {
                 (i + 1..n).for_each(&mut pair);
             } else {
                 list.of(i).iter().for_each(|&j| pair(j as usize));
             }
-            buf[i] += fi;
+            buf[i - lo] += fi;
         }
         energy
     };
@@ -287,9 +291,15 @@ pub fn pair_forces(
         buffers.par_iter_mut().enumerate().map(chunk).collect::<Vec<f64>>().iter().sum()
     };
     let buffers = &*buffers;
+    let starts: Vec<usize> = (0..chunks).map(|c| (c * per).min(n)).collect();
     let reduce = |(k, f): (usize, &mut DVec3)| {
-        for b in buffers {
-            *f += b[k];
+        // In chunk order, so the sum's bits do not depend on the threads.
+        for (b, &lo) in buffers.iter().zip(&starts) {
+            if k >= lo
+                && let Some(x) = b.get(k - lo)
+            {
+                *f += *x;
+            }
         }
     };
     if chunks == 1 {
@@ -298,6 +308,70 @@ pub fn pair_forces(
         force.par_iter_mut().enumerate().with_min_len(4096).for_each(reduce);
     }
     potential
+}
+
+/// The Lennard-Jones rows `lo..hi` of the half list, forces into `buf` (which starts at
+/// particle `lo`); returns their potential energy. Branch-free in the cutoff (about a third of
+/// the listed pairs are beyond it, in no predictable order); the periodic case is a separate
+/// instance so the open one pays nothing for the minimum image.
+#[inline(never)]
+fn lj_rows<const PERIODIC: bool>(
+    lo: usize,
+    hi: usize,
+    pos: &[DVec3],
+    list: &VerletList,
+    buf: &mut [DVec3],
+    lj: &LjConstants,
+    l: DVec3,
+) -> f64 {
+    let half = 0.5 * l;
+    let image = |d: f64, l: f64, h: f64| {
+        if d > h {
+            d - l
+        } else if d < -h {
+            d + l
+        } else {
+            d
+        }
+    };
+    let (rc2, sigma2, e24, e4, shift) = (lj.rc2, lj.sigma2, 24.0 * lj.epsilon, 4.0 * lj.epsilon, lj.shift);
+    let mut energy = 0.0;
+    for i in lo..hi {
+        let xi = pos[i];
+        let (mut fx, mut fy, mut fz) = (0.0, 0.0, 0.0);
+        for &j in list.of(i) {
+            let j = j as usize;
+            let xj = pos[j];
+            let (mut dx, mut dy, mut dz) = (xj.x - xi.x, xj.y - xi.y, xj.z - xi.z);
+            if PERIODIC {
+                dx = image(dx, l.x, half.x);
+                dy = image(dy, l.y, half.y);
+                dz = image(dz, l.z, half.z);
+            }
+            let r2 = dx * dx + dy * dy + dz * dz;
+            let inv_r2 = 1.0 / r2;
+            let s2 = sigma2 * inv_r2;
+            let s6 = s2 * s2 * s2;
+            // 1 inside the cutoff, 0 beyond, as a number: a select, not a branch the predictor
+            // would miss a third of the time.
+            let inside = f64::from(u8::from(r2 < rc2));
+            let s = inside * (e24 * s6 * (1.0 - 2.0 * s6) * inv_r2);
+            energy += inside * (e4 * s6 * (s6 - 1.0) - shift);
+            let (gx, gy, gz) = (dx * s, dy * s, dz * s);
+            fx += gx;
+            fy += gy;
+            fz += gz;
+            let b = &mut buf[j - lo];
+            b.x -= gx;
+            b.y -= gy;
+            b.z -= gz;
+        }
+        let b = &mut buf[i - lo];
+        b.x += fx;
+        b.y += fy;
+        b.z += fz;
+    }
+    energy
 }
 
 /// v += F/m · h.

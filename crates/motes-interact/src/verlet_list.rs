@@ -20,6 +20,10 @@ pub struct VerletList {
     chunks: Vec<(Vec<u32>, Vec<u32>)>,
     /// How many times the list has been built.
     pub builds: usize,
+    /// Whether the last build found the particles in cell order and took the fast path.
+    pub sorted_build: bool,
+    /// Scratch: wrapped positions for the fast path.
+    wrapped: Vec<DVec3>,
 }
 
 impl VerletList {
@@ -59,6 +63,57 @@ impl VerletList {
         let per = 2048;
         self.chunks.resize_with(pos.len().div_ceil(per), Default::default);
         let cells = &self.cells;
+        let mut probe = Vec::new();
+        self.sorted_build = cells.in_cell_order() && cells.upper_stencil(0, domain.size(), &mut probe);
+        if self.sorted_build {
+            // Particles in cell order: a particle's later neighbours are the rest of its cell
+            // and the cells of higher index, whole ranges at once, each with its fixed image
+            // shift. Half the candidates of the full stencil, no minimum image per candidate,
+            // and the rows come out ascending.
+            self.wrapped.clear();
+            self.wrapped.extend(pos.iter().map(|x| domain.wrap(*x)));
+            let w = &self.wrapped;
+            let l = domain.size();
+            self.chunks.par_iter_mut().enumerate().for_each(|(c, (neighbors, counts))| {
+                neighbors.clear();
+                counts.clear();
+                let mut stencil: Vec<(u32, DVec3)> = Vec::with_capacity(64);
+                let mut stencil_of = usize::MAX;
+                for i in c * per..((c + 1) * per).min(pos.len()) {
+                    let cell = cells.cell_of(i);
+                    if cell != stencil_of {
+                        cells.upper_stencil(cell, l, &mut stencil);
+                        stencil_of = cell;
+                    }
+                    let x = w[i];
+                    let first = neighbors.len();
+                    let range_of = |other: u32| {
+                        let mut range = cells.cell_range(other as usize);
+                        if other as usize == cell {
+                            range.start = i + 1;
+                        }
+                        range
+                    };
+                    // Every candidate is written and the count advances only for the near
+                    // ones: no branch for the predictor to miss on three candidates in four.
+                    let candidates: usize = stencil.iter().map(|&(o, _)| range_of(o).len()).sum();
+                    neighbors.resize(first + candidates, 0);
+                    let mut k = first;
+                    for &(other, shift) in &stencil {
+                        let range = range_of(other);
+                        let origin = x - shift;
+                        for (j, y) in w[range.clone()].iter().enumerate() {
+                            neighbors[k] = (range.start + j) as u32;
+                            k += usize::from((*y - origin).length_squared() <= r2);
+                        }
+                    }
+                    neighbors.truncate(k);
+                    counts.push((k - first) as u32);
+                }
+            });
+            self.join_chunks(pos);
+            return;
+        }
         self.chunks.par_iter_mut().enumerate().for_each(|(c, (neighbors, counts))| {
             neighbors.clear();
             counts.clear();
@@ -74,6 +129,11 @@ impl VerletList {
                 counts.push((neighbors.len() - first) as u32);
             }
         });
+        self.join_chunks(pos);
+    }
+
+    /// Joins the chunks' rows in order and keeps the positions of the build.
+    fn join_chunks(&mut self, pos: &[DVec3]) {
         self.start.clear();
         self.neighbors.clear();
         self.start.push(0);
