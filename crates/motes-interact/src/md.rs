@@ -92,9 +92,9 @@ impl Md {
             && self.list.stale(&self.pos, &self.domain)
         {
             let mut cells = std::mem::take(&mut self.sort_cells);
-            // The list's own grid (half-reach cells): the build then finds the particles in its
-            // cell order and takes its fast path.
-            cells.build_fine(&self.pos, cutoff + self.list.skin, 2, &self.domain);
+            // The list's own grid (cells one reach wide): the build then finds the particles in
+            // its cell order and takes its fast path.
+            cells.build_fine(&self.pos, cutoff + self.list.skin, 1, &self.domain);
             let order = cells.order().to_vec();
             self.permute(&order);
             self.sort_cells = cells;
@@ -311,10 +311,8 @@ pub fn pair_forces(
 }
 
 /// The Lennard-Jones rows `lo..hi` of the half list, forces into `buf` (which starts at
-/// particle `lo`); returns their potential energy. Branch-free in the cutoff (about a third of
-/// the listed pairs are beyond it, in no predictable order); the periodic case is a separate
-/// instance so the open one pays nothing for the minimum image.
-#[inline(never)]
+/// particle `lo`); returns their potential energy. With AVX2 present (checked at run time) the
+/// same code is compiled for it; the arithmetic is the same either way, so are the bits.
 fn lj_rows<const PERIODIC: bool>(
     lo: usize,
     hi: usize,
@@ -324,6 +322,44 @@ fn lj_rows<const PERIODIC: bool>(
     lj: &LjConstants,
     l: DVec3,
 ) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is present (checked just above).
+        return unsafe { lj_rows_avx2::<PERIODIC>(lo, hi, pos, list, buf, lj, l) };
+    }
+    lj_rows_body::<PERIODIC>(lo, hi, pos, list, buf, lj, l)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lj_rows_avx2<const PERIODIC: bool>(
+    lo: usize,
+    hi: usize,
+    pos: &[DVec3],
+    list: &VerletList,
+    buf: &mut [DVec3],
+    lj: &LjConstants,
+    l: DVec3,
+) -> f64 {
+    lj_rows_body::<PERIODIC>(lo, hi, pos, list, buf, lj, l)
+}
+
+/// Pairs are taken four at a time: positions gathered into small arrays, then the four
+/// distances, inverse squares and Lennard-Jones factors computed side by side (independent
+/// divisions the compiler turns into one vector operation, instead of one long dependency chain
+/// per pair), then the forces scattered. Beyond the cutoff (about a third of the listed pairs,
+/// in no predictable order) a pair's factor is multiplied by 0 rather than branched around.
+#[inline(always)]
+fn lj_rows_body<const PERIODIC: bool>(
+    lo: usize,
+    hi: usize,
+    pos: &[DVec3],
+    list: &VerletList,
+    buf: &mut [DVec3],
+    lj: &LjConstants,
+    l: DVec3,
+) -> f64 {
+    const W: usize = 4;
     let half = 0.5 * l;
     let image = |d: f64, l: f64, h: f64| {
         if d > h {
@@ -335,43 +371,51 @@ fn lj_rows<const PERIODIC: bool>(
         }
     };
     let (rc2, sigma2, e24, e4, shift) = (lj.rc2, lj.sigma2, 24.0 * lj.epsilon, 4.0 * lj.epsilon, lj.shift);
-    let mut energy = 0.0;
+    let mut energy = [0.0f64; W];
     for i in lo..hi {
         let xi = pos[i];
         let (mut fx, mut fy, mut fz) = (0.0, 0.0, 0.0);
-        for &j in list.of(i) {
-            let j = j as usize;
-            let xj = pos[j];
-            let (mut dx, mut dy, mut dz) = (xj.x - xi.x, xj.y - xi.y, xj.z - xi.z);
-            if PERIODIC {
-                dx = image(dx, l.x, half.x);
-                dy = image(dy, l.y, half.y);
-                dz = image(dz, l.z, half.z);
+        for js in list.of(i).chunks(W) {
+            let (mut dx, mut dy, mut dz) = ([0.0f64; W], [0.0f64; W], [0.0f64; W]);
+            // Unused lanes sit far beyond the cutoff: factor 0, nothing divided by 0.
+            let mut r2 = [4.0 * rc2 + 1.0; W];
+            for (t, &j) in js.iter().enumerate() {
+                let xj = pos[j as usize];
+                let (mut x, mut y, mut z) = (xj.x - xi.x, xj.y - xi.y, xj.z - xi.z);
+                if PERIODIC {
+                    x = image(x, l.x, half.x);
+                    y = image(y, l.y, half.y);
+                    z = image(z, l.z, half.z);
+                }
+                (dx[t], dy[t], dz[t]) = (x, y, z);
+                r2[t] = x * x + y * y + z * z;
             }
-            let r2 = dx * dx + dy * dy + dz * dz;
-            let inv_r2 = 1.0 / r2;
-            let s2 = sigma2 * inv_r2;
-            let s6 = s2 * s2 * s2;
-            // 1 inside the cutoff, 0 beyond, as a number: a select, not a branch the predictor
-            // would miss a third of the time.
-            let inside = f64::from(u8::from(r2 < rc2));
-            let s = inside * (e24 * s6 * (1.0 - 2.0 * s6) * inv_r2);
-            energy += inside * (e4 * s6 * (s6 - 1.0) - shift);
-            let (gx, gy, gz) = (dx * s, dy * s, dz * s);
-            fx += gx;
-            fy += gy;
-            fz += gz;
-            let b = &mut buf[j - lo];
-            b.x -= gx;
-            b.y -= gy;
-            b.z -= gz;
+            let mut s = [0.0f64; W];
+            for t in 0..W {
+                let inv_r2 = 1.0 / r2[t];
+                let s2 = sigma2 * inv_r2;
+                let s6 = s2 * s2 * s2;
+                let inside = if r2[t] < rc2 { 1.0 } else { 0.0 };
+                s[t] = inside * (e24 * s6 * (1.0 - 2.0 * s6) * inv_r2);
+                energy[t] += inside * (e4 * s6 * (s6 - 1.0) - shift);
+            }
+            for (t, &j) in js.iter().enumerate() {
+                let (gx, gy, gz) = (dx[t] * s[t], dy[t] * s[t], dz[t] * s[t]);
+                fx += gx;
+                fy += gy;
+                fz += gz;
+                let b = &mut buf[j as usize - lo];
+                b.x -= gx;
+                b.y -= gy;
+                b.z -= gz;
+            }
         }
         let b = &mut buf[i - lo];
         b.x += fx;
         b.y += fy;
         b.z += fz;
     }
-    energy
+    (energy[0] + energy[1]) + (energy[2] + energy[3])
 }
 
 /// v += F/m · h.

@@ -22,6 +22,13 @@ pub struct VerletList {
     pub builds: usize,
     /// Whether the last build found the particles in cell order and took the fast path.
     pub sorted_build: bool,
+    /// LAMMPS's `neigh_modify every N check no`: rebuild on every N-th update without looking
+    /// at how far particles moved. Pairs that come within the cutoff between rebuilds are
+    /// missed; offered only to reproduce benchmarks run with those settings. Default `None`:
+    /// rebuild exactly when some particle has moved more than skin/2.
+    pub every: Option<u32>,
+    /// Updates since the last build that did not rebuild.
+    since_build: u32,
     /// Scratch: wrapped positions for the fast path.
     wrapped: Vec<DVec3>,
 }
@@ -40,6 +47,9 @@ impl VerletList {
         if self.reference.len() != pos.len() || self.builds == 0 {
             return true;
         }
+        if let Some(n) = self.every {
+            return self.since_build + 1 >= n.max(1);
+        }
         let limit = 0.25 * self.skin * self.skin;
         pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > limit)
     }
@@ -47,6 +57,7 @@ impl VerletList {
     /// Rebuilds if [`VerletList::stale`]; returns whether it did.
     pub fn update(&mut self, pos: &[DVec3], domain: &Domain) -> bool {
         if !self.stale(pos, domain) {
+            self.since_build += 1;
             return false;
         }
         self.build(pos, domain);
@@ -58,13 +69,19 @@ impl VerletList {
     pub fn build(&mut self, pos: &[DVec3], domain: &Domain) {
         use rayon::prelude::*;
         let reach = self.cutoff + self.skin;
-        self.cells.build_fine(pos, reach, 2, domain);
+        // Cells one reach wide: if the particles are in their order (a caller sorted them by
+        // `cells().order()`), whole cells are long contiguous ranges and the fast path below
+        // takes them. Otherwise cells half as wide, whose 5³ stencil holds fewer candidates.
+        self.cells.build_fine(pos, reach, 1, domain);
+        let mut probe = Vec::new();
+        self.sorted_build = self.cells.in_cell_order() && self.cells.upper_stencil(0, domain.size(), &mut probe);
+        if !self.sorted_build {
+            self.cells.build_fine(pos, reach, 2, domain);
+        }
         let r2 = reach * reach;
         let per = 2048;
         self.chunks.resize_with(pos.len().div_ceil(per), Default::default);
         let cells = &self.cells;
-        let mut probe = Vec::new();
-        self.sorted_build = cells.in_cell_order() && cells.upper_stencil(0, domain.size(), &mut probe);
         if self.sorted_build {
             // Particles in cell order: a particle's later neighbours are the rest of its cell
             // and the cells of higher index, whole ranges at once, each with its fixed image
@@ -78,6 +95,7 @@ impl VerletList {
                 neighbors.clear();
                 counts.clear();
                 let mut stencil: Vec<(u32, DVec3)> = Vec::with_capacity(64);
+                let mut near: Vec<u8> = Vec::with_capacity(64);
                 let mut stencil_of = usize::MAX;
                 for i in c * per..((c + 1) * per).min(pos.len()) {
                     let cell = cells.cell_of(i);
@@ -94,18 +112,21 @@ impl VerletList {
                         }
                         range
                     };
-                    // Every candidate is written and the count advances only for the near
-                    // ones: no branch for the predictor to miss on three candidates in four.
-                    let candidates: usize = stencil.iter().map(|&(o, _)| range_of(o).len()).sum();
-                    neighbors.resize(first + candidates, 0);
+                    // Two passes per cell: the distances of a whole range (no branch, so they
+                    // pipeline), then the near ones kept by advancing the count by a flag, not
+                    // by a branch the predictor would miss on three candidates in four.
                     let mut k = first;
                     for &(other, shift) in &stencil {
                         let range = range_of(other);
                         let origin = x - shift;
-                        for (j, y) in w[range.clone()].iter().enumerate() {
-                            neighbors[k] = (range.start + j) as u32;
-                            k += usize::from((*y - origin).length_squared() <= r2);
+                        near.clear();
+                        near.extend(w[range.clone()].iter().map(|y| u8::from((*y - origin).length_squared() <= r2)));
+                        neighbors.resize(k + near.len(), 0);
+                        for (t, &f) in near.iter().enumerate() {
+                            neighbors[k] = (range.start + t) as u32;
+                            k += usize::from(f);
                         }
+                        neighbors.truncate(k);
                     }
                     neighbors.truncate(k);
                     counts.push((k - first) as u32);
@@ -147,6 +168,7 @@ impl VerletList {
         self.reference.clear();
         self.reference.extend_from_slice(pos);
         self.builds += 1;
+        self.since_build = 0;
     }
 
     /// The neighbours `j > i` of particle `i`, ascending.

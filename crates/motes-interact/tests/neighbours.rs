@@ -89,8 +89,10 @@ fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() 
         assert!(list.builds > 1 && list.builds < 40, "{} builds over 40 rounds", list.builds);
         assert!(!list.sorted_build, "a random cloud is not in cell order");
         // In the list's cell order the build takes its fast path: the same pairs exactly.
-        list.build(&pos, &domain);
-        let order = list.cells().order().to_vec();
+        // Sorted by the list's reach-wide cells (what `Md` does before each rebuild).
+        let mut grid = CellList::default();
+        grid.build(&pos, cutoff + skin, &domain);
+        let order = grid.order().to_vec();
         let sorted: Vec<DVec3> = order.iter().map(|&k| pos[k as usize]).collect();
         list.build(&sorted, &domain);
         assert!(list.sorted_build, "seed {seed}: sorted particles take the fast path");
