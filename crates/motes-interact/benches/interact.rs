@@ -8,7 +8,7 @@
 
 use glam::DVec3;
 use motes_interact::barnes_hut::Octree;
-use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
+use motes_interact::gravity::{Bodies32, Rsqrt, accelerations_f32, accelerations_f32_with, accelerations_f64};
 use motes_interact::implicit::Implicit;
 use motes_interact::lattice::{fcc, maxwell_boltzmann, plummer};
 use motes_interact::springs::SpringNet;
@@ -77,15 +77,30 @@ fn main() {
         let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
         let (t32_one, ()) =
             pool1.install(|| best_of(2, || accelerations_f32(&b, 1.0, 1e-3, &mut ax, &mut ay, &mut az)));
+        let (t_est, ()) = best_of(3, || {
+            accelerations_f32_with(&b, 1.0, 1e-3, Rsqrt::Estimate, &mut ax, &mut ay, &mut az);
+        });
         let mut acc = vec![DVec3::ZERO; n];
         let (t64, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
         let inter = (n * n) as f64;
+        // The estimate's error against the f64 reference, as a fraction of |a|.
+        let worst = (0..n)
+            .map(|i| {
+                let d = DVec3::new(ax[i] as f64, ay[i] as f64, az[i] as f64) - acc[i];
+                d.length() / acc[i].length()
+            })
+            .fold(0.0, f64::max);
         println!(
             "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); a vectorised C kernel 6.4e9, REBOUND 3.1e8 (target 5e9)",
             inter / t32,
             inter / t32_one,
             inter / t64,
             t64 / t32
+        );
+        println!(
+            "  with the 12-bit reciprocal square root unrefined: {:.3e} interactions/s ({:.2}× the refined), largest relative force error {worst:.1e}",
+            inter / t_est,
+            t32 / t_est
         );
     }
     if run("tree") {

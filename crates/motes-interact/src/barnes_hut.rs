@@ -210,7 +210,14 @@ impl Octree {
                         let r = self.pos[b as usize] - centre;
                         (t.0[k], t.1[k], t.2[k]) = (r.x as f32, r.y as f32, r.z as f32);
                     }
-                    let sums = crate::gravity::sum_on_targets(t, chunk.len(), list, eps2 as f32);
+                    // The 12-bit 1/√r² estimate: its ~1e-3 is a tenth of the opening angle's error.
+                    let sums = crate::gravity::sum_on_targets(
+                        t,
+                        chunk.len(),
+                        list,
+                        eps2 as f32,
+                        crate::gravity::Rsqrt::Estimate,
+                    );
                     for (a, s) in outs.iter_mut().zip(sums) {
                         *a = DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64) * g;
                     }

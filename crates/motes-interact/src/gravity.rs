@@ -87,9 +87,35 @@ pub fn potential_energy_f64(pos: &[DVec3], mass: &[f64], g: f64, eps: f64) -> f6
 /// Targets per parallel task.
 const BLOCK: usize = 256;
 
+/// How the f32 kernels take 1/√r² on the vector path.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Rsqrt {
+    /// The 12-bit hardware estimate refined by one Newton step: relative error ~2e-7, as good
+    /// as f32 division. Default.
+    #[default]
+    Refined,
+    /// The 12-bit estimate alone (relative error up to 3.7e-4, so about 1e-3 in each
+    /// interaction's 1/r³), four multiplications fewer in thirteen: for sums whose method
+    /// errs more anyway (Barnes–Hut at θ ≳ 0.3 errs ~1 %). The portable path is exact either way.
+    Estimate,
+}
+
 /// Accelerations by direct summation in f32 into `ax`, `ay`, `az`, softening `eps` (> 0 keeps
-/// the self term zero without a branch).
+/// the self term zero without a branch), with 1/√r² [`Rsqrt::Refined`].
 pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mut [f32], az: &mut [f32]) {
+    accelerations_f32_with(b, g, eps, Rsqrt::Refined, ax, ay, az);
+}
+
+/// [`accelerations_f32`] with the reciprocal square root chosen.
+pub fn accelerations_f32_with(
+    b: &Bodies32,
+    g: f32,
+    eps: f32,
+    rsqrt: Rsqrt,
+    ax: &mut [f32],
+    ay: &mut [f32],
+    az: &mut [f32],
+) {
     let n = b.len();
     assert!(ax.len() == n && ay.len() == n && az.len() == n, "one acceleration per body");
     // At least 1e-20: the self term's 1/r³ then stays finite in f32 (0·1e30, not 0·∞).
@@ -103,7 +129,12 @@ pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mu
             if wide {
                 while i + 16 <= i0 + ax.len() {
                     // SAFETY: AVX2 and FMA are present (checked at run time) and i + 16 ≤ n.
-                    let (x, y, z) = unsafe { avx2::targets16(b, i, eps2) };
+                    let (x, y, z) = unsafe {
+                        match rsqrt {
+                            Rsqrt::Refined => avx2::targets16::<true>(b, i, eps2),
+                            Rsqrt::Estimate => avx2::targets16::<false>(b, i, eps2),
+                        }
+                    };
                     for k in 0..16 {
                         ax[i - i0 + k] = g * x[k];
                         ay[i - i0 + k] = g * y[k];
@@ -127,12 +158,23 @@ pub fn accelerations_f32(b: &Bodies32, g: f32, eps: f32, ax: &mut [f32], ay: &mu
 /// Σ_j m_j·(s_j − t)/(|s_j − t|² + ε²)^{3/2} for up to eight targets `t` (the first `count`
 /// entries of `tx`, `ty`, `tz`) over sources in columns `s` (G = 1), into `out`. The vector
 /// path of [`accelerations_f32`] for other solvers (Barnes–Hut's interaction lists).
-pub fn sum_on_targets(t: ([f32; 8], [f32; 8], [f32; 8]), count: usize, s: &Bodies32, eps2: f32) -> [[f32; 3]; 8] {
+pub fn sum_on_targets(
+    t: ([f32; 8], [f32; 8], [f32; 8]),
+    count: usize,
+    s: &Bodies32,
+    eps2: f32,
+    rsqrt: Rsqrt,
+) -> [[f32; 3]; 8] {
     let mut out = [[0f32; 3]; 8];
     #[cfg(target_arch = "x86_64")]
     if wide_available() {
         // SAFETY: AVX2 and FMA are present (checked at run time); ε² is floored at 1e-20.
-        let (x, y, z) = unsafe { avx2::targets8(t, s, eps2.max(1e-20)) };
+        let (x, y, z) = unsafe {
+            match rsqrt {
+                Rsqrt::Refined => avx2::targets8::<true>(t, s, eps2.max(1e-20)),
+                Rsqrt::Estimate => avx2::targets8::<false>(t, s, eps2.max(1e-20)),
+            }
+        };
         for k in 0..count.min(8) {
             out[k] = [x[k], y[k], z[k]];
         }
@@ -206,16 +248,21 @@ mod avx2 {
     /// accumulators: 1/√r² from the 12-bit estimate and one Newton step (relative error ~2e-7),
     /// products fused. A macro, not a closure: closures do not inherit target features.
     macro_rules! interact {
-        ($k:expr, $src:expr, ($xi:expr, $yi:expr, $zi:expr), $ax:ident, $ay:ident, $az:ident) => {{
+        ($k:expr, $src:expr, ($xi:expr, $yi:expr, $zi:expr), $ax:ident, $ay:ident, $az:ident, $refine:expr) => {{
             let (e2, half, three_halves) = $k;
             let (bx, by, bz, bm) = $src;
             let dx = _mm256_sub_ps(bx, $xi);
             let dy = _mm256_sub_ps(by, $yi);
             let dz = _mm256_sub_ps(bz, $zi);
             let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
-            // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²).
+            // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²) (four multiplications of the thirteen
+            // per interaction; without it the 12-bit estimate stands).
             let y = _mm256_rsqrt_ps(r2);
-            let y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves));
+            let y = if $refine {
+                _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves))
+            } else {
+                y
+            };
             let s = _mm256_mul_ps(bm, _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
             $ax = _mm256_fmadd_ps(dx, s, $ax);
             $ay = _mm256_fmadd_ps(dy, s, $ay);
@@ -228,7 +275,7 @@ mod avx2 {
     /// # Safety
     /// AVX2 and FMA must be available; `eps2 ≥ 1e-20` (a body and itself then add 0·1e30 = 0).
     #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn targets8(
+    pub(super) unsafe fn targets8<const REFINE: bool>(
         t: ([f32; 8], [f32; 8], [f32; 8]),
         s: &Bodies32,
         eps2: f32,
@@ -242,7 +289,7 @@ mod avx2 {
         let (xs, ys, zs, ms) = (&s.x[..n], &s.y[..n], &s.z[..n], &s.m[..n]);
         for j in 0..n {
             let b = (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
-            interact!(k, b, (xi, yi, zi), ax, ay, az);
+            interact!(k, b, (xi, yi, zi), ax, ay, az, REFINE);
         }
         let (mut x, mut y, mut z) = ([0f32; 8], [0f32; 8], [0f32; 8]);
         // SAFETY: each array holds 8 floats.
@@ -260,7 +307,11 @@ mod avx2 {
     /// # Safety
     /// AVX2 and FMA must be available, `i + 16 ≤ b.len()` and `eps2 ≥ 1e-20`.
     #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn targets16(b: &Bodies32, i: usize, eps2: f32) -> ([f32; 16], [f32; 16], [f32; 16]) {
+    pub(super) unsafe fn targets16<const REFINE: bool>(
+        b: &Bodies32,
+        i: usize,
+        eps2: f32,
+    ) -> ([f32; 16], [f32; 16], [f32; 16]) {
         debug_assert!(i + 16 <= b.len());
         // SAFETY: i + 16 ≤ len (the caller's contract).
         let (x0, y0, z0, x1, y1, z1) = unsafe {
@@ -279,8 +330,8 @@ mod avx2 {
         let (xs, ys, zs, ms) = (&b.x[..], &b.y[..b.x.len()], &b.z[..b.x.len()], &b.m[..b.x.len()]);
         for j in 0..xs.len() {
             let src = (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
-            interact!(k, src, (x0, y0, z0), ax0, ay0, az0);
-            interact!(k, src, (x1, y1, z1), ax1, ay1, az1);
+            interact!(k, src, (x0, y0, z0), ax0, ay0, az0, REFINE);
+            interact!(k, src, (x1, y1, z1), ax1, ay1, az1, REFINE);
         }
         let (mut x, mut y, mut z) = ([0f32; 16], [0f32; 16], [0f32; 16]);
         // SAFETY: each array holds 16 floats; the stores write 8 at offsets 0 and 8.

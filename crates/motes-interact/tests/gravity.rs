@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 use motes_interact::barnes_hut::Octree;
-use motes_interact::gravity::{Bodies32, accelerations_f32, accelerations_f64};
+use motes_interact::gravity::{Bodies32, Rsqrt, accelerations_f32, accelerations_f32_with, accelerations_f64};
 use motes_interact::lattice::plummer;
 use motes_interact::{Domain, Md, PairForce, PairKind};
 
@@ -97,7 +97,9 @@ fn issue_5_barnes_hut_matches_direct_summation() {
     assert!(medians[0] > medians[1] && medians[1] > medians[2], "error falls with θ: {medians:?}");
 }
 
-/// The f32 kernel (AVX-512 where present) agrees with the f64 reference.
+/// The f32 kernel (AVX2 + FMA where present) agrees with the f64 reference: to 1e-4 refined,
+/// to 3e-3 with the bare 12-bit reciprocal square root (and not better than 1e-5 there, so the
+/// fast path really is the estimate on machines that have it).
 #[test]
 fn issue_5_f32_direct_kernel_matches_f64() {
     let (pos, mass) = plummer(1000, 3);
@@ -111,5 +113,17 @@ fn issue_5_f32_direct_kernel_matches_f64() {
         let a = DVec3::new(ax[i] as f64, ay[i] as f64, az[i] as f64);
         let err = (a - reference[i]).length() / reference[i].length();
         assert!(err < 1e-4, "body {i}: relative error {err:e}");
+    }
+    accelerations_f32_with(&b, 1.0, 0.01, Rsqrt::Estimate, &mut ax, &mut ay, &mut az);
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        let a = DVec3::new(ax[i] as f64, ay[i] as f64, az[i] as f64);
+        let err = (a - reference[i]).length() / reference[i].length();
+        assert!(err < 3e-3, "body {i}: relative error {err:e} with the estimate");
+        worst = worst.max(err);
+    }
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        assert!(worst > 1e-5, "the estimate path gave {worst:e}: is it refined after all?");
     }
 }
