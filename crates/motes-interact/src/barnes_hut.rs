@@ -7,6 +7,8 @@ use rayon::prelude::*;
 
 /// Bodies per leaf.
 const LEAF: usize = 32;
+/// Most bodies sharing one interaction list (one tree walk) in [`Octree::accelerations`].
+const GROUP: usize = 128;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct Node {
@@ -21,6 +23,9 @@ struct Node {
     first: u32,
     count: u32,
     leaf: bool,
+    /// The bodies of the whole subtree: `bodies..bodies + bodies_count` of `order`.
+    bodies: u32,
+    bodies_count: u32,
 }
 
 /// An octree over bodies, rebuilt each step.
@@ -62,8 +67,17 @@ impl Octree {
         }
         let com = if m > 0.0 { com / m } else { lo + DVec3::splat(0.5 * side) };
         if order.len() <= LEAF || depth > 40 {
-            self.nodes[node] =
-                Node { com, mass: m, side, lo, first: offset as u32, count: order.len() as u32, leaf: true };
+            self.nodes[node] = Node {
+                com,
+                mass: m,
+                side,
+                lo,
+                first: offset as u32,
+                count: order.len() as u32,
+                leaf: true,
+                bodies: offset as u32,
+                bodies_count: order.len() as u32,
+            };
             return;
         }
         // Partition the bodies by octant (a counting sort on the octant index, stable).
@@ -88,8 +102,17 @@ impl Octree {
         let children: Vec<usize> = (0..8).filter(|&o| counts[o] > 0).collect();
         let first = self.nodes.len();
         self.nodes.extend(std::iter::repeat_n(Node::default(), children.len()));
-        self.nodes[node] =
-            Node { com, mass: m, side, lo, first: first as u32, count: children.len() as u32, leaf: false };
+        self.nodes[node] = Node {
+            com,
+            mass: m,
+            side,
+            lo,
+            first: first as u32,
+            count: children.len() as u32,
+            leaf: false,
+            bodies: offset as u32,
+            bodies_count: order.len() as u32,
+        };
         for (c, &o) in children.iter().enumerate() {
             let off = DVec3::new((o & 1) as f64, ((o >> 1) & 1) as f64, ((o >> 2) & 1) as f64) * (0.5 * side);
             let (a, b) = (starts[o], starts[o + 1]);
@@ -139,39 +162,48 @@ impl Octree {
         acc
     }
 
-    /// Accelerations of every body, G = `g`, in parallel. The tree is walked once per leaf for
-    /// all its bodies together (Barnes 1990): a cell is taken as a point mass when its side is
-    /// below θ times its centre of mass's distance to the leaf's bounding box (so at least as
-    /// accurate as the per-body criterion of [`Octree::acceleration_at`]); the list of point
-    /// masses and bodies is then summed for the leaf's bodies, eight at a time, by the f32 vector
-    /// kernel of [`crate::gravity`] (coordinates relative to the leaf, so f32 keeps ~1e-7 of
-    /// the distances that matter; the tree's own error is ~1e-3).
+    /// Accelerations of every body, G = `g`, in parallel. The tree is walked once per group (the
+    /// highest subtrees of at most 128 bodies) for all its bodies together (Barnes 1990): a cell
+    /// is taken as a point mass when its side is below θ times its centre of mass's distance to
+    /// the group's bounding box (so at least as accurate as the per-body criterion of
+    /// [`Octree::acceleration_at`]); the list of point masses and bodies is then summed for the
+    /// group's bodies, eight at a time, by the f32 vector kernel of [`crate::gravity`]
+    /// (coordinates relative to the group, so f32 keeps ~1e-7 of the distances that matter; the
+    /// tree's own error is ~1e-3). Groups larger than the leaves mean fewer walks and full
+    /// vector lanes for a few more interactions each (1.7× faster at N = 50,000 than walking
+    /// per leaf).
     pub fn accelerations(&self, g: f64, theta: f64, eps: f64, acc: &mut [DVec3]) {
-        let leaves: Vec<&Node> = self.nodes.iter().filter(|n| n.leaf).collect();
-        // Accelerations in tree order: each leaf's bodies are a contiguous run of `order`.
+        // Groups: the highest subtrees of at most GROUP bodies (or leaves). One walk per group
+        // builds the interaction list all its bodies share; its bodies are a contiguous run of
+        // `order`, so the accelerations come out in tree order.
+        let mut groups: Vec<&Node> = Vec::new();
+        let mut pending = vec![0usize];
+        while let Some(k) = pending.pop() {
+            let n = &self.nodes[k];
+            if n.leaf || n.bodies_count as usize <= GROUP {
+                groups.push(n);
+            } else {
+                pending.extend(n.first as usize..(n.first + n.count) as usize);
+            }
+        }
+        groups.sort_by_key(|n| n.bodies);
         let mut in_order = vec![DVec3::ZERO; self.order.len()];
-        let mut runs: Vec<(&Node, &mut [DVec3])> = Vec::with_capacity(leaves.len());
+        let mut runs: Vec<(&Node, &mut [DVec3])> = Vec::with_capacity(groups.len());
         let mut rest: &mut [DVec3] = &mut in_order;
-        let mut at = 0usize;
-        let mut sorted = leaves.clone();
-        sorted.sort_by_key(|n| n.first);
-        for leaf in sorted {
-            let skip = leaf.first as usize - at;
-            let (_, tail) = std::mem::take(&mut rest).split_at_mut(skip);
-            let (mine, tail) = tail.split_at_mut(leaf.count as usize);
-            runs.push((leaf, mine));
+        for group in groups {
+            let (mine, tail) = std::mem::take(&mut rest).split_at_mut(group.bodies_count as usize);
+            runs.push((group, mine));
             rest = tail;
-            at = (leaf.first + leaf.count) as usize;
         }
         let eps2 = eps * eps;
         let theta2 = theta * theta;
         runs.into_par_iter().with_min_len(8).for_each_init(
             || (crate::gravity::Bodies32::default(), Vec::<u32>::new()),
-            |(list, stack), (leaf, out)| {
-                let bodies = &self.order[leaf.first as usize..(leaf.first + leaf.count) as usize];
+            |(list, stack), (group, out)| {
+                let bodies = &self.order[group.bodies as usize..(group.bodies + group.bodies_count) as usize];
                 let lo = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::INFINITY), DVec3::min);
                 let hi = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
-                // The list in f32 relative to the leaf's centre, so that nearby bodies keep
+                // The list in f32 relative to the group's centre, so that nearby bodies keep
                 // their digits; summed by the vector kernel.
                 let centre = 0.5 * (lo + hi);
                 let push = |list: &mut crate::gravity::Bodies32, y: DVec3, m: f64| {

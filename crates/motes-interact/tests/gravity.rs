@@ -89,6 +89,7 @@ fn issue_5_barnes_hut_matches_direct_summation() {
         let mut errs: Vec<f64> = bh.iter().zip(&direct).map(|(a, b)| (*a - *b).length() / b.length()).collect();
         errs.sort_by(f64::total_cmp);
         let (median, max) = (errs[errs.len() / 2], errs[errs.len() - 1]);
+        println!("θ = {theta}: median relative force error {median:.2e}, max {max:.2e}");
         if theta == 0.5 {
             assert!(median < 0.01 && max < 0.05, "θ = 0.5: median {median:e}, max {max:e}");
         }
