@@ -173,6 +173,9 @@ impl Octree {
     /// vector lanes for a few more interactions each (1.7× faster at N = 50,000 than walking
     /// per leaf).
     pub fn accelerations(&self, g: f64, theta: f64, eps: f64, acc: &mut [DVec3]) {
+        if self.nodes.is_empty() {
+            return;
+        }
         // Groups: the highest subtrees of at most GROUP bodies (or leaves). One walk per group
         // builds the interaction list all its bodies share; its bodies are a contiguous run of
         // `order`, so the accelerations come out in tree order.

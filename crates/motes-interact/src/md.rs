@@ -98,6 +98,9 @@ impl Md {
             let order = cells.order().to_vec();
             self.permute(&order);
             self.sort_cells = cells;
+            // Rebuilt now, in the new order (the list's reference positions are in the old one).
+            self.list.cutoff = cutoff;
+            self.list.build_sorted(&self.pos, &self.domain);
         }
         let gravity = self.gravity;
         self.force.iter_mut().zip(&self.mass).for_each(|(f, m)| *f = gravity * *m);
@@ -163,7 +166,10 @@ impl Md {
         }
         let order: Vec<u32> = self.list.cells().order().to_vec();
         self.permute(&order);
+        // The rows name the old indices: build again (keeping the list's settings).
+        let every = self.list.every;
         self.list = VerletList::new(self.list.cutoff, self.list.skin);
+        self.list.every = every;
         self.compute_forces();
     }
 
@@ -392,10 +398,12 @@ fn lj_rows_body<const PERIODIC: bool>(
             }
             let mut s = [0.0f64; W];
             for t in 0..W {
-                let inv_r2 = 1.0 / r2[t];
+                // Two atoms on one spot: no direction, no force, no NaN (as the general path).
+                let apart = r2[t] > 0.0;
+                let inv_r2 = 1.0 / if apart { r2[t] } else { 1.0 };
                 let s2 = sigma2 * inv_r2;
                 let s6 = s2 * s2 * s2;
-                let inside = if r2[t] < rc2 { 1.0 } else { 0.0 };
+                let inside = if apart && r2[t] < rc2 { 1.0 } else { 0.0 };
                 s[t] = inside * (e24 * s6 * (1.0 - 2.0 * s6) * inv_r2);
                 energy[t] += inside * (e4 * s6 * (s6 - 1.0) - shift);
             }

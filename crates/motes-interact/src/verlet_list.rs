@@ -29,6 +29,9 @@ pub struct VerletList {
     pub every: Option<u32>,
     /// Updates since the last build that did not rebuild.
     since_build: u32,
+    /// Built since the last update (a caller built it just before this step's update): with
+    /// `every`, that update then counts as the build's.
+    fresh: bool,
     /// Scratch: wrapped positions for the fast path.
     wrapped: Vec<DVec3>,
 }
@@ -56,26 +59,45 @@ impl VerletList {
 
     /// Rebuilds if [`VerletList::stale`]; returns whether it did.
     pub fn update(&mut self, pos: &[DVec3], domain: &Domain) -> bool {
+        // Counting updates (`every`): a build made just before this update is this update's.
+        if std::mem::take(&mut self.fresh) && self.every.is_some() && self.reference.len() == pos.len() {
+            return false;
+        }
         if !self.stale(pos, domain) {
-            self.since_build += 1;
+            self.since_build = self.since_build.saturating_add(1);
             return false;
         }
         self.build(pos, domain);
+        self.fresh = false;
         true
     }
 
     /// Builds the list now: chunks of particles in parallel, joined in order (the same list on
     /// any number of threads).
     pub fn build(&mut self, pos: &[DVec3], domain: &Domain) {
+        self.build_with(pos, domain, false);
+    }
+
+    /// [`VerletList::build`] for particles sorted by the order of a [`CellList`] built over
+    /// them with cells one reach (cutoff + skin) wide, as [`crate::Md`] sorts them: then a
+    /// particle's later neighbours are whole cells of higher index, scanned as contiguous
+    /// ranges with fixed image shifts (half the candidates, no minimum image per candidate,
+    /// rows ascending without sorting). Falls back to the general build when they are not.
+    pub fn build_sorted(&mut self, pos: &[DVec3], domain: &Domain) {
+        self.build_with(pos, domain, true);
+    }
+
+    fn build_with(&mut self, pos: &[DVec3], domain: &Domain, try_sorted: bool) {
         use rayon::prelude::*;
         let reach = self.cutoff + self.skin;
-        // Cells one reach wide: if the particles are in their order (a caller sorted them by
-        // `cells().order()`), whole cells are long contiguous ranges and the fast path below
-        // takes them. Otherwise cells half as wide, whose 5³ stencil holds fewer candidates.
-        self.cells.build_fine(pos, reach, 1, domain);
-        let mut probe = Vec::new();
-        self.sorted_build = self.cells.in_cell_order() && self.cells.upper_stencil(0, domain.size(), &mut probe);
+        self.sorted_build = false;
+        if try_sorted {
+            self.cells.build_fine(pos, reach, 1, domain);
+            let mut probe = Vec::new();
+            self.sorted_build = self.cells.in_cell_order() && self.cells.upper_stencil(0, domain.size(), &mut probe);
+        }
         if !self.sorted_build {
+            // Cells half a reach wide: their 5³ stencil holds fewer candidates than 3³ whole ones.
             self.cells.build_fine(pos, reach, 2, domain);
         }
         let r2 = reach * reach;
@@ -169,6 +191,7 @@ impl VerletList {
         self.reference.extend_from_slice(pos);
         self.builds += 1;
         self.since_build = 0;
+        self.fresh = true;
     }
 
     /// The neighbours `j > i` of particle `i`, ascending.

@@ -72,6 +72,16 @@ fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
     assert!((3.5..4.5).contains(&ratio), "amplitude ratio {ratio} when Δt halves");
 }
 
+/// No bodies (an effects scene before its first birth): nothing to do, no panic.
+#[test]
+fn issue_5_barnes_hut_with_no_bodies() {
+    let mut tree = Octree::default();
+    tree.build(&[], &[]);
+    let mut acc: Vec<DVec3> = Vec::new();
+    tree.accelerations(1.0, 0.5, 1e-3, &mut acc);
+    assert!(acc.is_empty());
+}
+
 /// Barnes–Hut at θ = 0.5 against direct summation: median relative force error below 1 %,
 /// maximum below 5 %, and the median falls as θ falls.
 #[test]

@@ -94,12 +94,43 @@ fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() 
         grid.build(&pos, cutoff + skin, &domain);
         let order = grid.order().to_vec();
         let sorted: Vec<DVec3> = order.iter().map(|&k| pos[k as usize]).collect();
-        list.build(&sorted, &domain);
+        list.build_sorted(&sorted, &domain);
         assert!(list.sorted_build, "seed {seed}: sorted particles take the fast path");
         for i in 0..sorted.len() {
             let reach: Vec<u32> =
                 brute(&sorted, sorted[i], cutoff + skin, &domain).into_iter().filter(|&j| j as usize > i).collect();
             assert_eq!(list.of(i), &reach[..], "seed {seed}, particle {i}: the fast build's row");
+        }
+    }
+}
+
+/// The sorted build (particles in the order of the reach-wide cell list) gives exactly the
+/// brute-force rows on small, coarse and open grids too, or falls back when a periodic axis is
+/// one cell across.
+#[test]
+fn issue_5_the_sorted_build_matches_brute_force_on_small_and_coarse_grids() {
+    // (seed, particles, side, cutoff, periodic, fast path expected)
+    for (seed, n, side, cutoff, periodic, fast) in [
+        (21, 600, 5.0, 1.3, true, true),   // three cells across
+        (22, 1500, 9.0, 1.0, true, true),  // seven across
+        (23, 60, 20.0, 1.2, true, true),   // coarsened: few particles, many cells
+        (24, 400, 12.0, 1.5, false, true), // open
+        (25, 30, 30.0, 2.0, false, true),  // open and coarsened
+        (26, 300, 4.0, 1.6, true, false),  // two cells across: one cell, minimum image instead
+    ] {
+        let pos = cloud(n, side, seed);
+        let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
+        let skin = 0.3;
+        let mut grid = CellList::default();
+        grid.build(&pos, cutoff + skin, &domain);
+        let sorted: Vec<DVec3> = grid.order().iter().map(|&k| pos[k as usize]).collect();
+        let mut list = VerletList::new(cutoff, skin);
+        list.build_sorted(&sorted, &domain);
+        assert_eq!(list.sorted_build, fast, "seed {seed}");
+        for i in 0..n {
+            let reach: Vec<u32> =
+                brute(&sorted, sorted[i], cutoff + skin, &domain).into_iter().filter(|&j| j as usize > i).collect();
+            assert_eq!(list.of(i), &reach[..], "seed {seed}, particle {i}");
         }
     }
 }

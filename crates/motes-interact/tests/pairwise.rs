@@ -143,3 +143,33 @@ fn issue_5_reordering_by_cell_keeps_ids_and_forces() {
         assert!((before[id] - *f).length() < 1e-9, "particle {id}");
     }
 }
+
+/// The melt's machinery as it runs at scale (sorting by cell, the sorted list build, eight
+/// chunks of force buffers, the four-wide Lennard-Jones rows): the same bits on one thread and
+/// on two, the fast build really taken, and LAMMPS's "every N" rebuilding exactly every N steps.
+#[test]
+fn issue_5_lj_at_scale_is_deterministic_and_takes_the_sorted_build() {
+    let run = |every: Option<u32>| {
+        let (pos, side) = fcc(8, 0.8442);
+        let vel = maxwell_boltzmann(pos.len(), 1.44, 11);
+        let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
+        let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
+        md.list.every = every;
+        let builds0 = md.list.builds;
+        let mut sorted = true;
+        for _ in 0..20 {
+            md.step();
+            sorted &= md.list.sorted_build;
+        }
+        (md, sorted, builds0)
+    };
+    let (a, sorted, _) = run(None);
+    assert!(a.pos.len() >= 2048, "{} atoms: enough for the parallel path", a.pos.len());
+    assert!(sorted, "the sorted build was taken at every rebuild");
+    let (b, _, _) = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| run(None));
+    let bits = |md: &Md| md.pos.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&b), "one thread and two give the same bits");
+    assert_eq!(a.potential.to_bits(), b.potential.to_bits());
+    let (c, _, builds0) = run(Some(5));
+    assert_eq!(c.list.builds - builds0, 4, "20 steps, a rebuild every 5");
+}
