@@ -146,6 +146,9 @@ pub struct ViewArgs {
     /// With --frames: print the frame rate and the simulation's share of the frame.
     #[arg(long, requires = "frames")]
     pub report: bool,
+    /// Open at this simulation time, seconds (simulated before the window shows).
+    #[arg(long, value_name = "SECONDS")]
+    pub at: Option<f64>,
     /// With --frames: let the simulation play on its own thread at real time instead of one
     /// output frame per drawn frame (the window does not wait for it).
     #[arg(long, requires = "frames")]
@@ -177,12 +180,18 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::View(a) => {
             // A bad scene is bad input (exit code 2), reported before any window opens.
             motes_scene::load(&a.scene).map_err(|e| CliError::Scene(Box::new(e)))?;
+            if let Some(t) = a.at
+                && !(t.is_finite() && t >= 0.0)
+            {
+                return Err(CliError::Usage(format!("--at {t}: the time to open at must be a number of seconds ≥ 0")));
+            }
             motes_view::run(motes_view::ViewOptions {
                 scene: a.scene,
                 frames: a.frames,
                 screenshot: a.screenshot,
                 report: a.report,
                 free: a.free,
+                at: a.at,
                 size: a.size.map(|(w, h)| [w as f32, h as f32]),
             })
             .map_err(CliError::Run)

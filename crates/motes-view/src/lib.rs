@@ -41,6 +41,8 @@ pub struct ViewOptions {
     pub report: bool,
     /// With `frames`: let the simulation play on its own thread rather than in lock step.
     pub free: bool,
+    /// Open at this simulation time, seconds (simulated before the window shows). Default 0.
+    pub at: Option<f64>,
     /// Window size in points. Default 1280 × 800.
     pub size: Option<[f32; 2]>,
 }
@@ -88,6 +90,10 @@ pub fn run(options: ViewOptions) -> Result<(), String> {
                 let mut script = Script::new(n, options.screenshot.clone(), options.report, options.free);
                 script.failure = failed;
                 app.script = Some(script);
+            }
+            if let Some(t) = options.at {
+                app.worker.send(worker::Command::Seek(t));
+                app.worker.sync();
             }
             let ctx = cc.egui_ctx.clone();
             app.worker.on_frame(move || ctx.request_repaint());
