@@ -22,6 +22,9 @@ pub struct PairInteraction {
     pub law: PairForce,
     /// Open (default) or periodic.
     pub domain: Domain,
+    /// Charge of the particles of each emitter, coulombs, by emitter index (the particles'
+    /// tag); particles of other tags carry none. Default: none (Coulomb's law does nothing).
+    pub charges: Vec<f64>,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -37,6 +40,7 @@ impl PairInteraction {
         PairInteraction {
             law,
             domain: Domain::open(),
+            charges: Vec::new(),
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -61,8 +65,10 @@ impl Interaction for PairInteraction {
         read(p, &self.domain, &mut self.pos, &mut self.mass);
         self.force.clear();
         self.force.resize(self.pos.len(), DVec3::ZERO);
-        // The store has no charges: Coulomb's law sees none (use `Md` for charged particles).
-        self.charge.resize(self.pos.len(), 0.0);
+        // Charges by emitter (the store has no charge column).
+        self.charge.clear();
+        let charges = &self.charges;
+        self.charge.extend(p.tags().iter().map(|&t| charges.get(t as usize).copied().unwrap_or(0.0)));
         let inputs = PairInputs {
             pos: &self.pos,
             mass: &self.mass,

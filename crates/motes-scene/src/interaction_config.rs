@@ -32,7 +32,9 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
     }
     let boxed: Box<dyn Interaction> = if let Some(p) = &s.pair {
         let law_ok = match p.law {
-            LawSpec::InverseSquare { k, softening } | LawSpec::Gravity { g: k, softening } => {
+            LawSpec::InverseSquare { k, softening }
+            | LawSpec::Coulomb { k, softening }
+            | LawSpec::Gravity { g: k, softening } => {
                 in_range(ck, k, (f64::NEG_INFINITY, f64::INFINITY), false, "the law's strength", at.clone())
                     & in_range(ck, softening.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the softening", at.clone())
             }
@@ -55,6 +57,7 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
             LawSpec::InverseSquare { k, softening } => {
                 PairKind::InverseSquare { k, softening: softening.unwrap_or(0.0) }
             }
+            LawSpec::Coulomb { k, softening } => PairKind::Coulomb { k_e: k, softening: softening.unwrap_or(0.0) },
             LawSpec::Gravity { g, softening } => PairKind::Gravity { g, softening: softening.unwrap_or(0.0) },
             LawSpec::LennardJones { epsilon, sigma, .. } => PairKind::LennardJones { epsilon, sigma },
             LawSpec::Mie { epsilon, sigma, c, m, n } => PairKind::Mie { epsilon, sigma, c, m, n },
@@ -70,6 +73,40 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
             );
         }
         let mut pair = PairInteraction::new(PairForce { kind, cutoff, shift }, skin);
+        match (&p.law, &p.charges) {
+            (LawSpec::Coulomb { .. }, Some(charges)) => {
+                pair.charges = vec![0.0; sys.emitters.len()];
+                for (name, &q) in charges.get_ref() {
+                    let here = Some(charges.span());
+                    match sys.emitters.iter().position(|e| &e.name == name) {
+                        Some(i) if q.is_finite() => pair.charges[i] = q,
+                        Some(_) => ck.error(format!("the charge of `{name}` must be a finite number"), here, None),
+                        None => {
+                            let names = sys.emitters.iter().map(|e| e.name.as_str()).filter(|n| !n.is_empty());
+                            let hint = match crate::diagnostic::did_you_mean(name, names.clone()) {
+                                Some(m) => format!("did you mean `{m}`? charges are given by emitter name"),
+                                None => format!(
+                                    "charges are given by emitter name; the named emitters are {}",
+                                    names.collect::<Vec<_>>().join(", ")
+                                ),
+                            };
+                            ck.error(format!("no emitter is named `{name}`"), here, Some(&hint));
+                        }
+                    }
+                }
+            }
+            (LawSpec::Coulomb { .. }, None) => ck.warn(
+                "Coulomb's law with no charges does nothing",
+                at.clone(),
+                "give charges = { EMITTER = coulombs, ... } by emitter name",
+            ),
+            (_, Some(charges)) => ck.error(
+                "charges only matter to the coulomb law",
+                Some(charges.span()),
+                Some("use law = { coulomb = { k, softening } }, or remove charges"),
+            ),
+            (_, None) => {}
+        }
         if let Some(l) = &p.periodic {
             pair.domain = motes_interact::Domain::periodic_cube(positive(ck, l, "the periodic box side"));
         }

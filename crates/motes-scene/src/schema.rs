@@ -188,6 +188,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("interaction.periodic", k("m", 0.0, 100.0, false, "side of the periodic box")),
     ("interaction.k", k("N·m²", -1.0, 1.0, false, "inverse-square strength (positive repels)")),
     ("interaction.softening", k("m", 0.0, 1.0, false, "softening length")),
+    ("interaction.charges", k("C", -10.0, 10.0, false, "charge of this emitter's particles")),
     ("interaction.g", k("m³/(kg·s²)", 0.0, 10.0, false, "gravitational constant")),
     ("interaction.epsilon", k("J", 0.0, 10.0, false, "well depth")),
     ("interaction.sigma", k("m", 0.01, 5.0, false, "zero-crossing distance")),
@@ -242,6 +243,10 @@ const KEYS: &[(&str, KeyInfo)] = &[
 #[must_use]
 pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
     let find = |name: &str| KEYS.iter().find(|(n, _)| *n == name).map(|(_, i)| *i);
+    if parent == "charges" {
+        // `charges = { EMITTER = coulombs }`: the keys are emitter names.
+        return find("interaction.charges");
+    }
     let info =
         find(&format!("{section}.{parent}.{key}")).or_else(|| find(&format!("{section}.{key}"))).or_else(|| find(key));
     // `n` is a whole number in a lattice, an exponent in a Mie law.
@@ -304,10 +309,13 @@ pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
             ("outside a sphere", "outside_sphere = { center = [0, 0, 0], radius = 20 }\n"),
             ("below the ground", "inside_box = { min = [-100, -100, -100], max = [100, -1, 100] }\n"),
         ],
-        "interaction" => &[(
-            "repulsion",
-            "pair = { law = { inverse_square = { k = 0.02, softening = 0.02 } }, cutoff = 0.3, skin = 0.05 }\n",
-        )],
+        "interaction" => &[
+            (
+                "repulsion",
+                "pair = { law = { inverse_square = { k = 0.02, softening = 0.02 } }, cutoff = 0.3, skin = 0.05 }\n",
+            ),
+            ("lennard-jones", "pair = { law = { lennard_jones = { epsilon = 1.0, sigma = 0.05 } }, cutoff = 0.125 }\n"),
+        ],
         _ => &[],
     }
 }

@@ -53,6 +53,8 @@ pub struct PairSpec {
     pub periodic: Option<Spanned<f64>>,
     /// Fill a periodic cube with an fcc lattice (which sets the side).
     pub fcc: Option<FccSpec>,
+    /// Charge of each emitter's particles, coulombs, by emitter name (for `coulomb`).
+    pub charges: Option<Spanned<std::collections::BTreeMap<String, f64>>>,
 }
 
 /// An fcc lattice of `cells`³ unit cells at number density `density`, velocities at `temperature`
@@ -72,6 +74,7 @@ pub struct FccSpec {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum LawSpec {
     InverseSquare { k: f64, softening: Option<f64> },
+    Coulomb { k: f64, softening: Option<f64> },
     Gravity { g: f64, softening: Option<f64> },
     LennardJones { epsilon: f64, sigma: f64, shift: Option<bool> },
     Mie { epsilon: f64, sigma: f64, c: f64, m: f64, n: f64 },
