@@ -742,3 +742,38 @@ fn issue_5_interaction_scenes_behave() {
     let mean_z = x.iter().map(|p| p.z).sum::<f32>() / x.len() as f32;
     assert!(mean_z > 0.1, "the flag streams downstream: mean z {mean_z}");
 }
+
+/// The plasma scene: Coulomb charges from the scene file make unlike ions pair up. After a
+/// second and a half, a particle's nearest unlike neighbour is much closer than its nearest
+/// like one (they start uniformly mixed, where the two are about equal).
+#[test]
+fn issue_5_plasma_ions_pair_up_with_unlike_charges() {
+    let mut sys = motes_scene::load("plasma").unwrap().system;
+    let ratio = |sys: &motes::ParticleSystem| {
+        let p = sys.particles();
+        let (x, tag) = (p.positions(), p.tags());
+        let (mut unlike, mut like) = (0.0f64, 0.0f64);
+        for i in 0..x.len() {
+            let (mut u, mut l) = (f32::INFINITY, f32::INFINITY);
+            for j in 0..x.len() {
+                if i == j {
+                    continue;
+                }
+                let d = (x[i] - x[j]).length();
+                if tag[i] == tag[j] { l = l.min(d) } else { u = u.min(d) }
+            }
+            unlike += u as f64;
+            like += l as f64;
+        }
+        unlike / like
+    };
+    sys.step().unwrap();
+    let start = ratio(&sys);
+    assert!((0.7..1.3).contains(&start), "mixed at the start: {start}");
+    for _ in 0..750 {
+        sys.step().unwrap();
+    }
+    let paired = ratio(&sys);
+    println!("plasma: unlike/like nearest-neighbour distance {start:.2} at the start, {paired:.2} after 1.5 s");
+    assert!(paired < 0.65, "unlike neighbours {paired}× as far as like ones after 1.5 s");
+}

@@ -51,6 +51,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/dreams.toml"),
     ),
     (
+        "plasma",
+        "a cooling plasma: cations and anions under Coulomb's law in a box, pairing up",
+        include_str!("../../../scenes/plasma.toml"),
+    ),
+    (
         "repulsion",
         "particles.c's box with its inverse-square repulsion on (pairwise, Verlet list)",
         include_str!("../../../scenes/repulsion.toml"),
