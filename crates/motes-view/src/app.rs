@@ -902,13 +902,6 @@ fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Resul
     for p in &image.pixels {
         bytes.extend_from_slice(&p.to_srgba_unmultiplied());
     }
-    let mut out = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
-        enc.set_color(png::ColorType::Rgba);
-        enc.set_depth(png::BitDepth::Eight);
-        let mut writer = enc.write_header().map_err(std::io::Error::other)?;
-        writer.write_image_data(&bytes).map_err(std::io::Error::other)?;
-    }
-    crate::document::write_atomic(path, &out)
+    let png = motes_render::encode_png(w as u32, h as u32, &bytes).map_err(std::io::Error::other)?;
+    motes_io::write_atomic(path, &png)
 }

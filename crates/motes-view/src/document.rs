@@ -183,7 +183,7 @@ impl SceneDocument {
     /// Writes the document to `path` atomically (a temporary file renamed over it) and makes it
     /// the document's file.
     pub fn save_as(&mut self, path: &Path) -> std::io::Result<()> {
-        write_atomic(path, self.text().as_bytes())?;
+        motes_io::write_atomic(path, self.text().as_bytes())?;
         self.path = Some(path.to_path_buf());
         self.name = path.display().to_string();
         self.disk_mtime = mtime(path);
@@ -205,24 +205,6 @@ impl SceneDocument {
 
 fn mtime(path: &Path) -> Option<SystemTime> {
     std::fs::metadata(path).and_then(|m| m.modified()).ok()
-}
-
-/// Writes `bytes` to a temporary file beside `path` and renames it over `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        use std::io::Write;
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 fn get_in_table<'a>(t: &'a Table, path: &[Seg]) -> Option<&'a Value> {
