@@ -2,7 +2,7 @@
 //! and particles.c's menu as keys.
 
 use crate::camera::ViewCamera;
-use crate::document::{Change, SceneDocument, Seg};
+use crate::document::{Change, SceneDocument};
 use crate::gizmos::{self, Lines};
 use crate::gl_view::{DrawList, GlView, push_sprites};
 use crate::plots::Plots;
@@ -16,6 +16,12 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
+mod script;
+mod switches;
+
+pub use script::Script;
+use switches::Stash;
+
 /// What the scene looks like, from its last good load (the worker owns the running system).
 struct SceneLook {
     /// The configuration at time 0, for gizmos.
@@ -26,62 +32,6 @@ struct SceneLook {
     fps: f32,
     /// A length that sizes gizmos and walking, metres.
     extent: f32,
-}
-
-/// The scripted run of `--frames N`: the simulation advances one output frame per drawn frame
-/// (in lock step, so the picture is reproducible), then the window's last frame is saved.
-pub struct Script {
-    /// Frames still to run.
-    pub frames_left: u64,
-    /// Where to write the last frame, PNG.
-    pub screenshot: Option<PathBuf>,
-    /// Print frame rate and the simulation's share.
-    pub report: bool,
-    /// Let the simulation play on its own thread instead of one output frame per drawn frame
-    /// (shows that drawing does not wait for the simulation).
-    pub free: bool,
-    started: Option<Instant>,
-    sim_time_at_start: f64,
-    frames_done: u64,
-    sim_seconds: f64,
-    particles: u64,
-    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
-    requested: bool,
-    requested_at: Option<Instant>,
-    reported: bool,
-    /// Why the scripted run failed, if it did (read after the window closes).
-    pub failure: Arc<Mutex<Option<String>>>,
-}
-
-impl Script {
-    /// A script of `frames` frames.
-    #[must_use]
-    pub fn new(frames: u64, screenshot: Option<PathBuf>, report: bool, free: bool) -> Self {
-        Script {
-            frames_left: frames,
-            screenshot,
-            report,
-            free,
-            started: None,
-            sim_time_at_start: 0.0,
-            frames_done: 0,
-            sim_seconds: 0.0,
-            particles: 0,
-            shot: Arc::default(),
-            requested: false,
-            requested_at: None,
-            reported: false,
-            failure: Arc::default(),
-        }
-    }
-}
-
-/// Switches of particles.c's menu that hide part of the scene and bring it back.
-#[derive(Default)]
-struct Stash {
-    gravity: Vec<(usize, toml_edit::Value)>,
-    resilience: Vec<(Vec<Seg>, Option<toml_edit::Value>)>,
-    repulsion: Option<String>,
 }
 
 /// The live viewer and editor.
@@ -517,131 +467,6 @@ impl ViewerApp {
         self.worker.send(Command::Speed(self.speed));
     }
 
-    fn entries(&self, section: &str) -> usize {
-        match self.doc.root().get(section) {
-            Some(toml_edit::Item::ArrayOfTables(a)) => a.len(),
-            _ => 0,
-        }
-    }
-
-    /// particles.c's gravity switch: zero every gravity force (kept to bring back), or bring
-    /// them back, or add Earth's when the scene has none.
-    pub fn toggle_gravity(&mut self) {
-        let mut changes = Vec::new();
-        if self.stash.gravity.is_empty() {
-            for i in 0..self.entries("force") {
-                let path = vec![Seg::Key("force".into()), Seg::Index(i), Seg::Key("gravity".into())];
-                if let Some(v) = self.doc.get(&path).cloned() {
-                    self.stash.gravity.push((i, v));
-                    changes.push(Change::Set(path, "[0, 0, 0]".parse().expect("a vector")));
-                }
-            }
-            if changes.is_empty() {
-                changes.push(Change::Append("force".into(), "gravity = [0, -9.81, 0]\n".into()));
-                self.message = "gravity added".into();
-            } else {
-                self.message = "gravity off (G)".into();
-            }
-        } else {
-            for (i, v) in std::mem::take(&mut self.stash.gravity) {
-                changes.push(Change::Set(vec![Seg::Key("force".into()), Seg::Index(i), Seg::Key("gravity".into())], v));
-            }
-            self.message = "gravity on (G)".into();
-        }
-        self.apply_changes(changes, false);
-    }
-
-    /// particles.c's restitution switch: every collider's resilience to 0 and back.
-    pub fn toggle_restitution(&mut self) {
-        let mut changes = Vec::new();
-        if self.stash.resilience.is_empty() {
-            for i in 0..self.entries("collider") {
-                for kind in ["plane", "sphere", "box"] {
-                    let base = vec![Seg::Key("collider".into()), Seg::Index(i), Seg::Key(kind.into())];
-                    if self.doc.get(&base).is_none() {
-                        continue;
-                    }
-                    let mut path = base;
-                    path.push(Seg::Key("resilience".into()));
-                    self.stash.resilience.push((path.clone(), self.doc.get(&path).cloned()));
-                    changes.push(Change::Set(path, toml_edit::Value::from(0.0)));
-                }
-            }
-            self.message = "restitution off (E)".into();
-        } else {
-            for (path, old) in std::mem::take(&mut self.stash.resilience) {
-                changes.push(match old {
-                    Some(v) => Change::Set(path, v),
-                    None => Change::Remove(path),
-                });
-            }
-            self.message = "restitution on (E)".into();
-        }
-        self.apply_changes(changes, false);
-    }
-
-    /// particles.c's repulsion switch: remove the pairwise interactions (kept to bring back),
-    /// or add them back, or add particles.c's repulsion.
-    pub fn toggle_repulsion(&mut self) {
-        let mut changes = Vec::new();
-        let pairs: Vec<usize> = (0..self.entries("interaction"))
-            .filter(|&i| {
-                self.doc.get(&[Seg::Key("interaction".into()), Seg::Index(i), Seg::Key("pair".into())]).is_some()
-            })
-            .collect();
-        if let Some(&i) = pairs.last() {
-            let pair = self.doc.get(&[Seg::Key("interaction".into()), Seg::Index(i), Seg::Key("pair".into())]);
-            self.stash.repulsion = pair.map(|v| format!("pair = {v}\n"));
-            changes.push(Change::Remove(vec![Seg::Key("interaction".into()), Seg::Index(i)]));
-            self.message = "repulsion off (P)".into();
-        } else {
-            let body = self
-                .stash
-                .repulsion
-                .take()
-                .unwrap_or_else(|| motes_scene::schema::templates("interaction")[0].1.to_string());
-            changes.push(Change::Append("interaction".into(), body));
-            self.message = "repulsion on (P)".into();
-        }
-        self.apply_changes(changes, false);
-    }
-
-    /// particles.c's more/fewer particles: every emitter's rate and bursts scaled (and the
-    /// capacity with them), then a restart so bursts at time 0 take effect.
-    pub fn scale_particles(&mut self, factor: f64) {
-        let mut changes = Vec::new();
-        for i in 0..self.entries("emitter") {
-            let base = vec![Seg::Key("emitter".into()), Seg::Index(i)];
-            let mut rate = base.clone();
-            rate.push(Seg::Key("rate".into()));
-            if let Some(r) = self.doc.get(&rate).and_then(|v| v.as_float().or(v.as_integer().map(|x| x as f64))) {
-                changes.push(Change::Set(rate, toml_edit::Value::from(r * factor)));
-            }
-            let mut bursts = base.clone();
-            bursts.push(Seg::Key("bursts".into()));
-            let n = self.doc.get(&bursts).and_then(|v| v.as_array()).map_or(0, toml_edit::Array::len);
-            for b in 0..n {
-                let mut count = bursts.clone();
-                count.extend([Seg::Index(b), Seg::Key("count".into())]);
-                if let Some(c) = self.doc.get(&count).and_then(toml_edit::Value::as_integer) {
-                    changes
-                        .push(Change::Set(count, toml_edit::Value::from(((c as f64 * factor).round() as i64).max(1))));
-                }
-            }
-        }
-        let cap = vec![Seg::Key("simulation".into()), Seg::Key("capacity".into())];
-        if factor > 1.0
-            && let Some(c) = self.doc.get(&cap).and_then(toml_edit::Value::as_integer)
-        {
-            changes.push(Change::Set(cap, toml_edit::Value::from(((c as f64 * factor) as i64).min(20_000_000))));
-        }
-        if let Err(e) = self.doc.apply_all(changes) {
-            self.message = format!("edit refused: {e}");
-        }
-        self.rebuild(true);
-        self.message = format!("particles ×{factor} (restarted)");
-    }
-
     fn viewport(&mut self, ui: &mut Ui) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         self.camera_input(ui, &response, rect);
@@ -694,7 +519,7 @@ impl ViewerApp {
             })),
         };
         ui.painter().add(callback);
-        self.script_frame(ui.ctx());
+        self.end_frame(ui.ctx());
     }
 
     /// Without OpenGL (tests, headless): particles as discs on egui's painter.
@@ -720,7 +545,7 @@ impl ViewerApp {
                 painter.circle_filled(rect.min + egui::vec2(x, y), r, colour);
             }
         });
-        self.script_frame(ui.ctx());
+        self.end_frame(ui.ctx());
     }
 
     fn camera_input(&mut self, ui: &Ui, response: &egui::Response, rect: egui::Rect) {
@@ -753,8 +578,8 @@ impl ViewerApp {
         }
     }
 
-    /// Frame timing, and the scripted run's lock step, screenshot and exit.
-    fn script_frame(&mut self, ctx: &egui::Context) {
+    /// Frame timing, then the scripted run's part of the frame (see `script.rs`).
+    fn end_frame(&mut self, ctx: &egui::Context) {
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             self.frame_times.push_back(now.duration_since(last).as_secs_f64());
@@ -763,93 +588,7 @@ impl ViewerApp {
             }
         }
         self.last_frame = Some(now);
-        let Some(script) = &mut self.script else {
-            ctx.request_repaint_after(std::time::Duration::from_millis(250));
-            return;
-        };
-        ctx.request_repaint();
-        if script.frames_left > 0 && script.free {
-            if script.started.is_none() {
-                script.started = Some(Instant::now());
-                script.sim_time_at_start = self.worker.with_frame(|f| f.time);
-                self.worker.send(Command::Play);
-            }
-            script.particles += self.worker.with_frame(|f| f.positions.len()) as u64;
-            script.frames_left -= 1;
-            script.frames_done += 1;
-            return;
-        }
-        if script.frames_left > 0 {
-            if script.started.is_none() {
-                script.started = Some(Instant::now());
-            }
-            let steps =
-                ((1.0 / (self.look.fps.max(1.0) * self.look.config.settings.dt.max(1e-9))).round() as u32).max(1);
-            let t0 = Instant::now();
-            self.worker.send(Command::Step(steps));
-            self.worker.sync();
-            script.sim_seconds += t0.elapsed().as_secs_f64();
-            script.particles += self.worker.with_frame(|f| f.positions.len()) as u64;
-            script.frames_left -= 1;
-            script.frames_done += 1;
-            return;
-        }
-        let report = script.report && !script.reported;
-        script.reported = true;
-        if report && script.free {
-            let wall = script.started.map_or(0.0, |s| s.elapsed().as_secs_f64()).max(1e-9);
-            let n = script.frames_done.max(1) as f64;
-            let simulated = self.worker.with_frame(|f| f.time) - script.sim_time_at_start;
-            println!(
-                "{} frames in {wall:.2} s: {:.1} frames/s drawn with {:.0} particles on average while the simulation ran on its own thread at {:.2}× real time ({:.2} ms per step)",
-                script.frames_done,
-                n / wall,
-                script.particles as f64 / n,
-                simulated / wall,
-                self.plots.mean_step_seconds(200) * 1e3
-            );
-        } else if report {
-            let wall = script.started.map_or(0.0, |s| s.elapsed().as_secs_f64()).max(1e-9);
-            let n = script.frames_done.max(1) as f64;
-            println!(
-                "{} frames in {wall:.2} s: {:.1} frames/s with {:.0} particles on average; simulation {:.1} ms per frame ({:.0} % of the frame)",
-                script.frames_done,
-                n / wall,
-                script.particles as f64 / n,
-                script.sim_seconds / n * 1e3,
-                100.0 * script.sim_seconds / wall
-            );
-        }
-        match &script.screenshot {
-            None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
-            Some(path) => {
-                if !script.requested {
-                    script.requested = true;
-                    let slot = script.shot.clone();
-                    let ctx2 = ctx.clone();
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(
-                        move |image| {
-                            *crate::worker::lock(&slot) = Some(image);
-                            ctx2.request_repaint();
-                        },
-                    )));
-                    script.requested_at = Some(Instant::now());
-                } else if let Some(image) = crate::worker::lock(&script.shot).take() {
-                    match write_png(path, &image) {
-                        Ok(()) => println!("wrote {}", path.display()),
-                        Err(e) => {
-                            *crate::worker::lock(&script.failure) =
-                                Some(format!("cannot write {}: {e}", path.display()))
-                        }
-                    }
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                } else if script.requested_at.is_some_and(|t| t.elapsed().as_secs() >= 20) {
-                    *crate::worker::lock(&script.failure) =
-                        Some("the window gave no screenshot within 20 s (is OpenGL working?)".into());
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-            }
-        }
+        self.script_frame(ctx);
     }
 }
 
@@ -893,15 +632,4 @@ fn look_of(scene: &motes_scene::Scene) -> SceneLook {
 fn camera_of(r: &RenderConfig) -> ViewCamera {
     let eye = if r.eye == r.target { r.target + Vec3::new(0.0, 0.0, 5.0) } else { r.eye };
     ViewCamera::looking(eye, r.target, r.fov_deg)
-}
-
-/// Writes the window's image as a PNG, atomically.
-fn write_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Result<()> {
-    let [w, h] = image.size;
-    let mut bytes = Vec::with_capacity(w * h * 4);
-    for p in &image.pixels {
-        bytes.extend_from_slice(&p.to_srgba_unmultiplied());
-    }
-    let png = motes_render::encode_png(w as u32, h as u32, &bytes).map_err(std::io::Error::other)?;
-    motes_io::write_atomic(path, &png)
 }
