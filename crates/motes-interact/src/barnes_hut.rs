@@ -18,14 +18,26 @@ struct Node {
     /// Side of the cell, and its lower corner.
     side: f64,
     lo: DVec3,
-    /// Children: `first..first + count` in `nodes` when internal; bodies
-    /// `first..first + count` of `order` when a leaf.
+    /// Children: `first..first + count` in `nodes`; none for a leaf.
     first: u32,
     count: u32,
-    leaf: bool,
     /// The bodies of the whole subtree: `bodies..bodies + bodies_count` of `order`.
     bodies: u32,
     bodies_count: u32,
+}
+
+impl Node {
+    fn is_leaf(&self) -> bool {
+        self.count == 0
+    }
+
+    fn children(&self) -> std::ops::Range<u32> {
+        self.first..self.first + self.count
+    }
+
+    fn body_range(&self) -> std::ops::Range<usize> {
+        self.bodies as usize..(self.bodies + self.bodies_count) as usize
+    }
 }
 
 /// An octree over bodies, rebuilt each step.
@@ -66,18 +78,18 @@ impl Octree {
             m += self.mass[k as usize];
         }
         let com = if m > 0.0 { com / m } else { lo + DVec3::splat(0.5 * side) };
+        let cell = Node {
+            com,
+            mass: m,
+            side,
+            lo,
+            first: 0,
+            count: 0,
+            bodies: offset as u32,
+            bodies_count: order.len() as u32,
+        };
         if order.len() <= LEAF || depth > 40 {
-            self.nodes[node] = Node {
-                com,
-                mass: m,
-                side,
-                lo,
-                first: offset as u32,
-                count: order.len() as u32,
-                leaf: true,
-                bodies: offset as u32,
-                bodies_count: order.len() as u32,
-            };
+            self.nodes[node] = cell;
             return;
         }
         // Partition the bodies by octant (a counting sort on the octant index, stable).
@@ -102,17 +114,7 @@ impl Octree {
         let children: Vec<usize> = (0..8).filter(|&o| counts[o] > 0).collect();
         let first = self.nodes.len();
         self.nodes.extend(std::iter::repeat_n(Node::default(), children.len()));
-        self.nodes[node] = Node {
-            com,
-            mass: m,
-            side,
-            lo,
-            first: first as u32,
-            count: children.len() as u32,
-            leaf: false,
-            bodies: offset as u32,
-            bodies_count: order.len() as u32,
-        };
+        self.nodes[node] = Node { first: first as u32, count: children.len() as u32, ..cell };
         for (c, &o) in children.iter().enumerate() {
             let off = DVec3::new((o & 1) as f64, ((o >> 1) & 1) as f64, ((o >> 2) & 1) as f64) * (0.5 * side);
             let (a, b) = (starts[o], starts[o + 1]);
@@ -143,8 +145,8 @@ impl Octree {
             if !inside && n.side * n.side < theta2 * r2 {
                 let inv = 1.0 / (r2 + eps2).sqrt();
                 acc += d * (n.mass * inv * inv * inv);
-            } else if n.leaf {
-                for &k in &self.order[n.first as usize..(n.first + n.count) as usize] {
+            } else if n.is_leaf() {
+                for &k in &self.order[n.body_range()] {
                     let d = self.pos[k as usize] - x;
                     let r2 = d.length_squared() + eps2;
                     if r2 > 0.0 {
@@ -153,7 +155,7 @@ impl Octree {
                     }
                 }
             } else {
-                for c in n.first..n.first + n.count {
+                for c in n.children() {
                     stack[top] = c;
                     top += 1;
                 }
@@ -183,10 +185,10 @@ impl Octree {
         let mut pending = vec![0usize];
         while let Some(k) = pending.pop() {
             let n = &self.nodes[k];
-            if n.leaf || n.bodies_count as usize <= GROUP {
+            if n.is_leaf() || n.bodies_count as usize <= GROUP {
                 groups.push(n);
             } else {
-                pending.extend(n.first as usize..(n.first + n.count) as usize);
+                pending.extend(n.children().map(|c| c as usize));
             }
         }
         groups.sort_by_key(|n| n.bodies);
@@ -203,7 +205,7 @@ impl Octree {
         runs.into_par_iter().with_min_len(8).for_each_init(
             || (crate::gravity::Bodies32::default(), Vec::<u32>::new()),
             |(list, stack), (group, out)| {
-                let bodies = &self.order[group.bodies as usize..(group.bodies + group.bodies_count) as usize];
+                let bodies = &self.order[group.body_range()];
                 let lo = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::INFINITY), DVec3::min);
                 let hi = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
                 // The list in f32 relative to the group's centre, so that nearby bodies keep
@@ -231,12 +233,12 @@ impl Octree {
                     let overlaps = (hi - n.lo).min_element() >= 0.0 && (hi_n - lo).min_element() >= 0.0;
                     if !overlaps && n.side * n.side < theta2 * gap.length_squared() {
                         push(list, n.com, n.mass);
-                    } else if n.leaf {
-                        for &j in &self.order[n.first as usize..(n.first + n.count) as usize] {
+                    } else if n.is_leaf() {
+                        for &j in &self.order[n.body_range()] {
                             push(list, self.pos[j as usize], self.mass[j as usize]);
                         }
                     } else {
-                        stack.extend(n.first..n.first + n.count);
+                        stack.extend(n.children());
                     }
                 }
                 for (chunk, outs) in bodies.chunks(8).zip(out.chunks_mut(8)) {

@@ -244,13 +244,20 @@ impl CellList {
         self.start[c] as usize..self.start[c + 1] as usize
     }
 
+    /// True when every neighbour cell is one fixed image of itself (false when a periodic axis is
+    /// one cell across, where the minimum image must decide).
+    #[must_use]
+    pub fn has_fixed_shifts(&self) -> bool {
+        !(self.periodic && self.dims.contains(&1))
+    }
+
     /// The cells of `c`'s stencil with an index of at least `c`, ascending, each with the shift
     /// that brings its particles next to `c` (a box length across a periodic face, else zero),
     /// into `out`. False, with `out` empty, when the grid is too coarse on some periodic axis
     /// for shifts to be unique (one cell across): use the minimum image instead.
     pub fn upper_stencil(&self, c: usize, l: DVec3, out: &mut Vec<(u32, DVec3)>) -> bool {
         out.clear();
-        if self.periodic && self.dims.contains(&1) {
+        if !self.has_fixed_shifts() {
             return false;
         }
         let (nx, ny) = (self.dims[0], self.dims[1]);

@@ -93,8 +93,7 @@ impl VerletList {
         self.sorted_build = false;
         if try_sorted {
             self.cells.build_fine(pos, reach, 1, domain);
-            let mut probe = Vec::new();
-            self.sorted_build = self.cells.in_cell_order() && self.cells.upper_stencil(0, domain.size(), &mut probe);
+            self.sorted_build = self.cells.has_fixed_shifts() && self.cells.in_cell_order();
         }
         if !self.sorted_build {
             // Cells half a reach wide: their 5³ stencil holds fewer candidates than 3³ whole ones.

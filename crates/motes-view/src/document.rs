@@ -140,19 +140,21 @@ impl SceneDocument {
 
     /// Undoes the last change; false when there is none.
     pub fn undo(&mut self) -> bool {
-        let Some(text) = self.undo.pop() else { return false };
-        self.redo.push(self.text());
-        self.doc = text.parse().expect("undo text was a document");
-        self.last = None;
-        self.dirty = true;
-        true
+        self.step_history(false)
     }
 
     /// Redoes the last undone change; false when there is none.
     pub fn redo(&mut self) -> bool {
-        let Some(text) = self.redo.pop() else { return false };
-        self.undo.push(self.text());
-        self.doc = text.parse().expect("redo text was a document");
+        self.step_history(true)
+    }
+
+    /// Moves one text from the undo stack to the redo stack (or back, `forward`), swapping it in.
+    fn step_history(&mut self, forward: bool) -> bool {
+        let current = self.text();
+        let (from, to) = if forward { (&mut self.redo, &mut self.undo) } else { (&mut self.undo, &mut self.redo) };
+        let Some(text) = from.pop() else { return false };
+        to.push(current);
+        self.doc = text.parse().expect("history holds documents");
         self.last = None;
         self.dirty = true;
         true

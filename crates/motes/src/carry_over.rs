@@ -53,8 +53,11 @@ impl ParticleSystem {
                 states[*k] = s;
             }
         }
-        for (k, s) in states.iter_mut().enumerate() {
-            s.alive = self.particles.tags().iter().filter(|&&t| t as usize == k).count();
+        states.iter_mut().for_each(|s| s.alive = 0);
+        for &t in self.particles.tags() {
+            if let Some(s) = states.get_mut(t as usize) {
+                s.alive += 1;
+            }
         }
         self.emitter_states = states;
         old.sub_rngs.truncate(self.sub_emitters.len());
