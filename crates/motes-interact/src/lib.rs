@@ -22,6 +22,7 @@ pub mod gravity;
 pub mod implicit;
 pub mod in_system;
 pub mod lattice;
+mod lj_kernel;
 pub mod md;
 pub mod pair;
 pub mod springs;

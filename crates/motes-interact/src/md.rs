@@ -6,6 +6,7 @@
 
 use crate::cells::Domain;
 use crate::diagnostics;
+use crate::lj_kernel::{self, LjConstants};
 use crate::pair::{PairForce, PairKind, Weight};
 use crate::verlet_list::VerletList;
 use glam::DVec3;
@@ -250,11 +251,8 @@ pub fn pair_forces(
         buf.resize(top - lo, DVec3::ZERO);
         // The common case, one Lennard-Jones law on the list, has its own loop.
         if let Some(lj) = &lj_only {
-            return if domain.periodic {
-                lj_rows::<true>(lo, hi, pos, list, buf, lj, domain.size())
-            } else {
-                lj_rows::<false>(lo, hi, pos, list, buf, lj, domain.size())
-            };
+            let rows = lj_kernel::Rows { pos, list, lj, periodic: domain.periodic.then(|| domain.size()) };
+            return lj_kernel::rows(&rows, lo, hi, buf);
         }
         let mut energy = 0.0;
         for i in lo..hi {
@@ -316,116 +314,6 @@ pub fn pair_forces(
     potential
 }
 
-/// The Lennard-Jones rows `lo..hi` of the half list, forces into `buf` (which starts at
-/// particle `lo`); returns their potential energy. With AVX2 present (checked at run time) the
-/// same code is compiled for it; the arithmetic is the same either way, so are the bits.
-fn lj_rows<const PERIODIC: bool>(
-    lo: usize,
-    hi: usize,
-    pos: &[DVec3],
-    list: &VerletList,
-    buf: &mut [DVec3],
-    lj: &LjConstants,
-    l: DVec3,
-) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: AVX2 is present (checked just above).
-        return unsafe { lj_rows_avx2::<PERIODIC>(lo, hi, pos, list, buf, lj, l) };
-    }
-    lj_rows_body::<PERIODIC>(lo, hi, pos, list, buf, lj, l)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn lj_rows_avx2<const PERIODIC: bool>(
-    lo: usize,
-    hi: usize,
-    pos: &[DVec3],
-    list: &VerletList,
-    buf: &mut [DVec3],
-    lj: &LjConstants,
-    l: DVec3,
-) -> f64 {
-    lj_rows_body::<PERIODIC>(lo, hi, pos, list, buf, lj, l)
-}
-
-/// Pairs are taken four at a time: positions gathered into small arrays, then the four
-/// distances, inverse squares and Lennard-Jones factors computed side by side (independent
-/// divisions the compiler turns into one vector operation, instead of one long dependency chain
-/// per pair), then the forces scattered. Beyond the cutoff (about a third of the listed pairs,
-/// in no predictable order) a pair's factor is multiplied by 0 rather than branched around.
-#[inline(always)]
-fn lj_rows_body<const PERIODIC: bool>(
-    lo: usize,
-    hi: usize,
-    pos: &[DVec3],
-    list: &VerletList,
-    buf: &mut [DVec3],
-    lj: &LjConstants,
-    l: DVec3,
-) -> f64 {
-    const W: usize = 4;
-    let half = 0.5 * l;
-    let image = |d: f64, l: f64, h: f64| {
-        if d > h {
-            d - l
-        } else if d < -h {
-            d + l
-        } else {
-            d
-        }
-    };
-    let (rc2, sigma2, e24, e4, shift) = (lj.rc2, lj.sigma2, 24.0 * lj.epsilon, 4.0 * lj.epsilon, lj.shift);
-    let mut energy = [0.0f64; W];
-    for i in lo..hi {
-        let xi = pos[i];
-        let (mut fx, mut fy, mut fz) = (0.0, 0.0, 0.0);
-        for js in list.of(i).chunks(W) {
-            let (mut dx, mut dy, mut dz) = ([0.0f64; W], [0.0f64; W], [0.0f64; W]);
-            // Unused lanes sit far beyond the cutoff: factor 0, nothing divided by 0.
-            let mut r2 = [4.0 * rc2 + 1.0; W];
-            for (t, &j) in js.iter().enumerate() {
-                let xj = pos[j as usize];
-                let (mut x, mut y, mut z) = (xj.x - xi.x, xj.y - xi.y, xj.z - xi.z);
-                if PERIODIC {
-                    x = image(x, l.x, half.x);
-                    y = image(y, l.y, half.y);
-                    z = image(z, l.z, half.z);
-                }
-                (dx[t], dy[t], dz[t]) = (x, y, z);
-                r2[t] = x * x + y * y + z * z;
-            }
-            let mut s = [0.0f64; W];
-            for t in 0..W {
-                // Two atoms on one spot: no direction, no force, no NaN (as the general path).
-                let apart = r2[t] > 0.0;
-                let inv_r2 = 1.0 / if apart { r2[t] } else { 1.0 };
-                let s2 = sigma2 * inv_r2;
-                let s6 = s2 * s2 * s2;
-                let inside = if apart && r2[t] < rc2 { 1.0 } else { 0.0 };
-                s[t] = inside * (e24 * s6 * (1.0 - 2.0 * s6) * inv_r2);
-                energy[t] += inside * (e4 * s6 * (s6 - 1.0) - shift);
-            }
-            for (t, &j) in js.iter().enumerate() {
-                let (gx, gy, gz) = (dx[t] * s[t], dy[t] * s[t], dz[t] * s[t]);
-                fx += gx;
-                fy += gy;
-                fz += gz;
-                let b = &mut buf[j as usize - lo];
-                b.x -= gx;
-                b.y -= gy;
-                b.z -= gz;
-            }
-        }
-        let b = &mut buf[i - lo];
-        b.x += fx;
-        b.y += fy;
-        b.z += fz;
-    }
-    (energy[0] + energy[1]) + (energy[2] + energy[3])
-}
-
 /// v += F/m · h.
 fn kick(vel: &mut [DVec3], force: &[DVec3], mass: &[f64], h: f64) {
     let one = |((v, f), m): ((&mut DVec3, &DVec3), &f64)| *v += *f * (h / m);
@@ -433,34 +321,5 @@ fn kick(vel: &mut [DVec3], force: &[DVec3], mass: &[f64], h: f64) {
         vel.iter_mut().zip(force).zip(mass).for_each(one);
     } else {
         vel.par_iter_mut().zip(force).zip(mass).with_min_len(4096).for_each(one);
-    }
-}
-
-/// The 12-6 Lennard-Jones law written out for the force loop (the same arithmetic as
-/// [`PairForce::eval`], with the shift computed once).
-#[derive(Clone, Copy)]
-struct LjConstants {
-    sigma2: f64,
-    epsilon: f64,
-    rc2: f64,
-    shift: f64,
-}
-
-impl LjConstants {
-    fn new(epsilon: f64, sigma: f64, cutoff: f64, shift: bool) -> Self {
-        let mut k = LjConstants { sigma2: sigma * sigma, epsilon, rc2: cutoff * cutoff, shift: 0.0 };
-        if shift && cutoff.is_finite() {
-            k.shift = k.eval(k.rc2).1;
-        }
-        k
-    }
-
-    #[inline(always)]
-    fn eval(&self, r2: f64) -> (f64, f64) {
-        let inv_r2 = 1.0 / r2;
-        let s2 = self.sigma2 * inv_r2;
-        let s6 = s2 * s2 * s2;
-        let s12 = s6 * s6;
-        (24.0 * self.epsilon * (s6 - 2.0 * s12) * inv_r2, 4.0 * self.epsilon * (s12 - s6) - self.shift)
     }
 }

@@ -32,8 +32,9 @@ pub struct VerletList {
     /// Built since the last update (a caller built it just before this step's update): with
     /// `every`, that update then counts as the build's.
     fresh: bool,
-    /// Scratch: wrapped positions for the fast path.
+    /// Scratch: wrapped positions for the fast path, and the same as columns.
     wrapped: Vec<DVec3>,
+    wrapped_columns: [Vec<f64>; 3],
 }
 
 impl VerletList {
@@ -110,13 +111,12 @@ impl VerletList {
             // and the rows come out ascending.
             self.wrapped.clear();
             self.wrapped.extend(pos.iter().map(|x| domain.wrap(*x)));
-            let w = &self.wrapped;
+            let w = Columns::of(&self.wrapped, &mut self.wrapped_columns);
             let l = domain.size();
             self.chunks.par_iter_mut().enumerate().for_each(|(c, (neighbors, counts))| {
                 neighbors.clear();
                 counts.clear();
                 let mut stencil: Vec<(u32, DVec3)> = Vec::with_capacity(64);
-                let mut near: Vec<u8> = Vec::with_capacity(64);
                 let mut stencil_of = usize::MAX;
                 for i in c * per..((c + 1) * per).min(pos.len()) {
                     let cell = cells.cell_of(i);
@@ -124,33 +124,16 @@ impl VerletList {
                         cells.upper_stencil(cell, l, &mut stencil);
                         stencil_of = cell;
                     }
-                    let x = w[i];
+                    let x = self.wrapped[i];
                     let first = neighbors.len();
-                    let range_of = |other: u32| {
+                    for &(other, shift) in &stencil {
                         let mut range = cells.cell_range(other as usize);
                         if other as usize == cell {
                             range.start = i + 1;
                         }
-                        range
-                    };
-                    // Two passes per cell: the distances of a whole range (no branch, so they
-                    // pipeline), then the near ones kept by advancing the count by a flag, not
-                    // by a branch the predictor would miss on three candidates in four.
-                    let mut k = first;
-                    for &(other, shift) in &stencil {
-                        let range = range_of(other);
-                        let origin = x - shift;
-                        near.clear();
-                        near.extend(w[range.clone()].iter().map(|y| u8::from((*y - origin).length_squared() <= r2)));
-                        neighbors.resize(k + near.len(), 0);
-                        for (t, &f) in near.iter().enumerate() {
-                            neighbors[k] = (range.start + t) as u32;
-                            k += usize::from(f);
-                        }
-                        neighbors.truncate(k);
+                        w.append_near(x - shift, r2, range, neighbors);
                     }
-                    neighbors.truncate(k);
-                    counts.push((k - first) as u32);
+                    counts.push((neighbors.len() - first) as u32);
                 }
             });
             self.join_chunks(pos);
@@ -221,5 +204,107 @@ impl VerletList {
     #[must_use]
     pub fn cells(&self) -> &CellList {
         &self.cells
+    }
+}
+
+/// Positions as three columns, for the sorted build's scan of contiguous ranges.
+struct Columns<'a> {
+    x: &'a [f64],
+    y: &'a [f64],
+    z: &'a [f64],
+}
+
+impl<'a> Columns<'a> {
+    /// The columns of `pos`, kept in `store`.
+    fn of(pos: &[DVec3], store: &'a mut [Vec<f64>; 3]) -> Self {
+        for (k, column) in store.iter_mut().enumerate() {
+            column.clear();
+            column.extend(pos.iter().map(|p| p[k]));
+        }
+        let [x, y, z] = store;
+        Columns { x, y, z }
+    }
+
+    /// Appends to `out` every `j` in `range` with |x_j − origin|² ≤ r2, ascending. With AVX2
+    /// (checked at run time) four candidates at a time, kept by a shuffle from the comparison's
+    /// mask rather than by a branch the predictor would miss on three candidates in four; the
+    /// same comparisons (the same arithmetic, no FMA) either way, so the same list.
+    fn append_near(&self, origin: DVec3, r2: f64, range: std::ops::Range<usize>, out: &mut Vec<u32>) {
+        let mut j = range.start;
+        #[cfg(target_arch = "x86_64")]
+        if range.len() >= 4 && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: AVX2 is present; the range lies inside the columns.
+            j = unsafe { self.append_near_avx2(origin, r2, range.clone(), out) };
+        }
+        for j in j..range.end {
+            let d = DVec3::new(self.x[j], self.y[j], self.z[j]) - origin;
+            if d.length_squared() <= r2 {
+                out.push(j as u32);
+            }
+        }
+    }
+
+    /// The whole batches of four of [`Columns::append_near`]; returns where the rest starts.
+    ///
+    /// # Safety
+    /// AVX2 must be available and `range` must lie inside the columns.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn append_near_avx2(
+        &self,
+        origin: DVec3,
+        r2: f64,
+        range: std::ops::Range<usize>,
+        out: &mut Vec<u32>,
+    ) -> usize {
+        use std::arch::x86_64::*;
+        /// For each 4-bit mask of kept lanes, the byte shuffle that packs their indices first.
+        const PACK: [[u8; 16]; 16] = {
+            let mut table = [[0x80u8; 16]; 16];
+            let mut mask = 0;
+            while mask < 16 {
+                let (mut at, mut lane) = (0, 0);
+                while lane < 4 {
+                    if mask & (1 << lane) != 0 {
+                        let mut b = 0;
+                        while b < 4 {
+                            table[mask][4 * at + b] = (4 * lane + b) as u8;
+                            b += 1;
+                        }
+                        at += 1;
+                    }
+                    lane += 1;
+                }
+                mask += 1;
+            }
+            table
+        };
+        assert!(range.end <= self.x.len() && self.y.len() == self.x.len() && self.z.len() == self.x.len());
+        let full = range.start + range.len() / 4 * 4;
+        out.reserve(range.len() + 4);
+        let (ox, oy, oz, limit) =
+            (_mm256_set1_pd(origin.x), _mm256_set1_pd(origin.y), _mm256_set1_pd(origin.z), _mm256_set1_pd(r2));
+        let mut k = out.len();
+        let base = out.as_mut_ptr();
+        let mut j = range.start;
+        while j < full {
+            // SAFETY: j + 4 ≤ range.end ≤ the columns' length; `out` has room for k + 4 (each
+            // batch keeps at most four, reserved above).
+            unsafe {
+                let dx = _mm256_sub_pd(_mm256_loadu_pd(self.x.as_ptr().add(j)), ox);
+                let dy = _mm256_sub_pd(_mm256_loadu_pd(self.y.as_ptr().add(j)), oy);
+                let dz = _mm256_sub_pd(_mm256_loadu_pd(self.z.as_ptr().add(j)), oz);
+                let d2 =
+                    _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+                let mask = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(d2, limit)) as usize;
+                let ids = _mm_add_epi32(_mm_set1_epi32(j as i32), _mm_set_epi32(3, 2, 1, 0));
+                let packed = _mm_shuffle_epi8(ids, _mm_loadu_si128(PACK[mask].as_ptr().cast()));
+                _mm_storeu_si128(base.add(k).cast(), packed);
+                k += mask.count_ones() as usize;
+                out.set_len(k);
+            }
+            j += 4;
+        }
+        full
     }
 }

@@ -1,0 +1,280 @@
+//! The Lennard-Jones force rows of a half neighbour list: the hot loop of a melt.
+//!
+//! Each row `i` takes its neighbours four at a time, one pair per lane of four f64 lanes:
+//! positions gathered and transposed into x, y and z vectors, the minimum image, distances,
+//! the 12-6 law and the mask of pairs inside the cutoff side by side, then the four forces
+//! transposed back and subtracted from the neighbours (Newton's third law) while the row keeps
+//! its own four lane sums. With AVX2 (checked at run time) the lanes are one register each;
+//! elsewhere [`rows_portable`] does the same operations lane by lane, in the same order and
+//! without fused multiply-adds, so both give the same bits.
+
+use crate::verlet_list::VerletList;
+use glam::DVec3;
+
+/// Lanes per batch of pairs.
+const W: usize = 4;
+
+/// The 12-6 Lennard-Jones law written out for the force loop (the same arithmetic as
+/// [`crate::PairForce::eval`], with the shift computed once).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LjConstants {
+    sigma2: f64,
+    epsilon: f64,
+    rc2: f64,
+    shift: f64,
+}
+
+impl LjConstants {
+    /// ε, σ, the cutoff and whether the energy is shifted to zero there.
+    pub(crate) fn new(epsilon: f64, sigma: f64, cutoff: f64, shift: bool) -> Self {
+        let mut k = LjConstants { sigma2: sigma * sigma, epsilon, rc2: cutoff * cutoff, shift: 0.0 };
+        if shift && cutoff.is_finite() {
+            let s6 = (k.sigma2 / k.rc2).powi(3);
+            k.shift = 4.0 * epsilon * s6 * (s6 - 1.0);
+        }
+        k
+    }
+}
+
+/// What every row reads.
+#[derive(Clone, Copy)]
+pub(crate) struct Rows<'a> {
+    /// Positions.
+    pub pos: &'a [DVec3],
+    /// The half list.
+    pub list: &'a VerletList,
+    /// The law.
+    pub lj: &'a LjConstants,
+    /// The periodic box's size, or `None` in open space.
+    pub periodic: Option<DVec3>,
+}
+
+/// The rows `lo..hi`, forces added into `buf` (which starts at particle `lo`); returns their
+/// potential energy.
+pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is present (checked just above).
+        return unsafe {
+            match r.periodic {
+                Some(_) => avx2::rows::<true>(r, lo, hi, buf),
+                None => avx2::rows::<false>(r, lo, hi, buf),
+            }
+        };
+    }
+    rows_portable(r, lo, hi, buf)
+}
+
+/// [`rows`] lane by lane, for machines without AVX2 (and to check the vector path against).
+pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
+    let Rows { pos, list, lj, periodic } = *r;
+    // The minimum image, d − L·round(d/L) (ties to even, as the vector rounding); in open
+    // space 1/L = 0, so nothing is subtracted.
+    let (l, inv_l) = match periodic {
+        Some(l) => (l, 1.0 / l),
+        None => (DVec3::ZERO, DVec3::ZERO),
+    };
+    let image = |d: f64, l: f64, inv_l: f64| d - (d * inv_l).round_ties_even() * l;
+    let (e24, e4) = (24.0 * lj.epsilon, 4.0 * lj.epsilon);
+    let mut energy = [0.0f64; W];
+    for i in lo..hi {
+        let xi = pos[i];
+        let (mut fx, mut fy, mut fz) = ([0.0f64; W], [0.0f64; W], [0.0f64; W]);
+        for js in list.of(i).chunks(W) {
+            for t in 0..W {
+                // Lanes past the row's end repeat its last neighbour, masked out.
+                let used = t < js.len();
+                let xj = pos[js[t.min(js.len() - 1)] as usize];
+                let dx = image(xj.x - xi.x, l.x, inv_l.x);
+                let dy = image(xj.y - xi.y, l.y, inv_l.y);
+                let dz = image(xj.z - xi.z, l.z, inv_l.z);
+                let r2 = (dx * dx + dy * dy) + dz * dz;
+                // Two atoms on one spot: no direction, no force, no NaN.
+                let apart = r2 > 0.0;
+                let inv_r2 = 1.0 / if apart { r2 } else { 1.0 };
+                let s2 = lj.sigma2 * inv_r2;
+                let s6 = (s2 * s2) * s2;
+                let inside = used && apart && r2 < lj.rc2;
+                let s = if inside { ((e24 * s6) * (1.0 - (s6 + s6))) * inv_r2 } else { 0.0 };
+                energy[t] += if inside { ((e4 * s6) * (s6 - 1.0)) - lj.shift } else { 0.0 };
+                let (gx, gy, gz) = (dx * s, dy * s, dz * s);
+                fx[t] += gx;
+                fy[t] += gy;
+                fz[t] += gz;
+                if used {
+                    let b = &mut buf[js[t] as usize - lo];
+                    b.x -= gx;
+                    b.y -= gy;
+                    b.z -= gz;
+                }
+            }
+        }
+        let b = &mut buf[i - lo];
+        b.x += (fx[0] + fx[1]) + (fx[2] + fx[3]);
+        b.y += (fy[0] + fy[1]) + (fy[2] + fy[3]);
+        b.z += (fz[0] + fz[1]) + (fz[2] + fz[3]);
+    }
+    (energy[0] + energy[1]) + (energy[2] + energy[3])
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Rows, W};
+    use glam::DVec3;
+    use std::arch::x86_64::*;
+
+    /// x and y of a position as one 128-bit value, and z alone (zero above).
+    ///
+    /// # Safety
+    /// AVX2 must be available. (The reads stay inside `p`: DVec3 is three f64, x, y, z.)
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn xy_z(p: &DVec3) -> (__m128d, __m128d) {
+        let a = std::ptr::from_ref(p).cast::<f64>();
+        // SAFETY: a points at three f64.
+        unsafe { (_mm_loadu_pd(a), _mm_load_sd(a.add(2))) }
+    }
+
+    /// [`super::rows`] with each lane of four in one AVX2 register.
+    ///
+    /// # Safety
+    /// AVX2 must be available; `buf` must cover the particles `lo..` that the rows reach (as
+    /// the caller's spans do).
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn rows<const PERIODIC: bool>(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
+        let Rows { pos, list, lj, periodic } = *r;
+        let l = periodic.unwrap_or(DVec3::ZERO);
+        let (lx, ly, lz) = (_mm256_set1_pd(l.x), _mm256_set1_pd(l.y), _mm256_set1_pd(l.z));
+        let (ix, iy, iz) = (_mm256_set1_pd(1.0 / l.x), _mm256_set1_pd(1.0 / l.y), _mm256_set1_pd(1.0 / l.z));
+        // As the portable path: d − L·round(d/L), multiplied and subtracted apart (no FMA).
+        let image = |d: __m256d, l: __m256d, inv_l: __m256d| {
+            let k = _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(_mm256_mul_pd(d, inv_l));
+            _mm256_sub_pd(d, _mm256_mul_pd(k, l))
+        };
+        // The lanes a batch of `len` pairs uses (all four but in a row's last batch).
+        let used_lanes = |len: usize| {
+            const MASKS: [[i64; 4]; 5] = [[0, 0, 0, 0], [-1, 0, 0, 0], [-1, -1, 0, 0], [-1, -1, -1, 0], [-1; 4]];
+            // SAFETY: each mask is four i64.
+            _mm256_castsi256_pd(unsafe { _mm256_loadu_si256(MASKS[len].as_ptr().cast()) })
+        };
+        let one = _mm256_set1_pd(1.0);
+        let zero = _mm256_setzero_pd();
+        let (sigma2, rc2, shift) = (_mm256_set1_pd(lj.sigma2), _mm256_set1_pd(lj.rc2), _mm256_set1_pd(lj.shift));
+        let (e24, e4) = (_mm256_set1_pd(24.0 * lj.epsilon), _mm256_set1_pd(4.0 * lj.epsilon));
+        let mut energy = zero;
+        for i in lo..hi {
+            let xi = pos[i];
+            let (xix, xiy, xiz) = (_mm256_set1_pd(xi.x), _mm256_set1_pd(xi.y), _mm256_set1_pd(xi.z));
+            let (mut fx, mut fy, mut fz) = (zero, zero, zero);
+            for js in list.of(i).chunks(W) {
+                let last = js.len() - 1;
+                let at = |t: usize| &pos[js[t.min(last)] as usize];
+                // SAFETY: AVX2 is present; the references are to live positions.
+                let ((a0, c0), (a1, c1), (a2, c2), (a3, c3)) =
+                    unsafe { (xy_z(at(0)), xy_z(at(1)), xy_z(at(2)), xy_z(at(3))) };
+                // [x0 y0 | x2 y2] and [x1 y1 | x3 y3] unpack into [x0 x1 x2 x3], [y0 y1 y2 y3].
+                let t02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a0), a2);
+                let t13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a1), a3);
+                let z02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c0), c2);
+                let z13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c1), c3);
+                let mut dx = _mm256_sub_pd(_mm256_unpacklo_pd(t02, t13), xix);
+                let mut dy = _mm256_sub_pd(_mm256_unpackhi_pd(t02, t13), xiy);
+                let mut dz = _mm256_sub_pd(_mm256_unpacklo_pd(z02, z13), xiz);
+                if PERIODIC {
+                    dx = image(dx, lx, ix);
+                    dy = image(dy, ly, iy);
+                    dz = image(dz, lz, iz);
+                }
+                let r2 =
+                    _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+                let apart = _mm256_cmp_pd::<_CMP_GT_OQ>(r2, zero);
+                let inv_r2 = _mm256_div_pd(one, _mm256_blendv_pd(one, r2, apart));
+                let s2 = _mm256_mul_pd(sigma2, inv_r2);
+                let s6 = _mm256_mul_pd(_mm256_mul_pd(s2, s2), s2);
+                let used = used_lanes(js.len());
+                let inside = _mm256_and_pd(_mm256_and_pd(used, apart), _mm256_cmp_pd::<_CMP_LT_OQ>(r2, rc2));
+                let s = _mm256_mul_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(e24, s6), _mm256_sub_pd(one, _mm256_add_pd(s6, s6))),
+                    inv_r2,
+                );
+                let s = _mm256_and_pd(inside, s);
+                let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
+                energy = _mm256_add_pd(energy, _mm256_and_pd(inside, u));
+                let (gx, gy, gz) = (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s));
+                fx = _mm256_add_pd(fx, gx);
+                fy = _mm256_add_pd(fy, gy);
+                fz = _mm256_add_pd(fz, gz);
+                // Back to rows: [gx0 gy0 | gx2 gy2], [gx1 gy1 | gx3 gy3], [gz0 · | gz2 ·], [gz1 · | gz3 ·].
+                let (p02, p13) = (_mm256_unpacklo_pd(gx, gy), _mm256_unpackhi_pd(gx, gy));
+                let (q02, q13) = (_mm256_unpacklo_pd(gz, zero), _mm256_unpackhi_pd(gz, zero));
+                let lanes = [
+                    (_mm256_castpd256_pd128(p02), _mm256_castpd256_pd128(q02)),
+                    (_mm256_castpd256_pd128(p13), _mm256_castpd256_pd128(q13)),
+                    (_mm256_extractf128_pd::<1>(p02), _mm256_extractf128_pd::<1>(q02)),
+                    (_mm256_extractf128_pd::<1>(p13), _mm256_extractf128_pd::<1>(q13)),
+                ];
+                for (t, &j) in js.iter().enumerate() {
+                    let b = &mut buf[j as usize - lo];
+                    let (gxy, gz) = lanes[t];
+                    let a = std::ptr::from_mut(b).cast::<f64>();
+                    // SAFETY: a points at three f64 (x, y, z) of a live DVec3.
+                    unsafe {
+                        _mm_storeu_pd(a, _mm_sub_pd(_mm_loadu_pd(a), gxy));
+                        *a.add(2) -= _mm_cvtsd_f64(gz);
+                    }
+                }
+            }
+            let sum = |v: __m256d| {
+                let mut a = [0.0f64; W];
+                // SAFETY: a holds four f64.
+                unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+                (a[0] + a[1]) + (a[2] + a[3])
+            };
+            let b = &mut buf[i - lo];
+            b.x += sum(fx);
+            b.y += sum(fy);
+            b.z += sum(fz);
+        }
+        let mut e = [0.0f64; W];
+        // SAFETY: e holds four f64.
+        unsafe { _mm256_storeu_pd(e.as_mut_ptr(), energy) };
+        (e[0] + e[1]) + (e[2] + e[3])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Domain;
+    use crate::lattice::fcc;
+
+    /// The vector rows and the portable rows give the same bits, periodic and not.
+    #[test]
+    fn vector_and_portable_rows_agree_bit_for_bit() {
+        let (mut pos, side) = fcc(5, 0.8442);
+        // Jitter the lattice so that every pair is at a different distance; put two atoms on
+        // one spot (no force between them, no NaN).
+        for (k, p) in pos.iter_mut().enumerate() {
+            let h = (k as f64 * 0.618_033_988_75).fract() - 0.5;
+            *p += DVec3::new(0.1 * h, -0.07 * h, 0.05 * h * h);
+        }
+        pos[7] = pos[3];
+        for periodic in [true, false] {
+            let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
+            let mut list = VerletList::new(2.5, 0.3);
+            list.build(&pos, &domain);
+            let lj = LjConstants::new(1.0, 1.0, 2.5, true);
+            let r = Rows { pos: &pos, list: &list, lj: &lj, periodic: periodic.then(|| domain.size()) };
+            let (mut a, mut b) = (vec![DVec3::ZERO; pos.len()], vec![DVec3::ZERO; pos.len()]);
+            let ea = rows(&r, 0, pos.len(), &mut a);
+            let eb = rows_portable(&r, 0, pos.len(), &mut b);
+            assert_eq!(ea.to_bits(), eb.to_bits(), "energy, periodic {periodic}");
+            assert!(ea.is_finite() && a.iter().all(|f| f.is_finite()));
+            for (fa, fb) in a.iter().zip(&b) {
+                assert_eq!(fa.to_array().map(f64::to_bits), fb.to_array().map(f64::to_bits));
+            }
+            let total: DVec3 = a.iter().sum();
+            assert!(total.length() < 1e-9, "Newton's third law: {total}");
+        }
+    }
+}
