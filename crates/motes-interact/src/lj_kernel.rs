@@ -161,69 +161,95 @@ mod avx2 {
         let zero = _mm256_setzero_pd();
         let (sigma2, rc2, shift) = (_mm256_set1_pd(lj.sigma2), _mm256_set1_pd(lj.rc2), _mm256_set1_pd(lj.shift));
         let (e24, e4) = (_mm256_set1_pd(24.0 * lj.epsilon), _mm256_set1_pd(4.0 * lj.epsilon));
-        let mut energy = zero;
-        for i in lo..hi {
-            let xi = pos[i];
-            let (xix, xiy, xiz) = (_mm256_set1_pd(xi.x), _mm256_set1_pd(xi.y), _mm256_set1_pd(xi.z));
-            let (mut fx, mut fy, mut fz) = (zero, zero, zero);
-            for js in list.of(i).chunks(W) {
-                let last = js.len() - 1;
-                let at = |t: usize| &pos[js[t.min(last)] as usize];
-                // SAFETY: AVX2 is present; the references are to live positions.
-                let ((a0, c0), (a1, c1), (a2, c2), (a3, c3)) =
-                    unsafe { (xy_z(at(0)), xy_z(at(1)), xy_z(at(2)), xy_z(at(3))) };
-                // [x0 y0 | x2 y2] and [x1 y1 | x3 y3] unpack into [x0 x1 x2 x3], [y0 y1 y2 y3].
-                let t02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a0), a2);
-                let t13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a1), a3);
-                let z02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c0), c2);
-                let z13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c1), c3);
-                let mut dx = _mm256_sub_pd(_mm256_unpacklo_pd(t02, t13), xix);
-                let mut dy = _mm256_sub_pd(_mm256_unpackhi_pd(t02, t13), xiy);
-                let mut dz = _mm256_sub_pd(_mm256_unpacklo_pd(z02, z13), xiz);
-                if PERIODIC {
-                    dx = image(dx, lx, ix);
-                    dy = image(dy, ly, iy);
-                    dz = image(dz, lz, iz);
-                }
-                let r2 =
-                    _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-                let apart = _mm256_cmp_pd::<_CMP_GT_OQ>(r2, zero);
-                let inv_r2 = _mm256_div_pd(one, _mm256_blendv_pd(one, r2, apart));
-                let s2 = _mm256_mul_pd(sigma2, inv_r2);
-                let s6 = _mm256_mul_pd(_mm256_mul_pd(s2, s2), s2);
-                let used = used_lanes(js.len());
-                let inside = _mm256_and_pd(_mm256_and_pd(used, apart), _mm256_cmp_pd::<_CMP_LT_OQ>(r2, rc2));
-                let s = _mm256_mul_pd(
-                    _mm256_mul_pd(_mm256_mul_pd(e24, s6), _mm256_sub_pd(one, _mm256_add_pd(s6, s6))),
-                    inv_r2,
-                );
-                let s = _mm256_and_pd(inside, s);
-                let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
-                energy = _mm256_add_pd(energy, _mm256_and_pd(inside, u));
-                let (gx, gy, gz) = (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s));
-                fx = _mm256_add_pd(fx, gx);
-                fy = _mm256_add_pd(fy, gy);
-                fz = _mm256_add_pd(fz, gz);
-                // Back to rows: [gx0 gy0 | gx2 gy2], [gx1 gy1 | gx3 gy3], [gz0 · | gz2 ·], [gz1 · | gz3 ·].
-                let (p02, p13) = (_mm256_unpacklo_pd(gx, gy), _mm256_unpackhi_pd(gx, gy));
-                let (q02, q13) = (_mm256_unpacklo_pd(gz, zero), _mm256_unpackhi_pd(gz, zero));
-                let lanes = [
-                    (_mm256_castpd256_pd128(p02), _mm256_castpd256_pd128(q02)),
-                    (_mm256_castpd256_pd128(p13), _mm256_castpd256_pd128(q13)),
-                    (_mm256_extractf128_pd::<1>(p02), _mm256_extractf128_pd::<1>(q02)),
-                    (_mm256_extractf128_pd::<1>(p13), _mm256_extractf128_pd::<1>(q13)),
-                ];
-                for (t, &j) in js.iter().enumerate() {
-                    let b = &mut buf[j as usize - lo];
-                    let (gxy, gz) = lanes[t];
-                    let a = std::ptr::from_mut(b).cast::<f64>();
-                    // SAFETY: a points at three f64 (x, y, z) of a live DVec3.
-                    unsafe {
-                        _mm_storeu_pd(a, _mm_sub_pd(_mm_loadu_pd(a), gxy));
-                        *a.add(2) -= _mm_cvtsd_f64(gz);
-                    }
+        // The rows reach particles lo..lo + buf.len() only (checked once per row below), and
+        // every listed neighbour is a position: the loads and stores inside are unchecked.
+        assert_eq!(list.len(), pos.len(), "the list is of these positions");
+        assert!(hi <= pos.len() && (lo == hi || hi - lo <= buf.len()), "the buffer covers the rows");
+        // One batch of one to four pairs of row i (at xi): the forces on i and the masked
+        // energies, lane by lane.
+        let batch = |xi: (__m256d, __m256d, __m256d), js: &[u32]| {
+            let last = js.len() - 1;
+            // SAFETY: listed neighbours are indices of positions (asserted list length).
+            let at = |t: usize| unsafe { pos.get_unchecked(*js.get_unchecked(t.min(last)) as usize) };
+            // SAFETY: AVX2 is present; the references are to live positions.
+            let ((a0, c0), (a1, c1), (a2, c2), (a3, c3)) =
+                unsafe { (xy_z(at(0)), xy_z(at(1)), xy_z(at(2)), xy_z(at(3))) };
+            // [x0 y0 | x2 y2] and [x1 y1 | x3 y3] unpack into [x0 x1 x2 x3], [y0 y1 y2 y3].
+            let t02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a0), a2);
+            let t13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(a1), a3);
+            let z02 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c0), c2);
+            let z13 = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(c1), c3);
+            let mut dx = _mm256_sub_pd(_mm256_unpacklo_pd(t02, t13), xi.0);
+            let mut dy = _mm256_sub_pd(_mm256_unpackhi_pd(t02, t13), xi.1);
+            let mut dz = _mm256_sub_pd(_mm256_unpacklo_pd(z02, z13), xi.2);
+            if PERIODIC {
+                dx = image(dx, lx, ix);
+                dy = image(dy, ly, iy);
+                dz = image(dz, lz, iz);
+            }
+            let r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+            let apart = _mm256_cmp_pd::<_CMP_GT_OQ>(r2, zero);
+            let inv_r2 = _mm256_div_pd(one, _mm256_blendv_pd(one, r2, apart));
+            let s2 = _mm256_mul_pd(sigma2, inv_r2);
+            let s6 = _mm256_mul_pd(_mm256_mul_pd(s2, s2), s2);
+            let used = used_lanes(js.len());
+            let inside = _mm256_and_pd(_mm256_and_pd(used, apart), _mm256_cmp_pd::<_CMP_LT_OQ>(r2, rc2));
+            let s =
+                _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(e24, s6), _mm256_sub_pd(one, _mm256_add_pd(s6, s6))), inv_r2);
+            let s = _mm256_and_pd(inside, s);
+            let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
+            (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s), _mm256_and_pd(inside, u))
+        };
+        // Subtracts a batch's forces from its neighbours (Newton's third law).
+        let scatter = |buf: &mut [DVec3], js: &[u32], (gx, gy, gz): (__m256d, __m256d, __m256d)| {
+            // Back to rows: [gx0 gy0 | gx2 gy2], [gx1 gy1 | gx3 gy3], [gz0 · | gz2 ·], [gz1 · | gz3 ·].
+            let (p02, p13) = (_mm256_unpacklo_pd(gx, gy), _mm256_unpackhi_pd(gx, gy));
+            let (q02, q13) = (_mm256_unpacklo_pd(gz, zero), _mm256_unpackhi_pd(gz, zero));
+            let lanes = [
+                (_mm256_castpd256_pd128(p02), _mm256_castpd256_pd128(q02)),
+                (_mm256_castpd256_pd128(p13), _mm256_castpd256_pd128(q13)),
+                (_mm256_extractf128_pd::<1>(p02), _mm256_extractf128_pd::<1>(q02)),
+                (_mm256_extractf128_pd::<1>(p13), _mm256_extractf128_pd::<1>(q13)),
+            ];
+            for (&j, &(gxy, gz)) in js.iter().zip(&lanes) {
+                // SAFETY: lo ≤ i < j ≤ the row's last neighbour < lo + buf.len() (checked per
+                // row); the pointer is to the three f64 (x, y, z) of that DVec3.
+                unsafe {
+                    let a = std::ptr::from_mut(buf.get_unchecked_mut(j as usize - lo)).cast::<f64>();
+                    _mm_storeu_pd(a, _mm_sub_pd(_mm_loadu_pd(a), gxy));
+                    *a.add(2) -= _mm_cvtsd_f64(gz);
                 }
             }
+        };
+        let add = |(a, b, c, d): (__m256d, __m256d, __m256d, __m256d),
+                   (x, y, z, w): (__m256d, __m256d, __m256d, __m256d)| {
+            (_mm256_add_pd(a, x), _mm256_add_pd(b, y), _mm256_add_pd(c, z), _mm256_add_pd(d, w))
+        };
+        let mut energy = zero;
+        for i in lo..hi {
+            let row = list.of(i);
+            if let Some(&top) = row.last() {
+                assert!((top as usize) < lo + buf.len(), "the buffer covers the row's neighbours");
+            }
+            let xi = pos[i];
+            let xi = (_mm256_set1_pd(xi.x), _mm256_set1_pd(xi.y), _mm256_set1_pd(xi.z));
+            let mut sums = (zero, zero, zero, energy);
+            // Two batches side by side: their dependency chains (the division above all)
+            // overlap, which the out-of-order window alone does not manage.
+            let mut pairs = row.chunks_exact(2 * W);
+            for js in &mut pairs {
+                let (ja, jb) = js.split_at(W);
+                let (a, b) = (batch(xi, ja), batch(xi, jb));
+                sums = add(add(sums, a), b);
+                scatter(buf, ja, (a.0, a.1, a.2));
+                scatter(buf, jb, (b.0, b.1, b.2));
+            }
+            for js in pairs.remainder().chunks(W) {
+                let a = batch(xi, js);
+                sums = add(sums, a);
+                scatter(buf, js, (a.0, a.1, a.2));
+            }
+            energy = sums.3;
             let sum = |v: __m256d| {
                 let mut a = [0.0f64; W];
                 // SAFETY: a holds four f64.
@@ -231,9 +257,9 @@ mod avx2 {
                 (a[0] + a[1]) + (a[2] + a[3])
             };
             let b = &mut buf[i - lo];
-            b.x += sum(fx);
-            b.y += sum(fy);
-            b.z += sum(fz);
+            b.x += sum(sums.0);
+            b.y += sum(sums.1);
+            b.z += sum(sums.2);
         }
         let mut e = [0.0f64; W];
         // SAFETY: e holds four f64.
