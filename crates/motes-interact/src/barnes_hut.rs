@@ -5,8 +5,10 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// Bodies per leaf.
-const LEAF: usize = 32;
+/// Bodies per leaf. Small leaves: a group's walk that must open a leaf takes its bodies one by
+/// one, so fewer bodies per leaf mean fewer interactions (at N = 50,000, θ = 0.5: 2,925 per
+/// body with leaves of 8 against 4,104 with leaves of 32) for a larger tree.
+const LEAF: usize = 8;
 /// Most bodies sharing one interaction list (one tree walk) in [`Octree::accelerations`].
 const GROUP: usize = 128;
 

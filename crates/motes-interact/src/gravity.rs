@@ -245,25 +245,22 @@ mod avx2 {
     use std::arch::x86_64::*;
 
     /// One source (a tuple of broadcast x, y, z, m) on eight targets `xi, yi, zi`, into the
-    /// accumulators: 1/√r² from the 12-bit estimate and one Newton step (relative error ~2e-7),
-    /// products fused. A macro, not a closure: closures do not inherit target features.
+    /// accumulators, refined ones eight times too large (the caller scales by ⅛): 1/√r² from the 12-bit
+    /// estimate and one Newton step (relative error ~2e-7), products fused. A macro, not a closure: closures do not inherit target features.
     macro_rules! interact {
         ($k:expr, $src:expr, ($xi:expr, $yi:expr, $zi:expr), $ax:ident, $ay:ident, $az:ident, $refine:expr) => {{
-            let (e2, half, three_halves) = $k;
+            let (e2, three) = $k;
             let (bx, by, bz, bm) = $src;
             let dx = _mm256_sub_ps(bx, $xi);
             let dy = _mm256_sub_ps(by, $yi);
             let dz = _mm256_sub_ps(bz, $zi);
             let r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_fmadd_ps(dx, dx, e2)));
-            // y ≈ 1/√r2, refined: y ← y·(1.5 − 0.5·r2·y²) (four multiplications of the thirteen
-            // per interaction; without it the 12-bit estimate stands).
+            // y ≈ 1/√r2 from the 12-bit estimate, refined by one Newton step written as
+            // u = y·(3 − r2·y²) = 2/√r2 (three operations: the step's factor ½ is left in u,
+            // and the sums' (½)³ is applied once at the end); unrefined, u = y.
             let y = _mm256_rsqrt_ps(r2);
-            let y = if $refine {
-                _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2), _mm256_mul_ps(y, y), three_halves))
-            } else {
-                y
-            };
-            let s = _mm256_mul_ps(bm, _mm256_mul_ps(y, _mm256_mul_ps(y, y)));
+            let u = if $refine { _mm256_mul_ps(y, _mm256_fnmadd_ps(r2, _mm256_mul_ps(y, y), three)) } else { y };
+            let s = _mm256_mul_ps(_mm256_mul_ps(bm, u), _mm256_mul_ps(u, u));
             $ax = _mm256_fmadd_ps(dx, s, $ax);
             $ay = _mm256_fmadd_ps(dy, s, $ay);
             $az = _mm256_fmadd_ps(dz, s, $az);
@@ -284,7 +281,7 @@ mod avx2 {
         let (xi, yi, zi) =
             unsafe { (_mm256_loadu_ps(t.0.as_ptr()), _mm256_loadu_ps(t.1.as_ptr()), _mm256_loadu_ps(t.2.as_ptr())) };
         let (mut ax, mut ay, mut az) = (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
-        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(0.5), _mm256_set1_ps(1.5));
+        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(3.0));
         let n = s.x.len();
         let (xs, ys, zs, ms) = (&s.x[..n], &s.y[..n], &s.z[..n], &s.m[..n]);
         for j in 0..n {
@@ -292,6 +289,8 @@ mod avx2 {
             interact!(k, b, (xi, yi, zi), ax, ay, az, REFINE);
         }
         let (mut x, mut y, mut z) = ([0f32; 8], [0f32; 8], [0f32; 8]);
+        let eighth = _mm256_set1_ps(if REFINE { 0.125 } else { 1.0 });
+        let (ax, ay, az) = (_mm256_mul_ps(ax, eighth), _mm256_mul_ps(ay, eighth), _mm256_mul_ps(az, eighth));
         // SAFETY: each array holds 8 floats.
         unsafe {
             _mm256_storeu_ps(x.as_mut_ptr(), ax);
@@ -326,7 +325,7 @@ mod avx2 {
         };
         let zero = _mm256_setzero_ps();
         let (mut ax0, mut ay0, mut az0, mut ax1, mut ay1, mut az1) = (zero, zero, zero, zero, zero, zero);
-        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(0.5), _mm256_set1_ps(1.5));
+        let k = (_mm256_set1_ps(eps2), _mm256_set1_ps(3.0));
         let (xs, ys, zs, ms) = (&b.x[..], &b.y[..b.x.len()], &b.z[..b.x.len()], &b.m[..b.x.len()]);
         for j in 0..xs.len() {
             let src = (_mm256_set1_ps(xs[j]), _mm256_set1_ps(ys[j]), _mm256_set1_ps(zs[j]), _mm256_set1_ps(ms[j]));
@@ -334,6 +333,9 @@ mod avx2 {
             interact!(k, src, (x1, y1, z1), ax1, ay1, az1, REFINE);
         }
         let (mut x, mut y, mut z) = ([0f32; 16], [0f32; 16], [0f32; 16]);
+        let eighth = _mm256_set1_ps(if REFINE { 0.125 } else { 1.0 });
+        let (ax0, ay0, az0) = (_mm256_mul_ps(ax0, eighth), _mm256_mul_ps(ay0, eighth), _mm256_mul_ps(az0, eighth));
+        let (ax1, ay1, az1) = (_mm256_mul_ps(ax1, eighth), _mm256_mul_ps(ay1, eighth), _mm256_mul_ps(az1, eighth));
         // SAFETY: each array holds 16 floats; the stores write 8 at offsets 0 and 8.
         unsafe {
             _mm256_storeu_ps(x.as_mut_ptr(), ax0);
