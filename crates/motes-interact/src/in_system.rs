@@ -5,13 +5,14 @@
 
 use crate::barnes_hut::Octree;
 use crate::cells::Domain;
+use crate::implicit::Implicit;
 use crate::md::{PairInputs, pair_forces};
 use crate::pair::PairForce;
-use crate::springs::{Air, Spring, triangle_drag};
+use crate::springs::{Air, Spring, SpringNet, drop_torn_triangles, tear_springs, triangle_drag};
 use crate::verlet_list::VerletList;
 use glam::{DVec3, Vec3};
-use motes::Interaction;
 use motes::particles::Particles;
+use motes::{Interaction, SubStep};
 
 /// A pairwise law between every two particles of the system, on a Verlet list, in an open
 /// domain or a periodic box (minimum image; particles leaving the box re-enter on the other
@@ -61,7 +62,7 @@ fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64
 }
 
 impl Interaction for PairInteraction {
-    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+    fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         read(p, &self.domain, &mut self.pos, &mut self.mass);
         self.force.clear();
         self.force.resize(self.pos.len(), DVec3::ZERO);
@@ -120,7 +121,7 @@ impl TreeGravity {
 }
 
 impl Interaction for TreeGravity {
-    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+    fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         read(p, &Domain::open(), &mut self.pos, &mut self.mass);
         self.tree.build(&self.pos, &self.mass);
         self.acc.clear();
@@ -139,6 +140,14 @@ impl Interaction for TreeGravity {
 
 /// Springs between particles named by id (so that they survive the store's reordering), with
 /// pins, aerodynamic drag on triangles and tearing.
+///
+/// Explicit by default: the springs' forces at the start of the step, integrated with the rest
+/// by the system's integrator (stable while h·ω < 2). [`SpringInteraction::implicit`] solves
+/// backward Euler for the network instead ([`Implicit::solve`]: the springs' and the air's
+/// velocity change Δv over the sub-step, by conjugate gradients) and hands the integrator the
+/// force m·Δv/h that gives it; other forces (gravity, fields) stay explicit, colliders and pins
+/// act after the step as ever. Under symplectic Euler (the default) that is the linearly
+/// implicit Euler step of Baraff and Witkin for the springs: stable at any stiffness and step.
 #[derive(Clone, Debug, Default)]
 pub struct SpringInteraction {
     /// Springs; `a` and `b` are particle ids.
@@ -151,9 +160,17 @@ pub struct SpringInteraction {
     pub air: Air,
     /// Springs past this strain break. Default none.
     pub tear_strain: Option<f64>,
+    /// Backward Euler for the network (see above) instead of explicit forces. Default false.
+    pub implicit: bool,
     index: Vec<u32>,
     /// One more than the largest id the network names.
     top: u64,
+    /// For the implicit solve: the living network in its own numbering (ids ascending), its
+    /// particles' store indices, each id's number there, and the solver's buffers.
+    net: SpringNet,
+    store: Vec<usize>,
+    local: Vec<u32>,
+    solver: Implicit,
 }
 
 impl SpringInteraction {
@@ -174,7 +191,76 @@ impl SpringInteraction {
             .chain(pins.iter().map(|p| p.0))
             .max()
             .map_or(0, |m| m + 1);
-        SpringInteraction { springs, triangles, pins, air, tear_strain, index: Vec::new(), top }
+        SpringInteraction { springs, triangles, pins, air, tear_strain, top, ..Default::default() }
+    }
+
+    /// The network's living particles as a [`SpringNet`] of their own (f64), under the
+    /// system's uniform acceleration `g`, for the solver.
+    fn gather(&mut self, p: &Particles, g: Vec3) {
+        let (x, v, m) = (p.positions(), p.velocities(), p.masses());
+        let net = &mut self.net;
+        net.pos.clear();
+        net.vel.clear();
+        net.mass.clear();
+        net.pinned.clear();
+        net.springs.clear();
+        net.triangles.clear();
+        net.air = self.air;
+        net.gravity = g.as_dvec3();
+        self.store.clear();
+        self.local.clear();
+        self.local.resize(self.index.len(), u32::MAX);
+        for (id, &k) in self.index.iter().enumerate() {
+            if k != u32::MAX {
+                let k = k as usize;
+                self.local[id] = self.store.len() as u32;
+                self.store.push(k);
+                net.pos.push(x[k].as_dvec3());
+                net.vel.push(v[k].as_dvec3());
+                net.mass.push(f64::from(m[k]));
+                net.pinned.push(false);
+            }
+        }
+        let local = &self.local;
+        let at = |id: u32| local.get(id as usize).copied().filter(|&k| k != u32::MAX);
+        for &(id, _) in &self.pins {
+            if let Some(k) = at(id as u32) {
+                net.pinned[k as usize] = true;
+            }
+        }
+        for s in &self.springs {
+            if let (Some(a), Some(b)) = (at(s.a), at(s.b)) {
+                net.springs.push(Spring { a, b, ..*s });
+            }
+        }
+        for t in &self.triangles {
+            if let (Some(a), Some(b), Some(c)) = (at(t[0]), at(t[1]), at(t[2])) {
+                net.triangles.push([a, b, c]);
+            }
+        }
+    }
+
+    /// The implicit path of [`Interaction::forces`]. Backward Euler over the sub-step with the
+    /// springs, the air and the uniform acceleration g in the solve gives the velocity change
+    /// Δv; the integrator will add h·g itself, so the force handed to it is m·(Δv/h − g).
+    /// (Leaving g out of the solve would let the pinned particles' held velocity bias the
+    /// cloth's rest shape near the pins.)
+    fn implicit_forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> f64 {
+        self.gather(p, step.uniform);
+        let h = f64::from(step.h.max(f32::MIN_POSITIVE));
+        let g = step.uniform.as_dvec3();
+        let dv = self.solver.solve(&self.net, h);
+        for ((&k, d), m) in self.store.iter().zip(dv).zip(&self.net.mass) {
+            force[k] += ((*d / h - g) * *m).as_vec3();
+        }
+        let net = &self.net;
+        net.springs
+            .iter()
+            .map(|s| {
+                let stretch = (net.pos[s.a as usize] - net.pos[s.b as usize]).length() - s.rest;
+                0.5 * s.ks * stretch * stretch
+            })
+            .sum()
     }
 
     /// Index by id for the ids the network names (others: `u32::MAX`): the map is as large as
@@ -195,8 +281,11 @@ impl SpringInteraction {
 }
 
 impl Interaction for SpringInteraction {
-    fn forces(&mut self, p: &Particles, _t: f32, force: &mut [Vec3]) -> Option<f64> {
+    fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         self.map_ids(p.ids());
+        if self.implicit {
+            return Some(self.implicit_forces(p, step, force));
+        }
         let (x, v) = (p.positions(), p.velocities());
         let mut energy = 0.0;
         for s in &self.springs {
@@ -232,10 +321,11 @@ impl Interaction for SpringInteraction {
         if let Some(limit) = self.tear_strain {
             let index = &self.index;
             let at = |id: u32| index.get(id as usize).filter(|&&k| k != u32::MAX).map(|&k| k as usize);
-            self.springs.retain(|s| match (at(s.a), at(s.b)) {
+            let broken = tear_springs(&mut self.springs, |s| match (at(s.a), at(s.b)) {
                 (Some(a), Some(b)) => ((pos[a] - pos[b]).length() as f64) <= s.rest * (1.0 + limit),
                 _ => false,
             });
+            drop_torn_triangles(&mut self.triangles, &broken);
         }
     }
 

@@ -94,6 +94,29 @@ pub fn triangle_drag(x: [DVec3; 3], v: [DVec3; 3], air: &Air) -> DVec3 {
     -0.5 * air.density * air.drag_coefficient * (0.5 * twice_area) * u.length() * u.dot(n) * n
 }
 
+/// Keeps the springs `holds` accepts; returns the ends of the others.
+pub(crate) fn tear_springs(springs: &mut Vec<Spring>, mut holds: impl FnMut(&Spring) -> bool) -> Vec<(u32, u32)> {
+    let mut broken = Vec::new();
+    springs.retain(|s| {
+        let keep = holds(s);
+        if !keep {
+            broken.push((s.a.min(s.b), s.a.max(s.b)));
+        }
+        keep
+    });
+    broken
+}
+
+/// Removes the triangles with an edge among `broken` (pairs of ends, smaller first).
+pub(crate) fn drop_torn_triangles(triangles: &mut Vec<[u32; 3]>, broken: &[(u32, u32)]) {
+    if broken.is_empty() {
+        return;
+    }
+    let broken: std::collections::HashSet<(u32, u32)> = broken.iter().copied().collect();
+    let edge = |a: u32, b: u32| broken.contains(&(a.min(b), a.max(b)));
+    triangles.retain(|&[a, b, c]| !(edge(a, b) || edge(b, c) || edge(c, a)));
+}
+
 impl SpringNet {
     /// Adds a particle; returns its index.
     pub fn add(&mut self, x: DVec3, mass: f64) -> u32 {
@@ -135,13 +158,17 @@ impl SpringNet {
         }
     }
 
-    /// Breaks the springs stretched beyond [`SpringNet::tear_strain`]; returns how many broke.
+    /// Breaks the springs stretched beyond [`SpringNet::tear_strain`], and with them the
+    /// triangles that have a broken spring as an edge (the cloth is cut there: no air pushes
+    /// across the gap); returns how many springs broke.
     pub fn tear(&mut self) -> usize {
         let Some(limit) = self.tear_strain else { return 0 };
-        let before = self.springs.len();
         let pos = &self.pos;
-        self.springs.retain(|s| (pos[s.a as usize] - pos[s.b as usize]).length() <= s.rest * (1.0 + limit));
-        before - self.springs.len()
+        let broken = tear_springs(&mut self.springs, |s| {
+            (pos[s.a as usize] - pos[s.b as usize]).length() <= s.rest * (1.0 + limit)
+        });
+        drop_torn_triangles(&mut self.triangles, &broken);
+        broken.len()
     }
 
     /// One explicit (forward) Euler step: x += h·v, v += h·f/m, from the same state.

@@ -68,3 +68,63 @@ fn issue_5_pairwise_forces_in_a_system_are_deterministic_across_threads() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// Backward Euler inside a `ParticleSystem` is the standalone backward-Euler step: a stretched
+/// cloth released without gravity (pinned at two corners), stepped by the system with
+/// `implicit = true` under symplectic Euler (f32 state), follows `Implicit::step` on the same
+/// `SpringNet` (f64) to within f32 rounding, at a stiffness where explicit stepping explodes.
+#[test]
+fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
+    use glam::DVec3;
+    use motes_interact::implicit::Implicit;
+    use motes_interact::springs::SpringNet;
+    let (h, ks) = (0.01f32, 2000.0);
+    let mut net = SpringNet::cloth(DVec3::ZERO, 8, 8, 0.1, 0.5, ks, 0.5);
+    // Stretched by 20 % along y: it will spring back and ring.
+    for x in &mut net.pos {
+        x.y *= 1.2;
+    }
+    let mut sys = ParticleSystem::new(Settings { dt: h, capacity: 64, parallel: false, ..Default::default() });
+    let mut ids = Vec::new();
+    for (x, m) in net.pos.iter().zip(&net.mass) {
+        let id = sys.add_particle(NewParticle {
+            position: x.as_vec3(),
+            mass: *m as f32,
+            lifetime: f32::INFINITY,
+            ..Default::default()
+        });
+        ids.push(id.unwrap().0 as u32);
+    }
+    let springs = net.springs.iter().map(|s| Spring { a: ids[s.a as usize], b: ids[s.b as usize], ..*s }).collect();
+    let pins =
+        (0..net.pos.len()).filter(|&i| net.pinned[i]).map(|i| (u64::from(ids[i]), net.pos[i].as_vec3())).collect();
+    let mut network = SpringInteraction::new(springs, vec![], pins, Air::default(), None);
+    network.implicit = true;
+    sys.interactions.push(Box::new(network));
+    let mut solver = Implicit::default();
+    let mut largest = 0.0f64;
+    for step in 0..200 {
+        sys.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
+        solver.step(&mut net, f64::from(h));
+        let p = sys.particles();
+        for (k, &id) in ids.iter().enumerate() {
+            let i = p.ids().iter().position(|&q| q == u64::from(id)).unwrap();
+            largest = largest.max((p.positions()[i].as_dvec3() - net.pos[k]).length());
+        }
+    }
+    assert!(largest < 1e-5, "the system strays {largest} m from backward Euler");
+    // It moved (the comparison is not of two resting cloths): the bottom edge rose towards the
+    // rest length below the pinned top (0.84 − 0.7 m), and it has rung down.
+    let bottom = net.pos[4];
+    assert!(bottom.y > 0.1, "the bottom edge sprang back up: {bottom}");
+    assert!(net.vel.iter().all(|v| v.length() < 0.5), "it rings down");
+    // The same cloth stepped explicitly in the same system explodes.
+    let mut scratch = Vec::new();
+    let mut explicit = SpringNet::cloth(DVec3::ZERO, 8, 8, 0.1, 0.5, ks, 0.5);
+    explicit.pos.iter_mut().for_each(|x| x.y *= 1.2);
+    let exploded = (0..200).any(|_| {
+        explicit.step_symplectic_euler(f64::from(h), &mut scratch);
+        explicit.pos.iter().any(|x| !x.is_finite() || x.length() > 10.0)
+    });
+    assert!(exploded, "explicit stepping was expected to explode at k = {ks} N/m, h = {h} s");
+}

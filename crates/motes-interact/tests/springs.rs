@@ -132,3 +132,29 @@ fn issue_5_overstretched_rope_tears() {
     // The weight is in free fall since the break: its speed grew by g per second.
     assert!(rope.vel[5].y < -1.0, "weight falling at {}", rope.vel[5].y);
 }
+
+/// A cloth torn across: the springs that span the cut break, and so do the triangles along
+/// them (no air pushes across the gap), while the triangles on either side stay.
+#[test]
+fn issue_5_torn_cloth_loses_the_triangles_along_the_tear() {
+    let (w, h) = (6usize, 6usize);
+    let mut cloth = SpringNet::cloth(DVec3::ZERO, w, h, 0.1, 0.5, 100.0, 0.0);
+    let triangles = cloth.triangles.len();
+    assert_eq!(triangles, 2 * (w - 1) * (h - 1));
+    // Rows 0..3 pulled 0.5 m down: every spring between row 2 and row 3 (and the bend springs
+    // across) is stretched far past the tear strain; none within the two halves is.
+    for x in cloth.pos.iter_mut().take(3 * w) {
+        x.y -= 0.5;
+    }
+    cloth.tear_strain = Some(0.5);
+    let broken = cloth.tear();
+    let row = |i: u32| i as usize / w;
+    let spans = |a: u32, b: u32| (row(a) < 3) != (row(b) < 3);
+    assert!(cloth.springs.iter().all(|s| !spans(s.a, s.b)), "no spring spans the cut");
+    // Per column pair across rows 2–3: vertical (w), diagonals (2·(w − 1)), bend springs from
+    // rows 1 and 2 (2·w).
+    assert_eq!(broken, w + 2 * (w - 1) + 2 * w);
+    // The row of squares between rows 2 and 3 lost both its triangles; the rest remain.
+    assert_eq!(cloth.triangles.len(), triangles - 2 * (w - 1));
+    assert!(cloth.triangles.iter().all(|t| t.iter().all(|&k| row(k) < 3) || t.iter().all(|&k| row(k) >= 3)));
+}

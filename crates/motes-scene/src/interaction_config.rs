@@ -348,14 +348,15 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
     }
     let omega = stiffness.iter().zip(&net.mass).map(|(k, m)| (k / m).sqrt()).fold(0.0, f64::max);
     let h = f64::from(sys.substep_dt());
-    if h * omega > 2.0 {
+    let implicit = s.implicit.unwrap_or(false);
+    if h * omega > 2.0 && !implicit {
         ck.warn(
             format!(
                 "these springs are too stiff for the time step: h·ω = {:.1} (ω ≈ {omega:.0} rad/s, h = {h} s) and explicit stepping is stable only below 2",
                 h * omega
             ),
             at.clone(),
-            &format!("lower the stiffness, add mass, or set [simulation] dt (or substeps) so that the step is below {:.2e} s", 2.0 / omega),
+            &format!("set implicit = true (backward Euler, stable at any stiffness), or lower the stiffness, add mass, or set [simulation] dt (or substeps) so that the step is below {:.2e} s", 2.0 / omega),
         );
     }
     let mut pinned = net.pinned.clone();
@@ -413,5 +414,7 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         density: s.air_density.unwrap_or(if s.wind.is_some() { 1.2 } else { 0.0 }),
         drag_coefficient: s.drag_coefficient.unwrap_or(1.0),
     };
-    Some(SpringInteraction::new(springs, triangles, pins, air, s.tear_strain))
+    let mut network = SpringInteraction::new(springs, triangles, pins, air, s.tear_strain);
+    network.implicit = implicit;
+    Some(network)
 }

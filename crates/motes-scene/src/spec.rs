@@ -126,6 +126,8 @@ pub struct SpringsSpec {
     pub air_density: Option<f64>,
     pub drag_coefficient: Option<f64>,
     pub tear_strain: Option<f64>,
+    /// Backward Euler for the network instead of explicit forces.
+    pub implicit: Option<bool>,
     pub color: Option<Spanned<ColorSpec>>,
     pub size: Option<f32>,
 }

@@ -12,12 +12,25 @@
 use crate::particles::Particles;
 use glam::Vec3;
 
+/// What an interaction is told of the sub-step it computes forces for.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SubStep {
+    /// Simulation time at its start, seconds.
+    pub t: f32,
+    /// Its length, seconds (an implicit interaction solves over it and adds the force m·Δv/h
+    /// that gives its velocity change).
+    pub h: f32,
+    /// The uniform acceleration the system's forces give every particle this sub-step
+    /// (gravity), m/s²: an implicit interaction takes it into its solve, as the velocity the
+    /// integrator will add. Other forces stay unseen by the interaction.
+    pub uniform: Vec3,
+}
+
 /// A force between particles.
 pub trait Interaction: Send + Sync + std::fmt::Debug {
-    /// Adds this sub-step's forces (N) on the particles of `p` into `force` (one entry per
-    /// particle, in store order), at simulation time `t` (s). Returns the potential energy (J)
-    /// if it has one.
-    fn forces(&mut self, p: &Particles, t: f32, force: &mut [Vec3]) -> Option<f64>;
+    /// Adds the forces (N) of the sub-step `step` on the particles of `p` into `force` (one
+    /// entry per particle, in store order). Returns the potential energy (J) if it has one.
+    fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64>;
 
     /// After the sub-step: constrain positions and velocities (pinned particles), break
     /// springs. Default nothing.

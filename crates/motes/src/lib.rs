@@ -92,7 +92,7 @@ pub use flow::{Field, FlowField};
 pub use force::{Force, ForceClass, ForceKind};
 pub use glam::{Quat, Vec3, Vec4};
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};
-pub use interaction::Interaction;
+pub use interaction::{Interaction, SubStep};
 pub use kernels::simd_level;
 pub use kill::{KillRule, Region};
 pub use lorentz::Lorentz;

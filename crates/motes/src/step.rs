@@ -47,7 +47,7 @@ impl ParticleSystem {
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
         let newborns = self.kill_stillborn(t1, newborns);
-        self.interact(t0);
+        self.interact(t0, t1 - t0);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
         let outcome = self.advance(t0, t1 - t0, newborns, offset);
@@ -77,8 +77,9 @@ impl ParticleSystem {
         Ok(())
     }
 
-    /// Stage: the interactions' forces at the start of the step, into the external column.
-    fn interact(&mut self, t0: f32) {
+    /// Stage: the interactions' forces at the start of the step (of `h` seconds), into the
+    /// external column.
+    fn interact(&mut self, t0: f32, h: f32) {
         if self.interactions.is_empty() {
             return;
         }
@@ -86,8 +87,9 @@ impl ParticleSystem {
         ext.clear();
         ext.resize(self.particles.len(), glam::Vec3::ZERO);
         let mut energy = 0.0;
+        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform };
         for i in &mut self.interactions {
-            energy += i.forces(&self.particles, t0, &mut ext).unwrap_or(0.0);
+            energy += i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
         }
         self.interaction_energy = energy;
         self.external = ext;

@@ -1,0 +1,67 @@
+//! Implicit springs in scene files (issue 5): a stiff cloth at a time step where explicit
+//! forces blow up (the loader warns, the system stops with a blow-up) runs bounded with
+//! `implicit = true` and hangs from its pinned corners under gravity.
+
+fn scene(implicit: bool) -> String {
+    format!(
+        r#"
+[simulation]
+dt = 0.01
+capacity = 400
+
+[[interaction]]
+springs = {{ cloth = {{ origin = [0, 0, 0], width = 12, height = 12, spacing = 0.1 }}, stiffness = 2000, damping = 0.5, mass = 0.5, implicit = {implicit} }}
+
+[[force]]
+gravity = [0, -9.81, 0]
+"#
+    )
+}
+
+#[test]
+fn issue_5_implicit_springs_in_a_scene_run_where_explicit_ones_blow_up() {
+    let explicit = motes_scene::load_str("cloth.toml", &scene(false), None).unwrap();
+    assert!(
+        explicit
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("too stiff") && w.help.as_deref().unwrap_or("").contains("implicit = true")),
+        "the loader warns and suggests the implicit step: {:?}",
+        explicit.warnings
+    );
+    let mut sys = explicit.system;
+    let blew = (0..500).find_map(|_| sys.step().err());
+    let blow_up = blew.expect("explicit springs at k = 2000 N/m, h = 10 ms blow up");
+    assert!(!blow_up.cause.is_empty());
+
+    let implicit = motes_scene::load_str("cloth.toml", &scene(true), None).unwrap();
+    assert!(implicit.warnings.is_empty(), "{:?}", implicit.warnings);
+    let mut sys = implicit.system;
+    for step in 0..300 {
+        sys.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
+    }
+    let p = sys.particles();
+    assert!(p.positions().iter().all(|x| x.is_finite() && x.length() < 5.0));
+    // The top corners (pinned) have not moved, and the cloth hangs where the standalone
+    // backward-Euler cloth (gravity inside the solve, f64) comes to rest: the same static
+    // equilibrium, f_springs + m·g = 0.
+    for corner in [glam::Vec3::new(0.0, 1.1, 0.0), glam::Vec3::new(1.1, 1.1, 0.0)] {
+        assert!(p.positions().contains(&corner), "the pinned corner {corner} stays");
+    }
+    let mut alone = motes_interact::springs::SpringNet::cloth(glam::DVec3::ZERO, 12, 12, 0.1, 0.5, 2000.0, 0.5);
+    alone.gravity = glam::DVec3::new(0.0, -9.81, 0.0);
+    let mut solver = motes_interact::implicit::Implicit::default();
+    for _ in 0..300 {
+        solver.step(&mut alone, 0.01);
+    }
+    let sag = alone.pos.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
+    assert!(sag < -1e-3, "the standalone cloth sags: {sag}");
+    let mut far = 0.0f64;
+    for x in p.positions() {
+        let nearest = alone.pos.iter().map(|y| (x.as_dvec3() - *y).length()).fold(f64::INFINITY, f64::min);
+        far = far.max(nearest);
+    }
+    assert!(far < 1e-4, "every particle within 0.1 mm of the standalone cloth's rest: {far} m");
+    let fastest = p.velocities().iter().map(|v| v.length()).fold(0.0f32, f32::max);
+    assert!(fastest < 0.2, "it has come to rest: {fastest} m/s");
+}
