@@ -28,14 +28,19 @@ fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     (best.0, best.1.expect("one run"))
 }
 
-/// `every`: LAMMPS's `neigh_modify every N check no` (its benchmark uses 20); `None` rebuilds
-/// exactly when some atom has moved more than skin/2 (`check yes`, motes' default).
+/// `every`: LAMMPS's `neigh_modify every N check no` (its benchmark uses 20), with the energy
+/// left out of the force passes as LAMMPS leaves it out between outputs; `None` rebuilds
+/// exactly when some atom has moved more than skin/2 (`check yes`, motes' default), energy
+/// summed every step.
 fn lj_melt(steps: usize, every: Option<u32>) -> f64 {
     let (pos, side) = fcc(20, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
     let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
     let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
     md.list.every = every;
+    // LAMMPS's benchmark computes the energy only at its thermo output (here the first and last
+    // steps): with its settings, so does this run.
+    md.potential_every_step = every.is_none();
     let builds = md.list.builds;
     let t = Instant::now();
     for _ in 0..steps {
@@ -64,7 +69,9 @@ fn main() {
         let all = lj_melt(steps, None);
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps, None));
         println!("  {:.2}× from threads; LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6)", all / one);
-        println!("the same with LAMMPS's benchmark neighbour settings (every 20 steps, no check):");
+        println!(
+            "the same with LAMMPS's benchmark settings (lists every 20 steps, no check; no energy between outputs):"
+        );
         let all20 = lj_melt(steps, Some(20));
         println!("  {:.2}× the checked lists' rate", all20 / all);
     }

@@ -76,6 +76,7 @@ impl Interaction for PairInteraction {
             charge: &self.charge,
             domain: &self.domain,
             pairs: std::slice::from_ref(&self.law),
+            energy: true,
         };
         let u = pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force);
         for (f, g) in force.iter_mut().zip(&self.force) {

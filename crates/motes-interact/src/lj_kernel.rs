@@ -47,6 +47,8 @@ pub(crate) struct Rows<'a> {
     pub lj: &'a LjConstants,
     /// The periodic box's size, or `None` in open space.
     pub periodic: Option<DVec3>,
+    /// Sum the potential energy too (else the rows return 0).
+    pub energy: bool,
 }
 
 /// The rows `lo..hi`, forces added into `buf` (which starts at particle `lo`); returns their
@@ -56,9 +58,11 @@ pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: AVX2 is present (checked just above).
         return unsafe {
-            match r.periodic {
-                Some(_) => avx2::rows::<true>(r, lo, hi, buf),
-                None => avx2::rows::<false>(r, lo, hi, buf),
+            match (r.periodic, r.energy) {
+                (Some(_), true) => avx2::rows::<true, true>(r, lo, hi, buf),
+                (Some(_), false) => avx2::rows::<true, false>(r, lo, hi, buf),
+                (None, true) => avx2::rows::<false, true>(r, lo, hi, buf),
+                (None, false) => avx2::rows::<false, false>(r, lo, hi, buf),
             }
         };
     }
@@ -67,7 +71,7 @@ pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64
 
 /// [`rows`] lane by lane, for machines without AVX2 (and to check the vector path against).
 pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
-    let Rows { pos, list, lj, periodic } = *r;
+    let Rows { pos, list, lj, periodic, energy: with_energy } = *r;
     // The minimum image, d − L·round(d/L) (ties to even, as the vector rounding); in open
     // space 1/L = 0, so nothing is subtracted.
     let (l, inv_l) = match periodic {
@@ -96,7 +100,9 @@ pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3
                 let s6 = (s2 * s2) * s2;
                 let inside = used && apart && r2 < lj.rc2;
                 let s = if inside { ((e24 * s6) * (1.0 - (s6 + s6))) * inv_r2 } else { 0.0 };
-                energy[t] += if inside { ((e4 * s6) * (s6 - 1.0)) - lj.shift } else { 0.0 };
+                if with_energy {
+                    energy[t] += if inside { ((e4 * s6) * (s6 - 1.0)) - lj.shift } else { 0.0 };
+                }
                 let (gx, gy, gz) = (dx * s, dy * s, dz * s);
                 fx[t] += gx;
                 fy[t] += gy;
@@ -141,8 +147,13 @@ mod avx2 {
     /// AVX2 must be available; `buf` must cover the particles `lo..` that the rows reach (as
     /// the caller's spans do).
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn rows<const PERIODIC: bool>(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
-        let Rows { pos, list, lj, periodic } = *r;
+    pub(super) unsafe fn rows<const PERIODIC: bool, const ENERGY: bool>(
+        r: &Rows<'_>,
+        lo: usize,
+        hi: usize,
+        buf: &mut [DVec3],
+    ) -> f64 {
+        let Rows { pos, list, lj, periodic, .. } = *r;
         let l = periodic.unwrap_or(DVec3::ZERO);
         let (lx, ly, lz) = (_mm256_set1_pd(l.x), _mm256_set1_pd(l.y), _mm256_set1_pd(l.z));
         let (ix, iy, iz) = (_mm256_set1_pd(1.0 / l.x), _mm256_set1_pd(1.0 / l.y), _mm256_set1_pd(1.0 / l.z));
@@ -197,8 +208,13 @@ mod avx2 {
             let s =
                 _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(e24, s6), _mm256_sub_pd(one, _mm256_add_pd(s6, s6))), inv_r2);
             let s = _mm256_and_pd(inside, s);
-            let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
-            (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s), _mm256_and_pd(inside, u))
+            let u = if ENERGY {
+                let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
+                _mm256_and_pd(inside, u)
+            } else {
+                zero
+            };
+            (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s), u)
         };
         // Subtracts a batch's forces from its neighbours (Newton's third law).
         let scatter = |buf: &mut [DVec3], js: &[u32], (gx, gy, gz): (__m256d, __m256d, __m256d)| {
@@ -274,7 +290,8 @@ mod tests {
     use crate::Domain;
     use crate::lattice::fcc;
 
-    /// The vector rows and the portable rows give the same bits, periodic and not.
+    /// The vector rows and the portable rows give the same bits, periodic and not; skipping the
+    /// energy leaves the forces' bits alone.
     #[test]
     fn vector_and_portable_rows_agree_bit_for_bit() {
         let (mut pos, side) = fcc(5, 0.8442);
@@ -290,7 +307,7 @@ mod tests {
             let mut list = VerletList::new(2.5, 0.3);
             list.build(&pos, &domain);
             let lj = LjConstants::new(1.0, 1.0, 2.5, true);
-            let r = Rows { pos: &pos, list: &list, lj: &lj, periodic: periodic.then(|| domain.size()) };
+            let r = Rows { pos: &pos, list: &list, lj: &lj, periodic: periodic.then(|| domain.size()), energy: true };
             let (mut a, mut b) = (vec![DVec3::ZERO; pos.len()], vec![DVec3::ZERO; pos.len()]);
             let ea = rows(&r, 0, pos.len(), &mut a);
             let eb = rows_portable(&r, 0, pos.len(), &mut b);
@@ -299,6 +316,10 @@ mod tests {
             for (fa, fb) in a.iter().zip(&b) {
                 assert_eq!(fa.to_array().map(f64::to_bits), fb.to_array().map(f64::to_bits));
             }
+            // Without the energy, the same forces.
+            let mut c = vec![DVec3::ZERO; pos.len()];
+            assert_eq!(rows(&Rows { energy: false, ..r }, 0, pos.len(), &mut c), 0.0);
+            assert!(a.iter().zip(&c).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
             let total: DVec3 = a.iter().sum();
             assert!(total.length() < 1e-9, "Newton's third law: {total}");
         }

@@ -48,6 +48,11 @@ pub struct Md {
     pub list: VerletList,
     /// Put particles in cell order at every list rebuild (systems of 2048 or more). Default true.
     pub sort_by_cell: bool,
+    /// Sum the potential energy at every force evaluation. Default true; off, [`Md::potential`]
+    /// (and so [`Md::total_energy`]) is NaN and a lone Lennard-Jones law's force pass skips
+    /// its energy terms, as LAMMPS does between its thermo outputs (for benchmarks; turn it
+    /// back on and call [`Md::compute_forces`] to read the energy).
+    pub potential_every_step: bool,
     sort_cells: crate::cells::CellList,
     buffers: Vec<Vec<DVec3>>,
 }
@@ -75,6 +80,7 @@ impl Md {
             potential: 0.0,
             list: VerletList::new(cutoff, skin),
             sort_by_cell: true,
+            potential_every_step: true,
             sort_cells: crate::cells::CellList::default(),
             buffers: Vec::new(),
         };
@@ -111,9 +117,13 @@ impl Md {
             charge: &self.charge,
             domain: &self.domain,
             pairs: &self.pairs,
+            energy: self.potential_every_step,
         };
         self.potential = pair_forces(&p, &mut self.list, &mut self.buffers, &mut self.force);
         self.potential -= self.pos.iter().zip(&self.mass).map(|(x, m)| m * gravity.dot(*x)).sum::<f64>();
+        if !self.potential_every_step {
+            self.potential = f64::NAN;
+        }
     }
 
     /// One velocity-Verlet step: half kick, drift (wrapped into a periodic box), forces, half
@@ -201,18 +211,21 @@ pub struct PairInputs<'a> {
     pub domain: &'a Domain,
     /// The laws, summed on one neighbour list.
     pub pairs: &'a [PairForce],
+    /// Whether the potential energy is wanted (the Lennard-Jones rows skip it otherwise).
+    pub energy: bool,
 }
 
 /// Adds every pairwise force into `force` (Newton's third law, on `list` rebuilt as needed, or
 /// over all pairs when a law has no cutoff), in fixed chunks with a buffer each from `buffers`,
-/// reduced in chunk order; returns the potential energy.
+/// reduced in chunk order; returns the potential energy (0 from a Lennard-Jones law alone when
+/// `p.energy` is false).
 pub fn pair_forces(
     p: &PairInputs<'_>,
     list: &mut VerletList,
     buffers: &mut Vec<Vec<DVec3>>,
     force: &mut [DVec3],
 ) -> f64 {
-    let PairInputs { pos, mass, charge, domain, pairs } = *p;
+    let PairInputs { pos, mass, charge, domain, pairs, energy: with_energy } = *p;
     let n = pos.len();
     let cutoff = pairs.iter().map(|p| p.cutoff).fold(0.0, f64::max);
     let all_pairs = !cutoff.is_finite();
@@ -251,7 +264,8 @@ pub fn pair_forces(
         buf.resize(top - lo, DVec3::ZERO);
         // The common case, one Lennard-Jones law on the list, has its own loop.
         if let Some(lj) = &lj_only {
-            let rows = lj_kernel::Rows { pos, list, lj, periodic: domain.periodic.then(|| domain.size()) };
+            let periodic = domain.periodic.then(|| domain.size());
+            let rows = lj_kernel::Rows { pos, list, lj, periodic, energy: with_energy };
             return lj_kernel::rows(&rows, lo, hi, buf);
         }
         let mut energy = 0.0;
