@@ -121,7 +121,15 @@ fn main() {
         });
         let (tbuild, ()) = best_of(3, || tree.build(&pos, &mass));
         println!("  tree build {:.1} ms, forces {:.1} ms", 1e3 * tbuild, 1e3 * (tbh - tbuild));
+        let tree_acc = acc.clone();
         let (tdirect, ()) = best_of(1, || accelerations_f64(&pos, &mass, 1.0, 1e-3, &mut acc));
+        let mut errs: Vec<f64> = tree_acc.iter().zip(&acc).map(|(a, b)| (*a - *b).length() / b.length()).collect();
+        errs.sort_by(f64::total_cmp);
+        println!(
+            "  force error against direct summation: median {:.1e}, max {:.1e} (issue 5: below 1e-2 and 5e-2)",
+            errs[errs.len() / 2],
+            errs[errs.len() - 1]
+        );
         println!(
             "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); REBOUND's tree 1.0e5 (target 1e6)",
             n as f64 / tbh,
