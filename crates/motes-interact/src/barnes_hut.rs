@@ -9,8 +9,10 @@ use rayon::prelude::*;
 /// one, so fewer bodies per leaf mean fewer interactions (at N = 50,000, θ = 0.5: 2,925 per
 /// body with leaves of 8 against 4,104 with leaves of 32) for a larger tree.
 const LEAF: usize = 8;
-/// Most bodies sharing one interaction list (one tree walk) in [`Octree::accelerations`].
-const GROUP: usize = 128;
+/// Most bodies sharing one interaction list (one tree walk) in [`Octree::accelerations`]: with
+/// leaves of 8 the walks are a large share of the time, and 256 halves their number for ~10 %
+/// more interactions (at N = 50,000 the fastest of 64 to 1024, by the least of four runs).
+const GROUP: usize = 256;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct Node {
@@ -49,6 +51,9 @@ pub struct Octree {
     order: Vec<u32>,
     pos: Vec<DVec3>,
     mass: Vec<f64>,
+    /// Positions and masses in tree order (`order`): a node's bodies are one contiguous run,
+    /// read in sequence by the walks rather than gathered from all over memory.
+    sorted: Vec<(DVec3, f64)>,
 }
 
 impl Octree {
@@ -61,6 +66,7 @@ impl Octree {
         self.pos.extend_from_slice(pos);
         self.mass.clear();
         self.mass.extend_from_slice(mass);
+        self.sorted.clear();
         if pos.is_empty() {
             return;
         }
@@ -71,6 +77,8 @@ impl Octree {
         let mut order = std::mem::take(&mut self.order);
         self.subdivide(0, &mut order, 0, lo, side, 0);
         self.order = order;
+        self.sorted.clear();
+        self.sorted.extend(self.order.iter().map(|&k| (self.pos[k as usize], self.mass[k as usize])));
     }
 
     fn subdivide(&mut self, node: usize, order: &mut [u32], offset: usize, lo: DVec3, side: f64, depth: u32) {
@@ -148,12 +156,12 @@ impl Octree {
                 let inv = 1.0 / (r2 + eps2).sqrt();
                 acc += d * (n.mass * inv * inv * inv);
             } else if n.is_leaf() {
-                for &k in &self.order[n.body_range()] {
-                    let d = self.pos[k as usize] - x;
+                for &(y, m) in &self.sorted[n.body_range()] {
+                    let d = y - x;
                     let r2 = d.length_squared() + eps2;
                     if r2 > 0.0 {
                         let inv = 1.0 / r2.sqrt();
-                        acc += d * (self.mass[k as usize] * inv * inv * inv);
+                        acc += d * (m * inv * inv * inv);
                     }
                 }
             } else {
@@ -167,7 +175,7 @@ impl Octree {
     }
 
     /// Accelerations of every body, G = `g`, in parallel. The tree is walked once per group (the
-    /// highest subtrees of at most 128 bodies) for all its bodies together (Barnes 1990): a cell
+    /// highest subtrees of at most 256 bodies) for all its bodies together (Barnes 1990): a cell
     /// is taken as a point mass when its side is below θ times its centre of mass's distance to
     /// the group's bounding box (so at least as accurate as the per-body criterion of
     /// [`Octree::acceleration_at`]); the list of point masses and bodies is then summed for the
@@ -207,9 +215,9 @@ impl Octree {
         runs.into_par_iter().with_min_len(8).for_each_init(
             || (crate::gravity::Bodies32::default(), Vec::<u32>::new()),
             |(list, stack), (group, out)| {
-                let bodies = &self.order[group.body_range()];
-                let lo = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::INFINITY), DVec3::min);
-                let hi = bodies.iter().map(|&k| self.pos[k as usize]).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
+                let bodies = &self.sorted[group.body_range()];
+                let lo = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::INFINITY), DVec3::min);
+                let hi = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
                 // The list in f32 relative to the group's centre, so that nearby bodies keep
                 // their digits; summed by the vector kernel.
                 let centre = 0.5 * (lo + hi);
@@ -236,8 +244,8 @@ impl Octree {
                     if !overlaps && n.side * n.side < theta2 * gap.length_squared() {
                         push(list, n.com, n.mass);
                     } else if n.is_leaf() {
-                        for &j in &self.order[n.body_range()] {
-                            push(list, self.pos[j as usize], self.mass[j as usize]);
+                        for &(y, m) in &self.sorted[n.body_range()] {
+                            push(list, y, m);
                         }
                     } else {
                         stack.extend(n.children());
@@ -245,8 +253,8 @@ impl Octree {
                 }
                 for (chunk, outs) in bodies.chunks(8).zip(out.chunks_mut(8)) {
                     let mut t = ([0f32; 8], [0f32; 8], [0f32; 8]);
-                    for (k, &b) in chunk.iter().enumerate() {
-                        let r = self.pos[b as usize] - centre;
+                    for (k, b) in chunk.iter().enumerate() {
+                        let r = b.0 - centre;
                         (t.0[k], t.1[k], t.2[k]) = (r.x as f32, r.y as f32, r.z as f32);
                     }
                     // The 12-bit 1/√r² estimate: its ~1e-3 is a tenth of the opening angle's error.
