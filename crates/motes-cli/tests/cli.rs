@@ -741,6 +741,20 @@ fn issue_5_interaction_scenes_behave() {
     assert!(x.iter().step_by(24).zip(&pole).all(|(a, b)| a == b), "the pole holds");
     let mean_z = x.iter().map(|p| p.z).sum::<f32>() / x.len() as f32;
     assert!(mean_z > 0.1, "the flag streams downstream: mean z {mean_z}");
+    // The curtain: implicit springs 4,000 N/m at 120 steps per second (explicit ones would
+    // need ~0.7 ms steps). One second in, the rail holds, the wind has pushed the cloth
+    // downstream, and the ball keeps it out (no particle inside it).
+    let mut curtain = motes_scene::load("curtain").unwrap();
+    let n = curtain.system.particles().len();
+    let rail: Vec<motes::Vec3> = curtain.system.particles().positions()[n - 31..].to_vec();
+    steps(&mut curtain, 120);
+    let x = curtain.system.particles().positions();
+    assert!(rail.iter().all(|r| x.contains(r)), "the rail holds");
+    let furthest = x.iter().map(|p| p.z).fold(f32::MIN, f32::max);
+    assert!(furthest > 0.2, "the wind pushes the curtain: furthest z {furthest}");
+    let ball = motes::Vec3::new(0.1, 0.55, 0.45);
+    let inside = x.iter().map(|p| 0.3 - (*p - ball).length()).fold(f32::MIN, f32::max);
+    assert!(inside < 0.01, "the ball keeps the cloth out: {inside} m inside");
 }
 
 /// The plasma scene: Coulomb charges from the scene file make unlike ions pair up. After a

@@ -17,6 +17,11 @@ pub struct Implicit {
     pub max_iterations: usize,
     /// Iterations of the last solve.
     pub iterations: usize,
+    /// Start each solve from the last one's Δv (when the particle count is unchanged) instead
+    /// of zero. Default false. It pays where the motion is steady (a cloth draped in a wind:
+    /// 274 iterations per step from zero, far fewer from the last step's answer) and not in
+    /// a free fall (272 instead of 264 on a falling 100 × 100 cloth).
+    pub warm_start: bool,
     /// Per spring: ∂f_a/∂x_a and ∂f_a/∂v_a (the other three blocks follow by sign).
     blocks: Vec<(DMat3, DMat3)>,
     force: Vec<DVec3>,
@@ -33,6 +38,7 @@ impl Default for Implicit {
             tolerance: 1e-8,
             max_iterations: 500,
             iterations: 0,
+            warm_start: false,
             blocks: Vec::new(),
             force: Vec::new(),
             b: Vec::new(),
@@ -85,15 +91,31 @@ impl Implicit {
         self.b.clear();
         self.b.extend((0..n).map(|i| if net.pinned[i] { DVec3::ZERO } else { (self.force[i] + kv[i] * h) * h }));
         self.ap = kv;
-        // CG on A·Δv = b, A = M − h·D − h²·K. (Neither a block-Jacobi preconditioner nor a
-        // start from the last step's Δv saved iterations on a uniform 100 × 100 cloth: 264
-        // iterations plain, 266 and 272 with them.)
-        self.x.clear();
-        self.x.resize(n, DVec3::ZERO);
+        // CG on A·Δv = b, A = M − h·D − h²·K, from zero or from the last Δv. (A block-Jacobi
+        // preconditioner did not save iterations on a uniform 100 × 100 cloth: 266 against
+        // 264 plain.)
+        let warm = self.warm_start && self.x.len() == n;
+        if !warm {
+            self.x.clear();
+            self.x.resize(n, DVec3::ZERO);
+        }
+        for (x, &pinned) in self.x.iter_mut().zip(&net.pinned) {
+            if pinned {
+                *x = DVec3::ZERO;
+            }
+        }
         self.r.clear();
         self.r.extend_from_slice(&self.b);
+        if warm {
+            let mut ax = std::mem::take(&mut self.ap);
+            multiply(net, &self.blocks, h, &self.x, &mut ax);
+            for (r, q) in self.r.iter_mut().zip(&ax) {
+                *r -= *q;
+            }
+            self.ap = ax;
+        }
         self.p.clear();
-        self.p.extend_from_slice(&self.b);
+        self.p.extend_from_slice(&self.r);
         let b_norm = dot(&self.b, &self.b).sqrt();
         let mut rr = dot(&self.r, &self.r);
         self.iterations = 0;

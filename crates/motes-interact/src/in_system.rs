@@ -192,7 +192,13 @@ impl SpringInteraction {
             .chain(pins.iter().map(|p| p.0))
             .max()
             .map_or(0, |m| m + 1);
-        SpringInteraction { springs, triangles, pins, air, tear_strain, top, ..Default::default() }
+        // An effects network moves steadily from step to step: each solve starts from the last,
+        // and stops at a residual of 1e-6 of the right-hand side (the forces are handed over
+        // in f32, good to 6e-8).
+        let mut solver = Implicit::default();
+        solver.warm_start = true;
+        solver.tolerance = 1e-6;
+        SpringInteraction { springs, triangles, pins, air, tear_strain, top, solver, ..Default::default() }
     }
 
     /// The network's living particles as a [`SpringNet`] of their own (f64), under the

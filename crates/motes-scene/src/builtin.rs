@@ -74,6 +74,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
     ("jelly", "a jelly cube of springs dropped on a plane", include_str!("../../../scenes/jelly.toml")),
     ("flag", "a flag of cloth springs pinned to its pole, in the wind", include_str!("../../../scenes/flag.toml")),
     (
+        "curtain",
+        "a stiff curtain stepped by implicit (backward) Euler, blown onto a ball",
+        include_str!("../../../scenes/curtain.toml"),
+    ),
+    (
         "million",
         "a million particles bouncing in a unit box (throughput)",
         include_str!("../../../scenes/million.toml"),

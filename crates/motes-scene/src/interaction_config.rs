@@ -369,10 +369,14 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
             }
             "top-corners" => {}
             "left-edge" if width > 0 => pinned.iter_mut().enumerate().for_each(|(i, x)| *x = i % width == 0),
+            "top-edge" if width > 0 => {
+                let top = pinned.len() - width;
+                pinned.iter_mut().enumerate().for_each(|(i, x)| *x = i >= top);
+            }
             other => ck.error(
                 format!("unknown pin \"{other}\""),
                 span_of(p),
-                Some("pins are first, top-corners, left-edge (cloth), none"),
+                Some("pins are first, top-corners, left-edge or top-edge (cloth), none"),
             ),
         }
     }

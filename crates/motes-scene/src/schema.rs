@@ -265,7 +265,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("render", "blend") => &["alpha", "additive", "opaque"],
         ("force", "falloff") => &["polynomial", "power"],
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
-        ("interaction", "pin") => &["none", "first", "top-corners", "left-edge"],
+        ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
         _ => return None,
     })
