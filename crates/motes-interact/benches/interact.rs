@@ -4,7 +4,8 @@
 //! - Barnes–Hut, N = 50,000, θ = 0.5, particle-steps/s (tree build included), against direct;
 //! - a 100 × 100 cloth, backward Euler: time per step and CG iterations.
 //!
-//! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look).
+//! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look);
+//! `scripts/peers` runs each beside its peer code (LAMMPS, gcc's C loop, REBOUND).
 
 use glam::DVec3;
 use motes_interact::barnes_hut::Octree;
@@ -68,7 +69,10 @@ fn main() {
         println!("lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005, lists rebuilt when an atom moved skin/2:");
         let all = lj_melt(steps, None);
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps, None));
-        println!("  {:.2}× from threads; LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6)", all / one);
+        println!(
+            "  {:.2}× from threads; issue 5 quotes LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6); scripts/peers runs LAMMPS beside this",
+            all / one
+        );
         println!(
             "the same with LAMMPS's benchmark settings (lists every 20 steps, no check; no energy between outputs):"
         );
@@ -98,7 +102,7 @@ fn main() {
             })
             .fold(0.0, f64::max);
         println!(
-            "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); a vectorised C kernel 6.4e9, REBOUND 3.1e8 (target 5e9)",
+            "direct gravity, N = {n}, {threads} threads: f32 kernel {:.3e} interactions/s ({:.3e} on 1 thread), f64 reference loop {:.3e} ({:.1}×); issue 5 quotes a vectorised C kernel at 6.4e9, REBOUND 3.1e8 (target 5e9); scripts/peers runs both beside this",
             inter / t32,
             inter / t32_one,
             inter / t64,
@@ -131,7 +135,7 @@ fn main() {
             errs[errs.len() - 1]
         );
         println!(
-            "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); REBOUND's tree 1.0e5 (target 1e6)",
+            "barnes-hut, N = {n}, θ = 0.5, {threads} threads: {:.3e} particle-steps/s (build + forces), f64 direct {:.3e} ({:.1}×); issue 5 quotes REBOUND's tree at 1.0e5 (target 1e6); scripts/peers runs it beside this",
             n as f64 / tbh,
             n as f64 / tdirect,
             tdirect / tbh
