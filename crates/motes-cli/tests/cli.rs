@@ -755,6 +755,7 @@ fn issue_5_interaction_scenes_behave() {
     let ball = motes::Vec3::new(0.1, 0.55, 0.45);
     let inside = x.iter().map(|p| 0.3 - (*p - ball).length()).fold(f32::MIN, f32::max);
     assert!(inside < 0.01, "the ball keeps the cloth out: {inside} m inside");
+    assert!(inside > -0.03, "the cloth lies on the ball: its nearest particle is {} m off", -inside);
 }
 
 /// The plasma scene: Coulomb charges from the scene file make unlike ions pair up. After a

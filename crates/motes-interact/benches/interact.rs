@@ -39,8 +39,8 @@ fn lj_melt(steps: usize, every: Option<u32>) -> f64 {
     let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
     let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
     md.list.every = every;
-    // LAMMPS's benchmark computes the energy only at its thermo output (here the first and last
-    // steps): with its settings, so does this run.
+    // LAMMPS's benchmark computes the energy only at its thermo outputs: with its settings, this
+    // run leaves it out of the force passes.
     md.potential_every_step = every.is_none();
     let builds = md.list.builds;
     let t = Instant::now();

@@ -49,8 +49,6 @@ impl Node {
 pub struct Octree {
     nodes: Vec<Node>,
     order: Vec<u32>,
-    pos: Vec<DVec3>,
-    mass: Vec<f64>,
     /// Positions and masses in tree order (`order`): a node's bodies are one contiguous run,
     /// read in sequence by the walks rather than gathered from all over memory.
     sorted: Vec<(DVec3, f64)>,
@@ -62,10 +60,6 @@ impl Octree {
         self.nodes.clear();
         self.order.clear();
         self.order.extend(0..pos.len() as u32);
-        self.pos.clear();
-        self.pos.extend_from_slice(pos);
-        self.mass.clear();
-        self.mass.extend_from_slice(mass);
         self.sorted.clear();
         if pos.is_empty() {
             return;
@@ -75,17 +69,24 @@ impl Octree {
         let side = (hi - lo).max_element().max(1e-12) * 1.0001;
         self.nodes.push(Node::default());
         let mut order = std::mem::take(&mut self.order);
-        self.subdivide(0, &mut order, 0, lo, side, 0);
+        self.subdivide((pos, mass), 0, &mut order, 0, (lo, side), 0);
         self.order = order;
-        self.sorted.clear();
-        self.sorted.extend(self.order.iter().map(|&k| (self.pos[k as usize], self.mass[k as usize])));
+        self.sorted.extend(self.order.iter().map(|&k| (pos[k as usize], mass[k as usize])));
     }
 
-    fn subdivide(&mut self, node: usize, order: &mut [u32], offset: usize, lo: DVec3, side: f64, depth: u32) {
+    fn subdivide(
+        &mut self,
+        (pos, mass): (&[DVec3], &[f64]),
+        node: usize,
+        order: &mut [u32],
+        offset: usize,
+        (lo, side): (DVec3, f64),
+        depth: u32,
+    ) {
         let (mut com, mut m) = (DVec3::ZERO, 0.0);
         for &k in order.iter() {
-            com += self.pos[k as usize] * self.mass[k as usize];
-            m += self.mass[k as usize];
+            com += pos[k as usize] * mass[k as usize];
+            m += mass[k as usize];
         }
         let com = if m > 0.0 { com / m } else { lo + DVec3::splat(0.5 * side) };
         let cell = Node {
@@ -108,7 +109,7 @@ impl Octree {
             |x: DVec3| ((x.x >= mid.x) as usize) | (((x.y >= mid.y) as usize) << 1) | (((x.z >= mid.z) as usize) << 2);
         let mut counts = [0usize; 8];
         for &k in order.iter() {
-            counts[octant(self.pos[k as usize])] += 1;
+            counts[octant(pos[k as usize])] += 1;
         }
         let mut starts = [0usize; 9];
         for o in 0..8 {
@@ -117,7 +118,7 @@ impl Octree {
         let copy: Vec<u32> = order.to_vec();
         let mut cursor = starts;
         for k in copy {
-            let o = octant(self.pos[k as usize]);
+            let o = octant(pos[k as usize]);
             order[cursor[o]] = k;
             cursor[o] += 1;
         }
@@ -128,7 +129,7 @@ impl Octree {
         for (c, &o) in children.iter().enumerate() {
             let off = DVec3::new((o & 1) as f64, ((o >> 1) & 1) as f64, ((o >> 2) & 1) as f64) * (0.5 * side);
             let (a, b) = (starts[o], starts[o + 1]);
-            self.subdivide(first + c, &mut order[a..b], offset + a, lo + off, 0.5 * side, depth + 1);
+            self.subdivide((pos, mass), first + c, &mut order[a..b], offset + a, (lo + off, 0.5 * side), depth + 1);
         }
     }
 
@@ -182,8 +183,7 @@ impl Octree {
     /// group's bodies, eight at a time, by the f32 vector kernel of [`crate::gravity`]
     /// (coordinates relative to the group, so f32 keeps ~1e-7 of the distances that matter; the
     /// tree's own error is ~1e-3). Groups larger than the leaves mean fewer walks and full
-    /// vector lanes for a few more interactions each (1.7× faster at N = 50,000 than walking
-    /// per leaf).
+    /// vector lanes for a few more interactions each.
     pub fn accelerations(&self, g: f64, theta: f64, eps: f64, acc: &mut [DVec3]) {
         if self.nodes.is_empty() {
             return;

@@ -95,7 +95,7 @@ pub enum Rsqrt {
     #[default]
     Refined,
     /// The 12-bit estimate alone (relative error up to 3.7e-4, so about 1e-3 in each
-    /// interaction's 1/r³), four multiplications fewer in thirteen: for sums whose method
+    /// interaction's 1/r³), three multiplications fewer in thirteen: for sums whose method
     /// errs more anyway (Barnes–Hut at θ ≳ 0.3 errs ~1 %). The portable path is exact either way.
     Estimate,
 }
@@ -245,8 +245,9 @@ mod avx2 {
     use std::arch::x86_64::*;
 
     /// One source (a tuple of broadcast x, y, z, m) on eight targets `xi, yi, zi`, into the
-    /// accumulators, refined ones eight times too large (the caller scales by ⅛): 1/√r² from the 12-bit
-    /// estimate and one Newton step (relative error ~2e-7), products fused. A macro, not a closure: closures do not inherit target features.
+    /// accumulators (refined ones eight times too large: the kernels scale their sums by ⅛ at
+    /// the end): 1/√r² from the 12-bit estimate and one Newton step (relative error ~2e-7),
+    /// products fused.
     macro_rules! interact {
         ($k:expr, $src:expr, ($xi:expr, $yi:expr, $zi:expr), $ax:ident, $ay:ident, $az:ident, $refine:expr) => {{
             let (e2, three) = $k;

@@ -51,6 +51,12 @@ impl Default for Implicit {
 }
 
 impl Implicit {
+    /// Drops the last answer, so that the next solve starts from zero even with
+    /// [`Implicit::warm_start`] (for when the particles are no longer the same).
+    pub fn forget(&mut self) {
+        self.x.clear();
+    }
+
     /// One backward-Euler step of `h` seconds: [`Implicit::solve`], then v += Δv, x += h·v
     /// (pinned particles held), then tearing.
     pub fn step(&mut self, net: &mut SpringNet, h: f64) {

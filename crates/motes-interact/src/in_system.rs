@@ -149,7 +149,7 @@ impl Interaction for TreeGravity {
 /// force m·Δv/h that gives it; other forces (gravity, fields) stay explicit, colliders and pins
 /// act after the step as ever. Under symplectic Euler (the default) that is the linearly
 /// implicit Euler step of Baraff and Witkin for the springs: stable at any stiffness and step.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct SpringInteraction {
     /// Springs; `a` and `b` are particle ids.
     pub springs: Vec<Spring>,
@@ -166,12 +166,44 @@ pub struct SpringInteraction {
     index: Vec<u32>,
     /// One more than the largest id the network names.
     top: u64,
+    /// Whether each id below `top` is one the network names (other particles, of another
+    /// network or an emitter, may have ids in that range).
+    member: Vec<bool>,
     /// For the implicit solve: the living network in its own numbering (ids ascending), its
-    /// particles' store indices, each id's number there, and the solver's buffers.
+    /// particles' store indices, each id's number there, the ids of the last solve (to know
+    /// whether its answer is a fair start) and the solver with its buffers.
     net: SpringNet,
     store: Vec<usize>,
     local: Vec<u32>,
+    solved_ids: Vec<u32>,
     solver: Implicit,
+}
+
+impl Default for SpringInteraction {
+    fn default() -> Self {
+        // An effects network moves steadily from step to step: each implicit solve starts from
+        // the last, and stops at a residual of 1e-6 of the right-hand side (the forces are
+        // handed over in f32, good to 6e-8).
+        let mut solver = Implicit::default();
+        solver.warm_start = true;
+        solver.tolerance = 1e-6;
+        SpringInteraction {
+            springs: Vec::new(),
+            triangles: Vec::new(),
+            pins: Vec::new(),
+            air: Air::default(),
+            tear_strain: None,
+            implicit: false,
+            index: Vec::new(),
+            top: 0,
+            member: Vec::new(),
+            net: SpringNet::default(),
+            store: Vec::new(),
+            local: Vec::new(),
+            solved_ids: Vec::new(),
+            solver,
+        }
+    }
 }
 
 impl SpringInteraction {
@@ -192,13 +224,12 @@ impl SpringInteraction {
             .chain(pins.iter().map(|p| p.0))
             .max()
             .map_or(0, |m| m + 1);
-        // An effects network moves steadily from step to step: each solve starts from the last,
-        // and stops at a residual of 1e-6 of the right-hand side (the forces are handed over
-        // in f32, good to 6e-8).
-        let mut solver = Implicit::default();
-        solver.warm_start = true;
-        solver.tolerance = 1e-6;
-        SpringInteraction { springs, triangles, pins, air, tear_strain, top, solver, ..Default::default() }
+        let mut member = vec![false; top as usize];
+        let named = springs.iter().flat_map(|s| [s.a, s.b]).chain(triangles.iter().flatten().copied());
+        for id in named.map(u64::from).chain(pins.iter().map(|p| p.0)) {
+            member[id as usize] = true;
+        }
+        SpringInteraction { springs, triangles, pins, air, tear_strain, top, member, ..Default::default() }
     }
 
     /// The network's living particles as a [`SpringNet`] of their own (f64), under the
@@ -217,8 +248,8 @@ impl SpringInteraction {
         self.store.clear();
         self.local.clear();
         self.local.resize(self.index.len(), u32::MAX);
-        for (id, &k) in self.index.iter().enumerate() {
-            if k != u32::MAX {
+        for (id, (&k, &member)) in self.index.iter().zip(&self.member).enumerate() {
+            if k != u32::MAX && member {
                 let k = k as usize;
                 self.local[id] = self.store.len() as u32;
                 self.store.push(k);
@@ -254,11 +285,23 @@ impl SpringInteraction {
     /// cloth's rest shape near the pins.)
     fn implicit_forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> f64 {
         self.gather(p, step.uniform);
-        let h = f64::from(step.h.max(f32::MIN_POSITIVE));
-        let g = step.uniform.as_dvec3();
-        let dv = self.solver.solve(&self.net, h);
-        for ((&k, d), m) in self.store.iter().zip(dv).zip(&self.net.mass) {
-            force[k] += ((*d / h - g) * *m).as_vec3();
+        // The last answer is a fair start only for the same particles in the same numbering.
+        let ids = p.ids();
+        let same = self.store.len() == self.solved_ids.len()
+            && self.store.iter().zip(&self.solved_ids).all(|(&k, &id)| ids[k] == u64::from(id));
+        if !same {
+            self.solver.forget();
+            self.solved_ids.clear();
+            self.solved_ids.extend(self.store.iter().map(|&k| ids[k] as u32));
+        }
+        // A step of no length changes no velocity (and m·Δv/h would divide by zero).
+        if step.h > 0.0 {
+            let h = f64::from(step.h);
+            let g = step.uniform.as_dvec3();
+            let dv = self.solver.solve(&self.net, h);
+            for ((&k, d), m) in self.store.iter().zip(dv).zip(&self.net.mass) {
+                force[k] += ((*d / h - g) * *m).as_vec3();
+            }
         }
         let net = &self.net;
         net.springs

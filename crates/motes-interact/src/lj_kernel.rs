@@ -14,8 +14,9 @@ use glam::DVec3;
 /// Lanes per batch of pairs.
 const W: usize = 4;
 
-/// The 12-6 Lennard-Jones law written out for the force loop (the same arithmetic as
-/// [`crate::PairForce::eval`], with the shift computed once).
+/// The 12-6 Lennard-Jones law written out for the force loop: [`crate::PairForce::eval`]'s law,
+/// arranged for the rows (s⁶·(1 − 2s⁶)/r² and 4ε·s⁶·(s⁶ − 1), the shift computed once), so its
+/// last bits may differ from `eval`'s.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LjConstants {
     sigma2: f64,
@@ -72,13 +73,14 @@ pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64
 /// [`rows`] lane by lane, for machines without AVX2 (and to check the vector path against).
 pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
     let Rows { pos, list, lj, periodic, energy: with_energy } = *r;
-    // The minimum image, d − L·round(d/L) (ties to even, as the vector rounding); in open
-    // space 1/L = 0, so nothing is subtracted.
+    // The minimum image in a periodic box, d − L·round(d/L) (ties to even, as the vector
+    // rounding); none in open space.
     let (l, inv_l) = match periodic {
         Some(l) => (l, 1.0 / l),
         None => (DVec3::ZERO, DVec3::ZERO),
     };
-    let image = |d: f64, l: f64, inv_l: f64| d - (d * inv_l).round_ties_even() * l;
+    let wrap = periodic.is_some();
+    let image = |d: f64, l: f64, inv_l: f64| if wrap { d - (d * inv_l).round_ties_even() * l } else { d };
     let (e24, e4) = (24.0 * lj.epsilon, 4.0 * lj.epsilon);
     let mut energy = [0.0f64; W];
     for i in lo..hi {
@@ -246,6 +248,8 @@ mod avx2 {
             let row = list.of(i);
             if let Some(&top) = row.last() {
                 assert!((top as usize) < lo + buf.len(), "the buffer covers the row's neighbours");
+                // Rows ascend from above i (both builds), so every neighbour is in lo..=top.
+                debug_assert!(row[0] as usize > i && row.windows(2).all(|w| w[0] < w[1]));
             }
             let xi = pos[i];
             let xi = (_mm256_set1_pd(xi.x), _mm256_set1_pd(xi.y), _mm256_set1_pd(xi.z));
@@ -290,8 +294,9 @@ mod tests {
     use crate::Domain;
     use crate::lattice::fcc;
 
-    /// The vector rows and the portable rows give the same bits, periodic and not; skipping the
-    /// energy leaves the forces' bits alone.
+    /// The vector rows and the portable rows give the same bits, periodic and not, whole and
+    /// from the middle on; skipping the energy leaves the forces' bits alone. (On a machine
+    /// without AVX2 both are the portable rows.)
     #[test]
     fn vector_and_portable_rows_agree_bit_for_bit() {
         let (mut pos, side) = fcc(5, 0.8442);
@@ -316,6 +321,12 @@ mod tests {
             for (fa, fb) in a.iter().zip(&b) {
                 assert_eq!(fa.to_array().map(f64::to_bits), fb.to_array().map(f64::to_bits));
             }
+            // Rows from the middle on, into a buffer that starts there (as the chunks do).
+            let lo = pos.len() / 3;
+            let (mut c, mut d) = (vec![DVec3::ZERO; pos.len() - lo], vec![DVec3::ZERO; pos.len() - lo]);
+            let (ec, ed) = (rows(&r, lo, pos.len(), &mut c), rows_portable(&r, lo, pos.len(), &mut d));
+            assert_eq!(ec.to_bits(), ed.to_bits());
+            assert!(c.iter().zip(&d).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
             // Without the energy, the same forces.
             let mut c = vec![DVec3::ZERO; pos.len()];
             assert_eq!(rows(&Rows { energy: false, ..r }, 0, pos.len(), &mut c), 0.0);

@@ -32,9 +32,8 @@ pub struct VerletList {
     /// Built since the last update (a caller built it just before this step's update): with
     /// `every`, that update then counts as the build's.
     fresh: bool,
-    /// Scratch: wrapped positions for the fast path, and the same as columns.
-    wrapped: Vec<DVec3>,
-    wrapped_columns: [Vec<f64>; 3],
+    /// Scratch: wrapped positions for the fast path, as columns.
+    wrapped: [Vec<f64>; 3],
 }
 
 impl VerletList {
@@ -109,9 +108,7 @@ impl VerletList {
             // and the cells of higher index, whole ranges at once, each with its fixed image
             // shift. Half the candidates of the full stencil, no minimum image per candidate,
             // and the rows come out ascending.
-            self.wrapped.clear();
-            self.wrapped.extend(pos.iter().map(|x| domain.wrap(*x)));
-            let w = Columns::of(&self.wrapped, &mut self.wrapped_columns);
+            let w = Columns::of(pos.iter().map(|x| domain.wrap(*x)), &mut self.wrapped);
             let l = domain.size();
             self.chunks.par_iter_mut().enumerate().for_each(|(c, (neighbors, counts))| {
                 neighbors.clear();
@@ -124,7 +121,7 @@ impl VerletList {
                         cells.upper_stencil(cell, l, &mut stencil);
                         stencil_of = cell;
                     }
-                    let x = self.wrapped[i];
+                    let x = w.at(i);
                     let first = neighbors.len();
                     for &(other, shift) in &stencil {
                         let mut range = cells.cell_range(other as usize);
@@ -216,13 +213,22 @@ struct Columns<'a> {
 
 impl<'a> Columns<'a> {
     /// The columns of `pos`, kept in `store`.
-    fn of(pos: &[DVec3], store: &'a mut [Vec<f64>; 3]) -> Self {
-        for (k, column) in store.iter_mut().enumerate() {
-            column.clear();
-            column.extend(pos.iter().map(|p| p[k]));
-        }
+    fn of(pos: impl Iterator<Item = DVec3>, store: &'a mut [Vec<f64>; 3]) -> Self {
         let [x, y, z] = store;
+        x.clear();
+        y.clear();
+        z.clear();
+        for p in pos {
+            x.push(p.x);
+            y.push(p.y);
+            z.push(p.z);
+        }
         Columns { x, y, z }
+    }
+
+    /// Position `i`.
+    fn at(&self, i: usize) -> DVec3 {
+        DVec3::new(self.x[i], self.y[i], self.z[i])
     }
 
     /// Appends to `out` every `j` in `range` with |x_j − origin|² ≤ r2, ascending. With AVX2
@@ -237,7 +243,7 @@ impl<'a> Columns<'a> {
             j = unsafe { self.append_near_avx2(origin, r2, range.clone(), out) };
         }
         for j in j..range.end {
-            let d = DVec3::new(self.x[j], self.y[j], self.z[j]) - origin;
+            let d = self.at(j) - origin;
             if d.length_squared() <= r2 {
                 out.push(j as u32);
             }

@@ -84,7 +84,16 @@ fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
     for x in &mut net.pos {
         x.y *= 1.2;
     }
-    let mut sys = ParticleSystem::new(Settings { dt: h, capacity: 64, parallel: false, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings { dt: h, capacity: 65, parallel: false, ..Default::default() });
+    // A bystander with the lowest id, not in the network: the network's solve leaves it alone.
+    let bystander = sys.add_particle(NewParticle {
+        position: Vec3::new(5.0, 5.0, 5.0),
+        velocity: Vec3::new(1.0, 0.0, 0.0),
+        mass: 1.0,
+        lifetime: f32::INFINITY,
+        ..Default::default()
+    });
+    let bystander = bystander.unwrap().0;
     let mut ids = Vec::new();
     for (x, m) in net.pos.iter().zip(&net.mass) {
         let id = sys.add_particle(NewParticle {
@@ -113,12 +122,15 @@ fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
         }
     }
     assert!(largest < 1e-5, "the system strays {largest} m from backward Euler");
+    let p = sys.particles();
+    let b = p.ids().iter().position(|&q| q == bystander).unwrap();
+    assert_eq!(p.velocities()[b], Vec3::new(1.0, 0.0, 0.0), "the bystander feels nothing");
     // It moved (the comparison is not of two resting cloths): the bottom edge rose towards the
     // rest length below the pinned top (0.84 − 0.7 m), and it has rung down.
     let bottom = net.pos[4];
     assert!(bottom.y > 0.1, "the bottom edge sprang back up: {bottom}");
     assert!(net.vel.iter().all(|v| v.length() < 0.5), "it rings down");
-    // The same cloth stepped explicitly in the same system explodes.
+    // The same cloth stepped explicitly (symplectic Euler, as the system would) explodes.
     let mut scratch = Vec::new();
     let mut explicit = SpringNet::cloth(DVec3::ZERO, 8, 8, 0.1, 0.5, ks, 0.5);
     explicit.pos.iter_mut().for_each(|x| x.y *= 1.2);

@@ -56,12 +56,12 @@ fn issue_5_implicit_springs_in_a_scene_run_where_explicit_ones_blow_up() {
     }
     let sag = alone.pos.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
     assert!(sag < -1e-3, "the standalone cloth sags: {sag}");
+    // The scene's particles are the network's, born in its order: id k is its particle k.
     let mut far = 0.0f64;
-    for x in p.positions() {
-        let nearest = alone.pos.iter().map(|y| (x.as_dvec3() - *y).length()).fold(f64::INFINITY, f64::min);
-        far = far.max(nearest);
+    for (x, &id) in p.positions().iter().zip(p.ids()) {
+        far = far.max((x.as_dvec3() - alone.pos[id as usize]).length());
     }
-    assert!(far < 1e-4, "every particle within 0.1 mm of the standalone cloth's rest: {far} m");
+    assert!(far < 1e-4, "every particle within 0.1 mm of its place in the standalone cloth at rest: {far} m");
     let fastest = p.velocities().iter().map(|v| v.length()).fold(0.0f32, f32::max);
     assert!(fastest < 0.2, "it has come to rest: {fastest} m/s");
 }
