@@ -349,6 +349,13 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
     let omega = stiffness.iter().zip(&net.mass).map(|(k, m)| (k / m).sqrt()).fold(0.0, f64::max);
     let h = f64::from(sys.substep_dt());
     let implicit = s.implicit.unwrap_or(false);
+    if implicit && sys.settings.integrator == motes::Integrator::Euler {
+        ck.warn(
+            "implicit springs under explicit Euler: it moves the particles with the velocity from before the solve, so the network rings and does not settle",
+            at.clone(),
+            "leave [simulation] integrator at symplectic-euler (the default), with which implicit springs take the backward-Euler step",
+        );
+    }
     if h * omega > 2.0 && !implicit {
         ck.warn(
             format!(

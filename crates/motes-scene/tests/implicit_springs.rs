@@ -3,11 +3,16 @@
 //! `implicit = true` and hangs from its pinned corners under gravity.
 
 fn scene(implicit: bool) -> String {
+    scene_with(implicit, "symplectic-euler")
+}
+
+fn scene_with(implicit: bool, integrator: &str) -> String {
     format!(
         r#"
 [simulation]
 dt = 0.01
 capacity = 400
+integrator = "{integrator}"
 
 [[interaction]]
 springs = {{ cloth = {{ origin = [0, 0, 0], width = 12, height = 12, spacing = 0.1 }}, stiffness = 2000, damping = 0.5, mass = 0.5, implicit = {implicit} }}
@@ -64,4 +69,20 @@ fn issue_5_implicit_springs_in_a_scene_run_where_explicit_ones_blow_up() {
     assert!(far < 1e-4, "every particle within 0.1 mm of its place in the standalone cloth at rest: {far} m");
     let fastest = p.velocities().iter().map(|v| v.length()).fold(0.0f32, f32::max);
     assert!(fastest < 0.2, "it has come to rest: {fastest} m/s");
+}
+
+/// Under explicit Euler the network's positions move with the velocity from before the solve:
+/// the loader says so and points at the default integrator.
+#[test]
+fn issue_5_implicit_springs_under_explicit_euler_get_a_warning() {
+    let loaded = motes_scene::load_str("cloth.toml", &scene_with(true, "euler"), None).unwrap();
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("explicit Euler")
+                && w.help.as_deref().unwrap_or("").contains("symplectic-euler")),
+        "{:?}",
+        loaded.warnings
+    );
 }
