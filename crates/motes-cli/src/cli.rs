@@ -76,6 +76,13 @@ pub struct RunArgs {
     /// this command's overhead over it.
     #[arg(long)]
     pub bench: bool,
+    /// Log the conserved quantities (kinetic, potential and total energy, momentum, angular
+    /// momentum) to this CSV file, overriding the scene's `[diagnostics]` file.
+    #[arg(long, value_name = "FILE")]
+    pub diagnostics: Option<PathBuf>,
+    /// Steps between diagnostics rows (default: the scene's `every`, else 1).
+    #[arg(long, value_name = "N", requires = "diagnostics")]
+    pub diagnostics_every: Option<u32>,
 }
 
 #[derive(Args, Debug)]

@@ -17,30 +17,38 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         std::path::Path::new(&a.sim.scene).file_stem().map_or("frame".to_string(), |s| s.to_string_lossy().to_string());
     let start = Instant::now();
     let (done, stopped) = pool.install(|| {
-        frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
-            let p = scene.system.particles();
-            let name = |ext: &str| format!("{stem}.{:05}.{ext}", fs.index);
-            let write = |file: &str, bytes: &[u8]| {
-                let path = a.out.join(file);
-                write_atomic(&path, bytes).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
-            };
-            match a.format {
-                FormatArg::Ply => write(
-                    &name("ply"),
-                    &motes_io::ply::to_ply(p, &format!("motes frame {} time {}", fs.index, fs.time)),
-                )?,
-                FormatArg::Csv => write(&name("csv"), motes_io::csv::to_csv(p).as_bytes())?,
-                FormatArg::Vtp => {
-                    let file = name("vtp");
-                    write(&file, motes_io::vtp::to_vtp(p).as_bytes())?;
-                    pvd.push((fs.time, file));
-                    // Keep the collection current, so an interrupted export still opens.
-                    write(&format!("{stem}.pvd"), motes_io::vtp::to_pvd(&pvd).as_bytes())?;
+        frames::run_frames(
+            &mut scene,
+            0,
+            a.quiet,
+            &interrupted,
+            |_, _| Ok(()),
+            |fs, scene| {
+                let p = scene.system.particles();
+                let name = |ext: &str| format!("{stem}.{:05}.{ext}", fs.index);
+                let write = |file: &str, bytes: &[u8]| {
+                    let path = a.out.join(file);
+                    write_atomic(&path, bytes)
+                        .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+                };
+                match a.format {
+                    FormatArg::Ply => write(
+                        &name("ply"),
+                        &motes_io::ply::to_ply(p, &format!("motes frame {} time {}", fs.index, fs.time)),
+                    )?,
+                    FormatArg::Csv => write(&name("csv"), motes_io::csv::to_csv(p).as_bytes())?,
+                    FormatArg::Vtp => {
+                        let file = name("vtp");
+                        write(&file, motes_io::vtp::to_vtp(p).as_bytes())?;
+                        pvd.push((fs.time, file));
+                        // Keep the collection current, so an interrupted export still opens.
+                        write(&format!("{stem}.pvd"), motes_io::vtp::to_pvd(&pvd).as_bytes())?;
+                    }
+                    FormatArg::Usda => usda.add_frame(fs.time, p),
                 }
-                FormatArg::Usda => usda.add_frame(fs.time, p),
-            }
-            Ok(())
-        })
+                Ok(())
+            },
+        )
     })?;
     if matches!(a.format, FormatArg::Usda) {
         let path = a.out.join(format!("{stem}.usda"));

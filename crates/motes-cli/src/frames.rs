@@ -68,13 +68,15 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
     flag
 }
 
-/// Steps `scene` frame by frame, calling `on_frame` after each. Returns the frames done and
-/// whether the run was interrupted.
+/// Steps `scene` frame by frame, calling `on_step` after each step (with the steps done since
+/// time 0) and `on_frame` after each frame. Returns the frames done and whether the run was
+/// interrupted.
 pub fn run_frames(
     scene: &mut Scene,
     first_frame: usize,
     quiet: bool,
     interrupted: &AtomicBool,
+    mut on_step: impl FnMut(u64, &mut motes::ParticleSystem) -> Result<(), CliError>,
     mut on_frame: impl FnMut(&FrameStats, &mut Scene) -> Result<(), CliError>,
 ) -> Result<(usize, bool), CliError> {
     let dt = scene.system.settings.dt as f64;
@@ -103,6 +105,7 @@ pub fn run_frames(
             fs.particle_steps += st.alive as f64;
             fs.steps += 1;
             steps_done += 1;
+            on_step(steps_done, sys)?;
         }
         fs.time = sys.time();
         fs.alive = sys.particles().len();

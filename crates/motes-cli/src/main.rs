@@ -12,6 +12,7 @@ macro_rules! out {
 
 mod checkpoint;
 mod cli;
+mod diagnostics_log;
 mod error;
 mod export;
 mod frames;

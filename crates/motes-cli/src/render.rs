@@ -193,36 +193,43 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     };
     let mut written = 0usize;
     let (done, stopped) = pool.install(|| {
-        frames::run_frames(&mut scene, 0, a.quiet, &interrupted, |fs, scene| {
-            let write = |path: &Path, bytes: Vec<u8>| {
-                let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
-                write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
-            };
-            match &out {
-                Output::Still(path) if Some(fs.index) == still_frame => {
-                    write(path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?
-                }
-                Output::Still(_) => return Ok(()),
-                Output::Sequence(p) => {
-                    let path = PathBuf::from(numbered(p, fs.index));
-                    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                        std::fs::create_dir_all(dir)
-                            .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
+        frames::run_frames(
+            &mut scene,
+            0,
+            a.quiet,
+            &interrupted,
+            |_, _| Ok(()),
+            |fs, scene| {
+                let write = |path: &Path, bytes: Vec<u8>| {
+                    let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
+                    write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+                };
+                match &out {
+                    Output::Still(path) if Some(fs.index) == still_frame => {
+                        write(path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?
                     }
-                    write(&path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?;
+                    Output::Still(_) => return Ok(()),
+                    Output::Sequence(p) => {
+                        let path = PathBuf::from(numbered(p, fs.index));
+                        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                            std::fs::create_dir_all(dir)
+                                .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
+                        }
+                        write(&path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?;
+                    }
+                    Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &props, &camera, &s)),
+                    Output::Mp4(_) => {
+                        let f = ffmpeg.as_mut().expect("started");
+                        let stdin = f.child.stdin.as_mut().expect("piped");
+                        stdin
+                            .write_all(&frame_rgba(&mut renderer, scene, &props, &camera, &s))
+                            .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
+                    }
                 }
-                Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &props, &camera, &s)),
-                Output::Mp4(_) => {
-                    let f = ffmpeg.as_mut().expect("started");
-                    let stdin = f.child.stdin.as_mut().expect("piped");
-                    stdin
-                        .write_all(&frame_rgba(&mut renderer, scene, &props, &camera, &s))
-                        .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
-                }
-            }
-            written += 1;
-            Ok(())
-        })
+                written += 1;
+                Ok(())
+            },
+        )
     })?;
     match &out {
         Output::Gif(path) => {

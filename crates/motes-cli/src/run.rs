@@ -2,6 +2,7 @@
 
 use crate::checkpoint;
 use crate::cli::RunArgs;
+use crate::diagnostics_log::DiagnosticsLog;
 use crate::error::CliError;
 use crate::frames::{self, FrameStats};
 use std::io::Write;
@@ -29,6 +30,21 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         }
         None => 0,
     };
+    if a.diagnostics_every == Some(0) {
+        return Err(CliError::Usage("--diagnostics-every must be at least 1".into()));
+    }
+    let scene_log = scene.diagnostics.clone();
+    let log_path = a.diagnostics.clone().or_else(|| scene_log.as_ref().and_then(|d| d.file.clone()));
+    let mut log = match log_path {
+        Some(path) => {
+            let every = a.diagnostics_every.or(scene_log.map(|d| d.every)).unwrap_or(1);
+            let mut log = DiagnosticsLog::create(&path, every)?;
+            let steps = (scene.system.time() / scene.system.settings.dt as f64).round() as u64;
+            log.row(steps, &mut scene.system)?;
+            Some(log)
+        }
+        None => None,
+    };
     let mut out = std::io::stdout();
     if !a.quiet {
         let _ = writeln!(
@@ -41,8 +57,12 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut total = FrameStats::default();
     let every = a.checkpoint_every;
     let mut last_written = None;
-    let (done, stopped) = pool.install(|| {
-        frames::run_frames(&mut scene, first, a.quiet, &interrupted, |fs, scene| {
+    let ran = pool.install(|| {
+        let on_step = |steps: u64, sys: &mut motes::ParticleSystem| match &mut log {
+            Some(log) => log.sample(steps, sys),
+            None => Ok(()),
+        };
+        frames::run_frames(&mut scene, first, a.quiet, &interrupted, on_step, |fs, scene| {
             total.particle_steps += fs.particle_steps;
             total.steps += fs.steps;
             if !a.quiet {
@@ -67,7 +87,16 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             }
             Ok(())
         })
-    })?;
+    });
+    // The log keeps its rows up to an interruption or a blow-up (they say what went wrong).
+    if let Some(log) = log.take() {
+        let rows = log.rows;
+        let path = log.finish()?;
+        if !a.quiet {
+            eprintln!("diagnostics: {rows} rows written to {}", path.display());
+        }
+    }
+    let (done, stopped) = ran?;
     if every.is_some() && last_written != Some(done as u64) {
         checkpoint::write(&ckp_path, &scene, done as u64)?;
     }

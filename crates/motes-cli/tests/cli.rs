@@ -720,10 +720,11 @@ fn issue_5_interaction_scenes_behave() {
         });
     let extent = hi - lo;
     assert!(extent.min_element() > 0.7 && extent.max_element() < 1.3, "it keeps its shape: {extent}");
-    // The LJ melt (4,000 atoms): the crystal melts and its temperature falls from 1.44 to about
+    // The LJ melt (4,000 atoms here, 32,000 in the scene): the crystal melts and its temperature falls from 1.44 to about
     // 0.7 as kinetic energy becomes potential (LAMMPS's run settles there too); the atoms stay in
     // the periodic box and the total momentum stays zero.
-    let mut melt = motes_scene::load("lj-melt").unwrap();
+    let text = motes_scene::builtin("lj-melt").unwrap().replace("cells = 20", "cells = 10");
+    let mut melt = motes_scene::load_str("lj-melt-small", &text, None).unwrap();
     steps(&mut melt, 300);
     let p = melt.system.particles();
     let ke: f32 = p.velocities().iter().map(|v| 0.5 * v.length_squared()).sum();

@@ -175,6 +175,88 @@ impl Octree {
         acc
     }
 
+    /// Groups: the highest subtrees of at most [`GROUP`] bodies (or leaves), in body order.
+    fn groups(&self) -> Vec<&Node> {
+        let mut groups: Vec<&Node> = Vec::new();
+        let mut pending = vec![0usize];
+        while let Some(k) = pending.pop() {
+            let n = &self.nodes[k];
+            if n.is_leaf() || n.bodies_count as usize <= GROUP {
+                groups.push(n);
+            } else {
+                pending.extend(n.children().map(|c| c as usize));
+            }
+        }
+        groups.sort_by_key(|n| n.bodies);
+        groups
+    }
+
+    /// The interaction list of a group whose bodies lie in the box `lo..hi`: `visit` gets each
+    /// cell taken as a point mass (its side below θ times its centre of mass's distance to the
+    /// box; θ² is `theta2`) and each body of the leaves that are opened.
+    fn walk(&self, lo: DVec3, hi: DVec3, theta2: f64, stack: &mut Vec<u32>, mut visit: impl FnMut(DVec3, f64)) {
+        stack.clear();
+        stack.push(0);
+        while let Some(k) = stack.pop() {
+            let n = &self.nodes[k as usize];
+            let gap = n.com - n.com.clamp(lo, hi);
+            // Any cell, leaf or not, that looks small enough is one point mass, unless its box
+            // overlaps the group's (it may hold the group's own bodies).
+            let hi_n = n.lo + DVec3::splat(n.side);
+            let overlaps = (hi - n.lo).min_element() >= 0.0 && (hi_n - lo).min_element() >= 0.0;
+            if !overlaps && n.side * n.side < theta2 * gap.length_squared() {
+                visit(n.com, n.mass);
+            } else if n.is_leaf() {
+                for &(y, m) in &self.sorted[n.body_range()] {
+                    visit(y, m);
+                }
+            } else {
+                stack.extend(n.children());
+            }
+        }
+    }
+
+    /// Potential energy −½·Σ_i Σ_j G·m_i·m_j/√(r² + ε²) (each pair once), G = `g`, with the
+    /// tree's approximation: the same interaction lists as [`Octree::accelerations`] (a cell far
+    /// enough for the opening angle θ is its centre of mass), summed in f64. A body does not
+    /// count itself (nor a body at exactly its position). For diagnostics: about the cost of a
+    /// force evaluation on the scalar units.
+    #[must_use]
+    pub fn potential(&self, g: f64, theta: f64, eps: f64) -> f64 {
+        if self.nodes.is_empty() {
+            return 0.0;
+        }
+        let eps2 = eps * eps;
+        let theta2 = theta * theta;
+        let groups = self.groups();
+        let sums: Vec<f64> = groups
+            .into_par_iter()
+            .with_min_len(8)
+            .map_init(
+                || (Vec::<(DVec3, f64)>::new(), Vec::<u32>::new()),
+                |(list, stack), group| {
+                    let bodies = &self.sorted[group.body_range()];
+                    let (lo, hi) = bounds(bodies);
+                    list.clear();
+                    self.walk(lo, hi, theta2, stack, |y, m| list.push((y, m)));
+                    let mut u = 0.0;
+                    for &(x, mi) in bodies {
+                        let mut ui = 0.0;
+                        for &(y, mj) in list.iter() {
+                            let r2 = (y - x).length_squared();
+                            if r2 > 0.0 {
+                                ui -= mj / (r2 + eps2).sqrt();
+                            }
+                        }
+                        u += mi * ui;
+                    }
+                    u
+                },
+            )
+            .collect();
+        0.5 * g * sums.iter().sum::<f64>()
+    }
+
     /// Accelerations of every body, G = `g`, in parallel. The tree is walked once per group (the
     /// highest subtrees of at most 256 bodies) for all its bodies together (Barnes 1990): a cell
     /// is taken as a point mass when its side is below θ times its centre of mass's distance to
@@ -188,20 +270,9 @@ impl Octree {
         if self.nodes.is_empty() {
             return;
         }
-        // Groups: the highest subtrees of at most GROUP bodies (or leaves). One walk per group
-        // builds the interaction list all its bodies share; its bodies are a contiguous run of
-        // `order`, so the accelerations come out in tree order.
-        let mut groups: Vec<&Node> = Vec::new();
-        let mut pending = vec![0usize];
-        while let Some(k) = pending.pop() {
-            let n = &self.nodes[k];
-            if n.is_leaf() || n.bodies_count as usize <= GROUP {
-                groups.push(n);
-            } else {
-                pending.extend(n.children().map(|c| c as usize));
-            }
-        }
-        groups.sort_by_key(|n| n.bodies);
+        // One walk per group builds the interaction list all its bodies share; its bodies are a
+        // contiguous run of `order`, so the accelerations come out in tree order.
+        let groups = self.groups();
         let mut in_order = vec![DVec3::ZERO; self.order.len()];
         let mut runs: Vec<(&Node, &mut [DVec3])> = Vec::with_capacity(groups.len());
         let mut rest: &mut [DVec3] = &mut in_order;
@@ -216,8 +287,7 @@ impl Octree {
             || (crate::gravity::Bodies32::default(), Vec::<u32>::new()),
             |(list, stack), (group, out)| {
                 let bodies = &self.sorted[group.body_range()];
-                let lo = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::INFINITY), DVec3::min);
-                let hi = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
+                let (lo, hi) = bounds(bodies);
                 // The list in f32 relative to the group's centre, so that nearby bodies keep
                 // their digits; summed by the vector kernel.
                 let centre = 0.5 * (lo + hi);
@@ -232,25 +302,7 @@ impl Octree {
                 list.y.clear();
                 list.z.clear();
                 list.m.clear();
-                stack.clear();
-                stack.push(0);
-                while let Some(k) = stack.pop() {
-                    let n = &self.nodes[k as usize];
-                    let gap = n.com - n.com.clamp(lo, hi);
-                    // Any cell, leaf or not, that looks small enough is one point mass, unless its
-                    // box overlaps the leaf's (it may hold the leaf's own bodies).
-                    let hi_n = n.lo + DVec3::splat(n.side);
-                    let overlaps = (hi - n.lo).min_element() >= 0.0 && (hi_n - lo).min_element() >= 0.0;
-                    if !overlaps && n.side * n.side < theta2 * gap.length_squared() {
-                        push(list, n.com, n.mass);
-                    } else if n.is_leaf() {
-                        for &(y, m) in &self.sorted[n.body_range()] {
-                            push(list, y, m);
-                        }
-                    } else {
-                        stack.extend(n.children());
-                    }
-                }
+                self.walk(lo, hi, theta2, stack, |y, m| push(list, y, m));
                 for (chunk, outs) in bodies.chunks(8).zip(out.chunks_mut(8)) {
                     let mut t = ([0f32; 8], [0f32; 8], [0f32; 8]);
                     for (k, b) in chunk.iter().enumerate() {
@@ -275,4 +327,11 @@ impl Octree {
             acc[k as usize] = *a;
         }
     }
+}
+
+/// The bounding box of `bodies`.
+fn bounds(bodies: &[(DVec3, f64)]) -> (DVec3, DVec3) {
+    let lo = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::INFINITY), DVec3::min);
+    let hi = bodies.iter().map(|b| b.0).fold(DVec3::splat(f64::NEG_INFINITY), DVec3::max);
+    (lo, hi)
 }

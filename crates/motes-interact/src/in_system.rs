@@ -4,7 +4,7 @@
 //! back as f32 (the f64 [`crate::md::Md`] is the choice for scientific runs).
 
 use crate::barnes_hut::Octree;
-use crate::cells::Domain;
+use crate::cells::{CellList, Domain};
 use crate::implicit::Implicit;
 use crate::md::{PairInputs, pair_forces};
 use crate::pair::PairForce;
@@ -26,6 +26,16 @@ pub struct PairInteraction {
     /// Charge of the particles of each emitter, coulombs, by emitter index (the particles'
     /// tag); particles of other tags carry none. Default: none (Coulomb's law does nothing).
     pub charges: Vec<f64>,
+    /// Before each rebuild of the neighbour list, ask the system to put the particles in cell
+    /// order ([`Interaction::reorder`]; from 2,048 particles, with a finite cutoff): the
+    /// build then takes its fast path and the force pass walks memory nearly in order. Ids
+    /// are unchanged. Default true.
+    pub reorder: bool,
+    /// Cells one reach (cutoff + skin) wide, for the order; the order asked for; whether the
+    /// list must be rebuilt in it at the next forces.
+    sort_cells: CellList,
+    order: Vec<u32>,
+    resort: bool,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -42,6 +52,10 @@ impl PairInteraction {
             law,
             domain: Domain::open(),
             charges: Vec::new(),
+            reorder: true,
+            sort_cells: CellList::default(),
+            order: Vec::new(),
+            resort: false,
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -51,6 +65,9 @@ impl PairInteraction {
         }
     }
 }
+
+/// Fewer particles than this are not reordered by cell (they fit in cache anyway).
+const REORDER_FROM: usize = 2048;
 
 /// Copies positions and masses out of the store into f64 columns.
 fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
@@ -64,6 +81,10 @@ fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64
 impl Interaction for PairInteraction {
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         read(p, &self.domain, &mut self.pos, &mut self.mass);
+        if std::mem::take(&mut self.resort) {
+            // Just put in cell order (the list's reference positions are in the old order).
+            self.list.build_sorted(&self.pos, &self.domain);
+        }
         self.force.clear();
         self.force.resize(self.pos.len(), DVec3::ZERO);
         // Charges by emitter (the store has no charge column).
@@ -83,6 +104,30 @@ impl Interaction for PairInteraction {
             *f += g.as_vec3();
         }
         Some(u)
+    }
+
+    fn potential(&mut self, p: &Particles) -> Option<f64> {
+        let mut scratch = vec![Vec3::ZERO; p.len()];
+        self.forces(p, &SubStep::default(), &mut scratch)
+    }
+
+    fn reorder(&mut self, p: &Particles) -> Option<&[u32]> {
+        let reach = self.law.cutoff + self.list.skin;
+        if !self.reorder || !reach.is_finite() || p.len() < REORDER_FROM {
+            return None;
+        }
+        read(p, &self.domain, &mut self.pos, &mut self.mass);
+        if !self.list.stale(&self.pos, &self.domain) {
+            return None;
+        }
+        self.sort_cells.build_fine(&self.pos, reach, 1, &self.domain);
+        self.resort = true;
+        if self.sort_cells.in_cell_order() {
+            return None;
+        }
+        self.order.clear();
+        self.order.extend_from_slice(self.sort_cells.order());
+        Some(&self.order)
     }
 
     fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) {
@@ -131,7 +176,14 @@ impl Interaction for TreeGravity {
         for ((f, a), m) in force.iter_mut().zip(&self.acc).zip(&self.mass) {
             *f += (*a * *m).as_vec3();
         }
+        // The potential is not a by-product of the tree's forces: see `potential`.
         None
+    }
+
+    fn potential(&mut self, p: &Particles) -> Option<f64> {
+        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
+        self.tree.build(&self.pos, &self.mass);
+        Some(self.tree.potential(self.g, self.theta, self.softening))
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {
@@ -303,12 +355,18 @@ impl SpringInteraction {
                 force[k] += ((*d / h - g) * *m).as_vec3();
             }
         }
-        let net = &self.net;
-        net.springs
+        self.elastic_energy(p.positions())
+    }
+
+    /// The springs' elastic energy Σ ½k_s(|d| − s)² at positions `x` (store order; needs
+    /// [`Self::map_ids`] for them), joules.
+    fn elastic_energy(&self, x: &[Vec3]) -> f64 {
+        self.springs
             .iter()
-            .map(|s| {
-                let stretch = (net.pos[s.a as usize] - net.pos[s.b as usize]).length() - s.rest;
-                0.5 * s.ks * stretch * stretch
+            .filter_map(|s| {
+                let (a, b) = (self.at(s.a)?, self.at(s.b)?);
+                let stretch = (x[a].as_dvec3() - x[b].as_dvec3()).length() - s.rest;
+                Some(0.5 * s.ks * stretch * stretch)
             })
             .sum()
     }
@@ -337,14 +395,11 @@ impl Interaction for SpringInteraction {
             return Some(self.implicit_forces(p, step, force));
         }
         let (x, v) = (p.positions(), p.velocities());
-        let mut energy = 0.0;
         for s in &self.springs {
             let (Some(a), Some(b)) = (self.at(s.a), self.at(s.b)) else { continue };
             let f = s.force(x[a].as_dvec3(), x[b].as_dvec3(), v[a].as_dvec3(), v[b].as_dvec3());
             force[a] += f.as_vec3();
             force[b] -= f.as_vec3();
-            let stretch = (x[a] - x[b]).length() as f64 - s.rest;
-            energy += 0.5 * s.ks * stretch * stretch;
         }
         if self.air.density != 0.0 {
             for t in &self.triangles {
@@ -357,7 +412,12 @@ impl Interaction for SpringInteraction {
                 force[c] += f;
             }
         }
-        Some(energy)
+        Some(self.elastic_energy(x))
+    }
+
+    fn potential(&mut self, p: &Particles) -> Option<f64> {
+        self.map_ids(p.ids());
+        Some(self.elastic_energy(p.positions()))
     }
 
     fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], ids: &[u64]) {

@@ -6,8 +6,9 @@
 //! [`pair`], [`gravity`], [`barnes_hut`]).
 //!
 //! Scientific work needs more precision than effects: positions, velocities and accumulators
-//! here are `f64` ([`glam::DVec3`]); the direct n-body kernel also has an `f32` form that runs on
-//! the machine's AVX2/AVX-512 units ([`gravity::accelerations_f32`]).
+//! here are `f64` ([`glam::DVec3`]); the direct n-body kernel also has an `f32` form written for
+//! the AVX2 and FMA units, chosen at run time ([`gravity::accelerations_f32`]; machines with
+//! AVX-512 take the same AVX2 path, and machines without AVX2 a portable loop of eight lanes).
 //!
 //! [`md::Md`] puts them together: a system of particles with pairwise forces on a Verlet list,
 //! integrated by velocity Verlet, with its diagnostics (kinetic and potential energy, momentum,

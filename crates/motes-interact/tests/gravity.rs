@@ -24,7 +24,8 @@ fn kepler(steps_per_orbit: f64) -> Md {
 /// Kepler's third law: T = 2π√(a³/μ) = 2π. Measured between successive periapsis passages (the
 /// radial velocity changing sign, interpolated); the energy error stays bounded over 1000 orbits
 /// (its last-100-orbit maximum no larger than 1.1× its first-100 maximum: no secular drift), and
-/// its amplitude falls about 4× when Δt is halved. Run in release (10⁷ steps).
+/// its amplitude (over ten orbits at 10⁴ and 2·10⁴ steps per orbit) falls about 4× when Δt is
+/// halved. Run in release (1.03·10⁷ steps).
 #[test]
 #[cfg_attr(debug_assertions, ignore = "10⁷ steps: run with --release")]
 fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
@@ -68,8 +69,76 @@ fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
         }
         worst
     };
-    let ratio = amplitude(2e3) / amplitude(4e3);
+    let ratio = amplitude(1e4) / amplitude(2e4);
     assert!((3.5..4.5).contains(&ratio), "amplitude ratio {ratio} when Δt halves");
+}
+
+/// Velocity Verlet on `pos`, `vel` with accelerations from `acc`, 1000 steps of `dt`; the
+/// relative change of the total momentum (boosted so that it is not near zero).
+fn momentum_drift(mut acc: impl FnMut(&[DVec3], &[f64], &mut [DVec3]), n: usize, seed: u64) -> f64 {
+    let (mut pos, mass) = plummer(n, seed);
+    let mut rng = motes::rng::Stream::new(seed, 2);
+    let mut vel: Vec<DVec3> = (0..n)
+        .map(|_| {
+            DVec3::new(rng.signed() as f64, rng.signed() as f64, rng.signed() as f64) * 0.3 + DVec3::new(0.5, -0.2, 0.1)
+        })
+        .collect();
+    let momentum = |vel: &[DVec3]| vel.iter().zip(&mass).map(|(v, m)| *v * *m).sum::<DVec3>();
+    let p0 = momentum(&vel);
+    let dt = 1e-3;
+    let mut a = vec![DVec3::ZERO; n];
+    acc(&pos, &mass, &mut a);
+    let mut worst = 0.0f64;
+    for _ in 0..1000 {
+        for i in 0..n {
+            vel[i] += 0.5 * dt * a[i];
+            pos[i] += dt * vel[i];
+        }
+        acc(&pos, &mass, &mut a);
+        for i in 0..n {
+            vel[i] += 0.5 * dt * a[i];
+        }
+        worst = worst.max(a.iter().map(|a| a.length()).fold(0.0, f64::max));
+    }
+    assert!(worst > 0.1, "the bodies pulled on each other");
+    (momentum(&vel) - p0).length() / p0.length()
+}
+
+/// The direct-summation kernels conserve total momentum to 1e-6 (relative) over 1000 steps, as
+/// every pairwise law: the f64 reference exactly but for rounding (5e-16 here), the f32 vector
+/// kernel to its rounding (each body's sum rounds on its own, so a pair's forces cancel to
+/// f32's 6e-8 of each; 4e-9 here). Barnes–Hut is no pairwise law (a body feels a cell's centre
+/// of mass, the cell's bodies feel the body one by one): its forces cancel only to the tree's
+/// error and their residue partly averages out (7e-8 here), bounded at 1e-5.
+#[test]
+fn issue_5_gravity_kernels_conserve_momentum() {
+    let f64_drift = momentum_drift(|pos, mass, acc| accelerations_f64(pos, mass, 1.0, 0.01, acc), 300, 5);
+    let f32_drift = momentum_drift(
+        |pos, mass, acc| {
+            let b = Bodies32::from_f64(pos, mass);
+            let n = pos.len();
+            let (mut ax, mut ay, mut az) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+            accelerations_f32(&b, 1.0, 0.01, &mut ax, &mut ay, &mut az);
+            for i in 0..n {
+                acc[i] = DVec3::new(ax[i] as f64, ay[i] as f64, az[i] as f64);
+            }
+        },
+        300,
+        5,
+    );
+    let tree_drift = momentum_drift(
+        |pos, mass, acc| {
+            let mut tree = Octree::default();
+            tree.build(pos, mass);
+            tree.accelerations(1.0, 0.5, 0.01, acc);
+        },
+        300,
+        5,
+    );
+    println!("momentum drift over 1000 steps: f64 {f64_drift:.1e}, f32 {f32_drift:.1e}, Barnes–Hut {tree_drift:.1e}");
+    assert!(f64_drift < 1e-6, "f64 direct: {f64_drift:e}");
+    assert!(f32_drift < 1e-6, "f32 direct: {f32_drift:e}");
+    assert!(tree_drift < 1e-5, "Barnes–Hut: {tree_drift:e}");
 }
 
 /// No bodies (an effects scene before its first birth): nothing to do, no panic.
@@ -106,6 +175,24 @@ fn issue_5_barnes_hut_matches_direct_summation() {
         medians.push(median);
     }
     assert!(medians[0] > medians[1] && medians[1] > medians[2], "error falls with θ: {medians:?}");
+}
+
+/// The tree's potential energy against the direct sum: within 0.1 % at θ = 0.5 (the sum of
+/// many errors of both signs) and closer as θ falls; exact when every cell is opened.
+#[test]
+fn issue_5_barnes_hut_potential_matches_direct_summation() {
+    let (pos, mass) = plummer(3000, 9);
+    let eps = 1e-2;
+    let exact = motes_interact::gravity::potential_energy_f64(&pos, &mass, 2.0, eps);
+    let mut tree = Octree::default();
+    tree.build(&pos, &mass);
+    let errs: Vec<f64> =
+        [0.8, 0.5, 0.3, 0.0].iter().map(|&theta| ((tree.potential(2.0, theta, eps) - exact) / exact).abs()).collect();
+    println!("potential: direct {exact:.6}, relative errors at θ = 0.8, 0.5, 0.3, 0: {errs:?}");
+    assert!(exact < 0.0);
+    assert!(errs[1] < 1e-3, "θ = 0.5: {:e}", errs[1]);
+    assert!(errs[0] > errs[2], "error falls with θ: {errs:?}");
+    assert!(errs[3] < 1e-12, "θ = 0 opens every cell: {:e}", errs[3]);
 }
 
 /// The f32 kernel (AVX2 + FMA where present) agrees with the f64 reference: to 1e-4 refined,

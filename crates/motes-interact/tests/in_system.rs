@@ -140,3 +140,50 @@ fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
     });
     assert!(exploded, "explicit stepping was expected to explode at k = {ks} N/m, h = {h} s");
 }
+
+/// A system of `n` particles in a box under a short-range repulsion, with trails and random
+/// sizes and masses, stepped `steps` times; `reorder` as given.
+fn repelled_box(n: u32, steps: usize, reorder: bool) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed: 9, capacity: n as usize, ..Default::default() });
+    sys.particles_mut().enable_history(4);
+    sys.emitters.push(Emitter {
+        shape: Shape::Box { half: Vec3::ONE, surface: false },
+        bursts: vec![Burst { time: 0.0, count: n, interval: 1.0, cycles: 1 }],
+        lifetime: Distribution::Constant(f32::INFINITY),
+        speed: Distribution::uniform(0.5, 0.5),
+        size: Distribution::uniform(0.05, 0.02),
+        mass: Distribution::uniform(1.0, 0.5),
+        ..Default::default()
+    });
+    let law = PairForce { cutoff: 0.2, ..PairForce::new(PairKind::InverseSquare { k: 1e-3, softening: 0.01 }) };
+    let mut pair = PairInteraction::new(law, 0.02);
+    pair.reorder = reorder;
+    sys.interactions.push(Box::new(pair));
+    for _ in 0..steps {
+        sys.step().unwrap();
+    }
+    sys
+}
+
+/// The store is put in cell order before each rebuild of the neighbour list, every column
+/// moved together (issue 5): by id, each particle has the same mass, size, birth and, to f32
+/// rounding of a different summation order, the same position, velocity and trail as in a run
+/// that never reorders; ids are never reused or lost; the order really changed.
+#[test]
+fn issue_5_reordering_the_store_by_cell_keeps_every_particle_whole() {
+    let (a, b) = (repelled_box(3000, 40, true), repelled_box(3000, 40, false));
+    let (pa, pb) = (a.particles(), b.particles());
+    assert_eq!(pa.len(), pb.len());
+    assert!(pb.ids().windows(2).all(|w| w[0] < w[1]), "without reordering the store stays in id order");
+    assert!(!pa.ids().windows(2).all(|w| w[0] < w[1]), "with it, the store is in cell order");
+    let at: std::collections::HashMap<u64, usize> = pb.ids().iter().enumerate().map(|(k, &id)| (id, k)).collect();
+    for (i, id) in pa.ids().iter().enumerate() {
+        let j = at[id];
+        assert_eq!((pa.masses()[i], pa.sizes()[i], pa.births()[i]), (pb.masses()[j], pb.sizes()[j], pb.births()[j]));
+        assert!((pa.positions()[i] - pb.positions()[j]).length() < 1e-5, "particle {id}");
+        assert!((pa.velocities()[i] - pb.velocities()[j]).length() < 1e-4, "particle {id}");
+        for (x, y) in pa.history(i).zip(pb.history(j)) {
+            assert!((x - y).length() < 1e-5, "particle {id}: its trail moved with it");
+        }
+    }
+}

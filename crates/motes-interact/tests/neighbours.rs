@@ -14,23 +14,43 @@ fn brute(pos: &[DVec3], x: DVec3, r: f64, d: &Domain) -> Vec<u32> {
     (0..pos.len() as u32).filter(|&j| d.delta(x, pos[j as usize]).length_squared() <= r * r).collect()
 }
 
+/// Random clouds: `count` cases of up to `most` particles, each with its own size, box, radius and boundary, drawn from
+/// `seed` (a property test over the space of clouds, reproducible).
+fn random_cases(seed: u64, count: usize, most: usize) -> Vec<(u64, usize, f64, f64, bool)> {
+    let mut rng = Stream::new(seed, 13);
+    (0..count)
+        .map(|k| {
+            let n = 20 + (rng.unit() * (most - 20) as f32) as usize;
+            let side = 2.0 + rng.unit() as f64 * 10.0;
+            // Radii from a tenth of the box to past half of it (where a periodic box is only
+            // one or two cells across).
+            let r = side * (0.05 + 0.5 * rng.unit() as f64);
+            (seed * 1000 + k as u64, n, side, r, rng.unit() < 0.5)
+        })
+        .collect()
+}
+
 #[test]
 fn issue_5_cell_list_queries_match_brute_force() {
-    for (seed, n, side, r, periodic) in [
+    let fixed = [
         (1, 500, 10.0, 1.0, false),
         (2, 500, 10.0, 1.0, true),
         (3, 2000, 5.0, 0.7, true),
         (4, 300, 4.0, 1.9, true),
         (5, 100, 3.0, 2.5, false),
         (6, 800, 8.0, 3.1, true),
-    ] {
+    ];
+    let cases: Vec<_> = fixed.into_iter().chain(random_cases(1, 40, 2000)).collect();
+    let mut periodic_cases = 0;
+    for (seed, n, side, r, periodic) in cases {
+        periodic_cases += periodic as usize;
         let pos = cloud(n, side, seed);
         let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
         let mut cells = CellList::default();
         cells.build(&pos, r, &domain);
         let mut out = Vec::new();
         let mut rng = Stream::new(seed, 9);
-        for k in 0..200 {
+        for k in 0..100 {
             // Query at particles and at random points, some outside an open cloud.
             let x = if k % 2 == 0 {
                 pos[k % n]
@@ -39,35 +59,45 @@ fn issue_5_cell_list_queries_match_brute_force() {
                     - DVec3::splat(0.1 * side)
             };
             cells.query(&pos, x, r, &domain, &mut out);
-            assert_eq!(out, brute(&pos, x, r, &domain), "seed {seed}, query {k} at {x}");
+            assert_eq!(out, brute(&pos, x, r, &domain), "seed {seed} (n {n}, side {side}, r {r}), query {k} at {x}");
         }
         // The cell order is a permutation.
         let mut order = cells.order().to_vec();
         order.sort_unstable();
         assert_eq!(order, (0..n as u32).collect::<Vec<_>>());
     }
+    assert!(periodic_cases > 10, "both kinds of boundary drawn");
 }
 
+/// The list's rows within the cutoff are exactly the brute-force pairs `j > i` within it, at
+/// every round while particles move; it rebuilds exactly when some particle has moved more
+/// than skin/2 from where it was at the last build (tracked here, independently of the list).
 #[test]
 fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() {
-    for (seed, periodic) in [(7, false), (8, true)] {
-        let side = 8.0;
-        let mut pos = cloud(1200, side, seed);
+    let fixed = [(7, 1200, 8.0, 1.2, false), (8, 1200, 8.0, 1.2, true)];
+    let cases: Vec<_> = fixed.into_iter().chain(random_cases(2, 12, 600)).collect();
+    let (mut rebuilds, mut kept) = (0, 0);
+    for (seed, n, side, cutoff, periodic) in cases {
+        let mut pos = cloud(n, side, seed);
         let domain = if periodic { Domain::periodic_cube(side) } else { Domain::open() };
-        let (cutoff, skin) = (1.2, 0.3);
+        let skin = 0.3;
         let mut list = VerletList::new(cutoff, skin);
         list.update(&pos, &domain);
+        let mut at_build = pos.clone();
         let mut rng = Stream::new(seed, 11);
-        for round in 0..40 {
-            // Every pair within the cutoff is in the list (and the list holds only pairs within
-            // cutoff + skin of their positions at the build).
+        // Steps that move some particles by up to a third of the skin each round.
+        let scale = skin / 3.0 / 3f64.sqrt();
+        for round in 0..25 {
             for i in 0..pos.len() {
                 let within: Vec<u32> =
                     brute(&pos, pos[i], cutoff, &domain).into_iter().filter(|&j| j as usize > i).collect();
-                let listed = list.of(i);
-                for j in &within {
-                    assert!(listed.binary_search(j).is_ok(), "round {round}: pair ({i}, {j}) missing");
-                }
+                let listed: Vec<u32> = list
+                    .of(i)
+                    .iter()
+                    .copied()
+                    .filter(|&j| domain.delta(pos[i], pos[j as usize]).length_squared() <= cutoff * cutoff)
+                    .collect();
+                assert_eq!(listed, within, "seed {seed}, round {round}, particle {i}");
             }
             if round == 0 {
                 for i in 0..pos.len() {
@@ -76,18 +106,27 @@ fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() 
                     assert_eq!(list.of(i), &reach[..], "built list is exactly the pairs within cutoff + skin");
                 }
             }
-            // Small random moves: a rebuild exactly when someone passed skin/2.
-            let before = pos.clone();
             for x in &mut pos {
-                *x = domain.wrap(*x + DVec3::new(rng.signed() as f64, rng.signed() as f64, rng.signed() as f64) * 0.02);
+                let step = DVec3::new(rng.signed() as f64, rng.signed() as f64, rng.signed() as f64) * scale;
+                *x = domain.wrap(*x + step * rng.unit() as f64);
             }
-            let moved_far = list.stale(&pos, &domain);
+            let moved_far = pos.iter().zip(&at_build).any(|(x, r)| domain.delta(*r, *x).length() > 0.5 * skin);
             let rebuilt = list.update(&pos, &domain);
-            assert_eq!(moved_far, rebuilt);
-            let _ = before;
+            assert_eq!(
+                rebuilt, moved_far,
+                "seed {seed}, round {round}: rebuilt {rebuilt}, someone past skin/2 {moved_far}"
+            );
+            if rebuilt {
+                at_build = pos.clone();
+                rebuilds += 1;
+            } else {
+                kept += 1;
+            }
         }
-        assert!(list.builds > 1 && list.builds < 40, "{} builds over 40 rounds", list.builds);
         assert!(!list.sorted_build, "a random cloud is not in cell order");
+        if seed > 8 {
+            continue;
+        }
         // In the list's cell order the build takes its fast path: the same pairs exactly.
         // Sorted by the list's reach-wide cells (what `Md` does before each rebuild).
         let mut grid = CellList::default();
@@ -102,6 +141,7 @@ fn issue_5_verlet_lists_match_brute_force_and_rebuild_only_past_half_the_skin() 
             assert_eq!(list.of(i), &reach[..], "seed {seed}, particle {i}: the fast build's row");
         }
     }
+    assert!(rebuilds > 20 && kept > 20, "both outcomes exercised: {rebuilds} rebuilds, {kept} kept");
 }
 
 /// The sorted build (particles in the order of the reach-wide cell list) gives exactly the

@@ -97,12 +97,16 @@ fn pairs_inside(md: &Md, rc: f64) -> usize {
         .sum()
 }
 
-/// The LAMMPS melt benchmark itself: 32,000 atoms, plain cutoff, Δt = 0.005. The energy at step
-/// 0 matches LAMMPS's (−4.6134 per atom) and so does the energy at step 1000 (−4.6202), within
-/// 5e-4. With the plain cutoff the force is the gradient of the *shifted* potential, so what the
-/// integrator conserves is E − N_inside·U(rc); its drift (the integration error) must be no larger
-/// than LAMMPS's total drift (0.0068 per atom); the rest of the plain-cutoff change is
-/// N_inside·U(rc), pairs crossing the cutoff as the crystal melts. Run in release.
+/// The LAMMPS melt benchmark itself: 32,000 atoms, plain cutoff, Δt = 0.005, against LAMMPS run
+/// here twice. On its own benchmark (its own random velocities, so another trajectory of the
+/// same problem) LAMMPS prints −4.6134, −4.6224 and −4.6202 per atom at steps 0, 100 and 1000:
+/// ours agree within 5e-4. On the same start as ours (`examples/melt_data.rs` writes it for
+/// LAMMPS's `read_data`; `benches/peers/in.lj-same-start`, its lists rebuilt as ours are) LAMMPS
+/// prints −4.6134356, −4.6221933 and −4.6204127: ours agree within 1e-6 (all seven printed
+/// digits, when this test was written), and so our drift over the 1000 steps is LAMMPS's. With the plain cutoff the force is the
+/// gradient of the *shifted* potential, so that drift is nearly all pairs crossing the cutoff as
+/// the crystal melts (N_inside·U(rc) changes); what the integrator conserves is
+/// E − N_inside·U(rc), and its own error is checked to be a small part of the drift. Release.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "32,000 atoms × 1000 steps: run with --release")]
 fn issue_5_lj_melt_matches_lammps() {
@@ -113,34 +117,83 @@ fn issue_5_lj_melt_matches_lammps() {
     let conserved = |md: &Md| (md.total_energy() - pairs_inside(md, 2.5) as f64 * u_rc) / n;
     let e0 = md.total_energy() / n;
     let c0 = conserved(&md);
-    assert!((e0 - -4.6134).abs() < 5e-4, "step 0: {e0} per atom, LAMMPS −4.6134");
-    for _ in 0..1000 {
+    let mut e100 = f64::NAN;
+    for step in 1..=1000 {
         md.step();
+        if step == 100 {
+            e100 = md.total_energy() / n;
+        }
     }
     let e1000 = md.total_energy() / n;
+    let drift = (e1000 - e0).abs();
     let integration = (conserved(&md) - c0).abs();
     println!(
-        "plain-cutoff E: {e0:.5} → {e1000:.5} per atom (LAMMPS −4.6134 → −4.6202); integration error {integration:.2e}"
+        "plain-cutoff E per atom: {e0:.7}, {e100:.7}, {e1000:.7} at steps 0, 100, 1000; drift {drift:.4e}, of it integration error {integration:.2e}"
     );
-    assert!((e1000 - -4.6202).abs() < 5e-4, "step 1000: {e1000} per atom, LAMMPS −4.6202");
-    assert!(integration <= 0.0068, "integration drift {integration} per atom over 1000 steps, LAMMPS's total 0.0068");
+    for (step, ours, benchmark, same_start) in
+        [(0, e0, -4.6134, -4.6134356), (100, e100, -4.6224, -4.6221933), (1000, e1000, -4.6202, -4.6204127)]
+    {
+        assert!((ours - benchmark).abs() < 5e-4, "step {step}: {ours} per atom, LAMMPS's benchmark {benchmark}");
+        assert!((ours - same_start).abs() < 1e-6, "step {step}: {ours} per atom, LAMMPS from our start {same_start}");
+    }
+    let lammps_drift = (-4.6204127f64 - -4.6134356).abs();
+    assert!(drift <= lammps_drift + 1e-6, "drift {drift} per atom over 1000 steps, LAMMPS's {lammps_drift}");
+    assert!(integration < 0.01 * drift, "integration error {integration} of the drift {drift}");
     assert!(md.momentum().length() / n < 1e-10);
 }
 
-/// Reordering by cell permutes the particles without changing the physics: the same forces for
-/// the same ids.
+/// Reordering by cell permutes every column together without changing the physics: for each
+/// id the same position, velocity, mass, charge and force, and the same potential; the order
+/// really changed (the particles start shuffled, far from cell order), and the next steps
+/// match a run that was not reordered.
 #[test]
 fn issue_5_reordering_by_cell_keeps_ids_and_forces() {
-    let mut md = melt(3, 0.005, true);
-    for _ in 0..20 {
+    let (pos, side) = fcc(5, 0.8442);
+    let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
+    // Shuffle the lattice so that store order is not cell order.
+    let mut rng = Stream::new(31, 1);
+    let mut order: Vec<usize> = (0..pos.len()).collect();
+    for k in (1..order.len()).rev() {
+        order.swap(k, (rng.unit() as f64 * (k + 1) as f64) as usize % (k + 1));
+    }
+    let pos: Vec<DVec3> = order.iter().map(|&k| pos[k]).collect();
+    let vel: Vec<DVec3> = order.iter().map(|&k| vel[k]).collect();
+    let coulomb = PairForce { cutoff: 2.5, ..PairForce::new(PairKind::Coulomb { k_e: 0.01, softening: 0.5 }) };
+    let laws = vec![PairForce::lennard_jones(1.0, 1.0, 2.5, true), coulomb];
+    let mut md = Md::new(pos, vel, Domain::periodic_cube(side), laws, 0.002, 0.3);
+    md.mass.iter_mut().enumerate().for_each(|(i, m)| *m = 1.0 + 0.01 * (i % 7) as f64);
+    md.charge.iter_mut().enumerate().for_each(|(i, q)| *q = (i % 5) as f64 - 2.0);
+    md.compute_forces();
+    for _ in 0..5 {
         md.step();
     }
-    let before: std::collections::HashMap<u64, DVec3> = md.id.iter().copied().zip(md.force.iter().copied()).collect();
+    let mut plain = md.clone();
+    type Row = (DVec3, DVec3, f64, f64, DVec3);
+    let rows = |md: &Md| -> std::collections::HashMap<u64, Row> {
+        (0..md.pos.len()).map(|k| (md.id[k], (md.pos[k], md.vel[k], md.mass[k], md.charge[k], md.force[k]))).collect()
+    };
+    let before = rows(&md);
+    let ids_before = md.id.clone();
     let e = md.potential;
     md.reorder_by_cell();
+    assert_ne!(md.id, ids_before, "the order changed");
     assert!((md.potential - e).abs() < 1e-9 * e.abs());
-    for (id, f) in md.id.iter().zip(&md.force) {
-        assert!((before[id] - *f).length() < 1e-9, "particle {id}");
+    for (id, now) in rows(&md) {
+        let was = before[&id];
+        assert_eq!(
+            (now.0, now.1, now.2, now.3),
+            (was.0, was.1, was.2, was.3),
+            "particle {id}: its columns moved with it"
+        );
+        assert!((now.4 - was.4).length() < 1e-9, "particle {id}: force {} then {}", was.4, now.4);
+    }
+    for _ in 0..20 {
+        md.step();
+        plain.step();
+    }
+    let (a, b) = (rows(&md), rows(&plain));
+    for (id, now) in a {
+        assert!((now.0 - b[&id].0).length() < 1e-9, "particle {id} after 20 more steps");
     }
 }
 

@@ -20,6 +20,7 @@ pub(crate) struct Run {
     pub trail: u32,
     pub render: RenderConfig,
     pub props: Vec<PropConfig>,
+    pub diagnostics: Option<crate::DiagnosticsConfig>,
 }
 
 pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
@@ -142,7 +143,37 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
             _ => {}
         }
     }
-    (sys, Run { duration, fps, trail, render, props })
+    let diagnostics = spec.diagnostics.as_ref().map(|d| diagnostics(d, ck));
+    (sys, Run { duration, fps, trail, render, props, diagnostics })
+}
+
+/// `[diagnostics]`: a file name (non-empty) and a sampling interval of at least one step.
+fn diagnostics(d: &Spanned<DiagnosticsSpec>, ck: &mut Checker) -> crate::DiagnosticsConfig {
+    let spec = d.get_ref();
+    let file = spec.file.as_ref().and_then(|f| {
+        if f.get_ref().trim().is_empty() {
+            ck.error("the diagnostics file name is empty", span_of(f), Some("write e.g. `file = \"energy.csv\"`"));
+            None
+        } else {
+            Some(std::path::PathBuf::from(f.get_ref()))
+        }
+    });
+    let every = match &spec.every {
+        Some(e) if *e.get_ref() == 0 => {
+            ck.error("`every` must be at least 1 (steps between rows)", span_of(e), None);
+            1
+        }
+        Some(e) => *e.get_ref(),
+        None => 1,
+    };
+    if file.is_none() && spec.file.is_none() {
+        ck.warn(
+            "[diagnostics] names no file: nothing is logged unless `motes run --diagnostics FILE` is given",
+            Some(d.span()),
+            "add `file = \"energy.csv\"`",
+        );
+    }
+    crate::DiagnosticsConfig { file, every }
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {

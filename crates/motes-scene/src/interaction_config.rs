@@ -73,6 +73,7 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
             );
         }
         let mut pair = PairInteraction::new(PairForce { kind, cutoff, shift }, skin);
+        pair.reorder = p.reorder.unwrap_or(true);
         match (&p.law, &p.charges) {
             (LawSpec::Coulomb { .. }, Some(charges)) => {
                 pair.charges = vec![0.0; sys.emitters.len()];

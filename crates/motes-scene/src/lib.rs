@@ -68,10 +68,23 @@ pub struct Scene {
     pub render: RenderConfig,
     /// Mesh props (`[[prop]]`), drawn by the renderer; sphere props may also be colliders.
     pub props: Vec<PropConfig>,
+    /// What `motes run` logs of the conserved quantities (`[diagnostics]`), if the scene asks.
+    pub diagnostics: Option<DiagnosticsConfig>,
     /// Where the scene came from.
     pub file: String,
     /// The scene's text.
     pub text: Arc<str>,
+}
+
+/// `[diagnostics]`: a CSV of time, kinetic, potential and total energy, momentum and angular
+/// momentum ([`motes::Diagnostics`]), written by `motes run`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DiagnosticsConfig {
+    /// The CSV file, relative to the working directory (as the CLI's outputs are). Default
+    /// none: `motes run --diagnostics FILE` names it.
+    pub file: Option<PathBuf>,
+    /// Steps between rows (the first row is the state before the first step). Default 1.
+    pub every: u32,
 }
 
 impl Scene {
@@ -139,6 +152,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         warnings,
         render: run.render,
         props: run.props,
+        diagnostics: run.diagnostics,
         file: file.to_string(),
         text: shared,
     })

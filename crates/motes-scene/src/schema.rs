@@ -49,6 +49,7 @@ const INTEGER_KEYS: &[&str] = &[
     "width",
     "height",
     "n",
+    "every",
 ];
 
 /// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most
@@ -63,6 +64,8 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("simulation.capacity", k("particles", 100.0, 2e6, true, "most particles alive at once")),
     ("simulation.contact_speed", k("m/s", 0.0, 2.0, false, "impacts slower than this rest instead of bouncing")),
     ("simulation.trail", k("positions", 0.0, 64.0, false, "positions of history kept per particle")),
+    // [diagnostics]
+    ("diagnostics.every", k("steps", 1.0, 1000.0, true, "steps between rows of `motes run`'s diagnostics log")),
     // [[emitter]]
     ("emitter.rate", k("particles/s", 0.0, 20000.0, true, "births per second (Poisson)")),
     ("emitter.spread_deg", k("°", 0.0, 180.0, false, "half-angle of the cone of launch directions")),

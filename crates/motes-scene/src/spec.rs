@@ -32,6 +32,15 @@ pub struct SceneSpec {
     pub fires: Vec<Spanned<FireSpec>>,
     #[serde(default, rename = "interaction")]
     pub interactions: Vec<Spanned<InteractionSpec>>,
+    pub diagnostics: Option<Spanned<DiagnosticsSpec>>,
+}
+
+/// `[diagnostics]`: what `motes run` logs of the conserved quantities.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct DiagnosticsSpec {
+    pub file: Option<Spanned<String>>,
+    pub every: Option<Spanned<u32>>,
 }
 
 /// A force between particles (`[[interaction]]`): one of `pair`, `tree_gravity`, `springs`.
@@ -55,6 +64,8 @@ pub struct PairSpec {
     pub fcc: Option<FccSpec>,
     /// Charge of each emitter's particles, coulombs, by emitter name (for `coulomb`).
     pub charges: Option<Spanned<std::collections::BTreeMap<String, f64>>>,
+    /// Keep the store in cell order for the neighbour list (default true).
+    pub reorder: Option<bool>,
 }
 
 /// An fcc lattice of `cells`³ unit cells at number density `density`, velocities at `temperature`

@@ -383,7 +383,7 @@ impl Sim {
                     died: stats.died,
                     collisions: stats.collisions,
                     kinetic: self.system.kinetic_energy(),
-                    potential: potential_energy(&self.system),
+                    potential: self.system.potential_energy(),
                     momentum: self.system.momentum(),
                     step_seconds: started.elapsed().as_secs_f64(),
                     dt: self.system.settings.dt as f64,
@@ -499,26 +499,4 @@ impl Sim {
             f();
         }
     }
-}
-
-/// Potential energy: Σ −m·g·x for the uniform gravity and acceleration forces active now, plus the interactions..
-#[must_use]
-pub fn potential_energy(sys: &ParticleSystem) -> f64 {
-    let t = sys.time() as f32;
-    let g: Vec3 = sys
-        .forces
-        .iter()
-        .filter(|f| f.active_at(t) && f.carrier.is_none())
-        .filter_map(|f| match f.kind {
-            motes::ForceKind::Gravity(g) | motes::ForceKind::Acceleration(g) => Some(g),
-            _ => None,
-        })
-        .sum();
-    let p = sys.particles();
-    let gravity: f64 = if g == Vec3::ZERO {
-        0.0
-    } else {
-        p.positions().iter().zip(p.masses()).map(|(x, &m)| -(m as f64) * g.as_dvec3().dot(x.as_dvec3())).sum()
-    };
-    gravity + sys.interaction_energy()
 }

@@ -32,6 +32,23 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
     /// entry per particle, in store order). Returns the potential energy (J) if it has one.
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64>;
 
+    /// The potential energy (J) at the particles' present positions in `p`, for diagnostics
+    /// ([`crate::ParticleSystem::diagnostics`]), which may call it between steps at about the
+    /// cost of one force evaluation. Default `None`: the diagnostics then take what
+    /// [`Interaction::forces`] returned at the last step's start.
+    fn potential(&mut self, _p: &Particles) -> Option<f64> {
+        None
+    }
+
+    /// At the end of the sub-step, after the constraints: an order the interaction wants the
+    /// store in (new index k holds the particle now at `order[k]`), which the system applies to
+    /// every column through [`crate::Particles::permute`]; a pairwise law asks for cell order
+    /// before it rebuilds its neighbour list. Ids are unchanged, so state kept by id survives;
+    /// state kept by index must be dropped when asking. Default `None`.
+    fn reorder(&mut self, _p: &Particles) -> Option<&[u32]> {
+        None
+    }
+
     /// After the sub-step: constrain positions and velocities (pinned particles), break
     /// springs. Default nothing.
     fn constrain(&mut self, _pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) {}

@@ -331,6 +331,43 @@ impl Particles {
         }
     }
 
+    /// Puts the particles in the order `order` — new index k holds the particle that was at
+    /// `order[k]` — in every column at once (hot, cold and optional ones, trail history
+    /// included), so that a particle keeps all its attributes and its id. For memory locality
+    /// (particles sorted by cell); the columns keep their capacity (this allocates one new
+    /// buffer per column, so it is for every few steps, not every step).
+    ///
+    /// # Panics
+    /// If `order` is not a permutation of `0..len`.
+    pub fn permute(&mut self, order: &[u32]) {
+        let n = self.len();
+        assert_eq!(order.len(), n, "one entry per particle");
+        let mut seen = vec![false; n];
+        for &k in order {
+            assert!((k as usize) < n && !std::mem::replace(&mut seen[k as usize], true), "not a permutation");
+        }
+        fn gather<T: Copy>(c: &mut Vec<T>, order: &[u32]) {
+            let mut out = Vec::with_capacity(c.capacity());
+            out.extend(order.iter().map(|&k| c[k as usize]));
+            *c = out;
+        }
+        for_each_column!(self, c => gather(c, order));
+        if let Some(par) = &mut self.parent {
+            gather(par, order);
+        }
+        if let Some(b) = &mut self.base {
+            gather(&mut b.color, order);
+            gather(&mut b.size, order);
+        }
+        if let Some(h) = &mut self.history {
+            let mut out = Vec::with_capacity(h.pos.capacity());
+            for &k in order {
+                out.extend_from_slice(&h.pos[k as usize * h.k..(k as usize + 1) * h.k]);
+            }
+            h.pos = out;
+        }
+    }
+
     /// Removes every particle (ids keep counting up).
     pub fn clear(&mut self) {
         for_each_column!(self, c => c.clear());

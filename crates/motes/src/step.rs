@@ -7,7 +7,8 @@
 //! velocities → collide and constrain } → follow parents → interaction constraints (pins)
 //! → remove killed by contact → fire
 //! sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) → record
-//! history → publish events and check health
+//! history → reorder (the store in the order an interaction asks for) → publish events and
+//! check health
 //! ```
 
 use crate::emitter::EmitStep;
@@ -69,6 +70,7 @@ impl ParticleSystem {
         self.apply_over_life(t1);
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
+        self.reorder_for_interactions();
         self.substep_index += 1;
         #[cfg(any(debug_assertions, feature = "validate"))]
         if let Err(e) = self.particles.check_invariants() {
@@ -88,8 +90,11 @@ impl ParticleSystem {
         ext.resize(self.particles.len(), glam::Vec3::ZERO);
         let mut energy = 0.0;
         let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform };
+        self.interaction_energies.clear();
         for i in &mut self.interactions {
-            energy += i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
+            let u = i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
+            self.interaction_energies.push(u);
+            energy += u;
         }
         self.interaction_energy = energy;
         self.external = ext;
@@ -347,6 +352,16 @@ impl ParticleSystem {
     /// Stage: push current positions into the trail history, if one is kept.
     fn record_history(&mut self) {
         self.particles.record_history();
+    }
+
+    /// Stage: the store permuted into the order an interaction asks for (cell order, for the
+    /// locality of its next neighbour list), every column together.
+    fn reorder_for_interactions(&mut self) {
+        for i in &mut self.interactions {
+            if let Some(order) = i.reorder(&self.particles) {
+                self.particles.permute(order);
+            }
+        }
     }
 }
 

@@ -115,6 +115,8 @@ pub struct ParticleSystem {
     pub interactions: Vec<Box<dyn crate::interaction::Interaction>>,
     /// Potential energy of the interactions at the start of the last sub-step, J.
     pub(crate) interaction_energy: f64,
+    /// The same, per interaction (0 for one that reported none).
+    pub(crate) interaction_energies: Vec<f64>,
     /// The interactions' forces of this sub-step, one per particle.
     pub(crate) external: Vec<Vec3>,
     pub(crate) fire_states: Vec<crate::fire::FireState>,
@@ -160,6 +162,7 @@ impl ParticleSystem {
             fires: Vec::new(),
             interactions: Vec::new(),
             interaction_energy: 0.0,
+            interaction_energies: Vec::new(),
             external: Vec::new(),
             fire_states: Vec::new(),
             fire_scratch: Default::default(),

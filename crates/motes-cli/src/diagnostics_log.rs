@@ -1,0 +1,101 @@
+//! `motes run`'s diagnostics log: one CSV row of the conserved quantities every N steps,
+//! streamed to a temporary file beside the target and renamed over it when the run ends (also
+//! when it is interrupted or blows up: the rows up to then are complete), so no half-written
+//! file is ever left under the target's name.
+
+use crate::error::CliError;
+use motes::ParticleSystem;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The CSV header: units in brackets.
+pub const HEADER: &str = "step,time [s],alive,kinetic [J],potential [J],total [J],px [kg m/s],py [kg m/s],pz [kg m/s],lx [kg m2/s],ly [kg m2/s],lz [kg m2/s]";
+
+/// An open log.
+pub struct DiagnosticsLog {
+    path: PathBuf,
+    tmp: PathBuf,
+    out: Option<BufWriter<std::fs::File>>,
+    every: u64,
+    /// Rows written.
+    pub rows: u64,
+}
+
+impl DiagnosticsLog {
+    /// Starts a log at `path` (written when [`DiagnosticsLog::finish`] is called), a row every
+    /// `every` steps.
+    pub fn create(path: &Path, every: u32) -> Result<Self, CliError> {
+        let name = path.file_name().ok_or_else(|| CliError::Usage(format!("{}: not a file name", path.display())))?;
+        let tmp = path.with_file_name(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
+        let file = std::fs::File::create(&tmp)
+            .map_err(|e| CliError::Run(format!("cannot write the diagnostics log {}: {e}", path.display())))?;
+        let mut log = DiagnosticsLog {
+            path: path.to_path_buf(),
+            tmp,
+            out: Some(BufWriter::new(file)),
+            every: every.max(1) as u64,
+            rows: 0,
+        };
+        log.write(|w| writeln!(w, "{HEADER}"))?;
+        Ok(log)
+    }
+
+    fn write(&mut self, f: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>) -> Result<(), CliError> {
+        let out = self.out.as_mut().expect("an open log");
+        f(out).map_err(|e| CliError::Run(format!("cannot write the diagnostics log {}: {e}", self.path.display())))
+    }
+
+    /// A row for `sys` after `step` steps, if `step` is a multiple of the interval.
+    pub fn sample(&mut self, step: u64, sys: &mut ParticleSystem) -> Result<(), CliError> {
+        if step.is_multiple_of(self.every) { self.row(step, sys) } else { Ok(()) }
+    }
+
+    /// A row for `sys` after `step` steps.
+    pub fn row(&mut self, step: u64, sys: &mut ParticleSystem) -> Result<(), CliError> {
+        let d = sys.diagnostics();
+        self.rows += 1;
+        self.write(|w| {
+            writeln!(
+                w,
+                "{step},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+                d.time,
+                d.alive,
+                d.kinetic,
+                d.potential,
+                d.total(),
+                d.momentum.x,
+                d.momentum.y,
+                d.momentum.z,
+                d.angular_momentum.x,
+                d.angular_momentum.y,
+                d.angular_momentum.z
+            )
+        })
+    }
+
+    /// Flushes the rows and moves the file to its name.
+    pub fn finish(mut self) -> Result<PathBuf, CliError> {
+        let out = self.out.take().expect("an open log");
+        let done = (|| {
+            let file = out.into_inner().map_err(std::io::IntoInnerError::into_error)?;
+            file.sync_all()?;
+            std::fs::rename(&self.tmp, &self.path)
+        })();
+        match done {
+            Ok(()) => Ok(self.path.clone()),
+            Err(e) => {
+                let _ = std::fs::remove_file(&self.tmp);
+                Err(CliError::Run(format!("cannot write the diagnostics log {}: {e}", self.path.display())))
+            }
+        }
+    }
+}
+
+impl Drop for DiagnosticsLog {
+    fn drop(&mut self) {
+        // Not finished (an error on the way out): leave nothing behind.
+        if self.out.is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! What a scientist logs of a running system: kinetic and potential energy, total momentum and
+//! angular momentum, all summed in f64 at the particles' present state.
+
+use crate::force::ForceKind;
+use crate::system::ParticleSystem;
+use glam::{DVec3, Vec3};
+
+/// One sample of a system's conserved quantities (SI units; f64 sums over the f32 columns).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Diagnostics {
+    /// Simulation time, seconds.
+    pub time: f64,
+    /// Living particles.
+    pub alive: usize,
+    /// Σ ½·m·|v|², joules.
+    pub kinetic: f64,
+    /// Potential energy, joules: −Σ m·g·x for the uniform gravity and acceleration forces active
+    /// now (zero at the origin), plus every interaction's potential at the present positions
+    /// (see [`crate::Interaction::potential`]). Fields without a potential (drag, noise,
+    /// vortices, attractors) add nothing.
+    pub potential: f64,
+    /// Σ m·v, kg·m/s.
+    pub momentum: DVec3,
+    /// Σ m·x × v about the origin, kg·m²/s.
+    pub angular_momentum: DVec3,
+}
+
+impl Diagnostics {
+    /// Kinetic plus potential energy, joules.
+    #[must_use]
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential
+    }
+}
+
+impl ParticleSystem {
+    /// Total angular momentum Σ m·x × v about the origin, kg·m²/s (f64 sum).
+    #[must_use]
+    pub fn angular_momentum(&self) -> DVec3 {
+        let p = self.particles();
+        p.positions()
+            .iter()
+            .zip(p.velocities())
+            .zip(p.masses())
+            .map(|((x, v), &m)| x.as_dvec3().cross(v.as_dvec3()) * m as f64)
+            .sum()
+    }
+
+    /// The uniform acceleration (m/s²) of the gravity and acceleration forces active now that
+    /// act on every particle (none carried by a parent).
+    fn uniform_field(&self) -> Vec3 {
+        let t = self.time() as f32;
+        self.forces
+            .iter()
+            .filter(|f| f.active_at(t) && f.carrier.is_none())
+            .filter_map(|f| match f.kind {
+                ForceKind::Gravity(g) | ForceKind::Acceleration(g) => Some(g),
+                _ => None,
+            })
+            .sum()
+    }
+
+    /// Potential energy of the uniform fields, −Σ m·g·x, joules.
+    fn field_potential(&self) -> f64 {
+        let g = self.uniform_field().as_dvec3();
+        if g == DVec3::ZERO {
+            return 0.0;
+        }
+        let p = self.particles();
+        p.positions().iter().zip(p.masses()).map(|(x, &m)| -(m as f64) * g.dot(x.as_dvec3())).sum()
+    }
+
+    /// Potential energy as the last step left it, cheaply: the uniform fields at the present
+    /// positions plus what the interactions reported with their forces at the step's start
+    /// ([`ParticleSystem::interaction_energy`]). For plots drawn every step; [`Self::diagnostics`]
+    /// evaluates the interactions at the present positions instead.
+    #[must_use]
+    pub fn potential_energy(&self) -> f64 {
+        self.field_potential() + self.interaction_energy()
+    }
+
+    /// The conserved quantities now. Each interaction's potential is evaluated at the present
+    /// positions ([`crate::Interaction::potential`]; about the cost of one more force
+    /// evaluation for pairwise laws), so sample every few steps in a large system.
+    pub fn diagnostics(&mut self) -> Diagnostics {
+        let mut interactions = std::mem::take(&mut self.interactions);
+        let mut potential = self.field_potential();
+        for (k, i) in interactions.iter_mut().enumerate() {
+            // An interaction without the method: what it reported with its last forces.
+            potential += i
+                .potential(self.particles())
+                .unwrap_or_else(|| self.interaction_energies.get(k).copied().unwrap_or(0.0));
+        }
+        self.interactions = interactions;
+        Diagnostics {
+            time: self.time(),
+            alive: self.particles().len(),
+            kinetic: self.kinetic_energy(),
+            potential,
+            momentum: self.momentum(),
+            angular_momentum: self.angular_momentum(),
+        }
+    }
+}
