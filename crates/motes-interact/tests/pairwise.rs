@@ -88,6 +88,17 @@ fn issue_5_lj_melt_energy_error_falls_with_the_step() {
     assert!(coarse / fine >= 2.5, "error {coarse:e} at Δt = 0.005, {fine:e} at 0.0025");
 }
 
+/// The same on the benchmark itself, 32,000 atoms over 5 reduced time units (1000 steps at
+/// Δt = 0.005, 2000 at 0.0025), the crystal melting on the way. Run in release.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "32,000 atoms × 3000 steps: run with --release")]
+fn issue_5_lj_melt_energy_error_falls_with_the_step_at_32000_atoms() {
+    let coarse = energy_error(&mut melt(20, 0.005, true), 5.0);
+    let fine = energy_error(&mut melt(20, 0.0025, true), 5.0);
+    println!("shifted LJ, 32,000 atoms: largest |E − E0| per atom {coarse:.3e} at Δt = 0.005, {fine:.3e} at 0.0025");
+    assert!(coarse / fine >= 2.5, "error {coarse:e} at Δt = 0.005, {fine:e} at 0.0025");
+}
+
 /// Pairs closer than `rc` (the list holds every one of them).
 fn pairs_inside(md: &Md, rc: f64) -> usize {
     (0..md.pos.len())

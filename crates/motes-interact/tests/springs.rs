@@ -24,7 +24,7 @@ fn issue_5_hanging_spring_settles_at_mg_over_k() {
         }
         let extension = (net.pos[1] - net.pos[0]).length() - rest;
         let want = m * g / k;
-        assert!((extension - want).abs() < 1e-4 * want.max(1.0), "{method}: extension {extension}, m·g/k = {want}");
+        assert!((extension - want).abs() < 1e-6 * want, "{method}: extension {extension}, m·g/k = {want}");
         assert!(net.vel[1].length() < 1e-6, "{method}: at rest");
     }
 }
