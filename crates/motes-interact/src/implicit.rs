@@ -1,6 +1,7 @@
 //! Backward Euler for stiff springs (Baraff and Witkin 1998): solve
-//! (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients, matrix-free over the
-//! springs' 3×3 Jacobian blocks, then v += Δv, x += h·v. Pinned particles are filtered out of
+//! (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients over the springs'
+//! 3×3 blocks (each spring's h·∂f/∂v + h²·∂f/∂x, symmetric, kept as six numbers), then
+//! v += Δv, x += h·v. Pinned particles are filtered out of
 //! the solve (their Δv is zero). Stable at stiffness and step size where explicit Euler
 //! explodes. Aerodynamic drag enters explicitly (in f₀); springs past the tear strain break
 //! after the step.
@@ -22,8 +23,9 @@ pub struct Implicit {
     /// 274 iterations per step from zero, far fewer from the last step's answer) and not in
     /// a free fall (272 instead of 264 on a falling 100 × 100 cloth).
     pub warm_start: bool,
-    /// Per spring: ∂f_a/∂x_a and ∂f_a/∂v_a (the other three blocks follow by sign).
-    blocks: Vec<(DMat3, DMat3)>,
+    /// Per spring: the symmetric block h·∂f_a/∂v_a + h²·∂f_a/∂x_a of the system matrix, as
+    /// (xx, xy, xz, yy, yz, zz) (the other three blocks follow by sign).
+    blocks: Vec<Sym3>,
     force: Vec<DVec3>,
     b: Vec<DVec3>,
     x: Vec<DVec3>,
@@ -79,21 +81,26 @@ impl Implicit {
         let n = net.pos.len();
         net.forces(&mut self.force);
         // Jacobian blocks of each spring, the transverse stiffness dropped under compression
-        // so that the system stays positive definite.
+        // so that the system stays positive definite: K·v₀ for the right-hand side at once,
+        // and the system's block h·D + h²·K kept for the iterations.
         self.blocks.clear();
+        let mut kv = std::mem::take(&mut self.ap);
+        kv.clear();
+        kv.resize(n, DVec3::ZERO);
         for s in &net.springs {
-            let d = net.pos[s.a as usize] - net.pos[s.b as usize];
+            let (a, b) = (s.a as usize, s.b as usize);
+            let d = net.pos[a] - net.pos[b];
             let l = d.length().max(1e-12);
             let u = d / l;
             let uu = outer(u, u);
             let transverse = (1.0 - s.rest / l).max(0.0);
             let k = -(uu + (DMat3::IDENTITY - uu) * transverse) * s.ks;
-            let dv = -uu * s.kd;
-            self.blocks.push((k, dv));
+            let y = k * (net.vel[a] - net.vel[b]);
+            kv[a] += y;
+            kv[b] -= y;
+            self.blocks.push(Sym3::of(-uu * (s.kd * h) + k * (h * h)));
         }
         // b = h·(f₀ + h·K·v₀), filtered.
-        let mut kv = std::mem::take(&mut self.ap);
-        apply_blocks(net, &self.blocks, |b| b.0, &net.vel, &mut kv);
         self.b.clear();
         self.b.extend((0..n).map(|i| if net.pinned[i] { DVec3::ZERO } else { (self.force[i] + kv[i] * h) * h }));
         self.ap = kv;
@@ -154,44 +161,36 @@ fn dot(a: &[DVec3], b: &[DVec3]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x.dot(*y)).sum()
 }
 
-/// out = J·v for the Jacobian whose spring blocks `pick` selects (block B on a: +B(v_a − v_b),
-/// on b: −B(v_a − v_b)), pinned rows zero.
-fn apply_blocks(
-    net: &SpringNet,
-    blocks: &[(DMat3, DMat3)],
-    pick: impl Fn(&(DMat3, DMat3)) -> DMat3,
-    v: &[DVec3],
-    out: &mut Vec<DVec3>,
-) {
-    out.clear();
-    out.resize(v.len(), DVec3::ZERO);
-    for (s, blk) in net.springs.iter().zip(blocks) {
-        let (a, b) = (s.a as usize, s.b as usize);
-        let m = pick(blk);
-        let y = m * (v[a] - v[b]);
-        out[a] += y;
-        out[b] -= y;
+/// A symmetric 3×3 matrix as (xx, xy, xz, yy, yz, zz): half the memory of a full one, which is
+/// what the conjugate-gradient iterations stream through once per product.
+#[derive(Clone, Copy, Debug)]
+struct Sym3([f64; 6]);
+
+impl Sym3 {
+    /// The upper triangle of `m` (symmetric).
+    fn of(m: DMat3) -> Self {
+        Sym3([m.x_axis.x, m.y_axis.x, m.z_axis.x, m.y_axis.y, m.z_axis.y, m.z_axis.z])
     }
-    for (o, &p) in out.iter_mut().zip(&net.pinned) {
-        if p {
-            *o = DVec3::ZERO;
-        }
+
+    fn mul(&self, v: DVec3) -> DVec3 {
+        let [xx, xy, xz, yy, yz, zz] = self.0;
+        DVec3::new(xx * v.x + xy * v.y + xz * v.z, xy * v.x + yy * v.y + yz * v.z, xz * v.x + yz * v.y + zz * v.z)
     }
 }
 
-/// out = (M − h·D − h²·K)·p (D includes the air drag's −drag·I), with pinned entries filtered (treated as zero in and out).
-fn multiply(net: &SpringNet, blocks: &[(DMat3, DMat3)], h: f64, p: &[DVec3], out: &mut Vec<DVec3>) {
+/// out = (M − h·D − h²·K)·p (D includes the air drag's −drag·I), with pinned entries filtered:
+/// `p` is zero there (the iterations keep it so) and so is `out`.
+fn multiply(net: &SpringNet, blocks: &[Sym3], h: f64, p: &[DVec3], out: &mut Vec<DVec3>) {
+    debug_assert!(p.iter().zip(&net.pinned).all(|(p, &pinned)| !pinned || *p == DVec3::ZERO));
     out.clear();
     out.resize(p.len(), DVec3::ZERO);
-    let filtered = |i: usize| if net.pinned[i] { DVec3::ZERO } else { p[i] };
-    for (s, (k, d)) in net.springs.iter().zip(blocks) {
+    for (s, block) in net.springs.iter().zip(blocks) {
         let (a, b) = (s.a as usize, s.b as usize);
-        let rel = filtered(a) - filtered(b);
-        let y = (*d * h + *k * (h * h)) * rel;
+        let y = block.mul(p[a] - p[b]);
         out[a] -= y;
         out[b] += y;
     }
     for (i, o) in out.iter_mut().enumerate() {
-        *o = if net.pinned[i] { DVec3::ZERO } else { *o + filtered(i) * (net.mass[i] + h * net.drag) };
+        *o = if net.pinned[i] { DVec3::ZERO } else { *o + p[i] * (net.mass[i] + h * net.drag) };
     }
 }
