@@ -81,8 +81,11 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE")]
     pub diagnostics: Option<PathBuf>,
     /// Steps between diagnostics rows (default: the scene's `every`, else 1).
-    #[arg(long, value_name = "N", requires = "diagnostics")]
+    #[arg(long, value_name = "N")]
     pub diagnostics_every: Option<u32>,
+    /// Log nothing, even if the scene has a `[diagnostics]` file.
+    #[arg(long, conflicts_with_all = ["diagnostics", "diagnostics_every"])]
+    pub no_diagnostics: bool,
 }
 
 #[derive(Args, Debug)]

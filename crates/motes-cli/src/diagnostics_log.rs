@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 pub const HEADER: &str = "step,time [s],alive,kinetic [J],potential [J],total [J],px [kg m/s],py [kg m/s],pz [kg m/s],lx [kg m2/s],ly [kg m2/s],lz [kg m2/s]";
 
 /// An open log.
+#[derive(Debug)]
 pub struct DiagnosticsLog {
     path: PathBuf,
     tmp: PathBuf,
@@ -25,6 +26,12 @@ impl DiagnosticsLog {
     /// Starts a log at `path` (written when [`DiagnosticsLog::finish`] is called), a row every
     /// `every` steps.
     pub fn create(path: &Path, every: u32) -> Result<Self, CliError> {
+        if path.is_dir() {
+            return Err(CliError::Usage(format!(
+                "{} is a folder: give the diagnostics log a file name",
+                path.display()
+            )));
+        }
         let name = path.file_name().ok_or_else(|| CliError::Usage(format!("{}: not a file name", path.display())))?;
         let tmp = path.with_file_name(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
         let file = std::fs::File::create(&tmp)
@@ -37,6 +44,34 @@ impl DiagnosticsLog {
             rows: 0,
         };
         log.write(|w| writeln!(w, "{HEADER}"))?;
+        Ok(log)
+    }
+
+    /// A log that continues the one at `path` (if any) from step `from`: its rows before
+    /// `from` are kept, the rest will be written anew.
+    pub fn resume(path: &Path, every: u32, from: u64) -> Result<Self, CliError> {
+        let earlier = match std::fs::read_to_string(path) {
+            Ok(text) => Some(text),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(CliError::Run(format!("cannot read the diagnostics log {}: {e}", path.display()))),
+        };
+        let mut log = Self::create(path, every)?;
+        if let Some(text) = earlier {
+            let mut lines = text.lines();
+            if lines.next() != Some(HEADER) {
+                return Err(CliError::Usage(format!(
+                    "{} is not a motes diagnostics log (its first line is not the header): move it away or log elsewhere",
+                    path.display()
+                )));
+            }
+            for line in lines {
+                let step = line.split(',').next().and_then(|s| s.parse::<u64>().ok());
+                if step.is_some_and(|s| s < from) {
+                    log.rows += 1;
+                    log.write(|w| writeln!(w, "{line}"))?;
+                }
+            }
+        }
         Ok(log)
     }
 

@@ -36,14 +36,20 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let scene_log = scene.diagnostics.clone();
     let log_path = a.diagnostics.clone().or_else(|| scene_log.as_ref().and_then(|d| d.file.clone()));
     let mut log = match log_path {
-        Some(path) => {
+        Some(path) if !a.no_diagnostics => {
             let every = a.diagnostics_every.or(scene_log.map(|d| d.every)).unwrap_or(1);
-            let mut log = DiagnosticsLog::create(&path, every)?;
             let steps = (scene.system.time() / scene.system.settings.dt as f64).round() as u64;
-            log.row(steps, &mut scene.system)?;
+            // A resumed run continues the log: the rows before the resumed step are kept.
+            let mut log = match &a.resume {
+                Some(_) => DiagnosticsLog::resume(&path, every, steps)?,
+                None => DiagnosticsLog::create(&path, every)?,
+            };
+            if a.resume.is_none() || steps.is_multiple_of(every as u64) {
+                pool.install(|| log.row(steps, &mut scene.system))?;
+            }
             Some(log)
         }
-        None => None,
+        _ => None,
     };
     let mut out = std::io::stdout();
     if !a.quiet {
@@ -88,12 +94,15 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             Ok(())
         })
     });
-    // The log keeps its rows up to an interruption or a blow-up (they say what went wrong).
+    // The log keeps its rows up to an interruption or a blow-up (they say what went wrong);
+    // if it cannot be written, that is reported without hiding what stopped the run.
     if let Some(log) = log.take() {
         let rows = log.rows;
-        let path = log.finish()?;
-        if !a.quiet {
-            eprintln!("diagnostics: {rows} rows written to {}", path.display());
+        match log.finish() {
+            Ok(path) if !a.quiet => eprintln!("diagnostics: {rows} rows written to {}", path.display()),
+            Ok(_) => {}
+            Err(e) if ran.is_ok() => return Err(e),
+            Err(e) => e.print(),
         }
     }
     let (done, stopped) = ran?;

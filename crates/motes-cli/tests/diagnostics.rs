@@ -179,3 +179,64 @@ fn issue_5_the_log_survives_a_blow_up_and_bad_settings_are_refused() {
     assert!(err.contains("zero.toml:6:9") && err.contains("at least 1"), "{err}");
     only(&d, &["stiff.toml", "blow.csv", "zero.toml"]);
 }
+
+/// A run resumed from a checkpoint continues bit for bit even while a pair law keeps the store
+/// in cell order (it reorders on a schedule of the step count, which the checkpoint holds, not
+/// on its neighbour list's history, which it does not), and its diagnostics log continues the
+/// earlier one: the same file as an uninterrupted run's.
+#[test]
+fn issue_5_a_resumed_run_with_reordering_continues_bit_for_bit_and_so_does_its_log() {
+    let d = temp_dir("resume");
+    std::fs::write(
+        d.join("cloud.toml"),
+        r#"[simulation]
+dt = 0.008333333
+duration = 0.5
+fps = 20
+capacity = 2500
+
+[[emitter]]
+shape = { box = { half = [1, 1, 1] } }
+bursts = [{ count = 2500 }]
+lifetime = inf
+speed = { mean = 0.5, range = 0.5 }
+
+[[interaction]]
+pair = { law = { inverse_square = { k = 0.001, softening = 0.01 } }, cutoff = 0.2, skin = 0.02 }
+"#,
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        let mut all = vec!["run", "cloud.toml", "-q", "--diagnostics-every", "4"];
+        all.extend_from_slice(args);
+        let out = motes(&d, &all);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    run(&["--diagnostics", "full.csv", "--checkpoint-every", "1000", "--checkpoint", "full.ckp"]);
+    // 5 frames = 30 steps, then resumed (not on a row of the log's 4; with this thin skin the
+    // store is put in cell order every step, permutations and all).
+    run(&["--duration", "0.25", "--diagnostics", "half.csv", "--checkpoint-every", "3", "--checkpoint", "half.ckp"]);
+    run(&[
+        "--resume",
+        "half.ckp",
+        "--diagnostics",
+        "half.csv",
+        "--checkpoint-every",
+        "1000",
+        "--checkpoint",
+        "half.ckp",
+    ]);
+    let (a, b) = (std::fs::read(d.join("full.ckp")).unwrap(), std::fs::read(d.join("half.ckp")).unwrap());
+    assert!(a == b, "the resumed run's final state differs from the uninterrupted run's");
+    let (a, b) =
+        (std::fs::read_to_string(d.join("full.csv")).unwrap(), std::fs::read_to_string(d.join("half.csv")).unwrap());
+    assert_eq!(rows(&d.join("full.csv")).len(), 60 / 4 + 1);
+    assert_eq!(a, b, "the resumed log is the uninterrupted one");
+    // The scene's log can be switched off; a folder is no file name.
+    let out = motes(&d, &["run", "cloud.toml", "-q", "--duration", "0.05", "--no-diagnostics"]);
+    assert!(out.status.success());
+    std::fs::create_dir_all(d.join("folder")).unwrap();
+    let out = motes(&d, &["run", "cloud.toml", "-q", "--diagnostics", "folder"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a folder"));
+}

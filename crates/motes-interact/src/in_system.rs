@@ -26,10 +26,13 @@ pub struct PairInteraction {
     /// Charge of the particles of each emitter, coulombs, by emitter index (the particles'
     /// tag); particles of other tags carry none. Default: none (Coulomb's law does nothing).
     pub charges: Vec<f64>,
-    /// Before each rebuild of the neighbour list, ask the system to put the particles in cell
-    /// order ([`Interaction::reorder`]; from 2,048 particles, with a finite cutoff): the
-    /// build then takes its fast path and the force pass walks memory nearly in order. Ids
-    /// are unchanged. Default true.
+    /// Ask the system to put the particles in cell order ([`Interaction::reorder`]; from
+    /// 2,048 particles, with a finite cutoff) about as often as the list needs rebuilding
+    /// (every k sub-steps, k the sub-steps the fastest particle takes to cross half the skin,
+    /// at most 64), and rebuild the list in it: that build takes the sorted fast path (when no
+    /// particle is born or dies before it), and the force passes walk memory nearly in
+    /// order. Ids are unchanged; the schedule depends only on the state a checkpoint holds,
+    /// so resumed runs stay bit-identical. Default true.
     pub reorder: bool,
     /// Cells one reach (cutoff + skin) wide, for the order; the order asked for; whether the
     /// list must be rebuilt in it at the next forces.
@@ -68,6 +71,9 @@ impl PairInteraction {
 
 /// Fewer particles than this are not reordered by cell (they fit in cache anyway).
 const REORDER_FROM: usize = 2048;
+
+/// At most this many sub-steps between reorders by cell.
+const REORDER_EVERY_MOST: u64 = 64;
 
 /// Copies positions and masses out of the store into f64 columns.
 fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
@@ -111,20 +117,27 @@ impl Interaction for PairInteraction {
         self.forces(p, &SubStep::default(), &mut scratch)
     }
 
-    fn reorder(&mut self, p: &Particles) -> Option<&[u32]> {
+    fn reorder(&mut self, p: &Particles, step: &SubStep) -> Option<&[u32]> {
         let reach = self.law.cutoff + self.list.skin;
         if !self.reorder || !reach.is_finite() || p.len() < REORDER_FROM {
             return None;
         }
-        read(p, &self.domain, &mut self.pos, &mut self.mass);
-        if !self.list.stale(&self.pos, &self.domain) {
+        // Every k sub-steps, k the sub-steps in which the fastest particle now crosses half the
+        // skin (the list's life, at most): each reorder's list then lasts to the next one. Both
+        // k and the sub-step count come from the state a checkpoint holds, not from the list's
+        // history, so a resumed run reorders at the same steps.
+        let v_max = p.velocities().iter().map(|v| v.length_squared()).fold(0.0f32, f32::max).sqrt() as f64;
+        let life = 0.5 * self.list.skin / (v_max * step.h as f64).max(1e-300);
+        let every = (life.floor() as u64).clamp(1, REORDER_EVERY_MOST);
+        if !step.index.is_multiple_of(every) {
             return None;
         }
+        read(p, &self.domain, &mut self.pos, &mut self.mass);
         self.sort_cells.build_fine(&self.pos, reach, 1, &self.domain);
-        self.resort = true;
         if self.sort_cells.in_cell_order() {
             return None;
         }
+        self.resort = true;
         self.order.clear();
         self.order.extend_from_slice(self.sort_cells.order());
         Some(&self.order)

@@ -3,7 +3,7 @@
 
 use crate::force::ForceKind;
 use crate::system::ParticleSystem;
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// One sample of a system's conserved quantities (SI units; f64 sums over the f32 columns).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -14,10 +14,11 @@ pub struct Diagnostics {
     pub alive: usize,
     /// Σ ½·m·|v|², joules.
     pub kinetic: f64,
-    /// Potential energy, joules: −Σ m·g·x for the uniform gravity and acceleration forces active
-    /// now (zero at the origin), plus every interaction's potential at the present positions
-    /// (see [`crate::Interaction::potential`]). Fields without a potential (drag, noise,
-    /// vortices, attractors) add nothing.
+    /// Potential energy, joules: that of the conservative fields active now (uniform gravity
+    /// and accelerations, −Σ m·g·x, zero at the origin; point attractors; anchor springs; not
+    /// those carried by a parent particle), plus every interaction's at the present positions
+    /// (see [`crate::Interaction::potential`]). Drag, noise, vortices, flows and spirals have
+    /// no potential and add nothing.
     pub potential: f64,
     /// Σ m·v, kg·m/s.
     pub momentum: DVec3,
@@ -46,28 +47,41 @@ impl ParticleSystem {
             .sum()
     }
 
-    /// The uniform acceleration (m/s²) of the gravity and acceleration forces active now that
-    /// act on every particle (none carried by a parent).
-    fn uniform_field(&self) -> Vec3 {
-        let t = self.time() as f32;
-        self.forces
-            .iter()
-            .filter(|f| f.active_at(t) && f.carrier.is_none())
-            .filter_map(|f| match f.kind {
-                ForceKind::Gravity(g) | ForceKind::Acceleration(g) => Some(g),
-                _ => None,
-            })
-            .sum()
-    }
-
-    /// Potential energy of the uniform fields, −Σ m·g·x, joules.
+    /// Potential energy of the conservative fields active now, joules: −Σ m·g·x for uniform
+    /// gravity and accelerations, Σ m·φ(x) for point attractors (φ = −k/√(r² + ε²), constant
+    /// beyond their radius), Σ ½k|x − anchor|² for anchor springs. Fields carried by a parent
+    /// particle (moving sources) are left out.
     fn field_potential(&self) -> f64 {
-        let g = self.uniform_field().as_dvec3();
-        if g == DVec3::ZERO {
-            return 0.0;
-        }
+        let t = self.time() as f32;
         let p = self.particles();
-        p.positions().iter().zip(p.masses()).map(|(x, &m)| -(m as f64) * g.dot(x.as_dvec3())).sum()
+        let (x, m) = (p.positions(), p.masses());
+        let mut u = 0.0;
+        let mut g = DVec3::ZERO;
+        for f in self.forces.iter().filter(|f| f.active_at(t) && f.carrier.is_none()) {
+            match f.kind {
+                ForceKind::Gravity(a) | ForceKind::Acceleration(a) => g += a.as_dvec3(),
+                ForceKind::PointAttractor(a) => {
+                    let (c, k, eps2) = (a.center.as_dvec3(), a.strength as f64, (a.softening as f64).powi(2));
+                    let r2_max = if a.radius > 0.0 { (a.radius as f64).powi(2) } else { f64::INFINITY };
+                    u += x
+                        .iter()
+                        .zip(m)
+                        .map(|(x, &m)| {
+                            -(m as f64) * k / ((x.as_dvec3() - c).length_squared().min(r2_max) + eps2).sqrt()
+                        })
+                        .sum::<f64>();
+                }
+                ForceKind::AnchorSpring(s) => {
+                    let (c, k) = (s.anchor.as_dvec3(), s.stiffness as f64);
+                    u += x.iter().map(|x| 0.5 * k * (x.as_dvec3() - c).length_squared()).sum::<f64>();
+                }
+                _ => {}
+            }
+        }
+        if g != DVec3::ZERO {
+            u -= x.iter().zip(m).map(|(x, &m)| m as f64 * g.dot(x.as_dvec3())).sum::<f64>();
+        }
+        u
     }
 
     /// Potential energy as the last step left it, cheaply: the uniform fields at the present

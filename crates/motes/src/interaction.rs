@@ -24,6 +24,9 @@ pub struct SubStep {
     /// (gravity), m/s²: an implicit interaction takes it into its solve, as the velocity the
     /// integrator will add. Other forces stay unseen by the interaction.
     pub uniform: Vec3,
+    /// Sub-steps since time 0 (this one's number): restored with the rest of the state by a
+    /// checkpoint, so a schedule keyed to it continues the same after a resume.
+    pub index: u64,
 }
 
 /// A force between particles.
@@ -40,12 +43,16 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// At the end of the sub-step, after the constraints: an order the interaction wants the
-    /// store in (new index k holds the particle now at `order[k]`), which the system applies to
-    /// every column through [`crate::Particles::permute`]; a pairwise law asks for cell order
-    /// before it rebuilds its neighbour list. Ids are unchanged, so state kept by id survives;
-    /// state kept by index must be dropped when asking. Default `None`.
-    fn reorder(&mut self, _p: &Particles) -> Option<&[u32]> {
+    /// At the end of the sub-step `step`, after the constraints and the removal of particles
+    /// killed by contact (before sub-emitters and fires add theirs): an order the interaction
+    /// wants the store in (new index k holds the particle now at `order[k]`), which the system
+    /// applies to every column through [`crate::Particles::permute`]. The interactions are
+    /// asked in order and the first answer is taken (at most one reorder per sub-step). Ids
+    /// are unchanged, so state kept by id survives; state kept by store index does not survive
+    /// any interaction's reorder. To keep checkpoints exact, ask on a schedule of
+    /// [`SubStep::index`] and the store alone, never on history that a checkpoint does not
+    /// hold. A pairwise law asks for cell order about as often as its list needs rebuilding. Default `None`.
+    fn reorder(&mut self, _p: &Particles, _step: &SubStep) -> Option<&[u32]> {
         None
     }
 

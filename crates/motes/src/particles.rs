@@ -722,6 +722,31 @@ mod tests {
         NewParticle { position: Vec3::splat(x), ..Default::default() }
     }
 
+    /// Issue 5: parents (set only from inside the crate) and the records of the recorded
+    /// history move with their particles too.
+    #[test]
+    fn issue_5_permute_moves_parents_and_recorded_history() {
+        let mut p = Particles::with_capacity(8);
+        p.enable_history(2);
+        for i in 0..4 {
+            p.push(at(i as f32));
+            p.set_parent(i, 100 + i as u64);
+        }
+        for x in &mut p.pos {
+            *x *= 10.0;
+        }
+        p.record_history();
+        p.permute(&[2, 0, 3, 1]);
+        assert_eq!(p.ids(), &[2, 0, 3, 1]);
+        for (k, &old) in [2u64, 0, 3, 1].iter().enumerate() {
+            assert_eq!(p.parent_of(k), Some(ParticleId(100 + old)));
+            let mut h: Vec<Vec3> = p.history(k).collect();
+            h.sort_by(|a, b| a.x.total_cmp(&b.x));
+            assert_eq!(h, vec![Vec3::splat(old as f32), Vec3::splat(10.0 * old as f32)]);
+        }
+        p.check_invariants().unwrap();
+    }
+
     #[test]
     fn swap_remove_moves_the_last_particle_in_every_column() {
         let mut p = Particles::with_capacity(8);

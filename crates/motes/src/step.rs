@@ -5,10 +5,9 @@
 //! (forces between particles, once) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
 //! velocities → collide and constrain } → follow parents → interaction constraints (pins)
-//! → remove killed by contact → fire
-//! sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) → record
-//! history → reorder (the store in the order an interaction asks for) → publish events and
-//! check health
+//! → remove killed by contact → reorder (the store in the order an interaction asks for) →
+//! fire sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) →
+//! record history → publish events and check health
 //! ```
 
 use crate::emitter::EmitStep;
@@ -66,11 +65,11 @@ impl ParticleSystem {
         self.follow_parents();
         self.constrain_interactions();
         self.remove_killed_by_contact(t1);
+        self.reorder_for_interactions(t0, t1 - t0);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
-        self.reorder_for_interactions();
         self.substep_index += 1;
         #[cfg(any(debug_assertions, feature = "validate"))]
         if let Err(e) = self.particles.check_invariants() {
@@ -89,7 +88,7 @@ impl ParticleSystem {
         ext.clear();
         ext.resize(self.particles.len(), glam::Vec3::ZERO);
         let mut energy = 0.0;
-        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform };
+        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index };
         self.interaction_energies.clear();
         for i in &mut self.interactions {
             let u = i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
@@ -354,12 +353,14 @@ impl ParticleSystem {
         self.particles.record_history();
     }
 
-    /// Stage: the store permuted into the order an interaction asks for (cell order, for the
-    /// locality of its next neighbour list), every column together.
-    fn reorder_for_interactions(&mut self) {
+    /// Stage: the store permuted into the order the first interaction that asks wants (cell
+    /// order, for the locality of its neighbour list), every column together.
+    fn reorder_for_interactions(&mut self, t0: f32, h: f32) {
+        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index };
         for i in &mut self.interactions {
-            if let Some(order) = i.reorder(&self.particles) {
+            if let Some(order) = i.reorder(&self.particles, &step) {
                 self.particles.permute(order);
+                return;
             }
         }
     }

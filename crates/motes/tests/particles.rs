@@ -1,5 +1,6 @@
 //! The store's one permutation hook (issue 5): every column, optional ones included, moves
-//! together, so a particle keeps all its attributes, its trail and its id.
+//! together, so a particle keeps all its attributes, its trail and its id (parents and recorded
+//! trails, which only the crate can set, are checked by its unit test).
 
 use motes::Particles;
 use motes::prelude::*;
@@ -28,8 +29,10 @@ fn issue_5_permute_moves_every_column_together() {
     // Trails (each particle's own, from its position when they were enabled) and a moved
     // present, so that history and position differ.
     p.enable_history(3);
-    for x in p.columns_mut().pos {
+    let cols = p.columns_mut();
+    for (k, (x, f)) in cols.pos.iter_mut().zip(cols.force.iter_mut()).enumerate() {
         *x += Vec3::splat(100.0);
+        *f = Vec3::new(k as f32, -(k as f32), 0.5);
     }
     let before = p.clone();
     let order: Vec<u32> = vec![3, 9, 0, 1, 8, 2, 7, 4, 6, 5];
