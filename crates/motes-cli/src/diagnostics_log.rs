@@ -32,8 +32,7 @@ impl DiagnosticsLog {
                 path.display()
             )));
         }
-        let name = path.file_name().ok_or_else(|| CliError::Usage(format!("{}: not a file name", path.display())))?;
-        let tmp = path.with_file_name(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
+        let tmp = motes_io::temp_path(path).map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         let file = std::fs::File::create(&tmp)
             .map_err(|e| CliError::Run(format!("cannot write the diagnostics log {}: {e}", path.display())))?;
         let mut log = DiagnosticsLog {

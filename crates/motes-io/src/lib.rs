@@ -21,7 +21,7 @@ pub mod ply;
 pub mod usda;
 pub mod vtp;
 
-pub use atomic::write_atomic;
+pub use atomic::{temp_path, write_atomic};
 pub use attributes::{ATTRIBUTES, Attribute};
 
 /// The export formats.

@@ -64,7 +64,6 @@ impl ParticleSystem {
         self.sub_rngs = old.sub_rngs;
         old.fire_states.truncate(self.fires.len());
         self.fire_states = old.fire_states;
-        self.interaction_energy = 0.0;
         self.interaction_energies.clear();
         self.external.clear();
     }

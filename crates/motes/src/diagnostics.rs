@@ -97,15 +97,13 @@ impl ParticleSystem {
     /// positions ([`crate::Interaction::potential`]; about the cost of one more force
     /// evaluation for pairwise laws), so sample every few steps in a large system.
     pub fn diagnostics(&mut self) -> Diagnostics {
-        let mut interactions = std::mem::take(&mut self.interactions);
         let mut potential = self.field_potential();
-        for (k, i) in interactions.iter_mut().enumerate() {
+        for (k, i) in self.interactions.iter_mut().enumerate() {
             // An interaction without the method: what it reported with its last forces.
             potential += i
-                .potential(self.particles())
+                .potential(&self.particles)
                 .unwrap_or_else(|| self.interaction_energies.get(k).copied().unwrap_or(0.0));
         }
-        self.interactions = interactions;
         Diagnostics {
             time: self.time(),
             alive: self.particles().len(),

@@ -51,7 +51,8 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
     /// are unchanged, so state kept by id survives; state kept by store index does not survive
     /// any interaction's reorder. To keep checkpoints exact, ask on a schedule of
     /// [`SubStep::index`] and the store alone, never on history that a checkpoint does not
-    /// hold. A pairwise law asks for cell order about as often as its list needs rebuilding. Default `None`.
+    /// hold. A pairwise law asks for cell order about as often as its list needs rebuilding.
+    /// Default `None`.
     fn reorder(&mut self, _p: &Particles, _step: &SubStep) -> Option<&[u32]> {
         None
     }

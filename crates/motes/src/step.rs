@@ -87,15 +87,11 @@ impl ParticleSystem {
         let mut ext = std::mem::take(&mut self.external);
         ext.clear();
         ext.resize(self.particles.len(), glam::Vec3::ZERO);
-        let mut energy = 0.0;
-        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index };
+        let step = self.substep_info(t0, h);
         self.interaction_energies.clear();
         for i in &mut self.interactions {
-            let u = i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
-            self.interaction_energies.push(u);
-            energy += u;
+            self.interaction_energies.push(i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0));
         }
-        self.interaction_energy = energy;
         self.external = ext;
     }
 
@@ -353,10 +349,15 @@ impl ParticleSystem {
         self.particles.record_history();
     }
 
+    /// What the interactions are told of the current sub-step (from `t0`, `h` seconds long).
+    fn substep_info(&self, t0: f32, h: f32) -> crate::interaction::SubStep {
+        crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index }
+    }
+
     /// Stage: the store permuted into the order the first interaction that asks wants (cell
     /// order, for the locality of its neighbour list), every column together.
     fn reorder_for_interactions(&mut self, t0: f32, h: f32) {
-        let step = crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index };
+        let step = self.substep_info(t0, h);
         for i in &mut self.interactions {
             if let Some(order) = i.reorder(&self.particles, &step) {
                 self.particles.permute(order);

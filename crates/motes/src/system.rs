@@ -113,9 +113,8 @@ pub struct ParticleSystem {
     pub fires: Vec<crate::fire::FireSource>,
     /// Forces between particles (springs, pairwise laws, n-body gravity), once per sub-step.
     pub interactions: Vec<Box<dyn crate::interaction::Interaction>>,
-    /// Potential energy of the interactions at the start of the last sub-step, J.
-    pub(crate) interaction_energy: f64,
-    /// The same, per interaction (0 for one that reported none).
+    /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
+    /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
     /// The interactions' forces of this sub-step, one per particle.
     pub(crate) external: Vec<Vec3>,
@@ -161,7 +160,6 @@ impl ParticleSystem {
             sub_emitters: Vec::new(),
             fires: Vec::new(),
             interactions: Vec::new(),
-            interaction_energy: 0.0,
             interaction_energies: Vec::new(),
             external: Vec::new(),
             fire_states: Vec::new(),
@@ -216,7 +214,7 @@ impl ParticleSystem {
     /// Potential energy of the interactions (J) at the start of the last sub-step.
     #[must_use]
     pub fn interaction_energy(&self) -> f64 {
-        self.interaction_energy
+        self.interaction_energies.iter().sum()
     }
 
     /// The running state of fire `index`, once it has run.
