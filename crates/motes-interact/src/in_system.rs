@@ -143,12 +143,18 @@ impl Interaction for PairInteraction {
         Some(&self.order)
     }
 
-    fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) {
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) -> bool {
         if self.domain.periodic {
             for x in pos {
                 *x = self.domain.wrap(x.as_dvec3()).as_vec3();
             }
         }
+        // A wrap keeps every minimum-image distance: the forces stay what they were.
+        false
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {
@@ -180,6 +186,10 @@ impl TreeGravity {
 }
 
 impl Interaction for TreeGravity {
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         read(p, &Domain::open(), &mut self.pos, &mut self.mass);
         self.tree.build(&self.pos, &self.mass);
@@ -433,10 +443,20 @@ impl Interaction for SpringInteraction {
         Some(self.elastic_energy(p.positions()))
     }
 
-    fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], ids: &[u64]) {
+    fn held(&self) -> bool {
+        self.implicit
+    }
+
+    fn reads_velocity(&self) -> bool {
+        self.implicit || self.air.density != 0.0 || self.springs.iter().any(|s| s.kd != 0.0)
+    }
+
+    fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], ids: &[u64]) -> bool {
         self.map_ids(ids);
+        let mut changed = false;
         for &(id, x) in &self.pins {
             if let Some(k) = self.at(id as u32) {
+                changed |= pos[k] != x;
                 pos[k] = x;
                 vel[k] = Vec3::ZERO;
             }
@@ -448,8 +468,10 @@ impl Interaction for SpringInteraction {
                 (Some(a), Some(b)) => ((pos[a] - pos[b]).length() as f64) <= s.rest * (1.0 + limit),
                 _ => false,
             });
+            changed |= !broken.is_empty();
             drop_torn_triangles(&mut self.triangles, &broken);
         }
+        changed
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {

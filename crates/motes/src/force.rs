@@ -152,6 +152,26 @@ impl ForceKind {
         }
     }
 
+    /// True if the force depends on the particles' velocities (drags, Lorentz, a damped
+    /// anchor spring, the kinematic fields).
+    #[must_use]
+    pub fn reads_velocity(&self) -> bool {
+        match self {
+            ForceKind::Gravity(_)
+            | ForceKind::Acceleration(_)
+            | ForceKind::PointAttractor(_)
+            | ForceKind::CurlNoise(_)
+            | ForceKind::Spiral(_) => false,
+            ForceKind::AnchorSpring(s) => s.damping != 0.0,
+            ForceKind::LinearDrag(_)
+            | ForceKind::StokesDrag(_)
+            | ForceKind::QuadraticDrag(_)
+            | ForceKind::Lorentz(_)
+            | ForceKind::Vortex(_)
+            | ForceKind::Flow(_) => true,
+        }
+    }
+
     /// A bound on the explicit-integration stability limit of this force for a particle of mass
     /// `m` and diameter `size`: the largest stable Δt (seconds), if the force has one.
     #[must_use]

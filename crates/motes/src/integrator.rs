@@ -27,6 +27,15 @@ pub trait OdeSystem {
     /// `derivEval` at the current state and time `t`: clear forces, apply forces, then write
     /// dx/dt (normally v) into `dx` and dv/dt (f/m) into `dv`.
     fn derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]);
+
+    /// The derivative at the state at the start of a step (time `t`): the same as
+    /// [`OdeSystem::derivative`], unless the system still holds it from the end of its last
+    /// step — velocity Verlet's force at x(n+1) is the next step's force at x(n), so a
+    /// system that keeps it evaluates its forces once per step, as LAMMPS does. Default:
+    /// evaluate.
+    fn start_derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
+        self.derivative(t, dx, dv);
+    }
 }
 
 /// A step length per particle: one for all, or one each (newborns finish a partial step).
@@ -94,10 +103,15 @@ pub enum Integrator {
     /// Classical fourth-order Runge-Kutta.
     Rk4,
     /// Symplectic (semi-implicit) Euler: v += a·Δt, then x += v·Δt. First order, bounded
-    /// energy for oscillators, one force evaluation. The default.
+    /// energy for oscillators, one force evaluation. The default. Read as leapfrog, its
+    /// velocities live half a step behind its positions: with x(n + 1) the store holds
+    /// v(n + ½), the velocity that carried x(n) to x(n + 1).
     #[default]
     SymplecticEuler,
-    /// Velocity Verlet (leapfrog). Second order, symplectic, two force evaluations.
+    /// Velocity Verlet (kick–drift–kick). Second order, symplectic; its velocities are on
+    /// the step, like its positions. Two force evaluations, or one where the system keeps the
+    /// end-of-step forces for the next step (a system with interactions whose forces do not
+    /// read velocities).
     VelocityVerlet,
 }
 
@@ -177,7 +191,8 @@ impl Integrator {
                 }
             }
             Integrator::VelocityVerlet => {
-                sys.derivative(t, dx, dv);
+                // Kick, drift, force at the new positions, kick.
+                sys.start_derivative(t, dx, dv);
                 {
                     let (x, v) = sys.state_mut();
                     for i in 0..n {

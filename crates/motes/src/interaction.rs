@@ -1,13 +1,18 @@
-//! Forces between particles, computed once per sub-step over the whole store by code outside
-//! the core (springs, pairwise laws, n-body gravity: the `motes-interact` crate).
+//! Forces between particles, computed over the whole store by code outside the core (springs,
+//! pairwise laws, n-body gravity: the `motes-interact` crate).
 //!
-//! The stage runs after emission and before integration: each interaction adds its forces into
-//! one column, and the tiles add that column to every force evaluation of the step (it is held
-//! constant over the step, which makes symplectic Euler — the default — a proper symplectic
-//! integrator for these forces; multi-stage integrators see them at the step's start). After the
-//! step each interaction may constrain the particles (pins) and change itself (tearing).
+//! Interactions are forces like the others: the integrator evaluates them at every derivative
+//! evaluation of a step, at the stage's positions and velocities, so Heun is second order and
+//! RK4 fourth order with springs, pair laws and gravity, and velocity Verlet kicks with the
+//! force at the step's new positions (which it keeps for the next step's first half-kick: one
+//! evaluation per step, as LAMMPS does). The one-evaluation schemes (Euler, the lecture's
+//! midpoint, symplectic Euler) see them once, at the step's start. An interaction that is a
+//! solve over the whole step rather than a force ([`Interaction::held`]: backward Euler for a
+//! spring network) is evaluated once at the step's start and held through its stages.
+//! After the step each interaction may constrain the particles (pins, periodic wraps) and change
+//! itself (tearing).
 //!
-//! This is a trait object called once per step, never per particle.
+//! This is a trait object called once per evaluation over the whole store, never per particle.
 
 use crate::particles::Particles;
 use glam::Vec3;
@@ -27,13 +32,33 @@ pub struct SubStep {
     /// Sub-steps since time 0 (this one's number): restored with the rest of the state by a
     /// checkpoint, so a schedule keyed to it continues the same after a resume.
     pub index: u64,
+    /// Which evaluation of the sub-step this is: 0 at its start (or, under velocity Verlet, at
+    /// the previous sub-step's end, which is the same state), then one more per stage of a
+    /// multi-stage integrator, whose positions and velocities are those of the stage.
+    pub stage: u32,
 }
 
 /// A force between particles.
 pub trait Interaction: Send + Sync + std::fmt::Debug {
-    /// Adds the forces (N) of the sub-step `step` on the particles of `p` into `force` (one
-    /// entry per particle, in store order). Returns the potential energy (J) if it has one.
+    /// Adds the forces (N) on the particles of `p`, at their present positions and velocities
+    /// (a stage of the sub-step `step`), into `force` (one entry per particle, in store order).
+    /// Returns the potential energy (J) if it has one.
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64>;
+
+    /// True for an interaction that is a solve over the whole sub-step, not a force of the
+    /// present state (backward Euler for a spring network hands over m·Δv/h): it is evaluated
+    /// once, at the sub-step's start, and held through the integrator's stages. Default false.
+    fn held(&self) -> bool {
+        false
+    }
+
+    /// True if the forces depend on the velocities (damped springs, air drag). Velocity
+    /// Verlet reuses the forces at the end of a step as the next step's only when no force of
+    /// the system reads velocities (its end-of-step velocities are half a kick behind).
+    /// Default true, the safe answer.
+    fn reads_velocity(&self) -> bool {
+        true
+    }
 
     /// The potential energy (J) at the particles' present positions in `p`, for diagnostics
     /// ([`crate::ParticleSystem::diagnostics`]), which may call it between steps at about the
@@ -57,9 +82,14 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// After the sub-step: constrain positions and velocities (pinned particles), break
-    /// springs. Default nothing.
-    fn constrain(&mut self, _pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) {}
+    /// After the sub-step: constrain positions and velocities (pinned particles, periodic
+    /// wraps), break springs. Returns true if it changed what the system's forces would be at
+    /// the particles' state (a pin moved a particle, a spring tore), false if not (nothing
+    /// happened, or a periodic wrap that leaves every minimum-image distance as it was).
+    /// Default: nothing, false.
+    fn constrain(&mut self, _pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) -> bool {
+        false
+    }
 
     /// A boxed copy (systems are `Clone`).
     fn clone_box(&self) -> Box<dyn Interaction>;

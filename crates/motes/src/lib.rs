@@ -73,6 +73,7 @@ pub mod rng;
 pub mod shape;
 pub mod snapshot;
 pub mod spiral;
+mod staged;
 mod step;
 pub mod sub_emitter;
 pub mod system;

@@ -78,6 +78,17 @@ struct BaseColumns {
     size: Vec<f32>,
 }
 
+/// How many times a store was edited: bookkeeping, not state, so two stores with the same
+/// particles compare equal whatever their counts.
+#[derive(Clone, Copy, Debug, Default)]
+struct EditCount(u64);
+
+impl PartialEq for EditCount {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
 /// The struct-of-arrays particle store, with a fixed capacity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Particles {
@@ -104,6 +115,10 @@ pub struct Particles {
     /// A lower bound on the earliest `birth + lifetime` of the live particles, seconds:
     /// the age scan is skipped while the step ends before it.
     earliest_death: f32,
+    /// Edits counted: bumped whenever particles are added, removed or reordered, or the
+    /// columns are handed out mutably (not by the step's own integration). See
+    /// [`Particles::version`].
+    version: EditCount,
     // Optional.
     /// The id of the particle whose frame each particle follows (hierarchical systems);
     /// `u64::MAX` for none.
@@ -218,10 +233,26 @@ impl Particles {
             spinning: false,
             spin_dirty: false,
             earliest_death: f32::INFINITY,
+            version: EditCount(0),
             parent: None,
             base: None,
             history: None,
         }
+    }
+
+    /// A count of the edits made to the store from outside the step's integration: it changes
+    /// whenever particles are added, removed or reordered, or the columns are handed out
+    /// through [`Particles::columns_mut`]. State derived from the particles (velocity
+    /// Verlet's forces at the end of a step) is valid while it stays the same.
+    #[must_use]
+    pub fn version(&self) -> u64 {
+        self.version.0
+    }
+
+    /// Positions and velocities for the step's own stages (integration, pins, wraps), which do
+    /// not count as edits; with the ids, which they must not change.
+    pub(crate) fn state_mut(&mut self) -> (&mut [Vec3], &mut [Vec3], &[u64]) {
+        (&mut self.pos, &mut self.vel, &self.id)
     }
 
     /// Number of live particles.
@@ -249,6 +280,7 @@ impl Particles {
         }
         let id = self.next_id;
         self.next_id += 1;
+        self.version.0 += 1;
         self.pos.push(p.position);
         self.vel.push(p.velocity);
         self.force.push(Vec3::ZERO);
@@ -281,6 +313,7 @@ impl Particles {
     /// # Panics
     /// If `index` is out of bounds.
     pub fn swap_remove(&mut self, index: usize) {
+        self.version.0 += 1;
         for_each_column!(self, c => { c.swap_remove(index); });
         if let Some(par) = &mut self.parent {
             par.swap_remove(index);
@@ -302,6 +335,7 @@ impl Particles {
     /// swap-remove, with exactly the result of calling [`Particles::swap_remove`] on each in
     /// turn, but one column at a time, which keeps the memory traffic of many removals local.
     pub fn swap_remove_many<I: Iterator<Item = usize> + Clone>(&mut self, descending: I) {
+        self.version.0 += 1;
         for_each_column!(self, c => {
             for i in descending.clone() {
                 c.swap_remove(i);
@@ -342,6 +376,7 @@ impl Particles {
     pub fn permute(&mut self, order: &[u32]) {
         let n = self.len();
         assert_eq!(order.len(), n, "one entry per particle");
+        self.version.0 += 1;
         let mut seen = vec![false; n];
         for &k in order {
             assert!((k as usize) < n && !std::mem::replace(&mut seen[k as usize], true), "not a permutation");
@@ -370,6 +405,7 @@ impl Particles {
 
     /// Removes every particle (ids keep counting up).
     pub fn clear(&mut self) {
+        self.version.0 += 1;
         for_each_column!(self, c => c.clear());
         if let Some(par) = &mut self.parent {
             par.clear();
@@ -447,6 +483,7 @@ impl Particles {
     }
 
     pub(crate) fn parents_and_motion_mut(&mut self) -> Option<(&[u64], &mut [Vec3], &mut [Vec3])> {
+        self.version.0 += 1;
         let p = self.parent.as_deref()?;
         Some((p, &mut self.pos, &mut self.vel))
     }
@@ -572,6 +609,7 @@ impl Particles {
     pub fn columns_mut(&mut self) -> ColumnsMut<'_> {
         self.spin_dirty = true;
         self.earliest_death = f32::NEG_INFINITY;
+        self.version.0 += 1;
         ColumnsMut {
             pos: &mut self.pos,
             vel: &mut self.vel,

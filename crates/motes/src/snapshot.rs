@@ -1,7 +1,8 @@
 //! Snapshots of a system's whole running state, for checkpoints that resume bit for bit.
 //!
 //! A snapshot holds the particle columns (optional ones included), every emitter's random
-//! stream and counters, every fire's spines and pieces, and the clock; not the configuration, which the scene provides again.
+//! stream and counters, every fire's spines and pieces, velocity Verlet's end-of-step forces,
+//! and the clock; not the configuration, which the scene provides again.
 //! The format is little-endian binary: a magic word, a version, the data, and an FNV-1a
 //! checksum of all that precedes it. A truncated, corrupt or foreign snapshot is refused.
 
@@ -14,7 +15,7 @@ use glam::{Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 4;
+pub const SNAPSHOT_VERSION: u32 = 5;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -200,6 +201,16 @@ impl ParticleSystem {
                 w.f32s(&[p.broke_at, p.lifespan, p.s0]);
             }
         }
+        match self.verlet.valid_at {
+            Some((index, version)) if version == self.particles.version() => {
+                w.u8(1);
+                w.u64(index);
+                w.v3s(&self.verlet.accel);
+                w.u64(self.verlet.energies.len() as u64);
+                self.verlet.energies.iter().for_each(|e| w.u64(e.to_bits()));
+            }
+            _ => w.u8(0),
+        }
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
@@ -274,8 +285,33 @@ impl ParticleSystem {
             }
             fire_states.push(FireState { flames, pieces, next_spawn, rng });
         }
+        let verlet = match r.u8()? {
+            0 => None,
+            1 => {
+                let index = r.u64()?;
+                let accel = r.v3s()?;
+                let n = r.len(8)?;
+                let energies: Vec<f64> = (0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<_, _>>()?;
+                if accel.len() != particles.len() {
+                    return Err(SnapshotError::Corrupt);
+                }
+                Some((index, accel, energies))
+            }
+            _ => return Err(SnapshotError::Corrupt),
+        };
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
+        }
+        self.verlet.invalidate();
+        if let Some((index, accel, energies)) = verlet {
+            // Kept forces belong to the plan of the sub-step that computed them.
+            self.plan_forces(self.time_of(index.saturating_sub(1)));
+            self.verlet = crate::staged::VerletForces {
+                accel,
+                energies,
+                valid_at: Some((index, particles.version())),
+                plan_key: self.plan_key(),
+            };
         }
         self.particles = particles;
         self.emitter_states = states;

@@ -2,9 +2,11 @@
 //!
 //! ```text
 //! clear fire particles → plan forces → kill expired → emit → kill stillborn → interactions
-//! (forces between particles, once) → per tile
+//! (forces between particles, held over the step by the one-evaluation integrators) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
-//! velocities → collide and constrain } → follow parents → interaction constraints (pins)
+//! velocities → collide and constrain } (under Heun, RK4 and velocity Verlet with
+//! interactions, integrate runs over the whole store with the interactions at every
+//! evaluation, `staged.rs`) → follow parents → interaction constraints (pins)
 //! → remove killed by contact → reorder (the store in the order an interaction asks for) →
 //! fire sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) →
 //! record history → publish events and check health
@@ -50,7 +52,12 @@ impl ParticleSystem {
         self.interact(t0, t1 - t0);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
-        let outcome = self.advance(t0, t1 - t0, newborns, offset);
+        let outcome = if self.integrates_whole_store() {
+            self.advance_whole_store(t0, t1 - t0, newborns, offset)
+        } else {
+            self.verlet.invalidate();
+            self.advance(t0, t1 - t0, newborns, offset)
+        };
         if let Some(i) = outcome.bad {
             // Reported before any removal moves the particle's index.
             self.substep_index += 1;
@@ -62,8 +69,14 @@ impl ParticleSystem {
                 cause: self.diagnose(i),
             });
         }
+        if outcome.touched || !self.frames.is_empty() {
+            // A collider's response or a parent's motion moved particles after the forces.
+            self.verlet.invalidate();
+        }
         self.follow_parents();
-        self.constrain_interactions();
+        if self.constrain_interactions() {
+            self.verlet.invalidate();
+        }
         self.remove_killed_by_contact(t1);
         self.reorder_for_interactions(t0, t1 - t0);
         self.fire_sub_emitters(t0, t1, marks);
@@ -79,35 +92,42 @@ impl ParticleSystem {
     }
 
     /// Stage: the interactions' forces at the start of the step (of `h` seconds), into the
-    /// external column.
+    /// external column, held through the step: all of them under the integrators with one
+    /// evaluation, only the held ones (implicit solves) when the whole store integrates at
+    /// once and evaluates the others at every stage.
     fn interact(&mut self, t0: f32, h: f32) {
         if self.interactions.is_empty() {
             return;
         }
+        let staged = self.integrates_whole_store();
         let mut ext = std::mem::take(&mut self.external);
         ext.clear();
-        ext.resize(self.particles.len(), glam::Vec3::ZERO);
         let step = self.substep_info(t0, h);
-        self.interaction_energies.clear();
-        for i in &mut self.interactions {
-            self.interaction_energies.push(i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0));
+        self.interaction_energies.resize(self.interactions.len(), 0.0);
+        if !staged || self.interactions.iter().any(|i| i.held()) {
+            ext.resize(self.particles.len(), glam::Vec3::ZERO);
+            for (k, i) in self.interactions.iter_mut().enumerate() {
+                if !staged || i.held() {
+                    self.interaction_energies[k] = i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
+                }
+            }
         }
         self.external = ext;
     }
 
-    /// Stage: the interactions' constraints after integration (pins, tearing).
-    fn constrain_interactions(&mut self) {
-        if self.interactions.is_empty() {
-            return;
-        }
-        let cols = self.particles.columns_mut();
+    /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
+    /// true if one changed what the forces would be.
+    fn constrain_interactions(&mut self) -> bool {
+        let (pos, vel, ids) = self.particles.state_mut();
+        let mut changed = false;
         for i in &mut self.interactions {
-            i.constrain(cols.pos, cols.vel, cols.id);
+            changed |= i.constrain(pos, vel, ids);
         }
+        changed
     }
 
     /// Sorts the forces active at `t0` into the groups the stages apply.
-    fn plan_forces(&mut self, t0: f32) {
+    pub(crate) fn plan_forces(&mut self, t0: f32) {
         let plan = &mut self.plan;
         plan.uniform = glam::Vec3::ZERO;
         plan.accumulating.clear();
@@ -350,8 +370,8 @@ impl ParticleSystem {
     }
 
     /// What the interactions are told of the current sub-step (from `t0`, `h` seconds long).
-    fn substep_info(&self, t0: f32, h: f32) -> crate::interaction::SubStep {
-        crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index }
+    pub(crate) fn substep_info(&self, t0: f32, h: f32) -> crate::interaction::SubStep {
+        crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index, stage: 0 }
     }
 
     /// Stage: the store permuted into the order the first interaction that asks wants (cell

@@ -116,8 +116,12 @@ pub struct ParticleSystem {
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
-    /// The interactions' forces of this sub-step, one per particle.
+    /// The interactions' forces held over this sub-step, one per particle.
     pub(crate) external: Vec<Vec3>,
+    /// Velocity Verlet's forces at the end of the last sub-step (running state).
+    pub(crate) verlet: crate::staged::VerletForces,
+    /// Buffers of whole-store integration.
+    pub(crate) staged: crate::staged::StagedScratch,
     pub(crate) fire_states: Vec<crate::fire::FireState>,
     pub(crate) fire_scratch: crate::fire::FireScratch,
     pub(crate) particles: Particles,
@@ -162,6 +166,8 @@ impl ParticleSystem {
             interactions: Vec::new(),
             interaction_energies: Vec::new(),
             external: Vec::new(),
+            verlet: Default::default(),
+            staged: Default::default(),
             fire_states: Vec::new(),
             fire_scratch: Default::default(),
             sub_rngs: Vec::new(),

@@ -174,6 +174,9 @@ pub(crate) struct TileOutput {
     pub killed: Vec<(usize, u32)>,
     /// Global index of the first particle with a non-finite or runaway state.
     pub bad: Option<usize>,
+    /// A collider's response moved some particle of the tile (forces computed at the
+    /// integrated positions no longer hold at the final ones).
+    pub touched: bool,
 }
 
 impl TileOutput {
@@ -181,6 +184,7 @@ impl TileOutput {
         self.collisions.clear();
         self.killed.clear();
         self.bad = None;
+        self.touched = false;
     }
 }
 
@@ -206,6 +210,93 @@ pub(crate) fn for_each_tile(ctx: &StepCtx<'_>, cols: Tile<'_>, outputs: &mut [Ti
     let _ = parallel;
     for_each_tile(ctx, left, out_l, false);
     for_each_tile(ctx, right, out_r, false);
+}
+
+/// dx/dt and dv/dt of every particle of `cols` at time `t` (one entry each in `dx`, `dv`),
+/// tile by tile, in parallel when asked: the per-particle part of a derivative evaluation of
+/// the whole store, once the interactions' forces of this evaluation are in `ctx.external`.
+pub(crate) fn derivative_tiles(
+    ctx: &StepCtx<'_>,
+    mut cols: Tile<'_>,
+    t: f32,
+    dx: &mut [Vec3],
+    dv: &mut [Vec3],
+    parallel: bool,
+) {
+    let n = cols.len();
+    if n <= TILE {
+        if n > 0 {
+            tile_derivative(ctx, &mut cols, t, dx, dv);
+        }
+        return;
+    }
+    let mid = n.div_ceil(TILE) / 2 * TILE;
+    let (left, right) = cols.split_at(mid);
+    let (dx_l, dx_r) = dx.split_at_mut(mid);
+    let (dv_l, dv_r) = dv.split_at_mut(mid);
+    #[cfg(feature = "parallel")]
+    if parallel {
+        rayon::join(
+            || derivative_tiles(ctx, left, t, dx_l, dv_l, true),
+            || derivative_tiles(ctx, right, t, dx_r, dv_r, true),
+        );
+        return;
+    }
+    let _ = parallel;
+    derivative_tiles(ctx, left, t, dx_l, dv_l, false);
+    derivative_tiles(ctx, right, t, dx_r, dv_r, false);
+}
+
+/// The per-particle stages after an integration of the whole store: spin rotations, modify
+/// velocities, collide and constrain (each particle's segment from `prev`, indexed like the
+/// store; empty without colliders), check health. Tile by tile, in parallel when asked;
+/// `outputs` holds one entry per tile.
+pub(crate) fn finish_tiles(
+    ctx: &StepCtx<'_>,
+    cols: Tile<'_>,
+    prev: &[Vec3],
+    outputs: &mut [TileOutput],
+    parallel: bool,
+) {
+    debug_assert_eq!(outputs.len(), cols.len().div_ceil(TILE));
+    if outputs.is_empty() {
+        return;
+    }
+    if outputs.len() == 1 {
+        let mut tile = cols;
+        let out = &mut outputs[0];
+        out.reset();
+        let range = tile.first..tile.first + tile.len();
+        if tile.dt.is_empty() {
+            finish_tile(ctx, &mut tile, ctx.h, prev.get(range).unwrap_or(&[]), out);
+        } else {
+            let dt = tile.dt;
+            finish_tile(ctx, &mut tile, dt, prev.get(range).unwrap_or(&[]), out);
+        }
+        check_health(&tile, out);
+        return;
+    }
+    let mid_tiles = outputs.len() / 2;
+    let (left, right) = cols.split_at(mid_tiles * TILE);
+    let (out_l, out_r) = outputs.split_at_mut(mid_tiles);
+    #[cfg(feature = "parallel")]
+    if parallel {
+        rayon::join(|| finish_tiles(ctx, left, prev, out_l, true), || finish_tiles(ctx, right, prev, out_r, true));
+        return;
+    }
+    let _ = parallel;
+    finish_tiles(ctx, left, prev, out_l, false);
+    finish_tiles(ctx, right, prev, out_r, false);
+}
+
+fn finish_tile<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, prev: &[Vec3], out: &mut TileOutput) {
+    for (i, (r, w)) in tile.rotation.iter_mut().zip(tile.spin).enumerate() {
+        *r += *w * dt.at(i);
+    }
+    modify_velocities(ctx, tile, dt);
+    if !ctx.colliders.is_empty() {
+        collide_and_constrain(ctx, tile, dt, prev, out);
+    }
 }
 
 thread_local! {
@@ -269,24 +360,30 @@ impl OdeSystem for TileSystem<'_, '_, '_> {
     }
 
     fn derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
-        let plan = self.ctx.plan;
-        let tile = &mut *self.tile;
-        dx.copy_from_slice(tile.vel);
-        if !plan.has_accumulating() {
-            dv.fill(plan.uniform);
-        } else {
-            clear_forces(tile.force);
-            accumulate_forces(self.ctx, t, tile);
-            for ((a, f), m) in dv.iter_mut().zip(tile.force.iter()).zip(tile.mass) {
-                *a = *f / *m + plan.uniform;
-            }
+        tile_derivative(self.ctx, self.tile, t, dx, dv);
+    }
+}
+
+/// dx/dt and dv/dt of one tile's particles at time `t`: clear forces, accumulate forces (the
+/// interactions' among them, from `ctx.external`), then v and f/m plus the uniform
+/// acceleration, and the kinematic fields.
+fn tile_derivative(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
+    let plan = ctx.plan;
+    dx.copy_from_slice(tile.vel);
+    if !plan.has_accumulating() {
+        dv.fill(plan.uniform);
+    } else {
+        clear_forces(tile.force);
+        accumulate_forces(ctx, t, tile);
+        for ((a, f), m) in dv.iter_mut().zip(tile.force.iter()).zip(tile.mass) {
+            *a = *f / *m + plan.uniform;
         }
-        for kind in plan.kinematic.iter().map(|&k| &self.ctx.forces[k].kind).chain(plan.carried.iter()) {
-            match kind {
-                ForceKind::Vortex(v) => v.apply(tile.pos, dx),
-                ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
-                _ => {}
-            }
+    }
+    for kind in plan.kinematic.iter().map(|&k| &ctx.forces[k].kind).chain(plan.carried.iter()) {
+        match kind {
+            ForceKind::Vortex(v) => v.apply(tile.pos, dx),
+            ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
+            _ => {}
         }
     }
 }
@@ -412,6 +509,7 @@ fn collide_and_constrain<D: StepSize>(
     for c in ctx.colliders {
         flag_candidates(c, prev, tile.pos, flags);
     }
+    out.touched |= count_flagged(flags) > 0;
     for_each_flagged(flags, |i| {
         let killed = collide_particle(
             ctx,
@@ -462,6 +560,7 @@ fn collide_with_one_plane(
     });
     flags.fill(0);
     kernels::flag_behind_plane(tile.pos, point, normal, flags);
+    out.touched |= count_flagged(flags) > 0;
     let r = kernels::PlaneResponse {
         point,
         normal,
@@ -511,6 +610,7 @@ fn collide_with_box_container(
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
     kernels::flag_outside_box(tile.pos, min, max, flags);
+    out.touched |= count_flagged(flags) > 0;
     for_each_flagged(flags, |i| {
         box_container_events(
             prev[i],
