@@ -42,9 +42,12 @@ pub enum Command {
 pub struct SimArgs {
     /// A scene file, or the name of a built-in scene (see `motes scenes`).
     pub scene: String,
-    /// Simulated seconds, instead of the scene's duration.
+    /// Simulated seconds, instead of the scene's duration (the whole steps that fit in it).
     #[arg(long)]
     pub duration: Option<f32>,
+    /// Steps of dt to simulate, instead of the scene's duration.
+    #[arg(long, value_name = "N")]
+    pub steps: Option<u64>,
     /// Frames per second of output, instead of the scene's.
     #[arg(long)]
     pub fps: Option<f32>,

@@ -21,6 +21,24 @@ pub struct FrameStats {
     pub particle_steps: f64,
 }
 
+/// Output frames of a run of `steps` steps of `dt` at `fps`: one per 1/fps, the last one
+/// ending with the last step (a part frame if the steps end between two), at least one.
+pub fn frame_count(steps: u64, dt: f64, fps: f64) -> usize {
+    let f = steps as f64 * dt * fps;
+    let whole = f.round();
+    let n = if (f - whole).abs() <= 1e-6 * f.max(1.0) { whole } else { f.ceil() };
+    (n.max(1.0) as usize).max(1)
+}
+
+/// The step count at the end of frame `k` of `frames`: the step nearest (k + 1)/fps, and the
+/// run's last step for the last frame.
+pub fn frame_end(k: usize, frames: usize, steps: u64, dt: f64, fps: f64) -> u64 {
+    if k + 1 >= frames {
+        return steps;
+    }
+    ((((k + 1) as f64 / fps) / dt).round() as u64).min(steps)
+}
+
 /// Loads the scene and applies the overrides; prints its warnings.
 pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
     let mut scene = motes_scene::load(&args.scene)?;
@@ -33,7 +51,16 @@ pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
         if !(d > 0.0 && d.is_finite()) {
             return Err(CliError::Usage(format!("--duration must be a positive number of seconds, got {d}")));
         }
-        scene.duration = d;
+        scene.set_duration(d as f64);
+    }
+    if let Some(n) = args.steps {
+        if args.duration.is_some() {
+            return Err(CliError::Usage("give --duration or --steps, not both".into()));
+        }
+        if n == 0 {
+            return Err(CliError::Usage("--steps must be at least 1".into()));
+        }
+        scene.set_steps(n);
     }
     if let Some(f) = args.fps {
         if !(f > 0.0 && f.is_finite()) {
@@ -80,7 +107,8 @@ pub fn run_frames(
     mut on_frame: impl FnMut(&FrameStats, &mut Scene) -> Result<(), CliError>,
 ) -> Result<(usize, bool), CliError> {
     let dt = scene.system.settings.dt as f64;
-    let frames = (scene.duration as f64 * scene.fps as f64).round().max(1.0) as usize;
+    let steps = scene.steps;
+    let frames = frame_count(steps, dt, scene.fps as f64);
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(frames as u64);
         b.set_style(
@@ -95,7 +123,7 @@ pub fn run_frames(
     }
     for k in first_frame..frames {
         let sys = &mut scene.system;
-        let target = (((k + 1) as f64 / scene.fps as f64) / dt).round().max(steps_done as f64 + 1.0) as u64;
+        let target = frame_end(k, frames, steps, dt, scene.fps as f64).max(steps_done + 1);
         let mut fs = FrameStats { index: k, ..Default::default() };
         while steps_done < target {
             let st: StepStats = sys.step().map_err(|e| CliError::Run(e.to_string()))?;

@@ -172,7 +172,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let interrupted = frames::interrupt_flag();
     let fps = scene.fps;
     if let Some(n) = a.frames {
-        scene.duration = n as f32 / fps;
+        scene.set_duration(n as f64 / fps as f64);
     }
     // A still is the frame at --time (or --frame), by default the last one.
     let still_frame = match (&out, a.frame, a.time) {
@@ -182,7 +182,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         _ => None,
     };
     if let Some(f) = still_frame {
-        scene.duration = (f + 1) as f32 / fps;
+        scene.set_duration((f + 1) as f64 / fps as f64);
     }
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut renderer = Renderer::default();

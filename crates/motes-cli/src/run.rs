@@ -158,14 +158,17 @@ pub fn validate(scene: &str) -> Result<(), CliError> {
     }
     let sys = &s.system;
     out!(
-        "{}: ok: {} emitters, {} forces, {} colliders, {} kill rules, {} initial particles; {} s at {} fps, dt {} s, integrator {}, {} warnings",
+        "{}: ok: {} emitters, {} forces, {} colliders, {} interactions, {} kill rules, {} initial particles; {} steps of dt, ending at t = {} s, {} frames at {} fps; dt {} s, integrator {}, {} warnings",
         s.file,
         sys.emitters.len(),
         sys.forces.len(),
         sys.colliders.len(),
+        sys.interactions.len(),
         sys.kill_rules.len(),
         sys.particles().len(),
-        s.duration,
+        s.steps,
+        s.end_time(),
+        crate::frames::frame_count(s.steps, sys.settings.dt as f64, s.fps as f64),
         s.fps,
         sys.settings.dt,
         sys.settings.integrator.name(),
@@ -179,8 +182,9 @@ pub fn info(scene: &str) -> Result<(), CliError> {
     let sys = &s.system;
     out!("scene {}", s.file);
     out!(
-        "  simulation: {} s, dt {} s × {} sub-steps, {} fps, seed {}, integrator {}, capacity {}",
-        s.duration,
+        "  simulation: {} steps to t = {} s, dt {} s × {} sub-steps, {} fps, seed {}, integrator {}, capacity {}",
+        s.steps,
+        s.end_time(),
         sys.settings.dt,
         sys.settings.substeps,
         s.fps,
@@ -207,6 +211,15 @@ pub fn info(scene: &str) -> Result<(), CliError> {
     }
     for c in &sys.colliders {
         out!("  collider: {:?} (resilience {}, friction {})", c.shape, c.resilience, c.friction);
+    }
+    for i in &sys.interactions {
+        let integrator = sys.settings.integrator;
+        let per_step = match integrator {
+            _ if i.held() => 1,
+            motes::Integrator::VelocityVerlet if i.reads_velocity() => 2,
+            _ => integrator.evaluations(),
+        };
+        out!("  interaction: {}; evaluated {per_step} time(s) per step", i.describe());
     }
     let alive = expected.min(sys.settings.capacity as f64);
     // Hot and cold columns: 3 Vec3 + 9 scalars + id ≈ 80 bytes per particle.

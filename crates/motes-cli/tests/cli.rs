@@ -793,3 +793,60 @@ fn issue_5_plasma_ions_pair_up_with_unlike_charges() {
     println!("plasma: unlike/like nearest-neighbour distance {start:.2} at the start, {paired:.2} after 1.5 s");
     assert!(paired < 0.65, "unlike neighbours {paired}× as far as like ones after 1.5 s");
 }
+
+/// The clock counts whole steps (issue 13): `duration` ends on the last whole step at or
+/// before it (10 s of 0.004 s is 2,500 steps, though neither is exact in binary), `steps = N`
+/// runs N steps, `validate` says both the step count and the end time, and the last frame
+/// ends with the last step.
+#[test]
+fn issue_13_runs_end_on_whole_steps_and_validate_says_where() {
+    let d = temp_dir("clock");
+    let scene = d.join("clock.toml");
+    std::fs::write(&scene, "[simulation]\ndt = 0.004\nduration = 10\nfps = 30\n").unwrap();
+    let out = motes(&["validate", scene.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("2500 steps of dt"), "{text}");
+    assert!(text.contains("300 frames at 30 fps"), "{text}");
+    // A duration that is not a whole number of steps ends on the step before it.
+    std::fs::write(&scene, "[simulation]\ndt = 0.25\nduration = 1.1\nfps = 4\n").unwrap();
+    let out = motes(&["validate", scene.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("4 steps of dt, ending at t = 1 s"), "{text}");
+    // steps = N, and the frame lines of the run end exactly there.
+    std::fs::write(&scene, "[simulation]\ndt = 0.1\nsteps = 25\nfps = 4\n").unwrap();
+    let out = motes(&["run", scene.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let last = text.lines().rev().nth(1).unwrap();
+    assert!(last.split_whitespace().nth(1) == Some("2.5000"), "the last frame ends at step 25: {text}");
+    assert!(text.lines().last().unwrap().contains("25 steps"), "{text}");
+    let out = motes(&["run", scene.to_str().unwrap(), "--steps", "3"]);
+    assert!(String::from_utf8_lossy(&out.stdout).lines().last().unwrap().contains("3 steps"));
+}
+
+/// An initial state's ids are the file's (issue 13): a CSV with ids 7 and 3 exports ids 7
+/// and 3 with their own masses, and a mass column misspelt `m` is an error, not a mass of 1.
+#[test]
+fn issue_13_initial_state_keeps_the_files_ids_and_refuses_unknown_columns() {
+    let d = temp_dir("initial-ids");
+    std::fs::write(d.join("start.csv"), "x,y,z,id,mass\n0,0,0,7,2\n1,0,0,3,1\n").unwrap();
+    let scene = d.join("ids.toml");
+    std::fs::write(&scene, "[simulation]\nsteps = 1\nfps = 60\n\n[initial]\nfile = \"start.csv\"\n").unwrap();
+    let out_dir = d.join("out");
+    let out = motes(&["export", scene.to_str().unwrap(), "--format", "csv", "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    let text = std::fs::read_to_string(files.last().unwrap()).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let mut by_id: Vec<(u64, f32)> =
+        rows.iter().map(|r| (r[col("id")].parse().unwrap(), r[col("mass")].parse().unwrap())).collect();
+    by_id.sort_by_key(|r| r.0);
+    assert_eq!(by_id, vec![(3, 1.0), (7, 2.0)]);
+    std::fs::write(d.join("start.csv"), "x,y,z,m\n0,0,0,2\n").unwrap();
+    let out = motes(&["validate", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown column `m` (did you mean `mass`?)"));
+}

@@ -1,7 +1,8 @@
 //! The interacting forces as [`motes::Interaction`]s, so that an effects [`motes::ParticleSystem`]
 //! — emitters, colliders, kill rules, the renderer — can have springs, pairwise laws and n-body
 //! gravity. Positions are read from the store (f32) into f64, forces computed in f64 and written
-//! back as f32 (the f64 [`crate::md::Md`] is the choice for scientific runs).
+//! back as f32 (the f64 [`crate::md::Md`] is the choice for scientific runs). The system evaluates
+//! them at every derivative evaluation of its integrator.
 
 use crate::barnes_hut::Octree;
 use crate::cells::{CellList, Domain};
@@ -147,6 +148,29 @@ impl Interaction for PairInteraction {
         false
     }
 
+    fn describe(&self) -> String {
+        let domain = if self.domain.periodic {
+            format!("periodic box {:?} to {:?}", self.domain.min.to_array(), self.domain.max.to_array())
+        } else {
+            "open space".to_string()
+        };
+        let cost = if self.law.cutoff.is_finite() {
+            format!(
+                "cutoff {}, skin {} (Verlet list: each evaluation costs N × the neighbours within {})",
+                self.law.cutoff,
+                self.list.skin,
+                self.law.cutoff + self.list.skin
+            )
+        } else {
+            "no cutoff (every pair: N²/2 per evaluation)".to_string()
+        };
+        format!(
+            "pair law {:?}{}, {cost}, {domain}",
+            self.law.kind,
+            if self.law.shift { " shifted to 0 at the cutoff" } else { "" }
+        )
+    }
+
     fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) -> bool {
         if self.domain.periodic {
             for x in pos {
@@ -188,6 +212,13 @@ impl TreeGravity {
 impl Interaction for TreeGravity {
     fn reads_velocity(&self) -> bool {
         false
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "Barnes–Hut gravity, G = {}, θ = {}, softening {} (a tree build and walk: about N log N per evaluation)",
+            self.g, self.theta, self.softening
+        )
     }
 
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
@@ -445,6 +476,21 @@ impl Interaction for SpringInteraction {
 
     fn held(&self) -> bool {
         self.implicit
+    }
+
+    fn describe(&self) -> String {
+        let how = if self.implicit {
+            "backward Euler by conjugate gradients, one solve per step"
+        } else {
+            "explicit, each evaluation costs the number of springs"
+        };
+        format!(
+            "spring network: {} springs, {} triangles, {} pins{}; {how}",
+            self.springs.len(),
+            self.triangles.len(),
+            self.pins.len(),
+            self.tear_strain.map_or(String::new(), |s| format!(", tearing past strain {s}"))
+        )
     }
 
     fn reads_velocity(&self) -> bool {

@@ -15,7 +15,7 @@ pub const INTEGRATORS: [&str; 6] = ["euler", "midpoint", "heun", "rk4", "symplec
 
 /// What the scene says beyond the system itself.
 pub(crate) struct Run {
-    pub duration: f32,
+    pub steps: u64,
     pub fps: f32,
     pub trail: u32,
     pub render: RenderConfig,
@@ -35,6 +35,22 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         None => 1,
     };
     let duration = sim.duration.as_ref().map_or(10.0, |s| ck.positive(s, "the duration", "seconds"));
+    let steps = match (&sim.steps, &sim.duration) {
+        (Some(n), Some(_)) => {
+            ck.error(
+                "give the run's length as duration or as steps, not both",
+                span_of(n),
+                Some("steps = N runs N steps of dt; duration = T runs the whole steps of dt that fit in T"),
+            );
+            1
+        }
+        (Some(n), None) if *n.get_ref() == 0 => {
+            ck.error("steps must be at least 1", span_of(n), None);
+            1
+        }
+        (Some(n), None) => *n.get_ref(),
+        (None, _) => crate::steps_in(duration as f64, dt as f64),
+    };
     let fps = sim.fps.as_ref().map_or(30.0, |s| ck.positive(s, "fps", "frames per second"));
     let integrator = match &sim.integrator {
         None => Integrator::SymplecticEuler,
@@ -144,7 +160,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         }
     }
     let diagnostics = spec.diagnostics.as_ref().map(|d| diagnostics(d, ck));
-    (sys, Run { duration, fps, trail, render, props, diagnostics })
+    (sys, Run { steps, fps, trail, render, props, diagnostics })
 }
 
 /// `[diagnostics]`: a file name (non-empty) and a sampling interval of at least one step.

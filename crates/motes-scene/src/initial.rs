@@ -1,18 +1,82 @@
 //! Initial particles from a CSV or PLY file, so an experiment can start from a given state.
 //!
 //! A CSV header (or the PLY `vertex` element's properties) names the columns; `x, y, z` are
-//! required, and `vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin` are read when
-//! present (others are ignored). Defaults are those of `motes::NewParticle`. A PLY file written
-//! by `motes export --format ply` loads back as the state it holds.
+//! required, and `vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin, birth` are read
+//! when present. An `id` column keeps the file's ids (each must be unique, and not one the
+//! scene's other particles hold), so that springs, exports and logs name the same particles;
+//! without it ids count from 0 in row order. The columns an export writes that describe the
+//! state rather than set it (`fx, fy, fz, tag, time, step`) are accepted and left aside; any other
+//! column is an error that lists the known ones, so a misspelt `m` never silently becomes a mass
+//! of 1. Defaults are those of `motes::NewParticle`. A PLY file written by `motes export
+//! --format ply` loads back as the state it holds.
 
 use motes::{NewParticle, ParticleSystem, Vec3, Vec4};
+use std::collections::HashSet;
 use std::path::Path;
 
 /// The optional columns, in the order `particle` reads them.
-const OPTIONAL: [&str; 12] = ["vx", "vy", "vz", "mass", "r", "g", "b", "a", "size", "lifetime", "rotation", "spin"];
+const OPTIONAL: [&str; 13] =
+    ["vx", "vy", "vz", "mass", "r", "g", "b", "a", "size", "lifetime", "rotation", "spin", "birth"];
+
+/// Columns an export writes that are derived from the state (or name the scene's emitters):
+/// accepted and not read.
+const DERIVED: [&str; 6] = ["fx", "fy", "fz", "tag", "time", "step"];
+
+/// Names people write for a known column.
+const ALIASES: [(&str, &str); 6] =
+    [("m", "mass"), ("px", "x"), ("py", "y"), ("pz", "z"), ("radius", "size"), ("life", "lifetime")];
+
+/// Every column the loader knows, for messages.
+fn known() -> Vec<&'static str> {
+    ["x", "y", "z", "id"].into_iter().chain(OPTIONAL).chain(DERIVED).collect()
+}
+
+/// An error for an unknown column `name`, with a hint.
+fn unknown_column(name: &str) -> String {
+    let known = known();
+    let hint = ALIASES
+        .iter()
+        .find(|(a, _)| *a == name)
+        .map(|(_, k)| *k)
+        .or_else(|| crate::diagnostic::did_you_mean(name, known.iter().copied()));
+    let hint = hint.map_or(String::new(), |k| format!(" (did you mean `{k}`?)"));
+    format!("unknown column `{name}`{hint}; the known columns are {}", known.join(", "))
+}
+
+/// Checks a header's names: all known, none twice.
+fn check_header<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<(), String> {
+    let known = known();
+    let mut seen = HashSet::new();
+    for name in names {
+        if !known.contains(&name) {
+            return Err(unknown_column(name));
+        }
+        if !seen.insert(name) {
+            return Err(format!("column `{name}` appears twice"));
+        }
+    }
+    Ok(())
+}
+
+/// Ids taken so far, so that the file's are checked unique against each other and the
+/// scene's other particles.
+struct Ids(HashSet<u64>);
+
+impl Ids {
+    fn of(sys: &ParticleSystem) -> Self {
+        Ids(sys.particles().ids().iter().copied().collect())
+    }
+
+    fn take(&mut self, id: u64, line: usize) -> Result<(), String> {
+        if !self.0.insert(id) {
+            return Err(format!("row {line}: id {id} is already taken (ids must be unique)"));
+        }
+        Ok(())
+    }
+}
 
 /// One particle from the values of x, y, z and the optional columns (`None`: absent).
-fn particle(xyz: [f32; 3], opt: [Option<f32>; 12], line: usize) -> Result<NewParticle, String> {
+fn particle(xyz: [f32; 3], opt: [Option<f32>; 13], line: usize) -> Result<NewParticle, String> {
     let d = NewParticle::default();
     let o = |k: usize, default: f32| opt[k].unwrap_or(default);
     // Every value finite, except that a lifetime may be `inf` (immortal).
@@ -35,6 +99,7 @@ fn particle(xyz: [f32; 3], opt: [Option<f32>; 12], line: usize) -> Result<NewPar
         lifetime: o(9, d.lifetime),
         rotation: o(10, 0.0),
         spin: o(11, 0.0),
+        birth: o(12, d.birth),
         ..d
     };
     if p.mass <= 0.0 {
@@ -43,8 +108,12 @@ fn particle(xyz: [f32; 3], opt: [Option<f32>; 12], line: usize) -> Result<NewPar
     Ok(p)
 }
 
-fn add(sys: &mut ParticleSystem, p: NewParticle, line: usize) -> Result<(), String> {
-    sys.add_particle(p)
+fn add(sys: &mut ParticleSystem, p: NewParticle, id: Option<u64>, line: usize) -> Result<(), String> {
+    let added = match id {
+        Some(id) => sys.particles_mut().push_with_id(p, id),
+        None => sys.add_particle(p),
+    };
+    added
         .map(|_| ())
         .ok_or_else(|| format!("row {line}: the file holds more particles than the capacity {}", sys.settings.capacity))
 }
@@ -58,6 +127,11 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem) -> Result<usize, 
     let mut rd = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| e.to_string())?;
     let header: Vec<String> = rd.headers().map_err(|e| e.to_string())?.iter().map(|h| h.to_ascii_lowercase()).collect();
     let col = |name: &str| header.iter().position(|h| h == name);
+    if col("x").is_some() {
+        check_header(header.iter().map(String::as_str))?;
+    }
+    let id_col = col("id");
+    let mut ids = Ids::of(sys);
     let (Some(x), Some(y), Some(z)) = (col("x"), col("y"), col("z")) else {
         return Err(format!("the header must name columns x, y and z; it has {}", header.join(", ")));
     };
@@ -70,13 +144,24 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem) -> Result<usize, 
             let s = rec.get(i).unwrap_or("");
             s.parse().map_err(|_| format!("row {line}, column `{name}`: `{s}` is not a number"))
         };
-        let mut values = [None; 12];
+        let mut values = [None; 13];
         for (k, c) in opt.iter().enumerate() {
             if let Some(i) = c {
                 values[k] = Some(get(*i, OPTIONAL[k])?);
             }
         }
-        add(sys, particle([get(x, "x")?, get(y, "y")?, get(z, "z")?], values, line)?, line)?;
+        let id = match id_col {
+            Some(i) => {
+                let s = rec.get(i).unwrap_or("");
+                let id = s.parse::<u64>().ok().filter(|&id| id < u64::MAX).ok_or_else(|| {
+                    format!("row {line}, column `id`: `{s}` is not a whole number from 0 to 2^64 − 2")
+                })?;
+                ids.take(id, line)?;
+                Some(id)
+            }
+            None => None,
+        };
+        add(sys, particle([get(x, "x")?, get(y, "y")?, get(z, "z")?], values, line)?, id, line)?;
         n += 1;
     }
     Ok(n)
@@ -103,6 +188,10 @@ fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
             _ => return None,
         })
     };
+    if let Some(first) = verts.first() {
+        check_header(first.keys().map(String::as_str))?;
+    }
+    let mut ids = Ids::of(sys);
     for (row, v) in verts.iter().enumerate() {
         let line = row + 1;
         let req = |k: &str| {
@@ -112,7 +201,19 @@ fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
         };
         let xyz = [req("x")?, req("y")?, req("z")?];
         let values = OPTIONAL.map(|k| v.get(k).and_then(num));
-        add(sys, particle(xyz, values, line)?, line)?;
+        let id = match v.get("id") {
+            Some(ply_rs::ply::Property::UInt(id)) => Some(*id as u64),
+            Some(ply_rs::ply::Property::Int(id)) if *id >= 0 => Some(*id as u64),
+            Some(other) => match num(other) {
+                Some(f) if f >= 0.0 && f.fract() == 0.0 => Some(f as u64),
+                _ => return Err(format!("vertex {line}: property `id` is not a whole number")),
+            },
+            None => None,
+        };
+        if let Some(id) = id {
+            ids.take(id, line)?;
+        }
+        add(sys, particle(xyz, values, line)?, id, line)?;
     }
     Ok(verts.len())
 }

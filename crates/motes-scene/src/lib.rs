@@ -56,8 +56,12 @@ use std::sync::Arc;
 pub struct Scene {
     /// The particle system, at time 0, with its initial particles if the scene has any.
     pub system: ParticleSystem,
-    /// How long the scene runs, seconds. Default 10.
+    /// How long the scene runs, seconds: `steps × dt`, the last whole step at or before the
+    /// scene's `duration` (default 10 s). Set it with [`Scene::set_duration`].
     pub duration: f32,
+    /// Steps the run takes (of `dt` each): the scene's `steps`, or the whole steps in its
+    /// `duration`.
+    pub steps: u64,
     /// Output frames per second. Default 30.
     pub fps: f32,
     /// Positions of trail history kept per particle (0: none). Default 0.
@@ -74,6 +78,35 @@ pub struct Scene {
     pub file: String,
     /// The scene's text.
     pub text: Arc<str>,
+}
+
+/// The whole steps of `dt` seconds in `duration` seconds: the last step ends at or before it
+/// (a ratio within 1e-6 of a whole number counts as that number, so that 10 s of 0.004 s is
+/// 2,500 steps whatever the rounding of either), at least one.
+#[must_use]
+pub fn steps_in(duration: f64, dt: f64) -> u64 {
+    let r = duration / dt;
+    let n = if (r - r.round()).abs() <= 1e-6 * r.max(1.0) { r.round() } else { r.floor() };
+    n.clamp(1.0, u64::MAX as f64) as u64
+}
+
+impl Scene {
+    /// Runs the scene for the whole steps in `seconds` (see [`steps_in`]).
+    pub fn set_duration(&mut self, seconds: f64) {
+        self.set_steps(steps_in(seconds, self.system.settings.dt as f64));
+    }
+
+    /// Runs the scene for `steps` steps (at least one).
+    pub fn set_steps(&mut self, steps: u64) {
+        self.steps = steps.max(1);
+        self.duration = (self.steps as f64 * self.system.settings.dt as f64) as f32;
+    }
+
+    /// The time at which the run ends, seconds (`steps × dt`).
+    #[must_use]
+    pub fn end_time(&self) -> f64 {
+        self.steps as f64 * self.system.settings.dt as f64
+    }
 }
 
 /// `[diagnostics]`: a CSV of time, kinetic, potential and total energy, momentum and angular
@@ -135,7 +168,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         let path = dir.clone().unwrap_or_default().join(rel);
         if let Err(e) = initial::load_into(&path, &mut system) {
             ck.findings.push(Finding::error(format!("{}: {e}", path.display()), Some(init.file.span())).with_help(
-                "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin",
+                "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), id (kept, unique), vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin, birth; fx, fy, fz, tag, time and step are accepted and not read",
             ));
         }
     }
@@ -144,9 +177,11 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         errors.extend(warnings);
         return Err(fail(errors));
     }
+    let duration = (run.steps as f64 * system.settings.dt as f64) as f32;
     Ok(Scene {
         system,
-        duration: run.duration,
+        duration,
+        steps: run.steps,
         fps: run.fps,
         trail: run.trail,
         warnings,

@@ -59,6 +59,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("simulation.dt", k("s", 1e-5, 0.1, true, "time advanced by one step")),
     ("simulation.substeps", k("", 1.0, 64.0, false, "sub-steps per step, each dt/substeps")),
     ("simulation.duration", k("s", 0.1, 120.0, true, "how long `motes run` and `motes render` run")),
+    ("simulation.steps", k("steps", 1.0, 100000.0, true, "steps of dt `motes run` takes, instead of duration")),
     ("simulation.fps", k("1/s", 1.0, 120.0, false, "output frames per second")),
     ("simulation.seed", k("", 0.0, 1000.0, false, "seed every random stream derives from")),
     ("simulation.capacity", k("particles", 100.0, 2e6, true, "most particles alive at once")),

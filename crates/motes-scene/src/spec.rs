@@ -288,6 +288,7 @@ pub struct SimulationSpec {
     pub dt: Option<Spanned<f32>>,
     pub substeps: Option<Spanned<u32>>,
     pub duration: Option<Spanned<f32>>,
+    pub steps: Option<Spanned<u64>>,
     pub fps: Option<Spanned<f32>>,
     pub seed: Option<u64>,
     pub integrator: Option<Spanned<String>>,

@@ -143,6 +143,18 @@ impl Integrator {
         matches!(self, Integrator::SymplecticEuler | Integrator::VelocityVerlet)
     }
 
+    /// Force evaluations per step: 1 for Euler, the lecture's midpoint and symplectic Euler,
+    /// 2 for Heun, 4 for RK4, and 1 for velocity Verlet where the system keeps the end-of-step
+    /// forces for the next step (2 where it cannot).
+    #[must_use]
+    pub fn evaluations(self) -> u32 {
+        match self {
+            Integrator::Euler | Integrator::Midpoint | Integrator::SymplecticEuler | Integrator::VelocityVerlet => 1,
+            Integrator::Heun => 2,
+            Integrator::Rk4 => 4,
+        }
+    }
+
     /// Lower-case name, as scene files spell it.
     #[must_use]
     pub fn name(self) -> &'static str {

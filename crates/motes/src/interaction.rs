@@ -91,6 +91,12 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// One line for `motes info`: what it is, its parameters, and what one evaluation costs.
+    /// Default: the type's name.
+    fn describe(&self) -> String {
+        std::any::type_name::<Self>().rsplit("::").next().unwrap_or("interaction").to_string()
+    }
+
     /// A boxed copy (systems are `Clone`).
     fn clone_box(&self) -> Box<dyn Interaction>;
 }

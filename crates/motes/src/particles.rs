@@ -308,6 +308,17 @@ impl Particles {
         Some(ParticleId(id))
     }
 
+    /// Adds a particle with the id `id` (an initial state read from a file keeps its ids);
+    /// later particles get ids above every id so far. `None` when the store is full. The
+    /// caller keeps ids unique (the store does not look for `id` among its particles).
+    pub fn push_with_id(&mut self, p: NewParticle, id: u64) -> Option<ParticleId> {
+        let next = self.next_id;
+        self.push(p)?;
+        *self.id.last_mut().expect("just pushed") = id;
+        self.next_id = next.max(id.saturating_add(1));
+        Some(ParticleId(id))
+    }
+
     /// Removes the particle at `index` by moving the last one into its place, in every column.
     ///
     /// # Panics

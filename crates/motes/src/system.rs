@@ -111,7 +111,8 @@ pub struct ParticleSystem {
     pub sub_emitters: Vec<crate::sub_emitter::SubEmitter>,
     /// Fires (Lamorlette and Foster's flames), sampled into particles every step.
     pub fires: Vec<crate::fire::FireSource>,
-    /// Forces between particles (springs, pairwise laws, n-body gravity), once per sub-step.
+    /// Forces between particles (springs, pairwise laws, n-body gravity), at every force
+    /// evaluation of the integrator (see [`crate::Interaction`]).
     pub interactions: Vec<Box<dyn crate::interaction::Interaction>>,
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
