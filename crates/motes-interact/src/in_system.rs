@@ -77,16 +77,35 @@ const REORDER_FROM: usize = 2048;
 const REORDER_EVERY_MOST: u64 = 64;
 
 /// Copies positions and masses out of the store into f64 columns.
+/// (The f64 columns of a double-precision store, when it keeps them.)
 fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
     pos.clear();
-    // Newborns may be outside a periodic box until the step's wrap: wrap them here.
-    pos.extend(p.positions().iter().map(|x| domain.wrap(x.as_dvec3())));
     mass.clear();
-    mass.extend(p.masses().iter().map(|&m| m as f64));
+    // Newborns may be outside a periodic box until the step's wrap: wrap them here.
+    match (p.positions64(), p.masses64()) {
+        (Some(x), Some(m)) => {
+            pos.extend(x.iter().map(|x| domain.wrap(*x)));
+            mass.extend_from_slice(m);
+        }
+        _ => {
+            pos.extend(p.positions().iter().map(|x| domain.wrap(x.as_dvec3())));
+            mass.extend(p.masses().iter().map(|&m| m as f64));
+        }
+    }
 }
 
-impl Interaction for PairInteraction {
-    fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
+/// Position and velocity of particle `k` in f64 (from the f64 columns when the store keeps
+/// them).
+fn state_of(p: &Particles, k: usize) -> (DVec3, DVec3) {
+    match (p.positions64(), p.velocities64()) {
+        (Some(x), Some(v)) => (x[k], v[k]),
+        _ => (p.positions()[k].as_dvec3(), p.velocities()[k].as_dvec3()),
+    }
+}
+
+impl PairInteraction {
+    /// The forces at the present positions into `self.force`; the potential energy.
+    fn compute(&mut self, p: &Particles) -> f64 {
         read(p, &self.domain, &mut self.pos, &mut self.mass);
         if std::mem::take(&mut self.resort) {
             // Just put in cell order (the list's reference positions are in the old order).
@@ -106,11 +125,34 @@ impl Interaction for PairInteraction {
             pairs: std::slice::from_ref(&self.law),
             energy: true,
         };
-        let u = pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force);
+        pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force)
+    }
+}
+
+impl Interaction for PairInteraction {
+    fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
+        let u = self.compute(p);
         for (f, g) in force.iter_mut().zip(&self.force) {
             *f += g.as_vec3();
         }
         Some(u)
+    }
+
+    fn forces64(&mut self, p: &Particles, _step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        let u = self.compute(p);
+        for (f, g) in force.iter_mut().zip(&self.force) {
+            *f += *g;
+        }
+        Some(u)
+    }
+
+    fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
+        if self.domain.periodic {
+            for x in pos {
+                *x = self.domain.wrap(*x);
+            }
+        }
+        false
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
@@ -209,6 +251,17 @@ impl TreeGravity {
     }
 }
 
+impl TreeGravity {
+    /// Accelerations at the present positions into `self.acc`.
+    fn compute(&mut self, p: &Particles) {
+        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
+        self.tree.build(&self.pos, &self.mass);
+        self.acc.clear();
+        self.acc.resize(self.pos.len(), DVec3::ZERO);
+        self.tree.accelerations(self.g, self.theta, self.softening, &mut self.acc);
+    }
+}
+
 impl Interaction for TreeGravity {
     fn reads_velocity(&self) -> bool {
         false
@@ -222,15 +275,19 @@ impl Interaction for TreeGravity {
     }
 
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
-        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
-        self.tree.build(&self.pos, &self.mass);
-        self.acc.clear();
-        self.acc.resize(self.pos.len(), DVec3::ZERO);
-        self.tree.accelerations(self.g, self.theta, self.softening, &mut self.acc);
+        self.compute(p);
         for ((f, a), m) in force.iter_mut().zip(&self.acc).zip(&self.mass) {
             *f += (*a * *m).as_vec3();
         }
         // The potential is not a by-product of the tree's forces: see `potential`.
+        None
+    }
+
+    fn forces64(&mut self, p: &Particles, _step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        self.compute(p);
+        for ((f, a), m) in force.iter_mut().zip(&self.acc).zip(&self.mass) {
+            *f += *a * *m;
+        }
         None
     }
 
@@ -442,31 +499,49 @@ impl SpringInteraction {
     }
 }
 
+impl SpringInteraction {
+    /// The explicit forces at the present state, each handed to `add` (particle index, N).
+    fn explicit_forces(&self, p: &Particles, mut add: impl FnMut(usize, DVec3)) {
+        for s in &self.springs {
+            let (Some(a), Some(b)) = (self.at(s.a), self.at(s.b)) else { continue };
+            let ((xa, va), (xb, vb)) = (state_of(p, a), state_of(p, b));
+            let f = s.force(xa, xb, va, vb);
+            add(a, f);
+            add(b, -f);
+        }
+        if self.air.density != 0.0 {
+            for t in &self.triangles {
+                let (Some(a), Some(b), Some(c)) = (self.at(t[0]), self.at(t[1]), self.at(t[2])) else { continue };
+                let ((xa, va), (xb, vb), (xc, vc)) = (state_of(p, a), state_of(p, b), state_of(p, c));
+                let f = triangle_drag([xa, xb, xc], [va, vb, vc], &self.air) / 3.0;
+                add(a, f);
+                add(b, f);
+                add(c, f);
+            }
+        }
+    }
+}
+
 impl Interaction for SpringInteraction {
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         self.map_ids(p.ids());
         if self.implicit {
             return Some(self.implicit_forces(p, step, force));
         }
-        let (x, v) = (p.positions(), p.velocities());
-        for s in &self.springs {
-            let (Some(a), Some(b)) = (self.at(s.a), self.at(s.b)) else { continue };
-            let f = s.force(x[a].as_dvec3(), x[b].as_dvec3(), v[a].as_dvec3(), v[b].as_dvec3());
-            force[a] += f.as_vec3();
-            force[b] -= f.as_vec3();
+        self.explicit_forces(p, |k, f| force[k] += f.as_vec3());
+        Some(self.elastic_energy(p.positions()))
+    }
+
+    fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        self.map_ids(p.ids());
+        if self.implicit {
+            let mut narrow = vec![Vec3::ZERO; force.len()];
+            let e = self.implicit_forces(p, step, &mut narrow);
+            force.iter_mut().zip(narrow).for_each(|(f, g)| *f += g.as_dvec3());
+            return Some(e);
         }
-        if self.air.density != 0.0 {
-            for t in &self.triangles {
-                let (Some(a), Some(b), Some(c)) = (self.at(t[0]), self.at(t[1]), self.at(t[2])) else { continue };
-                let corners = [x[a].as_dvec3(), x[b].as_dvec3(), x[c].as_dvec3()];
-                let f = (triangle_drag(corners, [v[a].as_dvec3(), v[b].as_dvec3(), v[c].as_dvec3()], &self.air) / 3.0)
-                    .as_vec3();
-                force[a] += f;
-                force[b] += f;
-                force[c] += f;
-            }
-        }
-        Some(self.elastic_energy(x))
+        self.explicit_forces(p, |k, f| force[k] += f);
+        Some(self.elastic_energy(p.positions()))
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {

@@ -12,7 +12,7 @@ use motes_interact::springs::{Air, Spring};
 fn issue_5_spring_in_a_particle_system_oscillates_at_its_frequency() {
     let (k, m, rest) = (50.0f64, 0.2f32, 1.0f64);
     let dt = 1e-4f32;
-    let mut sys = ParticleSystem::new(Settings { dt, capacity: 4, parallel: false, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings { dt: dt as f64, capacity: 4, parallel: false, ..Default::default() });
     let a = sys.add_particle(NewParticle {
         position: Vec3::new(-0.6, 0.0, 0.0),
         mass: m,
@@ -85,7 +85,7 @@ fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
     for x in &mut net.pos {
         x.y *= 1.2;
     }
-    let mut sys = ParticleSystem::new(Settings { dt: h, capacity: 65, parallel: false, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings { dt: h as f64, capacity: 65, parallel: false, ..Default::default() });
     // A bystander with the lowest id, not in the network: the network's solve leaves it alone.
     let bystander = sys.add_particle(NewParticle {
         position: Vec3::new(5.0, 5.0, 5.0),

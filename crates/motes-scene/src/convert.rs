@@ -25,7 +25,31 @@ pub(crate) struct Run {
 
 pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
     let sim = &spec.simulation;
-    let dt = sim.dt.as_ref().map_or(1.0 / 60.0, |s| ck.positive(s, "the time step dt", "seconds"));
+    let dt = match &sim.dt {
+        None => 1.0 / 60.0,
+        Some(s) if s.get_ref().is_finite() && *s.get_ref() > 0.0 => *s.get_ref(),
+        Some(s) => {
+            let what = if s.get_ref().is_finite() { "must be positive" } else { "must be a finite number" };
+            ck.error(
+                format!("the time step dt {what}, found {}", s.get_ref()),
+                span_of(s),
+                Some("give the time step dt in seconds, greater than 0"),
+            );
+            1.0 / 60.0
+        }
+    };
+    let precision = match sim.precision.as_ref().map(|s| (s, s.get_ref().as_str())) {
+        None | Some((_, "f32")) => Precision::F32,
+        Some((_, "f64")) => Precision::F64,
+        Some((s, other)) => {
+            ck.error(
+                format!("unknown precision \"{other}\""),
+                span_of(s),
+                Some("precision is \"f32\" (effects, the default) or \"f64\" (scientific runs)"),
+            );
+            Precision::F32
+        }
+    };
     let substeps = match &sim.substeps {
         Some(s) if *s.get_ref() == 0 => {
             ck.error("substeps must be at least 1", span_of(s), None);
@@ -49,7 +73,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
             1
         }
         (Some(n), None) => *n.get_ref(),
-        (None, _) => crate::steps_in(duration as f64, dt as f64),
+        (None, _) => crate::steps_in(duration as f64, if precision == Precision::F64 { dt } else { dt as f32 as f64 }),
     };
     let fps = sim.fps.as_ref().map_or(30.0, |s| ck.positive(s, "fps", "frames per second"));
     let integrator = match &sim.integrator {
@@ -75,8 +99,16 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         None => 100_000,
     };
     let contact_speed = sim.contact_speed.as_ref().map_or(0.0, |s| ck.non_negative(s, "contact_speed"));
-    let settings =
-        Settings { dt, substeps, integrator, seed: sim.seed.unwrap_or(0), capacity, parallel: true, contact_speed };
+    let settings = Settings {
+        dt,
+        substeps,
+        integrator,
+        seed: sim.seed.unwrap_or(0),
+        capacity,
+        parallel: true,
+        contact_speed,
+        precision,
+    };
     let mut sys = ParticleSystem::new(settings);
     let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
     if trail > 0 {

@@ -10,7 +10,8 @@
 //! of 1. Defaults are those of `motes::NewParticle`. A PLY file written by `motes export
 //! --format ply` loads back as the state it holds.
 
-use motes::{NewParticle, ParticleSystem, Vec3, Vec4};
+use glam::DVec3;
+use motes::{NewParticle, ParticleSystem, Vec4};
 use std::collections::HashSet;
 use std::path::Path;
 
@@ -75,43 +76,61 @@ impl Ids {
     }
 }
 
-/// One particle from the values of x, y, z and the optional columns (`None`: absent).
-fn particle(xyz: [f32; 3], opt: [Option<f32>; 13], line: usize) -> Result<NewParticle, String> {
+/// One particle from the values of x, y, z and the optional columns (`None`: absent), read
+/// in f64: the particle for the f32 columns, and its exact position, velocity and mass.
+struct Row {
+    particle: NewParticle,
+    position: DVec3,
+    velocity: DVec3,
+    mass: f64,
+}
+
+fn particle(xyz: [f64; 3], opt: [Option<f64>; 13], line: usize) -> Result<Row, String> {
     let d = NewParticle::default();
-    let o = |k: usize, default: f32| opt[k].unwrap_or(default);
+    let o = |k: usize, default: f64| opt[k].unwrap_or(default);
     // Every value finite, except that a lifetime may be `inf` (immortal).
     let lifetime = 9;
     let named = ["x", "y", "z"].into_iter().zip(xyz.map(Some)).chain(OPTIONAL.into_iter().zip(opt));
     for (k, (name, v)) in named.enumerate() {
         if let Some(v) = v
             && !v.is_finite()
-            && !(k == 3 + lifetime && v == f32::INFINITY)
+            && !(k == 3 + lifetime && v == f64::INFINITY)
         {
             return Err(format!("row {line}, column `{name}`: {v} is not finite"));
         }
     }
-    let p = NewParticle {
-        position: Vec3::from_array(xyz),
-        velocity: Vec3::new(o(0, 0.0), o(1, 0.0), o(2, 0.0)),
-        mass: o(3, d.mass),
-        color: Vec4::new(o(4, 1.0), o(5, 1.0), o(6, 1.0), o(7, 1.0)),
-        size: o(8, d.size),
-        lifetime: o(9, d.lifetime),
-        rotation: o(10, 0.0),
-        spin: o(11, 0.0),
-        birth: o(12, d.birth),
+    let position = DVec3::from_array(xyz);
+    let velocity = DVec3::new(o(0, 0.0), o(1, 0.0), o(2, 0.0));
+    let mass = o(3, d.mass as f64);
+    if mass <= 0.0 {
+        return Err(format!("row {line}: mass must be positive, found {mass}"));
+    }
+    let f = |k: usize, default: f32| opt[k].map_or(default, |v| v as f32);
+    let particle = NewParticle {
+        position: position.as_vec3(),
+        velocity: velocity.as_vec3(),
+        mass: mass as f32,
+        color: Vec4::new(f(4, 1.0), f(5, 1.0), f(6, 1.0), f(7, 1.0)),
+        size: f(8, d.size),
+        lifetime: f(9, d.lifetime),
+        rotation: f(10, 0.0),
+        spin: f(11, 0.0),
+        birth: f(12, d.birth),
         ..d
     };
-    if p.mass <= 0.0 {
-        return Err(format!("row {line}: mass must be positive, found {}", p.mass));
-    }
-    Ok(p)
+    Ok(Row { particle, position, velocity, mass })
 }
 
-fn add(sys: &mut ParticleSystem, p: NewParticle, id: Option<u64>, line: usize) -> Result<(), String> {
-    let added = match id {
-        Some(id) => sys.particles_mut().push_with_id(p, id),
-        None => sys.add_particle(p),
+/// Adds a row's particle: in f64 systems with its exact f64 state.
+fn add(sys: &mut ParticleSystem, row: Row, id: Option<u64>, line: usize) -> Result<(), String> {
+    let p = sys.particles_mut();
+    let added = if p.is_f64() {
+        p.push_f64(row.particle, row.position, row.velocity, row.mass, id)
+    } else {
+        match id {
+            Some(id) => p.push_with_id(row.particle, id),
+            None => p.push(row.particle),
+        }
     };
     added
         .map(|_| ())
@@ -140,7 +159,7 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem) -> Result<usize, 
     for (row, rec) in rd.records().enumerate() {
         let rec = rec.map_err(|e| e.to_string())?;
         let line = row + 2;
-        let get = |i: usize, name: &str| -> Result<f32, String> {
+        let get = |i: usize, name: &str| -> Result<f64, String> {
             let s = rec.get(i).unwrap_or("");
             s.parse().map_err(|_| format!("row {line}, column `{name}`: `{s}` is not a number"))
         };
@@ -175,16 +194,16 @@ fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
         .read_ply(&mut f)
         .map_err(|e| format!("not a readable PLY file: {e}"))?;
     let Some(verts) = ply.payload.get("vertex") else { return Err("the PLY file has no `vertex` element".into()) };
-    let num = |p: &Property| -> Option<f32> {
+    let num = |p: &Property| -> Option<f64> {
         Some(match *p {
-            Property::Float(v) => v,
-            Property::Double(v) => v as f32,
-            Property::Int(v) => v as f32,
-            Property::UInt(v) => v as f32,
-            Property::Short(v) => v as f32,
-            Property::UShort(v) => v as f32,
-            Property::Char(v) => v as f32,
-            Property::UChar(v) => v as f32,
+            Property::Float(v) => v as f64,
+            Property::Double(v) => v,
+            Property::Int(v) => v as f64,
+            Property::UInt(v) => v as f64,
+            Property::Short(v) => v as f64,
+            Property::UShort(v) => v as f64,
+            Property::Char(v) => v as f64,
+            Property::UChar(v) => v as f64,
             _ => return None,
         })
     };

@@ -123,16 +123,15 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
             let vel = motes_interact::lattice::maxwell_boltzmann(pos.len(), f.temperature, f.seed.unwrap_or(87287));
             let color = f.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
             for (x, v) in pos.iter().zip(&vel) {
-                let added = sys.add_particle(NewParticle {
-                    position: x.as_vec3(),
-                    velocity: v.as_vec3(),
-                    mass: 1.0,
+                let atom = NewParticle {
                     lifetime: f32::INFINITY,
                     color,
                     size: f.size.unwrap_or(0.5),
                     tag: tag(k),
                     ..Default::default()
-                });
+                };
+                // The lattice and its velocities are f64: an f64 system keeps them exactly.
+                let added = sys.particles_mut().push_f64(atom, *x, *v, 1.0, None);
                 if added.is_none() {
                     ck.error(
                         "the lattice does not fit the system's capacity",

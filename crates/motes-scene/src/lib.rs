@@ -93,19 +93,25 @@ pub fn steps_in(duration: f64, dt: f64) -> u64 {
 impl Scene {
     /// Runs the scene for the whole steps in `seconds` (see [`steps_in`]).
     pub fn set_duration(&mut self, seconds: f64) {
-        self.set_steps(steps_in(seconds, self.system.settings.dt as f64));
+        self.set_steps(steps_in(seconds, self.step_length()));
     }
 
     /// Runs the scene for `steps` steps (at least one).
     pub fn set_steps(&mut self, steps: u64) {
         self.steps = steps.max(1);
-        self.duration = (self.steps as f64 * self.system.settings.dt as f64) as f32;
+        self.duration = self.end_time() as f32;
     }
 
-    /// The time at which the run ends, seconds (`steps × dt`).
+    /// The time at which the run ends, seconds (`steps × dt`, as the system's clock counts it).
     #[must_use]
     pub fn end_time(&self) -> f64 {
-        self.steps as f64 * self.system.settings.dt as f64
+        (self.steps * self.system.settings.substeps.max(1) as u64) as f64 * self.system.substep_dt64()
+    }
+
+    /// One step's length as the system takes it, seconds (dt rounded to f32 in f32 systems).
+    #[must_use]
+    pub fn step_length(&self) -> f64 {
+        self.system.substep_dt64() * self.system.settings.substeps.max(1) as f64
     }
 }
 
@@ -177,7 +183,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         errors.extend(warnings);
         return Err(fail(errors));
     }
-    let duration = (run.steps as f64 * system.settings.dt as f64) as f32;
+    let duration = ((run.steps * system.settings.substeps.max(1) as u64) as f64 * system.substep_dt64()) as f32;
     Ok(Scene {
         system,
         duration,

@@ -285,7 +285,8 @@ pub struct EyeKey {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    pub dt: Option<Spanned<f32>>,
+    pub dt: Option<Spanned<f64>>,
+    pub precision: Option<Spanned<String>>,
     pub substeps: Option<Spanned<u32>>,
     pub duration: Option<Spanned<f32>>,
     pub steps: Option<Spanned<u64>>,

@@ -99,7 +99,7 @@ fn issue_13_every_integrator_keeps_its_order_on_a_kepler_orbit_from_a_scene_file
 /// at t = 2 s against x(t) = rest + A·cos(ωt), ω = √(2k/m).
 fn spring_error(integrator: Integrator, dt: f64) -> f64 {
     let (k, m, rest, amp) = (50.0f64, 0.2f32, 1.0f64, 0.2f64);
-    let mut sys = ParticleSystem::new(Settings { dt: dt as f32, integrator, capacity: 2, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings { dt, integrator, capacity: 2, ..Default::default() });
     let half = (0.5 * (rest + amp)) as f32;
     let a = sys.add_particle(NewParticle { position: Vec3::new(-half, 0.0, 0.0), mass: m, ..Default::default() });
     let b = sys.add_particle(NewParticle { position: Vec3::new(half, 0.0, 0.0), mass: m, ..Default::default() });

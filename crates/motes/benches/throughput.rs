@@ -164,7 +164,12 @@ fn effect(scale: f64) {
     let alive = 1_000_000.0 * scale;
     let dt = 1.0f32 / 240.0;
     let lifetime = 4.0f32;
-    let mut sys = ParticleSystem::new(Settings { dt, seed: 3, capacity: (alive * 1.2) as usize, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings {
+        dt: dt as f64,
+        seed: 3,
+        capacity: (alive * 1.2) as usize,
+        ..Default::default()
+    });
     sys.emitters.push(Emitter {
         shape: Shape::Disk { radius: 0.5 },
         direction: Direction::Axis(Vec3::Y),

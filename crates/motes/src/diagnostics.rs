@@ -39,11 +39,11 @@ impl ParticleSystem {
     #[must_use]
     pub fn angular_momentum(&self) -> DVec3 {
         let p = self.particles();
-        p.positions()
-            .iter()
-            .zip(p.velocities())
-            .zip(p.masses())
-            .map(|((x, v), &m)| x.as_dvec3().cross(v.as_dvec3()) * m as f64)
+        (0..p.len())
+            .map(|i| {
+                let (x, v, m) = p.state64(i);
+                x.cross(v) * m
+            })
             .sum()
     }
 
@@ -54,7 +54,8 @@ impl ParticleSystem {
     fn field_potential(&self) -> f64 {
         let t = self.time() as f32;
         let p = self.particles();
-        let (x, m) = (p.positions(), p.masses());
+        let state: Vec<(DVec3, f64)> = (0..p.len()).map(|i| p.state64(i)).map(|(x, _, m)| (x, m)).collect();
+        let (x, m): (Vec<DVec3>, Vec<f64>) = state.into_iter().unzip();
         let mut u = 0.0;
         let mut g = DVec3::ZERO;
         for f in self.forces.iter().filter(|f| f.active_at(t) && f.carrier.is_none()) {
@@ -65,21 +66,19 @@ impl ParticleSystem {
                     let r2_max = if a.radius > 0.0 { (a.radius as f64).powi(2) } else { f64::INFINITY };
                     u += x
                         .iter()
-                        .zip(m)
-                        .map(|(x, &m)| {
-                            -(m as f64) * k / ((x.as_dvec3() - c).length_squared().min(r2_max) + eps2).sqrt()
-                        })
+                        .zip(&m)
+                        .map(|(x, &m)| -m * k / ((*x - c).length_squared().min(r2_max) + eps2).sqrt())
                         .sum::<f64>();
                 }
                 ForceKind::AnchorSpring(s) => {
                     let (c, k) = (s.anchor.as_dvec3(), s.stiffness as f64);
-                    u += x.iter().map(|x| 0.5 * k * (x.as_dvec3() - c).length_squared()).sum::<f64>();
+                    u += x.iter().map(|x| 0.5 * k * (*x - c).length_squared()).sum::<f64>();
                 }
                 _ => {}
             }
         }
         if g != DVec3::ZERO {
-            u -= x.iter().zip(m).map(|(x, &m)| m as f64 * g.dot(x.as_dvec3())).sum::<f64>();
+            u -= x.iter().zip(&m).map(|(x, &m)| m * g.dot(*x)).sum::<f64>();
         }
         u
     }

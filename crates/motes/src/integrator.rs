@@ -4,10 +4,46 @@
 //! its derivative; an [`Integrator`] advances any such system, whatever its forces. Adding an
 //! integrator means adding a variant and one function here.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
-/// The solver interface: a system of particles whose state is `(x, v)`.
-pub trait OdeSystem {
+/// A position or velocity in the precision of a system: [`Vec3`] (f32) or [`DVec3`] (f64). The
+/// integrators are written once over it.
+pub trait StateVector:
+    Copy
+    + Send
+    + Sync
+    + Default
+    + PartialEq
+    + std::fmt::Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + AddAssign
+    + Mul<Self::Scalar, Output = Self>
+{
+    /// Its scalar: f32 or f64.
+    type Scalar: Copy
+        + Send
+        + Sync
+        + PartialEq
+        + std::fmt::Debug
+        + From<f32>
+        + Add<Output = Self::Scalar>
+        + Mul<Output = Self::Scalar>
+        + Div<Output = Self::Scalar>;
+}
+
+impl StateVector for Vec3 {
+    type Scalar = f32;
+}
+
+impl StateVector for DVec3 {
+    type Scalar = f64;
+}
+
+/// The solver interface: a system of particles whose state is `(x, v)`, in f32 ([`Vec3`], the
+/// default) or f64 ([`DVec3`]).
+pub trait OdeSystem<V: StateVector = Vec3> {
     /// Number of particles; the state dimension is `6 × len`.
     fn len(&self) -> usize;
 
@@ -22,68 +58,69 @@ pub trait OdeSystem {
     }
 
     /// The state, in place: positions (m) and velocities (m/s). Writing to it is `setState`.
-    fn state_mut(&mut self) -> (&mut [Vec3], &mut [Vec3]);
+    fn state_mut(&mut self) -> (&mut [V], &mut [V]);
 
     /// `derivEval` at the current state and time `t`: clear forces, apply forces, then write
     /// dx/dt (normally v) into `dx` and dv/dt (f/m) into `dv`.
-    fn derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]);
+    fn derivative(&mut self, t: f32, dx: &mut [V], dv: &mut [V]);
 
     /// The derivative at the state at the start of a step (time `t`): the same as
     /// [`OdeSystem::derivative`], unless the system still holds it from the end of its last
     /// step — velocity Verlet's force at x(n+1) is the next step's force at x(n), so a
     /// system that keeps it evaluates its forces once per step, as LAMMPS does. Default:
     /// evaluate.
-    fn start_derivative(&mut self, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
+    fn start_derivative(&mut self, t: f32, dx: &mut [V], dv: &mut [V]) {
         self.derivative(t, dx, dv);
     }
 }
 
-/// A step length per particle: one for all, or one each (newborns finish a partial step).
-pub trait StepSize: Copy + Send + Sync {
+/// A step length per particle: one for all, or one each (newborns finish a partial step), in
+/// the scalar `S` of the system (f32 by default).
+pub trait StepSize<S = f32>: Copy + Send + Sync {
     /// The step of particle `i`, seconds.
-    fn at(&self, i: usize) -> f32;
+    fn at(&self, i: usize) -> S;
 
     /// The common step, when every particle has the same one.
-    fn uniform(&self) -> Option<f32>;
+    fn uniform(&self) -> Option<S>;
 }
 
-impl StepSize for f32 {
+impl<S: Copy + Send + Sync> StepSize<S> for S {
     #[inline(always)]
-    fn at(&self, _: usize) -> f32 {
+    fn at(&self, _: usize) -> S {
         *self
     }
-    fn uniform(&self) -> Option<f32> {
+    fn uniform(&self) -> Option<S> {
         Some(*self)
     }
 }
 
-impl StepSize for &[f32] {
+impl<S: Copy + Send + Sync> StepSize<S> for &[S] {
     #[inline(always)]
-    fn at(&self, i: usize) -> f32 {
+    fn at(&self, i: usize) -> S {
         self[i]
     }
-    fn uniform(&self) -> Option<f32> {
+    fn uniform(&self) -> Option<S> {
         None
     }
 }
 
 /// Buffers the multi-stage integrators need; reuse one to keep steps allocation-free.
 #[derive(Default, Debug, Clone)]
-pub struct Scratch {
-    bufs: [Vec<Vec3>; 6],
+pub struct Scratch<V: StateVector = Vec3> {
+    bufs: [Vec<V>; 6],
 }
 
-impl Scratch {
+impl<V: StateVector> Scratch<V> {
     /// Buffers for systems of up to `n` particles, allocated now.
     #[must_use]
     pub fn for_len(n: usize) -> Self {
-        Scratch { bufs: std::array::from_fn(|_| vec![Vec3::ZERO; n]) }
+        Scratch { bufs: std::array::from_fn(|_| vec![V::default(); n]) }
     }
 
-    fn take(&mut self, n: usize) -> [&mut [Vec3]; 6] {
+    fn take(&mut self, n: usize) -> [&mut [V]; 6] {
         for b in &mut self.bufs {
             if b.len() < n {
-                b.resize(n, Vec3::ZERO);
+                b.resize(n, V::default());
             }
         }
         let [a, b, c, d, e, f] = &mut self.bufs;
@@ -170,9 +207,17 @@ impl Integrator {
 
     /// Advances `sys` from time `t` by `dt` (per particle); `h` is the nominal step used for the
     /// times of intermediate stages.
-    pub fn step<S: OdeSystem, D: StepSize>(self, sys: &mut S, t: f32, h: f32, dt: D, scratch: &mut Scratch) {
+    pub fn step<V: StateVector, S: OdeSystem<V>, D: StepSize<V::Scalar>>(
+        self,
+        sys: &mut S,
+        t: f32,
+        h: f32,
+        dt: D,
+        scratch: &mut Scratch<V>,
+    ) {
         let n = sys.len();
         let [dx, dv, x0, v0, ax, av] = scratch.take(n);
+        let c = |x: f32| -> V::Scalar { x.into() };
         match self {
             Integrator::Euler => {
                 sys.derivative(t, dx, dv);
@@ -188,7 +233,7 @@ impl Integrator {
                 let (x, v) = sys.state_mut();
                 for i in 0..n {
                     let h = dt.at(i);
-                    x[i] += (dx[i] + dv[i] * (0.5 * h)) * h;
+                    x[i] += (dx[i] + dv[i] * (c(0.5) * h)) * h;
                     v[i] += dv[i] * h;
                 }
             }
@@ -208,7 +253,7 @@ impl Integrator {
                 {
                     let (x, v) = sys.state_mut();
                     for i in 0..n {
-                        let half = dv[i] * (0.5 * dt.at(i));
+                        let half = dv[i] * (c(0.5) * dt.at(i));
                         x[i] += (dx[i] + half) * dt.at(i);
                         v[i] += half;
                     }
@@ -216,7 +261,7 @@ impl Integrator {
                 sys.derivative(t + h, dx, dv);
                 let (_, v) = sys.state_mut();
                 for i in 0..n {
-                    v[i] += dv[i] * (0.5 * dt.at(i));
+                    v[i] += dv[i] * (c(0.5) * dt.at(i));
                 }
             }
             Integrator::Heun => {
@@ -234,7 +279,7 @@ impl Integrator {
                 sys.derivative(t + h, dx, dv);
                 let (x, v) = sys.state_mut();
                 for i in 0..n {
-                    let half = 0.5 * dt.at(i);
+                    let half = c(0.5) * dt.at(i);
                     x[i] = x0[i] + (ax[i] + dx[i]) * half;
                     v[i] = v0[i] + (av[i] + dv[i]) * half;
                 }
@@ -243,18 +288,18 @@ impl Integrator {
                 save(sys, x0, v0);
                 // k1
                 sys.derivative(t, dx, dv);
-                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 0.5, 1.0, true);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, c(0.5), c(1.0), true);
                 // k2
                 sys.derivative(t + 0.5 * h, dx, dv);
-                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 0.5, 2.0, false);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, c(0.5), c(2.0), false);
                 // k3
                 sys.derivative(t + 0.5 * h, dx, dv);
-                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, 1.0, 2.0, false);
+                rk4_stage(sys, x0, v0, dx, dv, ax, av, dt, c(1.0), c(2.0), false);
                 // k4
                 sys.derivative(t + h, dx, dv);
                 let (x, v) = sys.state_mut();
                 for i in 0..n {
-                    let sixth = dt.at(i) / 6.0;
+                    let sixth = dt.at(i) / c(6.0);
                     x[i] = x0[i] + (ax[i] + dx[i]) * sixth;
                     v[i] = v0[i] + (av[i] + dv[i]) * sixth;
                 }
@@ -263,7 +308,7 @@ impl Integrator {
     }
 }
 
-fn save<S: OdeSystem>(sys: &mut S, x0: &mut [Vec3], v0: &mut [Vec3]) {
+fn save<V: StateVector, S: OdeSystem<V>>(sys: &mut S, x0: &mut [V], v0: &mut [V]) {
     let (x, v) = sys.state_mut();
     x0.copy_from_slice(x);
     v0.copy_from_slice(v);
@@ -271,17 +316,17 @@ fn save<S: OdeSystem>(sys: &mut S, x0: &mut [Vec3], v0: &mut [Vec3]) {
 
 /// Accumulates `weight·k` and moves the state to `y0 + c·Δt·k` for the next RK4 stage.
 #[allow(clippy::too_many_arguments)]
-fn rk4_stage<S: OdeSystem, D: StepSize>(
+fn rk4_stage<V: StateVector, S: OdeSystem<V>, D: StepSize<V::Scalar>>(
     sys: &mut S,
-    x0: &[Vec3],
-    v0: &[Vec3],
-    dx: &[Vec3],
-    dv: &[Vec3],
-    ax: &mut [Vec3],
-    av: &mut [Vec3],
+    x0: &[V],
+    v0: &[V],
+    dx: &[V],
+    dv: &[V],
+    ax: &mut [V],
+    av: &mut [V],
     dt: D,
-    c: f32,
-    weight: f32,
+    c: V::Scalar,
+    weight: V::Scalar,
     first: bool,
 ) {
     let (x, v) = sys.state_mut();

@@ -15,7 +15,7 @@
 //! This is a trait object called once per evaluation over the whole store, never per particle.
 
 use crate::particles::Particles;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// What an interaction is told of the sub-step it computes forces for.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -44,6 +44,18 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
     /// (a stage of the sub-step `step`), into `force` (one entry per particle, in store order).
     /// Returns the potential energy (J) if it has one.
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64>;
+
+    /// The same forces in f64 (N), at the f64 state of a double-precision system
+    /// ([`Particles::positions64`]), added into `force`. Default: [`Interaction::forces`]
+    /// widened (it allocates a buffer; the interactions of `motes-interact` compute in f64).
+    fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        let mut narrow = vec![Vec3::ZERO; force.len()];
+        let e = self.forces(p, step, &mut narrow);
+        for (f, g) in force.iter_mut().zip(narrow) {
+            *f += g.as_dvec3();
+        }
+        e
+    }
 
     /// True for an interaction that is a solve over the whole sub-step, not a force of the
     /// present state (backward Euler for a spring network hands over m·Δv/h): it is evaluated
@@ -95,6 +107,13 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
     /// Default: the type's name.
     fn describe(&self) -> String {
         std::any::type_name::<Self>().rsplit("::").next().unwrap_or("interaction").to_string()
+    }
+
+    /// [`Interaction::constrain`] on the f64 state of a double-precision system, called before
+    /// it (whose f32 view is then refreshed from the f64 state): what must stay exact in f64,
+    /// such as a periodic wrap. Returns true if it changed the forces. Default: nothing, false.
+    fn constrain64(&mut self, _pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
+        false
     }
 
     /// A boxed copy (systems are `Clone`).

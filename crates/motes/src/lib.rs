@@ -105,7 +105,7 @@ pub use shape::Shape;
 pub use snapshot::SnapshotError;
 pub use spiral::Spiral;
 pub use sub_emitter::{SubEmitter, Trigger};
-pub use system::{BlowUp, ParticleSystem, Settings, StepStats};
+pub use system::{BlowUp, ParticleSystem, Precision, Settings, StepStats};
 pub use transform::{AnimatedTransform, Pose};
 pub use vortex::{Falloff, Vortex};
 
@@ -114,7 +114,8 @@ pub mod prelude {
     pub use crate::{
         AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve,
         Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule,
-        LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, QuadraticDrag, Quat,
-        Region, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3, Vec4, Vortex,
+        LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, Precision,
+        QuadraticDrag, Quat, Region, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3, Vec4,
+        Vortex,
     };
 }

@@ -8,6 +8,7 @@
 
 use glam::{Vec3, Vec4};
 
+mod precise;
 mod snapshot_columns;
 pub(crate) use snapshot_columns::SnapshotParts;
 
@@ -123,6 +124,8 @@ pub struct Particles {
     /// The id of the particle whose frame each particle follows (hierarchical systems);
     /// `u64::MAX` for none.
     parent: Option<Vec<u64>>,
+    /// The f64 state of a double-precision system.
+    precise: Option<precise::Precise>,
     base: Option<BaseColumns>,
     history: Option<History>,
 }
@@ -235,6 +238,7 @@ impl Particles {
             earliest_death: f32::INFINITY,
             version: EditCount(0),
             parent: None,
+            precise: None,
             base: None,
             history: None,
         }
@@ -305,6 +309,11 @@ impl Particles {
         if let Some(par) = &mut self.parent {
             par.push(u64::MAX);
         }
+        if let Some(q) = &mut self.precise {
+            q.pos.push(p.position.as_dvec3());
+            q.vel.push(p.velocity.as_dvec3());
+            q.mass.push(p.mass as f64);
+        }
         Some(ParticleId(id))
     }
 
@@ -328,6 +337,9 @@ impl Particles {
         for_each_column!(self, c => { c.swap_remove(index); });
         if let Some(par) = &mut self.parent {
             par.swap_remove(index);
+        }
+        if let Some(q) = &mut self.precise {
+            q.swap_remove(index);
         }
         if let Some(b) = &mut self.base {
             b.color.swap_remove(index);
@@ -356,6 +368,9 @@ impl Particles {
             descending.clone().for_each(|i| {
                 par.swap_remove(i);
             });
+        }
+        if let Some(q) = &mut self.precise {
+            descending.clone().for_each(|i| q.swap_remove(i));
         }
         if let Some(b) = &mut self.base {
             descending.clone().for_each(|i| {
@@ -401,6 +416,9 @@ impl Particles {
         if let Some(par) = &mut self.parent {
             gather(par, order);
         }
+        if let Some(q) = &mut self.precise {
+            q.permute(order);
+        }
         if let Some(b) = &mut self.base {
             gather(&mut b.color, order);
             gather(&mut b.size, order);
@@ -420,6 +438,9 @@ impl Particles {
         for_each_column!(self, c => c.clear());
         if let Some(par) = &mut self.parent {
             par.clear();
+        }
+        if let Some(q) = &mut self.precise {
+            q.clear();
         }
         if let Some(b) = &mut self.base {
             b.color.clear();

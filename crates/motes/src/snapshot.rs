@@ -165,6 +165,16 @@ impl ParticleSystem {
                 w.u8(kind);
                 w.v4s(v);
             }
+            Column::D3(v) => {
+                w.u8(kind);
+                w.u64(v.len() as u64);
+                v.iter().flat_map(|x| x.to_array()).for_each(|x| w.u64(x.to_bits()));
+            }
+            Column::F64(v) => {
+                w.u8(kind);
+                w.u64(v.len() as u64);
+                v.iter().for_each(|x| w.u64(x.to_bits()));
+            }
         });
         w.u8(0xFF);
         w.u64(self.emitter_states.len() as u64);
@@ -206,6 +216,8 @@ impl ParticleSystem {
                 w.u8(1);
                 w.u64(index);
                 w.v3s(&self.verlet.accel);
+                w.u64(self.verlet.accel64.len() as u64);
+                self.verlet.accel64.iter().flat_map(|a| a.to_array()).for_each(|x| w.u64(x.to_bits()));
                 w.u64(self.verlet.energies.len() as u64);
                 self.verlet.energies.iter().for_each(|e| w.u64(e.to_bits()));
             }
@@ -290,12 +302,22 @@ impl ParticleSystem {
             1 => {
                 let index = r.u64()?;
                 let accel = r.v3s()?;
+                let n = r.len(24)?;
+                let accel64: Vec<glam::DVec3> = (0..n)
+                    .map(|_| {
+                        Ok(glam::DVec3::new(
+                            f64::from_bits(r.u64()?),
+                            f64::from_bits(r.u64()?),
+                            f64::from_bits(r.u64()?),
+                        ))
+                    })
+                    .collect::<Result<_, SnapshotError>>()?;
                 let n = r.len(8)?;
                 let energies: Vec<f64> = (0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<_, _>>()?;
-                if accel.len() != particles.len() {
+                if accel.len() != particles.len() && accel64.len() != particles.len() {
                     return Err(SnapshotError::Corrupt);
                 }
-                Some((index, accel, energies))
+                Some((index, accel, accel64, energies))
             }
             _ => return Err(SnapshotError::Corrupt),
         };
@@ -303,11 +325,12 @@ impl ParticleSystem {
             return Err(SnapshotError::Truncated);
         }
         self.verlet.invalidate();
-        if let Some((index, accel, energies)) = verlet {
+        if let Some((index, accel, accel64, energies)) = verlet {
             // Kept forces belong to the plan of the sub-step that computed them.
             self.plan_forces(self.time_of(index.saturating_sub(1)));
             self.verlet = crate::staged::VerletForces {
                 accel,
+                accel64,
                 energies,
                 valid_at: Some((index, particles.version())),
                 plan_key: self.plan_key(),
@@ -330,6 +353,8 @@ pub(crate) enum Column<'a> {
     F32(&'a [f32]),
     V3(&'a [Vec3]),
     V4(&'a [Vec4]),
+    D3(&'a [glam::DVec3]),
+    F64(&'a [f64]),
 }
 
 impl Particles {
@@ -358,6 +383,11 @@ impl Particles {
         }
         if let Some(par) = self.parent_column() {
             out(18, Column::U64(par));
+        }
+        if let Some((pos, vel, mass)) = self.precise_parts() {
+            out(19, Column::D3(pos));
+            out(20, Column::D3(vel));
+            out(21, Column::F64(mass));
         }
     }
 
@@ -395,6 +425,25 @@ impl Particles {
                 10 => parts.rotation = r.f32s()?,
                 11 => parts.spin = r.f32s()?,
                 15 => parts.base_size = Some(r.f32s()?),
+                19 | 20 => {
+                    let n = r.len(24)?;
+                    let v: Vec<glam::DVec3> = (0..n)
+                        .map(|_| {
+                            Ok(glam::DVec3::new(
+                                f64::from_bits(r.u64()?),
+                                f64::from_bits(r.u64()?),
+                                f64::from_bits(r.u64()?),
+                            ))
+                        })
+                        .collect::<Result<_, SnapshotError>>()?;
+                    let p = parts.precise.get_or_insert_with(Default::default);
+                    if kind == 19 { p.0 = v } else { p.1 = v }
+                }
+                21 => {
+                    let n = r.len(8)?;
+                    let v: Vec<f64> = (0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<_, _>>()?;
+                    parts.precise.get_or_insert_with(Default::default).2 = v;
+                }
                 other => return Err(SnapshotError::Mismatch(format!("unknown column kind {other}"))),
             }
         }

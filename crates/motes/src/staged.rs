@@ -20,14 +20,16 @@ use crate::interaction::{Interaction, SubStep};
 use crate::particles::Particles;
 use crate::system::ParticleSystem;
 use crate::tile::{ForcePlan, StepCtx, TILE, TileOutput, derivative_tiles, finish_tiles};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// Velocity Verlet's accelerations at the end of the last sub-step, which are those at the
 /// start of the next (part of the running state: checkpoints hold them).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct VerletForces {
-    /// dv/dt of every particle, in store order, m/s².
+    /// dv/dt of every particle, in store order, m/s² (f32 systems).
     pub accel: Vec<Vec3>,
+    /// The same in f64 (f64 systems).
+    pub accel64: Vec<DVec3>,
     /// Each interaction's potential energy there, J.
     pub energies: Vec<f64>,
     /// The sub-step whose start they belong to and the store's edit count then; `None` when
@@ -54,14 +56,24 @@ pub(crate) struct StagedScratch {
     /// Positions before the step, for the collision segments.
     prev: Vec<Vec3>,
     integrator: Scratch,
+    /// f64 systems: the interactions' forces, each particle's step, the integrator's buffers,
+    /// the per-particle forces' dx/dt and dv/dt in f32 and the plan without the uniform
+    /// acceleration (which is added in f64).
+    force64: Vec<DVec3>,
+    dt64: Vec<f64>,
+    integrator64: Scratch<DVec3>,
+    dx32: Vec<Vec3>,
+    dv32: Vec<Vec3>,
+    local_plan: ForcePlan,
 }
 
 impl ParticleSystem {
     /// True when this sub-step integrates the whole store at once: interactions that are
     /// forces (not held solves) under an integrator with more than one evaluation.
     pub(crate) fn integrates_whole_store(&self) -> bool {
-        matches!(self.settings.integrator, Integrator::Heun | Integrator::Rk4 | Integrator::VelocityVerlet)
-            && self.interactions.iter().any(|i| !i.held())
+        self.settings.precision == crate::Precision::F64
+            || matches!(self.settings.integrator, Integrator::Heun | Integrator::Rk4 | Integrator::VelocityVerlet)
+                && self.interactions.iter().any(|i| !i.held())
     }
 
     /// May velocity Verlet reuse its end-of-step forces under the present forces?
@@ -103,7 +115,9 @@ impl ParticleSystem {
         }
         let rest_speed = 2.0 * self.plan.uniform.length() * h + self.settings.contact_speed;
         let step = self.substep_info(t0, h);
-        {
+        if self.particles.is_f64() {
+            self.integrate_f64(&mut scratch, step, cached, reuse);
+        } else {
             let mut sys = WholeStore {
                 particles: &mut self.particles,
                 interactions: &mut self.interactions,
@@ -163,6 +177,159 @@ impl ParticleSystem {
             total.touched |= out.touched;
         }
         total
+    }
+}
+
+impl ParticleSystem {
+    /// The integrator over the f64 state of the whole store (a double-precision system).
+    fn integrate_f64(&mut self, scratch: &mut StagedScratch, step: SubStep, cached: bool, reuse: bool) {
+        // Whatever wrote the f32 view since the last step (a tool, a stage) is taken first.
+        self.particles.adopt_f32_edits();
+        let h = self.substep_dt64();
+        scratch.dt64.clear();
+        scratch.dt64.extend(scratch.dt.iter().map(|&d| d as f64));
+        let n_old = self.particles.len() - self.newborn_dt.len().min(scratch.dt.len());
+        // Old particles take the whole f64 step; newborns the rest of it after their birth.
+        scratch.dt64[..n_old.min(scratch.dt.len())].fill(h);
+        scratch.local_plan.clone_from(&self.plan);
+        scratch.local_plan.uniform = Vec3::ZERO;
+        scratch.local_plan.external = false;
+        let local = scratch.local_plan.has_accumulating() || scratch.local_plan.has_kinematic();
+        let StagedScratch { force64, dt64, integrator64, dx32, dv32, local_plan, .. } = scratch;
+        let mut sys = WholeStore64 {
+            particles: &mut self.particles,
+            interactions: &mut self.interactions,
+            held: &self.external,
+            force: force64,
+            energies: &mut self.interaction_energies,
+            forces: &self.forces,
+            plan: local_plan,
+            uniform: self.plan.uniform.as_dvec3(),
+            local,
+            dx32,
+            dv32,
+            step,
+            evaluations: 0,
+            parallel: self.settings.parallel,
+            verlet: reuse.then_some(&mut self.verlet),
+            cached,
+        };
+        let integrator = self.settings.integrator;
+        if dt64.is_empty() {
+            integrator.step(&mut sys, step.t, step.h, h, integrator64);
+        } else {
+            integrator.step(&mut sys, step.t, step.h, &dt64[..], integrator64);
+        }
+        self.particles.refresh_f32();
+    }
+}
+
+/// The whole f64 store seen through the solver interface: each evaluation computes the
+/// interactions in f64, the per-particle forces (when there are any besides the uniform
+/// acceleration) in f32 tile by tile on the f32 view of the stage, and sums them in f64.
+struct WholeStore64<'s> {
+    particles: &'s mut Particles,
+    interactions: &'s mut [Box<dyn Interaction>],
+    held: &'s [Vec3],
+    force: &'s mut Vec<DVec3>,
+    energies: &'s mut Vec<f64>,
+    forces: &'s [crate::force::Force],
+    /// The plan without its uniform acceleration, which is `uniform`, in f64.
+    plan: &'s ForcePlan,
+    uniform: DVec3,
+    /// Some per-particle force or kinematic field besides the uniform acceleration acts.
+    local: bool,
+    dx32: &'s mut Vec<Vec3>,
+    dv32: &'s mut Vec<Vec3>,
+    step: SubStep,
+    evaluations: u32,
+    parallel: bool,
+    verlet: Option<&'s mut VerletForces>,
+    cached: bool,
+}
+
+impl OdeSystem<DVec3> for WholeStore64<'_> {
+    fn len(&self) -> usize {
+        self.particles.len()
+    }
+
+    fn state_mut(&mut self) -> (&mut [DVec3], &mut [DVec3]) {
+        let (pos, vel, _, _) = self.particles.state64_mut().expect("an f64 store");
+        (pos, vel)
+    }
+
+    fn derivative(&mut self, t: f32, dx: &mut [DVec3], dv: &mut [DVec3]) {
+        let n = self.particles.len();
+        self.force.clear();
+        if self.held.len() == n {
+            self.force.extend(self.held.iter().map(|f| f.as_dvec3()));
+        } else {
+            self.force.resize(n, DVec3::ZERO);
+        }
+        let step = SubStep { t, stage: self.evaluations, ..self.step };
+        let first = self.evaluations == 0;
+        let keep_end = self.verlet.is_some() && !first;
+        if keep_end && let Some(v) = self.verlet.as_deref_mut() {
+            v.energies.clone_from(self.energies);
+        }
+        for (k, i) in self.interactions.iter_mut().enumerate() {
+            if i.held() {
+                continue;
+            }
+            let e = i.forces64(self.particles, &step, self.force).unwrap_or(0.0);
+            if first && let Some(slot) = self.energies.get_mut(k) {
+                *slot = e;
+            }
+            if keep_end && let Some(slot) = self.verlet.as_deref_mut().and_then(|v| v.energies.get_mut(k)) {
+                *slot = e;
+            }
+        }
+        self.evaluations += 1;
+        if self.local {
+            self.particles.refresh_f32();
+            self.dx32.resize(n, Vec3::ZERO);
+            self.dv32.resize(n, Vec3::ZERO);
+            let ctx = StepCtx {
+                t0: self.step.t,
+                h: self.step.h,
+                forces: self.forces,
+                plan: self.plan,
+                integrator: Integrator::Euler,
+                colliders: &[],
+                rest_speed: 0.0,
+                fused_box: None,
+                external: &[],
+            };
+            derivative_tiles(&ctx, self.particles.tile_mut(), t, self.dx32, self.dv32, self.parallel);
+        }
+        let (vel, mass) = (self.particles.velocities64().expect("f64"), self.particles.masses64().expect("f64"));
+        for i in 0..n {
+            dx[i] = vel[i];
+            dv[i] = self.force[i] / mass[i] + self.uniform;
+        }
+        if self.local {
+            let v32 = self.particles.velocities();
+            for i in 0..n {
+                // The kinematic fields' share of dx/dt, and the per-particle forces' dv/dt.
+                dx[i] += (self.dx32[i] - v32[i]).as_dvec3();
+                dv[i] += self.dv32[i].as_dvec3();
+            }
+        }
+        if let Some(v) = self.verlet.as_deref_mut() {
+            v.accel64.clear();
+            v.accel64.extend_from_slice(dv);
+        }
+    }
+
+    fn start_derivative(&mut self, t: f32, dx: &mut [DVec3], dv: &mut [DVec3]) {
+        match self.verlet.as_deref() {
+            Some(v) if self.cached && v.accel64.len() == dv.len() => {
+                dv.copy_from_slice(&v.accel64);
+                dx.copy_from_slice(self.particles.velocities64().expect("an f64 store"));
+                self.evaluations += 1;
+            }
+            _ => self.derivative(t, dx, dv),
+        }
     }
 }
 

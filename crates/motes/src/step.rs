@@ -41,6 +41,9 @@ impl ParticleSystem {
 
     /// Sub-step `k` of the current call to `step`.
     fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
+        if self.settings.precision == crate::Precision::F64 {
+            self.particles.enable_f64();
+        }
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
@@ -118,11 +121,23 @@ impl ParticleSystem {
     /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
     /// true if one changed what the forces would be.
     fn constrain_interactions(&mut self) -> bool {
-        let (pos, vel, ids) = self.particles.state_mut();
         let mut changed = false;
+        if self.particles.is_f64() {
+            // The f32 view's edits so far (colliders, parents) first, then what must stay
+            // exact in f64 (periodic wraps), then the f32 constraints (pins) on a fresh view.
+            self.particles.adopt_f32_edits();
+            if let Some((pos, vel, _, ids)) = self.particles.state64_mut() {
+                for i in &mut self.interactions {
+                    changed |= i.constrain64(pos, vel, ids);
+                }
+            }
+            self.particles.refresh_f32();
+        }
+        let (pos, vel, ids) = self.particles.state_mut();
         for i in &mut self.interactions {
             changed |= i.constrain(pos, vel, ids);
         }
+        self.particles.adopt_f32_edits();
         changed
     }
 

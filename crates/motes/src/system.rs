@@ -15,11 +15,37 @@ use crate::particles::{NewParticle, ParticleId, Particles};
 use crate::tile::{ForcePlan, TileOutput};
 use glam::Vec3;
 
+/// The floating-point precision of a system's state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Precision {
+    /// Single precision: positions, velocities, masses, the step and the clock in f32 (the
+    /// step is `dt` rounded to f32). Fast and enough for effects. The default.
+    #[default]
+    F32,
+    /// Double precision for scientific runs: positions, velocities and masses are kept in f64
+    /// columns beside the f32 ones (which the renderer and the per-particle effect stages
+    /// read, refreshed after every step), the integrator and the interactions work in f64, and
+    /// the step and the clock are f64.
+    F64,
+}
+
+impl Precision {
+    /// As scene files spell it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+}
+
 /// Global parameters of a system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
-    /// Time advanced by one call to `step`, seconds. Default 1/60.
-    pub dt: f32,
+    /// Time advanced by one call to `step`, seconds (rounded to f32 in f32 systems). Default
+    /// 1/60.
+    pub dt: f64,
     /// Sub-steps per call to `step`, each of `dt / substeps`. Default 1.
     pub substeps: u32,
     /// The integrator. Default [`Integrator::SymplecticEuler`].
@@ -34,6 +60,8 @@ pub struct Settings {
     /// Impacts slower than this many m/s, on top of twice the speed uniform accelerations add
     /// in one step, end in resting contact instead of a bounce. Default 0.
     pub contact_speed: f32,
+    /// Precision of the state. Default [`Precision::F32`].
+    pub precision: Precision,
 }
 
 impl Default for Settings {
@@ -46,6 +74,7 @@ impl Default for Settings {
             capacity: 100_000,
             parallel: true,
             contact_speed: 0.0,
+            precision: Precision::F32,
         }
     }
 }
@@ -155,6 +184,10 @@ impl ParticleSystem {
     #[must_use]
     pub fn new(settings: Settings) -> Self {
         let capacity = settings.capacity;
+        let mut particles = Particles::with_capacity(capacity);
+        if settings.precision == Precision::F64 {
+            particles.enable_f64();
+        }
         ParticleSystem {
             settings,
             emitters: Vec::new(),
@@ -175,7 +208,7 @@ impl ParticleSystem {
             sub_fire: Vec::new(),
             frames: Vec::new(),
             moved: Vec::new(),
-            particles: Particles::with_capacity(capacity),
+            particles,
             emitter_states: Vec::new(),
             events: Events::default(),
             substep_index: 0,
@@ -230,27 +263,51 @@ impl ParticleSystem {
         self.fire_states.get(index)
     }
 
-    /// The length of one sub-step, seconds.
+    /// The length of one sub-step in f32, seconds (what the f32 columns advance by).
     #[must_use]
     pub fn substep_dt(&self) -> f32 {
-        self.settings.dt / self.settings.substeps.max(1) as f32
+        self.settings.dt as f32 / self.settings.substeps.max(1) as f32
     }
 
-    /// Simulation time, seconds.
+    /// The length of one sub-step, seconds: in f64 systems `dt / substeps` in f64, in f32
+    /// systems [`ParticleSystem::substep_dt`].
+    #[must_use]
+    pub fn substep_dt64(&self) -> f64 {
+        match self.settings.precision {
+            Precision::F32 => self.substep_dt() as f64,
+            Precision::F64 => self.settings.dt / self.settings.substeps.max(1) as f64,
+        }
+    }
+
+    /// Simulation time, seconds: the sub-step count times the sub-step (no sum drifts).
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.substep_index as f64 * self.substep_dt() as f64
+        self.substep_index as f64 * self.substep_dt64()
+    }
+
+    /// Sub-steps taken since time 0.
+    #[must_use]
+    pub fn substeps_done(&self) -> u64 {
+        self.substep_index
     }
 
     /// Simulation time at the start of sub-step `k`, as the f32 the columns use.
     pub(crate) fn time_of(&self, k: u64) -> f32 {
-        (k as f64 * self.substep_dt() as f64) as f32
+        (k as f64 * self.substep_dt64()) as f32
     }
 
     /// Total kinetic energy Σ ½·m·|v|², joules (f64 sum).
     #[must_use]
     pub fn kinetic_energy(&self) -> f64 {
         let p = &self.particles;
+        if p.is_f64() {
+            return (0..p.len())
+                .map(|i| {
+                    let (_, v, m) = p.state64(i);
+                    0.5 * m * v.length_squared()
+                })
+                .sum();
+        }
         p.velocities().iter().zip(p.masses()).map(|(v, &m)| 0.5 * m as f64 * v.length_squared() as f64).sum()
     }
 
@@ -258,7 +315,12 @@ impl ParticleSystem {
     #[must_use]
     pub fn momentum(&self) -> glam::DVec3 {
         let p = &self.particles;
-        p.velocities().iter().zip(p.masses()).map(|(v, &m)| v.as_dvec3() * m as f64).sum()
+        (0..p.len())
+            .map(|i| {
+                let (_, v, m) = p.state64(i);
+                v * m
+            })
+            .sum()
     }
 
     /// The likely cause of a blow-up of the particle at `index`, with what to change.

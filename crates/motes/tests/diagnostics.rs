@@ -50,7 +50,7 @@ fn issue_5_diagnostics_energy_is_conserved_by_conservative_fields() {
         ];
         let mut sys =
             one_particle(forces, Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.5), 1.0, Integrator::VelocityVerlet);
-        sys.settings.dt = dt;
+        sys.settings.dt = dt as f64;
         let e0 = sys.diagnostics().total();
         let mut worst = 0.0f64;
         for _ in 0..(5.0 / dt) as usize {

@@ -3,7 +3,7 @@
 use motes::prelude::*;
 
 fn system(dt: f32, seed: u64, capacity: usize) -> ParticleSystem {
-    ParticleSystem::new(Settings { dt, seed, capacity, parallel: false, ..Default::default() })
+    ParticleSystem::new(Settings { dt: dt as f64, seed, capacity, parallel: false, ..Default::default() })
 }
 
 /// Births per step are Poisson: over 10⁴ steps the counts have mean and variance rate·Δt,

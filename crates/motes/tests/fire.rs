@@ -6,7 +6,7 @@ use motes::prelude::*;
 use motes::{FireSource, Flame, SpineMotion};
 
 fn fire_system(src: FireSource, dt: f32) -> ParticleSystem {
-    let mut sys = ParticleSystem::new(Settings { dt, seed: 9, capacity: 200_000, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings { dt: dt as f64, seed: 9, capacity: 200_000, ..Default::default() });
     sys.fires.push(src);
     sys
 }

@@ -4,7 +4,7 @@ use motes::prelude::*;
 use motes::{DeathCause, Vec4};
 
 fn system(dt: f32) -> ParticleSystem {
-    ParticleSystem::new(Settings { dt, capacity: 1000, parallel: false, ..Default::default() })
+    ParticleSystem::new(Settings { dt: dt as f64, capacity: 1000, parallel: false, ..Default::default() })
 }
 
 /// A particle dies in the step in which its age passes its lifetime, and no live particle is

@@ -79,8 +79,9 @@ impl ViewerApp {
             if script.started.is_none() {
                 script.started = Some(Instant::now());
             }
-            let steps =
-                ((1.0 / (self.look.fps.max(1.0) * self.look.config.settings.dt.max(1e-9))).round() as u32).max(1);
+            let steps = ((1.0 / (self.look.fps.max(1.0) * self.look.config.settings.dt.max(1e-9) as f32)).round()
+                as u32)
+                .max(1);
             let t0 = Instant::now();
             self.worker.send(Command::Step(steps));
             self.worker.sync();

@@ -25,6 +25,7 @@ pub(crate) struct SnapshotParts {
     pub history_header: Vec<u64>,
     pub history: Option<Vec<Vec3>>,
     pub parent: Option<Vec<u64>>,
+    pub precise: Option<(Vec<glam::DVec3>, Vec<glam::DVec3>, Vec<f64>)>,
 }
 
 impl Particles {
@@ -59,6 +60,10 @@ impl Particles {
 
     pub(crate) fn parent_column(&self) -> Option<&[u64]> {
         self.parent.as_deref()
+    }
+
+    pub(crate) fn precise_parts(&self) -> Option<(&[glam::DVec3], &[glam::DVec3], &[f64])> {
+        self.precise.as_ref().map(|p| (&p.pos[..], &p.vel[..], &p.mass[..]))
     }
 
     pub(crate) fn history_parts(&self) -> Option<(usize, usize, &[Vec3])> {
@@ -137,6 +142,17 @@ impl Particles {
             }
             ([], None) => None,
             _ => return Err("its trail history is malformed".into()),
+        };
+        self.precise = match s.precise {
+            Some((pos, vel, mass)) if pos.len() == n && vel.len() == n && mass.len() == n => {
+                let mut p = super::precise::Precise { pos, vel, mass };
+                p.pos.reserve(cap - n);
+                p.vel.reserve(cap - n);
+                p.mass.reserve(cap - n);
+                Some(p)
+            }
+            None => None,
+            Some(_) => return Err("its f64 columns are malformed".into()),
         };
         Ok(())
     }

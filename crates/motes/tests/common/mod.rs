@@ -5,7 +5,13 @@ use motes::prelude::*;
 
 /// A system with one particle at `x` moving at `v`, the given forces and integrator, serial.
 pub fn single(x: Vec3, v: Vec3, mass: f32, dt: f32, integrator: Integrator, forces: Vec<ForceKind>) -> ParticleSystem {
-    let mut sys = ParticleSystem::new(Settings { dt, integrator, capacity: 16, parallel: false, ..Default::default() });
+    let mut sys = ParticleSystem::new(Settings {
+        dt: dt as f64,
+        integrator,
+        capacity: 16,
+        parallel: false,
+        ..Default::default()
+    });
     sys.forces = forces.into_iter().map(Force::from).collect();
     sys.add_particle(NewParticle { position: x, velocity: v, mass, size: 0.1, ..Default::default() }).unwrap();
     sys
