@@ -21,22 +21,38 @@ pub struct FrameStats {
     pub particle_steps: f64,
 }
 
-/// Output frames of a run of `steps` steps of `dt` at `fps`: one per 1/fps, the last one
-/// ending with the last step (a part frame if the steps end between two), at least one.
-pub fn frame_count(steps: u64, dt: f64, fps: f64) -> usize {
-    let f = steps as f64 * dt * fps;
-    let whole = f.round();
-    let n = if (f - whole).abs() <= 1e-6 * f.max(1.0) { whole } else { f.ceil() };
-    (n.max(1.0) as usize).max(1)
+/// Steps per output frame, 1/(fps·dt).
+fn steps_per_frame(dt: f64, fps: f64) -> f64 {
+    1.0 / (fps * dt)
 }
 
-/// The step count at the end of frame `k` of `frames`: the step nearest (k + 1)/fps, and the
-/// run's last step for the last frame.
+/// `x` rounded down, or to the nearest whole number when within 1e-6 of it (so that 1/30 s of
+/// 1/240 s steps is 8 steps whatever the rounding of either).
+fn whole_below(x: f64) -> f64 {
+    let r = x.round();
+    if (x - r).abs() <= 1e-6 * x.abs().max(1.0) { r } else { x.floor() }
+}
+
+/// Output frames of a run of `steps` steps of `dt` at `fps`: one per 1/fps (one per step when
+/// steps are longer than frames), the last one ending with the last step, a part frame if
+/// the steps end between two; at least one, and every frame at least one step.
+pub fn frame_count(steps: u64, dt: f64, fps: f64) -> usize {
+    let c = steps_per_frame(dt, fps);
+    let n = if c < 1.0 { steps as f64 } else { (steps as f64 / c - 1e-6).ceil() };
+    n.clamp(1.0, steps.max(1) as f64) as usize
+}
+
+/// The step count at the end of frame `k` of `frames`: the last step at or before (k + 1)/fps,
+/// and the run's last step for the last frame. Strictly increasing in `k`.
 pub fn frame_end(k: usize, frames: usize, steps: u64, dt: f64, fps: f64) -> u64 {
+    let c = steps_per_frame(dt, fps);
     if k + 1 >= frames {
         return steps;
     }
-    ((((k + 1) as f64 / fps) / dt).round() as u64).min(steps)
+    if c < 1.0 {
+        return (k as u64 + 1).min(steps);
+    }
+    (whole_below((k + 1) as f64 * c) as u64).min(steps)
 }
 
 /// Loads the scene and applies the overrides; prints its warnings.
@@ -117,13 +133,13 @@ pub fn run_frames(
         );
         b
     });
-    let mut steps_done: u64 = (scene.system.time() / dt).round() as u64;
+    let mut steps_done: u64 = scene.system.substeps_done() / scene.system.settings.substeps.max(1) as u64;
     if let Some(b) = &bar {
         b.set_position(first_frame.min(frames) as u64);
     }
     for k in first_frame..frames {
         let sys = &mut scene.system;
-        let target = frame_end(k, frames, steps, dt, scene.fps as f64).max(steps_done + 1);
+        let target = frame_end(k, frames, steps, dt, scene.fps as f64);
         let mut fs = FrameStats { index: k, ..Default::default() };
         while steps_done < target {
             let st: StepStats = sys.step().map_err(|e| CliError::Run(e.to_string()))?;

@@ -38,7 +38,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let mut log = match log_path {
         Some(path) if !a.no_diagnostics => {
             let every = a.diagnostics_every.or(scene_log.map(|d| d.every)).unwrap_or(1);
-            let steps = (scene.system.time() / scene.system.settings.dt as f64).round() as u64;
+            let steps = scene.system.substeps_done() / scene.system.settings.substeps.max(1) as u64;
             // A resumed run continues the log: the rows before the resumed step are kept.
             let mut log = match &a.resume {
                 Some(_) => DiagnosticsLog::resume(&path, every, steps)?,

@@ -40,6 +40,8 @@ pub struct PairInteraction {
     sort_cells: CellList,
     order: Vec<u32>,
     resort: bool,
+    /// The positions in the order asked for, to build the list in.
+    sorted_pos: Vec<DVec3>,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -60,6 +62,7 @@ impl PairInteraction {
             sort_cells: CellList::default(),
             order: Vec::new(),
             resort: false,
+            sorted_pos: Vec::new(),
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -146,6 +149,15 @@ impl Interaction for PairInteraction {
         Some(u)
     }
 
+    fn save_state(&self) -> Vec<u8> {
+        self.list.save()
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.resort = false;
+        self.list.restore(bytes, &self.domain)
+    }
+
     fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
         if self.domain.periodic {
             for x in pos {
@@ -180,9 +192,15 @@ impl Interaction for PairInteraction {
         if self.sort_cells.in_cell_order() {
             return None;
         }
-        self.resort = true;
         self.order.clear();
         self.order.extend_from_slice(self.sort_cells.order());
+        // The list is built now, at the positions the store holds once put in this order: the
+        // sorted fast path, whatever the integrator does before the next forces (velocity
+        // Verlet drifts first). Until then `resort` would have had it wait for them.
+        self.sorted_pos.clear();
+        self.sorted_pos.extend(self.order.iter().map(|&k| self.pos[k as usize]));
+        self.list.build_sorted(&self.sorted_pos, &self.domain);
+        self.resort = false;
         Some(&self.order)
     }
 

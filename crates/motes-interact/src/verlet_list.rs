@@ -37,6 +37,51 @@ pub struct VerletList {
 }
 
 impl VerletList {
+    /// What rebuilds the list exactly as it is, for checkpoints: the positions of its last
+    /// build, whether that build took the sorted path, and its counters (builds, updates since
+    /// the build, built-since-the-last-update), as bytes.
+    #[must_use]
+    pub fn save(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(24 + 24 * self.reference.len());
+        out.push(self.sorted_build as u8);
+        out.push(self.fresh as u8);
+        out.extend_from_slice(&(self.builds as u64).to_le_bytes());
+        out.extend_from_slice(&self.since_build.to_le_bytes());
+        out.extend_from_slice(&(self.reference.len() as u64).to_le_bytes());
+        for x in &self.reference {
+            for c in x.to_array() {
+                out.extend_from_slice(&c.to_bits().to_le_bytes());
+            }
+        }
+        out
+    }
+
+    /// Rebuilds the list that [`VerletList::save`] described (the same rows: a build is a
+    /// function of the positions and the path alone).
+    pub fn restore(&mut self, bytes: &[u8], domain: &Domain) -> Result<(), String> {
+        let bad = || "a malformed neighbour list".to_string();
+        let (head, rest) = bytes.split_at_checked(22).ok_or_else(bad)?;
+        let u64_at = |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().expect("8 bytes"));
+        let (sorted, fresh) = (head[0] != 0, head[1] != 0);
+        let builds = u64_at(head, 2) as usize;
+        let since_build = u32::from_le_bytes(head[10..14].try_into().expect("4 bytes"));
+        let n = u64_at(head, 14) as usize;
+        if n.checked_mul(24) != Some(rest.len()) {
+            return Err(bad());
+        }
+        let f = |k: usize| f64::from_bits(u64_at(rest, 8 * k));
+        let reference: Vec<DVec3> = (0..n).map(|i| DVec3::new(f(3 * i), f(3 * i + 1), f(3 * i + 2))).collect();
+        if builds > 0 {
+            self.build_with(&reference, domain, sorted);
+        } else {
+            *self = VerletList { cutoff: self.cutoff, skin: self.skin, every: self.every, ..Default::default() };
+        }
+        self.builds = builds;
+        self.since_build = since_build;
+        self.fresh = fresh;
+        Ok(())
+    }
+
     /// An empty list for `cutoff` with `skin`.
     #[must_use]
     pub fn new(cutoff: f64, skin: f64) -> Self {

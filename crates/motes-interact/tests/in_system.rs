@@ -215,12 +215,17 @@ impl<I: Interaction + Clone + 'static> Interaction for Counted<I> {
 /// A periodic Lennard-Jones fcc crystal (4³ cells, 256 atoms, reduced units) at T = 1.44, and
 /// its pair law (rc 2.5, shifted to zero there, skin 0.3), to be pushed by the caller.
 fn lj_box(integrator: Integrator) -> (ParticleSystem, PairInteraction) {
+    lj_box_in(integrator, Precision::F32)
+}
+
+fn lj_box_in(integrator: Integrator, precision: Precision) -> (ParticleSystem, PairInteraction) {
     use motes_interact::lattice::{fcc, maxwell_boltzmann};
     let (pos, side) = fcc(4, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 12345);
-    let mut sys = ParticleSystem::new(Settings { dt: 0.005, integrator, capacity: pos.len(), ..Default::default() });
+    let mut sys =
+        ParticleSystem::new(Settings { dt: 0.005, integrator, precision, capacity: pos.len(), ..Default::default() });
     for (x, v) in pos.iter().zip(&vel) {
-        sys.add_particle(NewParticle { position: x.as_vec3(), velocity: v.as_vec3(), ..Default::default() });
+        sys.particles_mut().push_f64(NewParticle::default(), *x, *v, 1.0, None);
     }
     let mut pair = PairInteraction::new(PairForce::lennard_jones(1.0, 1.0, 2.5, true), 0.3);
     pair.domain = motes_interact::cells::Domain::periodic_cube(side);
@@ -284,4 +289,43 @@ fn issue_13_velocity_verlet_resumes_bit_for_bit() {
     }
     assert_eq!(a.particles().positions(), b.particles().positions());
     assert_eq!(a.particles().velocities(), b.particles().velocities());
+}
+
+/// A double-precision run (issue 13) is bit-identical whatever the thread count, and resumes
+/// bit for bit from a checkpoint, which holds the f64 state and the kept forces; its f32 view is
+/// the rounding of the f64 state.
+#[test]
+fn issue_13_f64_runs_are_deterministic_and_resume_bit_for_bit() {
+    let system = || {
+        let (mut sys, pair) = lj_box_in(Integrator::VelocityVerlet, Precision::F64);
+        sys.interactions.push(Box::new(pair));
+        sys
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut sys = system();
+            for _ in 0..40 {
+                sys.step().unwrap();
+            }
+            sys.particles().positions64().unwrap().to_vec()
+        })
+    };
+    assert!(run(1) == run(2), "one thread and two differ");
+    let mut a = system();
+    for _ in 0..25 {
+        a.step().unwrap();
+    }
+    let snap = a.snapshot();
+    for _ in 0..25 {
+        a.step().unwrap();
+    }
+    let mut b = system();
+    b.restore(&snap).unwrap();
+    for _ in 0..25 {
+        b.step().unwrap();
+    }
+    let (pa, pb) = (a.particles(), b.particles());
+    assert!(pa.positions64() == pb.positions64(), "positions differ after the resume");
+    assert!(pa.velocities64() == pb.velocities64(), "velocities differ after the resume");
+    assert!(pa.positions().iter().zip(pa.positions64().unwrap()).all(|(x, y)| *x == y.as_vec3()));
 }

@@ -136,3 +136,151 @@ fn issue_13_every_integrator_keeps_its_order_with_a_spring_interaction() {
         assert!((p - order).abs() <= 0.2, "{integ:?}: measured order {p:.3}, expected {order} (errors {errs:?})");
     }
 }
+
+/// The Kepler scene in f64 (`precision = "f64"`): two bodies from the CSV, kept exactly.
+fn kepler_f64(dir: &std::path::Path, steps_per_orbit: u32) -> motes_scene::Scene {
+    let text = format!(
+        "[simulation]\nprecision = \"f64\"\ndt = {:e}\nintegrator = \"velocity-verlet\"\ncapacity = 2\n\n[initial]\nfile = \"kepler.csv\"\n\n\
+         [[interaction]]\npair = {{ law = {{ gravity = {{ g = 1, softening = 0 }} }} }}\n",
+        std::f64::consts::TAU / steps_per_orbit as f64
+    );
+    let e = 0.5f64;
+    let (rp, vp) = (1.0 - e, ((1.0 + e) / (1.0 - e)).sqrt());
+    let csv = format!(
+        "x,y,z,vx,vy,vz,mass\n{:e},0,0,0,{:e},0,0.5\n{:e},0,0,0,{:e},0,0.5\n",
+        0.5 * rp,
+        0.5 * vp,
+        -0.5 * rp,
+        -0.5 * vp
+    );
+    std::fs::write(dir.join("kepler.csv"), csv).unwrap();
+    motes_scene::load_str("kepler64.toml", &text, Some(dir.to_path_buf())).expect("the f64 Kepler scene loads")
+}
+
+/// Position error of the relative orbit and the largest energy error after 10 orbits.
+fn kepler_f64_errors(dir: &std::path::Path, steps_per_orbit: u32) -> (f64, f64) {
+    let mut scene = kepler_f64(dir, steps_per_orbit);
+    let sys = &mut scene.system;
+    let energy = |s: &mut ParticleSystem| s.diagnostics().total();
+    let e0 = energy(sys);
+    let mut worst = 0.0f64;
+    for k in 0..10 * steps_per_orbit {
+        sys.step().unwrap();
+        if k % 500 == 0 {
+            worst = worst.max((energy(sys) - e0).abs());
+        }
+    }
+    let p = sys.particles();
+    let (x0, x1) = (p.positions64().unwrap()[0], p.positions64().unwrap()[1]);
+    let r = x0 - x1;
+    let (rx, _) = kepler(0.5, sys.time());
+    (((r.x - rx[0]).powi(2) + (r.y - rx[1]).powi(2)).sqrt(), worst / e0.abs())
+}
+
+/// Issue 13: a Kepler orbit (e = 0.5) from a scene file in f64 under velocity Verlet, 10
+/// periods: the position error is within 1e-4 at dt = T/25,000 and falls as dt² (slope 2 ±
+/// 0.2 between T/25,000 and T/50,000); the largest relative energy error stays below 1e-6 and
+/// falls as dt² too. (In f32 the same orbit stalls near 1e-5: the rounding floor above.)
+#[test]
+fn issue_13_kepler_in_f64_from_a_scene_file_converges_as_dt_squared() {
+    let dir = std::env::temp_dir().join(format!("motes-kepler-f64-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (e1, de1) = kepler_f64_errors(&dir, 25_000);
+    let (e2, de2) = kepler_f64_errors(&dir, 50_000);
+    let p = (e1 / e2).log2();
+    eprintln!(
+        "f64 Kepler, 10 orbits: error {e1:.3e} at T/25,000, {e2:.3e} at T/50,000 (order {p:.3}); energy {de1:.1e}, {de2:.1e}"
+    );
+    assert!(e1 < 1e-4, "position error {e1} at T/25,000");
+    assert!((p - 2.0).abs() <= 0.2, "order {p}");
+    assert!(de1 < 1e-6, "energy error {de1}");
+    assert!((3.5..4.5).contains(&(de1 / de2)), "the energy error falls as dt² too: {de1}, {de2}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Accelerations of a softened self-gravitating cluster (G = 1), by direct summation in f64.
+fn cluster_accelerations(x: &[glam::DVec3], m: &[f64], eps: f64, a: &mut [glam::DVec3]) {
+    a.fill(glam::DVec3::ZERO);
+    for i in 0..x.len() {
+        for j in i + 1..x.len() {
+            let d = x[j] - x[i];
+            let r2 = d.length_squared() + eps * eps;
+            let f = d / (r2 * r2.sqrt());
+            a[i] += f * m[j];
+            a[j] -= f * m[i];
+        }
+    }
+}
+
+/// The cluster's positions at t = 1 by classical RK4 at dt = 2⁻¹⁴, written here from the
+/// formula alone (not motes' code): the reference.
+fn cluster_reference(x0: &[glam::DVec3], m: &[f64], eps: f64) -> Vec<glam::DVec3> {
+    use glam::DVec3;
+    let n = x0.len();
+    let (mut x, mut v) = (x0.to_vec(), vec![DVec3::ZERO; n]);
+    let h = 1.0 / 16384.0;
+    let mut a = vec![DVec3::ZERO; n];
+    let mut xs = vec![DVec3::ZERO; n];
+    let mut vs = vec![DVec3::ZERO; n];
+    let (mut kx, mut kv) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n]);
+    for _ in 0..16384 {
+        kx.fill(DVec3::ZERO);
+        kv.fill(DVec3::ZERO);
+        xs.copy_from_slice(&x);
+        vs.copy_from_slice(&v);
+        for (c, w) in [(0.5, 1.0), (0.5, 2.0), (1.0, 2.0), (0.0, 1.0)] {
+            cluster_accelerations(&xs, m, eps, &mut a);
+            for i in 0..n {
+                let (dx, dv) = (vs[i], a[i]);
+                kx[i] += dx * w;
+                kv[i] += dv * w;
+                xs[i] = x[i] + dx * (c * h);
+                vs[i] = v[i] + dv * (c * h);
+            }
+        }
+        for i in 0..n {
+            x[i] += kx[i] * (h / 6.0);
+            v[i] += kv[i] * (h / 6.0);
+        }
+    }
+    x
+}
+
+/// Issue 13: a softened 64-body cluster (a Plummer sphere at rest, G = 1, ε = 0.1) from a
+/// scene file in f64, integrated to t = 1 at dt = 2⁻¹²: every body within 1e-6 of an
+/// independent RK4 reference under RK4 and under velocity Verlet.
+#[test]
+fn issue_13_softened_cluster_in_f64_matches_the_reference() {
+    let dir = std::env::temp_dir().join(format!("motes-cluster-f64-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (x0, m) = motes_interact::lattice::plummer(64, 5);
+    let eps = 0.1;
+    let mut csv = String::from("x,y,z,mass,id\n");
+    for (k, (x, m)) in x0.iter().zip(&m).enumerate() {
+        csv += &format!("{:e},{:e},{:e},{:e},{k}\n", x.x, x.y, x.z, m);
+    }
+    std::fs::write(dir.join("cluster.csv"), csv).unwrap();
+    let reference = cluster_reference(&x0, &m, eps);
+    for integrator in ["rk4", "velocity-verlet"] {
+        let text = format!(
+            "[simulation]\nprecision = \"f64\"\ndt = 2.44140625e-4\nintegrator = \"{integrator}\"\ncapacity = 64\n\n\
+             [initial]\nfile = \"cluster.csv\"\n\n[[interaction]]\npair = {{ law = {{ gravity = {{ g = 1, softening = {eps} }} }} }}\n"
+        );
+        let mut scene = motes_scene::load_str("cluster.toml", &text, Some(dir.clone())).unwrap();
+        let sys = &mut scene.system;
+        for _ in 0..4096 {
+            sys.step().unwrap();
+        }
+        assert_eq!(sys.time(), 1.0, "the f64 clock lands on t = 1 exactly");
+        let p = sys.particles();
+        let worst = (0..64)
+            .map(|k| {
+                let i = p.index_of(motes::ParticleId(k as u64)).unwrap();
+                (p.positions64().unwrap()[i] - reference[k]).length()
+            })
+            .fold(0.0f64, f64::max);
+        eprintln!("{integrator}: largest position error at t = 1: {worst:.3e}");
+        assert!(worst < 1e-6, "{integrator}: a body is {worst} from the reference");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

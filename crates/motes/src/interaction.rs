@@ -116,6 +116,18 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// The interaction's own running state that its forces depend on (a neighbour list, torn
+    /// springs, a solver's warm start), as bytes only it reads: checkpoints hold it so that a
+    /// resumed run is bit-identical. Default: none.
+    fn save_state(&self) -> Vec<u8> {
+        Vec::new()
+    }
+
+    /// Restores what [`Interaction::save_state`] gave. Default: accepts no state.
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        if bytes.is_empty() { Ok(()) } else { Err("this interaction keeps no state".into()) }
+    }
+
     /// A boxed copy (systems are `Clone`).
     fn clone_box(&self) -> Box<dyn Interaction>;
 }

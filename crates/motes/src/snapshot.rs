@@ -2,7 +2,8 @@
 //!
 //! A snapshot holds the particle columns (optional ones included), every emitter's random
 //! stream and counters, every fire's spines and pieces, velocity Verlet's end-of-step forces,
-//! and the clock; not the configuration, which the scene provides again.
+//! each interaction's own state (a pair law's neighbour list), and the clock; not the
+//! configuration, which the scene provides again.
 //! The format is little-endian binary: a magic word, a version, the data, and an FNV-1a
 //! checksum of all that precedes it. A truncated, corrupt or foreign snapshot is refused.
 
@@ -223,6 +224,12 @@ impl ParticleSystem {
             }
             _ => w.u8(0),
         }
+        w.u64(self.interactions.len() as u64);
+        for i in &self.interactions {
+            let state = i.save_state();
+            w.u64(state.len() as u64);
+            w.0.extend_from_slice(&state);
+        }
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
@@ -321,8 +328,23 @@ impl ParticleSystem {
             }
             _ => return Err(SnapshotError::Corrupt),
         };
+        let k = r.len(8)?;
+        if k != self.interactions.len() {
+            return Err(SnapshotError::Mismatch(format!(
+                "it has {k} interactions, the scene {}",
+                self.interactions.len()
+            )));
+        }
+        let mut interaction_states = Vec::with_capacity(k);
+        for _ in 0..k {
+            let n = r.len(1)?;
+            interaction_states.push(r.take(n)?.to_vec());
+        }
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
+        }
+        for (i, state) in self.interactions.iter_mut().zip(&interaction_states) {
+            i.restore_state(state).map_err(SnapshotError::Mismatch)?;
         }
         self.verlet.invalidate();
         if let Some((index, accel, accel64, energies)) = verlet {

@@ -44,6 +44,27 @@ impl VerletForces {
     pub(crate) fn invalidate(&mut self) {
         self.valid_at = None;
     }
+
+    /// The store was put in the order `order` (new index k holds the old `order[k]`), taking
+    /// its edit count from `before` to `after`: kept forces that were valid follow it.
+    pub(crate) fn follow_permutation(&mut self, order: &[u32], before: u64, after: u64) {
+        let Some((index, version)) = self.valid_at else { return };
+        if version != before {
+            self.valid_at = None;
+            return;
+        }
+        fn gather<T: Copy>(c: &mut Vec<T>, order: &[u32]) {
+            if c.len() == order.len() {
+                let reordered: Vec<T> = order.iter().map(|&k| c[k as usize]).collect();
+                *c = reordered;
+            } else {
+                c.clear();
+            }
+        }
+        gather(&mut self.accel, order);
+        gather(&mut self.accel64, order);
+        self.valid_at = Some((index, after));
+    }
 }
 
 /// Buffers of whole-store integration, reused from step to step.

@@ -395,7 +395,10 @@ impl ParticleSystem {
         let step = self.substep_info(t0, h);
         for i in &mut self.interactions {
             if let Some(order) = i.reorder(&self.particles, &step) {
+                let before = self.particles.version();
                 self.particles.permute(order);
+                // The kept velocity-Verlet forces are the same forces, reordered with the store.
+                self.verlet.follow_permutation(order, before, self.particles.version());
                 return;
             }
         }
