@@ -122,7 +122,7 @@ pub fn run_frames(
     mut on_step: impl FnMut(u64, &mut motes::ParticleSystem) -> Result<(), CliError>,
     mut on_frame: impl FnMut(&FrameStats, &mut Scene) -> Result<(), CliError>,
 ) -> Result<(usize, bool), CliError> {
-    let dt = scene.system.settings.dt as f64;
+    let dt = scene.step_length();
     let steps = scene.steps;
     let frames = frame_count(steps, dt, scene.fps as f64);
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {

@@ -168,7 +168,7 @@ pub fn validate(scene: &str) -> Result<(), CliError> {
         sys.particles().len(),
         s.steps,
         s.end_time(),
-        crate::frames::frame_count(s.steps, sys.settings.dt as f64, s.fps as f64),
+        crate::frames::frame_count(s.steps, s.step_length(), s.fps as f64),
         s.fps,
         sys.settings.dt,
         sys.settings.integrator.name(),

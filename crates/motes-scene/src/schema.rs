@@ -263,6 +263,7 @@ pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
 pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
     Some(match (section, key) {
         ("simulation", "integrator") => &crate::convert::INTEGRATORS,
+        ("simulation", "precision") => &["f32", "f64"],
         ("render", "style") => {
             &["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"]
         }
@@ -336,6 +337,7 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
             ("fps", "30.0"),
             ("seed", "0"),
             ("integrator", "\"symplectic-euler\""),
+            ("precision", "\"f32\""),
             ("capacity", "100000"),
             ("contact_speed", "0.0"),
             ("trail", "0"),

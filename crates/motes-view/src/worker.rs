@@ -307,7 +307,7 @@ impl Sim {
             let now = Instant::now();
             owed += now.duration_since(last).as_secs_f64() * self.speed as f64;
             last = now;
-            let dt = self.system.settings.dt.max(1e-9) as f64;
+            let dt = self.system.settings.dt.max(1e-9);
             if owed < dt {
                 std::thread::sleep(Duration::from_secs_f64(((dt - owed) / self.speed as f64).min(0.005)));
                 continue;
@@ -386,7 +386,7 @@ impl Sim {
                     potential: self.system.potential_energy(),
                     momentum: self.system.momentum(),
                     step_seconds: started.elapsed().as_secs_f64(),
-                    dt: self.system.settings.dt as f64,
+                    dt: self.system.settings.dt,
                 };
                 let mut samples = lock(&self.shared.samples);
                 if samples.len() < 100_000 {
@@ -419,8 +419,8 @@ impl Sim {
 
     fn maybe_checkpoint(&mut self) {
         let t = self.system.time();
-        // Half a step of slack: the clock is a sum of f32 steps.
-        let slack = 0.5 * self.system.settings.dt as f64;
+        // Half a step of slack: the clock counts whole steps.
+        let slack = 0.5 * self.system.settings.dt;
         let next = self.checkpoints.last().map_or(0.0, |c| c.time) + self.checkpoint_every;
         if t + slack < next {
             return;
@@ -469,7 +469,7 @@ impl Sim {
         let edits =
             if self.edits.is_empty() { String::new() } else { format!(", replaying {} edits", self.edits.len()) };
         let started = self.system.time();
-        let dt = self.system.settings.dt as f64;
+        let dt = self.system.settings.dt;
         while self.system.time() + dt * 0.5 <= target {
             if !self.step_once() {
                 break;

@@ -10,6 +10,10 @@
 use super::{NewParticle, ParticleId, Particles};
 use glam::DVec3;
 
+/// The f64 state handed to the step's stages: positions and velocities to change, masses and
+/// ids to read.
+pub(crate) type State64<'a> = (&'a mut [DVec3], &'a mut [DVec3], &'a [f64], &'a [u64]);
+
 /// Positions (m), velocities (m/s) and masses (kg) in f64, one entry per particle.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Precise {
@@ -118,8 +122,8 @@ impl Particles {
         Some(added)
     }
 
-    /// The f64 state for the step's own stages, with the ids.
-    pub(crate) fn state64_mut(&mut self) -> Option<(&mut [DVec3], &mut [DVec3], &[f64], &[u64])> {
+    /// The f64 state for the step's own stages (positions, velocities, masses), with the ids.
+    pub(crate) fn state64_mut(&mut self) -> Option<State64<'_>> {
         let p = self.precise.as_mut()?;
         Some((&mut p.pos, &mut p.vel, &p.mass, &self.id))
     }
