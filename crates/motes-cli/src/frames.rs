@@ -38,7 +38,13 @@ fn whole_below(x: f64) -> f64 {
 /// the steps end between two; at least one, and every frame at least one step.
 pub fn frame_count(steps: u64, dt: f64, fps: f64) -> usize {
     let c = steps_per_frame(dt, fps);
-    let n = if c < 1.0 { steps as f64 } else { (steps as f64 / c - 1e-6).ceil() };
+    let n = if c < 1.0 {
+        steps as f64
+    } else {
+        let f = steps as f64 / c;
+        let r = f.round();
+        if (f - r).abs() <= 1e-6 * f.max(1.0) { r } else { f.ceil() }
+    };
     n.clamp(1.0, steps.max(1) as f64) as usize
 }
 
