@@ -28,12 +28,12 @@ pub struct PairInteraction {
     /// tag); particles of other tags carry none. Default: none (Coulomb's law does nothing).
     pub charges: Vec<f64>,
     /// Ask the system to put the particles in cell order ([`Interaction::reorder`]; from
-    /// 2,048 particles, with a finite cutoff) about as often as the list needs rebuilding
-    /// (every k sub-steps, k the sub-steps the fastest particle takes to cross half the skin,
-    /// at most 64), and rebuild the list in it: that build takes the sorted fast path (when no
-    /// particle is born or dies before it), and the force passes walk memory nearly in
-    /// order. Ids are unchanged; the schedule depends only on the state a checkpoint holds,
-    /// so resumed runs stay bit-identical. Default true.
+    /// 2,048 particles, with a finite cutoff) when the list is about to need rebuilding (some
+    /// particle within two sub-steps' travel at the fastest speed of having moved half the
+    /// skin), and rebuild the list in that order at once: the sorted fast path, and force
+    /// passes that walk memory nearly in order. Ids are unchanged; the list's build positions
+    /// are in checkpoints ([`Interaction::save_state`]), so resumed runs reorder at the same
+    /// steps and stay bit-identical. Default true.
     pub reorder: bool,
     /// Cells one reach (cutoff + skin) wide, for the order; the order asked for; whether the
     /// list must be rebuilt in it at the next forces.
@@ -42,6 +42,9 @@ pub struct PairInteraction {
     resort: bool,
     /// The positions in the order asked for, to build the list in.
     sorted_pos: Vec<DVec3>,
+    /// This sub-step's wrap was done in f64 (a double-precision system): the f32 one is not
+    /// needed.
+    wrapped64: bool,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -63,6 +66,7 @@ impl PairInteraction {
             order: Vec::new(),
             resort: false,
             sorted_pos: Vec::new(),
+            wrapped64: false,
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -76,22 +80,23 @@ impl PairInteraction {
 /// Fewer particles than this are not reordered by cell (they fit in cache anyway).
 const REORDER_FROM: usize = 2048;
 
-/// At most this many sub-steps between reorders by cell.
-const REORDER_EVERY_MOST: u64 = 64;
-
 /// Copies positions and masses out of the store into f64 columns.
 /// (The f64 columns of a double-precision store, when it keeps them.)
 fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
     pos.clear();
     mass.clear();
-    // Newborns may be outside a periodic box until the step's wrap: wrap them here.
+    // Newborns may be outside a periodic box until the step's wrap (and a stage's positions
+    // always may be): wrap those here.
+    let wrap = |x: DVec3| {
+        if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) { domain.wrap(x) } else { x }
+    };
     match (p.positions64(), p.masses64()) {
         (Some(x), Some(m)) => {
-            pos.extend(x.iter().map(|x| domain.wrap(*x)));
+            pos.extend(x.iter().map(|x| wrap(*x)));
             mass.extend_from_slice(m);
         }
         _ => {
-            pos.extend(p.positions().iter().map(|x| domain.wrap(x.as_dvec3())));
+            pos.extend(p.positions().iter().map(|x| wrap(x.as_dvec3())));
             mass.extend(p.masses().iter().map(|&m| m as f64));
         }
     }
@@ -116,10 +121,12 @@ impl PairInteraction {
         }
         self.force.clear();
         self.force.resize(self.pos.len(), DVec3::ZERO);
-        // Charges by emitter (the store has no charge column).
+        // Charges by emitter (the store has no charge column), for the laws that read them.
         self.charge.clear();
-        let charges = &self.charges;
-        self.charge.extend(p.tags().iter().map(|&t| charges.get(t as usize).copied().unwrap_or(0.0)));
+        if self.law.weight() == crate::pair::Weight::Charge {
+            let charges = &self.charges;
+            self.charge.extend(p.tags().iter().map(|&t| charges.get(t as usize).copied().unwrap_or(0.0)));
+        }
         let inputs = PairInputs {
             pos: &self.pos,
             mass: &self.mass,
@@ -160,9 +167,11 @@ impl Interaction for PairInteraction {
 
     fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
         if self.domain.periodic {
-            for x in pos {
+            let (lo, hi) = (self.domain.min, self.domain.max);
+            for x in pos.iter_mut().filter(|x| x.cmplt(lo).any() || x.cmpge(hi).any()) {
                 *x = self.domain.wrap(*x);
             }
+            self.wrapped64 = true;
         }
         false
     }
@@ -177,19 +186,19 @@ impl Interaction for PairInteraction {
         if !self.reorder || !reach.is_finite() || p.len() < REORDER_FROM {
             return None;
         }
-        // Every k sub-steps, k the sub-steps in which the fastest particle now crosses half the
-        // skin (the list's life, at most): each reorder's list then lasts to the next one. Both
-        // k and the sub-step count come from the state a checkpoint holds, not from the list's
-        // history, so a resumed run reorders at the same steps.
+        // When the list will need rebuilding within the next sub-step (some particle is within
+        // two sub-steps' travel at the fastest speed of having moved half the skin since the
+        // build, or the count changed): then the store is put in cell order and the list built
+        // in it, the fast path, as `Md` does at its rebuilds. The list's build positions are in
+        // the checkpoint (`save_state`), so a resumed run reorders at the same steps.
+        read(p, &self.domain, &mut self.pos, &mut self.mass);
         let v_max = p.velocities().iter().map(|v| v.length_squared()).fold(0.0f32, f32::max).sqrt() as f64;
-        let life = 0.5 * self.list.skin / (v_max * step.h as f64).max(1e-300);
-        let every = (life.floor() as u64).clamp(1, REORDER_EVERY_MOST);
-        if !step.index.is_multiple_of(every) {
+        if !self.list.stale_within(&self.pos, 2.0 * v_max * step.h as f64, &self.domain) {
             return None;
         }
-        read(p, &self.domain, &mut self.pos, &mut self.mass);
         self.sort_cells.build_fine(&self.pos, reach, 1, &self.domain);
         if self.sort_cells.in_cell_order() {
+            self.list.build_sorted(&self.pos, &self.domain);
             return None;
         }
         self.order.clear();
@@ -232,8 +241,9 @@ impl Interaction for PairInteraction {
     }
 
     fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) -> bool {
-        if self.domain.periodic {
-            for x in pos {
+        if self.domain.periodic && !std::mem::take(&mut self.wrapped64) {
+            let (lo, hi) = (self.domain.min.as_vec3(), self.domain.max.as_vec3());
+            for x in pos.iter_mut().filter(|x| x.cmplt(lo).any() || x.cmpge(hi).any()) {
                 *x = self.domain.wrap(x.as_dvec3()).as_vec3();
             }
         }
@@ -595,7 +605,7 @@ impl Interaction for SpringInteraction {
         let mut changed = false;
         for &(id, x) in &self.pins {
             if let Some(k) = self.at(id as u32) {
-                changed |= pos[k] != x;
+                changed |= pos[k] != x || vel[k] != Vec3::ZERO;
                 pos[k] = x;
                 vel[k] = Vec3::ZERO;
             }

@@ -102,6 +102,18 @@ impl VerletList {
         pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > limit)
     }
 
+    /// True when the list is stale or will be once particles move `margin` further: some
+    /// particle is within `margin` of having moved half the skin since the build (for
+    /// rebuilding a little early, at a moment of the caller's choosing).
+    #[must_use]
+    pub fn stale_within(&self, pos: &[DVec3], margin: f64, domain: &Domain) -> bool {
+        if self.reference.len() != pos.len() || self.builds == 0 || self.every.is_some() {
+            return self.stale(pos, domain);
+        }
+        let reach = (0.5 * self.skin - margin).max(0.0);
+        pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > reach * reach)
+    }
+
     /// Rebuilds if [`VerletList::stale`]; returns whether it did.
     pub fn update(&mut self, pos: &[DVec3], domain: &Domain) -> bool {
         // Counting updates (`every`): a build made just before this update is this update's.

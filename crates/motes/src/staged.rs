@@ -204,8 +204,11 @@ impl ParticleSystem {
 impl ParticleSystem {
     /// The integrator over the f64 state of the whole store (a double-precision system).
     fn integrate_f64(&mut self, scratch: &mut StagedScratch, step: SubStep, cached: bool, reuse: bool) {
-        // Whatever wrote the f32 view since the last step (a tool, a stage) is taken first.
-        self.particles.adopt_f32_edits();
+        // Whatever wrote the f32 view since the last step (a tool, through an edit) is taken
+        // first; the step's own stages were taken as they ran.
+        if self.particles.version() != self.adopted_at {
+            self.particles.adopt_f32_edits();
+        }
         let h = self.substep_dt64();
         scratch.dt64.clear();
         scratch.dt64.extend(scratch.dt.iter().map(|&d| d as f64));
@@ -242,6 +245,7 @@ impl ParticleSystem {
             integrator.step(&mut sys, step.t, step.h, &dt64[..], integrator64);
         }
         self.particles.refresh_f32();
+        self.adopted_at = self.particles.version();
     }
 }
 

@@ -76,8 +76,9 @@ impl ParticleSystem {
             // A collider's response or a parent's motion moved particles after the forces.
             self.verlet.invalidate();
         }
+        let parents = !self.frames.is_empty();
         self.follow_parents();
-        if self.constrain_interactions() {
+        if self.constrain_interactions(parents) {
             self.verlet.invalidate();
         }
         self.remove_killed_by_contact(t1);
@@ -119,26 +120,36 @@ impl ParticleSystem {
     }
 
     /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
-    /// true if one changed what the forces would be.
-    fn constrain_interactions(&mut self) -> bool {
+    /// true if one changed what the forces would be. `parents_moved`: particles followed their
+    /// parents this sub-step (an f32 edit an f64 store must adopt).
+    fn constrain_interactions(&mut self, parents_moved: bool) -> bool {
         let mut changed = false;
-        if self.particles.is_f64() {
-            // The f32 view's edits so far (colliders, parents) first, then what must stay
-            // exact in f64 (periodic wraps), then the f32 constraints (pins) on a fresh view.
-            self.particles.adopt_f32_edits();
-            if let Some((pos, vel, _, ids)) = self.particles.state64_mut() {
-                for i in &mut self.interactions {
-                    changed |= i.constrain64(pos, vel, ids);
-                }
+        let f64_state = self.particles.is_f64();
+        if f64_state {
+            // The f32 view's edits since the integration (colliders, velocity modifiers,
+            // parents: the stages that write it) first, then what must stay exact in f64
+            // (periodic wraps), then the f32 constraints (pins) on a fresh view.
+            if !self.colliders.is_empty() || !self.plan.modifiers.is_empty() || parents_moved {
+                self.particles.adopt_f32_edits();
             }
-            self.particles.refresh_f32();
+            if !self.interactions.is_empty() {
+                if let Some((pos, vel, _, ids)) = self.particles.state64_mut() {
+                    for i in &mut self.interactions {
+                        changed |= i.constrain64(pos, vel, ids);
+                    }
+                }
+                self.particles.refresh_f32();
+            }
         }
         let (pos, vel, ids) = self.particles.state_mut();
+        let mut moved = false;
         for i in &mut self.interactions {
-            changed |= i.constrain(pos, vel, ids);
+            moved |= i.constrain(pos, vel, ids);
         }
-        self.particles.adopt_f32_edits();
-        changed
+        if f64_state && moved {
+            self.particles.adopt_f32_edits();
+        }
+        changed || moved
     }
 
     /// Sorts the forces active at `t0` into the groups the stages apply.

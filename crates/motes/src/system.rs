@@ -152,6 +152,8 @@ pub struct ParticleSystem {
     pub(crate) verlet: crate::staged::VerletForces,
     /// Buffers of whole-store integration.
     pub(crate) staged: crate::staged::StagedScratch,
+    /// The store's edit count when an f64 store last took in its f32 view's edits.
+    pub(crate) adopted_at: u64,
     pub(crate) fire_states: Vec<crate::fire::FireState>,
     pub(crate) fire_scratch: crate::fire::FireScratch,
     pub(crate) particles: Particles,
@@ -202,6 +204,7 @@ impl ParticleSystem {
             external: Vec::new(),
             verlet: Default::default(),
             staged: Default::default(),
+            adopted_at: u64::MAX,
             fire_states: Vec::new(),
             fire_scratch: Default::default(),
             sub_rngs: Vec::new(),
