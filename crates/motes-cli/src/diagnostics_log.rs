@@ -8,8 +8,48 @@ use motes::ParticleSystem;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The CSV header: units in brackets.
-pub const HEADER: &str = "step,time [s],alive,kinetic [J],potential [J],total [J],px [kg m/s],py [kg m/s],pz [kg m/s],lx [kg m2/s],ly [kg m2/s],lz [kg m2/s]";
+/// How the log states its numbers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Style {
+    /// Energies per particle instead of totals.
+    pub per_atom: bool,
+    /// The scene's units.
+    pub units: motes_scene::Units,
+}
+
+impl Style {
+    /// The CSV header: LAMMPS's thermo names (temp, pe, ke, etotal, press), units in brackets
+    /// in SI and none in reduced units.
+    #[must_use]
+    pub fn header(&self) -> String {
+        let si = self.units == motes_scene::Units::Si;
+        let energy = match (si, self.per_atom) {
+            (true, false) => " [J]",
+            (true, true) => " [J/atom]",
+            (false, _) => "",
+        };
+        let u = |unit: &str| if si { format!(" [{unit}]") } else { String::new() };
+        format!(
+            "step,time{},alive,temp{},pe{energy},ke{energy},etotal{energy},press{},px{},py{},pz{},lx{},ly{},lz{}",
+            u("s"),
+            u("K"),
+            u("Pa"),
+            u("kg m/s"),
+            u("kg m/s"),
+            u("kg m/s"),
+            u("kg m2/s"),
+            u("kg m2/s"),
+            u("kg m2/s")
+        )
+    }
+
+    fn boltzmann(&self) -> f64 {
+        match self.units {
+            motes_scene::Units::Si => motes::diagnostics::BOLTZMANN,
+            motes_scene::Units::Reduced => 1.0,
+        }
+    }
+}
 
 /// An open log.
 #[derive(Debug)]
@@ -18,6 +58,7 @@ pub struct DiagnosticsLog {
     tmp: PathBuf,
     out: Option<BufWriter<std::fs::File>>,
     every: u64,
+    style: Style,
     /// Rows written.
     pub rows: u64,
 }
@@ -25,7 +66,7 @@ pub struct DiagnosticsLog {
 impl DiagnosticsLog {
     /// Starts a log at `path` (written when [`DiagnosticsLog::finish`] is called), a row every
     /// `every` steps.
-    pub fn create(path: &Path, every: u32) -> Result<Self, CliError> {
+    pub fn create(path: &Path, every: u32, style: Style) -> Result<Self, CliError> {
         if path.is_dir() {
             return Err(CliError::Usage(format!(
                 "{} is a folder: give the diagnostics log a file name",
@@ -40,24 +81,26 @@ impl DiagnosticsLog {
             tmp,
             out: Some(BufWriter::new(file)),
             every: every.max(1) as u64,
+            style,
             rows: 0,
         };
-        log.write(|w| writeln!(w, "{HEADER}"))?;
+        let header = style.header();
+        log.write(|w| writeln!(w, "{header}"))?;
         Ok(log)
     }
 
     /// A log that continues the one at `path` (if any) from step `from`: its rows before
     /// `from` are kept, the rest will be written anew.
-    pub fn resume(path: &Path, every: u32, from: u64) -> Result<Self, CliError> {
+    pub fn resume(path: &Path, every: u32, style: Style, from: u64) -> Result<Self, CliError> {
         let earlier = match std::fs::read_to_string(path) {
             Ok(text) => Some(text),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
             Err(e) => return Err(CliError::Run(format!("cannot read the diagnostics log {}: {e}", path.display()))),
         };
-        let mut log = Self::create(path, every)?;
+        let mut log = Self::create(path, every, style)?;
         if let Some(text) = earlier {
             let mut lines = text.lines();
-            if lines.next() != Some(HEADER) {
+            if lines.next() != Some(style.header().as_str()) {
                 return Err(CliError::Usage(format!(
                     "{} is not a motes diagnostics log (its first line is not the header): move it away or log elsewhere",
                     path.display()
@@ -88,15 +131,18 @@ impl DiagnosticsLog {
     pub fn row(&mut self, step: u64, sys: &mut ParticleSystem) -> Result<(), CliError> {
         let d = sys.diagnostics();
         self.rows += 1;
+        let norm = if self.style.per_atom { d.alive.max(1) as f64 } else { 1.0 };
+        let temp = d.temperature(self.style.boltzmann());
+        let press = d.pressure().map_or(String::new(), |p| format!("{p:e}"));
         self.write(|w| {
             writeln!(
                 w,
-                "{step},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+                "{step},{},{},{temp:e},{:e},{:e},{:e},{press},{:e},{:e},{:e},{:e},{:e},{:e}",
                 d.time,
                 d.alive,
-                d.kinetic,
-                d.potential,
-                d.total(),
+                d.potential / norm,
+                d.kinetic / norm,
+                d.total() / norm,
                 d.momentum.x,
                 d.momentum.y,
                 d.momentum.z,

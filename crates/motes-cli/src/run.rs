@@ -37,12 +37,16 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let log_path = a.diagnostics.clone().or_else(|| scene_log.as_ref().and_then(|d| d.file.clone()));
     let mut log = match log_path {
         Some(path) if !a.no_diagnostics => {
-            let every = a.diagnostics_every.or(scene_log.map(|d| d.every)).unwrap_or(1);
+            let every = a.diagnostics_every.or(scene_log.as_ref().map(|d| d.every)).unwrap_or(1);
+            let style = crate::diagnostics_log::Style {
+                per_atom: scene_log.as_ref().is_some_and(|d| d.per_atom),
+                units: scene_log.as_ref().map(|d| d.units).unwrap_or_default(),
+            };
             let steps = scene.system.substeps_done() / scene.system.settings.substeps.max(1) as u64;
             // A resumed run continues the log: the rows before the resumed step are kept.
             let mut log = match &a.resume {
-                Some(_) => DiagnosticsLog::resume(&path, every, steps)?,
-                None => DiagnosticsLog::create(&path, every)?,
+                Some(_) => DiagnosticsLog::resume(&path, every, style, steps)?,
+                None => DiagnosticsLog::create(&path, every, style)?,
             };
             if a.resume.is_none() || steps.is_multiple_of(every as u64) {
                 pool.install(|| log.row(steps, &mut scene.system))?;

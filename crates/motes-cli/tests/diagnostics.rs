@@ -17,14 +17,25 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// The log's rows as numbers, after checking its header.
+/// The log's rows as numbers, after checking its header (LAMMPS's thermo names, issue 13), as
+/// `step, time, alive, ke, pe, etotal, px, py, pz, lx, ly, lz`.
 fn rows(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 12, "{header:?}");
-    assert!(header[3].starts_with("kinetic") && header[4].starts_with("potential") && header[9].starts_with("lx"));
-    lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect()
+    assert_eq!(header.len(), 14, "{header:?}");
+    let names: Vec<&str> = header.iter().map(|h| h.split(' ').next().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["step", "time", "alive", "temp", "pe", "ke", "etotal", "press", "px", "py", "pz", "lx", "ly", "lz"]
+    );
+    let pick = [0, 1, 2, 5, 4, 6, 8, 9, 10, 11, 12, 13];
+    lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            pick.iter().map(|&k| v[k].parse::<f64>().unwrap()).collect()
+        })
+        .collect()
 }
 
 /// Nothing but `keep` in `dir` (no temporary left behind).

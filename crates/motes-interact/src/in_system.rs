@@ -160,6 +160,49 @@ impl Interaction for PairInteraction {
         self.list.save()
     }
 
+    fn virial(&mut self, p: &Particles) -> Option<f64> {
+        // The list at the present positions (built or kept as the forces would), then each
+        // pair's r·F = −(U′/r)·r².
+        self.compute(p);
+        let (pos, law, domain) = (&self.pos, &self.law, &self.domain);
+        let weight = |i: usize, j: usize| match law.weight() {
+            crate::pair::Weight::None => 1.0,
+            crate::pair::Weight::Mass => self.mass[i] * self.mass[j],
+            crate::pair::Weight::Charge => self.charge[i] * self.charge[j],
+        };
+        let mut w = 0.0;
+        let mut pair = |i: usize, j: usize| {
+            let r2 = domain.delta(pos[i], pos[j]).length_squared();
+            let (s, _) = law.eval(r2, weight(i, j));
+            w -= s * r2;
+        };
+        if law.cutoff.is_finite() {
+            for i in 0..pos.len() {
+                for &j in self.list.of(i) {
+                    pair(i, j as usize);
+                }
+            }
+        } else {
+            for i in 0..pos.len() {
+                for j in i + 1..pos.len() {
+                    pair(i, j);
+                }
+            }
+        }
+        Some(w)
+    }
+
+    fn periodic_volume(&self) -> Option<f64> {
+        self.domain.periodic.then(|| {
+            let l = self.domain.size();
+            l.x * l.y * l.z
+        })
+    }
+
+    fn conserves_momentum(&self) -> bool {
+        true
+    }
+
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         self.resort = false;
         self.list.restore(bytes, &self.domain)
@@ -293,6 +336,11 @@ impl TreeGravity {
 impl Interaction for TreeGravity {
     fn reads_velocity(&self) -> bool {
         false
+    }
+
+    /// To its force error (Barnes–Hut is not a sum of pairs).
+    fn conserves_momentum(&self) -> bool {
+        true
     }
 
     fn describe(&self) -> String {
@@ -579,6 +627,10 @@ impl Interaction for SpringInteraction {
 
     fn held(&self) -> bool {
         self.implicit
+    }
+
+    fn conserves_momentum(&self) -> bool {
+        self.pins.is_empty() && self.air.density == 0.0
     }
 
     fn describe(&self) -> String {

@@ -221,7 +221,19 @@ fn diagnostics(d: &Spanned<DiagnosticsSpec>, ck: &mut Checker) -> crate::Diagnos
             "add `file = \"energy.csv\"`",
         );
     }
-    crate::DiagnosticsConfig { file, every }
+    let units = match spec.units.as_ref().map(|u| (u, u.get_ref().as_str())) {
+        None | Some((_, "si")) => crate::Units::Si,
+        Some((_, "reduced")) => crate::Units::Reduced,
+        Some((u, other)) => {
+            ck.error(
+                format!("unknown units \"{other}\""),
+                span_of(u),
+                Some("units is \"si\" (joules, kelvin; the default) or \"reduced\" (Lennard-Jones units, k_B = 1)"),
+            );
+            crate::Units::Si
+        }
+    };
+    crate::DiagnosticsConfig { file, every, per_atom: spec.per_atom.unwrap_or(false), units }
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {

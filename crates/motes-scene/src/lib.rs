@@ -124,6 +124,21 @@ pub struct DiagnosticsConfig {
     pub file: Option<PathBuf>,
     /// Steps between rows (the first row is the state before the first step). Default 1.
     pub every: u32,
+    /// Energies per particle (LAMMPS's `thermo_modify norm yes`) instead of totals. Default
+    /// false.
+    pub per_atom: bool,
+    /// The units the scene is written in, which the log's header states. Default SI.
+    pub units: Units,
+}
+
+/// The units of a scene's numbers, as its `[diagnostics]` log states them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Units {
+    /// SI: metres, seconds, kilograms; energies in joules, temperatures in kelvin.
+    #[default]
+    Si,
+    /// Reduced (Lennard-Jones) units: σ, ε, m and k_B = 1; no unit names in the header.
+    Reduced,
 }
 
 impl Scene {

@@ -41,6 +41,8 @@ pub struct SceneSpec {
 pub struct DiagnosticsSpec {
     pub file: Option<Spanned<String>>,
     pub every: Option<Spanned<u32>>,
+    pub per_atom: Option<bool>,
+    pub units: Option<Spanned<String>>,
 }
 
 /// A force between particles (`[[interaction]]`): one of `pair`, `tree_gravity`, `springs`.

@@ -1,8 +1,8 @@
 //! Issue 13: the LAMMPS melt from the built-in scene file (`lj-melt`: 32,000 atoms, f64,
 //! velocity Verlet) against LAMMPS run from the same start (`benches/peers/in.lj-same-start`
 //! in motes-interact; its thermo: total energy per atom −4.6134356, −4.6221933 and −4.6204127
-//! at steps 0, 100 and 1000, potential −6.7733681 at step 0). Release only (32 million
-//! atom-steps); `scripts/check` runs it.
+//! at steps 0, 100 and 1000; potential −6.7733681, temperature 1.44 and pressure −5.0197073 at
+//! step 0). Release only (32 million atom-steps); `scripts/check` runs it.
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "32,000 atoms × 1000 steps: run with --release")]
@@ -16,8 +16,11 @@ fn issue_13_lj_melt_scene_matches_lammps_thermo() {
     let e0 = sys.diagnostics();
     rows.push((0, e0.total() / n));
     assert!((e0.potential / n - -6.7733681).abs() < 1e-6 * 6.78, "step 0: potential {} per atom", e0.potential / n);
-    let t0 = 2.0 * e0.kinetic / (3.0 * n - 3.0);
+    let t0 = e0.temperature(1.0);
+    assert_eq!(e0.dof, 3 * 32_000 - 3, "momentum is conserved: 3N − 3 degrees of freedom");
     assert!((t0 - 1.44).abs() < 1e-9, "step 0: temperature {t0}");
+    let p0 = e0.pressure().expect("a periodic box and a pair virial");
+    assert!((p0 - -5.0197073).abs() <= 1e-6 * 5.02 + 5e-8, "step 0: pressure {p0}, LAMMPS −5.0197073");
     for step in 1..=1000 {
         sys.step().unwrap();
         if step == 100 || step == 1000 {

@@ -5,7 +5,11 @@ use crate::force::ForceKind;
 use crate::system::ParticleSystem;
 use glam::DVec3;
 
-/// One sample of a system's conserved quantities (SI units; f64 sums over the f32 columns).
+/// Boltzmann's constant, J/K (exact since 2019), for temperatures in SI units.
+pub const BOLTZMANN: f64 = 1.380649e-23;
+
+/// One sample of a system's conserved quantities (SI units, or reduced units throughout in a
+/// scene written in them; f64 sums over the state, which is f64 itself in an f64 system).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// Simulation time, seconds.
@@ -24,6 +28,14 @@ pub struct Diagnostics {
     pub momentum: DVec3,
     /// Σ m·x × v about the origin, kg·m²/s.
     pub angular_momentum: DVec3,
+    /// Degrees of freedom for the temperature: 3N − 3 when the system conserves momentum
+    /// (its centre of mass carries none of the heat, as LAMMPS counts), 3N otherwise.
+    pub dof: usize,
+    /// The pair virial Σ r_ij·F_ij over the interactions that report one, J; `None` if none
+    /// does.
+    pub virial: Option<f64>,
+    /// The volume of the periodic box an interaction works in, m³; `None` in open space.
+    pub volume: Option<f64>,
 }
 
 impl Diagnostics {
@@ -31,6 +43,21 @@ impl Diagnostics {
     #[must_use]
     pub fn total(&self) -> f64 {
         self.kinetic + self.potential
+    }
+
+    /// Temperature 2·KE/(dof·k_B), in kelvin for `k_b` = [`BOLTZMANN`] or in reduced units for
+    /// `k_b` = 1; 0 without degrees of freedom.
+    #[must_use]
+    pub fn temperature(&self, k_b: f64) -> f64 {
+        if self.dof == 0 { 0.0 } else { 2.0 * self.kinetic / (self.dof as f64 * k_b) }
+    }
+
+    /// Pressure from the virial in a periodic box, as LAMMPS computes it: (dof·k_B·T +
+    /// Σ r·F)/(3V) = (2·KE + W)/(3V), Pa (or reduced); `None` in open space or without a
+    /// virial.
+    #[must_use]
+    pub fn pressure(&self) -> Option<f64> {
+        Some((2.0 * self.kinetic + self.virial?) / (3.0 * self.volume?))
     }
 }
 
@@ -103,13 +130,40 @@ impl ParticleSystem {
                 .potential(&self.particles)
                 .unwrap_or_else(|| self.interaction_energies.get(k).copied().unwrap_or(0.0));
         }
+        let mut virial = None;
+        let mut volume = None;
+        for i in &mut self.interactions {
+            if let Some(w) = i.virial(&self.particles) {
+                *virial.get_or_insert(0.0) += w;
+            }
+            volume = volume.or(i.periodic_volume());
+        }
+        let n = self.particles().len();
+        let dof = if self.conserves_momentum() { (3 * n).saturating_sub(3) } else { 3 * n };
         Diagnostics {
             time: self.time(),
-            alive: self.particles().len(),
+            alive: n,
             kinetic: self.kinetic_energy(),
             potential,
             momentum: self.momentum(),
             angular_momentum: self.angular_momentum(),
+            dof,
+            virial,
+            volume,
         }
+    }
+
+    /// True when nothing but forces between particles that conserve momentum acts: no fields,
+    /// colliders, kill rules, emitters or fires, and every interaction momentum-conserving
+    /// ([`crate::Interaction::conserves_momentum`]).
+    #[must_use]
+    pub fn conserves_momentum(&self) -> bool {
+        self.forces.is_empty()
+            && self.colliders.is_empty()
+            && self.kill_rules.is_empty()
+            && self.emitters.is_empty()
+            && self.sub_emitters.is_empty()
+            && self.fires.is_empty()
+            && self.interactions.iter().all(|i| i.conserves_momentum())
     }
 }

@@ -116,6 +116,23 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// The virial Σ over pairs of r_ij·F_ij (J) at the present positions, for the pressure
+    /// ([`crate::Diagnostics::pressure`]). Default `None`: not a pair law.
+    fn virial(&mut self, _p: &Particles) -> Option<f64> {
+        None
+    }
+
+    /// The volume of the periodic box it works in (m³), if it has one. Default `None`.
+    fn periodic_volume(&self) -> Option<f64> {
+        None
+    }
+
+    /// True if its forces sum to zero (Newton's third law, nothing pinned): a system of such
+    /// interactions alone conserves momentum and has 3N − 3 degrees of freedom. Default false.
+    fn conserves_momentum(&self) -> bool {
+        false
+    }
+
     /// The interaction's own running state that its forces depend on (a neighbour list, torn
     /// springs, a solver's warm start), as bytes only it reads: checkpoints hold it so that a
     /// resumed run is bit-identical. Default: none.
