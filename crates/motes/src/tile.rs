@@ -509,7 +509,10 @@ fn collide_and_constrain<D: StepSize>(
     for c in ctx.colliders {
         flag_candidates(c, prev, tile.pos, flags);
     }
-    out.touched |= count_flagged(flags) > 0;
+    // Only velocity Verlet's kept forces ask (`touched`), and only where interactions act.
+    if !ctx.external.is_empty() || ctx.integrator == Integrator::VelocityVerlet {
+        out.touched |= flags.iter().any(|&f| f != 0);
+    }
     for_each_flagged(flags, |i| {
         let killed = collide_particle(
             ctx,
@@ -560,7 +563,8 @@ fn collide_with_one_plane(
     });
     flags.fill(0);
     kernels::flag_behind_plane(tile.pos, point, normal, flags);
-    out.touched |= count_flagged(flags) > 0;
+    let behind = count_flagged(flags);
+    out.touched |= behind > 0;
     let r = kernels::PlaneResponse {
         point,
         normal,
@@ -570,7 +574,7 @@ fn collide_with_one_plane(
     };
     // Many in contact (a floor full of resting particles): one vector pass over all; few: only
     // those. Both run the same arithmetic per particle.
-    if count_flagged(flags) * 8 > n {
+    if behind * 8 > n {
         kernels::plane_response(prev, tile.pos, tile.vel, r);
     } else {
         for_each_flagged(flags, |i| kernels::plane_response_one(prev[i], &mut tile.pos[i], &mut tile.vel[i], &r));
@@ -610,7 +614,8 @@ fn collide_with_box_container(
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
     kernels::flag_outside_box(tile.pos, min, max, flags);
-    out.touched |= count_flagged(flags) > 0;
+    let outside = count_flagged(flags);
+    out.touched |= outside > 0;
     for_each_flagged(flags, |i| {
         box_container_events(
             prev[i],
@@ -625,7 +630,7 @@ fn collide_with_box_container(
         );
     });
     let r = kernels::BoxResponse { min, max, resilience: c.resilience, rest: ctx.rest_speed };
-    if count_flagged(flags) * 8 > n {
+    if outside * 8 > n {
         kernels::box_container_response(tile.pos, tile.vel, r);
     } else {
         for_each_flagged(flags, |i| kernels::box_container_response_one(&mut tile.pos[i], &mut tile.vel[i], &r));
