@@ -77,6 +77,16 @@ impl PairInteraction {
     }
 }
 
+impl PairInteraction {
+    /// LAMMPS's `neigh_modify every N check no`: rebuild the neighbour list every `n` updates
+    /// without looking at how far particles moved (pairs that come within the cutoff between
+    /// rebuilds are missed: for reproducing benchmarks run that way). `None`, the default:
+    /// rebuild exactly when some particle has moved half the skin.
+    pub fn set_rebuild_every(&mut self, n: Option<u32>) {
+        self.list.every = n;
+    }
+}
+
 /// Fewer particles than this are not reordered by cell (they fit in cache anyway).
 const REORDER_FROM: usize = 2048;
 
@@ -267,8 +277,12 @@ impl Interaction for PairInteraction {
             "open space".to_string()
         };
         let cost = if self.law.cutoff.is_finite() {
+            let rebuilt = match self.list.every {
+                Some(n) => format!("rebuilt every {n} steps unchecked"),
+                None => "rebuilt when a particle has moved half the skin".to_string(),
+            };
             format!(
-                "cutoff {}, skin {} (Verlet list: each evaluation costs N × the neighbours within {})",
+                "cutoff {}, skin {} (Verlet list {rebuilt}: each evaluation costs N × the neighbours within {})",
                 self.law.cutoff,
                 self.list.skin,
                 self.law.cutoff + self.list.skin

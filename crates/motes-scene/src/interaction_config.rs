@@ -74,6 +74,23 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         }
         let mut pair = PairInteraction::new(PairForce { kind, cutoff, shift }, skin);
         pair.reorder = p.reorder.unwrap_or(true);
+        if let Some(n) = &p.rebuild_every {
+            if *n.get_ref() == 0 {
+                ck.error(
+                    "rebuild_every must be at least 1 (steps between rebuilds of the neighbour list)",
+                    span_of(n),
+                    None,
+                );
+            } else if !cutoff.is_finite() {
+                ck.warn(
+                    "rebuild_every does nothing without a cutoff (there is no neighbour list)",
+                    span_of(n),
+                    "give the law a cutoff, or remove the key",
+                );
+            } else {
+                pair.set_rebuild_every(Some(*n.get_ref()));
+            }
+        }
         match (&p.law, &p.charges) {
             (LawSpec::Coulomb { .. }, Some(charges)) => {
                 pair.charges = vec![0.0; sys.emitters.len()];

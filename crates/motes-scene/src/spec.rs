@@ -68,6 +68,8 @@ pub struct PairSpec {
     pub charges: Option<Spanned<std::collections::BTreeMap<String, f64>>>,
     /// Keep the store in cell order for the neighbour list (default true).
     pub reorder: Option<bool>,
+    /// LAMMPS's `neigh_modify every N check no`: rebuild the list every N steps, unchecked.
+    pub rebuild_every: Option<Spanned<u32>>,
 }
 
 /// An fcc lattice of `cells`³ unit cells at number density `density`, velocities at `temperature`
