@@ -36,7 +36,10 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
                         &name("ply"),
                         &motes_io::ply::to_ply(p, &format!("motes frame {} time {}", fs.index, fs.time)),
                     )?,
-                    FormatArg::Csv => write(&name("csv"), motes_io::csv::to_csv(p).as_bytes())?,
+                    FormatArg::Csv => {
+                        let step = scene.system.substeps_done() / scene.system.settings.substeps.max(1) as u64;
+                        write(&name("csv"), motes_io::csv::to_csv(p, fs.time, step).as_bytes())?
+                    }
                     FormatArg::Vtp => {
                         let file = name("vtp");
                         write(&file, motes_io::vtp::to_vtp(p).as_bytes())?;

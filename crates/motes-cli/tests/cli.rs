@@ -92,7 +92,15 @@ fn issue_3_csv_export_parses_and_matches_the_simulation() {
     let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), p.len());
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    for (i, r) in rows.iter().enumerate() {
+    // Rows in id order (issue 13), each carrying the frame's time and step.
+    let ids: Vec<u64> = rows.iter().map(|r| r[col("id")].parse().unwrap()).collect();
+    assert!(ids.windows(2).all(|w| w[0] < w[1]), "rows sorted by id");
+    for r in &rows {
+        assert_eq!(r[col("time")].parse::<f64>().unwrap(), scene.system.time());
+        assert_eq!(r[col("step")].parse::<u64>().unwrap(), scene.system.substeps_done());
+    }
+    for r in rows.iter() {
+        let i = p.index_of(motes::ParticleId(r[col("id")].parse().unwrap())).unwrap();
         let f = |name: &str| r[col(name)].parse::<f32>().unwrap();
         assert_eq!(f("x"), p.positions()[i].x);
         assert_eq!(f("vy"), p.velocities()[i].y);
@@ -849,4 +857,38 @@ fn issue_13_initial_state_keeps_the_files_ids_and_refuses_unknown_columns() {
     let out = motes(&["validate", scene.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown column `m` (did you mean `mass`?)"));
+}
+
+/// An f64 scene (issue 13) exports its f64 state: the CSV's positions and velocities read back
+/// as an `[initial]` state of another f64 scene to the same bits as the library's run holds.
+#[test]
+fn issue_13_f64_exports_round_trip_exactly() {
+    let d = temp_dir("f64-export");
+    std::fs::write(
+        d.join("start.csv"),
+        "x,y,z,vx,vy,vz,mass,id\n0.1,0.2,0.3,1e-9,0.7,0,0.3,4\n-0.1,0,0,0,-0.7,0,0.3,9\n",
+    )
+    .unwrap();
+    let scene = d.join("pair.toml");
+    let text = "[simulation]\nprecision = \"f64\"\nintegrator = \"velocity-verlet\"\ndt = 0.001\nsteps = 7\nfps = 1000\n\n\
+                [initial]\nfile = \"start.csv\"\n\n[[interaction]]\npair = { law = { gravity = { g = 1, softening = 0.01 } } }\n";
+    std::fs::write(&scene, text).unwrap();
+    let out_dir = d.join("out");
+    let out = motes(&["export", scene.to_str().unwrap(), "--format", "csv", "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 7);
+    let mut lib = motes_scene::load_file(&scene).unwrap();
+    for _ in 0..7 {
+        lib.system.step().unwrap();
+    }
+    std::fs::copy(files.last().unwrap(), d.join("start.csv")).unwrap();
+    let reread = motes_scene::load_file(&scene).unwrap();
+    let (a, b) = (lib.system.particles(), reread.system.particles());
+    for id in [4u64, 9] {
+        let (i, j) = (a.index_of(motes::ParticleId(id)).unwrap(), b.index_of(motes::ParticleId(id)).unwrap());
+        assert_eq!(a.positions64().unwrap()[i], b.positions64().unwrap()[j], "particle {id}");
+        assert_eq!(a.velocities64().unwrap()[i], b.velocities64().unwrap()[j], "particle {id}");
+    }
 }
