@@ -267,6 +267,14 @@ impl Octree {
     /// tree's own error is ~1e-3). Groups larger than the leaves mean fewer walks and full
     /// vector lanes for a few more interactions each.
     pub fn accelerations(&self, g: f64, theta: f64, eps: f64, acc: &mut [DVec3]) {
+        self.accelerations_with(g, theta, eps, Accuracy::Fast, acc);
+    }
+
+    /// [`Octree::accelerations`] with the summation chosen: [`Accuracy::Fast`] (the f32 vector
+    /// kernel with the 12-bit reciprocal square root: a force-error floor near 1e-4 whatever θ)
+    /// or [`Accuracy::Exact`] (each group's list summed in f64 with a full square root: the
+    /// error is the opening angle's alone, and θ = 0 is the direct sum to rounding).
+    pub fn accelerations_with(&self, g: f64, theta: f64, eps: f64, accuracy: Accuracy, acc: &mut [DVec3]) {
         if self.nodes.is_empty() {
             return;
         }
@@ -302,6 +310,26 @@ impl Octree {
                 list.y.clear();
                 list.z.clear();
                 list.m.clear();
+                if accuracy == Accuracy::Exact {
+                    // The list in f64, each body's sum in f64 (a body meets itself at distance
+                    // 0, which adds nothing).
+                    let mut exact: Vec<(DVec3, f64)> = Vec::new();
+                    self.walk(lo, hi, theta2, stack, |y, m| exact.push((y, m)));
+                    for (b, a) in bodies.iter().zip(out.iter_mut()) {
+                        let mut sum = DVec3::ZERO;
+                        for &(y, m) in &exact {
+                            let d = y - b.0;
+                            let r2 = d.length_squared();
+                            if r2 == 0.0 {
+                                continue;
+                            }
+                            let s = r2 + eps2;
+                            sum += d * (m / (s * s.sqrt()));
+                        }
+                        *a = sum * g;
+                    }
+                    return;
+                }
                 self.walk(lo, hi, theta2, stack, |y, m| push(list, y, m));
                 for (chunk, outs) in bodies.chunks(8).zip(out.chunks_mut(8)) {
                     let mut t = ([0f32; 8], [0f32; 8], [0f32; 8]);
@@ -327,6 +355,18 @@ impl Octree {
             acc[k as usize] = *a;
         }
     }
+}
+
+/// How a tree's interaction lists are summed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Accuracy {
+    /// The f32 vector kernel with the 12-bit reciprocal square root (force error floor ~1e-4).
+    /// The default: effects and galaxies.
+    #[default]
+    Fast,
+    /// f64 sums with a full square root: only the opening angle's error remains, and θ = 0 is
+    /// the direct sum to rounding. About an order of magnitude slower.
+    Exact,
 }
 
 /// The bounding box of `bodies`.

@@ -322,6 +322,8 @@ pub struct TreeGravity {
     pub theta: f64,
     /// Softening length, metres.
     pub softening: f64,
+    /// How the interaction lists are summed. Default [`Accuracy::Fast`].
+    pub accuracy: crate::barnes_hut::Accuracy,
     tree: Octree,
     pos: Vec<DVec3>,
     mass: Vec<f64>,
@@ -332,7 +334,16 @@ impl TreeGravity {
     /// Gravity with constant `g`, opening angle `theta` and `softening`.
     #[must_use]
     pub fn new(g: f64, theta: f64, softening: f64) -> Self {
-        TreeGravity { g, theta, softening, tree: Octree::default(), pos: Vec::new(), mass: Vec::new(), acc: Vec::new() }
+        TreeGravity {
+            g,
+            theta,
+            softening,
+            accuracy: Default::default(),
+            tree: Octree::default(),
+            pos: Vec::new(),
+            mass: Vec::new(),
+            acc: Vec::new(),
+        }
     }
 }
 
@@ -343,7 +354,7 @@ impl TreeGravity {
         self.tree.build(&self.pos, &self.mass);
         self.acc.clear();
         self.acc.resize(self.pos.len(), DVec3::ZERO);
-        self.tree.accelerations(self.g, self.theta, self.softening, &mut self.acc);
+        self.tree.accelerations_with(self.g, self.theta, self.softening, self.accuracy, &mut self.acc);
     }
 }
 
@@ -359,8 +370,8 @@ impl Interaction for TreeGravity {
 
     fn describe(&self) -> String {
         format!(
-            "Barnes–Hut gravity, G = {}, θ = {}, softening {} (a tree build and walk: about N log N per evaluation)",
-            self.g, self.theta, self.softening
+            "Barnes–Hut gravity, G = {}, θ = {}, softening {}, {:?} sums (a tree build and walk: about N log N per evaluation)",
+            self.g, self.theta, self.softening, self.accuracy
         )
     }
 

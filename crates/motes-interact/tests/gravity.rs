@@ -225,3 +225,40 @@ fn issue_5_f32_direct_kernel_matches_f64() {
         assert!(worst > 1e-5, "the estimate path gave {worst:e}: is it refined after all?");
     }
 }
+
+/// Barnes–Hut's exact accuracy (issue 13): the f64 sums remove the fast kernel's error floor,
+/// so the force error falls with θ far below it, and θ = 0 is the direct sum to rounding.
+#[test]
+fn issue_13_exact_barnes_hut_has_no_error_floor_and_reaches_the_direct_sum() {
+    use motes_interact::barnes_hut::Accuracy;
+    let (pos, mass) = plummer(2000, 11);
+    let eps = 1e-3;
+    let mut direct = vec![DVec3::ZERO; pos.len()];
+    accelerations_f64(&pos, &mass, 1.0, eps, &mut direct);
+    let mut tree = Octree::default();
+    tree.build(&pos, &mass);
+    let median = |theta: f64, accuracy: Accuracy| {
+        let mut bh = vec![DVec3::ZERO; pos.len()];
+        tree.accelerations_with(1.0, theta, eps, accuracy, &mut bh);
+        let mut errs: Vec<f64> = bh.iter().zip(&direct).map(|(a, b)| (*a - *b).length() / b.length()).collect();
+        errs.sort_by(f64::total_cmp);
+        (errs[errs.len() / 2], errs[errs.len() - 1])
+    };
+    let mut last = f64::INFINITY;
+    for theta in [0.5, 0.25, 0.1] {
+        let (fast, _) = median(theta, Accuracy::Fast);
+        let (exact, _) = median(theta, Accuracy::Exact);
+        println!("θ = {theta}: median relative force error fast {fast:.2e}, exact {exact:.2e}");
+        assert!(exact < last, "the exact error falls with θ");
+        last = exact;
+    }
+    let (fast_floor, _) = median(0.05, Accuracy::Fast);
+    println!("θ = 0.05: fast {fast_floor:.2e} (its floor)");
+    assert!(
+        last < 0.1 * fast_floor,
+        "at θ = 0.1 the exact sums ({last:e}) are far below the fast floor ({fast_floor:e})"
+    );
+    let (zero, zero_max) = median(0.0, Accuracy::Exact);
+    println!("θ = 0, exact: median {zero:.2e}, max {zero_max:.2e}");
+    assert!(zero_max < 1e-12, "θ = 0 is the direct sum to rounding: {zero_max:e}");
+}

@@ -224,11 +224,11 @@ fn positive(ck: &mut Checker, v: &Spanned<f64>, what: &str) -> f64 {
 fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> TreeGravity {
     let theta = g.theta.as_ref().map_or(0.5, |t| {
         let v = *t.get_ref();
-        if !(v > 0.0 && v < 2.0) {
+        if !(0.0..2.0).contains(&v) {
             ck.error(
-                format!("the opening angle θ must be in (0, 2), found {v}"),
+                format!("the opening angle θ must be in [0, 2), found {v}"),
                 span_of(t),
-                Some("0.5 is the usual choice"),
+                Some("0.5 is the usual choice; 0 opens every cell (the direct sum)"),
             );
         }
         v
@@ -292,7 +292,20 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
             add(sys, centre + radial * r, drift + normal.cross(radial) * speed, m);
         }
     }
-    TreeGravity::new(big_g, theta, g.softening.unwrap_or(0.01))
+    let mut tree = TreeGravity::new(big_g, theta, g.softening.unwrap_or(0.01));
+    tree.accuracy = match g.accuracy.as_ref().map(|a| (a, a.get_ref().as_str())) {
+        None | Some((_, "fast")) => motes_interact::barnes_hut::Accuracy::Fast,
+        Some((_, "exact")) => motes_interact::barnes_hut::Accuracy::Exact,
+        Some((a, other)) => {
+            ck.error(
+                format!("unknown accuracy \"{other}\""),
+                span_of(a),
+                Some("accuracy is \"fast\" (f32 sums, force error ~1e-4 at any θ; the default) or \"exact\" (f64 sums: the opening angle's error alone)"),
+            );
+            motes_interact::barnes_hut::Accuracy::Fast
+        }
+    };
+    tree
 }
 
 fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<SpringInteraction> {

@@ -101,6 +101,7 @@ pub struct TreeGravitySpec {
     pub g: Option<f64>,
     pub theta: Option<Spanned<f64>>,
     pub softening: Option<f64>,
+    pub accuracy: Option<Spanned<String>>,
     #[serde(default)]
     pub disks: Vec<Spanned<DiskSpec>>,
 }
