@@ -340,6 +340,12 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
                 dv[i] += self.dv32[i].as_dvec3();
             }
         }
+        // The force column holds this evaluation's forces besides the uniform acceleration
+        // (the per-particle ones the tiles left there, plus the interactions'), as in f32.
+        let local = self.local;
+        for (f, g) in self.particles.force_column_mut().iter_mut().zip(self.force.iter()) {
+            *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
+        }
         if let Some(v) = self.verlet.as_deref_mut() {
             v.accel64.clear();
             v.accel64.extend_from_slice(dv);

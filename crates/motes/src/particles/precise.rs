@@ -128,6 +128,12 @@ impl Particles {
         Some((&mut p.pos, &mut p.vel, &p.mass, &self.id))
     }
 
+    /// The f32 force column, for the f64 integration to leave the forces of its last evaluation
+    /// in (what exports show).
+    pub(crate) fn force_column_mut(&mut self) -> &mut [glam::Vec3] {
+        &mut self.force
+    }
+
     /// The f32 view refreshed from the f64 state (positions and velocities rounded).
     pub(crate) fn refresh_f32(&mut self) {
         if let Some(p) = &self.precise {
