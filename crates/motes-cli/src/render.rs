@@ -181,9 +181,12 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         (Output::Still(_), None, None) => Some(((scene.duration * fps).round() as usize).max(1) - 1),
         _ => None,
     };
-    if let Some(f) = still_frame {
+    // The run ends with the still's frame, which is then its last frame (with steps longer
+    // than frames, frames are one per step: the last is the one at or before the still's time).
+    let still_frame = still_frame.map(|f| {
         scene.set_duration((f + 1) as f64 / fps as f64);
-    }
+        frames::frame_count(scene.steps, scene.step_length(), fps as f64) - 1
+    });
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut renderer = Renderer::default();
     let props = props(&scene)?;

@@ -217,12 +217,7 @@ pub fn info(scene: &str) -> Result<(), CliError> {
         out!("  collider: {:?} (resilience {}, friction {})", c.shape, c.resilience, c.friction);
     }
     for i in &sys.interactions {
-        let integrator = sys.settings.integrator;
-        let per_step = match integrator {
-            _ if i.held() => 1,
-            motes::Integrator::VelocityVerlet if i.reads_velocity() => 2,
-            _ => integrator.evaluations(),
-        };
+        let per_step = if i.held() { 1 } else { sys.interaction_evaluations_per_step() };
         out!("  interaction: {}; evaluated {per_step} time(s) per step", i.describe());
     }
     let alive = expected.min(sys.settings.capacity as f64);

@@ -42,6 +42,8 @@ pub struct PairInteraction {
     resort: bool,
     /// The positions in the order asked for, to build the list in.
     sorted_pos: Vec<DVec3>,
+    /// The last sub-step whose first evaluation counted towards `rebuild_every`.
+    counted: Option<u64>,
     /// This sub-step's wrap was done in f64 (a double-precision system): the f32 one is not
     /// needed.
     wrapped64: bool,
@@ -67,6 +69,7 @@ impl PairInteraction {
             resort: false,
             sorted_pos: Vec::new(),
             wrapped64: false,
+            counted: None,
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
             pos: Vec::new(),
@@ -123,8 +126,17 @@ fn state_of(p: &Particles, k: usize) -> (DVec3, DVec3) {
 
 impl PairInteraction {
     /// The forces at the present positions into `self.force`; the potential energy.
-    fn compute(&mut self, p: &Particles) -> f64 {
+    /// With `rebuild_every`, only the first evaluation of sub-step `tick` counts towards the
+    /// rebuilds (`None`: a diagnostic, which never counts), so that N means N steps.
+    fn compute(&mut self, p: &Particles, tick: Option<u64>) -> f64 {
         read(p, &self.domain, &mut self.pos, &mut self.mass);
+        self.list.hold = match tick {
+            Some(t) if self.counted != Some(t) => {
+                self.counted = Some(t);
+                false
+            }
+            _ => true,
+        };
         if std::mem::take(&mut self.resort) {
             // Just put in cell order (the list's reference positions are in the old order).
             self.list.build_sorted(&self.pos, &self.domain);
@@ -150,16 +162,16 @@ impl PairInteraction {
 }
 
 impl Interaction for PairInteraction {
-    fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
-        let u = self.compute(p);
+    fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
+        let u = self.compute(p, Some(step.index));
         for (f, g) in force.iter_mut().zip(&self.force) {
             *f += g.as_vec3();
         }
         Some(u)
     }
 
-    fn forces64(&mut self, p: &Particles, _step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
-        let u = self.compute(p);
+    fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        let u = self.compute(p, Some(step.index));
         for (f, g) in force.iter_mut().zip(&self.force) {
             *f += *g;
         }
@@ -173,7 +185,7 @@ impl Interaction for PairInteraction {
     fn virial(&mut self, p: &Particles) -> Option<f64> {
         // The list at the present positions (built or kept as the forces would), then each
         // pair's r·F = −(U′/r)·r².
-        self.compute(p);
+        self.compute(p, None);
         let (pos, law, domain) = (&self.pos, &self.law, &self.domain);
         let weight = |i: usize, j: usize| match law.weight() {
             crate::pair::Weight::None => 1.0,
@@ -183,8 +195,11 @@ impl Interaction for PairInteraction {
         let mut w = 0.0;
         let mut pair = |i: usize, j: usize| {
             let r2 = domain.delta(pos[i], pos[j]).length_squared();
-            let (s, _) = law.eval(r2, weight(i, j));
-            w -= s * r2;
+            // Coincident particles exert nothing on each other (as in the forces).
+            if r2 > 0.0 {
+                let (s, _) = law.eval(r2, weight(i, j));
+                w -= s * r2;
+            }
         };
         if law.cutoff.is_finite() {
             for i in 0..pos.len() {
@@ -230,8 +245,7 @@ impl Interaction for PairInteraction {
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
-        let mut scratch = vec![Vec3::ZERO; p.len()];
-        self.forces(p, &SubStep::default(), &mut scratch)
+        Some(self.compute(p, None))
     }
 
     fn reorder(&mut self, p: &Particles, step: &SubStep) -> Option<&[u32]> {
@@ -567,17 +581,17 @@ impl SpringInteraction {
                 force[k] += ((*d / h - g) * *m).as_vec3();
             }
         }
-        self.elastic_energy(p.positions())
+        self.elastic_energy(p)
     }
 
     /// The springs' elastic energy Σ ½k_s(|d| − s)² at positions `x` (store order; needs
     /// [`Self::map_ids`] for them), joules.
-    fn elastic_energy(&self, x: &[Vec3]) -> f64 {
+    fn elastic_energy(&self, p: &Particles) -> f64 {
         self.springs
             .iter()
             .filter_map(|s| {
                 let (a, b) = (self.at(s.a)?, self.at(s.b)?);
-                let stretch = (x[a].as_dvec3() - x[b].as_dvec3()).length() - s.rest;
+                let stretch = (state_of(p, a).0 - state_of(p, b).0).length() - s.rest;
                 Some(0.5 * s.ks * stretch * stretch)
             })
             .sum()
@@ -630,7 +644,7 @@ impl Interaction for SpringInteraction {
             return Some(self.implicit_forces(p, step, force));
         }
         self.explicit_forces(p, |k, f| force[k] += f.as_vec3());
-        Some(self.elastic_energy(p.positions()))
+        Some(self.elastic_energy(p))
     }
 
     fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
@@ -642,12 +656,12 @@ impl Interaction for SpringInteraction {
             return Some(e);
         }
         self.explicit_forces(p, |k, f| force[k] += f);
-        Some(self.elastic_energy(p.positions()))
+        Some(self.elastic_energy(p))
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
         self.map_ids(p.ids());
-        Some(self.elastic_energy(p.positions()))
+        Some(self.elastic_energy(p))
     }
 
     fn held(&self) -> bool {
@@ -656,6 +670,69 @@ impl Interaction for SpringInteraction {
 
     fn conserves_momentum(&self) -> bool {
         self.pins.is_empty() && self.air.density == 0.0
+    }
+
+    /// The springs and triangles as they are (torn ones gone), so a resumed tearing cloth stays
+    /// torn. (An implicit network's warm start is not kept: a resumed solve starts cold, within
+    /// the solver's tolerance of the uninterrupted one.)
+    fn save_state(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(16 + self.springs.len() * 32 + self.triangles.len() * 12);
+        out.extend_from_slice(&(self.springs.len() as u64).to_le_bytes());
+        for s in &self.springs {
+            out.extend_from_slice(&s.a.to_le_bytes());
+            out.extend_from_slice(&s.b.to_le_bytes());
+            for v in [s.rest, s.ks, s.kd] {
+                out.extend_from_slice(&v.to_bits().to_le_bytes());
+            }
+        }
+        out.extend_from_slice(&(self.triangles.len() as u64).to_le_bytes());
+        for t in &self.triangles {
+            t.iter().for_each(|k| out.extend_from_slice(&k.to_le_bytes()));
+        }
+        out
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let bad = || "a malformed spring-network state".to_string();
+        let mut r = bytes;
+        let mut take = |n: usize| -> Result<&[u8], String> {
+            let (a, b) = r.split_at_checked(n).ok_or_else(bad)?;
+            r = b;
+            Ok(a)
+        };
+        let u32_of = |b: &[u8]| u32::from_le_bytes(b.try_into().expect("4 bytes"));
+        let f64_of = |b: &[u8]| f64::from_bits(u64::from_le_bytes(b.try_into().expect("8 bytes")));
+        let n = u64::from_le_bytes(take(8)?.try_into().expect("8 bytes")) as usize;
+        if n > bytes.len() / 32 {
+            return Err(bad());
+        }
+        let mut springs = Vec::with_capacity(n);
+        for _ in 0..n {
+            let b = take(32)?;
+            springs.push(Spring {
+                a: u32_of(&b[0..4]),
+                b: u32_of(&b[4..8]),
+                rest: f64_of(&b[8..16]),
+                ks: f64_of(&b[16..24]),
+                kd: f64_of(&b[24..32]),
+            });
+        }
+        let m = u64::from_le_bytes(take(8)?.try_into().expect("8 bytes")) as usize;
+        if m > bytes.len() / 12 {
+            return Err(bad());
+        }
+        let mut triangles = Vec::with_capacity(m);
+        for _ in 0..m {
+            let b = take(12)?;
+            triangles.push([u32_of(&b[0..4]), u32_of(&b[4..8]), u32_of(&b[8..12])]);
+        }
+        if !r.is_empty() {
+            return Err(bad());
+        }
+        self.springs = springs;
+        self.triangles = triangles;
+        self.solved_ids.clear();
+        Ok(())
     }
 
     fn describe(&self) -> String {

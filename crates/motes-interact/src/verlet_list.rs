@@ -34,6 +34,9 @@ pub struct VerletList {
     fresh: bool,
     /// Scratch: wrapped positions for the fast path, as columns.
     wrapped: [Vec<f64>; 3],
+    /// The caller holds the list for this update (with `every`: an evaluation that is not a
+    /// step's first, which neither counts nor rebuilds).
+    pub hold: bool,
 }
 
 impl VerletList {
@@ -116,6 +119,9 @@ impl VerletList {
 
     /// Rebuilds if [`VerletList::stale`]; returns whether it did.
     pub fn update(&mut self, pos: &[DVec3], domain: &Domain) -> bool {
+        if self.hold && self.every.is_some() && self.builds > 0 && self.reference.len() == pos.len() {
+            return false;
+        }
         // Counting updates (`every`): a build made just before this update is this update's.
         if std::mem::take(&mut self.fresh) && self.every.is_some() && self.reference.len() == pos.len() {
             return false;

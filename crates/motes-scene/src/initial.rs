@@ -23,6 +23,9 @@ const OPTIONAL: [&str; 13] =
 /// accepted and not read.
 const DERIVED: [&str; 6] = ["fx", "fy", "fz", "tag", "time", "step"];
 
+/// Ids in a file are below this (2^62), leaving room for the ids of particles born later.
+const MAX_ID: u64 = 1 << 62;
+
 /// Names people write for a known column.
 const ALIASES: [(&str, &str); 6] =
     [("m", "mass"), ("px", "x"), ("py", "y"), ("pz", "z"), ("radius", "size"), ("life", "lifetime")];
@@ -172,8 +175,8 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem) -> Result<usize, 
         let id = match id_col {
             Some(i) => {
                 let s = rec.get(i).unwrap_or("");
-                let id = s.parse::<u64>().ok().filter(|&id| id < u64::MAX).ok_or_else(|| {
-                    format!("row {line}, column `id`: `{s}` is not a whole number from 0 to 2^64 − 2")
+                let id = s.parse::<u64>().ok().filter(|&id| id < MAX_ID).ok_or_else(|| {
+                    format!("row {line}, column `id`: `{s}` is not a whole number from 0 to 2^62 − 1")
                 })?;
                 ids.take(id, line)?;
                 Some(id)
@@ -230,6 +233,9 @@ fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
             None => None,
         };
         if let Some(id) = id {
+            if id >= MAX_ID {
+                return Err(format!("vertex {line}: id {id} is above 2^62 − 1"));
+            }
             ids.take(id, line)?;
         }
         add(sys, particle(xyz, values, line)?, id, line)?;

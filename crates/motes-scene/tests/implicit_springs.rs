@@ -86,3 +86,40 @@ fn issue_5_implicit_springs_under_explicit_euler_get_a_warning() {
         loaded.warnings
     );
 }
+
+/// A tearing cloth (explicit springs, pinned at its top corners, pulled by gravity past its
+/// tear strain), checkpointed mid-run and resumed, is bit-identical to the uninterrupted run,
+/// torn springs and all (issue 13: interactions keep their own state in checkpoints).
+#[test]
+fn tearing_cloth_resumes_bit_for_bit() {
+    let text = r#"
+[simulation]
+dt = 0.002
+capacity = 400
+
+[[interaction]]
+springs = { cloth = { origin = [0, 0, 0], width = 10, height = 10, spacing = 0.1 }, stiffness = 400, damping = 0.2, mass = 0.5, tear_strain = 0.08 }
+
+[[force]]
+gravity = [0, -30, 0]
+"#;
+    let load = || motes_scene::load_str("tear.toml", text, None).unwrap();
+    let springs = |s: &motes_scene::Scene| s.system.interactions[0].describe();
+    let mut a = load();
+    let before = springs(&a);
+    for _ in 0..150 {
+        a.system.step().unwrap();
+    }
+    assert_ne!(springs(&a), before, "the cloth has torn before the checkpoint: {}", springs(&a));
+    let snap = a.system.snapshot();
+    for _ in 0..150 {
+        a.system.step().unwrap();
+    }
+    let mut b = load();
+    b.system.restore(&snap).unwrap();
+    for _ in 0..150 {
+        b.system.step().unwrap();
+    }
+    assert_eq!(springs(&a), springs(&b));
+    assert!(a.system.particles().positions() == b.system.particles().positions(), "positions differ after the resume");
+}

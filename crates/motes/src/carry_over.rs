@@ -44,7 +44,7 @@ impl ParticleSystem {
                 *t = m.map_or(NO_EMITTER, |k| k as u32);
             }
         }
-        let h = self.substep_dt() as f64;
+        let h = self.substep_dt64();
         self.substep_index = if h > 0.0 { (time / h).round() as u64 } else { 0 };
         let mut states: Vec<EmitterState> =
             (0..self.emitters.len()).map(|k| EmitterState::new(self.settings.seed, k)).collect();

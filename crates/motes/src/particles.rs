@@ -358,6 +358,9 @@ impl Particles {
     /// swap-remove, with exactly the result of calling [`Particles::swap_remove`] on each in
     /// turn, but one column at a time, which keeps the memory traffic of many removals local.
     pub fn swap_remove_many<I: Iterator<Item = usize> + Clone>(&mut self, descending: I) {
+        if descending.clone().next().is_none() {
+            return;
+        }
         self.version.0 += 1;
         for_each_column!(self, c => {
             for i in descending.clone() {

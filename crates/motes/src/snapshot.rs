@@ -343,9 +343,12 @@ impl ParticleSystem {
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
         }
-        for (i, state) in self.interactions.iter_mut().zip(&interaction_states) {
+        // Into copies first: a state that does not fit leaves the system as it was.
+        let mut restored = self.interactions.clone();
+        for (i, state) in restored.iter_mut().zip(&interaction_states) {
             i.restore_state(state).map_err(SnapshotError::Mismatch)?;
         }
+        self.interactions = restored;
         self.verlet.invalidate();
         if let Some((index, accel, accel64, energies)) = verlet {
             // Kept forces belong to the plan of the sub-step that computed them.

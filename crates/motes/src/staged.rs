@@ -35,8 +35,9 @@ pub(crate) struct VerletForces {
     /// The sub-step whose start they belong to and the store's edit count then; `None` when
     /// there are none to reuse.
     pub valid_at: Option<(u64, u64)>,
-    /// The forces that made them: the uniform acceleration and the accumulating forces.
-    pub plan_key: (Vec3, Vec<ForceKind>),
+    /// The forces that made them: the uniform acceleration, the accumulating forces and the
+    /// number of interactions.
+    pub plan_key: (Vec3, Vec<ForceKind>, usize),
 }
 
 impl VerletForces {
@@ -97,6 +98,21 @@ impl ParticleSystem {
                 && self.interactions.iter().any(|i| !i.held())
     }
 
+    /// Force evaluations per step of the interactions that are not held solves: the
+    /// integrator's ([`Integrator::evaluations`]), with velocity Verlet at 2 where it cannot keep
+    /// its end-of-step forces (a force or an interaction reads velocities).
+    #[must_use]
+    pub fn interaction_evaluations_per_step(&self) -> u32 {
+        match self.settings.integrator {
+            Integrator::VelocityVerlet => {
+                let reads = self.forces.iter().any(|f| f.kind.reads_velocity())
+                    || self.interactions.iter().any(|i| i.reads_velocity() || i.held());
+                if reads { 2 } else { 1 }
+            }
+            other => other.evaluations(),
+        }
+    }
+
     /// May velocity Verlet reuse its end-of-step forces under the present forces?
     fn verlet_reuse_allowed(&self) -> bool {
         let plan = &self.plan;
@@ -107,8 +123,20 @@ impl ParticleSystem {
             && self.interactions.iter().all(|i| !i.held() && !i.reads_velocity())
     }
 
-    pub(crate) fn plan_key(&self) -> (Vec3, Vec<ForceKind>) {
-        (self.plan.uniform, self.plan.accumulating.iter().map(|&k| self.forces[k].kind.clone()).collect())
+    pub(crate) fn plan_key(&self) -> (Vec3, Vec<ForceKind>, usize) {
+        (
+            self.plan.uniform,
+            self.plan.accumulating.iter().map(|&k| self.forces[k].kind.clone()).collect(),
+            self.interactions.len(),
+        )
+    }
+
+    /// Forgets velocity Verlet's kept end-of-step forces, so that the next step evaluates its
+    /// forces afresh: call it after changing an interaction's parameters in place between
+    /// steps (adding or removing forces and interactions, editing particles and changing the
+    /// active forces are noticed without it).
+    pub fn forget_kept_forces(&mut self) {
+        self.verlet.invalidate();
     }
 
     /// Stages integrate (over the whole store, interactions at every evaluation), then per
@@ -133,6 +161,7 @@ impl ParticleSystem {
             && key.as_ref() == Some(&self.verlet.plan_key);
         if cached {
             self.interaction_energies.clone_from(&self.verlet.energies);
+            self.interaction_energies.resize(self.interactions.len(), 0.0);
         }
         let rest_speed = 2.0 * self.plan.uniform.length() * h + self.settings.contact_speed;
         let step = self.substep_info(t0, h);
@@ -297,6 +326,8 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
         if keep_end && let Some(v) = self.verlet.as_deref_mut() {
             v.energies.clone_from(self.energies);
         }
+        // The f32 view of this stage, for interactions and per-particle forces that read it.
+        self.particles.refresh_f32();
         for (k, i) in self.interactions.iter_mut().enumerate() {
             if i.held() {
                 continue;
@@ -311,7 +342,6 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
         }
         self.evaluations += 1;
         if self.local {
-            self.particles.refresh_f32();
             self.dx32.resize(n, Vec3::ZERO);
             self.dv32.resize(n, Vec3::ZERO);
             let ctx = StepCtx {

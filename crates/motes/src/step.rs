@@ -41,8 +41,11 @@ impl ParticleSystem {
 
     /// Sub-step `k` of the current call to `step`.
     fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
-        if self.settings.precision == crate::Precision::F64 {
-            self.particles.enable_f64();
+        match self.settings.precision {
+            crate::Precision::F64 => self.particles.enable_f64(),
+            // An f64 store in an f32 system (a checkpoint or a live edit from an f64 scene):
+            // its f32 view is current, and from now on the state.
+            crate::Precision::F32 => self.particles.disable_f64(),
         }
         let t0 = self.time_of(self.substep_index);
         let t1 = self.time_of(self.substep_index + 1);
@@ -101,6 +104,7 @@ impl ParticleSystem {
     /// once and evaluates the others at every stage.
     fn interact(&mut self, t0: f32, h: f32) {
         if self.interactions.is_empty() {
+            self.external.clear();
             return;
         }
         let staged = self.integrates_whole_store();
@@ -146,7 +150,8 @@ impl ParticleSystem {
         for i in &mut self.interactions {
             moved |= i.constrain(pos, vel, ids);
         }
-        if f64_state && moved {
+        if f64_state && !self.interactions.is_empty() {
+            // Whatever the f32 constraints wrote (pins; any interaction's own wraps).
             self.particles.adopt_f32_edits();
         }
         changed || moved

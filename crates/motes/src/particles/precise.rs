@@ -64,6 +64,11 @@ impl Particles {
         }
     }
 
+    /// Stops keeping the state in f64 (the f32 columns, as they are, become the state).
+    pub fn disable_f64(&mut self) {
+        self.precise = None;
+    }
+
     /// True when the store keeps its state in f64.
     #[must_use]
     pub fn is_f64(&self) -> bool {
