@@ -336,7 +336,7 @@ pub struct TreeGravity {
     pub theta: f64,
     /// Softening length, metres.
     pub softening: f64,
-    /// How the interaction lists are summed. Default [`Accuracy::Fast`].
+    /// How the interaction lists are summed. Default [`crate::barnes_hut::Accuracy::Fast`].
     pub accuracy: crate::barnes_hut::Accuracy,
     tree: Octree,
     pos: Vec<DVec3>,
