@@ -1,8 +1,10 @@
 //! Issue 13: the LAMMPS melt from the built-in scene file (`lj-melt`: 32,000 atoms, f64,
 //! velocity Verlet) against LAMMPS run from the same start. The reference is
 //! `crates/motes-interact/benches/peers/lammps-same-start.thermo`, LAMMPS's thermo output for
-//! `in.lj-same-start` on the state `examples/melt_data.rs` writes (`scripts/peers` regenerates
-//! it with Debian's LAMMPS). Release only (32 million atom-steps); `scripts/check` runs it.
+//! `in.lj-same-start` on the state `examples/melt_data.rs` writes, made with Debian's LAMMPS:
+//! `cargo run --release -p motes-interact --example melt_data -- melt.data`, then
+//! `mpirun -np 2 lmp -in in.lj-same-start` in that folder, its thermo table kept. Release only
+//! (32 million atom-steps); `scripts/check` runs it.
 
 /// LAMMPS's thermo rows: step → (temp, pe, ke, etotal, press).
 fn lammps() -> Vec<(u64, [f64; 5])> {
