@@ -178,8 +178,16 @@ impl Interaction for PairInteraction {
         Some(u)
     }
 
+    fn reads_f32_view(&self) -> bool {
+        // Positions and masses come from the f64 columns (`read`); tags do not change.
+        false
+    }
+
+    /// The neighbour list and the last sub-step counted towards `rebuild_every`.
     fn save_state(&self) -> Vec<u8> {
-        self.list.save()
+        let mut out = self.list.save();
+        out.extend_from_slice(&self.counted.unwrap_or(u64::MAX).to_le_bytes());
+        out
     }
 
     fn virial(&mut self, p: &Particles) -> Option<f64> {
@@ -230,7 +238,11 @@ impl Interaction for PairInteraction {
 
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         self.resort = false;
-        self.list.restore(bytes, &self.domain)
+        let split = bytes.len().checked_sub(8).ok_or("a malformed pair-law state")?;
+        let (list, counted) = bytes.split_at(split);
+        let counted = u64::from_le_bytes(counted.try_into().expect("8 bytes"));
+        self.counted = (counted != u64::MAX).then_some(counted);
+        self.list.restore(list, &self.domain)
     }
 
     fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
@@ -380,6 +392,10 @@ impl Interaction for TreeGravity {
     /// To its force error (Barnes–Hut is not a sum of pairs).
     fn conserves_momentum(&self) -> bool {
         true
+    }
+
+    fn reads_f32_view(&self) -> bool {
+        false
     }
 
     fn describe(&self) -> String {

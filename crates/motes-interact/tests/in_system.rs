@@ -329,3 +329,36 @@ fn issue_13_f64_runs_are_deterministic_and_resume_bit_for_bit() {
     assert!(pa.velocities64() == pb.velocities64(), "velocities differ after the resume");
     assert!(pa.positions().iter().zip(pa.positions64().unwrap()).all(|(x, y)| *x == y.as_vec3()));
 }
+
+/// LAMMPS's `every N check no` (issue 13) counts steps, not force evaluations or diagnostics,
+/// and its count travels in checkpoints: a run that logs diagnostics every step and is
+/// resumed mid-run is bit-identical to one that does neither.
+#[test]
+fn issue_13_rebuild_every_counts_steps_and_resumes_bit_for_bit() {
+    let system = || {
+        let (mut sys, mut pair) = lj_box_in(Integrator::VelocityVerlet, Precision::F64);
+        pair.set_rebuild_every(Some(5));
+        sys.interactions.push(Box::new(pair));
+        sys
+    };
+    let mut plain = system();
+    for _ in 0..40 {
+        plain.step().unwrap();
+    }
+    let mut logged = system();
+    for _ in 0..20 {
+        logged.step().unwrap();
+        let _ = logged.diagnostics();
+    }
+    let snap = logged.snapshot();
+    let mut resumed = system();
+    resumed.restore(&snap).unwrap();
+    for _ in 0..20 {
+        resumed.step().unwrap();
+        let _ = resumed.diagnostics();
+    }
+    assert!(
+        plain.particles().positions64() == resumed.particles().positions64(),
+        "diagnostics or the resume changed the rebuild schedule"
+    );
+}

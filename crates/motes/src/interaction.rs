@@ -57,6 +57,14 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         e
     }
 
+    /// True if, in a double-precision system, [`Interaction::forces64`] reads the f32 view
+    /// ([`Particles::positions`], [`Particles::velocities`]) rather than the f64 state
+    /// ([`Particles::positions64`]): the system then refreshes the view at every stage first.
+    /// Default true (the default `forces64` calls `forces`, which reads the view).
+    fn reads_f32_view(&self) -> bool {
+        true
+    }
+
     /// True for an interaction that is a solve over the whole sub-step, not a force of the
     /// present state (backward Euler for a spring network hands over m·Δv/h): it is evaluated
     /// once, at the sub-step's start, and held through the integrator's stages. Default false.

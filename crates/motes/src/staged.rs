@@ -327,7 +327,9 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
             v.energies.clone_from(self.energies);
         }
         // The f32 view of this stage, for interactions and per-particle forces that read it.
-        self.particles.refresh_f32();
+        if self.local || self.interactions.iter().any(|i| !i.held() && i.reads_f32_view()) {
+            self.particles.refresh_f32();
+        }
         for (k, i) in self.interactions.iter_mut().enumerate() {
             if i.held() {
                 continue;
