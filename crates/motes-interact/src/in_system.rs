@@ -44,9 +44,6 @@ pub struct PairInteraction {
     sorted_pos: Vec<DVec3>,
     /// The last sub-step whose first evaluation counted towards `rebuild_every`.
     counted: Option<u64>,
-    /// This sub-step's wrap was done in f64 (a double-precision system): the f32 one is not
-    /// needed.
-    wrapped64: bool,
     list: VerletList,
     buffers: Vec<Vec<DVec3>>,
     pos: Vec<DVec3>,
@@ -68,7 +65,6 @@ impl PairInteraction {
             order: Vec::new(),
             resort: false,
             sorted_pos: Vec::new(),
-            wrapped64: false,
             counted: None,
             list: VerletList::new(law.cutoff, skin),
             buffers: Vec::new(),
@@ -112,15 +108,6 @@ fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64
             pos.extend(p.positions().iter().map(|x| wrap(x.as_dvec3())));
             mass.extend(p.masses().iter().map(|&m| m as f64));
         }
-    }
-}
-
-/// Position and velocity of particle `k` in f64 (from the f64 columns when the store keeps
-/// them).
-fn state_of(p: &Particles, k: usize) -> (DVec3, DVec3) {
-    match (p.positions64(), p.velocities64()) {
-        (Some(x), Some(v)) => (x[k], v[k]),
-        _ => (p.positions()[k].as_dvec3(), p.velocities()[k].as_dvec3()),
     }
 }
 
@@ -245,15 +232,15 @@ impl Interaction for PairInteraction {
         self.list.restore(list, &self.domain)
     }
 
-    fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
+    fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
         if self.domain.periodic {
             let (lo, hi) = (self.domain.min, self.domain.max);
             for x in pos.iter_mut().filter(|x| x.cmplt(lo).any() || x.cmpge(hi).any()) {
                 *x = self.domain.wrap(*x);
             }
-            self.wrapped64 = true;
         }
-        false
+        // A wrap keeps every minimum-image distance: the forces stay what they were.
+        Some(false)
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
@@ -324,7 +311,7 @@ impl Interaction for PairInteraction {
     }
 
     fn constrain(&mut self, pos: &mut [Vec3], _vel: &mut [Vec3], _ids: &[u64]) -> bool {
-        if self.domain.periodic && !std::mem::take(&mut self.wrapped64) {
+        if self.domain.periodic {
             let (lo, hi) = (self.domain.min.as_vec3(), self.domain.max.as_vec3());
             for x in pos.iter_mut().filter(|x| x.cmplt(lo).any() || x.cmpge(hi).any()) {
                 *x = self.domain.wrap(x.as_dvec3()).as_vec3();
@@ -392,6 +379,11 @@ impl Interaction for TreeGravity {
     /// To its force error (Barnes–Hut is not a sum of pairs).
     fn conserves_momentum(&self) -> bool {
         true
+    }
+
+    /// Nothing to constrain.
+    fn constrain64(&mut self, _pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
+        Some(false)
     }
 
     fn reads_f32_view(&self) -> bool {
@@ -607,7 +599,7 @@ impl SpringInteraction {
             .iter()
             .filter_map(|s| {
                 let (a, b) = (self.at(s.a)?, self.at(s.b)?);
-                let stretch = (state_of(p, a).0 - state_of(p, b).0).length() - s.rest;
+                let stretch = (p.state64(a).0 - p.state64(b).0).length() - s.rest;
                 Some(0.5 * s.ks * stretch * stretch)
             })
             .sum()
@@ -635,7 +627,7 @@ impl SpringInteraction {
     fn explicit_forces(&self, p: &Particles, mut add: impl FnMut(usize, DVec3)) {
         for s in &self.springs {
             let (Some(a), Some(b)) = (self.at(s.a), self.at(s.b)) else { continue };
-            let ((xa, va), (xb, vb)) = (state_of(p, a), state_of(p, b));
+            let ((xa, va, _), (xb, vb, _)) = (p.state64(a), p.state64(b));
             let f = s.force(xa, xb, va, vb);
             add(a, f);
             add(b, -f);
@@ -643,7 +635,7 @@ impl SpringInteraction {
         if self.air.density != 0.0 {
             for t in &self.triangles {
                 let (Some(a), Some(b), Some(c)) = (self.at(t[0]), self.at(t[1]), self.at(t[2])) else { continue };
-                let ((xa, va), (xb, vb), (xc, vc)) = (state_of(p, a), state_of(p, b), state_of(p, c));
+                let ((xa, va, _), (xb, vb, _), (xc, vc, _)) = (p.state64(a), p.state64(b), p.state64(c));
                 let f = triangle_drag([xa, xb, xc], [va, vb, vc], &self.air) / 3.0;
                 add(a, f);
                 add(b, f);

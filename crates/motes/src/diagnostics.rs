@@ -81,8 +81,8 @@ impl ParticleSystem {
     fn field_potential(&self) -> f64 {
         let t = self.time() as f32;
         let p = self.particles();
-        let state: Vec<(DVec3, f64)> = (0..p.len()).map(|i| p.state64(i)).map(|(x, _, m)| (x, m)).collect();
-        let (x, m): (Vec<DVec3>, Vec<f64>) = state.into_iter().unzip();
+        // Position and mass of each particle, in f64.
+        let xm = || (0..p.len()).map(|i| p.state64(i)).map(|(x, _, m)| (x, m));
         let mut u = 0.0;
         let mut g = DVec3::ZERO;
         for f in self.forces.iter().filter(|f| f.active_at(t) && f.carrier.is_none()) {
@@ -91,21 +91,17 @@ impl ParticleSystem {
                 ForceKind::PointAttractor(a) => {
                     let (c, k, eps2) = (a.center.as_dvec3(), a.strength as f64, (a.softening as f64).powi(2));
                     let r2_max = if a.radius > 0.0 { (a.radius as f64).powi(2) } else { f64::INFINITY };
-                    u += x
-                        .iter()
-                        .zip(&m)
-                        .map(|(x, &m)| -m * k / ((*x - c).length_squared().min(r2_max) + eps2).sqrt())
-                        .sum::<f64>();
+                    u += xm().map(|(x, m)| -m * k / ((x - c).length_squared().min(r2_max) + eps2).sqrt()).sum::<f64>();
                 }
                 ForceKind::AnchorSpring(s) => {
                     let (c, k) = (s.anchor.as_dvec3(), s.stiffness as f64);
-                    u += x.iter().map(|x| 0.5 * k * (*x - c).length_squared()).sum::<f64>();
+                    u += xm().map(|(x, _)| 0.5 * k * (x - c).length_squared()).sum::<f64>();
                 }
                 _ => {}
             }
         }
         if g != DVec3::ZERO {
-            u -= x.iter().zip(&m).map(|(x, &m)| m * g.dot(*x)).sum::<f64>();
+            u -= xm().map(|(x, m)| m * g.dot(x)).sum::<f64>();
         }
         u
     }

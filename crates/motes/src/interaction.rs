@@ -117,11 +117,13 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         std::any::type_name::<Self>().rsplit("::").next().unwrap_or("interaction").to_string()
     }
 
-    /// [`Interaction::constrain`] on the f64 state of a double-precision system, called before
-    /// it (whose f32 view is then refreshed from the f64 state): what must stay exact in f64,
-    /// such as a periodic wrap. Returns true if it changed the forces. Default: nothing, false.
-    fn constrain64(&mut self, _pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> bool {
-        false
+    /// [`Interaction::constrain`] on the f64 state of a double-precision system, called
+    /// instead of it: `Some(changed forces)`. Default `None`: there is no f64 version, and the
+    /// system calls [`Interaction::constrain`] on a fresh f32 view and takes what it writes
+    /// into the f64 state (fine for pins, which set values; a periodic wrap should be done here,
+    /// exactly).
+    fn constrain64(&mut self, _pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
+        None
     }
 
     /// The virial Σ over pairs of r_ij·F_ij (J) at the present positions, for the pressure

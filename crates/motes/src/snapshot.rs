@@ -12,7 +12,7 @@ use crate::fire::{FireState, Piece, Spine};
 use crate::particles::Particles;
 use crate::rng::Stream;
 use crate::system::ParticleSystem;
-use glam::{Vec3, Vec4};
+use glam::{DVec3, Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
@@ -71,6 +71,14 @@ impl Writer {
         self.u64(v.len() as u64);
         v.iter().for_each(|x| self.u32(x.to_bits()));
     }
+    fn f64s(&mut self, v: &[f64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|x| self.u64(x.to_bits()));
+    }
+    fn d3s(&mut self, v: &[DVec3]) {
+        self.u64(v.len() as u64);
+        v.iter().flat_map(|x| x.to_array()).for_each(|x| self.u64(x.to_bits()));
+    }
     fn v3s(&mut self, v: &[Vec3]) {
         self.u64(v.len() as u64);
         v.iter().flat_map(|x| x.to_array()).for_each(|x| self.u32(x.to_bits()));
@@ -111,6 +119,18 @@ impl Reader<'_> {
     fn f32s(&mut self) -> Result<Vec<f32>, SnapshotError> {
         let n = self.len(4)?;
         (0..n).map(|_| self.u32().map(f32::from_bits)).collect()
+    }
+    fn f64s(&mut self) -> Result<Vec<f64>, SnapshotError> {
+        let n = self.len(8)?;
+        (0..n).map(|_| self.u64().map(f64::from_bits)).collect()
+    }
+    fn d3s(&mut self) -> Result<Vec<DVec3>, SnapshotError> {
+        let n = self.len(24)?;
+        (0..n)
+            .map(|_| {
+                Ok(DVec3::new(f64::from_bits(self.u64()?), f64::from_bits(self.u64()?), f64::from_bits(self.u64()?)))
+            })
+            .collect()
     }
     fn v3s(&mut self) -> Result<Vec<Vec3>, SnapshotError> {
         let n = self.len(12)?;
@@ -168,13 +188,11 @@ impl ParticleSystem {
             }
             Column::D3(v) => {
                 w.u8(kind);
-                w.u64(v.len() as u64);
-                v.iter().flat_map(|x| x.to_array()).for_each(|x| w.u64(x.to_bits()));
+                w.d3s(v);
             }
             Column::F64(v) => {
                 w.u8(kind);
-                w.u64(v.len() as u64);
-                v.iter().for_each(|x| w.u64(x.to_bits()));
+                w.f64s(v);
             }
         });
         w.u8(0xFF);
@@ -217,10 +235,8 @@ impl ParticleSystem {
                 w.u8(1);
                 w.u64(index);
                 w.v3s(&self.verlet.accel);
-                w.u64(self.verlet.accel64.len() as u64);
-                self.verlet.accel64.iter().flat_map(|a| a.to_array()).for_each(|x| w.u64(x.to_bits()));
-                w.u64(self.verlet.energies.len() as u64);
-                self.verlet.energies.iter().for_each(|e| w.u64(e.to_bits()));
+                w.d3s(&self.verlet.accel64);
+                w.f64s(&self.verlet.energies);
             }
             _ => w.u8(0),
         }
@@ -309,18 +325,8 @@ impl ParticleSystem {
             1 => {
                 let index = r.u64()?;
                 let accel = r.v3s()?;
-                let n = r.len(24)?;
-                let accel64: Vec<glam::DVec3> = (0..n)
-                    .map(|_| {
-                        Ok(glam::DVec3::new(
-                            f64::from_bits(r.u64()?),
-                            f64::from_bits(r.u64()?),
-                            f64::from_bits(r.u64()?),
-                        ))
-                    })
-                    .collect::<Result<_, SnapshotError>>()?;
-                let n = r.len(8)?;
-                let energies: Vec<f64> = (0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<_, _>>()?;
+                let accel64 = r.d3s()?;
+                let energies = r.f64s()?;
                 if accel.len() != particles.len() && accel64.len() != particles.len() {
                     return Err(SnapshotError::Corrupt);
                 }
@@ -353,12 +359,14 @@ impl ParticleSystem {
         if let Some((index, accel, accel64, energies)) = verlet {
             // Kept forces belong to the plan of the sub-step that computed them.
             self.plan_forces(self.time_of(index.saturating_sub(1)));
+            let mut plan_key = crate::staged::PlanKey::default();
+            plan_key.record(self);
             self.verlet = crate::staged::VerletForces {
                 accel,
                 accel64,
                 energies,
                 valid_at: Some((index, particles.version())),
-                plan_key: self.plan_key(),
+                plan_key,
             };
         }
         self.particles = particles;
@@ -378,7 +386,7 @@ pub(crate) enum Column<'a> {
     F32(&'a [f32]),
     V3(&'a [Vec3]),
     V4(&'a [Vec4]),
-    D3(&'a [glam::DVec3]),
+    D3(&'a [DVec3]),
     F64(&'a [f64]),
 }
 
@@ -450,25 +458,9 @@ impl Particles {
                 10 => parts.rotation = r.f32s()?,
                 11 => parts.spin = r.f32s()?,
                 15 => parts.base_size = Some(r.f32s()?),
-                19 | 20 => {
-                    let n = r.len(24)?;
-                    let v: Vec<glam::DVec3> = (0..n)
-                        .map(|_| {
-                            Ok(glam::DVec3::new(
-                                f64::from_bits(r.u64()?),
-                                f64::from_bits(r.u64()?),
-                                f64::from_bits(r.u64()?),
-                            ))
-                        })
-                        .collect::<Result<_, SnapshotError>>()?;
-                    let p = parts.precise.get_or_insert_with(Default::default);
-                    if kind == 19 { p.0 = v } else { p.1 = v }
-                }
-                21 => {
-                    let n = r.len(8)?;
-                    let v: Vec<f64> = (0..n).map(|_| r.u64().map(f64::from_bits)).collect::<Result<_, _>>()?;
-                    parts.precise.get_or_insert_with(Default::default).2 = v;
-                }
+                19 => parts.precise.get_or_insert_with(Default::default).0 = r.d3s()?,
+                20 => parts.precise.get_or_insert_with(Default::default).1 = r.d3s()?,
+                21 => parts.precise.get_or_insert_with(Default::default).2 = r.f64s()?,
                 other => return Err(SnapshotError::Mismatch(format!("unknown column kind {other}"))),
             }
         }

@@ -35,9 +35,37 @@ pub(crate) struct VerletForces {
     /// The sub-step whose start they belong to and the store's edit count then; `None` when
     /// there are none to reuse.
     pub valid_at: Option<(u64, u64)>,
-    /// The forces that made them: the uniform acceleration, the accumulating forces and the
-    /// number of interactions.
-    pub plan_key: (Vec3, Vec<ForceKind>, usize),
+    /// The forces that made them.
+    pub plan_key: PlanKey,
+}
+
+/// The forces kept accelerations came from: the uniform acceleration, the accumulating forces
+/// and the number of interactions. Compared in place every step; rebuilt only when it changes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct PlanKey {
+    uniform: Vec3,
+    accumulating: Vec<ForceKind>,
+    interactions: usize,
+}
+
+impl PlanKey {
+    /// True if `sys`'s present plan is the one recorded.
+    fn matches(&self, sys: &ParticleSystem) -> bool {
+        self.uniform == sys.plan.uniform
+            && self.interactions == sys.interactions.len()
+            && self.accumulating.len() == sys.plan.accumulating.len()
+            && self.accumulating.iter().zip(&sys.plan.accumulating).all(|(f, &k)| *f == sys.forces[k].kind)
+    }
+
+    /// Records `sys`'s present plan (allocating only when it differs from the recorded one).
+    pub(crate) fn record(&mut self, sys: &ParticleSystem) {
+        if !self.matches(sys) {
+            self.uniform = sys.plan.uniform;
+            self.interactions = sys.interactions.len();
+            self.accumulating.clear();
+            self.accumulating.extend(sys.plan.accumulating.iter().map(|&k| sys.forces[k].kind.clone()));
+        }
+    }
 }
 
 impl VerletForces {
@@ -123,14 +151,6 @@ impl ParticleSystem {
             && self.interactions.iter().all(|i| !i.held() && !i.reads_velocity())
     }
 
-    pub(crate) fn plan_key(&self) -> (Vec3, Vec<ForceKind>, usize) {
-        (
-            self.plan.uniform,
-            self.plan.accumulating.iter().map(|&k| self.forces[k].kind.clone()).collect(),
-            self.interactions.len(),
-        )
-    }
-
     /// Forgets velocity Verlet's kept end-of-step forces, so that the next step evaluates its
     /// forces afresh: call it after changing an interaction's parameters in place between
     /// steps (adding or removing forces and interactions, editing particles and changing the
@@ -155,10 +175,9 @@ impl ParticleSystem {
             scratch.prev.extend_from_slice(self.particles.positions());
         }
         let reuse = self.verlet_reuse_allowed();
-        let key = if reuse { Some(self.plan_key()) } else { None };
         let cached = reuse
             && self.verlet.valid_at == Some((self.substep_index, self.particles.version()))
-            && key.as_ref() == Some(&self.verlet.plan_key);
+            && self.verlet.plan_key.matches(self);
         if cached {
             self.interaction_energies.clone_from(&self.verlet.energies);
             self.interaction_energies.resize(self.interactions.len(), 0.0);
@@ -189,12 +208,13 @@ impl ParticleSystem {
                 integrator.step(&mut sys, t0, h, &scratch.dt[..], &mut scratch.integrator);
             }
         }
-        match key {
-            Some(key) => {
-                self.verlet.valid_at = Some((self.substep_index + 1, self.particles.version()));
-                self.verlet.plan_key = key;
-            }
-            None => self.verlet.invalidate(),
+        if reuse {
+            self.verlet.valid_at = Some((self.substep_index + 1, self.particles.version()));
+            let mut key = std::mem::take(&mut self.verlet.plan_key);
+            key.record(self);
+            self.verlet.plan_key = key;
+        } else {
+            self.verlet.invalidate();
         }
 
         let tiles = n.div_ceil(TILE);
@@ -217,16 +237,7 @@ impl ParticleSystem {
         cols.dt = &scratch.dt;
         finish_tiles(&ctx, cols, &scratch.prev, &mut self.tile_out[..tiles], self.settings.parallel);
         self.staged = scratch;
-
-        let mut total = TileOutput::default();
-        for out in &self.tile_out[..tiles] {
-            self.events.collisions.extend(
-                out.collisions.iter().map(|c| crate::events::CollisionEvent { time: c.time + event_offset, ..*c }),
-            );
-            total.bad = total.bad.or(out.bad);
-            total.touched |= out.touched;
-        }
-        total
+        self.gather_tile_outputs(event_offset)
     }
 }
 
@@ -278,6 +289,37 @@ impl ParticleSystem {
     }
 }
 
+/// Evaluation number `evaluation` of a sub-step: every interaction that is not a held solve,
+/// through `eval`. The energies of the first evaluation (the step's start) become the step's
+/// (`energies`); under velocity Verlet those of its last (the step's end) are kept with the
+/// forces, for the next step.
+fn evaluate_interactions(
+    interactions: &mut [Box<dyn Interaction>],
+    energies: &mut [f64],
+    mut verlet: Option<&mut VerletForces>,
+    evaluation: u32,
+    mut eval: impl FnMut(&mut dyn Interaction) -> Option<f64>,
+) {
+    let first = evaluation == 0;
+    let keep_end = verlet.is_some() && !first;
+    if keep_end && let Some(v) = verlet.as_deref_mut() {
+        v.energies.clear();
+        v.energies.extend_from_slice(energies);
+    }
+    for (k, i) in interactions.iter_mut().enumerate() {
+        if i.held() {
+            continue;
+        }
+        let e = eval(i.as_mut()).unwrap_or(0.0);
+        if first && let Some(slot) = energies.get_mut(k) {
+            *slot = e;
+        }
+        if keep_end && let Some(slot) = verlet.as_deref_mut().and_then(|v| v.energies.get_mut(k)) {
+            *slot = e;
+        }
+    }
+}
+
 /// The whole f64 store seen through the solver interface: each evaluation computes the
 /// interactions in f64, the per-particle forces (when there are any besides the uniform
 /// acceleration) in f32 tile by tile on the f32 view of the stage, and sums them in f64.
@@ -321,42 +363,19 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
             self.force.resize(n, DVec3::ZERO);
         }
         let step = SubStep { t, stage: self.evaluations, ..self.step };
-        let first = self.evaluations == 0;
-        let keep_end = self.verlet.is_some() && !first;
-        if keep_end && let Some(v) = self.verlet.as_deref_mut() {
-            v.energies.clone_from(self.energies);
-        }
         // The f32 view of this stage, for interactions and per-particle forces that read it.
         if self.local || self.interactions.iter().any(|i| !i.held() && i.reads_f32_view()) {
             self.particles.refresh_f32();
         }
-        for (k, i) in self.interactions.iter_mut().enumerate() {
-            if i.held() {
-                continue;
-            }
-            let e = i.forces64(self.particles, &step, self.force).unwrap_or(0.0);
-            if first && let Some(slot) = self.energies.get_mut(k) {
-                *slot = e;
-            }
-            if keep_end && let Some(slot) = self.verlet.as_deref_mut().and_then(|v| v.energies.get_mut(k)) {
-                *slot = e;
-            }
-        }
+        let (particles, force) = (&*self.particles, &mut *self.force);
+        evaluate_interactions(self.interactions, self.energies, self.verlet.as_deref_mut(), self.evaluations, |i| {
+            i.forces64(particles, &step, force)
+        });
         self.evaluations += 1;
         if self.local {
             self.dx32.resize(n, Vec3::ZERO);
             self.dv32.resize(n, Vec3::ZERO);
-            let ctx = StepCtx {
-                t0: self.step.t,
-                h: self.step.h,
-                forces: self.forces,
-                plan: self.plan,
-                integrator: Integrator::Euler,
-                colliders: &[],
-                rest_speed: 0.0,
-                fused_box: None,
-                external: &[],
-            };
+            let ctx = StepCtx::for_derivative(&self.step, self.forces, self.plan, &[]);
             derivative_tiles(&ctx, self.particles.tile_mut(), t, self.dx32, self.dv32, self.parallel);
         }
         let (vel, mass) = (self.particles.velocities64().expect("f64"), self.particles.masses64().expect("f64"));
@@ -435,37 +454,12 @@ impl OdeSystem for WholeStore<'_> {
             self.force.resize(n, Vec3::ZERO);
         }
         let step = SubStep { t, stage: self.evaluations, ..self.step };
-        let first = self.evaluations == 0;
-        // The energies of the first evaluation (the step's start) are the step's; velocity
-        // Verlet's last (the step's end) are kept for the next step.
-        let keep_end = self.verlet.is_some() && !first;
-        if keep_end && let Some(v) = self.verlet.as_deref_mut() {
-            v.energies.clone_from(self.energies);
-        }
-        for (k, i) in self.interactions.iter_mut().enumerate() {
-            if i.held() {
-                continue;
-            }
-            let e = i.forces(self.particles, &step, self.force).unwrap_or(0.0);
-            if first && let Some(slot) = self.energies.get_mut(k) {
-                *slot = e;
-            }
-            if keep_end && let Some(slot) = self.verlet.as_deref_mut().and_then(|v| v.energies.get_mut(k)) {
-                *slot = e;
-            }
-        }
+        let (particles, force) = (&*self.particles, &mut *self.force);
+        evaluate_interactions(self.interactions, self.energies, self.verlet.as_deref_mut(), self.evaluations, |i| {
+            i.forces(particles, &step, force)
+        });
         self.evaluations += 1;
-        let ctx = StepCtx {
-            t0: self.step.t,
-            h: self.step.h,
-            forces: self.forces,
-            plan: self.plan,
-            integrator: Integrator::Euler,
-            colliders: &[],
-            rest_speed: 0.0,
-            fused_box: None,
-            external: self.force,
-        };
+        let ctx = StepCtx::for_derivative(&self.step, self.forces, self.plan, self.force);
         derivative_tiles(&ctx, self.particles.tile_mut(), t, dx, dv, self.parallel);
         if let Some(v) = self.verlet.as_deref_mut() {
             v.accel.clear();

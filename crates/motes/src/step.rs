@@ -128,33 +128,42 @@ impl ParticleSystem {
     /// parents this sub-step (an f32 edit an f64 store must adopt).
     fn constrain_interactions(&mut self, parents_moved: bool) -> bool {
         let mut changed = false;
-        let f64_state = self.particles.is_f64();
-        if f64_state {
-            // The f32 view's edits since the integration (colliders, velocity modifiers,
-            // parents: the stages that write it) first, then what must stay exact in f64
-            // (periodic wraps), then the f32 constraints (pins) on a fresh view.
-            if !self.colliders.is_empty() || !self.plan.modifiers.is_empty() || parents_moved {
-                self.particles.adopt_f32_edits();
+        if !self.particles.is_f64() {
+            let (pos, vel, ids) = self.particles.state_mut();
+            for i in &mut self.interactions {
+                changed |= i.constrain(pos, vel, ids);
             }
-            if !self.interactions.is_empty() {
-                if let Some((pos, vel, _, ids)) = self.particles.state64_mut() {
-                    for i in &mut self.interactions {
-                        changed |= i.constrain64(pos, vel, ids);
-                    }
-                }
-                self.particles.refresh_f32();
-            }
+            return changed;
         }
-        let (pos, vel, ids) = self.particles.state_mut();
-        let mut moved = false;
-        for i in &mut self.interactions {
-            moved |= i.constrain(pos, vel, ids);
-        }
-        if f64_state && !self.interactions.is_empty() {
-            // Whatever the f32 constraints wrote (pins; any interaction's own wraps).
+        // An f64 store: the f32 view's edits since the integration (colliders, velocity
+        // modifiers, parents: the stages that write it) first; then each interaction on the f64
+        // state, or, without an f64 version, on a fresh f32 view whose writes are taken back.
+        if !self.colliders.is_empty() || !self.plan.modifiers.is_empty() || parents_moved {
             self.particles.adopt_f32_edits();
         }
-        changed || moved
+        if self.interactions.is_empty() {
+            return false;
+        }
+        let mut view_fresh = false;
+        for i in &mut self.interactions {
+            let (pos, vel, _, ids) = self.particles.state64_mut().expect("an f64 store");
+            if let Some(c) = i.constrain64(pos, vel, ids) {
+                changed |= c;
+                view_fresh = false;
+                continue;
+            }
+            if !view_fresh {
+                self.particles.refresh_f32();
+            }
+            let (pos, vel, ids) = self.particles.state_mut();
+            changed |= i.constrain(pos, vel, ids);
+            self.particles.adopt_f32_edits();
+            view_fresh = true;
+        }
+        if !view_fresh {
+            self.particles.refresh_f32();
+        }
+        changed
     }
 
     /// Sorts the forces active at `t0` into the groups the stages apply.
@@ -352,13 +361,20 @@ impl ParticleSystem {
         for_each_tile(&ctx, old, out_old, parallel);
         for_each_tile(&ctx, new, out_new, parallel);
 
-        // Gather, in tile order.
+        self.gather_tile_outputs(event_offset)
+    }
+
+    /// The collision events of the tiles the last advance used, in tile order (their times
+    /// moved by `event_offset` to count from the start of the call), and what the tiles found:
+    /// the first bad particle, whether any response moved a particle.
+    pub(crate) fn gather_tile_outputs(&mut self, event_offset: f32) -> TileOutput {
         let mut total = TileOutput::default();
-        for out in &self.tile_out[..tiles_old + tiles_new] {
+        for out in &self.tile_out[..self.tiles_used] {
             self.events
                 .collisions
                 .extend(out.collisions.iter().map(|c| CollisionEvent { time: c.time + event_offset, ..*c }));
             total.bad = total.bad.or(out.bad);
+            total.touched |= out.touched;
         }
         total
     }

@@ -74,7 +74,29 @@ pub(crate) struct StepCtx<'a> {
     pub external: &'a [Vec3],
 }
 
-impl StepCtx<'_> {
+impl<'a> StepCtx<'a> {
+    /// What a derivative evaluation of the whole store needs of the sub-step `step`: the
+    /// forces, the plan and the interactions' forces of this evaluation (no colliders: those
+    /// act after integration).
+    pub(crate) fn for_derivative(
+        step: &crate::interaction::SubStep,
+        forces: &'a [Force],
+        plan: &'a ForcePlan,
+        external: &'a [Vec3],
+    ) -> Self {
+        StepCtx {
+            t0: step.t,
+            h: step.h,
+            forces,
+            plan,
+            integrator: Integrator::Euler,
+            colliders: &[],
+            rest_speed: 0.0,
+            fused_box: None,
+            external,
+        }
+    }
+
     /// The fused-box response, if this step qualifies for it.
     pub(crate) fn box_fusion(
         integrator: Integrator,
