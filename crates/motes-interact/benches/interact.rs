@@ -1,19 +1,22 @@
 //! Interacting-particle throughput (issue 5), each beside a baseline in the same run:
-//! - the Lennard-Jones melt (32,000 atoms, LAMMPS's benchmark) on all threads and on one;
+//! - the Lennard-Jones melt (32,000 atoms, LAMMPS's benchmark) as the scene file runs it (f64,
+//!   velocity Verlet, in the one `ParticleSystem`) on all threads and on one, with the thermo;
 //! - direct n-body gravity, f32, N = 16,384: the vector kernel against the f64 reference loop;
 //! - Barnes–Hut, N = 50,000, θ = 0.5, particle-steps/s (tree build included), against direct;
-//! - a 100 × 100 cloth, backward Euler: time per step and CG iterations.
+//! - a 100 × 100 cloth, backward Euler in a system: time per step.
 //!
 //! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look);
 //! `scripts/peers` runs each beside its peer code (LAMMPS, gcc's C loop, REBOUND).
 
 use glam::DVec3;
+use motes::prelude::*;
 use motes_interact::barnes_hut::Octree;
 use motes_interact::gravity::{Bodies32, Rsqrt, accelerations_f32, accelerations_f32_with, accelerations_f64};
-use motes_interact::implicit::Implicit;
+use motes_interact::in_system::{PairInteraction, SpringInteraction};
 use motes_interact::lattice::{fcc, maxwell_boltzmann, plummer};
+use motes_interact::scientific::Bodies;
 use motes_interact::springs::SpringNet;
-use motes_interact::{Domain, Md, PairForce};
+use motes_interact::{Domain, PairForce};
 use std::time::Instant;
 
 fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
@@ -29,30 +32,44 @@ fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     (best.0, best.1.expect("one run"))
 }
 
-/// `every`: LAMMPS's `neigh_modify every N check no` (its benchmark uses 20), with the energy
-/// left out of the force passes as LAMMPS leaves it out between outputs; `None` rebuilds
-/// exactly when some atom has moved more than skin/2 (`check yes`, motes' default), energy
-/// summed every step.
-fn lj_melt(steps: usize, every: Option<u32>) -> f64 {
+/// The melt as the scene file `lj-melt` builds it: a double-precision `ParticleSystem` under
+/// velocity Verlet, one Lennard-Jones pair law on a Verlet list (the store sorted by cell
+/// before rebuilds), the energy summed in every force pass. `every`: LAMMPS's
+/// `neigh_modify every N check no` (its benchmark uses 20); `None` rebuilds exactly when some
+/// atom has moved more than skin/2 (`check yes`, motes' default). `thermo`: the diagnostics
+/// (temperature, energies, pressure from the virial) every that many steps, as `lj-melt` logs
+/// every 10.
+fn lj_melt(steps: usize, every: Option<u32>, thermo: Option<usize>) -> f64 {
     let (pos, side) = fcc(20, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
-    let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
-    let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
-    md.list.every = every;
-    // LAMMPS's benchmark computes the energy only at its thermo outputs: with its settings, this
-    // run leaves it out of the force passes.
-    md.potential_every_step = every.is_none();
-    let builds = md.list.builds;
+    let n = pos.len();
+    let mut sys = Bodies::new(pos, vel).into_system(0.005);
+    let mut lj = PairInteraction::new(PairForce::lennard_jones(1.0, 1.0, 2.5, false), 0.3);
+    lj.domain = Domain::periodic_cube(side);
+    lj.set_rebuild_every(every);
+    sys.interactions.push(Box::new(lj));
+    // The first step builds the list in lattice order: not timed.
+    sys.step().expect("a melt does not blow up");
+    let list = |s: &ParticleSystem| {
+        let pair: &PairInteraction = s.interactions[0].as_any().and_then(|a| a.downcast_ref()).expect("the pair law");
+        (pair.list().builds, pair.list().pairs())
+    };
+    let (builds, _) = list(&sys);
+    let mut pressure = 0.0;
     let t = Instant::now();
-    for _ in 0..steps {
-        md.step();
+    for step in 1..=steps {
+        sys.step().expect("a melt does not blow up");
+        if thermo.is_some_and(|k| step % k == 0) {
+            pressure = sys.diagnostics().pressure().unwrap_or(f64::NAN);
+        }
     }
-    let rate = (md.pos.len() * steps) as f64 / t.elapsed().as_secs_f64();
+    let rate = (n * steps) as f64 / t.elapsed().as_secs_f64();
+    let (now, pairs) = list(&sys);
     println!(
-        "  {} threads: {rate:.3e} atom-steps/s, {} pairs in the list, {} rebuilds in {steps} steps",
+        "  {} threads: {rate:.3e} atom-steps/s, {pairs} pairs in the list, {} rebuilds in {steps} steps{}",
         rayon::current_num_threads(),
-        md.list.pairs(),
-        md.list.builds - builds
+        now - builds,
+        thermo.map_or(String::new(), |k| format!(", thermo every {k} (last pressure {pressure:.4})"))
     );
     rate
 }
@@ -66,17 +83,21 @@ fn main() {
 
     if run("lj") {
         let steps = ((200.0 * scale) as usize).max(10);
-        println!("lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005, lists rebuilt when an atom moved skin/2:");
-        let all = lj_melt(steps, None);
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps, None));
+        println!(
+            "lj melt, 32000 atoms, rc 2.5σ, skin 0.3σ, Δt 0.005, f64, velocity Verlet, lists rebuilt when an atom moved skin/2:"
+        );
+        let all = lj_melt(steps, None, None);
+        let one =
+            rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| lj_melt(steps, None, None));
         println!(
             "  {:.2}× from threads; issue 5 quotes LAMMPS OpenMP 5.07e6 on 2 threads, 2.4e6 on 1 (target 5.1e6); scripts/peers runs LAMMPS beside this",
             all / one
         );
-        println!(
-            "the same with LAMMPS's benchmark settings (lists every 20 steps, no check; no energy between outputs):"
-        );
-        let all20 = lj_melt(steps, Some(20));
+        println!("with the scene file's thermo (temp, pe, ke, etotal, press every 10 steps):");
+        let thermo = lj_melt(steps, None, Some(10));
+        println!("  {:.2}× the rate without", thermo / all);
+        println!("the same with LAMMPS's benchmark settings (lists every 20 steps, no check):");
+        let all20 = lj_melt(steps, Some(20), None);
         println!("  {:.2}× the checked lists' rate", all20 / all);
     }
     if run("direct") {
@@ -142,22 +163,26 @@ fn main() {
         );
     }
     if run("cloth") {
-        let mut cloth = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
-        cloth.gravity = DVec3::new(0.0, -9.81, 0.0);
-        let mut imp = Implicit::default();
-        imp.tolerance = 1e-3;
+        // A 100 × 100 cloth pinned at its top corners, backward Euler in a double-precision
+        // system under symplectic Euler, gravity a force of the system.
+        let net = SpringNet::cloth(DVec3::ZERO, 100, 100, 0.01, 1.0, 5000.0, 0.5);
+        let settings =
+            Settings { dt: 1.0 / 60.0, precision: Precision::F64, capacity: net.pos.len(), ..Default::default() };
+        let mut sys = ParticleSystem::new(settings);
+        sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
+        let (mut cloth, _) = SpringInteraction::join(&mut sys, &net, NewParticle::default()).expect("room");
+        cloth.implicit = true;
+        cloth.tolerance = Some(1e-3);
+        sys.interactions.push(Box::new(cloth));
         let steps = ((20.0 * scale) as usize).max(3);
         let t = Instant::now();
-        let mut iterations = 0;
         for _ in 0..steps {
-            imp.step(&mut cloth, 1.0 / 60.0);
-            iterations += imp.iterations;
+            sys.step().expect("backward Euler does not blow up");
         }
         println!(
-            "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m, CG to 1e-3: {:.1} ms per step, {} CG iterations per step",
-            cloth.springs.len(),
+            "cloth 100×100 ({} springs), backward Euler at h = 1/60 s, k = 5000 N/m, CG to 1e-3: {:.1} ms per step",
+            net.springs.len(),
             1e3 * t.elapsed().as_secs_f64() / steps as f64,
-            iterations / steps
         );
     }
 }

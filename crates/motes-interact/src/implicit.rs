@@ -1,7 +1,8 @@
 //! Backward Euler for stiff springs (Baraff and Witkin 1998): solve
 //! (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients over the springs'
-//! 3×3 blocks (each spring's h·∂f/∂v + h²·∂f/∂x, symmetric, kept as six numbers), then
-//! v += Δv, x += h·v. Pinned particles are filtered out of
+//! 3×3 blocks (each spring's h·∂f/∂v + h²·∂f/∂x, symmetric, kept as six numbers); the system
+//! then takes v += Δv, x += h·v ([`crate::in_system::SpringInteraction`] hands its integrator
+//! the force m·Δv/h). Pinned particles are filtered out of
 //! the solve (their Δv is zero). Stable at stiffness and step size where explicit Euler
 //! explodes. Aerodynamic drag enters explicitly (in f₀); springs past the tear strain break
 //! after the step.
@@ -57,21 +58,6 @@ impl Implicit {
     /// [`Implicit::warm_start`] (for when the particles are no longer the same).
     pub fn forget(&mut self) {
         self.x.clear();
-    }
-
-    /// One backward-Euler step of `h` seconds: [`Implicit::solve`], then v += Δv, x += h·v
-    /// (pinned particles held), then tearing.
-    pub fn step(&mut self, net: &mut SpringNet, h: f64) {
-        self.solve(net, h);
-        for i in 0..net.pos.len() {
-            if net.pinned[i] {
-                net.vel[i] = DVec3::ZERO;
-                continue;
-            }
-            net.vel[i] += self.x[i];
-            net.pos[i] += net.vel[i] * h;
-        }
-        net.tear();
     }
 
     /// The velocity change Δv of one backward-Euler step of `h` seconds for every particle of

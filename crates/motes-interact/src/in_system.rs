@@ -1,19 +1,19 @@
 //! The interacting forces as [`motes::Interaction`]s, so that an effects [`motes::ParticleSystem`]
 //! — emitters, colliders, kill rules, the renderer — can have springs, pairwise laws and n-body
-//! gravity. Positions are read from the store (f32) into f64, forces computed in f64 and written
-//! back as f32 (the f64 [`crate::md::Md`] is the choice for scientific runs). The system evaluates
-//! them at every derivative evaluation of its integrator.
+//! gravity. Forces are computed in f64, from the store's f64 columns in a double-precision system
+//! (and from its f32 columns, widened, in a single-precision one). The system evaluates them at
+//! every derivative evaluation of its integrator.
 
 use crate::barnes_hut::Octree;
 use crate::cells::{CellList, Domain};
 use crate::implicit::Implicit;
-use crate::md::{PairInputs, pair_forces};
 use crate::pair::PairForce;
+use crate::pair_sum::{PairInputs, PairSums, pair_forces};
 use crate::springs::{Air, Spring, SpringNet, drop_torn_triangles, tear_springs, triangle_drag};
 use crate::verlet_list::VerletList;
 use glam::{DVec3, Vec3};
 use motes::particles::Particles;
-use motes::{Interaction, SubStep};
+use motes::{Interaction, NewParticle, ParticleSystem, SubStep};
 
 /// A pairwise law between every two particles of the system, on a Verlet list, in an open
 /// domain or a periodic box (minimum image; particles leaving the box re-enter on the other
@@ -29,8 +29,8 @@ pub struct PairInteraction {
     pub charges: Vec<f64>,
     /// Ask the system to put the particles in cell order ([`Interaction::reorder`]; from
     /// 2,048 particles, with a finite cutoff) when the list is about to need rebuilding (some
-    /// particle within two sub-steps' travel at the fastest speed of having moved half the
-    /// skin), and rebuild the list in that order at once: the sorted fast path, and force
+    /// particle carried on for a sub-step by its velocity and acceleration would have moved 0.49 skin,
+    /// [`VerletList::stale_after`]), and rebuild the list in that order at once: the sorted fast path, and force
     /// passes that walk memory nearly in order. Ids are unchanged; the list's build positions
     /// are in checkpoints ([`Interaction::save_state`]), so resumed runs reorder at the same
     /// steps and stay bit-identical. Default true.
@@ -50,6 +50,12 @@ pub struct PairInteraction {
     mass: Vec<f64>,
     charge: Vec<f64>,
     force: Vec<DVec3>,
+    /// The sums of the last force pass, with the law, domain and charges it used: at the same
+    /// state (`pos`, `mass`, `charge` as they are read again), [`Interaction::potential`] and
+    /// [`Interaction::virial`] answer from them without another pass.
+    last: Option<(PairSums, PairForce, Domain, Vec<f64>)>,
+    /// An f32 store's positions widened, for the reorder's staleness test.
+    widened: Vec<DVec3>,
 }
 
 impl PairInteraction {
@@ -72,6 +78,8 @@ impl PairInteraction {
             mass: Vec::new(),
             charge: Vec::new(),
             force: Vec::new(),
+            last: None,
+            widened: Vec::new(),
         }
     }
 }
@@ -84,39 +92,59 @@ impl PairInteraction {
     pub fn set_rebuild_every(&mut self, n: Option<u32>) {
         self.list.every = n;
     }
+
+    /// The neighbour list as the last evaluation left it (its pairs, builds, whether the last
+    /// build took the sorted path).
+    #[must_use]
+    pub fn list(&self) -> &VerletList {
+        &self.list
+    }
 }
 
 /// Fewer particles than this are not reordered by cell (they fit in cache anyway).
 const REORDER_FROM: usize = 2048;
 
-/// Copies positions and masses out of the store into f64 columns.
-/// (The f64 columns of a double-precision store, when it keeps them.)
-fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: &mut Vec<f64>) {
+/// Copies positions (and masses, when `mass` is given) out of the store into f64 columns:
+/// the f64 columns of a double-precision store, else the f32 ones widened.
+fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: Option<&mut Vec<f64>>) {
     pos.clear();
-    mass.clear();
     // Newborns may be outside a periodic box until the step's wrap (and a stage's positions
     // always may be): wrap those here.
     let wrap = |x: DVec3| {
         if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) { domain.wrap(x) } else { x }
     };
-    match (p.positions64(), p.masses64()) {
-        (Some(x), Some(m)) => {
-            pos.extend(x.iter().map(|x| wrap(*x)));
-            mass.extend_from_slice(m);
-        }
-        _ => {
-            pos.extend(p.positions().iter().map(|x| wrap(x.as_dvec3())));
-            mass.extend(p.masses().iter().map(|&m| m as f64));
+    match p.positions64() {
+        Some(x) => pos.extend(x.iter().map(|x| wrap(*x))),
+        None => pos.extend(p.positions().iter().map(|x| wrap(x.as_dvec3()))),
+    }
+    if let Some(mass) = mass {
+        mass.clear();
+        match p.masses64() {
+            Some(m) => mass.extend_from_slice(m),
+            None => mass.extend(p.masses().iter().map(|&m| f64::from(m))),
         }
     }
 }
 
 impl PairInteraction {
-    /// The forces at the present positions into `self.force`; the potential energy.
-    /// With `rebuild_every`, only the first evaluation of sub-step `tick` counts towards the
-    /// rebuilds (`None`: a diagnostic, which never counts), so that N means N steps.
-    fn compute(&mut self, p: &Particles, tick: Option<u64>) -> f64 {
-        read(p, &self.domain, &mut self.pos, &mut self.mass);
+    /// The charges by emitter (the store has no charge column) into `out`, for the laws that
+    /// read them; empty for the others.
+    fn read_charges(&self, p: &Particles, out: &mut Vec<f64>) {
+        out.clear();
+        if self.law.weight() == crate::pair::Weight::Charge {
+            let charges = &self.charges;
+            out.extend(p.tags().iter().map(|&t| charges.get(t as usize).copied().unwrap_or(0.0)));
+        }
+    }
+
+    /// The forces at the present positions added into `out` (one per particle, f64); the
+    /// potential energy and virial. With `rebuild_every`, only the first evaluation of sub-step
+    /// `tick` counts towards the rebuilds (`None`: a diagnostic, which never counts), so that N
+    /// means N steps.
+    fn compute(&mut self, p: &Particles, tick: Option<u64>, out: &mut [DVec3]) -> PairSums {
+        let weight = self.law.weight();
+        let mass = (weight == crate::pair::Weight::Mass).then_some(&mut self.mass);
+        read(p, &self.domain, &mut self.pos, mass);
         self.list.hold = match tick {
             Some(t) if self.counted != Some(t) => {
                 self.counted = Some(t);
@@ -128,14 +156,9 @@ impl PairInteraction {
             // Just put in cell order (the list's reference positions are in the old order).
             self.list.build_sorted(&self.pos, &self.domain);
         }
-        self.force.clear();
-        self.force.resize(self.pos.len(), DVec3::ZERO);
-        // Charges by emitter (the store has no charge column), for the laws that read them.
-        self.charge.clear();
-        if self.law.weight() == crate::pair::Weight::Charge {
-            let charges = &self.charges;
-            self.charge.extend(p.tags().iter().map(|&t| charges.get(t as usize).copied().unwrap_or(0.0)));
-        }
+        let mut charge = std::mem::take(&mut self.charge);
+        self.read_charges(p, &mut charge);
+        self.charge = charge;
         let inputs = PairInputs {
             pos: &self.pos,
             mass: &self.mass,
@@ -144,25 +167,71 @@ impl PairInteraction {
             pairs: std::slice::from_ref(&self.law),
             energy: true,
         };
-        pair_forces(&inputs, &mut self.list, &mut self.buffers, &mut self.force)
+        let sums = pair_forces(&inputs, &mut self.list, &mut self.buffers, out);
+        self.last = Some((sums, self.law, self.domain, self.charges.clone()));
+        sums
+    }
+
+    /// The sums of a pass at the present state: the last pass's when the state, the law, the
+    /// domain and the charges are those it used (after a velocity-Verlet step the diagnostics
+    /// read the state the step's last force pass was at), else a new pass.
+    fn sums_now(&mut self, p: &Particles) -> PairSums {
+        if let Some((sums, law, domain, charges)) = &self.last
+            && *law == self.law
+            && *domain == self.domain
+            && *charges == self.charges
+            && self.pos.len() == p.len()
+        {
+            let wrap = |x: DVec3| {
+                if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) {
+                    domain.wrap(x)
+                } else {
+                    x
+                }
+            };
+            let same_pos = match p.positions64() {
+                Some(x) => x.iter().zip(&self.pos).all(|(x, y)| wrap(*x) == *y),
+                None => p.positions().iter().zip(&self.pos).all(|(x, y)| wrap(x.as_dvec3()) == *y),
+            };
+            let same_mass = law.weight() != crate::pair::Weight::Mass
+                || match p.masses64() {
+                    Some(m) => m == self.mass.as_slice(),
+                    None => p.masses().iter().zip(&self.mass).all(|(&m, &n)| f64::from(m) == n),
+                };
+            let same_charge = law.weight() != crate::pair::Weight::Charge
+                || p.tags()
+                    .iter()
+                    .zip(&self.charge)
+                    .all(|(&t, &q)| charges.get(t as usize).copied().unwrap_or(0.0) == q);
+            if same_pos && same_mass && same_charge {
+                return *sums;
+            }
+        }
+        let mut force = std::mem::take(&mut self.force);
+        force.clear();
+        force.resize(p.len(), DVec3::ZERO);
+        let sums = self.compute(p, None, &mut force);
+        self.force = force;
+        sums
     }
 }
 
 impl Interaction for PairInteraction {
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
-        let u = self.compute(p, Some(step.index));
-        for (f, g) in force.iter_mut().zip(&self.force) {
+        let mut f64s = std::mem::take(&mut self.force);
+        f64s.clear();
+        f64s.resize(p.len(), DVec3::ZERO);
+        let sums = self.compute(p, Some(step.index), &mut f64s);
+        for (f, g) in force.iter_mut().zip(&f64s) {
             *f += g.as_vec3();
         }
-        Some(u)
+        self.force = f64s;
+        Some(sums.potential)
     }
 
     fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
-        let u = self.compute(p, Some(step.index));
-        for (f, g) in force.iter_mut().zip(&self.force) {
-            *f += *g;
-        }
-        Some(u)
+        // Added straight into the system's f64 force column.
+        Some(self.compute(p, Some(step.index), force).potential)
     }
 
     fn reads_f32_view(&self) -> bool {
@@ -178,38 +247,7 @@ impl Interaction for PairInteraction {
     }
 
     fn virial(&mut self, p: &Particles) -> Option<f64> {
-        // The list at the present positions (built or kept as the forces would), then each
-        // pair's r·F = −(U′/r)·r².
-        self.compute(p, None);
-        let (pos, law, domain) = (&self.pos, &self.law, &self.domain);
-        let weight = |i: usize, j: usize| match law.weight() {
-            crate::pair::Weight::None => 1.0,
-            crate::pair::Weight::Mass => self.mass[i] * self.mass[j],
-            crate::pair::Weight::Charge => self.charge[i] * self.charge[j],
-        };
-        let mut w = 0.0;
-        let mut pair = |i: usize, j: usize| {
-            let r2 = domain.delta(pos[i], pos[j]).length_squared();
-            // Coincident particles exert nothing on each other (as in the forces).
-            if r2 > 0.0 {
-                let (s, _) = law.eval(r2, weight(i, j));
-                w -= s * r2;
-            }
-        };
-        if law.cutoff.is_finite() {
-            for i in 0..pos.len() {
-                for &j in self.list.of(i) {
-                    pair(i, j as usize);
-                }
-            }
-        } else {
-            for i in 0..pos.len() {
-                for j in i + 1..pos.len() {
-                    pair(i, j);
-                }
-            }
-        }
-        Some(w)
+        Some(self.sums_now(p).virial)
     }
 
     fn periodic_volume(&self) -> Option<f64> {
@@ -244,7 +282,7 @@ impl Interaction for PairInteraction {
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
-        Some(self.compute(p, None))
+        Some(self.sums_now(p).potential)
     }
 
     fn reorder(&mut self, p: &Particles, step: &SubStep) -> Option<&[u32]> {
@@ -252,30 +290,68 @@ impl Interaction for PairInteraction {
         if !self.reorder || !reach.is_finite() || p.len() < REORDER_FROM {
             return None;
         }
-        // When the list will need rebuilding within the next sub-step (some particle is within
-        // two sub-steps' travel at the fastest speed of having moved half the skin since the
+        // When the list will need rebuilding within the next sub-step (some particle carried on
+        // at its velocity for the sub-step would have moved nearly half the skin since the
         // build, or the count changed): then the store is put in cell order and the list built
-        // in it, the fast path, as `Md` does at its rebuilds. The list's build positions are in
-        // the checkpoint (`save_state`), so a resumed run reorders at the same steps.
-        read(p, &self.domain, &mut self.pos, &mut self.mass);
-        let v_max = p.velocities().iter().map(|v| v.length_squared()).fold(0.0f32, f32::max).sqrt() as f64;
-        if !self.list.stale_within(&self.pos, 2.0 * v_max * step.h as f64, &self.domain) {
+        // in it, the fast path, and the force passes walk memory nearly in order. The list's
+        // build positions are in the checkpoint (`save_state`), so a resumed run reorders at
+        // the same steps.
+        let h = f64::from(step.h);
+        // Where each particle will be after the sub-step, to O(h³): x + h·v + h²·a/2, the
+        // acceleration from the force column (the last evaluation's forces) and the uniform
+        // field. The f64 columns are read as they are (the minimum image sees through a
+        // particle outside the box), or the f32 ones widened.
+        let (force, g) = (p.forces(), step.uniform.as_dvec3());
+        let stale = match (p.positions64(), p.velocities64(), p.masses64()) {
+            (Some(x), Some(v), Some(m)) => {
+                let ahead = |i: usize| (v[i] + (force[i].as_dvec3() / m[i] + g) * (0.5 * h)) * h;
+                self.list.stale_after(x, ahead, &self.domain)
+            }
+            _ => {
+                let (v, m) = (p.velocities(), p.masses());
+                let ahead = |i: usize| (v[i].as_dvec3() + (force[i].as_dvec3() / f64::from(m[i]) + g) * (0.5 * h)) * h;
+                let x = &mut self.widened;
+                x.clear();
+                x.extend(p.positions().iter().map(|x| x.as_dvec3()));
+                self.list.stale_after(x, ahead, &self.domain)
+            }
+        };
+        if !stale {
             return None;
         }
-        self.sort_cells.build_fine(&self.pos, reach, 1, &self.domain);
+        read(p, &self.domain, &mut self.pos, None);
+        // `pos` is no longer what the last pass read: nothing may answer from that pass.
+        self.last = None;
+        let ahead = |i: usize| {
+            let (_, v, m) = p.state64(i);
+            (v + (force[i].as_dvec3() / m + g) * (0.5 * h)) * h
+        };
+        // The list is built where the particles will be when the forces next need it, carried
+        // on for the sub-step as above (velocity Verlet's drift, to rounding),
+        // and the order is those positions' cell order: the list then lasts as long as one
+        // built at the forces would (built at the present positions, it would fall a step
+        // behind at every rebuild), and the build takes the sorted path. Wherever the
+        // integrator actually takes them, the list is checked against its build positions at
+        // each evaluation, as always.
+        let domain = self.domain;
+        self.sorted_pos.clear();
+        self.sorted_pos.extend(self.pos.iter().enumerate().map(|(i, x)| {
+            let y = *x + ahead(i);
+            if domain.periodic { domain.wrap(y) } else { y }
+        }));
+        self.sort_cells.build_fine(&self.sorted_pos, reach, 1, &self.domain);
+        self.resort = false;
         if self.sort_cells.in_cell_order() {
-            self.list.build_sorted(&self.pos, &self.domain);
+            self.list.build_sorted(&self.sorted_pos, &self.domain);
             return None;
         }
         self.order.clear();
         self.order.extend_from_slice(self.sort_cells.order());
-        // The list is built now, at the positions the store holds once put in this order: the
-        // sorted fast path, whatever the integrator does before the next forces (velocity
-        // Verlet drifts first). Until then `resort` would have had it wait for them.
-        self.sorted_pos.clear();
-        self.sorted_pos.extend(self.order.iter().map(|&k| self.pos[k as usize]));
-        self.list.build_sorted(&self.sorted_pos, &self.domain);
-        self.resort = false;
+        // Built now, in the order the store will hold (`resort` would have waited for the
+        // forces, after velocity Verlet's drift has moved the particles).
+        self.pos.clear();
+        self.pos.extend(self.order.iter().map(|&k| self.sorted_pos[k as usize]));
+        self.list.build_sorted(&self.pos, &self.domain);
         Some(&self.order)
     }
 
@@ -321,6 +397,10 @@ impl Interaction for PairInteraction {
         false
     }
 
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
+
     fn clone_box(&self) -> Box<dyn Interaction> {
         Box::new(self.clone())
     }
@@ -363,7 +443,7 @@ impl TreeGravity {
 impl TreeGravity {
     /// Accelerations at the present positions into `self.acc`.
     fn compute(&mut self, p: &Particles) {
-        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
+        read(p, &Domain::open(), &mut self.pos, Some(&mut self.mass));
         self.tree.build(&self.pos, &self.mass);
         self.acc.clear();
         self.acc.resize(self.pos.len(), DVec3::ZERO);
@@ -415,9 +495,13 @@ impl Interaction for TreeGravity {
     }
 
     fn potential(&mut self, p: &Particles) -> Option<f64> {
-        read(p, &Domain::open(), &mut self.pos, &mut self.mass);
+        read(p, &Domain::open(), &mut self.pos, Some(&mut self.mass));
         self.tree.build(&self.pos, &self.mass);
         Some(self.tree.potential(self.g, self.theta, self.softening))
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {
@@ -441,14 +525,18 @@ pub struct SpringInteraction {
     pub springs: Vec<Spring>,
     /// Triangles by particle id, for the air.
     pub triangles: Vec<[u32; 3]>,
-    /// Ids of pinned particles, with where they are held.
-    pub pins: Vec<(u64, Vec3)>,
+    /// Ids of pinned particles, with where they are held (m).
+    pub pins: Vec<(u64, DVec3)>,
     /// The air around the triangles.
     pub air: Air,
     /// Springs past this strain break. Default none.
     pub tear_strain: Option<f64>,
     /// Backward Euler for the network (see above) instead of explicit forces. Default false.
     pub implicit: bool,
+    /// Where the implicit solve's conjugate gradients stop: the residual's fraction of the
+    /// right-hand side. Default `None`: 1e-6 in a single-precision system (the forces are
+    /// handed over in f32, good to 6e-8), 1e-10 in a double-precision one.
+    pub tolerance: Option<f64>,
     index: Vec<u32>,
     /// One more than the largest id the network names.
     top: u64,
@@ -468,11 +556,9 @@ pub struct SpringInteraction {
 impl Default for SpringInteraction {
     fn default() -> Self {
         // An effects network moves steadily from step to step: each implicit solve starts from
-        // the last, and stops at a residual of 1e-6 of the right-hand side (the forces are
-        // handed over in f32, good to 6e-8).
+        // the last (the tolerance is set at each solve, `tolerance`).
         let mut solver = Implicit::default();
         solver.warm_start = true;
-        solver.tolerance = 1e-6;
         SpringInteraction {
             springs: Vec::new(),
             triangles: Vec::new(),
@@ -480,6 +566,7 @@ impl Default for SpringInteraction {
             air: Air::default(),
             tear_strain: None,
             implicit: false,
+            tolerance: None,
             index: Vec::new(),
             top: 0,
             member: Vec::new(),
@@ -498,7 +585,7 @@ impl SpringInteraction {
     pub fn new(
         springs: Vec<Spring>,
         triangles: Vec<[u32; 3]>,
-        pins: Vec<(u64, Vec3)>,
+        pins: Vec<(u64, DVec3)>,
         air: Air,
         tear_strain: Option<f64>,
     ) -> Self {
@@ -518,10 +605,31 @@ impl SpringInteraction {
         SpringInteraction { springs, triangles, pins, air, tear_strain, top, member, ..Default::default() }
     }
 
+    /// Puts `net` into `sys`: its particles (positions, velocities and masses in f64, each
+    /// otherwise `particle`, immortal unless `particle` says otherwise) with new ids, and the
+    /// interaction that joins them, its springs, triangles, air and tear strain, the pinned
+    /// ones held where they are. Returns it (for the caller to push into `sys.interactions`)
+    /// and the particles' ids in the network's order; `None`, with nothing added, when the
+    /// system has not the room. The network's `gravity` and `drag` are the system's to apply
+    /// (its forces), not the interaction's.
+    pub fn join(sys: &mut ParticleSystem, net: &SpringNet, particle: NewParticle) -> Option<(Self, Vec<u64>)> {
+        if sys.particles().len() + net.pos.len() > sys.particles().capacity() {
+            return None;
+        }
+        let mut ids = Vec::with_capacity(net.pos.len());
+        for ((x, v), m) in net.pos.iter().zip(&net.vel).zip(&net.mass) {
+            ids.push(sys.particles_mut().push_f64(particle, *x, *v, *m, None)?.0);
+        }
+        let id = |i: u32| ids[i as usize] as u32;
+        let springs = net.springs.iter().map(|sp| Spring { a: id(sp.a), b: id(sp.b), ..*sp }).collect();
+        let triangles = net.triangles.iter().map(|t| t.map(id)).collect();
+        let pins = (0..net.pos.len()).filter(|&i| net.pinned[i]).map(|i| (ids[i], net.pos[i])).collect();
+        Some((SpringInteraction::new(springs, triangles, pins, net.air, net.tear_strain), ids))
+    }
+
     /// The network's living particles as a [`SpringNet`] of their own (f64), under the
     /// system's uniform acceleration `g`, for the solver.
     fn gather(&mut self, p: &Particles, g: Vec3) {
-        let (x, v, m) = (p.positions(), p.velocities(), p.masses());
         let net = &mut self.net;
         net.pos.clear();
         net.vel.clear();
@@ -539,9 +647,11 @@ impl SpringInteraction {
                 let k = k as usize;
                 self.local[id] = self.store.len() as u32;
                 self.store.push(k);
-                net.pos.push(x[k].as_dvec3());
-                net.vel.push(v[k].as_dvec3());
-                net.mass.push(f64::from(m[k]));
+                // The f64 state in a double-precision store, the f32 one widened otherwise.
+                let (x, v, m) = p.state64(k);
+                net.pos.push(x);
+                net.vel.push(v);
+                net.mass.push(m);
                 net.pinned.push(false);
             }
         }
@@ -569,7 +679,7 @@ impl SpringInteraction {
     /// Δv; the integrator will add h·g itself, so the force handed to it is m·(Δv/h − g).
     /// (Leaving g out of the solve would let the pinned particles' held velocity bias the
     /// cloth's rest shape near the pins.)
-    fn implicit_forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> f64 {
+    fn implicit_forces(&mut self, p: &Particles, step: &SubStep, mut add: impl FnMut(usize, DVec3)) -> f64 {
         self.gather(p, step.uniform);
         // The last answer is a fair start only for the same particles in the same numbering.
         let ids = p.ids();
@@ -580,13 +690,14 @@ impl SpringInteraction {
             self.solved_ids.clear();
             self.solved_ids.extend(self.store.iter().map(|&k| ids[k] as u32));
         }
+        self.solver.tolerance = self.tolerance.unwrap_or(if p.is_f64() { 1e-10 } else { 1e-6 });
         // A step of no length changes no velocity (and m·Δv/h would divide by zero).
         if step.h > 0.0 {
             let h = f64::from(step.h);
             let g = step.uniform.as_dvec3();
             let dv = self.solver.solve(&self.net, h);
             for ((&k, d), m) in self.store.iter().zip(dv).zip(&self.net.mass) {
-                force[k] += ((*d / h - g) * *m).as_vec3();
+                add(k, (*d / h - g) * *m);
             }
         }
         self.elastic_energy(p)
@@ -615,6 +726,20 @@ impl SpringInteraction {
                 self.index[id as usize] = k as u32;
             }
         }
+    }
+
+    /// Breaks the springs stretched past the tear strain (`length(a, b)`: the distance between
+    /// store indices a and b, m), and the triangles along them; whether any broke.
+    fn tear(&mut self, length: impl Fn(usize, usize) -> f64) -> bool {
+        let Some(limit) = self.tear_strain else { return false };
+        let index = &self.index;
+        let at = |id: u32| index.get(id as usize).filter(|&&k| k != u32::MAX).map(|&k| k as usize);
+        let broken = tear_springs(&mut self.springs, |s| match (at(s.a), at(s.b)) {
+            (Some(a), Some(b)) => length(a, b) <= s.rest * (1.0 + limit),
+            _ => false,
+        });
+        drop_torn_triangles(&mut self.triangles, &broken);
+        !broken.is_empty()
     }
 
     fn at(&self, id: u32) -> Option<usize> {
@@ -649,7 +774,7 @@ impl Interaction for SpringInteraction {
     fn forces(&mut self, p: &Particles, step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         self.map_ids(p.ids());
         if self.implicit {
-            return Some(self.implicit_forces(p, step, force));
+            return Some(self.implicit_forces(p, step, |k, f| force[k] += f.as_vec3()));
         }
         self.explicit_forces(p, |k, f| force[k] += f.as_vec3());
         Some(self.elastic_energy(p))
@@ -658,10 +783,7 @@ impl Interaction for SpringInteraction {
     fn forces64(&mut self, p: &Particles, step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
         self.map_ids(p.ids());
         if self.implicit {
-            let mut narrow = vec![Vec3::ZERO; force.len()];
-            let e = self.implicit_forces(p, step, &mut narrow);
-            force.iter_mut().zip(narrow).for_each(|(f, g)| *f += g.as_dvec3());
-            return Some(e);
+            return Some(self.implicit_forces(p, step, |k, f| force[k] += f));
         }
         self.explicit_forces(p, |k, f| force[k] += f);
         Some(self.elastic_energy(p))
@@ -767,22 +889,30 @@ impl Interaction for SpringInteraction {
         let mut changed = false;
         for &(id, x) in &self.pins {
             if let Some(k) = self.at(id as u32) {
+                let x = x.as_vec3();
                 changed |= pos[k] != x || vel[k] != Vec3::ZERO;
                 pos[k] = x;
                 vel[k] = Vec3::ZERO;
             }
         }
-        if let Some(limit) = self.tear_strain {
-            let index = &self.index;
-            let at = |id: u32| index.get(id as usize).filter(|&&k| k != u32::MAX).map(|&k| k as usize);
-            let broken = tear_springs(&mut self.springs, |s| match (at(s.a), at(s.b)) {
-                (Some(a), Some(b)) => ((pos[a] - pos[b]).length() as f64) <= s.rest * (1.0 + limit),
-                _ => false,
-            });
-            changed |= !broken.is_empty();
-            drop_torn_triangles(&mut self.triangles, &broken);
+        changed | self.tear(|a, b| f64::from((pos[a] - pos[b]).length()))
+    }
+
+    fn constrain64(&mut self, pos: &mut [DVec3], vel: &mut [DVec3], ids: &[u64]) -> Option<bool> {
+        self.map_ids(ids);
+        let mut changed = false;
+        for &(id, x) in &self.pins {
+            if let Some(k) = self.at(id as u32) {
+                changed |= pos[k] != x || vel[k] != DVec3::ZERO;
+                pos[k] = x;
+                vel[k] = DVec3::ZERO;
+            }
         }
-        changed
+        Some(changed | self.tear(|a, b| (pos[a] - pos[b]).length()))
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
 
     fn clone_box(&self) -> Box<dyn Interaction> {

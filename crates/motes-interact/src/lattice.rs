@@ -34,7 +34,8 @@ pub fn maxwell_boltzmann(n: usize, t: f64, seed: u64) -> Vec<DVec3> {
     let mean = v.iter().sum::<DVec3>() / n as f64;
     v.iter_mut().for_each(|x| *x -= mean);
     let ke: f64 = v.iter().map(|x| 0.5 * x.length_squared()).sum();
-    let now = crate::diagnostics::temperature(ke, n);
+    // 2·KE/(3(n − 1)): the centre-of-mass motion's three degrees of freedom removed.
+    let now = 2.0 * ke / (3.0 * (n.max(2) - 1) as f64);
     let k = (t / now).sqrt();
     v.iter_mut().for_each(|x| *x *= k);
     v

@@ -10,26 +10,27 @@
 //! the AVX2 and FMA units, chosen at run time ([`gravity::accelerations_f32`]; machines with
 //! AVX-512 take the same AVX2 path, and machines without AVX2 a portable loop of eight lanes).
 //!
-//! [`md::Md`] puts them together: a system of particles with pairwise forces on a Verlet list,
-//! integrated by velocity Verlet, with its diagnostics (kinetic and potential energy, momentum,
-//! angular momentum). Same input, same bits, whatever the thread count.
+//! [`in_system`] puts them into the one [`motes::ParticleSystem`] as [`motes::Interaction`]s,
+//! evaluated at every derivative evaluation of its integrator, in f32 or f64 as the system is
+//! ([`motes::Precision`]); [`scientific`] sets up a double-precision system of given particles for
+//! the runs a scientist makes (a melt, an orbit, a cluster). Same input, same bits, whatever the
+//! thread count.
 
 #![warn(missing_docs)]
 
 pub mod barnes_hut;
 pub mod cells;
-pub mod diagnostics;
 pub mod gravity;
 pub mod implicit;
 pub mod in_system;
 pub mod lattice;
 mod lj_kernel;
-pub mod md;
 pub mod pair;
+pub mod pair_sum;
+pub mod scientific;
 pub mod springs;
 pub mod verlet_list;
 
 pub use cells::{CellList, Domain};
-pub use md::Md;
 pub use pair::{PairForce, PairKind};
 pub use verlet_list::VerletList;

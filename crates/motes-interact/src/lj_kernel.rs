@@ -8,6 +8,7 @@
 //! elsewhere [`rows_portable`] does the same operations lane by lane, in the same order and
 //! without fused multiply-adds, so both give the same bits.
 
+use crate::pair_sum::PairSums;
 use crate::verlet_list::VerletList;
 use glam::DVec3;
 
@@ -48,13 +49,13 @@ pub(crate) struct Rows<'a> {
     pub lj: &'a LjConstants,
     /// The periodic box's size, or `None` in open space.
     pub periodic: Option<DVec3>,
-    /// Sum the potential energy too (else the rows return 0).
+    /// Sum the potential energy and the virial too (else the rows return zeros).
     pub energy: bool,
 }
 
 /// The rows `lo..hi`, forces added into `buf` (which starts at particle `lo`); returns their
-/// potential energy.
-pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
+/// potential energy and virial.
+pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> PairSums {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: AVX2 is present (checked just above).
@@ -71,7 +72,7 @@ pub(crate) fn rows(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64
 }
 
 /// [`rows`] lane by lane, for machines without AVX2 (and to check the vector path against).
-pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> f64 {
+pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3]) -> PairSums {
     let Rows { pos, list, lj, periodic, energy: with_energy } = *r;
     // The minimum image in a periodic box, d − L·round(d/L) (ties to even, as the vector
     // rounding); none in open space.
@@ -82,7 +83,7 @@ pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3
     let wrap = periodic.is_some();
     let image = |d: f64, l: f64, inv_l: f64| if wrap { d - (d * inv_l).round_ties_even() * l } else { d };
     let (e24, e4) = (24.0 * lj.epsilon, 4.0 * lj.epsilon);
-    let mut energy = [0.0f64; W];
+    let (mut energy, mut virial) = ([0.0f64; W], [0.0f64; W]);
     for i in lo..hi {
         let xi = pos[i];
         let (mut fx, mut fy, mut fz) = ([0.0f64; W], [0.0f64; W], [0.0f64; W]);
@@ -104,6 +105,8 @@ pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3
                 let s = if inside { ((e24 * s6) * (1.0 - (s6 + s6))) * inv_r2 } else { 0.0 };
                 if with_energy {
                     energy[t] += if inside { ((e4 * s6) * (s6 - 1.0)) - lj.shift } else { 0.0 };
+                    // r_ij·F_ij = −s·r² (s is 0 outside).
+                    virial[t] += s * r2;
                 }
                 let (gx, gy, gz) = (dx * s, dy * s, dz * s);
                 fx[t] += gx;
@@ -122,12 +125,15 @@ pub(crate) fn rows_portable(r: &Rows<'_>, lo: usize, hi: usize, buf: &mut [DVec3
         b.y += (fy[0] + fy[1]) + (fy[2] + fy[3]);
         b.z += (fz[0] + fz[1]) + (fz[2] + fz[3]);
     }
-    (energy[0] + energy[1]) + (energy[2] + energy[3])
+    PairSums {
+        potential: (energy[0] + energy[1]) + (energy[2] + energy[3]),
+        virial: -((virial[0] + virial[1]) + (virial[2] + virial[3])),
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Rows, W};
+    use super::{PairSums, Rows, W};
     use glam::DVec3;
     use std::arch::x86_64::*;
 
@@ -154,7 +160,7 @@ mod avx2 {
         lo: usize,
         hi: usize,
         buf: &mut [DVec3],
-    ) -> f64 {
+    ) -> PairSums {
         let Rows { pos, list, lj, periodic, .. } = *r;
         let l = periodic.unwrap_or(DVec3::ZERO);
         let (lx, ly, lz) = (_mm256_set1_pd(l.x), _mm256_set1_pd(l.y), _mm256_set1_pd(l.z));
@@ -210,13 +216,13 @@ mod avx2 {
             let s =
                 _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(e24, s6), _mm256_sub_pd(one, _mm256_add_pd(s6, s6))), inv_r2);
             let s = _mm256_and_pd(inside, s);
-            let u = if ENERGY {
+            let (u, w) = if ENERGY {
                 let u = _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(e4, s6), _mm256_sub_pd(s6, one)), shift);
-                _mm256_and_pd(inside, u)
+                (_mm256_and_pd(inside, u), _mm256_mul_pd(s, r2))
             } else {
-                zero
+                (zero, zero)
             };
-            (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s), u)
+            (_mm256_mul_pd(dx, s), _mm256_mul_pd(dy, s), _mm256_mul_pd(dz, s), (u, w))
         };
         // Subtracts a batch's forces from its neighbours (Newton's third law).
         let scatter = |buf: &mut [DVec3], js: &[u32], (gx, gy, gz): (__m256d, __m256d, __m256d)| {
@@ -239,11 +245,11 @@ mod avx2 {
                 }
             }
         };
-        let add = |(a, b, c, d): (__m256d, __m256d, __m256d, __m256d),
-                   (x, y, z, w): (__m256d, __m256d, __m256d, __m256d)| {
-            (_mm256_add_pd(a, x), _mm256_add_pd(b, y), _mm256_add_pd(c, z), _mm256_add_pd(d, w))
+        type Sums = (__m256d, __m256d, __m256d, (__m256d, __m256d));
+        let add = |(a, b, c, (d, e)): Sums, (x, y, z, (w, v)): Sums| {
+            (_mm256_add_pd(a, x), _mm256_add_pd(b, y), _mm256_add_pd(c, z), (_mm256_add_pd(d, w), _mm256_add_pd(e, v)))
         };
-        let mut energy = zero;
+        let mut energy = (zero, zero);
         for i in lo..hi {
             let row = list.of(i);
             if let Some(&top) = row.last() {
@@ -281,10 +287,13 @@ mod avx2 {
             b.y += sum(sums.1);
             b.z += sum(sums.2);
         }
-        let mut e = [0.0f64; W];
-        // SAFETY: e holds four f64.
-        unsafe { _mm256_storeu_pd(e.as_mut_ptr(), energy) };
-        (e[0] + e[1]) + (e[2] + e[3])
+        let (mut e, mut w) = ([0.0f64; W], [0.0f64; W]);
+        // SAFETY: e and w hold four f64 each.
+        unsafe {
+            _mm256_storeu_pd(e.as_mut_ptr(), energy.0);
+            _mm256_storeu_pd(w.as_mut_ptr(), energy.1);
+        }
+        PairSums { potential: (e[0] + e[1]) + (e[2] + e[3]), virial: -((w[0] + w[1]) + (w[2] + w[3])) }
     }
 }
 
@@ -316,8 +325,9 @@ mod tests {
             let (mut a, mut b) = (vec![DVec3::ZERO; pos.len()], vec![DVec3::ZERO; pos.len()]);
             let ea = rows(&r, 0, pos.len(), &mut a);
             let eb = rows_portable(&r, 0, pos.len(), &mut b);
-            assert_eq!(ea.to_bits(), eb.to_bits(), "energy, periodic {periodic}");
-            assert!(ea.is_finite() && a.iter().all(|f| f.is_finite()));
+            assert_eq!(ea.potential.to_bits(), eb.potential.to_bits(), "energy, periodic {periodic}");
+            assert_eq!(ea.virial.to_bits(), eb.virial.to_bits(), "virial, periodic {periodic}");
+            assert!(ea.potential.is_finite() && ea.virial.is_finite() && a.iter().all(|f| f.is_finite()));
             for (fa, fb) in a.iter().zip(&b) {
                 assert_eq!(fa.to_array().map(f64::to_bits), fb.to_array().map(f64::to_bits));
             }
@@ -325,12 +335,24 @@ mod tests {
             let lo = pos.len() / 3;
             let (mut c, mut d) = (vec![DVec3::ZERO; pos.len() - lo], vec![DVec3::ZERO; pos.len() - lo]);
             let (ec, ed) = (rows(&r, lo, pos.len(), &mut c), rows_portable(&r, lo, pos.len(), &mut d));
-            assert_eq!(ec.to_bits(), ed.to_bits());
+            assert_eq!(ec, ed);
             assert!(c.iter().zip(&d).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
             // Without the energy, the same forces.
             let mut c = vec![DVec3::ZERO; pos.len()];
-            assert_eq!(rows(&Rows { energy: false, ..r }, 0, pos.len(), &mut c), 0.0);
+            assert_eq!(rows(&Rows { energy: false, ..r }, 0, pos.len(), &mut c), PairSums::default());
             assert!(a.iter().zip(&c).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
+            // The virial is Σ r·F = Σ 24ε·s⁶·(2s⁶ − 1) over the pairs inside the cutoff.
+            let mut w = 0.0;
+            for i in 0..pos.len() {
+                for &j in list.of(i) {
+                    let r2 = domain.delta(pos[i], pos[j as usize]).length_squared();
+                    if r2 > 0.0 && r2 < 2.5 * 2.5 {
+                        let s6 = r2.powi(-3);
+                        w += 24.0 * s6 * (2.0 * s6 - 1.0);
+                    }
+                }
+            }
+            assert!((ea.virial - w).abs() < 1e-12 * w.abs(), "virial {} against {w}", ea.virial);
             let total: DVec3 = a.iter().sum();
             assert!(total.length() < 1e-9, "Newton's third law: {total}");
         }

@@ -1,6 +1,7 @@
 //! Damped springs and spring networks (lectures 001 and 002): ropes, cloth with structural,
-//! shear and bend springs, 3D lattices; pinned particles; explicit stepping. The implicit step
-//! is in [`crate::implicit`].
+//! shear and bend springs, 3D lattices; pinned particles. A network is stepped as particles of
+//! a [`motes::ParticleSystem`] ([`crate::in_system::SpringInteraction::join`]), explicitly by its
+//! integrator or by backward Euler ([`crate::implicit`]).
 //!
 //! A spring between a and b with d = x_a − x_b, rest length s, stiffness k_s (N/m) and damping
 //! k_d (N·s/m) pushes a by f_a = −(k_s(|d| − s) + k_d(ḋ·d)/|d|)·d/|d|, and b by −f_a.
@@ -169,34 +170,6 @@ impl SpringNet {
         });
         drop_torn_triangles(&mut self.triangles, &broken);
         broken.len()
-    }
-
-    /// One explicit (forward) Euler step: x += h·v, v += h·f/m, from the same state.
-    pub fn step_explicit_euler(&mut self, h: f64, scratch: &mut Vec<DVec3>) {
-        self.forces(scratch);
-        for (i, f) in scratch.iter().enumerate() {
-            if self.pinned[i] {
-                self.vel[i] = DVec3::ZERO;
-                continue;
-            }
-            self.pos[i] += self.vel[i] * h;
-            self.vel[i] += *f * (h / self.mass[i]);
-        }
-        self.tear();
-    }
-
-    /// One symplectic Euler step: v += h·f/m, then x += h·v.
-    pub fn step_symplectic_euler(&mut self, h: f64, scratch: &mut Vec<DVec3>) {
-        self.forces(scratch);
-        for (i, f) in scratch.iter().enumerate() {
-            if self.pinned[i] {
-                self.vel[i] = DVec3::ZERO;
-                continue;
-            }
-            self.vel[i] += *f * (h / self.mass[i]);
-            self.pos[i] += self.vel[i] * h;
-        }
-        self.tear();
     }
 
     /// Kinetic energy plus the springs' elastic energy ½k_s(|d| − s)², minus m·g·x.

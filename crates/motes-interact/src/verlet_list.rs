@@ -101,20 +101,21 @@ impl VerletList {
         if let Some(n) = self.every {
             return self.since_build + 1 >= n.max(1);
         }
-        let limit = 0.25 * self.skin * self.skin;
-        pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > limit)
+        moved_beyond(pos, &self.reference, None::<&fn(usize) -> DVec3>, 0.5 * self.skin, domain)
     }
 
-    /// True when the list is stale or will be once particles move `margin` further: some
-    /// particle is within `margin` of having moved half the skin since the build (for
-    /// rebuilding a little early, at a moment of the caller's choosing).
+    /// True when the list is stale now or will be after a step of `h` seconds: some particle
+    /// carried on by `ahead(i)` (m: its velocity and acceleration's h·v + h²·a/2) has moved more
+    /// than 0.49 skin since the build (a fiftieth of the half skin to spare for what the
+    /// integrator does otherwise). For rebuilding just before the list would go stale, at a
+    /// moment of the caller's choosing; a prediction that misses only means the list rebuilds
+    /// at the forces instead.
     #[must_use]
-    pub fn stale_within(&self, pos: &[DVec3], margin: f64, domain: &Domain) -> bool {
+    pub fn stale_after(&self, pos: &[DVec3], ahead: impl Fn(usize) -> DVec3, domain: &Domain) -> bool {
         if self.reference.len() != pos.len() || self.builds == 0 || self.every.is_some() {
             return self.stale(pos, domain);
         }
-        let reach = (0.5 * self.skin - margin).max(0.0);
-        pos.iter().zip(&self.reference).any(|(x, r)| domain.delta(*r, *x).length_squared() > reach * reach)
+        moved_beyond(pos, &self.reference, Some(&ahead), 0.49 * self.skin, domain)
     }
 
     /// Rebuilds if [`VerletList::stale`]; returns whether it did.
@@ -376,4 +377,43 @@ impl<'a> Columns<'a> {
         }
         full
     }
+}
+
+/// Whether some particle is farther than `reach` from its reference position (minimum image in
+/// a periodic box, for displacements under 1.5 box lengths), its position first carried on by
+/// `ahead(i)` when given. Branch-free over blocks (a select per coordinate for the image);
+/// stops at the first block with a particle beyond.
+fn moved_beyond<A: Fn(usize) -> DVec3>(
+    pos: &[DVec3],
+    reference: &[DVec3],
+    ahead: Option<&A>,
+    reach: f64,
+    domain: &Domain,
+) -> bool {
+    const BLOCK: usize = 256;
+    let limit = reach * reach;
+    let (l, periodic) = (domain.size(), domain.periodic);
+    let image = |d: f64, l: f64| {
+        if periodic {
+            let over = if d > 0.5 * l { l } else { 0.0 };
+            let under = if d < -0.5 * l { l } else { 0.0 };
+            d - over + under
+        } else {
+            d
+        }
+    };
+    let farthest = |k: usize| {
+        let (lo, hi) = (k * BLOCK, ((k + 1) * BLOCK).min(pos.len()));
+        let mut m = 0.0f64;
+        for i in lo..hi {
+            let mut d = pos[i] - reference[i];
+            if let Some(ahead) = ahead {
+                d += ahead(i);
+            }
+            let (x, y, z) = (image(d.x, l.x), image(d.y, l.y), image(d.z, l.z));
+            m = m.max(x * x + y * y + z * z);
+        }
+        m
+    };
+    (0..pos.len().div_ceil(BLOCK)).any(|k| farthest(k) > limit)
 }

@@ -2,23 +2,28 @@
 //! direct summation, and the f32 vector kernel against the f64 reference.
 
 use glam::DVec3;
+use motes::ParticleSystem;
 use motes_interact::barnes_hut::Octree;
 use motes_interact::gravity::{Bodies32, Rsqrt, accelerations_f32, accelerations_f32_with, accelerations_f64};
+use motes_interact::in_system::PairInteraction;
 use motes_interact::lattice::plummer;
-use motes_interact::{Domain, Md, PairForce, PairKind};
+use motes_interact::scientific::Bodies;
+use motes_interact::{PairForce, PairKind};
 
-/// Two bodies of mass ½ (G = 1, so μ = 1) on an orbit with a = 1, e = 0.5, starting at apoapsis.
-fn kepler(steps_per_orbit: f64) -> Md {
+/// Two bodies of mass ½ (G = 1, so μ = 1) on an orbit with a = 1, e = 0.5, starting at apoapsis,
+/// in a double-precision system under velocity Verlet.
+fn kepler(steps_per_orbit: f64) -> ParticleSystem {
     let (a, e) = (1.0f64, 0.5f64);
     let r = a * (1.0 + e);
     let v = ((1.0 - e) / (a * (1.0 + e))).sqrt();
     let pos = vec![DVec3::new(-0.5 * r, 0.0, 0.0), DVec3::new(0.5 * r, 0.0, 0.0)];
     let vel = vec![DVec3::new(0.0, -0.5 * v, 0.0), DVec3::new(0.0, 0.5 * v, 0.0)];
+    let mut bodies = Bodies::new(pos, vel);
+    bodies.mass = vec![0.5, 0.5];
+    let mut sys = bodies.into_system(std::f64::consts::TAU / steps_per_orbit);
     let g = PairForce::new(PairKind::Gravity { g: 1.0, softening: 0.0 });
-    let mut md = Md::new(pos, vel, Domain::open(), vec![g], std::f64::consts::TAU / steps_per_orbit, 0.0);
-    md.mass = vec![0.5, 0.5];
-    md.compute_forces();
-    md
+    sys.interactions.push(Box::new(PairInteraction::new(g, 0.0)));
+    sys
 }
 
 /// Kepler's third law: T = 2π√(a³/μ) = 2π. Measured between successive periapsis passages (the
@@ -29,26 +34,37 @@ fn kepler(steps_per_orbit: f64) -> Md {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "10⁷ steps: run with --release")]
 fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
-    let mut md = kepler(1e4);
-    let e0 = md.total_energy();
-    let radial = |md: &Md| (md.pos[1] - md.pos[0]).dot(md.vel[1] - md.vel[0]);
-    let mut last = radial(&md);
+    let mut sys = kepler(1e4);
+    let dt = sys.settings.dt;
+    // The energy from the state (the pair law's potential at the state the step's last force
+    // pass was at: no second pass).
+    let energy = |s: &mut ParticleSystem| s.diagnostics().total();
+    let e0 = energy(&mut sys);
+    let radial = |s: &ParticleSystem| {
+        let p = s.particles();
+        let ((x0, v0, _), (x1, v1, _)) = (p.state64(0), p.state64(1));
+        (x1 - x0).dot(v1 - v0)
+    };
+    let mut last = radial(&sys);
     let mut passages = Vec::new();
     let (mut first100, mut last100) = (0.0f64, 0.0f64);
     for step in 1..=10_000_000u64 {
-        md.step();
-        let now = radial(&md);
+        sys.step().unwrap();
+        let now = radial(&sys);
         if last < 0.0 && now >= 0.0 {
             // Linear interpolation of the zero crossing within the step.
-            passages.push((step as f64 - now / (now - last)) * md.dt);
+            passages.push((step as f64 - now / (now - last)) * dt);
         }
         last = now;
-        let err = (md.total_energy() - e0).abs() / e0.abs();
-        if step <= 1_000_000 {
-            first100 = first100.max(err);
-        }
-        if step > 9_000_000 {
-            last100 = last100.max(err);
+        // The energy every tenth step (the diagnostics sum in f64 over the system).
+        if step % 10 == 0 {
+            let err = (energy(&mut sys) - e0).abs() / e0.abs();
+            if step <= 1_000_000 {
+                first100 = first100.max(err);
+            }
+            if step > 9_000_000 {
+                last100 = last100.max(err);
+            }
         }
     }
     let periods: Vec<f64> = passages.windows(2).map(|w| w[1] - w[0]).collect();
@@ -60,12 +76,12 @@ fn issue_5_kepler_orbit_period_and_bounded_energy_error() {
     assert!(first100 < 1e-5, "energy error {first100:e}");
     // Halving Δt: the amplitude over ten orbits falls about 4× (second order).
     let amplitude = |steps: f64| {
-        let mut md = kepler(steps);
-        let e0 = md.total_energy();
+        let mut sys = kepler(steps);
+        let e0 = energy(&mut sys);
         let mut worst = 0.0f64;
         for _ in 0..(10.0 * steps) as usize {
-            md.step();
-            worst = worst.max((md.total_energy() - e0).abs());
+            sys.step().unwrap();
+            worst = worst.max((energy(&mut sys) - e0).abs());
         }
         worst
     };

@@ -70,12 +70,14 @@ fn issue_5_pairwise_forces_in_a_system_are_deterministic_across_threads() {
     assert_eq!(run(1), run(2));
 }
 
-/// Backward Euler inside a `ParticleSystem` is the standalone backward-Euler step: a stretched
-/// cloth released without gravity (pinned at two corners), stepped by the system with
-/// `implicit = true` under symplectic Euler (f32 state), follows `Implicit::step` on the same
-/// `SpringNet` (f64) to within f32 rounding, at a stiffness where explicit stepping explodes.
+/// Backward Euler inside a `ParticleSystem` (issue 5): a stretched cloth released without
+/// gravity (pinned at two corners), stepped by a single-precision system with `implicit = true`
+/// under symplectic Euler, takes at every step the backward-Euler step of its own state —
+/// v′ = v + Δv with Δv from [`Implicit::solve`] on that state, x′ = x + h·v′ — to f32 rounding,
+/// at a stiffness where explicit stepping explodes; a bystander outside the network feels
+/// nothing.
 #[test]
-fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
+fn issue_5_implicit_springs_in_a_system_take_backward_euler_steps() {
     use glam::DVec3;
     use motes_interact::implicit::Implicit;
     use motes_interact::springs::SpringNet;
@@ -85,59 +87,60 @@ fn issue_5_implicit_springs_in_a_system_follow_backward_euler() {
     for x in &mut net.pos {
         x.y *= 1.2;
     }
+    let cloth = |sys: &mut ParticleSystem, implicit: bool| {
+        let (mut network, ids) = SpringInteraction::join(sys, &net, NewParticle::default()).unwrap();
+        network.implicit = implicit;
+        sys.interactions.push(Box::new(network));
+        ids
+    };
     let mut sys = ParticleSystem::new(Settings { dt: h as f64, capacity: 65, parallel: false, ..Default::default() });
     // A bystander with the lowest id, not in the network: the network's solve leaves it alone.
     let bystander = sys.add_particle(NewParticle {
         position: Vec3::new(5.0, 5.0, 5.0),
         velocity: Vec3::new(1.0, 0.0, 0.0),
         mass: 1.0,
-        lifetime: f32::INFINITY,
         ..Default::default()
     });
     let bystander = bystander.unwrap().0;
-    let mut ids = Vec::new();
-    for (x, m) in net.pos.iter().zip(&net.mass) {
-        let id = sys.add_particle(NewParticle {
-            position: x.as_vec3(),
-            mass: *m as f32,
-            lifetime: f32::INFINITY,
-            ..Default::default()
-        });
-        ids.push(id.unwrap().0 as u32);
-    }
-    let springs = net.springs.iter().map(|s| Spring { a: ids[s.a as usize], b: ids[s.b as usize], ..*s }).collect();
-    let pins =
-        (0..net.pos.len()).filter(|&i| net.pinned[i]).map(|i| (u64::from(ids[i]), net.pos[i].as_vec3())).collect();
-    let mut network = SpringInteraction::new(springs, vec![], pins, Air::default(), None);
-    network.implicit = true;
-    sys.interactions.push(Box::new(network));
-    let mut solver = Implicit::default();
-    let mut largest = 0.0f64;
-    for step in 0..200 {
-        sys.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
-        solver.step(&mut net, f64::from(h));
+    let ids = cloth(&mut sys, true);
+    // The network's state as the system holds it, in the network's order.
+    let state = |sys: &ParticleSystem, net: &mut SpringNet| {
         let p = sys.particles();
         for (k, &id) in ids.iter().enumerate() {
-            let i = p.ids().iter().position(|&q| q == u64::from(id)).unwrap();
-            largest = largest.max((p.positions()[i].as_dvec3() - net.pos[k]).length());
+            let i = p.ids().iter().position(|&q| q == id).unwrap();
+            net.pos[k] = p.positions()[i].as_dvec3();
+            net.vel[k] = p.velocities()[i].as_dvec3();
+        }
+    };
+    let mut solver = Implicit::default();
+    let (mut now, mut next) = (net.clone(), net.clone());
+    let mut largest = 0.0f64;
+    for step in 0..200 {
+        state(&sys, &mut now);
+        let dv = solver.solve(&now, f64::from(h)).to_vec();
+        sys.step().unwrap_or_else(|e| panic!("step {step}: {e}"));
+        state(&sys, &mut next);
+        for (k, dv) in dv.iter().enumerate() {
+            let v = if now.pinned[k] { DVec3::ZERO } else { now.vel[k] + *dv };
+            let x = if now.pinned[k] { now.pos[k] } else { now.pos[k] + v * f64::from(h) };
+            largest = largest.max((next.pos[k] - x).length() / f64::from(h)).max((next.vel[k] - v).length());
         }
     }
-    assert!(largest < 1e-5, "the system strays {largest} m from backward Euler");
+    eprintln!("largest departure from a backward-Euler step: {largest:.2e} m/s");
+    assert!(largest < 2e-5, "a step strays {largest} m/s from backward Euler's");
     let p = sys.particles();
     let b = p.ids().iter().position(|&q| q == bystander).unwrap();
     assert_eq!(p.velocities()[b], Vec3::new(1.0, 0.0, 0.0), "the bystander feels nothing");
-    // It moved (the comparison is not of two resting cloths): the bottom edge rose towards the
+    // It moved (the comparison is not of resting cloths): the bottom edge rose towards the
     // rest length below the pinned top (0.84 − 0.7 m), and it has rung down.
-    let bottom = net.pos[4];
-    assert!(bottom.y > 0.1, "the bottom edge sprang back up: {bottom}");
-    assert!(net.vel.iter().all(|v| v.length() < 0.5), "it rings down");
-    // The same cloth stepped explicitly (symplectic Euler, as the system would) explodes.
-    let mut scratch = Vec::new();
-    let mut explicit = SpringNet::cloth(DVec3::ZERO, 8, 8, 0.1, 0.5, ks, 0.5);
-    explicit.pos.iter_mut().for_each(|x| x.y *= 1.2);
+    assert!(next.pos[4].y > 0.1, "the bottom edge sprang back up: {}", next.pos[4]);
+    assert!(next.vel.iter().all(|v| v.length() < 0.5), "it rings down");
+    // The same cloth stepped explicitly (symplectic Euler) explodes: the system stops it.
+    let mut explicit =
+        ParticleSystem::new(Settings { dt: h as f64, capacity: 64, parallel: false, ..Default::default() });
+    cloth(&mut explicit, false);
     let exploded = (0..200).any(|_| {
-        explicit.step_symplectic_euler(f64::from(h), &mut scratch);
-        explicit.pos.iter().any(|x| !x.is_finite() || x.length() > 10.0)
+        explicit.step().is_err() || explicit.particles().positions().iter().any(|x| !x.is_finite() || x.length() > 10.0)
     });
     assert!(exploded, "explicit stepping was expected to explode at k = {ks} N/m, h = {h} s");
 }

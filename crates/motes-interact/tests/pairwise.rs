@@ -1,10 +1,15 @@
-//! Pairwise forces (issue 5): total momentum conserved to 1e-6 (relative) over 1000 steps for
-//! each law; the Lennard-Jones melt's energy drift against Δt and against LAMMPS.
+//! Pairwise forces (issue 5) in the one `ParticleSystem` (issue 13), double precision under
+//! velocity Verlet: total momentum conserved to 1e-6 (relative) over 1000 steps for each law;
+//! the Lennard-Jones melt's energy error against Δt; reordering by cell; determinism at scale.
+//! (The melt against LAMMPS, through the scene file: `motes-scene/tests/lammps_melt.rs`.)
 
 use glam::DVec3;
+use motes::ParticleSystem;
 use motes::rng::Stream;
+use motes_interact::in_system::PairInteraction;
 use motes_interact::lattice::{fcc, maxwell_boltzmann};
-use motes_interact::{Domain, Md, PairForce, PairKind};
+use motes_interact::scientific::Bodies;
+use motes_interact::{Domain, PairForce, PairKind};
 
 /// A jittered 6×6×6 grid of spacing 0.5 in [0, 3)³ (no two particles closer than 0.3) with
 /// random velocities.
@@ -23,8 +28,21 @@ fn jittered_grid(speed: f64, seed: u64) -> (Vec<DVec3>, Vec<DVec3>) {
     (pos, vel)
 }
 
+/// `law` between every two particles, in `domain`, on a list with a 0.3 skin.
+fn pair(law: PairForce, domain: Domain) -> Box<PairInteraction> {
+    let mut pair = PairInteraction::new(law, 0.3);
+    pair.domain = domain;
+    Box::new(pair)
+}
+
+/// The pair law of a system with one.
+fn pair_of(sys: &ParticleSystem) -> &PairInteraction {
+    sys.interactions[0].as_any().and_then(|a| a.downcast_ref()).expect("a pair law")
+}
+
 /// Momentum of a cloud whose net momentum is large (so the relative error is meaningful), over
-/// 1000 velocity-Verlet steps, for every pairwise law, open and periodic.
+/// 1000 velocity-Verlet steps, for every pairwise law, open and periodic; masses and charges
+/// differ from particle to particle (charges by tag).
 #[test]
 fn issue_5_total_momentum_is_conserved_by_every_pairwise_force() {
     let laws = [
@@ -41,40 +59,46 @@ fn issue_5_total_momentum_is_conserved_by_every_pairwise_force() {
             }
             let (pos, mut vel) = jittered_grid(0.3, 10 + k as u64);
             vel.iter_mut().for_each(|v| *v += DVec3::new(1.0, 0.5, -0.25));
-            let domain = if periodic { Domain::periodic_cube(3.0) } else { Domain::open() };
-            let mut md = Md::new(pos, vel, domain, vec![law], 1e-3, 0.3);
+            let mut bodies = Bodies::new(pos, vel);
             let mut rng = Stream::new(4, 4);
-            md.mass.iter_mut().for_each(|m| *m = 0.5 + rng.unit() as f64);
-            md.charge.iter_mut().enumerate().for_each(|(i, q)| *q = if i % 2 == 0 { 1.0 } else { -0.7 });
-            md.compute_forces();
-            let p0 = md.momentum();
-            let mut worst_force = 0.0f64;
+            bodies.mass.iter_mut().for_each(|m| *m = 0.5 + rng.unit() as f64);
+            bodies.tag.iter_mut().enumerate().for_each(|(i, t)| *t = (i % 2) as u32);
+            let v0 = bodies.vel.clone();
+            let mut sys = bodies.into_system(1e-3);
+            let domain = if periodic { Domain::periodic_cube(3.0) } else { Domain::open() };
+            let mut law = pair(law, domain);
+            law.charges = vec![1.0, -0.7];
+            sys.interactions.push(law);
+            let p0 = sys.momentum();
             for _ in 0..1000 {
-                md.step();
-                worst_force = worst_force.max(md.force.iter().map(|f| f.length()).fold(0.0, f64::max));
+                sys.step().unwrap();
             }
-            let err = (md.momentum() - p0).length() / p0.length();
-            assert!(worst_force > 1e-3, "law {k}: the force did something");
+            let err = (sys.momentum() - p0).length() / p0.length();
+            let kicked = Bodies::of(&sys).vel.iter().zip(&v0).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+            assert!(kicked > 1e-3, "law {k}: the force did something ({kicked} m/s at most)");
             assert!(err < 1e-6, "law {k} periodic {periodic}: momentum drifted by {err:e}");
         }
     }
 }
 
-fn melt(cells: usize, dt: f64, shift: bool) -> Md {
+/// The benchmark's melt: an fcc crystal of `cells`³ unit cells at density 0.8442, T = 1.44, in its
+/// periodic box, LJ cut at 2.5σ (`shift`: the energy shifted to 0 there), steps of `dt`.
+fn melt(cells: usize, dt: f64, shift: bool) -> ParticleSystem {
     let (pos, side) = fcc(cells, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
-    let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, shift);
-    Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], dt, 0.3)
+    let mut sys = Bodies::new(pos, vel).into_system(dt);
+    sys.interactions.push(pair(PairForce::lennard_jones(1.0, 1.0, 2.5, shift), Domain::periodic_cube(side)));
+    sys
 }
 
 /// Largest |E(t) − E(0)| per atom over `time` reduced units.
-fn energy_error(md: &mut Md, time: f64) -> f64 {
-    let n = md.pos.len() as f64;
-    let e0 = md.total_energy();
+fn energy_error(sys: &mut ParticleSystem, time: f64) -> f64 {
+    let n = sys.particles().len() as f64;
+    let e0 = sys.diagnostics().total();
     let mut worst = 0.0f64;
-    for _ in 0..(time / md.dt).round() as usize {
-        md.step();
-        worst = worst.max((md.total_energy() - e0).abs());
+    for _ in 0..(time / sys.settings.dt).round() as usize {
+        sys.step().unwrap();
+        worst = worst.max((sys.diagnostics().total() - e0).abs());
     }
     worst / n
 }
@@ -99,68 +123,14 @@ fn issue_5_lj_melt_energy_error_falls_with_the_step_at_32000_atoms() {
     assert!(coarse / fine >= 2.5, "error {coarse:e} at Δt = 0.005, {fine:e} at 0.0025");
 }
 
-/// Pairs closer than `rc` (the list holds every one of them).
-fn pairs_inside(md: &Md, rc: f64) -> usize {
-    (0..md.pos.len())
-        .map(|i| {
-            md.list.of(i).iter().filter(|&&j| md.domain.delta(md.pos[i], md.pos[j as usize]).length() < rc).count()
-        })
-        .sum()
-}
-
-/// The LAMMPS melt benchmark itself: 32,000 atoms, plain cutoff, Δt = 0.005, against LAMMPS run
-/// here twice. On its own benchmark (its own random velocities, so another trajectory of the
-/// same problem) LAMMPS prints −4.6134, −4.6224 and −4.6202 per atom at steps 0, 100 and 1000:
-/// ours agree within 5e-4. On the same start as ours (`examples/melt_data.rs` writes it for
-/// LAMMPS's `read_data`; `benches/peers/in.lj-same-start`, its lists rebuilt as ours are) LAMMPS
-/// prints −4.6134356, −4.6221933 and −4.6204127: ours agree in all seven printed digits (the
-/// test allows 1e-5: a pair that sits on the cutoff at step 1000 in one run and not in the
-/// other moves the total by 5e-7 per atom), so our drift over the 1000 steps is LAMMPS's. With the plain cutoff the force is the
-/// gradient of the *shifted* potential, so that drift is nearly all pairs crossing the cutoff as
-/// the crystal melts (N_inside·U(rc) changes); what the integrator conserves is
-/// E − N_inside·U(rc), and its own error is checked to be a small part of the drift. Release.
+/// Reordering by cell (the pair law asks the system to, before its list rebuilds) moves every
+/// column together without changing the physics: a run that reorders and one that does not
+/// keep, id for id, the same positions to rounding over 60 steps of a 4,000-atom melt whose
+/// store starts shuffled, and the store's order really changed. Two laws (Lennard-Jones and a
+/// cut Coulomb law with charges by tag), each on its own list.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "32,000 atoms × 1000 steps: run with --release")]
-fn issue_5_lj_melt_matches_lammps() {
-    let mut md = melt(20, 0.005, false);
-    let n = md.pos.len() as f64;
-    assert_eq!(md.pos.len(), 32_000);
-    let u_rc = 4.0 * (2.5f64.powi(-12) - 2.5f64.powi(-6));
-    let conserved = |md: &Md| (md.total_energy() - pairs_inside(md, 2.5) as f64 * u_rc) / n;
-    let e0 = md.total_energy() / n;
-    let c0 = conserved(&md);
-    let mut e100 = f64::NAN;
-    for step in 1..=1000 {
-        md.step();
-        if step == 100 {
-            e100 = md.total_energy() / n;
-        }
-    }
-    let e1000 = md.total_energy() / n;
-    let drift = (e1000 - e0).abs();
-    let integration = (conserved(&md) - c0).abs();
-    println!(
-        "plain-cutoff E per atom: {e0:.7}, {e100:.7}, {e1000:.7} at steps 0, 100, 1000; drift {drift:.4e}, of it integration error {integration:.2e}"
-    );
-    for (step, ours, benchmark, same_start) in
-        [(0, e0, -4.6134, -4.6134356), (100, e100, -4.6224, -4.6221933), (1000, e1000, -4.6202, -4.6204127)]
-    {
-        assert!((ours - benchmark).abs() < 5e-4, "step {step}: {ours} per atom, LAMMPS's benchmark {benchmark}");
-        assert!((ours - same_start).abs() < 1e-5, "step {step}: {ours} per atom, LAMMPS from our start {same_start}");
-    }
-    let lammps_drift = (-4.6204127f64 - -4.6134356).abs();
-    assert!(drift <= lammps_drift + 1e-5, "drift {drift} per atom over 1000 steps, LAMMPS's {lammps_drift}");
-    assert!(integration < 0.01 * drift, "integration error {integration} of the drift {drift}");
-    assert!(md.momentum().length() / n < 1e-10);
-}
-
-/// Reordering by cell permutes every column together without changing the physics: for each
-/// id the same position, velocity, mass, charge and force, and the same potential; the order
-/// really changed (the particles start shuffled, far from cell order), and the next steps
-/// match a run that was not reordered.
-#[test]
-fn issue_5_reordering_by_cell_keeps_ids_and_forces() {
-    let (pos, side) = fcc(5, 0.8442);
+fn issue_5_reordering_by_cell_keeps_ids_and_physics() {
+    let (pos, side) = fcc(10, 0.8442);
     let vel = maxwell_boltzmann(pos.len(), 1.44, 87287);
     // Shuffle the lattice so that store order is not cell order.
     let mut rng = Stream::new(31, 1);
@@ -168,45 +138,34 @@ fn issue_5_reordering_by_cell_keeps_ids_and_forces() {
     for k in (1..order.len()).rev() {
         order.swap(k, (rng.unit() as f64 * (k + 1) as f64) as usize % (k + 1));
     }
-    let pos: Vec<DVec3> = order.iter().map(|&k| pos[k]).collect();
-    let vel: Vec<DVec3> = order.iter().map(|&k| vel[k]).collect();
-    let coulomb = PairForce { cutoff: 2.5, ..PairForce::new(PairKind::Coulomb { k_e: 0.01, softening: 0.5 }) };
-    let laws = vec![PairForce::lennard_jones(1.0, 1.0, 2.5, true), coulomb];
-    let mut md = Md::new(pos, vel, Domain::periodic_cube(side), laws, 0.002, 0.3);
-    md.mass.iter_mut().enumerate().for_each(|(i, m)| *m = 1.0 + 0.01 * (i % 7) as f64);
-    md.charge.iter_mut().enumerate().for_each(|(i, q)| *q = (i % 5) as f64 - 2.0);
-    md.compute_forces();
-    for _ in 0..5 {
-        md.step();
-    }
-    let mut plain = md.clone();
-    type Row = (DVec3, DVec3, f64, f64, DVec3);
-    let rows = |md: &Md| -> std::collections::HashMap<u64, Row> {
-        (0..md.pos.len()).map(|k| (md.id[k], (md.pos[k], md.vel[k], md.mass[k], md.charge[k], md.force[k]))).collect()
+    let mut bodies = Bodies::new(order.iter().map(|&k| pos[k]).collect(), order.iter().map(|&k| vel[k]).collect());
+    bodies.mass.iter_mut().enumerate().for_each(|(i, m)| *m = 1.0 + 0.01 * (i % 7) as f64);
+    bodies.tag.iter_mut().enumerate().for_each(|(i, t)| *t = (i % 5) as u32);
+    let run = |reorder: bool| {
+        let mut sys = bodies.clone().into_system(0.002);
+        let coulomb = PairForce { cutoff: 2.5, ..PairForce::new(PairKind::Coulomb { k_e: 0.01, softening: 0.5 }) };
+        for law in [PairForce::lennard_jones(1.0, 1.0, 2.5, true), coulomb] {
+            let mut law = pair(law, Domain::periodic_cube(side));
+            law.charges = vec![-2.0, -1.0, 0.0, 1.0, 2.0];
+            law.reorder = reorder;
+            sys.interactions.push(law);
+        }
+        for _ in 0..60 {
+            sys.step().unwrap();
+        }
+        sys
     };
-    let before = rows(&md);
-    let ids_before = md.id.clone();
-    let e = md.potential;
-    md.reorder_by_cell();
-    assert_ne!(md.id, ids_before, "the order changed");
-    assert!((md.potential - e).abs() < 1e-9 * e.abs());
-    for (id, now) in rows(&md) {
-        let was = before[&id];
-        assert_eq!(
-            (now.0, now.1, now.2, now.3),
-            (was.0, was.1, was.2, was.3),
-            "particle {id}: its columns moved with it"
-        );
-        assert!((now.4 - was.4).length() < 1e-9, "particle {id}: force {} then {}", was.4, now.4);
-    }
-    for _ in 0..20 {
-        md.step();
-        plain.step();
-    }
-    let (a, b) = (rows(&md), rows(&plain));
-    for (id, now) in a {
-        assert!((now.0 - b[&id].0).length() < 1e-9, "particle {id} after 20 more steps");
-    }
+    let (sorted, plain) = (run(true), run(false));
+    let ids = |s: &ParticleSystem| s.particles().ids().to_vec();
+    assert_eq!(ids(&plain), (0..pos.len() as u64).collect::<Vec<_>>(), "not reordered: ids in store order");
+    assert_ne!(ids(&sorted), ids(&plain), "reordered");
+    let (a, b) = (Bodies::of(&sorted), Bodies::of(&plain));
+    assert_eq!((&a.mass, &a.tag), (&b.mass, &b.tag), "masses and tags moved with their particles");
+    let far =
+        a.pos.iter().zip(&b.pos).map(|(x, y)| Domain::periodic_cube(side).delta(*x, *y).length()).fold(0.0, f64::max);
+    assert!(far < 1e-9, "the same trajectories to rounding: {far}");
+    let (ea, eb) = (sorted.clone().diagnostics().total(), plain.clone().diagnostics().total());
+    assert!((ea - eb).abs() < 1e-9 * ea.abs(), "energies {ea} and {eb}");
 }
 
 /// The melt's machinery as it runs at scale (sorting by cell, the sorted list build, eight
@@ -217,24 +176,33 @@ fn issue_5_lj_at_scale_is_deterministic_and_takes_the_sorted_build() {
     let run = |every: Option<u32>| {
         let (pos, side) = fcc(8, 0.8442);
         let vel = maxwell_boltzmann(pos.len(), 1.44, 11);
-        let lj = PairForce::lennard_jones(1.0, 1.0, 2.5, false);
-        let mut md = Md::new(pos, vel, Domain::periodic_cube(side), vec![lj], 0.005, 0.3);
-        md.list.every = every;
-        let builds0 = md.list.builds;
+        let mut sys = Bodies::new(pos, vel).into_system(0.005);
+        let mut law = pair(PairForce::lennard_jones(1.0, 1.0, 2.5, false), Domain::periodic_cube(side));
+        law.set_rebuild_every(every);
+        sys.interactions.push(law);
+        sys.step().unwrap();
+        let builds0 = pair_of(&sys).list().builds;
         let mut sorted = true;
         for _ in 0..20 {
-            md.step();
-            sorted &= md.list.sorted_build;
+            let before = pair_of(&sys).list().builds;
+            sys.step().unwrap();
+            let list = pair_of(&sys).list();
+            if list.builds != before {
+                sorted &= list.sorted_build;
+            }
         }
-        (md, sorted, builds0)
+        let builds = pair_of(&sys).list().builds - builds0;
+        (sys, sorted, builds)
     };
-    let (a, sorted, _) = run(None);
-    assert!(a.pos.len() >= 2048, "{} atoms: enough for the parallel path", a.pos.len());
-    assert!(sorted, "the sorted build was taken at every rebuild");
-    let (b, _, _) = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| run(None));
-    let bits = |md: &Md| md.pos.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect::<Vec<_>>();
+    let (mut a, sorted, _) = run(None);
+    assert!(a.particles().len() >= 2048, "{} atoms: enough for the parallel path", a.particles().len());
+    assert!(sorted, "the sorted build was taken at every rebuild after the first");
+    let (mut b, _, _) = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| run(None));
+    let bits = |s: &ParticleSystem| {
+        s.particles().positions64().unwrap().iter().flat_map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>()
+    };
     assert_eq!(bits(&a), bits(&b), "one thread and two give the same bits");
-    assert_eq!(a.potential.to_bits(), b.potential.to_bits());
-    let (c, _, builds0) = run(Some(5));
-    assert_eq!(c.list.builds - builds0, 4, "20 steps, a rebuild every 5");
+    assert_eq!(a.diagnostics().total().to_bits(), b.diagnostics().total().to_bits());
+    let (_, _, builds) = run(Some(5));
+    assert_eq!(builds, 4, "20 steps, a rebuild every 5");
 }

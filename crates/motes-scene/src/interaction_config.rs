@@ -418,44 +418,23 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         }
     }
     let color = s.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
-    let size = s.size.unwrap_or(0.03);
-    let mut ids = Vec::with_capacity(net.pos.len());
-    for (x, m) in net.pos.iter().zip(&net.mass) {
-        let id = sys.add_particle(NewParticle {
-            position: x.as_vec3(),
-            mass: *m as f32,
-            lifetime: f32::INFINITY,
-            color,
-            size,
-            tag: tag(k),
-            ..Default::default()
-        });
-        match id {
-            Some(id) => ids.push(id.0 as u32),
-            None => {
-                ck.error(
-                    "the spring network does not fit the system's capacity",
-                    span_of(&s.mass),
-                    Some("raise [simulation] capacity"),
-                );
-                return None;
-            }
-        }
-    }
-    let springs = net
-        .springs
-        .iter()
-        .map(|sp| motes_interact::springs::Spring { a: ids[sp.a as usize], b: ids[sp.b as usize], ..*sp })
-        .collect();
-    let triangles = net.triangles.iter().map(|t| t.map(|i| ids[i as usize])).collect();
-    let pins =
-        pinned.iter().enumerate().filter(|(_, p)| **p).map(|(i, _)| (ids[i] as u64, net.pos[i].as_vec3())).collect();
-    let air = Air {
+    let particle = NewParticle { color, size: s.size.unwrap_or(0.03), tag: tag(k), ..Default::default() };
+    let mut net = net;
+    net.pinned = pinned;
+    net.air = Air {
         wind: s.wind.map_or(DVec3::ZERO, v),
         density: s.air_density.unwrap_or(if s.wind.is_some() { 1.2 } else { 0.0 }),
         drag_coefficient: s.drag_coefficient.unwrap_or(1.0),
     };
-    let mut network = SpringInteraction::new(springs, triangles, pins, air, s.tear_strain);
+    net.tear_strain = s.tear_strain;
+    let Some((mut network, _)) = SpringInteraction::join(sys, &net, particle) else {
+        ck.error(
+            "the spring network does not fit the system's capacity",
+            span_of(&s.mass),
+            Some("raise [simulation] capacity"),
+        );
+        return None;
+    };
     network.implicit = implicit;
     Some(network)
 }

@@ -2,6 +2,9 @@
 //! forces blow up (the loader warns, the system stops with a blow-up) runs bounded with
 //! `implicit = true` and hangs from its pinned corners under gravity.
 
+use motes::prelude::*;
+use motes_interact::in_system::SpringInteraction;
+
 fn scene(implicit: bool) -> String {
     scene_with(implicit, "symplectic-euler")
 }
@@ -47,18 +50,27 @@ fn issue_5_implicit_springs_in_a_scene_run_where_explicit_ones_blow_up() {
     }
     let p = sys.particles();
     assert!(p.positions().iter().all(|x| x.is_finite() && x.length() < 5.0));
-    // The top corners (pinned) have not moved, and the cloth hangs where the standalone
-    // backward-Euler cloth (gravity inside the solve, f64) comes to rest: the same static
-    // equilibrium, f_springs + m·g = 0.
+    // The top corners (pinned) have not moved, and the cloth hangs where the same cloth in a
+    // double-precision system built in code (backward Euler, gravity inside the solve) comes
+    // to rest: the same static equilibrium, f_springs + m·g = 0.
     for corner in [glam::Vec3::new(0.0, 1.1, 0.0), glam::Vec3::new(1.1, 1.1, 0.0)] {
         assert!(p.positions().contains(&corner), "the pinned corner {corner} stays");
     }
-    let mut alone = motes_interact::springs::SpringNet::cloth(glam::DVec3::ZERO, 12, 12, 0.1, 0.5, 2000.0, 0.5);
-    alone.gravity = glam::DVec3::new(0.0, -9.81, 0.0);
-    let mut solver = motes_interact::implicit::Implicit::default();
+    let net = motes_interact::springs::SpringNet::cloth(glam::DVec3::ZERO, 12, 12, 0.1, 0.5, 2000.0, 0.5);
+    let mut reference = ParticleSystem::new(Settings {
+        dt: 0.01,
+        precision: Precision::F64,
+        capacity: net.pos.len(),
+        ..Default::default()
+    });
+    reference.forces.push(ForceKind::Gravity(glam::Vec3::new(0.0, -9.81, 0.0)).into());
+    let (mut cloth, _) = SpringInteraction::join(&mut reference, &net, NewParticle::default()).unwrap();
+    cloth.implicit = true;
+    reference.interactions.push(Box::new(cloth));
     for _ in 0..300 {
-        solver.step(&mut alone, 0.01);
+        reference.step().unwrap();
     }
+    let alone = motes_interact::scientific::Bodies::of(&reference);
     let sag = alone.pos.iter().map(|x| x.y).fold(f64::INFINITY, f64::min);
     assert!(sag < -1e-3, "the standalone cloth sags: {sag}");
     // The scene's particles are the network's, born in its order: id k is its particle k.

@@ -248,21 +248,27 @@ impl Integrator {
                 }
             }
             Integrator::VelocityVerlet => {
-                // Kick, drift, force at the new positions, kick.
+                // Kick, drift, force at the new positions, kick. (Large stores in blocks on
+                // the thread pool: each particle's update alone, so the same bits.)
                 sys.start_derivative(t, dx, dv);
                 {
                     let (x, v) = sys.state_mut();
-                    for i in 0..n {
-                        let half = dv[i] * (c(0.5) * dt.at(i));
-                        x[i] += (dx[i] + half) * dt.at(i);
-                        v[i] += half;
-                    }
+                    each_block(x, v, |lo, x, v| {
+                        for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
+                            let i = lo + k;
+                            let half = dv[i] * (c(0.5) * dt.at(i));
+                            *x += (dx[i] + half) * dt.at(i);
+                            *v += half;
+                        }
+                    });
                 }
                 sys.derivative(t + h, dx, dv);
-                let (_, v) = sys.state_mut();
-                for i in 0..n {
-                    v[i] += dv[i] * (c(0.5) * dt.at(i));
-                }
+                let (x, v) = sys.state_mut();
+                each_block(x, v, |lo, _, v| {
+                    for (k, v) in v.iter_mut().enumerate() {
+                        *v += dv[lo + k] * (c(0.5) * dt.at(lo + k));
+                    }
+                });
             }
             Integrator::Heun => {
                 save(sys, x0, v0);
@@ -342,4 +348,20 @@ fn rk4_stage<V: StateVector, S: OdeSystem<V>, D: StepSize<V::Scalar>>(
         x[i] = x0[i] + dx[i] * ch;
         v[i] = v0[i] + dv[i] * ch;
     }
+}
+
+/// Particles per block of [`each_block`].
+#[cfg(feature = "parallel")]
+const BLOCK: usize = 8192;
+
+/// `f(lo, x, v)` over blocks of the state (`lo`: the block's first index), on the thread pool
+/// when there are several blocks; in one call otherwise.
+fn each_block<V: StateVector>(x: &mut [V], v: &mut [V], f: impl Fn(usize, &mut [V], &mut [V]) + Sync) {
+    #[cfg(feature = "parallel")]
+    if x.len() > BLOCK {
+        use rayon::prelude::*;
+        x.par_chunks_mut(BLOCK).zip(v.par_chunks_mut(BLOCK)).enumerate().for_each(|(b, (x, v))| f(b * BLOCK, x, v));
+        return;
+    }
+    f(0, x, v);
 }

@@ -155,6 +155,12 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         if bytes.is_empty() { Ok(()) } else { Err("this interaction keeps no state".into()) }
     }
 
+    /// The interaction as [`std::any::Any`], for callers that know its type and want to read
+    /// it (a neighbour list's statistics, how many springs are left). Default none.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
+
     /// A boxed copy (systems are `Clone`).
     fn clone_box(&self) -> Box<dyn Interaction>;
 }

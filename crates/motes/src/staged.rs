@@ -284,6 +284,15 @@ impl ParticleSystem {
         } else {
             integrator.step(&mut sys, step.t, step.h, &dt64[..], integrator64);
         }
+        // The force column holds the last evaluation's forces besides the uniform
+        // acceleration (the per-particle ones its tiles left there, plus the interactions'),
+        // as in f32: written once, not at every evaluation. (Under velocity Verlet with kept
+        // forces and nothing else, the last evaluation is the step's end.)
+        if force64.len() == self.particles.len() {
+            for (f, g) in self.particles.force_column_mut().iter_mut().zip(force64.iter()) {
+                *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
+            }
+        }
         self.particles.refresh_f32();
         self.adopted_at = self.particles.version();
     }
@@ -379,10 +388,22 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
             derivative_tiles(&ctx, self.particles.tile_mut(), t, self.dx32, self.dv32, self.parallel);
         }
         let (vel, mass) = (self.particles.velocities64().expect("f64"), self.particles.masses64().expect("f64"));
-        for i in 0..n {
-            dx[i] = vel[i];
-            dv[i] = self.force[i] / mass[i] + self.uniform;
+        let (force, uniform) = (&*self.force, self.uniform);
+        let one = |i: usize, dx: &mut DVec3, dv: &mut DVec3| {
+            *dx = vel[i];
+            *dv = force[i] / mass[i] + uniform;
+        };
+        #[cfg(feature = "parallel")]
+        if n > 8192 && self.parallel {
+            use rayon::prelude::*;
+            dx.par_chunks_mut(8192).zip(dv.par_chunks_mut(8192)).enumerate().for_each(|(b, (dx, dv))| {
+                dx.iter_mut().zip(dv).enumerate().for_each(|(k, (dx, dv))| one(b * 8192 + k, dx, dv));
+            });
+        } else {
+            dx.iter_mut().zip(dv.iter_mut()).enumerate().for_each(|(i, (dx, dv))| one(i, dx, dv));
         }
+        #[cfg(not(feature = "parallel"))]
+        dx.iter_mut().zip(dv.iter_mut()).enumerate().for_each(|(i, (dx, dv))| one(i, dx, dv));
         if self.local {
             let v32 = self.particles.velocities();
             for i in 0..n {
@@ -390,12 +411,6 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
                 dx[i] += (self.dx32[i] - v32[i]).as_dvec3();
                 dv[i] += self.dv32[i].as_dvec3();
             }
-        }
-        // The force column holds this evaluation's forces besides the uniform acceleration
-        // (the per-particle ones the tiles left there, plus the interactions'), as in f32.
-        let local = self.local;
-        for (f, g) in self.particles.force_column_mut().iter_mut().zip(self.force.iter()) {
-            *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
         }
         if let Some(v) = self.verlet.as_deref_mut() {
             v.accel64.clear();

@@ -1,7 +1,8 @@
 //! One step: the main loop of lecture 000, each stage a named function, called in order here.
 //!
 //! ```text
-//! clear fire particles → plan forces → kill expired → emit → kill stillborn → interactions
+//! clear fire particles → plan forces → kill expired → emit → kill stillborn → (at the first
+//! sub-step: reorder, as below) → interactions
 //! (forces between particles, held over the step by the one-evaluation integrators) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
 //! velocities → collide and constrain } (under Heun, RK4 and velocity Verlet with
@@ -55,6 +56,11 @@ impl ParticleSystem {
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
         let newborns = self.kill_stillborn(t1, newborns);
+        if self.substep_index == 0 {
+            // The first sub-step's forces too find the store in the order the interactions
+            // want (later ones are reordered at the end of the sub-step before).
+            self.reorder_for_interactions(t0, t1 - t0);
+        }
         self.interact(t0, t1 - t0);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
