@@ -562,7 +562,7 @@ pub(crate) fn response(
     Collider {
         shape,
         resilience: ck.unit_interval(resilience, "resilience", 0.5),
-        friction: ck.unit_interval(friction, "friction", 0.0),
+        friction: friction.as_ref().map_or(0.0, |f| ck.non_negative(f, "friction")),
         kill,
     }
 }

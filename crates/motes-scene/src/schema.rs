@@ -141,7 +141,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("force.end", k("s", 0.0, 60.0, false, "time the force stops")),
     // [[collider]], [[kill]], [[prop]]
     ("resilience", k("", 0.0, 1.0, false, "restitution: normal speed kept after a bounce")),
-    ("friction", k("", 0.0, 1.0, false, "tangential speed lost in a bounce")),
+    ("friction", k("", 0.0, 2.0, false, "Coulomb's μ: tangential impulse at most μ × normal impulse")),
     ("collider.point", k("m", -20.0, 20.0, false, "a point on the plane")),
     ("collider.normal", k("", -1.0, 1.0, false, "plane normal, into free space")),
     ("collider.center", k("m", -20.0, 20.0, false, "centre")),

@@ -45,7 +45,10 @@ pub struct Collider {
     pub shape: ColliderShape,
     /// Resilience ε in [0, 1]: the fraction of normal speed kept after a bounce. Default 0.5.
     pub resilience: f32,
-    /// Friction μ in [0, 1]: the fraction of tangential speed lost per collision. Default 0.
+    /// Coulomb's friction coefficient μ ≥ 0: at each contact the tangential impulse is at most
+    /// μ times the normal impulse (a bounce's (1 + ε)·m·|v_N|, or resting contact's m·|g_N|·Δt
+    /// each step), so a particle sliding on a floor stops after v₀²/(2μg) whatever the step.
+    /// Default 0.
     pub friction: f32,
     /// Kill particles that touch it. Default false.
     pub kill: bool,

@@ -291,15 +291,27 @@ pub(crate) struct PlaneResponse {
     pub point: Vec3,
     pub normal: Vec3,
     pub resilience: f32,
-    pub keep: f32,
+    /// Coulomb's friction coefficient μ.
+    pub friction: f32,
     pub rest: f32,
+}
+
+/// Coulomb friction at an impact that changes the normal velocity by `dvn` (m/s, ≥ 0; the
+/// normal impulse over the mass): the factor that scales the tangential velocity `vt`, so that
+/// the tangential impulse is at most μ times the normal one, 1 − μ·Δv_N/|v_T| (0 once it stops
+/// the particle: static friction holds it).
+#[inline(always)]
+pub(crate) fn coulomb_keep(mu: f32, dvn: f32, vt: Vec3) -> f32 {
+    let speed = vt.length();
+    if speed > 0.0 { (1.0 - mu * dvn / speed).max(0.0) } else { 1.0 }
 }
 
 dispatched! {
     /// Continuous collision with a single plane along each segment `prev → pos`, in place and
-    /// branch-free: time of impact, v' = (1 − μ)·v_T − ε·v_N (v_N = 0 in resting contact), the
-    /// rest of the segment reflected the same way, and points that end behind the plane put back
-    /// on it. Particles that do not touch the plane are left alone.
+    /// branch-free: time of impact, v' = k·v_T − ε·v_N (v_N = 0 in resting contact) with
+    /// Coulomb's k = max(0, 1 − μ·(1 + ε)|v_N|/|v_T|), the rest of the segment reflected the
+    /// same way, and points that end behind the plane put back on it. Particles that do not
+    /// touch the plane are left alone.
     fn plane_response(prev: &[Vec3], pos: &mut [Vec3], vel: &mut [Vec3], r: PlaneResponse) => plane_response_body
 }
 
@@ -324,10 +336,12 @@ pub(crate) fn plane_response_one(p0: Vec3, p1: &mut Vec3, v: &mut Vec3, r: &Plan
     let vn = dot(v0);
     let contact = -vn <= r.rest;
     let bounce = if contact { 0.0 } else { r.resilience };
-    let v_hit = if vn < 0.0 { (v0 - n * vn) * r.keep - n * (vn * bounce) } else { v0 };
+    let vt = v0 - n * vn;
+    let keep = coulomb_keep(r.friction, (-vn).max(0.0) * (1.0 + bounce), vt);
+    let v_hit = if vn < 0.0 { vt * keep - n * (vn * bounce) } else { v0 };
     let rem = x1 - q;
     let rn = dot(rem);
-    let end = q + (rem - n * rn) * r.keep - n * (rn.min(0.0) * bounce);
+    let end = q + (rem - n * rn) * keep - n * (rn.min(0.0) * bounce);
     // Whether it hit or started behind the plane, a point that ends behind it goes back on it.
     let x2 = if hit { end } else { x1 };
     let v2 = if hit { v_hit } else { v0 };

@@ -587,13 +587,8 @@ fn collide_with_one_plane(
     kernels::flag_behind_plane(tile.pos, point, normal, flags);
     let behind = count_flagged(flags);
     out.touched |= behind > 0;
-    let r = kernels::PlaneResponse {
-        point,
-        normal,
-        resilience: c.resilience,
-        keep: 1.0 - c.friction,
-        rest: ctx.rest_speed,
-    };
+    let r =
+        kernels::PlaneResponse { point, normal, resilience: c.resilience, friction: c.friction, rest: ctx.rest_speed };
     // Many in contact (a floor full of resting particles): one vector pass over all; few: only
     // those. Both run the same arithmetic per particle.
     if behind * 8 > n {
@@ -768,10 +763,12 @@ fn collide_particle(
             *p1 = q;
             return Some(ci as u32);
         }
-        let keep_t = 1.0 - c.friction;
         let bounce = if contact { 0.0 } else { c.resilience };
+        // Coulomb: the tangential impulse at most μ times the normal one, (1 + ε)·m·|v_N|.
+        let vt = *v - n * vn;
+        let keep_t = kernels::coulomb_keep(c.friction, normal_speed * (1.0 + bounce), vt);
         if vn < 0.0 {
-            *v = (*v - n * vn) * keep_t - n * (vn * bounce);
+            *v = vt * keep_t - n * (vn * bounce);
         }
         let r = end - q;
         let rn = r.dot(n);

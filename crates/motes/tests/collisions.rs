@@ -146,30 +146,38 @@ fn bouncing_particle_settles_on_the_ground() {
     assert!(p.y.abs() < 1e-6 && (sys.particles().positions()[0] - p).length() < 1e-7, "settled at {p}");
 }
 
-/// Sliding on a plane with friction: speed falls by (1 − μ) per contact step, never below the
-/// surface, and it stops.
+/// Coulomb friction (issue 14): a block sliding on a floor with μ = 0.3 under gravity stops
+/// after v₀²/(2μg), within 1 %, whatever the step (three steps, a factor 4 apart), and stays on
+/// the surface; the same through the general collision path (the floor beside a sphere far
+/// away) as through the single plane's vector path.
 #[test]
-fn sliding_with_friction_slows_and_stays_on_the_surface() {
-    let mu = 0.01f32;
-    let mut sys = single(
-        Vec3::ZERO,
-        Vec3::new(2.0, 0.0, 0.0),
-        1.0,
-        1e-3,
-        Integrator::SymplecticEuler,
-        vec![ForceKind::Gravity(G)],
-    );
-    sys.colliders.push(ground(0.5, mu));
-    sys.step().unwrap();
-    let v1 = sys.particles().velocities()[0].x;
-    assert!((v1 - 2.0 * (1.0 - mu)).abs() < 1e-5, "v after one contact step {v1}");
-    run(&mut sys, 2000);
-    let p = sys.particles().positions()[0];
-    assert!(p.y.abs() < 1e-6, "left the surface: {p}");
-    assert!(sys.particles().velocities()[0].length() < 1e-6);
-    // Travelled Σ v0(1−μ)^k·Δt = v0·Δt·(1−μ)/μ.
-    let expected = 2.0 * 1e-3 * (1.0 - mu) / mu;
-    assert!((p.x - expected).abs() < 1e-3 * expected, "slid {} m, expected {expected}", p.x);
+fn issue_14_coulomb_friction_stops_a_block_after_v0_squared_over_2_mu_g_at_any_step() {
+    let (mu, v0) = (0.3f32, 6.0f32);
+    let want = v0 * v0 / (2.0 * mu * 9.81);
+    for general in [false, true] {
+        for dt in [1.0 / 480.0, 1.0 / 240.0, 1.0 / 120.0] {
+            let mut sys = single(
+                Vec3::ZERO,
+                Vec3::new(v0, 0.0, 0.0),
+                1.0,
+                dt,
+                Integrator::SymplecticEuler,
+                vec![ForceKind::Gravity(G)],
+            );
+            sys.colliders.push(ground(0.0, mu));
+            if general {
+                let far = ColliderShape::Sphere { center: Vec3::new(0.0, 50.0, 0.0), radius: 1.0, container: false };
+                sys.colliders.push(Collider::new(far));
+            }
+            let steps = (1.5 * v0 / (mu * 9.81) / dt) as usize;
+            run(&mut sys, steps);
+            let (p, v) = (sys.particles().positions()[0], sys.particles().velocities()[0]);
+            assert!(p.y.abs() < 1e-5, "left the surface: {p}");
+            assert!(v.length() < 1e-6, "at rest: {v}");
+            let err = (p.x - want).abs() / want;
+            assert!(err < 0.01, "general path {general}, Δt = {dt}: slid {} m, v₀²/(2μg) = {want} m ({err:.2e})", p.x);
+        }
+    }
 }
 
 /// The time and point of impact on a sphere match the exact segment–sphere intersection.

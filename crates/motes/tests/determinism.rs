@@ -135,8 +135,9 @@ fn hash_after(steps: usize, threads: usize) -> (u64, usize) {
 }
 
 /// Golden hash of every column after 500 steps. If a change alters results on purpose, update
-/// it in the same commit and say why.
-const GOLDEN: u64 = 0x291f_484a_93c7_42e8;
+/// it in the same commit and say why. (Last changed by issue 14: Coulomb friction on the
+/// colliders with friction.)
+const GOLDEN: u64 = 0xdd11_70bb_c2ab_7fa2;
 
 #[test]
 fn golden_hash_identical_at_one_and_two_threads() {
