@@ -86,41 +86,69 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         near: 0.05,
         eye_path: (!c.eye_path.is_empty()).then(|| motes::Curve::keys(c.eye_path.iter().copied())),
     };
+    let layers = c
+        .layers
+        .iter()
+        .map(|l| {
+            Ok(motes_render::Layer {
+                scope: l.scope,
+                style: style(l.style),
+                blend: blend(l.blend),
+                size_scale: l.size_scale,
+                texture: texture(l.texture.as_deref())?,
+            })
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
     let s = RenderSettings {
         width,
         height,
         background,
-        style: match c.style {
-            RenderStyle::Points { pixels } => Style::Point { pixels },
-            RenderStyle::Splats => Style::Splat,
-            RenderStyle::Stretched { seconds } => Style::Stretched { factor: seconds },
-            RenderStyle::Trails => Style::Trail,
-            RenderStyle::MetaballSurface { threshold } => {
-                Style::Metaballs(motes_render::BlobMode::Surface { threshold })
-            }
-            RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
-            RenderStyle::Sprites => Style::Sprite,
-        },
-        blend: match c.blend {
-            RenderBlend::Alpha => Blend::Alpha,
-            RenderBlend::Additive => Blend::Additive,
-            RenderBlend::Opaque => Blend::Opaque,
-        },
+        style: style(c.style),
+        blend: blend(c.blend),
         size_scale: c.size_scale,
         tone: if c.exposure > 0.0 { ToneMap::Exponential { exposure: c.exposure } } else { ToneMap::Clamp },
-        texture: match &c.texture {
-            Some(path) => {
-                let bytes = std::fs::read(path)
-                    .map_err(|e| CliError::Usage(format!("cannot read the texture {}: {e}", path.display())))?;
-                let tex = motes_render::Texture::from_png(&bytes)
-                    .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
-                Some(std::sync::Arc::new(tex))
-            }
-            None => None,
-        },
+        texture: texture(c.texture.as_deref())?,
+        layers,
         ..Default::default()
     };
     Ok((camera, s))
+}
+
+/// The renderer's style for a scene's.
+fn style(s: RenderStyle) -> Style {
+    match s {
+        RenderStyle::Points { pixels } => Style::Point { pixels },
+        RenderStyle::Splats => Style::Splat,
+        RenderStyle::Stretched { seconds } => Style::Stretched { factor: seconds },
+        RenderStyle::Trails => Style::Trail,
+        RenderStyle::MetaballSurface { threshold } => Style::Metaballs(motes_render::BlobMode::Surface { threshold }),
+        RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
+        RenderStyle::Sprites => Style::Sprite,
+    }
+}
+
+/// The renderer's blend for a scene's.
+fn blend(b: RenderBlend) -> Blend {
+    match b {
+        RenderBlend::Alpha => Blend::Alpha,
+        RenderBlend::Additive => Blend::Additive,
+        RenderBlend::Opaque => Blend::Opaque,
+    }
+}
+
+/// A texture file, read and decoded.
+fn texture(path: Option<&std::path::Path>) -> Result<Option<std::sync::Arc<motes_render::Texture>>, CliError> {
+    let Some(path) = path else { return Ok(None) };
+    if let Some(name) = path.to_str().and_then(|p| p.strip_prefix("builtin:")) {
+        let tex = motes_render::Texture::builtin(name)
+            .ok_or_else(|| CliError::Usage(format!("there is no built-in texture \"{name}\"")))?;
+        return Ok(Some(std::sync::Arc::new(tex)));
+    }
+    let bytes =
+        std::fs::read(path).map_err(|e| CliError::Usage(format!("cannot read the texture {}: {e}", path.display())))?;
+    let tex =
+        motes_render::Texture::from_png(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
+    Ok(Some(std::sync::Arc::new(tex)))
 }
 
 fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, s: &RenderSettings) -> Vec<u8> {
@@ -145,17 +173,7 @@ fn props(scene: &Scene) -> Result<Vec<Prop>, CliError> {
                 }
                 PropShape::Torus { major, minor, slices, stacks } => Mesh::torus(major, minor, slices, stacks),
             };
-            let texture = match &p.texture {
-                Some(path) => {
-                    let bytes = std::fs::read(path)
-                        .map_err(|e| CliError::Usage(format!("cannot read the texture {}: {e}", path.display())))?;
-                    Some(std::sync::Arc::new(
-                        motes_render::Texture::from_png(&bytes)
-                            .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?,
-                    ))
-                }
-                None => None,
-            };
+            let texture = texture(p.texture.as_deref())?;
             Ok(Prop { mesh: mesh.transformed(glam_translation(p.position)), color: p.color, texture })
         })
         .collect()

@@ -528,16 +528,19 @@ fn issue_6_classic_scenes_behave() {
         }),
     );
     assert_eq!(fire.fire_state(0).unwrap().flames.len(), 7);
-    // Rain: every drop's impact fires six splash droplets from the ground.
+    // Rain: every drop's impact fires six splash droplets, from the ground or from the dome
+    // roof (radius 1.2 about (0, 0.6, 0)) that the rain's layer meets.
+    let dome = motes::Vec3::new(0.0, 0.6, 0.0);
     run(
         "rain",
         1000,
-        Box::new(|s| {
+        Box::new(move |s| {
             let ev = s.events();
             let impacts = ev.collisions.iter().filter(|c| c.tag == 0).count();
             let splashes: Vec<_> = ev.births.iter().filter(|b| b.emitter == 1).collect();
             assert_eq!(splashes.len(), 6 * impacts);
-            assert!(splashes.iter().all(|b| b.position.y.abs() < 1e-4));
+            let on_a_surface = |x: motes::Vec3| x.y.abs() < 1e-4 || ((x - dome).length() - 1.2).abs() < 1e-3;
+            assert!(splashes.iter().all(|b| on_a_surface(b.position)));
         }),
     );
 }

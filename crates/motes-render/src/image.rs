@@ -98,6 +98,44 @@ impl Texture {
         Texture { width, height, texels }
     }
 
+    /// The built-in textures, by name, for scenes that ship without image files:
+    /// `puff` (a soft, lumpy smoke puff, 64 × 64: a radial falloff modulated by a few octaves
+    /// of value noise) and `spark` (a bright core with a four-pointed glint, 32 × 32). White,
+    /// premultiplied; the particle's colour tints them.
+    #[must_use]
+    pub fn builtin(name: &str) -> Option<Self> {
+        match name {
+            "puff" => Some(Texture::procedural(64, |u, v| {
+                let r2 = u * u + v * v;
+                let lumps = (0..3).map(|o| value_noise(u * (3 << o) as f32, v * (3 << o) as f32, o) / (1 << o) as f32);
+                let n = lumps.sum::<f32>() / 1.75;
+                ((1.0 - r2).max(0.0).powf(1.5) * (0.55 + 0.45 * n)).clamp(0.0, 1.0)
+            })),
+            "spark" => Some(Texture::procedural(32, |u, v| {
+                let core = (-(u * u + v * v) * 18.0).exp();
+                let glint = (-(u * u) * 400.0).exp() * (1.0 - v.abs()) + (-(v * v) * 400.0).exp() * (1.0 - u.abs());
+                (core + 0.6 * glint).clamp(0.0, 1.0)
+            })),
+            _ => None,
+        }
+    }
+
+    /// The names [`Texture::builtin`] knows.
+    pub const BUILTIN: [&'static str; 2] = ["puff", "spark"];
+
+    /// A white square texture of side `n` whose alpha is `alpha(u, v)`, u and v in [−1, 1].
+    fn procedural(n: u32, alpha: impl Fn(f32, f32) -> f32) -> Self {
+        let texels = (0..n * n)
+            .map(|k| {
+                let (x, y) = (k % n, k / n);
+                let at = |i: u32| 2.0 * (i as f32 + 0.5) / n as f32 - 1.0;
+                let a = alpha(at(x), at(y));
+                Vec4::new(a, a, a, a)
+            })
+            .collect();
+        Texture { width: n, height: n, texels }
+    }
+
     /// A texture from a PNG file's bytes.
     pub fn from_png(bytes: &[u8]) -> Result<Self, String> {
         let (w, h, rgba) = decode_png(bytes)?;
@@ -117,6 +155,27 @@ impl Texture {
         let bottom = t(x0, y1).lerp(t(x1, y1), fx);
         top.lerp(bottom, fy)
     }
+}
+
+/// Smooth value noise in [0, 1] on the integer lattice of octave `seed` (a hash per corner,
+/// smoothstep between), for the built-in textures.
+fn value_noise(x: f32, y: f32, seed: u32) -> f32 {
+    let hash = |i: i32, j: i32| {
+        let mut h = (i as u32).wrapping_mul(0x8da6_b343)
+            ^ (j as u32).wrapping_mul(0xd816_3841)
+            ^ seed.wrapping_mul(0xcb1a_b31f);
+        h ^= h >> 13;
+        h = h.wrapping_mul(0x5bd1_e995);
+        h ^= h >> 15;
+        (h & 0xffff) as f32 / 65535.0
+    };
+    let (i, j) = (x.floor() as i32, y.floor() as i32);
+    let (fx, fy) = (x - x.floor(), y - y.floor());
+    let s = |t: f32| t * t * (3.0 - 2.0 * t);
+    let (sx, sy) = (s(fx), s(fy));
+    let top = hash(i, j) + (hash(i + 1, j) - hash(i, j)) * sx;
+    let bottom = hash(i, j + 1) + (hash(i + 1, j + 1) - hash(i, j + 1)) * sx;
+    top + (bottom - top) * sy
 }
 
 /// PNG bytes of 8-bit RGBA pixels.

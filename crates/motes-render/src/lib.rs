@@ -31,4 +31,4 @@ pub use image::{Image, Texture, ToneMap, decode_png, encode_gif, encode_png, lin
 pub use mesh::Mesh;
 pub use metaballs::BlobMode;
 pub use raster::Prop;
-pub use render::{Blend, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};
+pub use render::{Blend, Layer, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};

@@ -71,6 +71,65 @@ pub struct RenderSettings {
     pub tone: ToneMap,
     /// The texture of [`Style::Sprite`]; without one, sprites are plain squares. Default none.
     pub texture: Option<std::sync::Arc<crate::image::Texture>>,
+    /// Layers with looks of their own: a particle is drawn as the first layer whose scope holds
+    /// its tag says, else as the settings above. All layers merge into one back-to-front order.
+    /// Default none.
+    pub layers: Vec<Layer>,
+}
+
+/// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
+/// texture. Layers take [`Blend::Alpha`] or [`Blend::Additive`]; a metaball style is the
+/// settings' alone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// The particles of the layer.
+    pub scope: motes::Scope,
+    /// Their style.
+    pub style: Style,
+    /// Their blend.
+    pub blend: Blend,
+    /// Multiplier on their sizes.
+    pub size_scale: f32,
+    /// Their sprites' texture; default the settings'.
+    pub texture: Option<std::sync::Arc<crate::image::Texture>>,
+}
+
+/// What a particle is drawn with: its layer's, or the settings'.
+#[derive(Clone, Copy)]
+struct Look {
+    style: Style,
+    size_scale: f32,
+    /// 0 alpha, 1 additive.
+    mode: u8,
+    /// 0: the settings' texture; k: layer k − 1's.
+    tex: u8,
+}
+
+impl RenderSettings {
+    /// The look of a particle of tag `tag`.
+    fn look(&self, tag: u32) -> Look {
+        let mode = |b: Blend| u8::from(b == Blend::Additive);
+        match self.layers.iter().position(|l| l.scope.contains(tag)) {
+            Some(k) => {
+                let l = &self.layers[k];
+                Look { style: l.style, size_scale: l.size_scale, mode: mode(l.blend), tex: (k + 1).min(255) as u8 }
+            }
+            None => Look { style: self.style, size_scale: self.size_scale, mode: mode(self.blend), tex: 0 },
+        }
+    }
+
+    /// The texture of primitives that name `tex` (see [`Look::tex`]).
+    fn texture_of(&self, tex: u8) -> Option<&crate::image::Texture> {
+        match tex {
+            0 => self.texture.as_deref(),
+            k => self.layers.get(k as usize - 1).and_then(|l| l.texture.as_deref()).or(self.texture.as_deref()),
+        }
+    }
+
+    /// Whether every particle is drawn with added light (no sort needed).
+    fn all_additive(&self) -> bool {
+        self.blend == Blend::Additive && self.layers.iter().all(|l| l.blend == Blend::Additive)
+    }
 }
 
 impl Default for RenderSettings {
@@ -86,6 +145,7 @@ impl Default for RenderSettings {
             sort: true,
             tone: ToneMap::Clamp,
             texture: None,
+            layers: Vec::new(),
         }
     }
 }
@@ -102,6 +162,9 @@ struct Prim {
     /// Rotation of a sprite, radians.
     rot: f32,
     kind: Kind,
+    /// Its layer's blend (0 alpha, 1 additive) and texture (see [`Look`]), where layers are.
+    mode: u8,
+    tex: u8,
 }
 
 /// What a primitive's footprint is.
@@ -116,8 +179,17 @@ enum Kind {
 }
 
 /// A primitive that draws nothing (behind the camera).
-const HIDDEN: Prim =
-    Prim { a: Vec2::ZERO, b: Vec2::ZERO, r: -1.0, color: Vec4::ZERO, depth: 0.0, rot: 0.0, kind: Kind::Round };
+const HIDDEN: Prim = Prim {
+    a: Vec2::ZERO,
+    b: Vec2::ZERO,
+    r: -1.0,
+    color: Vec4::ZERO,
+    depth: 0.0,
+    rot: 0.0,
+    kind: Kind::Round,
+    mode: 0,
+    tex: 0,
+};
 
 /// Screen tiles are this many pixels square.
 const TILE: u32 = 32;
@@ -204,7 +276,7 @@ impl Renderer {
         let tiles_x = s.width.div_ceil(TILE);
         let tiles_y = s.height.div_ceil(TILE);
         let ntiles = (tiles_x * tiles_y) as usize;
-        let sorted = s.sort && s.blend != Blend::Additive;
+        let sorted = s.sort && !s.all_additive();
         if sorted {
             // One sort does the depth order and the binning: a key per (primitive, tile it touches)
             // = tile, then depth far first, then the primitive's index. Keys are unique, so the
@@ -302,7 +374,7 @@ fn far_first_key(depth: f32) -> u32 {
 
 fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, chunks: &mut Vec<Vec<Prim>>) {
     let history = p.history_len().unwrap_or(0);
-    if s.style == Style::Trail {
+    if s.style == Style::Trail || s.layers.iter().any(|l| l.style == Style::Trail) {
         // Several primitives per particle.
         out.clear();
         // Per-chunk buffers kept from frame to frame (fresh pages every frame cost more than
@@ -336,12 +408,37 @@ fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, 
 
 fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: usize, out: &mut Vec<Prim>) {
     let Some(c) = view.project(p.positions()[i]) else { return };
+    let look = if s.layers.is_empty() {
+        Look { style: s.style, size_scale: s.size_scale, mode: 0, tex: 0 }
+    } else {
+        s.look(p.tags()[i])
+    };
+    let first = out.len();
+    prims_in_look(p, i, view, s, history, look, c, out);
+    for prim in &mut out[first..] {
+        prim.mode = look.mode;
+        prim.tex = look.tex;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn prims_in_look(
+    p: &Particles,
+    i: usize,
+    view: &View,
+    s: &RenderSettings,
+    history: usize,
+    look: Look,
+    c: crate::camera::ScreenPoint,
+    out: &mut Vec<Prim>,
+) {
     let col = p.colors()[i];
     let a = col.w.clamp(0.0, 1.0);
     let color = Vec4::new(col.x * a, col.y * a, col.z * a, a);
-    let r = (0.5 * p.sizes()[i] * s.size_scale * c.px_per_m).max(s.min_radius_px);
+    let r = (0.5 * p.sizes()[i] * look.size_scale * c.px_per_m).max(s.min_radius_px);
     let here = Vec2::new(c.x, c.y);
-    match s.style {
+    let (mode, tex) = (0, 0);
+    match look.style {
         Style::Point { pixels } => out.push(Prim {
             a: here,
             b: here,
@@ -350,23 +447,35 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             depth: c.depth,
             rot: 0.0,
             kind: Kind::Square,
+            mode,
+            tex,
         }),
-        Style::Splat => out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round }),
+        Style::Splat => {
+            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex })
+        }
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
-            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round });
+            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex });
         }
         Style::Metaballs(_) => {}
-        Style::Sprite => {
-            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: p.rotations()[i], kind: Kind::Sprite })
-        }
+        Style::Sprite => out.push(Prim {
+            a: here,
+            b: here,
+            r,
+            color,
+            depth: c.depth,
+            rot: p.rotations()[i],
+            kind: Kind::Sprite,
+            mode,
+            tex,
+        }),
         Style::Trail => {
             // Segments shorter than a pixel or so are merged into one capsule with the same
             // light: each segment's colour weighted by its footprint (πr² + 2rL), over the
             // merged footprint. The head's disc joins the first capsule when that is short;
             // long trails are drawn head and segment by segment.
-            let head = Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round };
+            let head = Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex };
             let mut head_pending = true;
             let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
             let flush = |run: &TrailRun, out: &mut Vec<Prim>, head_pending: &mut bool| {
@@ -436,6 +545,8 @@ impl TrailRun {
             depth: 0.5 * (self.start.1 + self.end.1),
             rot: 0.0,
             kind: Kind::Round,
+            mode: 0,
+            tex: 0,
         })
     }
 }
@@ -464,6 +575,18 @@ fn coverage(p: &Prim, q: Vec2) -> f32 {
 }
 
 fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
+    if !s.layers.is_empty() {
+        // Layers: each primitive with its own blend and texture, in the one depth order.
+        for p in list {
+            let one = std::slice::from_ref(p);
+            let tex = s.texture_of(p.tex);
+            match p.mode {
+                0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, tex),
+                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, tex),
+            }
+        }
+        return;
+    }
     // One loop per blend mode, so the pixel loop does not branch on it.
     let tex = s.texture.as_deref();
     match s.blend {

@@ -34,6 +34,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/smoke.toml"),
     ),
     ("sparks", "welding sparks bouncing off a plate as stretched streaks", include_str!("../../../scenes/sparks.toml")),
+    (
+        "campfire",
+        "smoke puffs and glowing sparks in layers: two looks, forces scoped to each",
+        include_str!("../../../scenes/campfire.toml"),
+    ),
     ("waterfall", "water sliding over a ledge and falling into a pool", include_str!("../../../scenes/waterfall.toml")),
     (
         "rain",

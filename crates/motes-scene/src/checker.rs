@@ -8,6 +8,10 @@ use motes::prelude::*;
 use std::ops::Range;
 use toml::Spanned;
 
+/// The renderer's built-in textures (`texture = "builtin:puff"`); this crate does not depend on
+/// the renderer, whose `Texture::BUILTIN` a test checks this against.
+pub const BUILTIN_TEXTURES: [&str; 2] = ["puff", "spark"];
+
 /// Collects findings while converting.
 pub(crate) struct Checker {
     pub findings: Vec<Finding>,
@@ -23,6 +27,20 @@ impl Checker {
     /// The path of a file the scene names, resolved against the scene's folder; an error if it
     /// does not exist.
     pub(crate) fn existing_file(&mut self, name: &Spanned<String>, what: &str) -> std::path::PathBuf {
+        // The renderer's built-in textures need no file.
+        if let Some(builtin) = name.get_ref().strip_prefix("builtin:") {
+            if !BUILTIN_TEXTURES.contains(&builtin) {
+                self.error(
+                    format!("there is no built-in texture \"{builtin}\""),
+                    span_of(name),
+                    Some(&format!(
+                        "the built-in textures are {}",
+                        BUILTIN_TEXTURES.map(|t| format!("builtin:{t}")).join(", ")
+                    )),
+                );
+            }
+            return std::path::PathBuf::from(name.get_ref());
+        }
         let path = self.dir.clone().unwrap_or_default().join(name.get_ref());
         if !path.is_file() {
             self.error(

@@ -121,6 +121,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     }
     for f in &spec.forces {
         if let Some(mut force) = force(f.get_ref(), Some(f.span()), ck) {
+            force.scope = scope_of(&sys, &f.get_ref().emitters, ck);
             if let Some(c) = &f.get_ref().carrier {
                 match emitter_named(&sys, c, "carrier", ck) {
                     Some(k) if matches!(force.kind, ForceKind::PointAttractor(_) | ForceKind::Vortex(_)) => {
@@ -138,17 +139,20 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         }
     }
     for c in &spec.colliders {
-        if let Some(c) = collider(c.get_ref(), Some(c.span()), ck) {
-            sys.colliders.push(c);
+        if let Some(mut collider) = collider(c.get_ref(), Some(c.span()), ck) {
+            collider.scope = scope_of(&sys, &c.get_ref().emitters, ck);
+            sys.colliders.push(collider);
         }
     }
     for k in &spec.kills {
-        if let Some(rule) = kill(k.get_ref(), Some(k.span()), ck) {
-            sys.kill_rules.push(rule);
+        if let Some(when) = kill(k.get_ref(), Some(k.span()), ck) {
+            let scope = scope_of(&sys, &k.get_ref().emitters, ck);
+            sys.kill_rules.push(KillRule { when, scope });
         }
     }
     semantic_warnings(spec, &sys, ck);
-    let render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
+    let mut render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
+    render.layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, ck)).collect();
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
     // Attached (hierarchical) emitters, by name, now that every emitter is known.
     for (k, e) in spec.emitters.iter().enumerate() {
@@ -532,7 +536,7 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
         }));
     }
     match kinds.len() {
-        1 => Some(Force { kind: kinds.pop().expect("one"), start: f.start, end: f.end, carrier: None }),
+        1 => Some(Force { start: f.start, end: f.end, ..Force::from(kinds.pop().expect("one")) }),
         0 => {
             ck.error(
                 "a [[force]] table needs one force",
@@ -564,6 +568,7 @@ pub(crate) fn response(
         resilience: ck.unit_interval(resilience, "resilience", 0.5),
         friction: friction.as_ref().map_or(0.0, |f| ck.non_negative(f, "friction")),
         kill,
+        scope: Scope::All,
     }
 }
 
@@ -619,7 +624,7 @@ fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Opt
     }
 }
 
-fn kill(k: &KillSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<KillRule> {
+fn kill(k: &KillSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<KillWhen> {
     let mut out = vec![];
     let boxed = |ck: &mut Checker, r: &RegionBox| {
         let (min, max) = (Vec3::from_array(*r.min.get_ref()), Vec3::from_array(r.max));
@@ -633,25 +638,25 @@ fn kill(k: &KillSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Kill
         Region::Box { min, max }
     };
     if let Some(r) = &k.inside_box {
-        out.push(KillRule::Enter(boxed(ck, r)));
+        out.push(KillWhen::Enter(boxed(ck, r)));
     }
     if let Some(r) = &k.outside_box {
-        out.push(KillRule::Leave(boxed(ck, r)));
+        out.push(KillWhen::Leave(boxed(ck, r)));
     }
     if let Some(r) = &k.inside_sphere {
-        out.push(KillRule::Enter(Region::Sphere {
+        out.push(KillWhen::Enter(Region::Sphere {
             center: Vec3::from_array(r.center),
             radius: ck.positive(&r.radius, "the region radius", "metres"),
         }));
     }
     if let Some(r) = &k.outside_sphere {
-        out.push(KillRule::Leave(Region::Sphere {
+        out.push(KillWhen::Leave(Region::Sphere {
             center: Vec3::from_array(r.center),
             radius: ck.positive(&r.radius, "the region radius", "metres"),
         }));
     }
     if let Some(d) = &k.distance_from_source {
-        out.push(KillRule::DistanceFromSource { max: ck.positive(d, "distance_from_source", "metres") });
+        out.push(KillWhen::DistanceFromSource { max: ck.positive(d, "distance_from_source", "metres") });
     }
     match out.len() {
         1 => out.pop(),
@@ -717,6 +722,30 @@ fn semantic_warnings(spec: &SceneSpec, sys: &ParticleSystem, ck: &mut Checker) {
 
 /// The index of the emitter called `name` (the scene's `role` for it), or an error at its place
 /// that suggests the nearest name.
+/// The layer a force, collider or kill rule names (`emitters = ["sparks", "smoke"]`): the
+/// particles of those emitters; every particle when the key is absent.
+pub(crate) fn scope_of(sys: &ParticleSystem, names: &Option<Spanned<Vec<Spanned<String>>>>, ck: &mut Checker) -> Scope {
+    let Some(list) = names else { return Scope::All };
+    if list.get_ref().is_empty() {
+        ck.error(
+            "an empty emitters list would act on no particle",
+            span_of(list),
+            Some("name the emitters it acts on, or leave the key out to act on every particle"),
+        );
+        return Scope::All;
+    }
+    let tags: Vec<u32> =
+        list.get_ref().iter().filter_map(|n| emitter_named(sys, n, "emitter", ck)).map(|k| k as u32).collect();
+    Scope::of(tags).unwrap_or_else(|| {
+        ck.error(
+            format!("a layer can name the first {} emitters of a scene only", motes::scope::SCOPE_TAGS),
+            span_of(list),
+            Some("move the emitters this rule acts on to the top of the file"),
+        );
+        Scope::All
+    })
+}
+
 fn emitter_named(sys: &ParticleSystem, name: &Spanned<String>, role: &str, ck: &mut Checker) -> Option<usize> {
     let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
     let found = names.iter().position(|m| m == name.get_ref());

@@ -44,8 +44,9 @@ pub mod schema;
 mod spec;
 
 pub use builtin::{BUILTIN, builtin};
+pub use checker::BUILTIN_TEXTURES;
 pub use diagnostic::{Finding, SceneError, Severity};
-pub use render_config::{PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
+pub use render_config::{LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
 
 use motes::ParticleSystem;
 use std::path::{Path, PathBuf};

@@ -130,6 +130,24 @@ pub struct RenderConfig {
     pub orbit_period: f32,
     /// Keyframed eye positions `(time, eye)`, linear between keys. Default none.
     pub eye_path: Vec<(f32, Vec3)>,
+    /// `[[layer]]` tables: some emitters' particles drawn their own way, merged with the rest
+    /// into one back-to-front order. Default none.
+    pub layers: Vec<LayerConfig>,
+}
+
+/// A `[[layer]]` table, checked: the look of the particles of some emitters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayerConfig {
+    /// The emitters' particles.
+    pub scope: Scope,
+    /// Their style (not metaballs). Default splats.
+    pub style: RenderStyle,
+    /// Their blend (alpha or additive). Default alpha.
+    pub blend: RenderBlend,
+    /// Multiplier on their sizes. Default 1.
+    pub size_scale: f32,
+    /// Their sprites' texture file, resolved against the scene's folder. Default `[render]`'s.
+    pub texture: Option<std::path::PathBuf>,
 }
 
 impl Default for RenderConfig {
@@ -150,7 +168,85 @@ impl Default for RenderConfig {
             ortho_height: None,
             orbit_period: 0.0,
             eye_path: Vec::new(),
+            layers: Vec::new(),
         }
+    }
+}
+
+/// A style's name with its settings.
+fn style(
+    s: &Spanned<String>,
+    point_pixels: Option<f32>,
+    stretch: Option<f32>,
+    threshold: Option<f32>,
+    density: Option<f32>,
+    ck: &mut Checker,
+) -> RenderStyle {
+    match s.get_ref().as_str() {
+        "points" => RenderStyle::Points { pixels: point_pixels.unwrap_or(1.0).max(1.0) },
+        "splats" => RenderStyle::Splats,
+        "stretched" => RenderStyle::Stretched { seconds: stretch.unwrap_or(0.05) },
+        "trails" => RenderStyle::Trails,
+        "metaballs" => RenderStyle::MetaballSurface { threshold: threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
+        "metaballs-density" => RenderStyle::MetaballDensity { density: density.unwrap_or(4.0).max(0.0) },
+        "sprites" => RenderStyle::Sprites,
+        other => {
+            let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
+            let hint = crate::diagnostic::did_you_mean(other, styles)
+                .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+            ck.error(
+                format!("unknown style \"{other}\""),
+                span_of(s),
+                Some(&format!(
+                    "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
+                )),
+            );
+            RenderStyle::Splats
+        }
+    }
+}
+
+/// A blend's name.
+fn blend(b: &Spanned<String>, ck: &mut Checker) -> RenderBlend {
+    match b.get_ref().as_str() {
+        "alpha" => RenderBlend::Alpha,
+        "additive" => RenderBlend::Additive,
+        "opaque" => RenderBlend::Opaque,
+        other => {
+            ck.error(format!("unknown blend \"{other}\""), span_of(b), Some("the blends are alpha, additive, opaque"));
+            RenderBlend::Alpha
+        }
+    }
+}
+
+/// A `[[layer]]` table: the look of some emitters' particles.
+pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, ck: &mut Checker) -> LayerConfig {
+    let scope = crate::convert::scope_of(sys, &Some(l.emitters.clone()), ck);
+    let style = l.style.as_ref().map_or(RenderStyle::Splats, |s| style(s, l.point_pixels, l.stretch, None, None, ck));
+    if matches!(style, RenderStyle::MetaballSurface { .. } | RenderStyle::MetaballDensity { .. }) {
+        ck.error(
+            "a layer cannot be drawn as metaballs",
+            l.style.as_ref().and_then(span_of),
+            Some("metaballs are a whole scene's style: set it in [render]"),
+        );
+    }
+    let blend = l.blend.as_ref().map_or(RenderBlend::Alpha, |b| blend(b, ck));
+    if blend == RenderBlend::Opaque {
+        ck.error(
+            "a layer is alpha or additive",
+            l.blend.as_ref().and_then(span_of),
+            Some("opaque drawing is a whole scene's blend: set it in [render]"),
+        );
+    }
+    LayerConfig {
+        scope,
+        style,
+        blend,
+        size_scale: l
+            .size_scale
+            .as_ref()
+            .map_or(1.0, |s| ck.positive(s, "size_scale", "a multiple of the particle size")),
+        texture: l.texture.as_ref().map(|t| ck.existing_file(t, "texture")),
     }
 }
 
@@ -174,43 +270,10 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
         c.background = ck.color(b.get_ref(), span_of(b));
     }
     if let Some(s) = &r.style {
-        c.style = match s.get_ref().as_str() {
-            "points" => RenderStyle::Points { pixels: r.point_pixels.unwrap_or(1.0).max(1.0) },
-            "splats" => RenderStyle::Splats,
-            "stretched" => RenderStyle::Stretched { seconds: r.stretch.unwrap_or(0.05) },
-            "trails" => RenderStyle::Trails,
-            "metaballs" => RenderStyle::MetaballSurface { threshold: r.threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
-            "metaballs-density" => RenderStyle::MetaballDensity { density: r.density.unwrap_or(4.0).max(0.0) },
-            "sprites" => RenderStyle::Sprites,
-            other => {
-                let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
-                let hint = crate::diagnostic::did_you_mean(other, styles)
-                    .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
-                ck.error(
-                    format!("unknown style \"{other}\""),
-                    span_of(s),
-                    Some(&format!(
-                        "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
-                    )),
-                );
-                RenderStyle::Splats
-            }
-        };
+        c.style = style(s, r.point_pixels, r.stretch, r.threshold, r.density, ck);
     }
     if let Some(b) = &r.blend {
-        c.blend = match b.get_ref().as_str() {
-            "alpha" => RenderBlend::Alpha,
-            "additive" => RenderBlend::Additive,
-            "opaque" => RenderBlend::Opaque,
-            other => {
-                ck.error(
-                    format!("unknown blend \"{other}\""),
-                    span_of(b),
-                    Some("the blends are alpha, additive, opaque"),
-                );
-                RenderBlend::Alpha
-            }
-        };
+        c.blend = blend(b, ck);
         if c.blend == RenderBlend::Additive {
             c.exposure = 1.0;
         }
@@ -291,7 +354,9 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
         match shape {
             PropShape::Sphere { radius, .. } => {
                 let shape = ColliderShape::Sphere { center: position, radius, container: false };
-                sys.colliders.push(crate::convert::response(ck, &c.resilience, &c.friction, c.kill, shape));
+                let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, shape);
+                collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);
+                sys.colliders.push(collider);
             }
             _ => ck.error(
                 "only sphere props can also be colliders",

@@ -240,6 +240,10 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.target", k("m", -50.0, 50.0, false, "camera target")),
     ("render.up", k("", -1.0, 1.0, false, "camera up")),
     ("render.t", k("s", 0.0, 60.0, false, "key time")),
+    // [[layer]]
+    ("layer.size_scale", k("", 0.1, 10.0, true, "the layer's drawn size over the particle's size")),
+    ("layer.stretch", k("s", 0.0, 0.5, false, "the layer's motion stretch")),
+    ("layer.point_pixels", k("px", 1.0, 16.0, false, "the layer's point size")),
 ];
 
 /// What the key `key` means inside the table `parent` of the top-level section `section`
@@ -268,6 +272,8 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
             &["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"]
         }
         ("render", "blend") => &["alpha", "additive", "opaque"],
+        ("layer", "style") => &["points", "sprites", "splats", "stretched", "trails"],
+        ("layer", "blend") => &["alpha", "additive"],
         ("force", "falloff") => &["polynomial", "power"],
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],

@@ -26,6 +26,8 @@ pub struct SceneSpec {
     pub render: Option<RenderSpec>,
     #[serde(default, rename = "prop")]
     pub props: Vec<Spanned<PropSpec>>,
+    #[serde(default, rename = "layer")]
+    pub layers: Vec<Spanned<LayerSpec>>,
     #[serde(default, rename = "sub_emitter")]
     pub sub_emitters: Vec<Spanned<SubEmitterSpec>>,
     #[serde(default, rename = "fire")]
@@ -243,10 +245,26 @@ pub enum MeshSpec {
 #[derive(Deserialize, Debug, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct PropColliderSpec {
+    /// The emitters whose particles it stops (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
     pub resilience: Option<Spanned<f32>>,
     pub friction: Option<Spanned<f32>>,
     #[serde(default)]
     pub kill: bool,
+}
+
+/// A `[[layer]]` table: how some emitters' particles are drawn.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct LayerSpec {
+    /// The emitters whose particles the layer draws.
+    pub emitters: Spanned<Vec<Spanned<String>>>,
+    pub style: Option<Spanned<String>>,
+    pub blend: Option<Spanned<String>>,
+    pub size_scale: Option<Spanned<f32>>,
+    pub stretch: Option<f32>,
+    pub point_pixels: Option<f32>,
+    pub texture: Option<Spanned<String>>,
 }
 
 /// How `motes render` draws the scene.
@@ -478,6 +496,8 @@ pub struct EmitterSpec {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ForceSpec {
+    /// The emitters whose particles it acts on (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
     pub gravity: Option<V3>,
     pub acceleration: Option<V3>,
     pub linear_drag: Option<Spanned<f32>>,
@@ -608,6 +628,8 @@ pub struct SpiralSpec {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ColliderSpec {
+    /// The emitters whose particles it stops (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
     pub plane: Option<PlaneSpec>,
     pub sphere: Option<SphereColliderSpec>,
     #[serde(rename = "box")]
@@ -656,6 +678,8 @@ pub struct BoxColliderSpec {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct KillSpec {
+    /// The emitters whose particles it kills (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
     pub inside_box: Option<RegionBox>,
     pub outside_box: Option<RegionBox>,
     pub inside_sphere: Option<RegionSphere>,

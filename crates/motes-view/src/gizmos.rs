@@ -3,7 +3,7 @@
 //! triangles.
 
 use glam::{Quat, Vec3, Vec4};
-use motes::{ColliderShape, KillRule, ParticleSystem, Region, Shape};
+use motes::{ColliderShape, KillWhen, ParticleSystem, Region, Shape};
 use motes_scene::{PropConfig, PropShape};
 use std::f32::consts::TAU;
 
@@ -86,8 +86,8 @@ pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
         }
     }
     for k in &sys.kill_rules {
-        match k {
-            KillRule::Enter(r) | KillRule::Leave(r) => match *r {
+        match &k.when {
+            KillWhen::Enter(r) | KillWhen::Leave(r) => match *r {
                 Region::Box { min, max } => {
                     out.aabb(min.max(Vec3::splat(-extent * 4.0)), max.min(Vec3::splat(extent * 4.0)), KILL)
                 }

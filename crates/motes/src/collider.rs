@@ -52,13 +52,16 @@ pub struct Collider {
     pub friction: f32,
     /// Kill particles that touch it. Default false.
     pub kill: bool,
+    /// The particles it stops (a layer: the emitters named in the scene); the others pass
+    /// through. Default all.
+    pub scope: crate::Scope,
 }
 
 impl Collider {
     /// A collider with the default response.
     #[must_use]
     pub fn new(shape: ColliderShape) -> Self {
-        Collider { shape, resilience: 0.5, friction: 0.0, kill: false }
+        Collider { shape, resilience: 0.5, friction: 0.0, kill: false, scope: crate::Scope::All }
     }
 }
 

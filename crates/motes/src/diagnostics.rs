@@ -76,18 +76,26 @@ impl ParticleSystem {
 
     /// Potential energy of the conservative fields active now, joules: −Σ m·g·x for uniform
     /// gravity and accelerations, Σ m·φ(x) for point attractors (φ = −k/√(r² + ε²), constant
-    /// beyond their radius), Σ ½k|x − anchor|² for anchor springs. Fields carried by a parent
-    /// particle (moving sources) are left out.
+    /// beyond their radius), Σ ½k|x − anchor|² for anchor springs, each over the particles of its
+    /// scope. Fields carried by a parent particle (moving sources) are left out.
     fn field_potential(&self) -> f64 {
         let t = self.time() as f32;
         let p = self.particles();
-        // Position and mass of each particle, in f64.
-        let xm = || (0..p.len()).map(|i| p.state64(i)).map(|(x, _, m)| (x, m));
+        // Position and mass of each particle of `scope`, in f64.
+        let tags = p.tags();
+        let xm_in = |scope: crate::Scope| {
+            (0..p.len()).filter(move |&i| scope.contains(tags[i])).map(|i| p.state64(i)).map(|(x, _, m)| (x, m))
+        };
         let mut u = 0.0;
         let mut g = DVec3::ZERO;
         for f in self.forces.iter().filter(|f| f.active_at(t) && f.carrier.is_none()) {
+            let xm = || xm_in(f.scope);
             match f.kind {
-                ForceKind::Gravity(a) | ForceKind::Acceleration(a) => g += a.as_dvec3(),
+                ForceKind::Gravity(a) | ForceKind::Acceleration(a) if f.scope.is_all() => g += a.as_dvec3(),
+                ForceKind::Gravity(a) | ForceKind::Acceleration(a) => {
+                    let a = a.as_dvec3();
+                    u -= xm().map(|(x, m)| m * a.dot(x)).sum::<f64>();
+                }
                 ForceKind::PointAttractor(a) => {
                     let (c, k, eps2) = (a.center.as_dvec3(), a.strength as f64, (a.softening as f64).powi(2));
                     let r2_max = if a.radius > 0.0 { (a.radius as f64).powi(2) } else { f64::INFINITY };
@@ -101,7 +109,7 @@ impl ParticleSystem {
             }
         }
         if g != DVec3::ZERO {
-            u -= xm().map(|(x, m)| m * g.dot(x)).sum::<f64>();
+            u -= xm_in(crate::Scope::All).map(|(x, m)| m * g.dot(x)).sum::<f64>();
         }
         u
     }

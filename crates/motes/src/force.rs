@@ -33,11 +33,13 @@ pub struct Force {
     /// centred on it, acting on all the others while it lives. Only point attractors and
     /// vortices have a centre to carry; other kinds ignore it. Default none.
     pub carrier: Option<u32>,
+    /// The particles it acts on (a layer: the emitters named in the scene). Default all.
+    pub scope: crate::Scope,
 }
 
 impl From<ForceKind> for Force {
     fn from(kind: ForceKind) -> Self {
-        Force { kind, start: None, end: None, carrier: None }
+        Force { kind, start: None, end: None, carrier: None, scope: crate::Scope::All }
     }
 }
 
@@ -148,6 +150,11 @@ impl ForceKind {
             ForceKind::PointAttractor(a) => a.apply(cols.pos, cols.mass, force),
             ForceKind::AnchorSpring(s) => s.apply(cols.pos, cols.vel, force),
             ForceKind::CurlNoise(n) => n.apply(t, cols.pos, cols.mass, force),
+            // Uniform accelerations enter the accumulator only when scoped (m·a per particle);
+            // unscoped, the step adds them to every particle's acceleration at once.
+            ForceKind::Gravity(a) | ForceKind::Acceleration(a) => {
+                force.iter_mut().zip(cols.mass).for_each(|(f, m)| *f += *a * *m);
+            }
             _ => {}
         }
     }

@@ -32,9 +32,25 @@ impl Region {
     }
 }
 
-/// A rule that removes particles at the start of a step. Old age (age > lifetime) always applies.
+/// A rule that removes particles at the start of a step, for the particles of its scope. Old
+/// age (age > lifetime) always applies.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum KillRule {
+pub struct KillRule {
+    /// When a particle dies.
+    pub when: KillWhen,
+    /// The particles it acts on. Default all.
+    pub scope: crate::Scope,
+}
+
+impl From<KillWhen> for KillRule {
+    fn from(when: KillWhen) -> Self {
+        KillRule { when, scope: crate::Scope::All }
+    }
+}
+
+/// The condition of a [`KillRule`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KillWhen {
     /// Kill particles inside the region.
     Enter(Region),
     /// Kill particles outside the region.

@@ -70,6 +70,7 @@ pub mod lorentz;
 pub mod over_life;
 pub mod particles;
 pub mod rng;
+pub mod scope;
 pub mod shape;
 pub mod snapshot;
 pub mod spiral;
@@ -97,10 +98,11 @@ pub use glam::{Quat, Vec3, Vec4};
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};
 pub use interaction::{Interaction, SubStep};
 pub use kernels::simd_level;
-pub use kill::{KillRule, Region};
+pub use kill::{KillRule, KillWhen, Region};
 pub use lorentz::Lorentz;
 pub use over_life::OverLife;
 pub use particles::{NewParticle, ParticleId, Particles};
+pub use scope::Scope;
 pub use shape::Shape;
 pub use snapshot::SnapshotError;
 pub use spiral::Spiral;
@@ -113,9 +115,9 @@ pub use vortex::{Falloff, Vortex};
 pub mod prelude {
     pub use crate::{
         AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve,
-        Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule,
+        Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule, KillWhen,
         LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, Precision,
-        QuadraticDrag, Quat, Region, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3, Vec4,
-        Vortex,
+        QuadraticDrag, Quat, Region, Scope, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3,
+        Vec4, Vortex,
     };
 }

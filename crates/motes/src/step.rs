@@ -16,7 +16,7 @@
 use crate::emitter::EmitStep;
 use crate::events::{CollisionEvent, DeathCause, DeathEvent};
 use crate::force::ForceClass;
-use crate::kill::KillRule;
+use crate::kill::KillWhen;
 use crate::over_life::OverLife;
 use crate::particles::ParticleId;
 use crate::system::{BlowUp, ParticleSystem, StepStats};
@@ -186,23 +186,23 @@ impl ParticleSystem {
             // One instance per living carrier, centred on it (a second-order system).
             let p = &self.particles;
             for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
-                match &f.kind {
+                let kind = match &f.kind {
                     crate::force::ForceKind::PointAttractor(a) => {
-                        plan.carried.push(crate::force::ForceKind::PointAttractor(crate::attractor::PointAttractor {
-                            center: *x,
-                            ..*a
-                        }))
+                        crate::force::ForceKind::PointAttractor(crate::attractor::PointAttractor { center: *x, ..*a })
                     }
                     crate::force::ForceKind::Vortex(v) => {
-                        plan.carried.push(crate::force::ForceKind::Vortex(crate::vortex::Vortex { center: *x, ..*v }))
+                        crate::force::ForceKind::Vortex(crate::vortex::Vortex { center: *x, ..*v })
                     }
-                    _ => {}
-                }
+                    _ => continue,
+                };
+                plan.carried.push(crate::force::Force { kind, start: None, end: None, carrier: None, scope: f.scope });
             }
         }
         for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0) && f.carrier.is_none()) {
             match f.kind.class() {
-                ForceClass::Uniform => plan.uniform += f.kind.uniform_acceleration(),
+                ForceClass::Uniform if f.scope.is_all() => plan.uniform += f.kind.uniform_acceleration(),
+                // A layer's own gravity: m·a for its particles, through the accumulator.
+                ForceClass::Uniform => plan.accumulating.push(i),
                 ForceClass::Accumulating => plan.accumulating.push(i),
                 ForceClass::Kinematic => {
                     plan.kinematic.push(i);
@@ -239,13 +239,16 @@ impl ParticleSystem {
                     self.dead.push((i, DeathCause::Age));
                     continue;
                 }
-                let x = p.positions()[i];
-                let hit = self.kill_rules.iter().position(|r| match r {
-                    KillRule::Enter(region) => region.contains(x),
-                    KillRule::Leave(region) => !region.contains(x),
-                    KillRule::DistanceFromSource { max } => {
-                        self.sources.get(p.tags()[i] as usize).is_some_and(|s| (x - *s).length() > *max)
-                    }
+                let (x, tag) = (p.positions()[i], p.tags()[i]);
+                let hit = self.kill_rules.iter().position(|r| {
+                    r.scope.contains(tag)
+                        && match r.when {
+                            KillWhen::Enter(region) => region.contains(x),
+                            KillWhen::Leave(region) => !region.contains(x),
+                            KillWhen::DistanceFromSource { max } => {
+                                self.sources.get(tag as usize).is_some_and(|s| (x - *s).length() > max)
+                            }
+                        }
                 });
                 if let Some(r) = hit {
                     self.dead.push((i, DeathCause::Rule(r as u32)));

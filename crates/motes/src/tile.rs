@@ -12,6 +12,7 @@ use crate::force::{Force, ForceInputs, ForceKind};
 use crate::integrator::{Integrator, OdeSystem, Scratch, StepSize};
 use crate::kernels;
 use crate::particles::ParticleId;
+use crate::scope::Scope;
 use glam::Vec3;
 use std::cell::RefCell;
 
@@ -35,8 +36,9 @@ pub(crate) struct ForcePlan {
     pub kinematic: Vec<usize>,
     /// Indices of velocity modifiers (spiral) and flows (which also set velocities).
     pub modifiers: Vec<usize>,
-    /// Second-order forces: one instance per carrying particle, centred on it.
-    pub carried: Vec<ForceKind>,
+    /// Second-order forces: one instance per carrying particle, centred on it (with the
+    /// carried force's scope).
+    pub carried: Vec<Force>,
     /// Interactions' forces are in the external column this step.
     pub external: bool,
 }
@@ -46,12 +48,12 @@ impl ForcePlan {
     pub(crate) fn has_accumulating(&self) -> bool {
         self.external
             || !self.accumulating.is_empty()
-            || self.carried.iter().any(|f| f.class() == crate::force::ForceClass::Accumulating)
+            || self.carried.iter().any(|f| f.kind.class() == crate::force::ForceClass::Accumulating)
     }
 
     /// True if any kinematic field changes dx/dt.
     pub(crate) fn has_kinematic(&self) -> bool {
-        !self.kinematic.is_empty() || self.carried.iter().any(|f| f.class() == crate::force::ForceClass::Kinematic)
+        !self.kinematic.is_empty() || self.carried.iter().any(|f| f.kind.class() == crate::force::ForceClass::Kinematic)
     }
 }
 
@@ -109,7 +111,7 @@ impl<'a> StepCtx<'a> {
             && !plan.has_kinematic()
             && plan.modifiers.is_empty();
         match colliders {
-            [c] if simple && !c.kill && c.friction == 0.0 => match c.shape {
+            [c] if simple && !c.kill && c.friction == 0.0 && c.scope.is_all() => match c.shape {
                 crate::collider::ColliderShape::Box { min, max, container: true } => {
                     Some(kernels::BoxResponse { min, max, resilience: c.resilience, rest: rest_speed })
                 }
@@ -401,11 +403,17 @@ fn tile_derivative(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, t: f32, dx: &mut [Vec
             *a = *f / *m + plan.uniform;
         }
     }
-    for kind in plan.kinematic.iter().map(|&k| &ctx.forces[k].kind).chain(plan.carried.iter()) {
-        match kind {
+    for f in plan.kinematic.iter().map(|&k| &ctx.forces[k]).chain(plan.carried.iter()) {
+        let apply = |dx: &mut [Vec3], dv: &mut [Vec3]| match &f.kind {
             ForceKind::Vortex(v) => v.apply(tile.pos, dx),
             ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
             _ => {}
+        };
+        if f.scope.is_all() {
+            apply(dx, dv);
+        } else {
+            // A layer's field moves only its particles.
+            scoped2(f.scope, tile.tag, dx, dv, apply);
         }
     }
 }
@@ -419,11 +427,13 @@ fn clear_forces(force: &mut [Vec3]) {
 /// whole tile.
 fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
     let inputs = ForceInputs { pos: tile.pos, vel: tile.vel, mass: tile.mass, size: tile.size };
-    for &k in &ctx.plan.accumulating {
-        ctx.forces[k].kind.accumulate(t, &inputs, tile.force);
-    }
-    for carried in &ctx.plan.carried {
-        carried.accumulate(t, &inputs, tile.force);
+    for f in ctx.plan.accumulating.iter().map(|&k| &ctx.forces[k]).chain(&ctx.plan.carried) {
+        if f.scope.is_all() {
+            f.kind.accumulate(t, &inputs, tile.force);
+        } else {
+            // Over the whole tile, then kept only for the layer's particles (a select each).
+            scoped(f.scope, tile.tag, tile.force, |force| f.kind.accumulate(t, &inputs, force));
+        }
     }
     if let Some(ext) = ctx.external.get(tile.first..tile.first + tile.force.len()) {
         for (f, e) in tile.force.iter_mut().zip(ext) {
@@ -444,6 +454,7 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
             } else if let [k] = plan.accumulating[..]
                 && plan.carried.is_empty()
                 && !plan.external
+                && ctx.forces[k].scope.is_all()
                 && let ForceKind::LinearDrag(d) = &ctx.forces[k].kind
             {
                 // Gravity and drag, the commonest effect: accumulate and integrate in one pass.
@@ -467,12 +478,43 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
 /// Stage: the non-physical velocity changes of the main loop (spiral, flow fields).
 fn modify_velocities<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D) {
     for &k in &ctx.plan.modifiers {
-        match &ctx.forces[k].kind {
-            ForceKind::Spiral(s) => s.apply(dt, tile.id, tile.vel),
-            ForceKind::Flow(f) => f.set_velocities(ctx.t0 + ctx.h, tile.pos, tile.vel),
+        let f = &ctx.forces[k];
+        let (id, pos) = (tile.id, &*tile.pos);
+        let apply = |vel: &mut [Vec3]| match &f.kind {
+            ForceKind::Spiral(s) => s.apply(dt, id, vel),
+            ForceKind::Flow(f) => f.set_velocities(ctx.t0 + ctx.h, pos, vel),
             _ => {}
+        };
+        if f.scope.is_all() {
+            apply(tile.vel);
+        } else {
+            scoped(f.scope, tile.tag, tile.vel, apply);
         }
     }
+}
+
+/// `apply` over a whole tile's column `col`, kept only for the particles in `scope` (tags
+/// `tags`): the others get their values from before back. (Its own frame holds the copy, so
+/// unscoped steps never pay for it.)
+#[inline(never)]
+fn scoped(scope: Scope, tags: &[u32], col: &mut [Vec3], apply: impl FnOnce(&mut [Vec3])) {
+    let mut before = [Vec3::ZERO; TILE];
+    let n = col.len();
+    before[..n].copy_from_slice(col);
+    apply(col);
+    scope.keep_inside(tags, &before[..n], col);
+}
+
+/// [`scoped`] for a field that changes two columns (dx/dt and dv/dt).
+#[inline(never)]
+fn scoped2(scope: Scope, tags: &[u32], a: &mut [Vec3], b: &mut [Vec3], apply: impl FnOnce(&mut [Vec3], &mut [Vec3])) {
+    let (mut a0, mut b0) = ([Vec3::ZERO; TILE], [Vec3::ZERO; TILE]);
+    let n = a.len();
+    a0[..n].copy_from_slice(a);
+    b0[..n].copy_from_slice(b);
+    apply(a, b);
+    scope.keep_inside(tags, &a0[..n], a);
+    scope.keep_inside(tags, &b0[..n], b);
 }
 
 /// Marks the particles whose step may have met collider `c`: the end point is in the solid
@@ -515,6 +557,7 @@ fn collide_and_constrain<D: StepSize>(
     if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
         && let crate::collider::ColliderShape::Plane { point, normal } = c.shape
         && !c.kill
+        && c.scope.is_all()
     {
         return collide_with_one_plane(ctx, tile, h, prev, c, point, normal, out);
     }
@@ -522,6 +565,7 @@ fn collide_and_constrain<D: StepSize>(
         && let crate::collider::ColliderShape::Box { min, max, container: true } = c.shape
         && !c.kill
         && c.friction == 0.0
+        && c.scope.is_all()
     {
         return collide_with_box_container(ctx, tile, h, prev, c, min, max, out);
     }
@@ -733,7 +777,8 @@ fn collide_particle(
     let step_start = ctx.h - dt;
     for _ in 0..MAX_BOUNCES {
         let mut best: Option<(usize, crate::collider::Hit)> = None;
-        for (ci, c) in ctx.colliders.iter().enumerate() {
+        // The colliders of this particle's layers only.
+        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag)) {
             if let Some(hit) = c.shape.first_hit(start, end)
                 && best.is_none_or(|(_, b)| hit.s < b.s)
             {
@@ -777,8 +822,12 @@ fn collide_particle(
         end = q + r_after;
     }
     // Out of bounces: if the last reflected segment still meets a solid, stop on it.
-    if let Some(hit) =
-        ctx.colliders.iter().filter_map(|c| c.shape.first_hit(start, end)).min_by(|a, b| a.s.total_cmp(&b.s))
+    if let Some(hit) = ctx
+        .colliders
+        .iter()
+        .filter(|c| c.scope.contains(tag))
+        .filter_map(|c| c.shape.first_hit(start, end))
+        .min_by(|a, b| a.s.total_cmp(&b.s))
     {
         end = start + (end - start) * hit.s;
         let vn = v.dot(hit.normal);
@@ -787,16 +836,17 @@ fn collide_particle(
         }
     }
     *p1 = end;
-    constrain(ctx, p1, v);
+    constrain(ctx, p1, v, tag);
     None
 }
 
 /// Pushes a point that ended inside a solid (after the bounce limit, or by rounding) back to
-/// the surface, and removes any velocity into it.
-fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3) {
+/// the surface, and removes any velocity into it (the solids of the particle's layers, tag
+/// `tag`).
+fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3, tag: u32) {
     for _ in 0..2 {
         let mut moved = false;
-        for c in ctx.colliders {
+        for c in ctx.colliders.iter().filter(|c| c.scope.contains(tag)) {
             let mut d = c.shape.signed_distance(*p);
             if d >= 0.0 {
                 continue;

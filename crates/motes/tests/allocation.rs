@@ -53,7 +53,7 @@ fn steady_state_steps_do_not_allocate() {
         radius: 0.2,
         container: false,
     }));
-    sys.kill_rules.push(KillRule::Leave(Region::Sphere { center: Vec3::ZERO, radius: 30.0 }));
+    sys.kill_rules.push(KillWhen::Leave(Region::Sphere { center: Vec3::ZERO, radius: 30.0 }).into());
     sys.particles_mut().enable_history(3);
     // Warm up past one lifetime, so buffers have reached their steady sizes.
     for _ in 0..600 {

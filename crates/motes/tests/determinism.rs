@@ -79,6 +79,21 @@ fn everything_scene() -> ParticleSystem {
         start: Some(1.0),
         end: Some(2.0),
         carrier: None,
+        scope: Scope::All,
+    });
+    // Layers (issue 14): a drag and a vortex on some emitters only.
+    sys.forces.push(Force {
+        scope: Scope::of([0, 2, 5]).unwrap(),
+        ..Force::from(ForceKind::LinearDrag(LinearDrag { b: 0.8 }))
+    });
+    sys.forces.push(Force {
+        scope: Scope::of([1, 6]).unwrap(),
+        ..Force::from(ForceKind::Vortex(Vortex {
+            center: Vec3::ZERO,
+            axis: Vec3::Y,
+            strength: 2.0,
+            ..Default::default()
+        }))
     });
     sys.colliders = vec![
         Collider {
@@ -98,9 +113,18 @@ fn everything_scene() -> ParticleSystem {
             ..Collider::new(ColliderShape::Sphere { center: Vec3::new(3.0, 0.5, 0.0), radius: 0.2, container: false })
         },
     ];
+    // A collider only two emitters' particles meet.
+    sys.colliders.push(Collider {
+        scope: Scope::of([3, 4]).unwrap(),
+        ..Collider::new(ColliderShape::Plane { point: Vec3::new(0.0, 0.5, 0.0), normal: Vec3::Y })
+    });
     sys.kill_rules = vec![
-        KillRule::Leave(Region::Sphere { center: Vec3::ZERO, radius: 12.0 }),
-        KillRule::DistanceFromSource { max: 6.0 },
+        KillWhen::Leave(Region::Sphere { center: Vec3::ZERO, radius: 12.0 }).into(),
+        KillWhen::DistanceFromSource { max: 6.0 }.into(),
+        KillRule {
+            scope: Scope::of([7]).unwrap(),
+            ..KillWhen::Enter(Region::Sphere { center: Vec3::new(2.5, 1.5, 0.0), radius: 0.6 }).into()
+        },
     ];
     let over_life = OverLife {
         color: Some(Curve::keys([(0.0, Vec4::ONE), (1.0, Vec4::new(0.2, 0.2, 0.2, 1.0))])),
@@ -136,8 +160,8 @@ fn hash_after(steps: usize, threads: usize) -> (u64, usize) {
 
 /// Golden hash of every column after 500 steps. If a change alters results on purpose, update
 /// it in the same commit and say why. (Last changed by issue 14: Coulomb friction on the
-/// colliders with friction.)
-const GOLDEN: u64 = 0xdd11_70bb_c2ab_7fa2;
+/// colliders with friction, and layers: a scoped drag, vortex, collider and kill rule.)
+const GOLDEN: u64 = 0xf11b_b1b6_05ae_44fe;
 
 #[test]
 fn golden_hash_identical_at_one_and_two_threads() {

@@ -148,7 +148,7 @@ fn uniform_accelerations_ignore_mass() {
 #[test]
 fn force_time_window() {
     let mut sys = single(Vec3::ZERO, Vec3::ZERO, 1.0, 0.01, Integrator::SymplecticEuler, vec![]);
-    sys.forces.push(Force { kind: ForceKind::Acceleration(Vec3::X), start: Some(0.5), end: Some(1.0), carrier: None });
+    sys.forces.push(Force { start: Some(0.5), end: Some(1.0), ..Force::from(ForceKind::Acceleration(Vec3::X)) });
     run(&mut sys, 200);
     let v = sys.particles().velocities()[0].x;
     assert!((v - 0.5).abs() < 1e-4, "Δv = {v}, expected a·0.5 s");
@@ -254,6 +254,7 @@ fn issue_6_second_order_attractor_follows_its_carrier() {
         start: None,
         end: None,
         carrier: Some(0),
+        scope: Scope::All,
     });
     sys.add_particle(NewParticle::default()).unwrap(); // the probe, at rest at the origin
     sys.step().unwrap(); // the carrier is born in this step
@@ -279,4 +280,95 @@ fn issue_6_second_order_attractor_follows_its_carrier() {
     let (_, v0) = probe(&sys);
     sys.step().unwrap();
     assert_eq!(probe(&sys).1, v0);
+}
+
+/// Two emitters' worth of particles (tags 0 and 1), each thrown at 4 m/s along +x from the
+/// origin, in a system with the given forces and colliders.
+fn two_layers(forces: Vec<Force>, colliders: Vec<Collider>) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { dt: 1e-3, capacity: 4000, ..Default::default() });
+    for k in 0..3000u32 {
+        let tag = k % 2;
+        let y = 1.0 + (k / 2) as f32 * 1e-4;
+        sys.add_particle(NewParticle {
+            position: Vec3::new(0.0, y, 0.0),
+            velocity: Vec3::new(4.0, 0.0, 0.0),
+            tag,
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    sys.forces = forces;
+    sys.colliders = colliders;
+    sys
+}
+
+/// Layers (issue 14): a drag scoped to emitter 1 slows its particles as a drag on a system of
+/// them alone does, bit for bit, and leaves emitter 0's at their speed (a system spanning
+/// several tiles, in parallel); a gravity scoped to emitter 0 pulls only those down; a floor
+/// scoped to emitter 1 stops those while the others fall through it.
+#[test]
+fn issue_14_scoped_forces_and_colliders_act_on_their_emitters_only() {
+    let drag = ForceKind::LinearDrag(LinearDrag { b: 2.0 });
+    let gravity = ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0));
+    let floor = Collider {
+        scope: Scope::of([1]).unwrap(),
+        resilience: 0.0,
+        ..Collider::new(ColliderShape::Plane { point: Vec3::new(0.0, 0.5, 0.0), normal: Vec3::Y })
+    };
+    let scoped = |kind: ForceKind, tag: u32| Force { scope: Scope::of([tag]).unwrap(), ..Force::from(kind) };
+    let mut layered = two_layers(vec![scoped(drag.clone(), 1), scoped(gravity.clone(), 0)], vec![floor]);
+    // The reference: everything acting on everything, then only the particles of each tag read.
+    let mut everything = two_layers(vec![drag.clone().into()], vec![]);
+    let mut falling = two_layers(vec![gravity.clone().into()], vec![]);
+    for _ in 0..1000 {
+        layered.step().unwrap();
+        everything.step().unwrap();
+        falling.step().unwrap();
+    }
+    let (p, e, f) = (layered.particles(), everything.particles(), falling.particles());
+    for i in 0..p.len() {
+        let k = e.ids().iter().position(|&id| id == p.ids()[i]).unwrap();
+        let j = f.ids().iter().position(|&id| id == p.ids()[i]).unwrap();
+        if p.tags()[i] == 1 {
+            // Dragged as in a system where drag acts on all; no gravity; the floor is not met.
+            assert_eq!(p.velocities()[i], e.velocities()[k], "particle {i} of the dragged layer");
+            assert_eq!(p.positions()[i], e.positions()[k]);
+        } else {
+            // Thrown at 4 m/s with no drag, falling as under gravity alone, through the floor.
+            assert_eq!(p.velocities()[i], f.velocities()[j], "particle {i} of the falling layer");
+            assert!(p.positions()[i].y < 0.5 - 1.0, "it fell through the other layer's floor");
+        }
+    }
+    // The diagnostics' potential counts the scoped gravity on its layer only.
+    let u = layered.clone().diagnostics().potential;
+    let want: f64 = (0..p.len())
+        .filter(|&i| p.tags()[i] == 0)
+        .map(|i| 9.81f32 as f64 * p.masses()[i] as f64 * p.positions()[i].y as f64)
+        .sum();
+    assert!((u - want).abs() < 1e-6 * want.abs(), "potential {u}, the falling layer's m·g·y {want}");
+}
+
+/// A floor scoped to one emitter stops that emitter's falling particles and no other's, and a
+/// kill rule scoped to the other removes only its particles.
+#[test]
+fn issue_14_scoped_floor_and_kill_rule() {
+    let gravity: Force = ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into();
+    let floor = Collider {
+        scope: Scope::of([1]).unwrap(),
+        resilience: 0.0,
+        ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+    };
+    let mut sys = two_layers(vec![gravity], vec![floor]);
+    sys.kill_rules.push(KillRule {
+        scope: Scope::of([0]).unwrap(),
+        ..KillWhen::Leave(Region::Box { min: Vec3::splat(-100.0), max: Vec3::new(100.0, 100.0, 100.0) }).into()
+    });
+    // The kill box reaches down to y = −100: the unstopped layer falls out of it within 5 s.
+    for _ in 0..5000 {
+        sys.step().unwrap();
+    }
+    let p = sys.particles();
+    assert_eq!(p.len(), 1500, "the falling layer left the box and died; the stopped one lives");
+    assert!(p.tags().iter().all(|&t| t == 1));
+    assert!(p.positions().iter().all(|x| x.y.abs() < 1e-4), "the floor's layer rests on it");
 }

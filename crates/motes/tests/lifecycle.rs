@@ -36,8 +36,8 @@ fn particle_dies_in_the_step_its_age_passes_its_lifetime() {
 #[test]
 fn kill_rules_remove_particles() {
     let mut sys = system(0.01);
-    sys.kill_rules.push(KillRule::Enter(Region::Sphere { center: Vec3::new(5.0, 0.0, 0.0), radius: 1.0 }));
-    sys.kill_rules.push(KillRule::Leave(Region::Box { min: Vec3::splat(-10.0), max: Vec3::splat(10.0) }));
+    sys.kill_rules.push(KillWhen::Enter(Region::Sphere { center: Vec3::new(5.0, 0.0, 0.0), radius: 1.0 }).into());
+    sys.kill_rules.push(KillWhen::Leave(Region::Box { min: Vec3::splat(-10.0), max: Vec3::splat(10.0) }).into());
     sys.add_particle(NewParticle { position: Vec3::new(4.5, 0.0, 0.0), ..Default::default() });
     sys.add_particle(NewParticle { position: Vec3::new(11.0, 0.0, 0.0), ..Default::default() });
     sys.add_particle(NewParticle { position: Vec3::ZERO, ..Default::default() });
@@ -48,7 +48,7 @@ fn kill_rules_remove_particles() {
     assert_eq!(sys.particles().ids(), &[2]);
 
     let mut sys = system(0.01);
-    sys.kill_rules.push(KillRule::DistanceFromSource { max: 1.0 });
+    sys.kill_rules.push(KillWhen::DistanceFromSource { max: 1.0 }.into());
     sys.emitters.push(Emitter {
         speed: 10.0.into(),
         bursts: vec![Burst::default()],

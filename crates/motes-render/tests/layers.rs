@@ -1,0 +1,112 @@
+//! Render layers (issue 14): each emitter's particles in their layer's style, blend and
+//! texture, every layer merged into one back-to-front order.
+
+use motes::prelude::*;
+use motes_render::*;
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+fn camera() -> Camera {
+    Camera {
+        projection: Projection::Orthographic { height: 4.0 },
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        ..Default::default()
+    }
+}
+
+fn store(ps: &[NewParticle]) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { capacity: 16, ..Default::default() });
+    for p in ps {
+        sys.add_particle(*p).unwrap();
+    }
+    sys
+}
+
+fn settings(layers: Vec<Layer>) -> RenderSettings {
+    RenderSettings { width: W, height: H, background: Vec4::new(0.0, 0.0, 0.0, 1.0), layers, ..Default::default() }
+}
+
+fn centre(img: &Image) -> Vec4 {
+    pixel(img, W / 2, H / 2)
+}
+
+/// An opaque red splat (tag 0, the settings' alpha blend) and a green one (tag 1, an additive
+/// layer) on the same spot: whichever is nearer is drawn last. Red in front covers the green;
+/// green in front adds its light to the red. The same two as plain alpha splats are only ever
+/// the nearer one's colour.
+#[test]
+fn issue_14_alpha_and_additive_layers_merge_in_one_depth_order() {
+    let red = |z: f32| NewParticle {
+        position: Vec3::new(0.0, 0.0, z),
+        color: Vec4::new(1.0, 0.0, 0.0, 1.0),
+        size: 1.0,
+        tag: 0,
+        ..Default::default()
+    };
+    let green = |z: f32| NewParticle { color: Vec4::new(0.0, 1.0, 0.0, 1.0), tag: 1, ..red(z) };
+    let additive = Layer {
+        scope: Scope::of([1]).unwrap(),
+        style: Style::Splat,
+        blend: Blend::Additive,
+        size_scale: 1.0,
+        texture: None,
+    };
+    let s = settings(vec![additive]);
+    // Red nearer (z = 1 is nearer the eye at z = 5): red covers.
+    let img = render(store(&[green(0.0), red(1.0)]).particles(), &camera(), 0.0, &s);
+    let c = centre(&img);
+    assert!(c.x > 0.95 && c.y < 0.05, "red in front covers the green: {c}");
+    // Green nearer and additive: red below, green added on top.
+    let img = render(store(&[red(0.0), green(1.0)]).particles(), &camera(), 0.0, &s);
+    let c = centre(&img);
+    assert!(c.x > 0.95 && c.y > 0.95, "the additive green adds to the red behind it: {c}");
+    // Without the layer both are alpha: the nearer green simply covers the red.
+    let img = render(store(&[red(0.0), green(1.0)]).particles(), &camera(), 0.0, &settings(vec![]));
+    let c = centre(&img);
+    assert!(c.x < 0.05 && c.y > 0.95, "plain alpha: the nearer green covers: {c}");
+}
+
+/// A layer's style and size are its own: the same particle covers a 1-pixel point in a points
+/// layer, a disc in the settings' splats, and a bigger disc with the layer's size scale; a
+/// sprite layer's built-in texture shapes it.
+#[test]
+fn issue_14_layers_draw_their_particles_in_their_own_style() {
+    let p = |tag: u32| NewParticle { position: Vec3::ZERO, color: Vec4::ONE, size: 1.0, tag, ..Default::default() };
+    let lit = |img: &Image| img.pixels.iter().filter(|c| c.x > 0.01).count();
+    let layer = |style: Style, size_scale: f32, texture: Option<Texture>| Layer {
+        scope: Scope::of([1]).unwrap(),
+        style,
+        blend: Blend::Alpha,
+        size_scale,
+        texture: texture.map(std::sync::Arc::new),
+    };
+    let base = lit(&render(store(&[p(1)]).particles(), &camera(), 0.0, &settings(vec![])));
+    let point = lit(&render(
+        store(&[p(1)]).particles(),
+        &camera(),
+        0.0,
+        &settings(vec![layer(Style::Point { pixels: 1.0 }, 1.0, None)]),
+    ));
+    let big = lit(&render(store(&[p(1)]).particles(), &camera(), 0.0, &settings(vec![layer(Style::Splat, 2.0, None)])));
+    // A particle of another tag keeps the settings' look.
+    let other = lit(&render(
+        store(&[p(0)]).particles(),
+        &camera(),
+        0.0,
+        &settings(vec![layer(Style::Point { pixels: 1.0 }, 1.0, None)]),
+    ));
+    assert!(point <= 4, "a one-pixel point: {point} pixels lit");
+    assert!(base > 50, "a splat 12 pixels across: {base} lit");
+    assert!(big > 3 * base, "twice the size: {big} against {base}");
+    assert_eq!(other, base, "outside the layer's scope, the settings' style");
+    let puff = Texture::builtin("puff").expect("a built-in texture");
+    let sprite =
+        render(store(&[p(1)]).particles(), &camera(), 0.0, &settings(vec![layer(Style::Sprite, 1.0, Some(puff))]));
+    // The puff is soft: bright in the middle, dim towards the corners of the square.
+    let (mid, edge) = (centre(&sprite).x, pixel(&sprite, W / 2 + 5, H / 2 + 5).x);
+    assert!(mid > 0.2 && edge < 0.5 * mid, "a soft puff: centre {mid}, near the corner {edge}");
+    assert!(Texture::BUILTIN.iter().all(|n| Texture::builtin(n).is_some()));
+    assert!(Texture::builtin("nonesuch").is_none());
+}
