@@ -60,6 +60,19 @@ impl Implicit {
         self.x.clear();
     }
 
+    /// The last solve's answer Δv, the next solve's start under [`Implicit::warm_start`] (for
+    /// checkpoints).
+    #[must_use]
+    pub fn last_answer(&self) -> &[DVec3] {
+        &self.x
+    }
+
+    /// Sets the next solve's start (from a checkpoint: [`Implicit::last_answer`]).
+    pub fn set_last_answer(&mut self, x: &[DVec3]) {
+        self.x.clear();
+        self.x.extend_from_slice(x);
+    }
+
     /// The velocity change Δv of one backward-Euler step of `h` seconds for every particle of
     /// `net` (zero for pinned ones), without moving them: the solution of
     /// (M − h·∂f/∂v − h²·∂f/∂x)·Δv = h·(f₀ + h·∂f/∂x·v₀) by conjugate gradients.

@@ -803,8 +803,8 @@ impl Interaction for SpringInteraction {
     }
 
     /// The springs and triangles as they are (torn ones gone), so a resumed tearing cloth stays
-    /// torn. (An implicit network's warm start is not kept: a resumed solve starts cold, within
-    /// the solver's tolerance of the uninterrupted one.)
+    /// torn, and an implicit network's warm start (the ids of the last solve and its answer),
+    /// so a resumed solve starts where the uninterrupted one would: bit for bit.
     fn save_state(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(16 + self.springs.len() * 32 + self.triangles.len() * 12);
         out.extend_from_slice(&(self.springs.len() as u64).to_le_bytes());
@@ -819,15 +819,23 @@ impl Interaction for SpringInteraction {
         for t in &self.triangles {
             t.iter().for_each(|k| out.extend_from_slice(&k.to_le_bytes()));
         }
+        let warm = self.solver.last_answer();
+        out.extend_from_slice(&(self.solved_ids.len() as u64).to_le_bytes());
+        self.solved_ids.iter().for_each(|id| out.extend_from_slice(&id.to_le_bytes()));
+        out.extend_from_slice(&(warm.len() as u64).to_le_bytes());
+        for x in warm {
+            x.to_array().iter().for_each(|c| out.extend_from_slice(&c.to_bits().to_le_bytes()));
+        }
         out
     }
 
     fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         let bad = || "a malformed spring-network state".to_string();
-        let mut r = bytes;
-        let mut take = |n: usize| -> Result<&[u8], String> {
-            let (a, b) = r.split_at_checked(n).ok_or_else(bad)?;
-            r = b;
+        // What is left to read, and what is left after the next n bytes.
+        let left = std::cell::Cell::new(bytes);
+        let take = |n: usize| -> Result<&[u8], String> {
+            let (a, b) = left.get().split_at_checked(n).ok_or_else(bad)?;
+            left.set(b);
             Ok(a)
         };
         let u32_of = |b: &[u8]| u32::from_le_bytes(b.try_into().expect("4 bytes"));
@@ -856,12 +864,32 @@ impl Interaction for SpringInteraction {
             let b = take(12)?;
             triangles.push([u32_of(&b[0..4]), u32_of(&b[4..8]), u32_of(&b[8..12])]);
         }
-        if !r.is_empty() {
+        // The warm start (absent from checkpoints written before it was kept: a cold start).
+        let (mut solved, mut warm) = (Vec::new(), Vec::new());
+        if !left.get().is_empty() {
+            let k = u64::from_le_bytes(take(8)?.try_into().expect("8 bytes")) as usize;
+            if k > bytes.len() / 4 {
+                return Err(bad());
+            }
+            for _ in 0..k {
+                solved.push(u32_of(take(4)?));
+            }
+            let w = u64::from_le_bytes(take(8)?.try_into().expect("8 bytes")) as usize;
+            if w > bytes.len() / 24 {
+                return Err(bad());
+            }
+            for _ in 0..w {
+                let b = take(24)?;
+                warm.push(DVec3::new(f64_of(&b[0..8]), f64_of(&b[8..16]), f64_of(&b[16..24])));
+            }
+        }
+        if !left.get().is_empty() {
             return Err(bad());
         }
         self.springs = springs;
         self.triangles = triangles;
-        self.solved_ids.clear();
+        self.solved_ids = solved;
+        self.solver.set_last_answer(&warm);
         Ok(())
     }
 

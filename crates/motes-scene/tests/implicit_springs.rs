@@ -135,3 +135,46 @@ gravity = [0, -30, 0]
     assert_eq!(springs(&a), springs(&b));
     assert!(a.system.particles().positions() == b.system.particles().positions(), "positions differ after the resume");
 }
+
+/// The built-in curtain (implicit springs, each solve warm-started from the last) made to tear
+/// where the ball presses it: checkpointed mid-run and resumed, it is bit-identical to the
+/// uninterrupted run, torn springs, warm starts and all (issue 14); and so after a live edit
+/// round trip as the viewer's worker makes one (the scene rebuilt from an edit that leaves the
+/// interactions as they were, which keeps them, and the running state carried over).
+#[test]
+fn issue_14_tearing_curtain_resumes_and_survives_a_live_edit_bit_for_bit() {
+    let text = motes_scene::builtin("curtain").unwrap().replace("implicit = true,", "implicit = true, tear_strain = 0.02,");
+    let load = |t: &str| motes_scene::load_str("curtain.toml", t, None).unwrap().system;
+    let springs = |s: &ParticleSystem| s.interactions[0].describe();
+    let bits = |s: &ParticleSystem| {
+        let p = s.particles();
+        (p.positions().to_vec(), p.velocities().to_vec(), p.ids().to_vec())
+    };
+    let mut a = load(&text);
+    let before = springs(&a);
+    for _ in 0..240 {
+        a.step().unwrap();
+    }
+    assert_ne!(springs(&a), before, "the curtain has torn before the checkpoint: {}", springs(&a));
+    let snap = a.snapshot();
+    let mut edited = a.clone();
+    for _ in 0..120 {
+        a.step().unwrap();
+    }
+    let mut b = load(&text);
+    b.restore(&snap).unwrap();
+    for _ in 0..120 {
+        b.step().unwrap();
+    }
+    assert_eq!(springs(&a), springs(&b));
+    assert!(bits(&a) == bits(&b), "the resumed run differs from the uninterrupted one");
+    // The live edit: a new background, the same interactions (kept), the state carried over.
+    let mut next = load(&text.replace("background = \"#1a1c22\"", "background = \"#202020\""));
+    next.interactions = std::mem::take(&mut edited.interactions);
+    next.carry_over_from(edited);
+    for _ in 0..120 {
+        next.step().unwrap();
+    }
+    assert_eq!(springs(&a), springs(&next));
+    assert!(bits(&a) == bits(&next), "the run after a live edit differs from the uninterrupted one");
+}
