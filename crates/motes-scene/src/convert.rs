@@ -526,6 +526,39 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
             }));
         }
     }
+    if let Some(r) = &f.radial {
+        let d = motes::RadialAcceleration::default();
+        kinds.push(ForceKind::Radial(motes::RadialAcceleration {
+            center: ck.vec(r.center, "center", None),
+            axis: r.axis.as_ref().map_or(d.axis, |a| ck.direction(a, "the radial acceleration's axis")),
+            radial: r.radial.unwrap_or(d.radial),
+            tangential: r.tangential.unwrap_or(d.tangential),
+        }));
+    }
+    if let Some(l) = &f.speed_limit {
+        kinds.push(ForceKind::SpeedLimit(motes::SpeedLimit {
+            max: ck.non_negative(&l.max, "the speed limit (m/s)"),
+            rate: l.rate.as_ref().map_or(f32::INFINITY, |r| ck.positive(r, "the speed limit's rate", "1/s")),
+        }));
+    }
+    if let Some(g) = &f.gust {
+        let keys = g.keys.get_ref();
+        if keys.is_empty() {
+            ck.error(
+                "a gust needs at least one key",
+                span_of(&g.keys),
+                Some("keys = [{ t = 0, wind = [0, 0, 0] }, { t = 2, wind = [6, 0, 0] }]"),
+            );
+        }
+        if keys.windows(2).any(|w| w[1].t <= w[0].t) || keys.iter().any(|k| !k.t.is_finite()) {
+            ck.error("a gust's key times must be finite and increase", span_of(&g.keys), None);
+        }
+        let wind = motes::Curve::keys(keys.iter().map(|k| (k.t, ck.vec(k.wind, "wind", span_of(&g.keys)))));
+        kinds.push(ForceKind::Gust(motes::Gust {
+            wind,
+            drag: g.drag.as_ref().map_or(motes::Gust::default().drag, |b| ck.non_negative(b, "the gust's drag (kg/s)")),
+        }));
+    }
     if let Some(s) = &f.spiral {
         let d = Spiral::default();
         kinds.push(ForceKind::Spiral(Spiral {
@@ -541,7 +574,7 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
             ck.error(
                 "a [[force]] table needs one force",
                 at.clone(),
-                Some("for example `gravity = [0, -9.81, 0]`; the forces are gravity, acceleration, linear_drag, stokes_drag, quadratic_drag, lorentz, attractor, anchor_spring, curl_noise, vortex, flow, spiral"),
+                Some("for example `gravity = [0, -9.81, 0]`; the forces are gravity, acceleration, linear_drag, stokes_drag, quadratic_drag, lorentz, attractor, anchor_spring, curl_noise, vortex, flow, spiral, radial, speed_limit, gust"),
             );
             None
         }

@@ -137,6 +137,12 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("force.rate", k("rad/s", -20.0, 20.0, false, "spiral rate")),
     ("force.rate_variation", k("", 0.0, 1.0, false, "spiral rate variation")),
     ("force.axis_variation_deg", k("°", 0.0, 90.0, false, "spiral axis variation")),
+    ("force.radial.radial", k("m/s²", -20.0, 20.0, false, "outward acceleration from the centre")),
+    ("force.tangential", k("m/s²", -20.0, 20.0, false, "acceleration around the axis")),
+    ("force.max", k("m/s", 0.0, 50.0, false, "speed limit")),
+    ("force.speed_limit.rate", k("1/s", 0.0, 50.0, false, "how fast the excess over the limit decays")),
+    ("force.drag", k("kg/s", 0.0, 10.0, false, "drag towards the gust's wind")),
+    ("force.t", k("s", 0.0, 60.0, false, "key time")),
     ("force.start", k("s", 0.0, 60.0, false, "time the force starts")),
     ("force.end", k("s", 0.0, 60.0, false, "time the force stops")),
     // [[collider]], [[kill]], [[prop]]
@@ -310,6 +316,15 @@ pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
             ("attractor", "attractor = { center = [0, 1, 0], strength = 5.0, softening = 0.2 }\n"),
             ("curl noise", "curl_noise = { amplitude = 3.0, frequency = 0.8 }\n"),
             ("wind (Stokes)", "stokes_drag = { viscosity = 0.01, wind = [2, 0, 0] }\n"),
+            (
+                "radial and tangential",
+                "radial = { center = [0, 1, 0], axis = [0, 1, 0], radial = 2.0, tangential = 3.0 }\n",
+            ),
+            ("speed limit", "speed_limit = { max = 4.0, rate = 5.0 }\n"),
+            (
+                "gusts",
+                "gust = { keys = [{ t = 0, wind = [0, 0, 0] }, { t = 1, wind = [6, 0, 0] }, { t = 2, wind = [1, 0, 0] }], drag = 0.5 }\n",
+            ),
         ],
         "collider" => &[
             ("ground plane", "plane = { point = [0, 0, 0], normal = [0, 1, 0], resilience = 0.5, friction = 0.1 }\n"),

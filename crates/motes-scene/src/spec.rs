@@ -510,6 +510,9 @@ pub struct ForceSpec {
     pub vortex: Option<VortexSpec>,
     pub flow: Option<FlowSpec>,
     pub spiral: Option<SpiralSpec>,
+    pub radial: Option<RadialSpec>,
+    pub speed_limit: Option<SpeedLimitSpec>,
+    pub gust: Option<GustSpec>,
     pub start: Option<f32>,
     pub end: Option<f32>,
     /// Name of the emitter whose particles carry this force (attractor or vortex).
@@ -614,6 +617,37 @@ pub struct FlowSourceSpec {
     #[serde(default)]
     pub center: V3,
     pub rate: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct RadialSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub axis: Option<Spanned<V3>>,
+    pub radial: Option<f32>,
+    pub tangential: Option<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLimitSpec {
+    pub max: Spanned<f32>,
+    pub rate: Option<Spanned<f32>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct GustSpec {
+    pub keys: Spanned<Vec<WindKey>>,
+    pub drag: Option<Spanned<f32>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct WindKey {
+    pub t: f32,
+    pub wind: V3,
 }
 
 #[derive(Deserialize, Debug)]

@@ -143,7 +143,8 @@ gravity = [0, -30, 0]
 /// interactions as they were, which keeps them, and the running state carried over).
 #[test]
 fn issue_14_tearing_curtain_resumes_and_survives_a_live_edit_bit_for_bit() {
-    let text = motes_scene::builtin("curtain").unwrap().replace("implicit = true,", "implicit = true, tear_strain = 0.02,");
+    let text =
+        motes_scene::builtin("curtain").unwrap().replace("implicit = true,", "implicit = true, tear_strain = 0.02,");
     let load = |t: &str| motes_scene::load_str("curtain.toml", t, None).unwrap().system;
     let springs = |s: &ParticleSystem| s.interactions[0].describe();
     let bits = |s: &ParticleSystem| {

@@ -7,15 +7,18 @@
 //!   into one vector and added to every particle's f/m without touching the accumulator (the
 //!   "initialise the accumulators with gravity" trick of lecture 000);
 //! - **accumulating forces** add into the force column (drag, Lorentz, attractors, springs,
-//!   curl noise);
+//!   curl noise, radial acceleration, gusts);
 //! - **kinematic fields** change dx/dt directly (the vortex, flow fields), and **velocity
-//!   modifiers** turn velocities after integration (the spiral).
+//!   modifiers** change velocities after integration (the spiral, the speed limit).
 
 use crate::attractor::{AnchorSpring, PointAttractor};
 use crate::curl_noise::CurlNoise;
 use crate::drag::{LinearDrag, QuadraticDrag, StokesDrag};
 use crate::flow::FlowField;
+use crate::gust::Gust;
 use crate::lorentz::Lorentz;
+use crate::radial::RadialAcceleration;
+use crate::speed_limit::SpeedLimit;
 use crate::spiral::Spiral;
 use crate::vortex::Vortex;
 use glam::Vec3;
@@ -78,6 +81,12 @@ pub enum ForceKind {
     Flow(FlowField),
     /// The spiral of lecture 000: velocity turned by σ·Δt about a per-particle axis.
     Spiral(Spiral),
+    /// Radial and tangential acceleration about a centre (Godot, bevy_hanabi).
+    Radial(RadialAcceleration),
+    /// A speed limit: the excess over a maximum speed decays (Unity's Limit Velocity).
+    SpeedLimit(SpeedLimit),
+    /// Drag towards a wind whose velocity follows keyframes (gusts).
+    Gust(Gust),
 }
 
 /// How the step uses a force.
@@ -105,9 +114,11 @@ impl ForceKind {
             | ForceKind::Lorentz(_)
             | ForceKind::PointAttractor(_)
             | ForceKind::AnchorSpring(_)
-            | ForceKind::CurlNoise(_) => ForceClass::Accumulating,
+            | ForceKind::CurlNoise(_)
+            | ForceKind::Radial(_)
+            | ForceKind::Gust(_) => ForceClass::Accumulating,
             ForceKind::Vortex(_) | ForceKind::Flow(_) => ForceClass::Kinematic,
-            ForceKind::Spiral(_) => ForceClass::VelocityModifier,
+            ForceKind::Spiral(_) | ForceKind::SpeedLimit(_) => ForceClass::VelocityModifier,
         }
     }
 
@@ -136,6 +147,9 @@ impl ForceKind {
             ForceKind::Vortex(_) => "vortex",
             ForceKind::Flow(_) => "flow field",
             ForceKind::Spiral(_) => "spiral",
+            ForceKind::Radial(_) => "radial acceleration",
+            ForceKind::SpeedLimit(_) => "speed limit",
+            ForceKind::Gust(_) => "gust",
         }
     }
 
@@ -150,6 +164,8 @@ impl ForceKind {
             ForceKind::PointAttractor(a) => a.apply(cols.pos, cols.mass, force),
             ForceKind::AnchorSpring(s) => s.apply(cols.pos, cols.vel, force),
             ForceKind::CurlNoise(n) => n.apply(t, cols.pos, cols.mass, force),
+            ForceKind::Radial(r) => r.apply(cols.pos, cols.mass, force),
+            ForceKind::Gust(g) => g.apply(t, cols.vel, force),
             // Uniform accelerations enter the accumulator only when scoped (m·a per particle);
             // unscoped, the step adds them to every particle's acceleration at once.
             ForceKind::Gravity(a) | ForceKind::Acceleration(a) => {
@@ -168,6 +184,7 @@ impl ForceKind {
             | ForceKind::Acceleration(_)
             | ForceKind::PointAttractor(_)
             | ForceKind::CurlNoise(_)
+            | ForceKind::Radial(_)
             | ForceKind::Spiral(_) => false,
             ForceKind::AnchorSpring(s) => s.damping != 0.0,
             ForceKind::LinearDrag(_)
@@ -175,7 +192,9 @@ impl ForceKind {
             | ForceKind::QuadraticDrag(_)
             | ForceKind::Lorentz(_)
             | ForceKind::Vortex(_)
-            | ForceKind::Flow(_) => true,
+            | ForceKind::Flow(_)
+            | ForceKind::SpeedLimit(_)
+            | ForceKind::Gust(_) => true,
         }
     }
 
@@ -185,7 +204,9 @@ impl ForceKind {
     pub fn stable_dt(&self, m: f32, size: f32) -> Option<f32> {
         match self {
             // Relaxation rate k = b/m; explicit Euler is stable for k·Δt < 2.
-            ForceKind::LinearDrag(d) => (d.b > 0.0).then(|| 2.0 * m / d.b),
+            ForceKind::LinearDrag(LinearDrag { b }) | ForceKind::Gust(Gust { drag: b, .. }) => {
+                (*b > 0.0).then(|| 2.0 * m / b)
+            }
             ForceKind::StokesDrag(d) => {
                 let k = 6.0 * std::f32::consts::PI * d.viscosity * 0.5 * size;
                 (k > 0.0).then(|| 2.0 * m / k)

@@ -62,6 +62,7 @@ pub mod events;
 pub mod fire;
 pub mod flow;
 pub mod force;
+pub mod gust;
 pub mod integrator;
 pub mod interaction;
 mod kernels;
@@ -69,10 +70,12 @@ pub mod kill;
 pub mod lorentz;
 pub mod over_life;
 pub mod particles;
+pub mod radial;
 pub mod rng;
 pub mod scope;
 pub mod shape;
 pub mod snapshot;
+pub mod speed_limit;
 pub mod spiral;
 mod staged;
 mod step;
@@ -95,6 +98,7 @@ pub use fire::{FireSource, FireState, Flame, Piece, Spine, SpineMotion};
 pub use flow::{Field, FlowField};
 pub use force::{Force, ForceClass, ForceKind};
 pub use glam::{Quat, Vec3, Vec4};
+pub use gust::Gust;
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};
 pub use interaction::{Interaction, SubStep};
 pub use kernels::simd_level;
@@ -102,9 +106,11 @@ pub use kill::{KillRule, KillWhen, Region};
 pub use lorentz::Lorentz;
 pub use over_life::OverLife;
 pub use particles::{NewParticle, ParticleId, Particles};
+pub use radial::RadialAcceleration;
 pub use scope::Scope;
 pub use shape::Shape;
 pub use snapshot::SnapshotError;
+pub use speed_limit::SpeedLimit;
 pub use spiral::Spiral;
 pub use sub_emitter::{SubEmitter, Trigger};
 pub use system::{BlowUp, ParticleSystem, Precision, Settings, StepStats};
@@ -115,9 +121,9 @@ pub use vortex::{Falloff, Vortex};
 pub mod prelude {
     pub use crate::{
         AnchorSpring, AnimatedTransform, Burst, Collider, ColliderShape, ColorDistribution, CurlNoise, Curve,
-        Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Integrator, KillRule, KillWhen,
-        LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, Precision,
-        QuadraticDrag, Quat, Region, Scope, Scratch, Settings, Shape, Spiral, StokesDrag, SubEmitter, Trigger, Vec3,
-        Vec4, Vortex,
+        Direction, Distribution, Emitter, Falloff, Field, FlowField, Force, ForceKind, Gust, Integrator, KillRule,
+        KillWhen, LinearDrag, Lorentz, NewParticle, OdeSystem, OverLife, ParticleSystem, PointAttractor, Precision,
+        QuadraticDrag, Quat, RadialAcceleration, Region, Scope, Scratch, Settings, Shape, SpeedLimit, Spiral,
+        StokesDrag, SubEmitter, Trigger, Vec3, Vec4, Vortex,
     };
 }

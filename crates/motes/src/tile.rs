@@ -482,6 +482,7 @@ fn modify_velocities<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D)
         let (id, pos) = (tile.id, &*tile.pos);
         let apply = |vel: &mut [Vec3]| match &f.kind {
             ForceKind::Spiral(s) => s.apply(dt, id, vel),
+            ForceKind::SpeedLimit(l) => l.apply(|i| dt.at(i), vel),
             ForceKind::Flow(f) => f.set_velocities(ctx.t0 + ctx.h, pos, vel),
             _ => {}
         };

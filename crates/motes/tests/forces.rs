@@ -372,3 +372,94 @@ fn issue_14_scoped_floor_and_kill_rule() {
     assert!(p.tags().iter().all(|&t| t == 1));
     assert!(p.positions().iter().all(|x| x.y.abs() < 1e-4), "the floor's layer rests on it");
 }
+
+/// Radial acceleration (issue 14): a particle at rest 2 m from the centre under a_r = 3 m/s²
+/// moves straight out as x = 2 + a_r·t²/2 (RK4 is exact for it), whatever its mass. Tangential
+/// acceleration starts it moving around the axis (counter-clockwise), at a_t·Δt after a step,
+/// and its angular momentum about the axis grows at m·r·a_t.
+#[test]
+fn issue_14_radial_and_tangential_acceleration_match_their_motion() {
+    for m in [0.5f32, 4.0] {
+        let radial = ForceKind::Radial(RadialAcceleration { radial: 3.0, tangential: 0.0, ..Default::default() });
+        let mut sys = single(Vec3::new(2.0, 0.0, 0.0), Vec3::ZERO, m, 1e-3, Integrator::Rk4, vec![radial]);
+        run(&mut sys, 1000);
+        let x = sys.particles().positions()[0];
+        assert!((x - Vec3::new(3.5, 0.0, 0.0)).length() < 1e-4, "mass {m}: {x}, want (3.5, 0, 0)");
+    }
+    let swirl = ForceKind::Radial(RadialAcceleration { radial: 0.0, tangential: 1.5, ..Default::default() });
+    let dt = 1e-3f32;
+    let mut sys = single(Vec3::new(2.0, 0.0, 0.0), Vec3::ZERO, 2.0, dt, Integrator::Rk4, vec![swirl]);
+    sys.step().unwrap();
+    let v = sys.particles().velocities()[0];
+    // Y × (2, 0, 0) points along −z.
+    assert!((v - Vec3::new(0.0, 0.0, -1.5 * dt)).length() < 1e-6, "first step's velocity {v}");
+    let momentum = |s: &ParticleSystem| {
+        let (x, v) = (s.particles().positions()[0], s.particles().velocities()[0]);
+        2.0 * x.cross(v).y as f64
+    };
+    let (start, mut expected) = (momentum(&sys), 0.0f64);
+    for _ in 0..2000 {
+        let r = sys.particles().positions()[0].length() as f64;
+        sys.step().unwrap();
+        let r1 = sys.particles().positions()[0].length() as f64;
+        // dL/dt = m·r·a_t (a ⊥ r, in the plane normal to the axis), by the trapezoid rule.
+        expected += 2.0 * 1.5 * 0.5 * (r + r1) * dt as f64;
+    }
+    let grown = momentum(&sys) - start;
+    assert!((grown - expected).abs() < 1e-3 * expected, "angular momentum grew {grown}, ∫m·r·a_t dt = {expected}");
+}
+
+/// The speed limit (issue 14): a hard limit clamps a fast particle to the limit in one step
+/// and holds a falling one at it; a finite rate lets the excess decay as e^(−rate·t), the same
+/// at Δt = 0.1 s and 0.01 s.
+#[test]
+fn issue_14_speed_limit_clamps_or_lets_the_excess_decay_whatever_the_step() {
+    let hard = ForceKind::SpeedLimit(SpeedLimit { max: 5.0, rate: f32::INFINITY });
+    let mut sys =
+        single(Vec3::ZERO, Vec3::new(6.0, 8.0, 0.0), 1.0, 0.01, Integrator::SymplecticEuler, vec![hard.clone()]);
+    sys.step().unwrap();
+    let v = sys.particles().velocities()[0];
+    assert!((v.length() - 5.0).abs() < 1e-5 && (v.normalize() - Vec3::new(0.6, 0.8, 0.0)).length() < 1e-6, "{v}");
+    let mut falling = single(
+        Vec3::ZERO,
+        Vec3::ZERO,
+        1.0,
+        0.01,
+        Integrator::SymplecticEuler,
+        vec![ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)), hard],
+    );
+    run(&mut falling, 300);
+    assert!((falling.particles().velocities()[0].length() - 5.0).abs() < 1e-5, "held at the limit");
+    for dt in [0.1f32, 0.01] {
+        let soft = ForceKind::SpeedLimit(SpeedLimit { max: 5.0, rate: 2.0 });
+        let mut sys = single(Vec3::ZERO, Vec3::new(10.0, 0.0, 0.0), 1.0, dt, Integrator::SymplecticEuler, vec![soft]);
+        run(&mut sys, (1.0 / dt).round() as usize);
+        let s = sys.particles().velocities()[0].length();
+        let want = 5.0 + 5.0 * (-2.0f32).exp();
+        assert!((s - want).abs() < 1e-4, "Δt = {dt}: speed {s} after 1 s, 5 + 5e^(−2) = {want}");
+    }
+}
+
+/// Gusts (issue 14): under a constant wind w a particle relaxes as v = w + (v0 − w)e^(−bt/m);
+/// under a wind ramping as w = k·t (keyframes) it follows with the lag of its time constant
+/// τ = m/b: v = k(t − τ) + kτ·e^(−t/τ).
+#[test]
+fn issue_14_gust_follows_its_keyframed_wind() {
+    let (m, b) = (1.0f32, 2.0f32);
+    let steady = ForceKind::Gust(Gust { wind: Curve::from(Vec3::new(3.0, 0.0, 0.0)), drag: b });
+    let mut sys = single(Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0), m, 1e-3, Integrator::Rk4, vec![steady]);
+    run(&mut sys, 1000);
+    let v = sys.particles().velocities()[0];
+    let e = (-b / m).exp();
+    let want = Vec3::new(3.0 * (1.0 - e), e, 0.0);
+    assert!((v - want).length() < 1e-4, "steady wind: {v}, want {want}");
+    let (k, b) = (4.0f32, 20.0f32);
+    let ramp = Curve::keys([(0.0, Vec3::ZERO), (1.0, Vec3::new(k, 0.0, 0.0))]);
+    let mut sys =
+        single(Vec3::ZERO, Vec3::ZERO, m, 1e-3, Integrator::Rk4, vec![ForceKind::Gust(Gust { wind: ramp, drag: b })]);
+    run(&mut sys, 500);
+    let tau = m / b;
+    let want = k * (0.5 - tau) + k * tau * (-0.5 / tau).exp();
+    let v = sys.particles().velocities()[0].x;
+    assert!((v - want).abs() < 1e-4, "ramping wind at t = 0.5: {v}, want {want}");
+}

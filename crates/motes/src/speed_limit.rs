@@ -1,0 +1,34 @@
+//! A speed limit (Unity's Limit Velocity over Lifetime): particles faster than a limit are
+//! slowed towards it after each step's integration.
+
+use glam::Vec3;
+
+/// Speeds above `max` (m/s) lose their excess at `rate` (1/s): the excess s − max decays as
+/// e^(−rate·Δt) over a step of Δt, so the slowing does not depend on the step; an infinite
+/// rate (the default) clamps the speed to `max` at once. Directions are kept.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedLimit {
+    /// The limit, m/s. Default 5.
+    pub max: f32,
+    /// How fast the excess decays, 1/s; infinite: a hard clamp. Default infinite.
+    pub rate: f32,
+}
+
+impl Default for SpeedLimit {
+    fn default() -> Self {
+        SpeedLimit { max: 5.0, rate: f32::INFINITY }
+    }
+}
+
+impl SpeedLimit {
+    /// Slows the velocities `vel` after a step of `dt(i)` seconds each.
+    pub fn apply(&self, dt: impl Fn(usize) -> f32, vel: &mut [Vec3]) {
+        for (i, v) in vel.iter_mut().enumerate() {
+            let s = v.length();
+            if s > self.max {
+                let keep = if self.rate.is_finite() { (-self.rate * dt(i)).exp() } else { 0.0 };
+                *v *= (self.max + (s - self.max) * keep) / s;
+            }
+        }
+    }
+}
