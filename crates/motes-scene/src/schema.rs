@@ -428,9 +428,85 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
     }
 }
 
+/// The sections the reference lists, in the order of a scene file.
+const SECTIONS: [&str; 10] =
+    ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
+
+/// Every word a key takes, by (section, key), for the reference.
+const WORD_KEYS: [(&str, &str); 10] = [
+    ("simulation", "integrator"),
+    ("simulation", "precision"),
+    ("render", "style"),
+    ("render", "blend"),
+    ("layer", "style"),
+    ("layer", "blend"),
+    ("force", "falloff"),
+    ("sub_emitter", "on"),
+    ("interaction", "pin"),
+    ("emitter", "direction"),
+];
+
+/// The key reference, `docs/scene-keys.md`, generated from this description: per section, each
+/// numeric key with its unit, slider range and help; the words the word-valued keys take; and
+/// the templates the editor offers. A test fails when the committed file differs.
+#[must_use]
+pub fn reference_markdown() -> String {
+    use std::fmt::Write;
+    let mut out = String::from(
+        "# Scene keys\n\nGenerated from `motes-scene`'s schema (`cargo test -p motes-scene` checks it; \\\n`MOTES_BLESS=1 cargo test -p motes-scene reference` rewrites it). The live editor's sliders span\nthe ranges below; they are the useful span, not limits (the loader's checks are the limits).\nThe prose and examples are in [scene-format.md](scene-format.md).\n",
+    );
+    for section in SECTIONS {
+        let _ = write!(out, "\n## `{section}`\n");
+        let mut rows: Vec<_> = KEYS.iter().filter(|(name, _)| name.split('.').next() == Some(section)).collect();
+        rows.sort_by_key(|(name, _)| *name);
+        if !rows.is_empty() {
+            out.push_str("\n| key | unit | slider range | meaning |\n| --- | --- | --- | --- |\n");
+            for (name, i) in rows {
+                let key = name.split_once('.').map_or(*name, |(_, k)| k);
+                let unit = if i.unit.is_empty() { "—" } else { i.unit };
+                let scale = if i.log { ", logarithmic" } else { "" };
+                let _ = writeln!(out, "| `{key}` | {unit} | {} to {}{scale} | {} |", i.min, i.max, i.doc);
+            }
+        }
+        for (sec, key) in WORD_KEYS.iter().filter(|(s, _)| *s == section) {
+            if let Some(words) = choices(sec, key) {
+                let words: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+                let _ = writeln!(out, "\n`{key}` takes {}.", words.join(", "));
+            }
+        }
+        let t = templates(section);
+        if !t.is_empty() {
+            out.push_str("\nTemplates (the editor's Add menu):\n\n");
+            for (name, text) in t {
+                let _ = writeln!(out, "- {name}: `{}`", text.trim_end().replace('\n', "` `"));
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `docs/scene-keys.md` is what [`reference_markdown`] writes (issue 14: the docs come
+    /// from the one description, so they cannot drift from it).
+    #[test]
+    fn issue_14_the_key_reference_in_docs_is_generated_from_the_schema() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-keys.md");
+        let now = reference_markdown();
+        if std::env::var_os("MOTES_BLESS").is_some() {
+            std::fs::write(&path, &now).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(committed == now, "docs/scene-keys.md is stale: run MOTES_BLESS=1 cargo test -p motes-scene reference");
+        // Every word a key takes is in the reference (the pins included).
+        for (sec, key) in WORD_KEYS {
+            for w in choices(sec, key).unwrap() {
+                assert!(now.contains(&format!("`{w}`")), "{sec}.{key}: {w}");
+            }
+        }
+    }
 
     /// Every number in every built-in scene has a unit and a slider range in the description.
     #[test]
