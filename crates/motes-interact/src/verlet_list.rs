@@ -143,7 +143,7 @@ impl VerletList {
     }
 
     /// [`VerletList::build`] for particles sorted by the order of a [`CellList`] built over
-    /// them with cells one reach (cutoff + skin) wide, as [`crate::Md`] sorts them: then a
+    /// them with cells one reach (cutoff + skin) wide, as the pair law ([`crate::in_system::PairInteraction`]) has the store sorted: then a
     /// particle's later neighbours are whole cells of higher index, scanned as contiguous
     /// ranges with fixed image shifts (half the candidates, no minimum image per candidate,
     /// rows ascending without sorting). Falls back to the general build when they are not.
