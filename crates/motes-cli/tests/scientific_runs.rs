@@ -104,6 +104,61 @@ fn issue_13_f64_exports_round_trip_exactly() {
         assert_eq!(a.positions64().unwrap()[i], b.positions64().unwrap()[j], "particle {id}");
         assert_eq!(a.velocities64().unwrap()[i], b.velocities64().unwrap()[j], "particle {id}");
     }
+    // PLY and VTP carry the same f64 state: `double` properties and `Float64` arrays (from
+    // the start the CSV's state now holds, seven steps on).
+    let mut later = motes_scene::load_file(&scene).unwrap();
+    for _ in 0..7 {
+        later.system.step().unwrap();
+    }
+    let a = later.system.particles();
+    let ply_dir = d.join("ply");
+    let out = motes(&["export", scene.to_str().unwrap(), "--format", "ply", "--out", ply_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut plys: Vec<PathBuf> = std::fs::read_dir(&ply_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    plys.sort();
+    let bytes = std::fs::read(plys.last().unwrap()).unwrap();
+    let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let header = std::str::from_utf8(&bytes[..end]).unwrap();
+    let props: Vec<(&str, &str)> =
+        header.lines().filter_map(|l| l.strip_prefix("property ")).map(|l| l.split_once(' ').unwrap()).collect();
+    let size = |ty: &str| if ty == "double" { 8 } else { 4 };
+    assert!(props.iter().filter(|(ty, _)| *ty == "double").any(|(_, n)| *n == "x"), "{header}");
+    let record: usize = props.iter().map(|(ty, _)| size(ty)).sum();
+    let field = |row: usize, name: &str| -> f64 {
+        let mut at = end + row * record;
+        for (ty, n) in &props {
+            if *n == name {
+                let b = &bytes[at..at + size(ty)];
+                return if *ty == "double" {
+                    f64::from_le_bytes(b.try_into().unwrap())
+                } else {
+                    f64::from(f32::from_le_bytes(b.try_into().unwrap()))
+                };
+            }
+            at += size(ty);
+        }
+        panic!("no property {name}");
+    };
+    for row in 0..2 {
+        let id = field(row, "id") as u64;
+        let i = a.index_of(motes::ParticleId(id)).unwrap();
+        let x = a.positions64().unwrap()[i];
+        assert_eq!([field(row, "x"), field(row, "y"), field(row, "z")], x.to_array(), "PLY particle {id}");
+        assert_eq!(field(row, "vy"), a.velocities64().unwrap()[i].y);
+    }
+    let vtp_dir = d.join("vtp");
+    let out = motes(&["export", scene.to_str().unwrap(), "--format", "vtp", "--out", vtp_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut vtps: Vec<PathBuf> = std::fs::read_dir(&vtp_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "vtp"))
+        .collect();
+    vtps.sort();
+    let xml = std::fs::read_to_string(vtps.last().unwrap()).unwrap();
+    assert!(xml.contains("type=\"Float64\" Name=\"Points\""), "points in f64");
+    let x = a.positions64().unwrap()[0];
+    assert!(xml.contains(&format!("{} {} {}", x.x, x.y, x.z)), "the f64 position, to the last digit");
 }
 
 /// `motes run lj-melt` logs LAMMPS's thermo (issue 13): per atom in reduced units, and at

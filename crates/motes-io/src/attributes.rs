@@ -53,6 +53,32 @@ pub(crate) fn floats(p: &Particles, a: usize, i: usize, out: &mut [f32; 4]) -> u
     }
 }
 
+/// Whether attribute `a` is written in f64: positions, velocities and masses of a
+/// double-precision store (its state); everything else is f32.
+pub(crate) fn is_f64(p: &Particles, a: usize) -> bool {
+    p.is_f64() && matches!(a, 0 | 1 | 3)
+}
+
+/// The f64 components of attribute `a` of particle `i`, for the attributes [`is_f64`] names.
+pub(crate) fn doubles(p: &Particles, a: usize, i: usize, out: &mut [f64; 4]) -> usize {
+    let (x, v, m) = p.state64(i);
+    match a {
+        0 => {
+            out[..3].copy_from_slice(&x.to_array());
+            3
+        }
+        1 => {
+            out[..3].copy_from_slice(&v.to_array());
+            3
+        }
+        3 => {
+            out[0] = m;
+            1
+        }
+        _ => 0,
+    }
+}
+
 fn one(out: &mut [f32; 4], v: f32) -> usize {
     out[0] = v;
     1

@@ -1,7 +1,8 @@
 //! VTK XML PolyData (`.vtp`, ASCII data arrays) and the ParaView collection (`.pvd`) that turns
-//! a folder of frames into one animation.
+//! a folder of frames into one animation. A double-precision store's points, velocities and
+//! masses are `Float64` arrays, printed so that they read back exactly.
 
-use crate::attributes::{ATTRIBUTES, floats};
+use crate::attributes::{ATTRIBUTES, doubles, floats, is_f64};
 use motes::Particles;
 use std::fmt::Write;
 
@@ -15,17 +16,28 @@ pub fn to_vtp(p: &Particles) -> String {
         s,
         "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">"
     );
-    s.push_str("      <Points>\n        <DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for x in p.positions() {
-        let _ = writeln!(s, "          {} {} {}", x.x, x.y, x.z);
+    let points = if is_f64(p, 0) { "Float64" } else { "Float32" };
+    let _ = writeln!(
+        s,
+        "      <Points>\n        <DataArray type=\"{points}\" Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\">"
+    );
+    for i in 0..n {
+        let (x, _, _) = p.state64(i);
+        if is_f64(p, 0) {
+            let _ = writeln!(s, "          {} {} {}", x.x, x.y, x.z);
+        } else {
+            let x = p.positions()[i];
+            let _ = writeln!(s, "          {} {} {}", x.x, x.y, x.z);
+        }
     }
     s.push_str("        </DataArray>\n      </Points>\n      <PointData>\n");
-    let mut buf = [0.0f32; 4];
+    let (mut buf, mut wide) = ([0.0f32; 4], [0.0f64; 4]);
     for (a, attr) in ATTRIBUTES.iter().enumerate() {
         let k = attr.components.len();
         let ty = match attr.name {
             "tag" => "UInt32",
             "id" => "UInt64",
+            _ if is_f64(p, a) => "Float64",
             _ => "Float32",
         };
         let _ = writeln!(
@@ -41,6 +53,11 @@ pub fn to_vtp(p: &Particles) -> String {
                 }
                 "id" => {
                     let _ = write!(s, "{}", p.ids()[i]);
+                }
+                _ if is_f64(p, a) => {
+                    let m = doubles(p, a, i, &mut wide);
+                    let parts: Vec<String> = wide[..m].iter().map(|v| v.to_string()).collect();
+                    s.push_str(&parts.join(" "));
                 }
                 _ => {
                     let m = floats(p, a, i, &mut buf);
