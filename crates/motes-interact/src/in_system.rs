@@ -113,7 +113,10 @@ fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: Option<&mut 
     let wrap = |x: DVec3| {
         if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) { domain.wrap(x) } else { x }
     };
+    // In blocks on the thread pool for large stores (each element alone: the same bits).
+    use rayon::prelude::*;
     match p.positions64() {
+        Some(x) if x.len() > 16_384 => pos.par_extend(x.par_iter().with_min_len(8192).map(|x| wrap(*x))),
         Some(x) => pos.extend(x.iter().map(|x| wrap(*x))),
         None => pos.extend(p.positions().iter().map(|x| wrap(x.as_dvec3()))),
     }
@@ -272,9 +275,17 @@ impl Interaction for PairInteraction {
 
     fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
         if self.domain.periodic {
-            let (lo, hi) = (self.domain.min, self.domain.max);
-            for x in pos.iter_mut().filter(|x| x.cmplt(lo).any() || x.cmpge(hi).any()) {
-                *x = self.domain.wrap(*x);
+            let (lo, hi, domain) = (self.domain.min, self.domain.max, self.domain);
+            let wrap = |x: &mut DVec3| {
+                if x.cmplt(lo).any() || x.cmpge(hi).any() {
+                    *x = domain.wrap(*x);
+                }
+            };
+            use rayon::prelude::*;
+            if pos.len() > 16_384 {
+                pos.par_iter_mut().with_min_len(8192).for_each(wrap);
+            } else {
+                pos.iter_mut().for_each(wrap);
             }
         }
         // A wrap keeps every minimum-image distance: the forces stay what they were.

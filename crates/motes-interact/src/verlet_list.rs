@@ -111,7 +111,7 @@ impl VerletList {
     /// moment of the caller's choosing; a prediction that misses only means the list rebuilds
     /// at the forces instead.
     #[must_use]
-    pub fn stale_after(&self, pos: &[DVec3], ahead: impl Fn(usize) -> DVec3, domain: &Domain) -> bool {
+    pub fn stale_after(&self, pos: &[DVec3], ahead: impl Fn(usize) -> DVec3 + Sync, domain: &Domain) -> bool {
         if self.reference.len() != pos.len() || self.builds == 0 || self.every.is_some() {
             return self.stale(pos, domain);
         }
@@ -383,7 +383,7 @@ impl<'a> Columns<'a> {
 /// a periodic box, for displacements under 1.5 box lengths), its position first carried on by
 /// `ahead(i)` when given. Branch-free over blocks (a select per coordinate for the image);
 /// stops at the first block with a particle beyond.
-fn moved_beyond<A: Fn(usize) -> DVec3>(
+fn moved_beyond<A: Fn(usize) -> DVec3 + Sync>(
     pos: &[DVec3],
     reference: &[DVec3],
     ahead: Option<&A>,
@@ -415,5 +415,11 @@ fn moved_beyond<A: Fn(usize) -> DVec3>(
         }
         m
     };
-    (0..pos.len().div_ceil(BLOCK)).any(|k| farthest(k) > limit)
+    let blocks = pos.len().div_ceil(BLOCK);
+    if blocks > 64 {
+        // Large stores on the thread pool (the answer is the same: whether any block is beyond).
+        use rayon::prelude::*;
+        return (0..blocks).into_par_iter().with_min_len(16).any(|k| farthest(k) > limit);
+    }
+    (0..blocks).any(|k| farthest(k) > limit)
 }

@@ -289,9 +289,17 @@ impl ParticleSystem {
         // as in f32: written once, not at every evaluation. (Under velocity Verlet with kept
         // forces and nothing else, the last evaluation is the step's end.)
         if force64.len() == self.particles.len() {
-            for (f, g) in self.particles.force_column_mut().iter_mut().zip(force64.iter()) {
-                *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
+            let one = |(f, g): (&mut Vec3, &DVec3)| *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
+            let column = self.particles.force_column_mut();
+            #[cfg(feature = "parallel")]
+            if column.len() > 16_384 {
+                use rayon::prelude::*;
+                column.par_iter_mut().zip(force64.par_iter()).with_min_len(8192).for_each(one);
+            } else {
+                column.iter_mut().zip(force64.iter()).for_each(one);
             }
+            #[cfg(not(feature = "parallel"))]
+            column.iter_mut().zip(force64.iter()).for_each(one);
         }
         self.particles.refresh_f32();
         self.adopted_at = self.particles.version();

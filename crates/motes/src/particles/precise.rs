@@ -142,12 +142,8 @@ impl Particles {
     /// The f32 view refreshed from the f64 state (positions and velocities rounded).
     pub(crate) fn refresh_f32(&mut self) {
         if let Some(p) = &self.precise {
-            for (x, y) in self.pos.iter_mut().zip(&p.pos) {
-                *x = y.as_vec3();
-            }
-            for (v, w) in self.vel.iter_mut().zip(&p.vel) {
-                *v = w.as_vec3();
-            }
+            narrow(&mut self.pos, &p.pos);
+            narrow(&mut self.vel, &p.vel);
         }
     }
 
@@ -172,5 +168,25 @@ impl Particles {
                 }
             }
         }
+    }
+}
+
+/// `to[i] = from[i]` rounded to f32, in blocks on the thread pool for large stores (each
+/// element alone: the same bits).
+fn narrow(to: &mut [glam::Vec3], from: &[DVec3]) {
+    #[cfg(feature = "parallel")]
+    const BLOCK: usize = 16_384;
+    #[cfg(feature = "parallel")]
+    if to.len() > BLOCK {
+        use rayon::prelude::*;
+        to.par_chunks_mut(BLOCK).zip(from.par_chunks(BLOCK)).for_each(|(t, f)| narrow_serial(t, f));
+        return;
+    }
+    narrow_serial(to, from);
+}
+
+fn narrow_serial(to: &mut [glam::Vec3], from: &[DVec3]) {
+    for (x, y) in to.iter_mut().zip(from) {
+        *x = y.as_vec3();
     }
 }
