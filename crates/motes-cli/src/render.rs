@@ -61,16 +61,10 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
     }
     let mut background = c.background;
     if let Some(b) = &a.background {
-        let hex = b.strip_prefix('#').unwrap_or(b);
-        let byte = |i: usize| hex.get(i..i + 2).and_then(|h| u8::from_str_radix(h, 16).ok());
-        match (hex.len(), byte(0), byte(2), byte(4)) {
-            (6, Some(r), Some(g), Some(bl)) => {
-                let lin = |v: u8| {
-                    let c = v as f32 / 255.0;
-                    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
-                };
-                background = motes::Vec4::new(lin(r), lin(g), lin(bl), 1.0);
-            }
+        // `#` optional on the command line; an opaque colour.
+        let text = if b.starts_with('#') { b.clone() } else { format!("#{b}") };
+        match motes::color::parse_hex(&text) {
+            Some([r, g, bl, _]) if text.len() == 7 => background = motes::color::srgb8_to_linear([r, g, bl, 255]),
             _ => return Err(CliError::Usage(format!("--background takes a colour like #102030; got {b}"))),
         }
     }

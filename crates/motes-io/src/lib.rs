@@ -23,29 +23,3 @@ pub mod vtp;
 
 pub use atomic::{temp_path, write_atomic};
 pub use attributes::{ATTRIBUTES, Attribute};
-
-/// The export formats.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    /// Binary little-endian PLY, one file per frame.
-    Ply,
-    /// VTK XML PolyData, one file per frame, plus a `.pvd` collection.
-    Vtp,
-    /// CSV with a header, one file per frame.
-    Csv,
-    /// USD text, one file with time samples.
-    Usda,
-}
-
-impl Format {
-    /// The file extension.
-    #[must_use]
-    pub fn extension(self) -> &'static str {
-        match self {
-            Format::Ply => "ply",
-            Format::Vtp => "vtp",
-            Format::Csv => "csv",
-            Format::Usda => "usda",
-        }
-    }
-}

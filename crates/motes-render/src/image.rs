@@ -28,8 +28,7 @@ pub enum ToneMap {
 /// Linear to sRGB transfer, per channel.
 #[must_use]
 pub fn linear_to_srgb(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    motes::color::linear_to_srgb(c)
 }
 
 impl Image {
@@ -84,15 +83,11 @@ impl Texture {
     /// A texture from 8-bit sRGB RGBA pixels (straight alpha), as PNG files hold them.
     #[must_use]
     pub fn from_srgb8(width: u32, height: u32, rgba: &[u8]) -> Self {
-        let lin = |c: u8| {
-            let c = c as f32 / 255.0;
-            if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
-        };
         let texels = rgba
             .chunks_exact(4)
             .map(|p| {
-                let a = p[3] as f32 / 255.0;
-                Vec4::new(lin(p[0]) * a, lin(p[1]) * a, lin(p[2]) * a, a)
+                let c = motes::color::srgb8_to_linear([p[0], p[1], p[2], p[3]]);
+                (c.truncate() * c.w).extend(c.w)
             })
             .collect();
         Texture { width, height, texels }

@@ -256,12 +256,5 @@ impl Checker {
 
 /// `#rrggbb` or `#rrggbbaa`, sRGB-encoded, to linear RGBA.
 fn parse_hex(s: &str) -> Option<Vec4> {
-    let h = s.strip_prefix('#')?;
-    if !(h.len() == 6 || h.len() == 8) || !h.chars().all(|c| c.is_ascii_hexdigit()) {
-        return None;
-    }
-    let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok().map(|b| b as f32 / 255.0);
-    let lin = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
-    let a = if h.len() == 8 { byte(6)? } else { 1.0 };
-    Some(Vec4::new(lin(byte(0)?), lin(byte(2)?), lin(byte(4)?), a))
+    motes::color::hex_to_linear(s)
 }

@@ -130,6 +130,7 @@ fn issue_13_every_integrator_keeps_its_order_with_a_spring_interaction() {
         (Integrator::Rk4, 4.0, &[2e-2, 1e-2, 5e-3]),
     ];
     for (integ, order, dts) in cases {
+        assert_eq!(order, f64::from(integ.order()), "{integ:?} declares the order it shows");
         let errs: Vec<f64> = dts.iter().map(|&dt| spring_error(integ, dt)).collect();
         let p = slope(dts, &errs);
         eprintln!("{integ:?}: measured order {p:.3} (errors {errs:?})");

@@ -509,20 +509,11 @@ fn srgba_button(ui: &mut Ui, c: &mut [u8; 4]) -> egui::Response {
 /// "#rrggbb" or "#rrggbbaa" → sRGB bytes.
 #[must_use]
 pub fn parse_hex(s: &str) -> Option<[u8; 4]> {
-    let h = s.strip_prefix('#')?;
-    if !(h.len() == 6 || h.len() == 8) || !h.is_ascii() {
-        return None;
-    }
-    let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok();
-    Some([byte(0)?, byte(2)?, byte(4)?, if h.len() == 8 { byte(6)? } else { 255 }])
+    motes::color::parse_hex(s)
 }
 
 /// sRGB bytes → "#rrggbb" (or "#rrggbbaa" when not opaque).
 #[must_use]
 pub fn hex(c: [u8; 4]) -> String {
-    if c[3] == 255 {
-        format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
-    } else {
-        format!("#{:02x}{:02x}{:02x}{:02x}", c[0], c[1], c[2], c[3])
-    }
+    motes::color::to_hex(c)
 }

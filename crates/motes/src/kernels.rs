@@ -4,7 +4,8 @@
 //! with AVX2 and AVX-512 enabled, and the widest the CPU supports is picked once at run time
 //! (`is_x86_feature_detected!`). The loops do the same IEEE operations in the same order on every
 //! path (Rust never fuses a multiply and an add on its own, and sums use fixed lanes), so the
-//! choice changes speed, not bits.
+//! choice changes speed, not bits. Setting the environment variable `MOTES_NO_SIMD` (to
+//! anything) before the first step forces the portable loop, for comparing paths.
 
 #![allow(clippy::needless_range_loop)] // Index loops over fixed lanes are how these vectorise.
 

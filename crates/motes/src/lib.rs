@@ -52,6 +52,7 @@
 pub mod attractor;
 mod carry_over;
 pub mod collider;
+pub mod color;
 pub mod curl_noise;
 pub mod curve;
 pub mod diagnostics;

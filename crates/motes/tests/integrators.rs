@@ -47,19 +47,20 @@ fn oscillator_error(integ: Integrator, dt: f64, t_end: f64) -> f64 {
     ((x - t.cos()).powi(2) + (v + t.sin()).powi(2)).sqrt()
 }
 
-/// Measured orders of convergence on the oscillator: Euler ≈ 1, Heun ≈ 2, RK4 ≈ 4,
-/// Verlet ≈ 2, symplectic Euler and the lecture's midpoint ≈ 1 (slopes within ±0.2).
+/// Measured orders of convergence on the oscillator are the orders the integrators declare
+/// ([`Integrator::order`]: Euler, symplectic Euler and the lecture's midpoint 1, Heun and
+/// velocity Verlet 2, RK4 4; slopes within ±0.2), for every integrator there is.
 #[test]
 fn orders_of_convergence_on_a_harmonic_oscillator() {
-    let cases: [(Integrator, f64, &[f64]); 6] = [
-        (Integrator::Euler, 1.0, &[0.02, 0.01, 0.005, 0.0025]),
-        (Integrator::SymplecticEuler, 1.0, &[0.02, 0.01, 0.005, 0.0025]),
-        (Integrator::Midpoint, 1.0, &[0.02, 0.01, 0.005, 0.0025]),
-        (Integrator::Heun, 2.0, &[0.1, 0.05, 0.025, 0.0125]),
-        (Integrator::VelocityVerlet, 2.0, &[0.1, 0.05, 0.025, 0.0125]),
-        (Integrator::Rk4, 4.0, &[0.4, 0.2, 0.1]),
-    ];
-    for (integ, order, dts) in cases {
+    let steps = |integ: Integrator| -> &'static [f64] {
+        match integ.order() {
+            1 => &[0.02, 0.01, 0.005, 0.0025],
+            2 => &[0.1, 0.05, 0.025, 0.0125],
+            _ => &[0.4, 0.2, 0.1],
+        }
+    };
+    for integ in Integrator::ALL {
+        let (order, dts) = (f64::from(integ.order()), steps(integ));
         let errs: Vec<f64> = dts.iter().map(|&dt| oscillator_error(integ, dt, 4.0)).collect();
         let p = slope(dts, &errs);
         eprintln!("{integ:?}: measured order {p:.3}");
@@ -76,6 +77,8 @@ fn oscillator_energy_over_1e5_steps() {
         let (x, v) = (s.particles().positions()[0], s.particles().velocities()[0]);
         0.5 * (x.length_squared() + v.length_squared()) as f64
     };
+    let symplectic: Vec<Integrator> = Integrator::ALL.into_iter().filter(|i| i.is_symplectic()).collect();
+    assert_eq!(symplectic, [Integrator::SymplecticEuler, Integrator::VelocityVerlet]);
     for (integ, bound) in [(Integrator::SymplecticEuler, 0.01), (Integrator::VelocityVerlet, 1e-3)] {
         let mut sys = single(Vec3::X, Vec3::ZERO, 1.0, 0.01, integ, vec![spring.clone()]);
         let e0 = energy(&sys);
