@@ -15,7 +15,7 @@ pub enum Seg {
 }
 
 /// A path from the document's root to one value, e.g. `emitter[0].speed.mean`.
-pub type Path_ = Vec<Seg>;
+pub type KeyPath = Vec<Seg>;
 
 /// The path written as a person reads it: `emitter[0].speed.mean`.
 #[must_use]
@@ -39,9 +39,9 @@ pub fn path_text(path: &[Seg]) -> String {
 #[derive(Clone, Debug)]
 pub enum Change {
     /// Set the value at a path (the key is created when its table exists but it does not).
-    Set(Path_, Value),
+    Set(KeyPath, Value),
     /// Remove the key or array element at a path.
-    Remove(Path_),
+    Remove(KeyPath),
     /// Append a table parsed from TOML text to the array of tables `section`.
     Append(String, String),
 }

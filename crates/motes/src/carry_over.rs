@@ -65,7 +65,7 @@ impl ParticleSystem {
         old.fire_states.truncate(self.fires.len());
         self.fire_states = old.fire_states;
         self.interaction_energies.clear();
-        self.external.clear();
+        self.interaction_forces.clear();
     }
 }
 

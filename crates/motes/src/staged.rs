@@ -190,7 +190,7 @@ impl ParticleSystem {
             let mut sys = WholeStore {
                 particles: &mut self.particles,
                 interactions: &mut self.interactions,
-                held: &self.external,
+                held: &self.interaction_forces,
                 force: &mut scratch.force,
                 energies: &mut self.interaction_energies,
                 forces: &self.forces,
@@ -231,7 +231,7 @@ impl ParticleSystem {
             colliders: &self.colliders,
             rest_speed,
             fused_box: None,
-            external: &[],
+            interaction_forces: &[],
         };
         let mut cols = self.particles.tile_mut();
         cols.dt = &scratch.dt;
@@ -257,13 +257,13 @@ impl ParticleSystem {
         scratch.dt64[..n_old.min(scratch.dt.len())].fill(h);
         scratch.local_plan.clone_from(&self.plan);
         scratch.local_plan.uniform = Vec3::ZERO;
-        scratch.local_plan.external = false;
+        scratch.local_plan.interaction_forces = false;
         let local = scratch.local_plan.has_accumulating() || scratch.local_plan.has_kinematic();
         let StagedScratch { force64, dt64, integrator64, dx32, dv32, local_plan, .. } = scratch;
         let mut sys = WholeStore64 {
             particles: &mut self.particles,
             interactions: &mut self.interactions,
-            held: &self.external,
+            held: &self.interaction_forces,
             force: force64,
             energies: &mut self.interaction_energies,
             forces: &self.forces,

@@ -81,11 +81,11 @@ impl ParticleSystem {
                 cause: self.diagnose(i),
             });
         }
-        if outcome.touched || !self.frames.is_empty() {
+        if outcome.touched || !self.parent_frames.is_empty() {
             // A collider's response or a parent's motion moved particles after the forces.
             self.verlet.invalidate();
         }
-        let parents = !self.frames.is_empty();
+        let parents = !self.parent_frames.is_empty();
         self.follow_parents();
         if self.constrain_interactions(parents) {
             self.verlet.invalidate();
@@ -105,16 +105,16 @@ impl ParticleSystem {
     }
 
     /// Stage: the interactions' forces at the start of the step (of `h` seconds), into the
-    /// external column, held through the step: all of them under the integrators with one
+    /// interaction-forces column, held through the step: all of them under the integrators with one
     /// evaluation, only the held ones (implicit solves) when the whole store integrates at
     /// once and evaluates the others at every stage.
     fn interact(&mut self, t0: f32, h: f32) {
         if self.interactions.is_empty() {
-            self.external.clear();
+            self.interaction_forces.clear();
             return;
         }
         let staged = self.integrates_whole_store();
-        let mut ext = std::mem::take(&mut self.external);
+        let mut ext = std::mem::take(&mut self.interaction_forces);
         ext.clear();
         let step = self.substep_info(t0, h);
         self.interaction_energies.resize(self.interactions.len(), 0.0);
@@ -126,7 +126,7 @@ impl ParticleSystem {
                 }
             }
         }
-        self.external = ext;
+        self.interaction_forces = ext;
     }
 
     /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
@@ -180,7 +180,7 @@ impl ParticleSystem {
         plan.kinematic.clear();
         plan.modifiers.clear();
         plan.carried.clear();
-        plan.external = !self.interactions.is_empty();
+        plan.interaction_forces = !self.interactions.is_empty();
         for f in self.forces.iter().filter(|f| f.active_at(t0)) {
             let Some(tag) = f.carrier else { continue };
             // One instance per living carrier, centred on it (a second-order system).
@@ -294,20 +294,21 @@ impl ParticleSystem {
         }
         self.newborn_dt.clear();
         let before = self.particles.len();
-        self.frames.clear();
+        self.parent_frames.clear();
         for (k, (e, s)) in self.emitters.iter().zip(self.emitter_states.iter_mut()).enumerate() {
             // An attached emitter runs once per living parent, in the parent's frame; any other
             // emitter once, in the world.
-            let start = self.frames.len();
+            let start = self.parent_frames.len();
             if let Some(parent) = e.attach {
                 let p = &self.particles;
                 for i in (0..before).filter(|&i| p.tags()[i] == parent) {
-                    self.frames.push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
+                    self.parent_frames
+                        .push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
                 }
             }
-            let runs = if e.attach.is_some() { self.frames.len() - start } else { 1 };
+            let runs = if e.attach.is_some() { self.parent_frames.len() - start } else { 1 };
             for r in 0..runs {
-                let frame = e.attach.map(|_| self.frames[start + r].1);
+                let frame = e.attach.map(|_| self.parent_frames[start + r].1);
                 let step = EmitStep {
                     t0,
                     t1,
@@ -360,7 +361,7 @@ impl ParticleSystem {
             colliders: &self.colliders,
             rest_speed,
             fused_box: StepCtx::box_fusion(self.settings.integrator, &self.plan, &self.colliders, rest_speed),
-            external: if self.plan.external { &self.external } else { &[] },
+            interaction_forces: if self.plan.interaction_forces { &self.interaction_forces } else { &[] },
         };
         let (old, mut new) = self.particles.tile_mut().split_at(n_old);
         new.dt = &self.newborn_dt;
@@ -506,7 +507,7 @@ impl ParticleSystem {
             self.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
         }
         // (sub-emitter, position, velocity, colour) of every firing, in order; the buffer is kept.
-        let mut fire = std::mem::take(&mut self.sub_fire);
+        let mut fire = std::mem::take(&mut self.sub_emitter_firings);
         fire.clear();
         let (deaths1, collisions1) = (self.events.deaths.len(), self.events.collisions.len());
         for (k, s) in self.sub_emitters.iter().enumerate() {
@@ -558,7 +559,7 @@ impl ParticleSystem {
             self.spawn_from(&fire, t1);
             from = to;
         }
-        self.sub_fire = fire;
+        self.sub_emitter_firings = fire;
     }
 
     fn spawn_from(&mut self, fire: &[(usize, glam::Vec3, glam::Vec3, glam::Vec4)], t1: f32) {
@@ -602,10 +603,10 @@ impl ParticleSystem {
     /// those recorded before this sub-step's integration; a particle whose parent died stays
     /// where it is, in the world.
     fn follow_parents(&mut self) {
-        if self.frames.is_empty() {
+        if self.parent_frames.is_empty() {
             return;
         }
-        let frames = std::mem::take(&mut self.frames);
+        let frames = std::mem::take(&mut self.parent_frames);
         // Old and new frames of every parent, looked up by id.
         let mut moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)> = std::mem::take(&mut self.moved);
         moved.clear();
@@ -637,7 +638,7 @@ impl ParticleSystem {
             }
         }
         self.moved = moved;
-        self.frames = frames;
-        self.frames.clear();
+        self.parent_frames = frames;
+        self.parent_frames.clear();
     }
 }

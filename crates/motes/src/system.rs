@@ -147,7 +147,7 @@ pub struct ParticleSystem {
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
     /// The interactions' forces held over this sub-step, one per particle.
-    pub(crate) external: Vec<Vec3>,
+    pub(crate) interaction_forces: Vec<Vec3>,
     /// Velocity Verlet's forces at the end of the last sub-step (running state).
     pub(crate) verlet: crate::staged::VerletForces,
     /// Buffers of whole-store integration.
@@ -161,11 +161,11 @@ pub struct ParticleSystem {
     /// One random stream per sub-emitter (its firing probability).
     pub(crate) sub_rngs: Vec<crate::rng::Stream>,
     /// Scratch: (index, frame) of every parent of an attached emitter, before integration.
-    pub(crate) frames: Vec<(usize, crate::emitter::Frame)>,
+    pub(crate) parent_frames: Vec<(usize, crate::emitter::Frame)>,
     /// Scratch: old and new frames of the parents, by id.
     pub(crate) moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)>,
     /// Scratch: this step's sub-emitter firings.
-    pub(crate) sub_fire: Vec<(usize, Vec3, Vec3, glam::Vec4)>,
+    pub(crate) sub_emitter_firings: Vec<(usize, Vec3, Vec3, glam::Vec4)>,
     pub(crate) events: Events,
     /// Sub-steps taken since time 0.
     pub(crate) substep_index: u64,
@@ -201,15 +201,15 @@ impl ParticleSystem {
             fires: Vec::new(),
             interactions: Vec::new(),
             interaction_energies: Vec::new(),
-            external: Vec::new(),
+            interaction_forces: Vec::new(),
             verlet: Default::default(),
             staged: Default::default(),
             adopted_at: u64::MAX,
             fire_states: Vec::new(),
             fire_scratch: Default::default(),
             sub_rngs: Vec::new(),
-            sub_fire: Vec::new(),
-            frames: Vec::new(),
+            sub_emitter_firings: Vec::new(),
+            parent_frames: Vec::new(),
             moved: Vec::new(),
             particles,
             emitter_states: Vec::new(),

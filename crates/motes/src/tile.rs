@@ -39,14 +39,14 @@ pub(crate) struct ForcePlan {
     /// Second-order forces: one instance per carrying particle, centred on it (with the
     /// carried force's scope).
     pub carried: Vec<Force>,
-    /// Interactions' forces are in the external column this step.
-    pub external: bool,
+    /// Interactions' forces are in the interaction-forces column this step.
+    pub interaction_forces: bool,
 }
 
 impl ForcePlan {
     /// True if any force adds into the accumulator.
     pub(crate) fn has_accumulating(&self) -> bool {
-        self.external
+        self.interaction_forces
             || !self.accumulating.is_empty()
             || self.carried.iter().any(|f| f.kind.class() == crate::force::ForceClass::Accumulating)
     }
@@ -73,7 +73,7 @@ pub(crate) struct StepCtx<'a> {
     /// frictionless box container (particles.c): integration and collision then run fused.
     pub fused_box: Option<kernels::BoxResponse>,
     /// The interactions' forces, one per particle of the store (empty when none).
-    pub external: &'a [Vec3],
+    pub interaction_forces: &'a [Vec3],
 }
 
 impl<'a> StepCtx<'a> {
@@ -84,7 +84,7 @@ impl<'a> StepCtx<'a> {
         step: &crate::interaction::SubStep,
         forces: &'a [Force],
         plan: &'a ForcePlan,
-        external: &'a [Vec3],
+        interaction_forces: &'a [Vec3],
     ) -> Self {
         StepCtx {
             t0: step.t,
@@ -95,7 +95,7 @@ impl<'a> StepCtx<'a> {
             colliders: &[],
             rest_speed: 0.0,
             fused_box: None,
-            external,
+            interaction_forces,
         }
     }
 
@@ -238,7 +238,7 @@ pub(crate) fn for_each_tile(ctx: &StepCtx<'_>, cols: Tile<'_>, outputs: &mut [Ti
 
 /// dx/dt and dv/dt of every particle of `cols` at time `t` (one entry each in `dx`, `dv`),
 /// tile by tile, in parallel when asked: the per-particle part of a derivative evaluation of
-/// the whole store, once the interactions' forces of this evaluation are in `ctx.external`.
+/// the whole store, once the interactions' forces of this evaluation are in `ctx.interaction_forces`.
 pub(crate) fn derivative_tiles(
     ctx: &StepCtx<'_>,
     mut cols: Tile<'_>,
@@ -389,7 +389,7 @@ impl OdeSystem for TileSystem<'_, '_, '_> {
 }
 
 /// dx/dt and dv/dt of one tile's particles at time `t`: clear forces, accumulate forces (the
-/// interactions' among them, from `ctx.external`), then v and f/m plus the uniform
+/// interactions' among them, from `ctx.interaction_forces`), then v and f/m plus the uniform
 /// acceleration, and the kinematic fields.
 fn tile_derivative(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, t: f32, dx: &mut [Vec3], dv: &mut [Vec3]) {
     let plan = ctx.plan;
@@ -435,7 +435,7 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
             scoped(f.scope, tile.tag, tile.force, |force| f.kind.accumulate(t, &inputs, force));
         }
     }
-    if let Some(ext) = ctx.external.get(tile.first..tile.first + tile.force.len()) {
+    if let Some(ext) = ctx.interaction_forces.get(tile.first..tile.first + tile.force.len()) {
         for (f, e) in tile.force.iter_mut().zip(ext) {
             *f += *e;
         }
@@ -453,7 +453,7 @@ fn integrate<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, scratch
                 kernels::uniform_symplectic(tile.pos, tile.vel, plan.uniform * h, h);
             } else if let [k] = plan.accumulating[..]
                 && plan.carried.is_empty()
-                && !plan.external
+                && !plan.interaction_forces
                 && ctx.forces[k].scope.is_all()
                 && let ForceKind::LinearDrag(d) = &ctx.forces[k].kind
             {
@@ -577,7 +577,7 @@ fn collide_and_constrain<D: StepSize>(
         flag_candidates(c, prev, tile.pos, flags);
     }
     // Only velocity Verlet's kept forces ask (`touched`), and only where interactions act.
-    if !ctx.external.is_empty() || ctx.integrator == Integrator::VelocityVerlet {
+    if !ctx.interaction_forces.is_empty() || ctx.integrator == Integrator::VelocityVerlet {
         out.touched |= flags.iter().any(|&f| f != 0);
     }
     for_each_flagged(flags, |i| {
