@@ -721,8 +721,7 @@ impl SpringInteraction {
             .iter()
             .filter_map(|s| {
                 let (a, b) = (self.at(s.a)?, self.at(s.b)?);
-                let stretch = (p.state64(a).0 - p.state64(b).0).length() - s.rest;
-                Some(0.5 * s.ks * stretch * stretch)
+                Some(s.energy(p.state64(a).0, p.state64(b).0))
             })
             .sum()
     }

@@ -36,6 +36,14 @@ impl Spring {
         let n = d / l;
         -(self.ks * (l - self.rest) + self.kd * (va - vb).dot(n)) * n
     }
+
+    /// The elastic energy ½k_s(|x_a − x_b| − s)², joules.
+    #[inline]
+    #[must_use]
+    pub fn energy(&self, xa: DVec3, xb: DVec3) -> f64 {
+        let stretch = (xa - xb).length() - self.rest;
+        0.5 * self.ks * stretch * stretch
+    }
 }
 
 /// Particles joined by springs, with pins and gravity.
@@ -170,22 +178,6 @@ impl SpringNet {
         });
         drop_torn_triangles(&mut self.triangles, &broken);
         broken.len()
-    }
-
-    /// Kinetic energy plus the springs' elastic energy ½k_s(|d| − s)², minus m·g·x.
-    #[must_use]
-    pub fn energy(&self) -> f64 {
-        let ke: f64 = self.vel.iter().zip(&self.mass).map(|(v, m)| 0.5 * m * v.length_squared()).sum();
-        let elastic: f64 = self
-            .springs
-            .iter()
-            .map(|s| {
-                let l = (self.pos[s.a as usize] - self.pos[s.b as usize]).length();
-                0.5 * s.ks * (l - s.rest) * (l - s.rest)
-            })
-            .sum();
-        let weight: f64 = self.pos.iter().zip(&self.mass).map(|(x, m)| -m * self.gravity.dot(*x)).sum();
-        ke + elastic + weight
     }
 
     /// A rope of `n` (at least 2) particles from `start` to `end`, total mass `mass`, the first
