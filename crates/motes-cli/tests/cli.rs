@@ -1,19 +1,11 @@
 //! The `motes` binary end to end: built-in scenes, exit codes, exports read back by other
 //! readers, initial state from CSV.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn motes(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_motes")).args(args).output().unwrap()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("motes-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{motes, temp_dir};
 
 #[test]
 fn issue_3_builtin_scenes_run_and_summarise_each_frame() {

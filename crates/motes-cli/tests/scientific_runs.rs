@@ -2,18 +2,9 @@
 //! states that keep their ids, and f64 exports that read back exactly.
 
 use std::path::PathBuf;
-use std::process::Command;
 
-fn motes(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_motes")).args(args).output().unwrap()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("motes-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{motes, temp_dir};
 
 /// The clock counts whole steps (issue 13): `duration` ends on the last whole step at or
 /// before it (10 s of 0.004 s is 2,500 steps, though neither is exact in binary), `steps = N`

@@ -69,6 +69,14 @@ impl Domain {
             x
         }
     }
+
+    /// `x` itself when it is in the box (or the domain is open), else [`Domain::wrap`]`(x)`: a
+    /// point already inside keeps its bits.
+    #[inline]
+    #[must_use]
+    pub fn contain(&self, x: DVec3) -> DVec3 {
+        if self.periodic && (x.cmplt(self.min).any() || x.cmpge(self.max).any()) { self.wrap(x) } else { x }
+    }
 }
 
 /// A cell list: cells at least `radius` wide; particles sorted by cell with a counting sort.

@@ -25,9 +25,7 @@ pub(crate) fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: O
     pos.clear();
     // Newborns may be outside a periodic box until the step's wrap (and a stage's positions
     // always may be): wrap those here.
-    let wrap = |x: DVec3| {
-        if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) { domain.wrap(x) } else { x }
-    };
+    let wrap = |x: DVec3| domain.contain(x);
     // In blocks on the thread pool for large stores (each element alone: the same bits).
     use rayon::prelude::*;
     match p.positions64() {

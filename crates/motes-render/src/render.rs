@@ -413,31 +413,12 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
     } else {
         s.look(p.tags()[i])
     };
-    let first = out.len();
-    prims_in_look(p, i, view, s, history, look, c, out);
-    for prim in &mut out[first..] {
-        prim.mode = look.mode;
-        prim.tex = look.tex;
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn prims_in_look(
-    p: &Particles,
-    i: usize,
-    view: &View,
-    s: &RenderSettings,
-    history: usize,
-    look: Look,
-    c: crate::camera::ScreenPoint,
-    out: &mut Vec<Prim>,
-) {
     let col = p.colors()[i];
     let a = col.w.clamp(0.0, 1.0);
     let color = Vec4::new(col.x * a, col.y * a, col.z * a, a);
     let r = (0.5 * p.sizes()[i] * look.size_scale * c.px_per_m).max(s.min_radius_px);
     let here = Vec2::new(c.x, c.y);
-    let (mode, tex) = (0, 0);
+    let (mode, tex) = (look.mode, look.tex);
     match look.style {
         Style::Point { pixels } => out.push(Prim {
             a: here,
@@ -485,12 +466,12 @@ fn prims_in_look(
                         merged.light += color * footprint(r, 0.0);
                         merged.rsum += r;
                         merged.n += 1;
-                        out.extend(merged.prim());
+                        out.extend(merged.prim(mode, tex));
                         return;
                     }
                     out.push(head);
                 }
-                out.extend(run.prim());
+                out.extend(run.prim(mode, tex));
             };
             for (j, h) in p.history(i).enumerate().skip(1) {
                 let Some(q) = view.project(h) else { break };
@@ -532,7 +513,8 @@ struct TrailRun {
 }
 
 impl TrailRun {
-    fn prim(&self) -> Option<Prim> {
+    /// The merged capsule, with its layer's blend and texture.
+    fn prim(&self, mode: u8, tex: u8) -> Option<Prim> {
         if self.n == 0 {
             return None;
         }
@@ -545,8 +527,8 @@ impl TrailRun {
             depth: 0.5 * (self.start.1 + self.end.1),
             rot: 0.0,
             kind: Kind::Round,
-            mode: 0,
-            tex: 0,
+            mode,
+            tex,
         })
     }
 }

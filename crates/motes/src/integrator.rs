@@ -356,7 +356,7 @@ const BLOCK: usize = 8192;
 
 /// `f(lo, x, v)` over blocks of the state (`lo`: the block's first index), on the thread pool
 /// when there are several blocks; in one call otherwise.
-fn each_block<V: StateVector>(x: &mut [V], v: &mut [V], f: impl Fn(usize, &mut [V], &mut [V]) + Sync) {
+pub(crate) fn each_block<V: StateVector>(x: &mut [V], v: &mut [V], f: impl Fn(usize, &mut [V], &mut [V]) + Sync) {
     #[cfg(feature = "parallel")]
     if x.len() > BLOCK {
         use rayon::prelude::*;

@@ -52,10 +52,9 @@ impl Scope {
     /// Keeps `now[i]` where particle i (tag `tags[i]`) is in scope and puts back `before[i]`
     /// elsewhere: what a rule applied to a whole tile leaves once scoped.
     pub(crate) fn keep_inside<T: Copy>(self, tags: &[u32], before: &[T], now: &mut [T]) {
-        if let Scope::Tags(mask) = self {
+        if !self.is_all() {
             for ((n, b), &t) in now.iter_mut().zip(before).zip(tags) {
-                let inside = t < SCOPE_TAGS && (mask >> (t & 63)) & 1 == 1;
-                *n = if inside { *n } else { *b };
+                *n = if self.contains(t) { *n } else { *b };
             }
         }
     }

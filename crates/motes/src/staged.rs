@@ -397,21 +397,12 @@ impl OdeSystem<DVec3> for WholeStore64<'_> {
         }
         let (vel, mass) = (self.particles.velocities64().expect("f64"), self.particles.masses64().expect("f64"));
         let (force, uniform) = (&*self.force, self.uniform);
-        let one = |i: usize, dx: &mut DVec3, dv: &mut DVec3| {
-            *dx = vel[i];
-            *dv = force[i] / mass[i] + uniform;
-        };
-        #[cfg(feature = "parallel")]
-        if n > 8192 && self.parallel {
-            use rayon::prelude::*;
-            dx.par_chunks_mut(8192).zip(dv.par_chunks_mut(8192)).enumerate().for_each(|(b, (dx, dv))| {
-                dx.iter_mut().zip(dv).enumerate().for_each(|(k, (dx, dv))| one(b * 8192 + k, dx, dv));
-            });
-        } else {
-            dx.iter_mut().zip(dv.iter_mut()).enumerate().for_each(|(i, (dx, dv))| one(i, dx, dv));
-        }
-        #[cfg(not(feature = "parallel"))]
-        dx.iter_mut().zip(dv.iter_mut()).enumerate().for_each(|(i, (dx, dv))| one(i, dx, dv));
+        crate::integrator::each_block(dx, dv, |lo, dx, dv| {
+            for (k, (dx, dv)) in dx.iter_mut().zip(dv).enumerate() {
+                *dx = vel[lo + k];
+                *dv = force[lo + k] / mass[lo + k] + uniform;
+            }
+        });
         if self.local {
             let v32 = self.particles.velocities();
             for i in 0..n {

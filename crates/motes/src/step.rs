@@ -1,15 +1,14 @@
 //! One step: the main loop of lecture 000, each stage a named function, called in order here.
 //!
 //! ```text
-//! clear fire particles → plan forces → kill expired → emit → kill stillborn → (at the first
-//! sub-step: reorder, as below) → interactions
+//! clear fire particles → plan forces → kill expired → emit → kill stillborn → reorder (the
+//! store in the order an interaction asks for) → interactions
 //! (forces between particles, held over the step by the one-evaluation integrators) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
 //! velocities → collide and constrain } (under Heun, RK4 and velocity Verlet with
 //! interactions, integrate runs over the whole store with the interactions at every
 //! evaluation, `staged.rs`) → follow parents → interaction constraints (pins)
-//! → remove killed by contact → reorder (the store in the order an interaction asks for) →
-//! fire sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) →
+//! → remove killed by contact → fire sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) →
 //! record history → publish events and check health
 //! ```
 
@@ -56,11 +55,8 @@ impl ParticleSystem {
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
         let newborns = self.kill_stillborn(t1, newborns);
-        if self.substep_index == 0 {
-            // The first sub-step's forces too find the store in the order the interactions
-            // want (later ones are reordered at the end of the sub-step before).
-            self.reorder_for_interactions(t0, t1 - t0);
-        }
+        // Before any force: the store in the order the interactions want, newborns included.
+        self.reorder_for_interactions(t0, t1 - t0);
         self.interact(t0, t1 - t0);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
@@ -91,7 +87,6 @@ impl ParticleSystem {
             self.verlet.invalidate();
         }
         self.remove_killed_by_contact(t1);
-        self.reorder_for_interactions(t0, t1 - t0);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));

@@ -48,7 +48,9 @@ pub struct PairInteraction {
     /// The sums of the last force pass, with the law, domain and charges it used: at the same
     /// state (`pos`, `mass`, `charge` as they are read again), [`Interaction::potential`] and
     /// [`Interaction::virial`] answer from them without another pass.
-    last: Option<(PairSums, PairForce, Domain, Vec<f64>)>,
+    last: Option<(PairSums, PairForce, Domain)>,
+    /// The charges by emitter the last pass used (kept apart, so that the buffer is reused).
+    last_charges: Vec<f64>,
     /// An f32 store's positions widened, for the reorder's staleness test.
     widened: Vec<DVec3>,
 }
@@ -74,6 +76,7 @@ impl PairInteraction {
             charge: Vec::new(),
             force: Vec::new(),
             last: None,
+            last_charges: Vec::new(),
             widened: Vec::new(),
         }
     }
@@ -138,7 +141,8 @@ impl PairInteraction {
             energy: true,
         };
         let sums = pair_forces(&inputs, &mut self.list, &mut self.buffers, out);
-        self.last = Some((sums, self.law, self.domain, self.charges.clone()));
+        self.last = Some((sums, self.law, self.domain));
+        self.last_charges.clone_from(&self.charges);
         sums
     }
 
@@ -146,19 +150,13 @@ impl PairInteraction {
     /// domain and the charges are those it used (after a velocity-Verlet step the diagnostics
     /// read the state the step's last force pass was at), else a new pass.
     fn sums_now(&mut self, p: &Particles) -> PairSums {
-        if let Some((sums, law, domain, charges)) = &self.last
+        if let Some((sums, law, domain)) = &self.last
             && *law == self.law
             && *domain == self.domain
-            && *charges == self.charges
+            && self.last_charges == self.charges
             && self.pos.len() == p.len()
         {
-            let wrap = |x: DVec3| {
-                if domain.periodic && (x.cmplt(domain.min).any() || x.cmpge(domain.max).any()) {
-                    domain.wrap(x)
-                } else {
-                    x
-                }
-            };
+            let wrap = |x: DVec3| domain.contain(x);
             let same_pos = match p.positions64() {
                 Some(x) => x.iter().zip(&self.pos).all(|(x, y)| wrap(*x) == *y),
                 None => p.positions().iter().zip(&self.pos).all(|(x, y)| wrap(x.as_dvec3()) == *y),
@@ -172,7 +170,7 @@ impl PairInteraction {
                 || p.tags()
                     .iter()
                     .zip(&self.charge)
-                    .all(|(&t, &q)| charges.get(t as usize).copied().unwrap_or(0.0) == q);
+                    .all(|(&t, &q)| self.charges.get(t as usize).copied().unwrap_or(0.0) == q);
             if same_pos && same_mass && same_charge {
                 return *sums;
             }
@@ -242,12 +240,8 @@ impl Interaction for PairInteraction {
 
     fn constrain64(&mut self, pos: &mut [DVec3], _vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
         if self.domain.periodic {
-            let (lo, hi, domain) = (self.domain.min, self.domain.max, self.domain);
-            let wrap = |x: &mut DVec3| {
-                if x.cmplt(lo).any() || x.cmpge(hi).any() {
-                    *x = domain.wrap(*x);
-                }
-            };
+            let domain = self.domain;
+            let wrap = |x: &mut DVec3| *x = domain.contain(*x);
             use rayon::prelude::*;
             if pos.len() > 16_384 {
                 pos.par_iter_mut().with_min_len(8192).for_each(wrap);
@@ -280,18 +274,16 @@ impl Interaction for PairInteraction {
         // field. The f64 columns are read as they are (the minimum image sees through a
         // particle outside the box), or the f32 ones widened.
         let (force, g) = (p.forces(), step.uniform.as_dvec3());
-        let stale = match (p.positions64(), p.velocities64(), p.masses64()) {
-            (Some(x), Some(v), Some(m)) => {
-                let ahead = |i: usize| (v[i] + (force[i].as_dvec3() / m[i] + g) * (0.5 * h)) * h;
-                self.list.stale_after(x, ahead, &self.domain)
-            }
-            _ => {
-                let (v, m) = (p.velocities(), p.masses());
-                let ahead = |i: usize| (v[i].as_dvec3() + (force[i].as_dvec3() / f64::from(m[i]) + g) * (0.5 * h)) * h;
-                let x = &mut self.widened;
-                x.clear();
-                x.extend(p.positions().iter().map(|x| x.as_dvec3()));
-                self.list.stale_after(x, ahead, &self.domain)
+        let ahead = |i: usize| {
+            let (_, v, m) = p.state64(i);
+            (v + (force[i].as_dvec3() / m + g) * (0.5 * h)) * h
+        };
+        let stale = match p.positions64() {
+            Some(x) => self.list.stale_after(x, ahead, &self.domain),
+            None => {
+                self.widened.clear();
+                self.widened.extend(p.positions().iter().map(|x| x.as_dvec3()));
+                self.list.stale_after(&self.widened, ahead, &self.domain)
             }
         };
         if !stale {
@@ -300,10 +292,6 @@ impl Interaction for PairInteraction {
         read(p, &self.domain, &mut self.pos, None);
         // `pos` is no longer what the last pass read: nothing may answer from that pass.
         self.last = None;
-        let ahead = |i: usize| {
-            let (_, v, m) = p.state64(i);
-            (v + (force[i].as_dvec3() / m + g) * (0.5 * h)) * h
-        };
         // The list is built where the particles will be when the forces next need it, carried
         // on for the sub-step as above (velocity Verlet's drift, to rounding),
         // and the order is those positions' cell order: the list then lasts as long as one
@@ -313,10 +301,7 @@ impl Interaction for PairInteraction {
         // each evaluation, as always.
         let domain = self.domain;
         self.sorted_pos.clear();
-        self.sorted_pos.extend(self.pos.iter().enumerate().map(|(i, x)| {
-            let y = *x + ahead(i);
-            if domain.periodic { domain.wrap(y) } else { y }
-        }));
+        self.sorted_pos.extend(self.pos.iter().enumerate().map(|(i, x)| domain.wrap(*x + ahead(i))));
         self.sort_cells.build_fine(&self.sorted_pos, reach, 1, &self.domain);
         self.resort = false;
         if self.sort_cells.in_cell_order() {
