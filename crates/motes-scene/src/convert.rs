@@ -124,9 +124,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
             force.scope = scope_of(&sys, &f.get_ref().emitters, ck);
             if let Some(c) = &f.get_ref().carrier {
                 match emitter_named(&sys, c, "carrier", ck) {
-                    Some(k) if matches!(force.kind, ForceKind::PointAttractor(_) | ForceKind::Vortex(_)) => {
-                        force.carrier = Some(k as u32)
-                    }
+                    Some(k) if force.kind.can_be_carried() => force.carrier = Some(k as u32),
                     Some(_) => ck.error(
                         "only an attractor or a vortex can be carried by particles",
                         span_of(c),
@@ -429,152 +427,28 @@ fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
 }
 
 fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Force> {
-    let mut kinds: Vec<ForceKind> = Vec::new();
-    if let Some(g) = f.gravity {
-        kinds.push(ForceKind::Gravity(ck.vec(g, "gravity", None)));
-    }
-    if let Some(a) = f.acceleration {
-        kinds.push(ForceKind::Acceleration(ck.vec(a, "acceleration", None)));
-    }
-    if let Some(b) = &f.linear_drag {
-        kinds.push(ForceKind::LinearDrag(LinearDrag { b: ck.non_negative(b, "the drag coefficient b") }));
-    }
-    if let Some(s) = &f.stokes_drag {
-        kinds.push(ForceKind::StokesDrag(StokesDrag {
-            viscosity: ck.non_negative(&s.viscosity, "viscosity"),
-            fluid_velocity: ck.vec(s.wind, "wind", None),
-        }));
-    }
-    if let Some(q) = &f.quadratic_drag {
-        let d = QuadraticDrag::default();
-        kinds.push(ForceKind::QuadraticDrag(QuadraticDrag {
-            c: q.c.unwrap_or(d.c),
-            density: q.density.unwrap_or(d.density),
-            fluid_velocity: ck.vec(q.wind, "wind", None),
-        }));
-    }
-    if let Some(l) = &f.lorentz {
-        kinds.push(ForceKind::Lorentz(Lorentz {
-            charge: l.charge,
-            e: ck.vec(l.e, "e", None),
-            b: ck.vec(l.b, "b", None),
-        }));
-    }
-    if let Some(a) = &f.attractor {
-        let softening = a.softening.as_ref().map_or(0.01, |s| ck.non_negative(s, "softening"));
-        kinds.push(ForceKind::PointAttractor(PointAttractor {
-            center: ck.vec(a.center, "center", None),
-            strength: a.strength,
-            softening,
-            radius: a.radius.unwrap_or(0.0),
-        }));
-    }
-    if let Some(a) = &f.anchor_spring {
-        kinds.push(ForceKind::AnchorSpring(AnchorSpring {
-            anchor: ck.vec(a.anchor, "anchor", None),
-            stiffness: ck.non_negative(&a.stiffness, "stiffness"),
-            damping: a.damping,
-        }));
-    }
-    if let Some(c) = &f.curl_noise {
-        kinds.push(ForceKind::CurlNoise(CurlNoise {
-            amplitude: c.amplitude,
-            frequency: c.frequency.as_ref().map_or(1.0, |s| ck.positive(s, "frequency", "1/m")),
-            scroll: ck.vec(c.scroll, "scroll", None),
-            seed: c.seed,
-        }));
-    }
-    if let Some(v) = &f.vortex {
-        let falloff = match v.falloff.as_ref().map(|s| (s.get_ref().as_str(), s)) {
-            None | Some(("polynomial", _)) => Falloff::Polynomial { d: v.d.unwrap_or(0.0) },
-            Some(("power", _)) => Falloff::Power { alpha: v.alpha.unwrap_or(1.0) },
-            Some((other, s)) => {
-                ck.error(format!("unknown falloff \"{other}\""), span_of(s), Some("write \"polynomial\" or \"power\""));
-                Falloff::Polynomial { d: 0.0 }
-            }
-        };
-        kinds.push(ForceKind::Vortex(Vortex {
-            center: ck.vec(v.center, "center", None),
-            axis: v.axis.as_ref().map_or(Vec3::Y, |a| ck.direction(a, "the vortex axis")),
-            strength: v.strength,
-            radius: v.radius.as_ref().map_or(1.0, |r| ck.positive(r, "the vortex radius", "metres")),
-            falloff,
-        }));
-    }
-    if let Some(fl) = &f.flow {
-        let mut fields = vec![];
-        if let Some(u) = fl.uniform {
-            fields.push(Field::Uniform { velocity: ck.vec(u, "uniform", None) });
-        }
-        if let Some(r) = &fl.rotation {
-            fields.push(Field::Rotation {
-                center: ck.vec(r.center, "center", None),
-                axis: ck.direction(&r.axis, "the rotation axis"),
-                angular_speed: r.angular_speed,
-            });
-        }
-        if let Some(s) = &fl.source {
-            fields.push(Field::Source { center: ck.vec(s.center, "center", None), rate: s.rate });
-        }
-        if fields.len() != 1 {
-            ck.error("a flow needs exactly one field: uniform, rotation or source", at.clone(), None);
-        }
-        if let Some(field) = fields.first() {
-            kinds.push(ForceKind::Flow(FlowField {
-                field: *field,
-                strength: ck.unit_interval(&fl.strength, "flow strength", 1.0),
-            }));
-        }
-    }
-    if let Some(r) = &f.radial {
-        let d = motes::RadialAcceleration::default();
-        kinds.push(ForceKind::Radial(motes::RadialAcceleration {
-            center: ck.vec(r.center, "center", None),
-            axis: r.axis.as_ref().map_or(d.axis, |a| ck.direction(a, "the radial acceleration's axis")),
-            radial: r.radial.unwrap_or(d.radial),
-            tangential: r.tangential.unwrap_or(d.tangential),
-        }));
-    }
-    if let Some(l) = &f.speed_limit {
-        kinds.push(ForceKind::SpeedLimit(motes::SpeedLimit {
-            max: ck.non_negative(&l.max, "the speed limit (m/s)"),
-            rate: l.rate.as_ref().map_or(f32::INFINITY, |r| ck.positive(r, "the speed limit's rate", "1/s")),
-        }));
-    }
-    if let Some(g) = &f.gust {
-        let keys = g.keys.get_ref();
-        if keys.is_empty() {
-            ck.error(
-                "a gust needs at least one key",
-                span_of(&g.keys),
-                Some("keys = [{ t = 0, wind = [0, 0, 0] }, { t = 2, wind = [6, 0, 0] }]"),
-            );
-        }
-        if keys.windows(2).any(|w| w[1].t <= w[0].t) || keys.iter().any(|k| !k.t.is_finite()) {
-            ck.error("a gust's key times must be finite and increase", span_of(&g.keys), None);
-        }
-        let wind = motes::Curve::keys(keys.iter().map(|k| (k.t, ck.vec(k.wind, "wind", span_of(&g.keys)))));
-        kinds.push(ForceKind::Gust(motes::Gust {
-            wind,
-            drag: g.drag.as_ref().map_or(motes::Gust::default().drag, |b| ck.non_negative(b, "the gust's drag (kg/s)")),
-        }));
-    }
-    if let Some(s) = &f.spiral {
-        let d = Spiral::default();
-        kinds.push(ForceKind::Spiral(Spiral {
-            axis: s.axis.as_ref().map_or(Vec3::Y, |a| ck.direction(a, "the spiral axis")),
-            rate: s.rate,
-            rate_variation: s.rate_variation.unwrap_or(d.rate_variation),
-            axis_variation: s.axis_variation_deg.map_or(d.axis_variation, f32::to_radians),
-        }));
+    let mut kinds = f.kinds(at.clone(), ck);
+    let start = f.start.as_ref().map(|s| ck.finite(*s.get_ref(), "the force's start", span_of(s)));
+    let end = f.end.as_ref().map(|e| ck.finite(*e.get_ref(), "the force's end", span_of(e)));
+    if let (Some(s), Some(e), Some(span)) = (start, end, &f.end)
+        && e < s
+    {
+        ck.error(
+            format!("the force ends (end = {e} s) before it starts (start = {s} s)"),
+            span_of(span),
+            Some("end is the time it stops acting; give a time after start"),
+        );
     }
     match kinds.len() {
-        1 => Some(Force { start: f.start, end: f.end, ..Force::from(kinds.pop().expect("one")) }),
+        1 => Some(Force { start, end, ..Force::from(kinds.pop().flatten()?) }),
         0 => {
             ck.error(
                 "a [[force]] table needs one force",
                 at.clone(),
-                Some("for example `gravity = [0, -9.81, 0]`; the forces are gravity, acceleration, linear_drag, stokes_drag, quadratic_drag, lorentz, attractor, anchor_spring, curl_noise, vortex, flow, spiral, radial, speed_limit, gust"),
+                Some(&format!(
+                    "for example `gravity = [0, -9.81, 0]`; the forces are {}",
+                    crate::forces::kind_keys().join(", ")
+                )),
             );
             None
         }

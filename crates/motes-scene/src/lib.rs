@@ -37,6 +37,7 @@ mod checker;
 mod convert;
 pub mod diagnostic;
 mod fire_config;
+pub mod forces;
 mod initial;
 mod interaction_config;
 mod render_config;

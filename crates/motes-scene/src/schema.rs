@@ -23,7 +23,7 @@ pub struct KeyInfo {
     pub integer: bool,
 }
 
-const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'static str) -> KeyInfo {
+pub(crate) const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'static str) -> KeyInfo {
     KeyInfo { unit, min, max, log, doc, integer: false }
 }
 
@@ -105,44 +105,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.a", k("m", -20.0, 20.0, false, "line start")),
     ("emitter.b", k("m", -20.0, 20.0, false, "line end")),
-    // [[force]]
-    ("force.gravity", k("m/s²", -20.0, 20.0, false, "uniform gravity (an acceleration)")),
-    ("force.acceleration", k("m/s²", -20.0, 20.0, false, "uniform acceleration")),
-    ("force.linear_drag", k("kg/s", 0.0, 5.0, false, "f = −b·v")),
-    ("force.viscosity", k("Pa·s", 0.0, 0.1, false, "Stokes drag 6πηr(w − v)")),
-    ("force.wind", k("m/s", -20.0, 20.0, false, "fluid velocity")),
-    ("force.c", k("", 0.0, 2.0, false, "drag coefficient")),
-    ("force.density", k("kg/m³", 0.0, 1000.0, false, "fluid density")),
-    ("force.charge", k("C", -10.0, 10.0, false, "particle charge")),
-    ("force.e", k("V/m", -10.0, 10.0, false, "electric field")),
-    ("force.b", k("T", -10.0, 10.0, false, "magnetic field")),
-    ("force.center", k("m", -20.0, 20.0, false, "centre")),
-    ("force.anchor", k("m", -20.0, 20.0, false, "anchor point")),
-    ("force.strength", k("", -100.0, 100.0, false, "strength (attractor: m³/s²; vortex: rad/s)")),
-    ("force.softening", k("m", 0.0, 2.0, false, "softening length")),
-    ("force.radius", k("m", 0.0, 20.0, false, "radius of influence")),
-    ("force.stiffness", k("N/m", 0.0, 1000.0, true, "spring stiffness")),
-    ("force.damping", k("kg/s", 0.0, 50.0, false, "spring damping")),
-    ("force.amplitude", k("m/s²", 0.0, 50.0, false, "curl-noise amplitude")),
-    ("force.frequency", k("1/m", 0.01, 10.0, true, "curl-noise spatial frequency")),
-    ("force.scroll", k("m/s", -5.0, 5.0, false, "curl-noise scroll velocity")),
-    ("force.seed", k("", 0.0, 1000.0, false, "noise seed")),
-    ("force.axis", k("", -1.0, 1.0, false, "axis")),
-    ("force.alpha", k("", 0.0, 3.0, false, "power falloff exponent")),
-    ("force.d", k("", 0.0, 3.0, false, "polynomial falloff exponent")),
-    ("force.uniform", k("m/s", -20.0, 20.0, false, "uniform flow")),
-    ("force.angular_speed", k("rad/s", -20.0, 20.0, false, "rotation of the flow")),
-    ("force.flow.strength", k("1/s", 0.0, 20.0, false, "how fast particles take the flow's velocity")),
-    ("force.source.rate", k("m³/s", -20.0, 20.0, false, "source flow rate")),
-    ("force.rate", k("rad/s", -20.0, 20.0, false, "spiral rate")),
-    ("force.rate_variation", k("", 0.0, 1.0, false, "spiral rate variation")),
-    ("force.axis_variation_deg", k("°", 0.0, 90.0, false, "spiral axis variation")),
-    ("force.radial.radial", k("m/s²", -20.0, 20.0, false, "outward acceleration from the centre")),
-    ("force.tangential", k("m/s²", -20.0, 20.0, false, "acceleration around the axis")),
-    ("force.max", k("m/s", 0.0, 50.0, false, "speed limit")),
-    ("force.speed_limit.rate", k("1/s", 0.0, 50.0, false, "how fast the excess over the limit decays")),
-    ("force.drag", k("kg/s", 0.0, 10.0, false, "drag towards the gust's wind")),
-    ("force.t", k("s", 0.0, 60.0, false, "key time")),
+    // [[force]]: each kind's keys are in its file under forces/; these are every force's.
     ("force.start", k("s", 0.0, 60.0, false, "time the force starts")),
     ("force.end", k("s", 0.0, 60.0, false, "time the force stops")),
     // [[collider]], [[kill]], [[prop]]
@@ -261,8 +224,11 @@ pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
         // `charges = { EMITTER = coulombs }`: the keys are emitter names.
         return find("interaction.charges");
     }
-    let info =
-        find(&format!("{section}.{parent}.{key}")).or_else(|| find(&format!("{section}.{key}"))).or_else(|| find(key));
+    let kind = if section == "force" { crate::forces::key_info(parent, key) } else { None };
+    let info = kind
+        .or_else(|| find(&format!("{section}.{parent}.{key}")))
+        .or_else(|| find(&format!("{section}.{key}")))
+        .or_else(|| find(key));
     // `n` is a whole number in a lattice, an exponent in a Mie law.
     let integer = INTEGER_KEYS.contains(&key) && !(key == "n" && parent == "mie");
     info.map(|i| KeyInfo { integer, ..i })
@@ -280,7 +246,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("render", "blend") => &["alpha", "additive", "opaque"],
         ("layer", "style") => &["points", "sprites", "splats", "stretched", "trails"],
         ("layer", "blend") => &["alpha", "additive"],
-        ("force", "falloff") => &["polynomial", "power"],
+        ("force", key) => return crate::forces::choices(key),
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
@@ -308,24 +274,15 @@ pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
             ("box", "shape = { box = { half = [1, 0.1, 1] } }\nrate = 300\nspeed = 0.5\nlifetime = 3.0\n"),
             ("disk", "shape = { disk = { radius = 1.0 } }\nrate = 300\nspeed = 2.0\nlifetime = 2.0\n"),
         ],
-        "force" => &[
-            ("gravity", "gravity = [0, -9.81, 0]\n"),
-            ("linear drag", "linear_drag = 0.1\n"),
-            ("quadratic drag", "quadratic_drag = { c = 0.47, density = 1.2 }\n"),
-            ("vortex", "vortex = { center = [0, 0, 0], axis = [0, 1, 0], strength = 3.0, radius = 2.0 }\n"),
-            ("attractor", "attractor = { center = [0, 1, 0], strength = 5.0, softening = 0.2 }\n"),
-            ("curl noise", "curl_noise = { amplitude = 3.0, frequency = 0.8 }\n"),
-            ("wind (Stokes)", "stokes_drag = { viscosity = 0.01, wind = [2, 0, 0] }\n"),
-            (
-                "radial and tangential",
-                "radial = { center = [0, 1, 0], axis = [0, 1, 0], radial = 2.0, tangential = 3.0 }\n",
-            ),
-            ("speed limit", "speed_limit = { max = 4.0, rate = 5.0 }\n"),
-            (
-                "gusts",
-                "gust = { keys = [{ t = 0, wind = [0, 0, 0] }, { t = 1, wind = [6, 0, 0] }, { t = 2, wind = [1, 0, 0] }], drag = 0.5 }\n",
-            ),
-        ],
+        "force" => {
+            static FORCES: std::sync::LazyLock<Vec<(&str, &str)>> = std::sync::LazyLock::new(|| {
+                crate::forces::descriptions()
+                    .iter()
+                    .map(|d| (d.title, &*format!("{} = {}\n", d.key, d.template).leak()))
+                    .collect()
+            });
+            &FORCES
+        }
         "collider" => &[
             ("ground plane", "plane = { point = [0, 0, 0], normal = [0, 1, 0], resilience = 0.5, friction = 0.1 }\n"),
             ("sphere", "sphere = { center = [0, 1, 0], radius = 0.5, resilience = 0.6 }\n"),
@@ -433,14 +390,13 @@ const SECTIONS: [&str; 10] =
     ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
 
 /// Every word a key takes, by (section, key), for the reference.
-const WORD_KEYS: [(&str, &str); 10] = [
+const WORD_KEYS: [(&str, &str); 9] = [
     ("simulation", "integrator"),
     ("simulation", "precision"),
     ("render", "style"),
     ("render", "blend"),
     ("layer", "style"),
     ("layer", "blend"),
-    ("force", "falloff"),
     ("sub_emitter", "on"),
     ("interaction", "pin"),
     ("emitter", "direction"),
@@ -457,16 +413,20 @@ pub fn reference_markdown() -> String {
     );
     for section in SECTIONS {
         let _ = write!(out, "\n## `{section}`\n");
-        let mut rows: Vec<_> = KEYS.iter().filter(|(name, _)| name.split('.').next() == Some(section)).collect();
-        rows.sort_by_key(|(name, _)| *name);
-        if !rows.is_empty() {
-            out.push_str("\n| key | unit | slider range | meaning |\n| --- | --- | --- | --- |\n");
-            for (name, i) in rows {
-                let key = name.split_once('.').map_or(*name, |(_, k)| k);
-                let unit = if i.unit.is_empty() { "—" } else { i.unit };
-                let scale = if i.log { ", logarithmic" } else { "" };
-                let _ = writeln!(out, "| `{key}` | {unit} | {} to {}{scale} | {} |", i.min, i.max, i.doc);
+        let rows: Vec<_> = KEYS.iter().filter(|(name, _)| name.split('.').next() == Some(section)).collect();
+        key_table(&mut out, rows.iter().map(|(name, i)| (name.split_once('.').map_or(*name, |(_, k)| k), i)));
+        if section == "force" {
+            // One subsection per kind, from its file under forces/.
+            for d in crate::forces::descriptions() {
+                let _ = write!(out, "\n### `{}`: {}\n\n{}.\n", d.key, d.title, d.doc);
+                key_table(&mut out, d.keys.iter().map(|(k, i)| (*k, i)));
+                for (key, words) in d.words {
+                    let words: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+                    let _ = writeln!(out, "\n`{key}` takes {}.", words.join(", "));
+                }
+                let _ = writeln!(out, "\nTemplate: `{} = {}`", d.key, d.template);
             }
+            continue;
         }
         for (sec, key) in WORD_KEYS.iter().filter(|(s, _)| *s == section) {
             if let Some(words) = choices(sec, key) {
@@ -483,6 +443,22 @@ pub fn reference_markdown() -> String {
         }
     }
     out
+}
+
+/// A markdown table of numeric keys, sorted by name (nothing when there are none).
+fn key_table<'a>(out: &mut String, rows: impl Iterator<Item = (&'a str, &'a KeyInfo)>) {
+    use std::fmt::Write;
+    let mut rows: Vec<_> = rows.collect();
+    if rows.is_empty() {
+        return;
+    }
+    rows.sort_by_key(|(name, _)| *name);
+    out.push_str("\n| key | unit | slider range | meaning |\n| --- | --- | --- | --- |\n");
+    for (key, i) in rows {
+        let unit = if i.unit.is_empty() { "—" } else { i.unit };
+        let scale = if i.log { ", logarithmic" } else { "" };
+        let _ = writeln!(out, "| `{key}` | {unit} | {} to {}{scale} | {} |", i.min, i.max, i.doc);
+    }
 }
 
 #[cfg(test)]

@@ -71,3 +71,65 @@ impl AnchorSpring {
         }
     }
 }
+
+impl crate::force::ForceLaw for PointAttractor {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.pos, cols.mass, force);
+    }
+
+    /// −m·k/√(min(r², R²) + ε²): constant beyond the radius R, where the force is zero.
+    fn potential(&self, x: glam::DVec3, m: f64) -> Option<f64> {
+        let (c, k, eps2) = (self.center.as_dvec3(), self.strength as f64, (self.softening as f64).powi(2));
+        let r2_max = if self.radius > 0.0 { (self.radius as f64).powi(2) } else { f64::INFINITY };
+        Some(-m * k / ((x - c).length_squared().min(r2_max) + eps2).sqrt())
+    }
+
+    fn centred_at(&self, center: Vec3) -> Option<Self> {
+        Some(PointAttractor { center, ..*self })
+    }
+
+    fn oscillates(&self) -> bool {
+        true
+    }
+
+    fn blow_up_cause(&self, h: f32) -> Option<String> {
+        Some(format!(
+            "a particle passed close to the point attractor with Δt = {h} s: raise its softening length or lower dt"
+        ))
+    }
+}
+
+impl crate::force::ForceLaw for AnchorSpring {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        self.damping != 0.0
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.pos, cols.vel, force);
+    }
+
+    /// Oscillation ω = √(k/m); leapfrog-type schemes are stable for ω·Δt < 2.
+    fn stable_dt(&self, m: f32, _size: f32) -> Option<f32> {
+        (self.stiffness > 0.0).then(|| 2.0 * (m / self.stiffness).sqrt())
+    }
+
+    fn potential(&self, x: glam::DVec3, _m: f64) -> Option<f64> {
+        Some(0.5 * self.stiffness as f64 * (x - self.anchor.as_dvec3()).length_squared())
+    }
+
+    fn oscillates(&self) -> bool {
+        true
+    }
+}

@@ -111,6 +111,20 @@ impl CurlNoise {
     }
 }
 
+impl crate::force::ForceLaw for CurlNoise {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn accumulate(&self, t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(t, cols.pos, cols.mass, force);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,7 +1,6 @@
 //! What a scientist logs of a running system: kinetic and potential energy, total momentum and
 //! angular momentum, all summed in f64 at the particles' present state.
 
-use crate::force::ForceKind;
 use crate::system::ParticleSystem;
 use glam::DVec3;
 
@@ -87,29 +86,10 @@ impl ParticleSystem {
             (0..p.len()).filter(move |&i| scope.contains(tags[i])).map(|i| p.state64(i)).map(|(x, _, m)| (x, m))
         };
         let mut u = 0.0;
-        let mut g = DVec3::ZERO;
         for f in self.forces.iter().filter(|f| f.active_at(t) && f.carrier.is_none()) {
-            let xm = || xm_in(f.scope);
-            match f.kind {
-                ForceKind::Gravity(a) | ForceKind::Acceleration(a) if f.scope.is_all() => g += a.as_dvec3(),
-                ForceKind::Gravity(a) | ForceKind::Acceleration(a) => {
-                    let a = a.as_dvec3();
-                    u -= xm().map(|(x, m)| m * a.dot(x)).sum::<f64>();
-                }
-                ForceKind::PointAttractor(a) => {
-                    let (c, k, eps2) = (a.center.as_dvec3(), a.strength as f64, (a.softening as f64).powi(2));
-                    let r2_max = if a.radius > 0.0 { (a.radius as f64).powi(2) } else { f64::INFINITY };
-                    u += xm().map(|(x, m)| -m * k / ((x - c).length_squared().min(r2_max) + eps2).sqrt()).sum::<f64>();
-                }
-                ForceKind::AnchorSpring(s) => {
-                    let (c, k) = (s.anchor.as_dvec3(), s.stiffness as f64);
-                    u += xm().map(|(x, _)| 0.5 * k * (x - c).length_squared()).sum::<f64>();
-                }
-                _ => {}
+            if f.kind.potential(glam::DVec3::ZERO, 0.0).is_some() {
+                u += xm_in(f.scope).map(|(x, m)| f.kind.potential(x, m).unwrap_or(0.0)).sum::<f64>();
             }
-        }
-        if g != DVec3::ZERO {
-            u -= xm_in(crate::Scope::All).map(|(x, m)| m * g.dot(x)).sum::<f64>();
         }
         u
     }

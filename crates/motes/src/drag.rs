@@ -78,3 +78,56 @@ impl QuadraticDrag {
         }
     }
 }
+
+impl crate::force::ForceLaw for LinearDrag {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.vel, force);
+    }
+
+    /// Relaxation rate k = b/m; explicit Euler is stable for k·Δt < 2.
+    fn stable_dt(&self, m: f32, _size: f32) -> Option<f32> {
+        (self.b > 0.0).then(|| 2.0 * m / self.b)
+    }
+}
+
+impl crate::force::ForceLaw for StokesDrag {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.vel, cols.size, force);
+    }
+
+    /// Relaxation rate 6πηr/m.
+    fn stable_dt(&self, m: f32, size: f32) -> Option<f32> {
+        let k = 6.0 * PI * self.viscosity * 0.5 * size;
+        (k > 0.0).then(|| 2.0 * m / k)
+    }
+}
+
+impl crate::force::ForceLaw for QuadraticDrag {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.vel, cols.size, force);
+    }
+}

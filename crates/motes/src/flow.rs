@@ -81,3 +81,26 @@ impl FlowField {
         }
     }
 }
+
+impl crate::force::ForceLaw for FlowField {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Kinematic
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn move_field(&self, t: f32, pos: &[Vec3], dx: &mut [Vec3], dv: &mut [Vec3]) {
+        self.apply(t, pos, dx, dv);
+    }
+
+    /// After integration the velocities are set to the flow's at the step's end.
+    fn modifies_velocities(&self) -> bool {
+        true
+    }
+
+    fn modify_velocities<D: crate::StepSize>(&self, t1: f32, _dt: D, _id: &[u64], pos: &[Vec3], vel: &mut [Vec3]) {
+        self.set_velocities(t1, pos, vel);
+    }
+}

@@ -30,3 +30,22 @@ impl Gust {
         }
     }
 }
+
+impl crate::force::ForceLaw for Gust {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn accumulate(&self, t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(t, cols.vel, force);
+    }
+
+    /// Relaxation rate drag/m, as linear drag.
+    fn stable_dt(&self, m: f32, _size: f32) -> Option<f32> {
+        (self.drag > 0.0).then(|| 2.0 * m / self.drag)
+    }
+}

@@ -97,7 +97,7 @@ pub use emitter::{Burst, Direction, Emitter, EmitterState};
 pub use events::{BirthEvent, CollisionEvent, DeathCause, DeathEvent, Events};
 pub use fire::{FireSource, FireState, Flame, Piece, Spine, SpineMotion};
 pub use flow::{Field, FlowField};
-pub use force::{Force, ForceClass, ForceKind};
+pub use force::{Force, ForceClass, ForceKind, ForceLaw};
 pub use glam::{Quat, Vec3, Vec4};
 pub use gust::Gust;
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};

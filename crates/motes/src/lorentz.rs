@@ -28,3 +28,27 @@ impl Lorentz {
         }
     }
 }
+
+impl crate::force::ForceLaw for Lorentz {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.vel, force);
+    }
+
+    /// Gyration ω = |qB|/m.
+    fn stable_dt(&self, m: f32, _size: f32) -> Option<f32> {
+        let w = (self.charge * self.b.length()).abs() / m;
+        (w > 0.0).then(|| 2.0 / w)
+    }
+
+    fn oscillates(&self) -> bool {
+        true
+    }
+}

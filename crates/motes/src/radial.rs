@@ -36,3 +36,17 @@ impl RadialAcceleration {
         }
     }
 }
+
+impl crate::force::ForceLaw for RadialAcceleration {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Accumulating
+    }
+
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
+        self.apply(cols.pos, cols.mass, force);
+    }
+}

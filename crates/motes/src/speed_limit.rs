@@ -32,3 +32,17 @@ impl SpeedLimit {
         }
     }
 }
+
+impl crate::force::ForceLaw for SpeedLimit {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::VelocityModifier
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn modify_velocities<D: crate::StepSize>(&self, _t1: f32, dt: D, _id: &[u64], _pos: &[Vec3], vel: &mut [Vec3]) {
+        self.apply(|i| dt.at(i), vel);
+    }
+}

@@ -52,3 +52,17 @@ impl Spiral {
         }
     }
 }
+
+impl crate::force::ForceLaw for Spiral {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::VelocityModifier
+    }
+
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn modify_velocities<D: crate::StepSize>(&self, _t1: f32, dt: D, id: &[u64], _pos: &[Vec3], vel: &mut [Vec3]) {
+        self.apply(dt, id, vel);
+    }
+}

@@ -181,15 +181,7 @@ impl ParticleSystem {
             // One instance per living carrier, centred on it (a second-order system).
             let p = &self.particles;
             for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
-                let kind = match &f.kind {
-                    crate::force::ForceKind::PointAttractor(a) => {
-                        crate::force::ForceKind::PointAttractor(crate::attractor::PointAttractor { center: *x, ..*a })
-                    }
-                    crate::force::ForceKind::Vortex(v) => {
-                        crate::force::ForceKind::Vortex(crate::vortex::Vortex { center: *x, ..*v })
-                    }
-                    _ => continue,
-                };
+                let Some(kind) = f.kind.centred_at(*x) else { continue };
                 plan.carried.push(crate::force::Force { kind, start: None, end: None, carrier: None, scope: f.scope });
             }
         }
@@ -199,13 +191,11 @@ impl ParticleSystem {
                 // A layer's own gravity: m·a for its particles, through the accumulator.
                 ForceClass::Uniform => plan.accumulating.push(i),
                 ForceClass::Accumulating => plan.accumulating.push(i),
-                ForceClass::Kinematic => {
-                    plan.kinematic.push(i);
-                    if matches!(f.kind, crate::force::ForceKind::Flow(_)) {
-                        plan.modifiers.push(i);
-                    }
-                }
-                ForceClass::VelocityModifier => plan.modifiers.push(i),
+                ForceClass::Kinematic => plan.kinematic.push(i),
+                ForceClass::VelocityModifier => {}
+            }
+            if f.kind.modifies_velocities() {
+                plan.modifiers.push(i);
             }
         }
     }

@@ -348,14 +348,7 @@ impl ParticleSystem {
                 self.settings.integrator.name()
             );
         }
-        let oscillating = self.forces.iter().find(|f| {
-            matches!(
-                f.kind,
-                crate::force::ForceKind::AnchorSpring(_)
-                    | crate::force::ForceKind::Lorentz(_)
-                    | crate::force::ForceKind::PointAttractor(_)
-            )
-        });
+        let oscillating = self.forces.iter().find(|f| f.kind.oscillates());
         if let (Integrator::Euler, Some(f)) = (self.settings.integrator, oscillating) {
             return format!(
                 "explicit Euler gains energy on every cycle of oscillating or orbiting motion (here the {}); \
@@ -363,11 +356,8 @@ impl ParticleSystem {
                 f.kind.name()
             );
         }
-        if let Some(f) = self.forces.iter().find(|f| matches!(f.kind, crate::force::ForceKind::PointAttractor(_))) {
-            return format!(
-                "a particle passed close to the {} with Δt = {h} s: raise its softening length or lower dt",
-                f.kind.name()
-            );
+        if let Some(cause) = self.forces.iter().find_map(|f| f.kind.blow_up_cause(h)) {
+            return cause;
         }
         format!("forces too strong for the time step Δt = {h} s; lower dt or raise substeps")
     }

@@ -404,11 +404,7 @@ fn tile_derivative(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, t: f32, dx: &mut [Vec
         }
     }
     for f in plan.kinematic.iter().map(|&k| &ctx.forces[k]).chain(plan.carried.iter()) {
-        let apply = |dx: &mut [Vec3], dv: &mut [Vec3]| match &f.kind {
-            ForceKind::Vortex(v) => v.apply(tile.pos, dx),
-            ForceKind::Flow(f) => f.apply(t, tile.pos, dx, dv),
-            _ => {}
-        };
+        let apply = |dx: &mut [Vec3], dv: &mut [Vec3]| f.kind.move_field(t, tile.pos, dx, dv);
         if f.scope.is_all() {
             apply(dx, dv);
         } else {
@@ -480,12 +476,7 @@ fn modify_velocities<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D)
     for &k in &ctx.plan.modifiers {
         let f = &ctx.forces[k];
         let (id, pos) = (tile.id, &*tile.pos);
-        let apply = |vel: &mut [Vec3]| match &f.kind {
-            ForceKind::Spiral(s) => s.apply(dt, id, vel),
-            ForceKind::SpeedLimit(l) => l.apply(|i| dt.at(i), vel),
-            ForceKind::Flow(f) => f.set_velocities(ctx.t0 + ctx.h, pos, vel),
-            _ => {}
-        };
+        let apply = |vel: &mut [Vec3]| f.kind.modify_velocities(ctx.t0 + ctx.h, dt, id, pos, vel);
         if f.scope.is_all() {
             apply(tile.vel);
         } else {

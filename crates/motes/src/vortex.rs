@@ -82,3 +82,21 @@ impl Vortex {
         }
     }
 }
+
+impl crate::force::ForceLaw for Vortex {
+    fn class(&self) -> crate::ForceClass {
+        crate::ForceClass::Kinematic
+    }
+
+    fn reads_velocity(&self) -> bool {
+        true
+    }
+
+    fn move_field(&self, _t: f32, pos: &[Vec3], dx: &mut [Vec3], _dv: &mut [Vec3]) {
+        self.apply(pos, dx);
+    }
+
+    fn centred_at(&self, center: Vec3) -> Option<Self> {
+        Some(Vortex { center, ..*self })
+    }
+}
