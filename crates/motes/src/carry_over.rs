@@ -7,7 +7,7 @@
 
 use crate::emitter::EmitterState;
 use crate::particles::NO_EMITTER;
-use crate::system::ParticleSystem;
+use crate::system::{ParticleSystem, RunState};
 
 impl ParticleSystem {
     /// Takes over `old`'s running state; `self` keeps its own configuration.
@@ -24,48 +24,58 @@ impl ParticleSystem {
     ///   colours and sizes, parents) are added. The capacity becomes the new one, but never less
     ///   than the particles alive (births wait until there is room below the new capacity).
     /// - Interactions are not carried: the new ones find the particles by id.
-    pub fn carry_over_from(&mut self, mut old: ParticleSystem) {
+    pub fn carry_over_from(&mut self, old: ParticleSystem) {
         let time = old.time();
         let map = match_emitters(&old, self);
-        let fresh = std::mem::replace(&mut self.particles, old.particles);
-        let p = &mut self.particles;
-        p.set_capacity(fresh.capacity().max(p.len()));
+        // Every field of the state, by name: a new one fails to compile here until it is
+        // carried (or, like the kept forces, deliberately dropped).
+        let RunState { mut particles, emitter_states, mut sub_rngs, mut fire_states, substep_index: _, verlet: _ } =
+            old.state;
+        let fresh = &self.state.particles;
+        particles.set_capacity(fresh.capacity().max(particles.len()));
         if let Some(k) = fresh.history_len() {
-            p.enable_history(k);
+            particles.enable_history(k);
         }
         if fresh.base_colors().is_some() {
-            p.enable_base_columns();
+            particles.enable_base_columns();
         }
         if fresh.has_parents() {
-            p.enable_parents();
+            particles.enable_parents();
         }
-        for t in p.tags_mut() {
+        for t in particles.tags_mut() {
             if let Some(m) = map.get(*t as usize) {
                 *t = m.map_or(NO_EMITTER, |k| k as u32);
             }
         }
         let h = self.substep_dt64();
-        self.substep_index = if h > 0.0 { (time / h).round() as u64 } else { 0 };
+        // The clock keeps its time in seconds; the forces kept for velocity Verlet belong to the
+        // old configuration and are recomputed.
+        let substep_index = if h > 0.0 { (time / h).round() as u64 } else { 0 };
         let mut states: Vec<EmitterState> =
             (0..self.emitters.len()).map(|k| EmitterState::new(self.settings.seed, k)).collect();
-        for (i, s) in old.emitter_states.into_iter().enumerate() {
+        for (i, s) in emitter_states.into_iter().enumerate() {
             if let Some(Some(k)) = map.get(i) {
                 states[*k] = s;
             }
         }
         states.iter_mut().for_each(|s| s.alive = 0);
-        for &t in self.particles.tags() {
+        for &t in particles.tags() {
             if let Some(s) = states.get_mut(t as usize) {
                 s.alive += 1;
             }
         }
-        self.emitter_states = states;
-        old.sub_rngs.truncate(self.sub_emitters.len());
-        self.sub_rngs = old.sub_rngs;
-        old.fire_states.truncate(self.fires.len());
-        self.fire_states = old.fire_states;
+        sub_rngs.truncate(self.sub_emitters.len());
+        fire_states.truncate(self.fires.len());
+        self.state = RunState {
+            particles,
+            emitter_states: states,
+            sub_rngs,
+            fire_states,
+            substep_index,
+            verlet: Default::default(),
+        };
         self.interaction_energies.clear();
-        self.interaction_forces.clear();
+        self.scratch.interaction_forces.clear();
     }
 }
 

@@ -111,13 +111,13 @@ impl ParticleSystem {
         for (k, i) in self.interactions.iter_mut().enumerate() {
             // An interaction without the method: what it reported with its last forces.
             potential += i
-                .potential(&self.particles)
+                .potential(&self.state.particles)
                 .unwrap_or_else(|| self.interaction_energies.get(k).copied().unwrap_or(0.0));
         }
         let mut virial = None;
         let mut volume = None;
         for i in &mut self.interactions {
-            if let Some(w) = i.virial(&self.particles) {
+            if let Some(w) = i.virial(&self.state.particles) {
                 *virial.get_or_insert(0.0) += w;
             }
             volume = volume.or(i.periodic_volume());

@@ -412,22 +412,22 @@ impl crate::system::ParticleSystem {
         if n == 0 {
             return;
         }
-        let tags = self.particles.tags();
-        let doomed = &mut self.fire_scratch.doomed;
+        let tags = self.state.particles.tags();
+        let doomed = &mut self.scratch.fire_scratch.doomed;
         doomed.clear();
         doomed.extend((0..tags.len()).rev().filter(|&i| FireSource::is_fire_tag(tags[i], n)));
-        self.particles.swap_remove_many(doomed.iter().copied());
+        self.state.particles.swap_remove_many(doomed.iter().copied());
     }
 
     /// Stage: advance every fire's spines from `t0` to `t1` and, when `sample`, sample the flames
     /// into fire particles born at `t1`.
     pub(crate) fn burn_fires(&mut self, t0: f32, t1: f32, sample: bool) {
-        while self.fire_states.len() < self.fires.len() {
-            let i = self.fire_states.len();
-            self.fire_states.push(FireState::new(&self.fires[i], self.settings.seed, i));
+        while self.state.fire_states.len() < self.fires.len() {
+            let i = self.state.fire_states.len();
+            self.state.fire_states.push(FireState::new(&self.fires[i], self.settings.seed, i));
         }
-        let mut scratch = std::mem::take(&mut self.fire_scratch);
-        for (i, (src, state)) in self.fires.iter().zip(&mut self.fire_states).enumerate() {
+        let mut scratch = std::mem::take(&mut self.scratch.fire_scratch);
+        for (i, (src, state)) in self.fires.iter().zip(&mut self.state.fire_states).enumerate() {
             state.advance(src, t0, t1);
             if !sample {
                 continue;
@@ -470,12 +470,12 @@ impl crate::system::ParticleSystem {
                     tag: FireSource::tag(i),
                     ..Default::default()
                 };
-                if self.particles.push(p).is_none() {
+                if self.state.particles.push(p).is_none() {
                     break;
                 }
             }
         }
-        self.fire_scratch = scratch;
+        self.scratch.fire_scratch = scratch;
     }
 }
 

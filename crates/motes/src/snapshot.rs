@@ -11,7 +11,7 @@ use crate::emitter::EmitterState;
 use crate::fire::{FireState, Piece, Spine};
 use crate::particles::Particles;
 use crate::rng::Stream;
-use crate::system::ParticleSystem;
+use crate::system::{ParticleSystem, RunState};
 use glam::{DVec3, Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
@@ -159,11 +159,13 @@ impl ParticleSystem {
     /// The running state as bytes (see the module docs).
     #[must_use]
     pub fn snapshot(&self) -> Vec<u8> {
-        let mut w = Writer(Vec::with_capacity(64 + self.particles.len() * 80));
+        // Every field of the state, by name: a new one fails to compile here until it is saved.
+        let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet } = &self.state;
+        let mut w = Writer(Vec::with_capacity(64 + particles.len() * 80));
         w.0.extend_from_slice(MAGIC);
         w.u32(SNAPSHOT_VERSION);
-        w.u64(self.substep_index);
-        self.particles.write_snapshot(&mut |kind, data| match data {
+        w.u64(*substep_index);
+        particles.write_snapshot(&mut |kind, data| match data {
             Column::U64(v) => {
                 w.u8(kind);
                 w.u64(v.len() as u64);
@@ -196,8 +198,8 @@ impl ParticleSystem {
             }
         });
         w.u8(0xFF);
-        w.u64(self.emitter_states.len() as u64);
-        for s in &self.emitter_states {
+        w.u64(emitter_states.len() as u64);
+        for s in emitter_states {
             let (state, stream) = s.rng.parts();
             w.u64(state);
             w.u64(stream);
@@ -205,14 +207,14 @@ impl ParticleSystem {
             w.u64(s.emitted);
             w.u64(s.dropped);
         }
-        w.u64(self.sub_rngs.len() as u64);
-        for r in &self.sub_rngs {
+        w.u64(sub_rngs.len() as u64);
+        for r in sub_rngs {
             let (state, stream) = r.parts();
             w.u64(state);
             w.u64(stream);
         }
-        w.u64(self.fire_states.len() as u64);
-        for f in &self.fire_states {
+        w.u64(fire_states.len() as u64);
+        for f in fire_states {
             let (state, stream) = f.rng.parts();
             w.u64(state);
             w.u64(stream);
@@ -230,13 +232,13 @@ impl ParticleSystem {
                 w.f32s(&[p.broke_at, p.lifespan, p.s0]);
             }
         }
-        match self.verlet.valid_at {
-            Some((index, version)) if version == self.particles.version() => {
+        match verlet.valid_at {
+            Some((index, version)) if version == particles.version() => {
                 w.u8(1);
                 w.u64(index);
-                w.v3s(&self.verlet.accel);
-                w.d3s(&self.verlet.accel64);
-                w.f64s(&self.verlet.energies);
+                w.v3s(&verlet.accel);
+                w.d3s(&verlet.accel64);
+                w.f64s(&verlet.energies);
             }
             _ => w.u8(0),
         }
@@ -355,25 +357,23 @@ impl ParticleSystem {
             i.restore_state(state).map_err(SnapshotError::Mismatch)?;
         }
         self.interactions = restored;
-        self.verlet.invalidate();
-        if let Some((index, accel, accel64, energies)) = verlet {
-            // Kept forces belong to the plan of the sub-step that computed them.
-            self.plan_forces(self.time_of(index.saturating_sub(1)));
-            let mut plan_key = crate::staged::PlanKey::default();
-            plan_key.record(self);
-            self.verlet = crate::staged::VerletForces {
-                accel,
-                accel64,
-                energies,
-                valid_at: Some((index, particles.version())),
-                plan_key,
-            };
-        }
-        self.particles = particles;
-        self.emitter_states = states;
-        self.sub_rngs = sub_rngs;
-        self.fire_states = fire_states;
-        self.substep_index = substep_index;
+        let verlet = match verlet {
+            None => crate::staged::VerletForces::default(),
+            Some((index, accel, accel64, energies)) => {
+                // Kept forces belong to the plan of the sub-step that computed them.
+                self.plan_forces(self.time_of(index.saturating_sub(1)));
+                let mut plan_key = crate::staged::PlanKey::default();
+                plan_key.record(self);
+                crate::staged::VerletForces {
+                    accel,
+                    accel64,
+                    energies,
+                    valid_at: Some((index, particles.version())),
+                    plan_key,
+                }
+            }
+        };
+        self.state = RunState { particles, emitter_states: states, sub_rngs, fire_states, substep_index, verlet };
         self.events.clear();
         Ok(())
     }

@@ -51,19 +51,19 @@ pub(crate) struct PlanKey {
 impl PlanKey {
     /// True if `sys`'s present plan is the one recorded.
     fn matches(&self, sys: &ParticleSystem) -> bool {
-        self.uniform == sys.plan.uniform
+        self.uniform == sys.scratch.plan.uniform
             && self.interactions == sys.interactions.len()
-            && self.accumulating.len() == sys.plan.accumulating.len()
-            && self.accumulating.iter().zip(&sys.plan.accumulating).all(|(f, &k)| *f == sys.forces[k].kind)
+            && self.accumulating.len() == sys.scratch.plan.accumulating.len()
+            && self.accumulating.iter().zip(&sys.scratch.plan.accumulating).all(|(f, &k)| *f == sys.forces[k].kind)
     }
 
     /// Records `sys`'s present plan (allocating only when it differs from the recorded one).
     pub(crate) fn record(&mut self, sys: &ParticleSystem) {
         if !self.matches(sys) {
-            self.uniform = sys.plan.uniform;
+            self.uniform = sys.scratch.plan.uniform;
             self.interactions = sys.interactions.len();
             self.accumulating.clear();
-            self.accumulating.extend(sys.plan.accumulating.iter().map(|&k| sys.forces[k].kind.clone()));
+            self.accumulating.extend(sys.scratch.plan.accumulating.iter().map(|&k| sys.forces[k].kind.clone()));
         }
     }
 }
@@ -143,7 +143,7 @@ impl ParticleSystem {
 
     /// May velocity Verlet reuse its end-of-step forces under the present forces?
     fn verlet_reuse_allowed(&self) -> bool {
-        let plan = &self.plan;
+        let plan = &self.scratch.plan;
         self.settings.integrator == Integrator::VelocityVerlet
             && plan.kinematic.is_empty()
             && plan.carried.is_empty()
@@ -156,49 +156,49 @@ impl ParticleSystem {
     /// steps (adding or removing forces and interactions, editing particles and changing the
     /// active forces are noticed without it).
     pub fn forget_kept_forces(&mut self) {
-        self.verlet.invalidate();
+        self.state.verlet.invalidate();
     }
 
     /// Stages integrate (over the whole store, interactions at every evaluation), then per
     /// tile: modify velocities, collide and constrain, check health. Newborns integrate over
     /// the part of the step after their birth.
     pub(crate) fn advance_whole_store(&mut self, t0: f32, h: f32, newborns: usize, event_offset: f32) -> TileOutput {
-        let n = self.particles.len();
-        let mut scratch = std::mem::take(&mut self.staged);
+        let n = self.state.particles.len();
+        let mut scratch = std::mem::take(&mut self.scratch.staged);
         scratch.dt.clear();
         if newborns > 0 {
             scratch.dt.resize(n - newborns, h);
-            scratch.dt.extend_from_slice(&self.newborn_dt);
+            scratch.dt.extend_from_slice(&self.scratch.newborn_dt);
         }
         scratch.prev.clear();
         if !self.colliders.is_empty() {
-            scratch.prev.extend_from_slice(self.particles.positions());
+            scratch.prev.extend_from_slice(self.state.particles.positions());
         }
         let reuse = self.verlet_reuse_allowed();
         let cached = reuse
-            && self.verlet.valid_at == Some((self.substep_index, self.particles.version()))
-            && self.verlet.plan_key.matches(self);
+            && self.state.verlet.valid_at == Some((self.state.substep_index, self.state.particles.version()))
+            && self.state.verlet.plan_key.matches(self);
         if cached {
-            self.interaction_energies.clone_from(&self.verlet.energies);
+            self.interaction_energies.clone_from(&self.state.verlet.energies);
             self.interaction_energies.resize(self.interactions.len(), 0.0);
         }
-        let rest_speed = 2.0 * self.plan.uniform.length() * h + self.settings.contact_speed;
+        let rest_speed = 2.0 * self.scratch.plan.uniform.length() * h + self.settings.contact_speed;
         let step = self.substep_info(t0, h);
-        if self.particles.is_f64() {
+        if self.state.particles.is_f64() {
             self.integrate_f64(&mut scratch, step, cached, reuse);
         } else {
             let mut sys = WholeStore {
-                particles: &mut self.particles,
+                particles: &mut self.state.particles,
                 interactions: &mut self.interactions,
-                held: &self.interaction_forces,
+                held: &self.scratch.interaction_forces,
                 force: &mut scratch.force,
                 energies: &mut self.interaction_energies,
                 forces: &self.forces,
-                plan: &self.plan,
+                plan: &self.scratch.plan,
                 step,
                 evaluations: 0,
                 parallel: self.settings.parallel,
-                verlet: reuse.then_some(&mut self.verlet),
+                verlet: reuse.then_some(&mut self.state.verlet),
                 cached,
             };
             let integrator = self.settings.integrator;
@@ -209,34 +209,34 @@ impl ParticleSystem {
             }
         }
         if reuse {
-            self.verlet.valid_at = Some((self.substep_index + 1, self.particles.version()));
-            let mut key = std::mem::take(&mut self.verlet.plan_key);
+            self.state.verlet.valid_at = Some((self.state.substep_index + 1, self.state.particles.version()));
+            let mut key = std::mem::take(&mut self.state.verlet.plan_key);
             key.record(self);
-            self.verlet.plan_key = key;
+            self.state.verlet.plan_key = key;
         } else {
-            self.verlet.invalidate();
+            self.state.verlet.invalidate();
         }
 
         let tiles = n.div_ceil(TILE);
-        if self.tile_out.len() < tiles {
-            self.tile_out.resize_with(tiles, TileOutput::default);
+        if self.scratch.tile_out.len() < tiles {
+            self.scratch.tile_out.resize_with(tiles, TileOutput::default);
         }
-        self.tiles_used = tiles;
+        self.scratch.tiles_used = tiles;
         let ctx = StepCtx {
             t0,
             h,
             forces: &self.forces,
-            plan: &self.plan,
+            plan: &self.scratch.plan,
             integrator: self.settings.integrator,
             colliders: &self.colliders,
             rest_speed,
             fused_box: None,
             interaction_forces: &[],
         };
-        let mut cols = self.particles.tile_mut();
+        let mut cols = self.state.particles.tile_mut();
         cols.dt = &scratch.dt;
-        finish_tiles(&ctx, cols, &scratch.prev, &mut self.tile_out[..tiles], self.settings.parallel);
-        self.staged = scratch;
+        finish_tiles(&ctx, cols, &scratch.prev, &mut self.scratch.tile_out[..tiles], self.settings.parallel);
+        self.scratch.staged = scratch;
         self.gather_tile_outputs(event_offset)
     }
 }
@@ -246,36 +246,36 @@ impl ParticleSystem {
     fn integrate_f64(&mut self, scratch: &mut StagedScratch, step: SubStep, cached: bool, reuse: bool) {
         // Whatever wrote the f32 view since the last step (a tool, through an edit) is taken
         // first; the step's own stages were taken as they ran.
-        if self.particles.version() != self.adopted_at {
-            self.particles.adopt_f32_edits();
+        if self.state.particles.version() != self.scratch.adopted_at {
+            self.state.particles.adopt_f32_edits();
         }
         let h = self.substep_dt64();
         scratch.dt64.clear();
         scratch.dt64.extend(scratch.dt.iter().map(|&d| d as f64));
-        let n_old = self.particles.len() - self.newborn_dt.len().min(scratch.dt.len());
+        let n_old = self.state.particles.len() - self.scratch.newborn_dt.len().min(scratch.dt.len());
         // Old particles take the whole f64 step; newborns the rest of it after their birth.
         scratch.dt64[..n_old.min(scratch.dt.len())].fill(h);
-        scratch.local_plan.clone_from(&self.plan);
+        scratch.local_plan.clone_from(&self.scratch.plan);
         scratch.local_plan.uniform = Vec3::ZERO;
         scratch.local_plan.interaction_forces = false;
         let local = scratch.local_plan.has_accumulating() || scratch.local_plan.has_kinematic();
         let StagedScratch { force64, dt64, integrator64, dx32, dv32, local_plan, .. } = scratch;
         let mut sys = WholeStore64 {
-            particles: &mut self.particles,
+            particles: &mut self.state.particles,
             interactions: &mut self.interactions,
-            held: &self.interaction_forces,
+            held: &self.scratch.interaction_forces,
             force: force64,
             energies: &mut self.interaction_energies,
             forces: &self.forces,
             plan: local_plan,
-            uniform: self.plan.uniform.as_dvec3(),
+            uniform: self.scratch.plan.uniform.as_dvec3(),
             local,
             dx32,
             dv32,
             step,
             evaluations: 0,
             parallel: self.settings.parallel,
-            verlet: reuse.then_some(&mut self.verlet),
+            verlet: reuse.then_some(&mut self.state.verlet),
             cached,
         };
         let integrator = self.settings.integrator;
@@ -288,9 +288,9 @@ impl ParticleSystem {
         // acceleration (the per-particle ones its tiles left there, plus the interactions'),
         // as in f32: written once, not at every evaluation. (Under velocity Verlet with kept
         // forces and nothing else, the last evaluation is the step's end.)
-        if force64.len() == self.particles.len() {
+        if force64.len() == self.state.particles.len() {
             let one = |(f, g): (&mut Vec3, &DVec3)| *f = if local { *f + g.as_vec3() } else { g.as_vec3() };
-            let column = self.particles.force_column_mut();
+            let column = self.state.particles.force_column_mut();
             #[cfg(feature = "parallel")]
             if column.len() > 16_384 {
                 use rayon::prelude::*;
@@ -301,8 +301,8 @@ impl ParticleSystem {
             #[cfg(not(feature = "parallel"))]
             column.iter_mut().zip(force64.iter()).for_each(one);
         }
-        self.particles.refresh_f32();
-        self.adopted_at = self.particles.version();
+        self.state.particles.refresh_f32();
+        self.scratch.adopted_at = self.state.particles.version();
     }
 }
 

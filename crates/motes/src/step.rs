@@ -32,7 +32,7 @@ impl ParticleSystem {
         }
         Ok(StepStats {
             time: self.time(),
-            alive: self.particles.len(),
+            alive: self.state.particles.len(),
             born: self.events.births.len(),
             died: self.events.deaths.len(),
             collisions: self.events.collisions.len(),
@@ -42,13 +42,13 @@ impl ParticleSystem {
     /// Sub-step `k` of the current call to `step`.
     fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
         match self.settings.precision {
-            crate::Precision::F64 => self.particles.enable_f64(),
+            crate::Precision::F64 => self.state.particles.enable_f64(),
             // An f64 store in an f32 system (a checkpoint or a live edit from an f64 scene):
             // its f32 view is current, and from now on the state.
-            crate::Precision::F32 => self.particles.disable_f64(),
+            crate::Precision::F32 => self.state.particles.disable_f64(),
         }
-        let t0 = self.time_of(self.substep_index);
-        let t1 = self.time_of(self.substep_index + 1);
+        let t0 = self.time_of(self.state.substep_index);
+        let t1 = self.time_of(self.state.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
         self.clear_fire_particles();
         self.plan_forces(t0);
@@ -63,38 +63,38 @@ impl ParticleSystem {
         let outcome = if self.integrates_whole_store() {
             self.advance_whole_store(t0, t1 - t0, newborns, offset)
         } else {
-            self.verlet.invalidate();
+            self.state.verlet.invalidate();
             self.advance(t0, t1 - t0, newborns, offset)
         };
         if let Some(i) = outcome.bad {
             // Reported before any removal moves the particle's index.
-            self.substep_index += 1;
+            self.state.substep_index += 1;
             return Err(BlowUp {
                 time: self.time(),
-                particle: ParticleId(self.particles.ids()[i]),
-                position: self.particles.positions()[i],
-                velocity: self.particles.velocities()[i],
+                particle: ParticleId(self.state.particles.ids()[i]),
+                position: self.state.particles.positions()[i],
+                velocity: self.state.particles.velocities()[i],
                 cause: self.diagnose(i),
             });
         }
-        if outcome.touched || !self.parent_frames.is_empty() {
+        if outcome.touched || !self.scratch.parent_frames.is_empty() {
             // A collider's response or a parent's motion moved particles after the forces.
-            self.verlet.invalidate();
+            self.state.verlet.invalidate();
         }
-        let parents = !self.parent_frames.is_empty();
+        let parents = !self.scratch.parent_frames.is_empty();
         self.follow_parents();
         if self.constrain_interactions(parents) {
-            self.verlet.invalidate();
+            self.state.verlet.invalidate();
         }
         self.remove_killed_by_contact(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
-        self.substep_index += 1;
+        self.state.substep_index += 1;
         #[cfg(any(debug_assertions, feature = "validate"))]
-        if let Err(e) = self.particles.check_invariants() {
-            panic!("invariant broken after step {}: {e}", self.substep_index);
+        if let Err(e) = self.state.particles.check_invariants() {
+            panic!("invariant broken after step {}: {e}", self.state.substep_index);
         }
         Ok(())
     }
@@ -105,23 +105,23 @@ impl ParticleSystem {
     /// once and evaluates the others at every stage.
     fn interact(&mut self, t0: f32, h: f32) {
         if self.interactions.is_empty() {
-            self.interaction_forces.clear();
+            self.scratch.interaction_forces.clear();
             return;
         }
         let staged = self.integrates_whole_store();
-        let mut ext = std::mem::take(&mut self.interaction_forces);
+        let mut ext = std::mem::take(&mut self.scratch.interaction_forces);
         ext.clear();
         let step = self.substep_info(t0, h);
         self.interaction_energies.resize(self.interactions.len(), 0.0);
         if !staged || self.interactions.iter().any(|i| i.held()) {
-            ext.resize(self.particles.len(), glam::Vec3::ZERO);
+            ext.resize(self.state.particles.len(), glam::Vec3::ZERO);
             for (k, i) in self.interactions.iter_mut().enumerate() {
                 if !staged || i.held() {
-                    self.interaction_energies[k] = i.forces(&self.particles, &step, &mut ext).unwrap_or(0.0);
+                    self.interaction_energies[k] = i.forces(&self.state.particles, &step, &mut ext).unwrap_or(0.0);
                 }
             }
         }
-        self.interaction_forces = ext;
+        self.scratch.interaction_forces = ext;
     }
 
     /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
@@ -129,8 +129,8 @@ impl ParticleSystem {
     /// parents this sub-step (an f32 edit an f64 store must adopt).
     fn constrain_interactions(&mut self, parents_moved: bool) -> bool {
         let mut changed = false;
-        if !self.particles.is_f64() {
-            let (pos, vel, ids) = self.particles.state_mut();
+        if !self.state.particles.is_f64() {
+            let (pos, vel, ids) = self.state.particles.state_mut();
             for i in &mut self.interactions {
                 changed |= i.constrain(pos, vel, ids);
             }
@@ -139,37 +139,37 @@ impl ParticleSystem {
         // An f64 store: the f32 view's edits since the integration (colliders, velocity
         // modifiers, parents: the stages that write it) first; then each interaction on the f64
         // state, or, without an f64 version, on a fresh f32 view whose writes are taken back.
-        if !self.colliders.is_empty() || !self.plan.modifiers.is_empty() || parents_moved {
-            self.particles.adopt_f32_edits();
+        if !self.colliders.is_empty() || !self.scratch.plan.modifiers.is_empty() || parents_moved {
+            self.state.particles.adopt_f32_edits();
         }
         if self.interactions.is_empty() {
             return false;
         }
         let mut view_fresh = false;
         for i in &mut self.interactions {
-            let (pos, vel, _, ids) = self.particles.state64_mut().expect("an f64 store");
+            let (pos, vel, _, ids) = self.state.particles.state64_mut().expect("an f64 store");
             if let Some(c) = i.constrain64(pos, vel, ids) {
                 changed |= c;
                 view_fresh = false;
                 continue;
             }
             if !view_fresh {
-                self.particles.refresh_f32();
+                self.state.particles.refresh_f32();
             }
-            let (pos, vel, ids) = self.particles.state_mut();
+            let (pos, vel, ids) = self.state.particles.state_mut();
             changed |= i.constrain(pos, vel, ids);
-            self.particles.adopt_f32_edits();
+            self.state.particles.adopt_f32_edits();
             view_fresh = true;
         }
         if !view_fresh {
-            self.particles.refresh_f32();
+            self.state.particles.refresh_f32();
         }
         changed
     }
 
     /// Sorts the forces active at `t0` into the groups the stages apply.
     pub(crate) fn plan_forces(&mut self, t0: f32) {
-        let plan = &mut self.plan;
+        let plan = &mut self.scratch.plan;
         plan.uniform = glam::Vec3::ZERO;
         plan.accumulating.clear();
         plan.kinematic.clear();
@@ -179,7 +179,7 @@ impl ParticleSystem {
         for f in self.forces.iter().filter(|f| f.active_at(t0)) {
             let Some(tag) = f.carrier else { continue };
             // One instance per living carrier, centred on it (a second-order system).
-            let p = &self.particles;
+            let p = &self.state.particles;
             for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
                 let Some(kind) = f.kind.centred_at(*x) else { continue };
                 plan.carried.push(crate::force::Force { kind, start: None, end: None, carrier: None, scope: f.scope });
@@ -203,8 +203,8 @@ impl ParticleSystem {
     /// Stage: remove particles whose age passes their lifetime during this step, and those a
     /// kill rule catches. Removal is a swap-remove from the highest index down.
     fn kill_expired(&mut self, t0: f32, t1: f32) {
-        self.dead.clear();
-        let p = &self.particles;
+        self.scratch.dead.clear();
+        let p = &self.state.particles;
         let (births, lives) = (p.births(), p.lifetimes());
         if self.kill_rules.is_empty() {
             // Nobody can die before the earliest death time (with a margin for rounding).
@@ -212,16 +212,17 @@ impl ParticleSystem {
             if t1 < earliest && (earliest == f32::INFINITY || t1 < earliest - earliest.abs() * 1e-6 - 1e-6) {
                 return;
             }
-            let next = age_scan(births, lives, t1, &mut self.dead, &mut self.scan_out, self.settings.parallel);
-            self.particles.set_earliest_death(next);
+            let next =
+                age_scan(births, lives, t1, &mut self.scratch.dead, &mut self.scratch.scan_out, self.settings.parallel);
+            self.state.particles.set_earliest_death(next);
         } else {
-            self.sources.clear();
+            self.scratch.sources.clear();
             for e in &self.emitters {
-                self.sources.push(e.transform.pose(t0 - e.start).translation);
+                self.scratch.sources.push(e.transform.pose(t0 - e.start).translation);
             }
             for i in 0..p.len() {
                 if t1 - births[i] > lives[i] {
-                    self.dead.push((i, DeathCause::Age));
+                    self.scratch.dead.push((i, DeathCause::Age));
                     continue;
                 }
                 let (x, tag) = (p.positions()[i], p.tags()[i]);
@@ -231,32 +232,32 @@ impl ParticleSystem {
                             KillWhen::Enter(region) => region.contains(x),
                             KillWhen::Leave(region) => !region.contains(x),
                             KillWhen::DistanceFromSource { max } => {
-                                self.sources.get(tag as usize).is_some_and(|s| (x - *s).length() > max)
+                                self.scratch.sources.get(tag as usize).is_some_and(|s| (x - *s).length() > max)
                             }
                         }
                 });
                 if let Some(r) = hit {
-                    self.dead.push((i, DeathCause::Rule(r as u32)));
+                    self.scratch.dead.push((i, DeathCause::Rule(r as u32)));
                 }
             }
         }
-        let dead = std::mem::take(&mut self.dead);
+        let dead = std::mem::take(&mut self.scratch.dead);
         for &(i, cause) in dead.iter().rev() {
-            let p = &self.particles;
+            let p = &self.state.particles;
             let time = match cause {
                 DeathCause::Age => (p.births()[i] + p.lifetimes()[i]).max(t0),
                 _ => t0,
             };
             self.record_death(i, time, cause);
         }
-        self.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
-        self.dead = dead;
+        self.state.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
+        self.scratch.dead = dead;
     }
 
     fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let tag = p.tags()[i];
-        if let Some(s) = self.emitter_states.get_mut(tag as usize) {
+        if let Some(s) = self.state.emitter_states.get_mut(tag as usize) {
             s.alive = s.alive.saturating_sub(1);
         }
         self.events.deaths.push(DeathEvent {
@@ -273,53 +274,54 @@ impl ParticleSystem {
     /// Stage: every emitter adds this step's newborns at the end of the store, each at its
     /// emitter's pose at its birth time. Returns how many were born.
     fn emit(&mut self, t0: f32, t1: f32) -> usize {
-        while self.emitter_states.len() < self.emitters.len() {
-            let k = self.emitter_states.len();
-            self.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
+        while self.state.emitter_states.len() < self.emitters.len() {
+            let k = self.state.emitter_states.len();
+            self.state.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
         }
-        self.newborn_dt.clear();
-        let before = self.particles.len();
-        self.parent_frames.clear();
-        for (k, (e, s)) in self.emitters.iter().zip(self.emitter_states.iter_mut()).enumerate() {
+        self.scratch.newborn_dt.clear();
+        let before = self.state.particles.len();
+        self.scratch.parent_frames.clear();
+        for (k, (e, s)) in self.emitters.iter().zip(self.state.emitter_states.iter_mut()).enumerate() {
             // An attached emitter runs once per living parent, in the parent's frame; any other
             // emitter once, in the world.
-            let start = self.parent_frames.len();
+            let start = self.scratch.parent_frames.len();
             if let Some(parent) = e.attach {
-                let p = &self.particles;
+                let p = &self.state.particles;
                 for i in (0..before).filter(|&i| p.tags()[i] == parent) {
-                    self.parent_frames
+                    self.scratch
+                        .parent_frames
                         .push((i, crate::emitter::Frame::of(p.positions()[i], p.velocities()[i], p.ids()[i])));
                 }
             }
-            let runs = if e.attach.is_some() { self.parent_frames.len() - start } else { 1 };
+            let runs = if e.attach.is_some() { self.scratch.parent_frames.len() - start } else { 1 };
             for r in 0..runs {
-                let frame = e.attach.map(|_| self.parent_frames[start + r].1);
+                let frame = e.attach.map(|_| self.scratch.parent_frames[start + r].1);
                 let step = EmitStep {
                     t0,
                     t1,
                     tag: k as u32,
-                    remaining: &mut self.newborn_dt,
+                    remaining: &mut self.scratch.newborn_dt,
                     births: &mut self.events.births,
                 };
-                e.emit(s, &mut self.particles, step, frame);
+                e.emit(s, &mut self.state.particles, step, frame);
             }
         }
-        self.particles.len() - before
+        self.state.particles.len() - before
     }
 
     /// Newborns whose lifetime ends before this step does die at once (they are born and die in
     /// the same step, both recorded), so no particle outlives its lifetime. Returns how many
     /// newborns remain.
     fn kill_stillborn(&mut self, t1: f32, newborns: usize) -> usize {
-        let n = self.particles.len();
+        let n = self.state.particles.len();
         let first = n - newborns;
         let mut left = newborns;
         for i in (first..n).rev() {
-            let (birth, life) = (self.particles.births()[i], self.particles.lifetimes()[i]);
+            let (birth, life) = (self.state.particles.births()[i], self.state.particles.lifetimes()[i]);
             if t1 - birth > life {
                 self.record_death(i, birth + life.max(0.0), DeathCause::Age);
-                self.particles.swap_remove(i);
-                self.newborn_dt.swap_remove(i - first);
+                self.state.particles.swap_remove(i);
+                self.scratch.newborn_dt.swap_remove(i - first);
                 left -= 1;
             }
         }
@@ -329,29 +331,33 @@ impl ParticleSystem {
     /// Stages per tile: integrate, modify velocities, collide and constrain. Old particles take
     /// the whole step; newborns only the part of it after their birth.
     fn advance(&mut self, t0: f32, h: f32, newborns: usize, event_offset: f32) -> TileOutput {
-        let n = self.particles.len();
+        let n = self.state.particles.len();
         let n_old = n - newborns;
         let tiles_old = n_old.div_ceil(TILE);
         let tiles_new = newborns.div_ceil(TILE);
-        if self.tile_out.len() < tiles_old + tiles_new {
-            self.tile_out.resize_with(tiles_old + tiles_new, TileOutput::default);
+        if self.scratch.tile_out.len() < tiles_old + tiles_new {
+            self.scratch.tile_out.resize_with(tiles_old + tiles_new, TileOutput::default);
         }
-        let rest_speed = 2.0 * self.plan.uniform.length() * h + self.settings.contact_speed;
+        let rest_speed = 2.0 * self.scratch.plan.uniform.length() * h + self.settings.contact_speed;
         let ctx = StepCtx {
             t0,
             h,
             forces: &self.forces,
-            plan: &self.plan,
+            plan: &self.scratch.plan,
             integrator: self.settings.integrator,
             colliders: &self.colliders,
             rest_speed,
-            fused_box: StepCtx::box_fusion(self.settings.integrator, &self.plan, &self.colliders, rest_speed),
-            interaction_forces: if self.plan.interaction_forces { &self.interaction_forces } else { &[] },
+            fused_box: StepCtx::box_fusion(self.settings.integrator, &self.scratch.plan, &self.colliders, rest_speed),
+            interaction_forces: if self.scratch.plan.interaction_forces {
+                &self.scratch.interaction_forces
+            } else {
+                &[]
+            },
         };
-        let (old, mut new) = self.particles.tile_mut().split_at(n_old);
-        new.dt = &self.newborn_dt;
-        self.tiles_used = tiles_old + tiles_new;
-        let (out_old, out_new) = self.tile_out[..tiles_old + tiles_new].split_at_mut(tiles_old);
+        let (old, mut new) = self.state.particles.tile_mut().split_at(n_old);
+        new.dt = &self.scratch.newborn_dt;
+        self.scratch.tiles_used = tiles_old + tiles_new;
+        let (out_old, out_new) = self.scratch.tile_out[..tiles_old + tiles_new].split_at_mut(tiles_old);
         let parallel = self.settings.parallel;
         for_each_tile(&ctx, old, out_old, parallel);
         for_each_tile(&ctx, new, out_new, parallel);
@@ -364,7 +370,7 @@ impl ParticleSystem {
     /// the first bad particle, whether any response moved a particle.
     pub(crate) fn gather_tile_outputs(&mut self, event_offset: f32) -> TileOutput {
         let mut total = TileOutput::default();
-        for out in &self.tile_out[..self.tiles_used] {
+        for out in &self.scratch.tile_out[..self.scratch.tiles_used] {
             self.events
                 .collisions
                 .extend(out.collisions.iter().map(|c| CollisionEvent { time: c.time + event_offset, ..*c }));
@@ -376,21 +382,21 @@ impl ParticleSystem {
 
     /// Removes the particles that touched a killing collider this step.
     fn remove_killed_by_contact(&mut self, t1: f32) {
-        let tiles = std::mem::take(&mut self.tile_out);
-        let used = &tiles[..self.tiles_used];
+        let tiles = std::mem::take(&mut self.scratch.tile_out);
+        let used = &tiles[..self.scratch.tiles_used];
         if used.iter().any(|o| !o.killed.is_empty()) {
-            self.dead.clear();
+            self.scratch.dead.clear();
             for out in used {
-                self.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
+                self.scratch.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
             }
-            let dead = std::mem::take(&mut self.dead);
+            let dead = std::mem::take(&mut self.scratch.dead);
             for &(i, cause) in dead.iter().rev() {
                 self.record_death(i, t1, cause);
             }
-            self.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
-            self.dead = dead;
+            self.state.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
+            self.scratch.dead = dead;
         }
-        self.tile_out = tiles;
+        self.scratch.tile_out = tiles;
     }
 
     /// Stage: colour, alpha and size over normalised age.
@@ -398,8 +404,8 @@ impl ParticleSystem {
         if !self.over_life.is_active() && !self.emitters.iter().any(|e| e.over_life.is_active()) {
             return;
         }
-        self.particles.enable_base_columns();
-        let Some(cols) = self.particles.over_life_view() else { return };
+        self.state.particles.enable_base_columns();
+        let Some(cols) = self.state.particles.over_life_view() else { return };
         // Each particle follows its emitter's modifiers (by tag), or the system's.
         let (emitters, fallback) = (&self.emitters, &self.over_life);
         let of = |tag: u32| emitters.get(tag as usize).map_or(fallback, |e| &e.over_life);
@@ -408,12 +414,18 @@ impl ParticleSystem {
 
     /// Stage: push current positions into the trail history, if one is kept.
     fn record_history(&mut self) {
-        self.particles.record_history();
+        self.state.particles.record_history();
     }
 
     /// What the interactions are told of the current sub-step (from `t0`, `h` seconds long).
     pub(crate) fn substep_info(&self, t0: f32, h: f32) -> crate::interaction::SubStep {
-        crate::interaction::SubStep { t: t0, h, uniform: self.plan.uniform, index: self.substep_index, stage: 0 }
+        crate::interaction::SubStep {
+            t: t0,
+            h,
+            uniform: self.scratch.plan.uniform,
+            index: self.state.substep_index,
+            stage: 0,
+        }
     }
 
     /// Stage: the store permuted into the order the first interaction that asks wants (cell
@@ -421,11 +433,11 @@ impl ParticleSystem {
     fn reorder_for_interactions(&mut self, t0: f32, h: f32) {
         let step = self.substep_info(t0, h);
         for i in &mut self.interactions {
-            if let Some(order) = i.reorder(&self.particles, &step) {
-                let before = self.particles.version();
-                self.particles.permute(order);
+            if let Some(order) = i.reorder(&self.state.particles, &step) {
+                let before = self.state.particles.version();
+                self.state.particles.permute(order);
                 // The kept velocity-Verlet forces are the same forces, reordered with the store.
-                self.verlet.follow_permutation(order, before, self.particles.version());
+                self.state.verlet.follow_permutation(order, before, self.state.particles.version());
                 return;
             }
         }
@@ -483,16 +495,16 @@ impl ParticleSystem {
         if self.sub_emitters.is_empty() {
             return;
         }
-        while self.sub_rngs.len() < self.sub_emitters.len() {
-            let k = self.sub_rngs.len() as u64;
-            self.sub_rngs.push(crate::rng::Stream::new(self.settings.seed, 0x5B00_0000 + k));
+        while self.state.sub_rngs.len() < self.sub_emitters.len() {
+            let k = self.state.sub_rngs.len() as u64;
+            self.state.sub_rngs.push(crate::rng::Stream::new(self.settings.seed, 0x5B00_0000 + k));
         }
-        while self.emitter_states.len() < self.emitters.len() {
-            let k = self.emitter_states.len();
-            self.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
+        while self.state.emitter_states.len() < self.emitters.len() {
+            let k = self.state.emitter_states.len();
+            self.state.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
         }
         // (sub-emitter, position, velocity, colour) of every firing, in order; the buffer is kept.
-        let mut fire = std::mem::take(&mut self.sub_emitter_firings);
+        let mut fire = std::mem::take(&mut self.scratch.sub_emitter_firings);
         fire.clear();
         let (deaths1, collisions1) = (self.events.deaths.len(), self.events.collisions.len());
         for (k, s) in self.sub_emitters.iter().enumerate() {
@@ -512,7 +524,7 @@ impl ParticleSystem {
                     }
                 }
                 Trigger::Periodic { interval } if interval > 0.0 => {
-                    let p = &self.particles;
+                    let p = &self.state.particles;
                     for i in 0..p.len() {
                         let b = p.births()[i];
                         if p.tags()[i] == s.parent && ((t1 - b) / interval).floor() > ((t0 - b) / interval).floor() {
@@ -544,18 +556,18 @@ impl ParticleSystem {
             self.spawn_from(&fire, t1);
             from = to;
         }
-        self.sub_emitter_firings = fire;
+        self.scratch.sub_emitter_firings = fire;
     }
 
     fn spawn_from(&mut self, fire: &[(usize, glam::Vec3, glam::Vec3, glam::Vec4)], t1: f32) {
         for &(k, pos, vel, color) in fire {
             let s = self.sub_emitters[k];
-            let rng = &mut self.sub_rngs[k];
+            let rng = &mut self.state.sub_rngs[k];
             if s.probability < 1.0 && rng.unit() >= s.probability {
                 continue;
             }
             let Some(e) = self.emitters.get(s.child as usize) else { continue };
-            let state = &mut self.emitter_states[s.child as usize];
+            let state = &mut self.state.emitter_states[s.child as usize];
             for _ in 0..s.count {
                 let mut p = e.sample_particle_at(t1 - e.start, s.child, Some(pos), &mut state.rng);
                 p.birth = t1;
@@ -563,7 +575,7 @@ impl ParticleSystem {
                 if s.inherit_color {
                     p.color = color;
                 }
-                match self.particles.push(p) {
+                match self.state.particles.push(p) {
                     Some(id) => {
                         state.alive += 1;
                         state.emitted += 1;
@@ -588,15 +600,16 @@ impl ParticleSystem {
     /// those recorded before this sub-step's integration; a particle whose parent died stays
     /// where it is, in the world.
     fn follow_parents(&mut self) {
-        if self.parent_frames.is_empty() {
+        if self.scratch.parent_frames.is_empty() {
             return;
         }
-        let frames = std::mem::take(&mut self.parent_frames);
+        let frames = std::mem::take(&mut self.scratch.parent_frames);
         // Old and new frames of every parent, looked up by id.
-        let mut moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)> = std::mem::take(&mut self.moved);
+        let mut moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)> =
+            std::mem::take(&mut self.scratch.moved);
         moved.clear();
         {
-            let p = &self.particles;
+            let p = &self.state.particles;
             for &(i, old) in &frames {
                 if i < p.len() && p.ids()[i] == old.parent {
                     moved.push((
@@ -609,7 +622,7 @@ impl ParticleSystem {
         }
         moved.sort_unstable_by_key(|m| m.0);
         moved.dedup_by_key(|m| m.0);
-        if let Some((parents, pos, vel)) = self.particles.parents_and_motion_mut() {
+        if let Some((parents, pos, vel)) = self.state.particles.parents_and_motion_mut() {
             for ((&parent, x), v) in parents.iter().zip(pos.iter_mut()).zip(vel.iter_mut()) {
                 if parent == u64::MAX {
                     continue;
@@ -622,8 +635,8 @@ impl ParticleSystem {
                 }
             }
         }
-        self.moved = moved;
-        self.parent_frames = frames;
-        self.parent_frames.clear();
+        self.scratch.moved = moved;
+        self.scratch.parent_frames = frames;
+        self.scratch.parent_frames.clear();
     }
 }

@@ -146,31 +146,55 @@ pub struct ParticleSystem {
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
+    /// What happened in the last step (births, deaths, collisions).
+    pub(crate) events: Events,
+    /// Where the run stands: what a checkpoint holds and a live edit carries over.
+    pub(crate) state: RunState,
+    /// Reused per-step buffers: steady-state steps do not allocate. Nothing in them outlives
+    /// a step (or, for the kept forces' plan, is rebuilt from the state).
+    pub(crate) scratch: StepScratch,
+}
+
+/// The running state of a system, listed once: [`ParticleSystem::snapshot`],
+/// [`ParticleSystem::restore`] and [`ParticleSystem::carry_over_from`] each take it apart
+/// field by field with an exhaustive pattern, so a field added here fails to compile until all
+/// three handle it. (Interactions keep their own state inside themselves, saved through
+/// [`crate::Interaction::save_state`].)
+#[derive(Clone, Debug)]
+pub(crate) struct RunState {
+    /// The particles, their columns and their ids.
+    pub(crate) particles: Particles,
+    /// Each emitter's random stream and counters.
+    pub(crate) emitter_states: Vec<EmitterState>,
+    /// One random stream per sub-emitter (its firing probability).
+    pub(crate) sub_rngs: Vec<crate::rng::Stream>,
+    /// Each fire's flames and stream.
+    pub(crate) fire_states: Vec<crate::fire::FireState>,
+    /// Sub-steps taken since time 0.
+    pub(crate) substep_index: u64,
+    /// Velocity Verlet's forces at the end of the last sub-step, kept for the next.
+    pub(crate) verlet: crate::staged::VerletForces,
+}
+
+/// Buffers the step reuses (configuration and state are elsewhere).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct StepScratch {
     /// The interactions' forces held over this sub-step, one per particle.
     pub(crate) interaction_forces: Vec<Vec3>,
-    /// Velocity Verlet's forces at the end of the last sub-step (running state).
-    pub(crate) verlet: crate::staged::VerletForces,
     /// Buffers of whole-store integration.
     pub(crate) staged: crate::staged::StagedScratch,
     /// The store's edit count when an f64 store last took in its f32 view's edits.
     pub(crate) adopted_at: u64,
-    pub(crate) fire_states: Vec<crate::fire::FireState>,
     pub(crate) fire_scratch: crate::fire::FireScratch,
-    pub(crate) particles: Particles,
-    pub(crate) emitter_states: Vec<EmitterState>,
-    /// One random stream per sub-emitter (its firing probability).
-    pub(crate) sub_rngs: Vec<crate::rng::Stream>,
-    /// Scratch: (index, frame) of every parent of an attached emitter, before integration.
+    /// (index, frame) of every parent of an attached emitter, before integration.
     pub(crate) parent_frames: Vec<(usize, crate::emitter::Frame)>,
-    /// Scratch: old and new frames of the parents, by id.
+    /// Old and new frames of the parents, by id.
     pub(crate) moved: Vec<(u64, crate::emitter::Frame, crate::emitter::Frame)>,
-    /// Scratch: this step's sub-emitter firings.
+    /// This step's sub-emitter firings.
     pub(crate) sub_emitter_firings: Vec<(usize, Vec3, Vec3, glam::Vec4)>,
-    pub(crate) events: Events,
-    /// Sub-steps taken since time 0.
-    pub(crate) substep_index: u64,
-    // Reused per-step buffers: steady-state steps do not allocate.
+    /// The forces active this step, sorted into the stages' groups.
     pub(crate) plan: ForcePlan,
+    /// Each newborn's share of the step, seconds.
     pub(crate) newborn_dt: Vec<f32>,
     pub(crate) tile_out: Vec<TileOutput>,
     /// Entries of `tile_out` the last advance wrote.
@@ -201,45 +225,39 @@ impl ParticleSystem {
             fires: Vec::new(),
             interactions: Vec::new(),
             interaction_energies: Vec::new(),
-            interaction_forces: Vec::new(),
-            verlet: Default::default(),
-            staged: Default::default(),
-            adopted_at: u64::MAX,
-            fire_states: Vec::new(),
-            fire_scratch: Default::default(),
-            sub_rngs: Vec::new(),
-            sub_emitter_firings: Vec::new(),
-            parent_frames: Vec::new(),
-            moved: Vec::new(),
-            particles,
-            emitter_states: Vec::new(),
             events: Events::default(),
-            substep_index: 0,
-            plan: ForcePlan::default(),
-            newborn_dt: Vec::with_capacity(capacity),
-            tile_out: Vec::new(),
-            tiles_used: 0,
-            dead: Vec::with_capacity(capacity.min(1 << 16)),
-            scan_out: Vec::new(),
-            sources: Vec::new(),
+            state: RunState {
+                particles,
+                emitter_states: Vec::new(),
+                sub_rngs: Vec::new(),
+                fire_states: Vec::new(),
+                substep_index: 0,
+                verlet: Default::default(),
+            },
+            scratch: StepScratch {
+                adopted_at: u64::MAX,
+                newborn_dt: Vec::with_capacity(capacity),
+                dead: Vec::with_capacity(capacity.min(1 << 16)),
+                ..Default::default()
+            },
         }
     }
 
     /// The particles.
     #[must_use]
     pub fn particles(&self) -> &Particles {
-        &self.particles
+        &self.state.particles
     }
 
     /// The particles, for editing state in place (initial conditions, tools). Adding and
     /// removing go through [`Particles`] too.
     pub fn particles_mut(&mut self) -> &mut Particles {
-        &mut self.particles
+        &mut self.state.particles
     }
 
     /// Adds one particle by hand; `None` when full.
     pub fn add_particle(&mut self, p: NewParticle) -> Option<ParticleId> {
-        self.particles.push(p)
+        self.state.particles.push(p)
     }
 
     /// The events of the last call to `step`.
@@ -251,7 +269,7 @@ impl ParticleSystem {
     /// The running state of emitter `index`, once it has run.
     #[must_use]
     pub fn emitter_state(&self, index: usize) -> Option<&EmitterState> {
-        self.emitter_states.get(index)
+        self.state.emitter_states.get(index)
     }
 
     /// Potential energy of the interactions (J) at the start of the last sub-step.
@@ -263,7 +281,7 @@ impl ParticleSystem {
     /// The running state of fire `index`, once it has run.
     #[must_use]
     pub fn fire_state(&self, index: usize) -> Option<&crate::fire::FireState> {
-        self.fire_states.get(index)
+        self.state.fire_states.get(index)
     }
 
     /// The length of one sub-step in f32, seconds (what the f32 columns advance by).
@@ -285,13 +303,13 @@ impl ParticleSystem {
     /// Simulation time, seconds: the sub-step count times the sub-step (no sum drifts).
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.substep_index as f64 * self.substep_dt64()
+        self.state.substep_index as f64 * self.substep_dt64()
     }
 
     /// Sub-steps taken since time 0.
     #[must_use]
     pub fn substeps_done(&self) -> u64 {
-        self.substep_index
+        self.state.substep_index
     }
 
     /// Simulation time at the start of sub-step `k`, as the f32 the columns use.
@@ -302,7 +320,7 @@ impl ParticleSystem {
     /// Total kinetic energy Σ ½·m·|v|², joules (f64 sum).
     #[must_use]
     pub fn kinetic_energy(&self) -> f64 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         if p.is_f64() {
             return (0..p.len())
                 .map(|i| {
@@ -317,7 +335,7 @@ impl ParticleSystem {
     /// Total momentum Σ m·v, kg·m/s (f64 sum).
     #[must_use]
     pub fn momentum(&self) -> glam::DVec3 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         (0..p.len())
             .map(|i| {
                 let (_, v, m) = p.state64(i);
@@ -329,8 +347,8 @@ impl ParticleSystem {
     /// The likely cause of a blow-up of the particle at `index`, with what to change.
     pub(crate) fn diagnose(&self, index: usize) -> String {
         let h = self.substep_dt();
-        let m = self.particles.masses()[index];
-        let size = self.particles.sizes()[index];
+        let m = self.state.particles.masses()[index];
+        let size = self.state.particles.sizes()[index];
         let t = self.time() as f32;
         let mut worst: Option<(f32, &'static str)> = None;
         for f in self.forces.iter().filter(|f| f.active_at(t)) {
