@@ -1,8 +1,9 @@
 //! Checkpoint files: the core's snapshot with what the command line must check on resume.
 //!
 //! Layout: `MOTESCKP`, a u32 version, the FNV-1a hash of the scene's text, the seed, the frame
-//! rate's bits, the number of frames done, then the core snapshot (which carries its own
-//! checksum). Written atomically.
+//! rate's bits, the number of frames done, the core snapshot (which carries its own checksum),
+//! and the FNV-1a hash of everything before it, so that no byte, header included, can change
+//! unnoticed. Written atomically; read only from a regular file.
 
 use crate::error::CliError;
 use motes::snapshot::fnv1a;
@@ -10,7 +11,7 @@ use motes_scene::Scene;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"MOTESCKP";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// Writes a checkpoint after `frames_done` frames.
 pub fn write(path: &Path, scene: &Scene, frames_done: u64) -> Result<(), CliError> {
@@ -22,6 +23,8 @@ pub fn write(path: &Path, scene: &Scene, frames_done: u64) -> Result<(), CliErro
     out.extend_from_slice(&(scene.fps.to_bits() as u64).to_le_bytes());
     out.extend_from_slice(&frames_done.to_le_bytes());
     out.extend_from_slice(&scene.system.snapshot());
+    let sum = fnv1a(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
     motes_io::write_atomic(path, &out)
         .map_err(|e| CliError::Run(format!("cannot write the checkpoint {}: {e}", path.display())))
 }
@@ -29,9 +32,22 @@ pub fn write(path: &Path, scene: &Scene, frames_done: u64) -> Result<(), CliErro
 /// Restores `scene` from a checkpoint; returns the frames already done.
 pub fn resume(path: &Path, scene: &mut Scene) -> Result<u64, CliError> {
     let bad = |m: String| CliError::Usage(format!("cannot resume from {}: {m}", path.display()));
+    // A device or a pipe (`--resume /dev/zero`) is refused before reading a byte.
+    let meta = std::fs::metadata(path).map_err(|e| bad(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(bad("not a regular file".into()));
+    }
     let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
-    if bytes.len() < 44 || &bytes[..8] != MAGIC {
+    if bytes.len() < 52 || &bytes[..8] != MAGIC {
         return Err(bad("not a motes checkpoint".into()));
+    }
+    let (bytes, sum) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(bytes) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != VERSION {
+            return Err(bad(format!("checkpoint version {version}, this build reads version {VERSION}")));
+        }
+        return Err(bad("it is damaged (its checksum does not match): it cannot be trusted".into()));
     }
     let word = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().expect("8 bytes"));
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));

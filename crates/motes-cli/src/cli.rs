@@ -57,6 +57,13 @@ pub struct SimArgs {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Allow the particle store this much memory, MiB (default 8192, or the scene's
+    /// `[limits] max_memory_mb`).
+    #[arg(long, value_name = "MIB")]
+    pub max_memory: Option<u64>,
+    /// Allow the run this many sub-steps (default 10⁹, or the scene's `[limits] max_steps`).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
 }
 
 #[derive(Args, Debug)]

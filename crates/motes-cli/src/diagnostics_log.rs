@@ -76,6 +76,7 @@ impl DiagnosticsLog {
         let tmp = motes_io::temp_path(path).map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;
         let file = std::fs::File::create(&tmp)
             .map_err(|e| CliError::Run(format!("cannot write the diagnostics log {}: {e}", path.display())))?;
+        motes_io::note_pending(&tmp);
         let mut log = DiagnosticsLog {
             path: path.to_path_buf(),
             tmp,
@@ -177,5 +178,6 @@ impl Drop for DiagnosticsLog {
         if self.out.is_some() {
             let _ = std::fs::remove_file(&self.tmp);
         }
+        motes_io::forget_pending(&self.tmp);
     }
 }

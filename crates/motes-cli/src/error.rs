@@ -11,6 +11,9 @@ pub enum CliError {
     Usage(String),
     /// Something failed while running (a blow-up, a write error): exit code 1.
     Run(String),
+    /// Ctrl-C or SIGTERM stopped the run after a whole step; what was written is complete:
+    /// exit code 130.
+    Interrupted(String),
     /// The reader of our output went away (`| head`): stop quietly, exit code 0.
     PipeClosed,
 }
@@ -20,6 +23,7 @@ impl CliError {
         match self {
             CliError::Scene(_) | CliError::Usage(_) => 2,
             CliError::Run(_) => 1,
+            CliError::Interrupted(_) => 130,
             CliError::PipeClosed => 0,
         }
     }
@@ -34,7 +38,7 @@ impl CliError {
                 }
             }
             CliError::Usage(m) => eprintln!("motes: {m}"),
-            CliError::Run(m) => eprintln!("motes: {m}"),
+            CliError::Run(m) | CliError::Interrupted(m) => eprintln!("motes: {m}"),
             CliError::PipeClosed => {}
         }
     }

@@ -60,7 +60,7 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
     }
     out!("{done} frames exported to {} in {:.3} s", a.out.display(), start.elapsed().as_secs_f64());
     if stopped {
-        return Err(CliError::Run(format!("interrupted after frame {done}; every file written is complete")));
+        return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
 }

@@ -63,7 +63,8 @@ pub fn frame_end(k: usize, frames: usize, steps: u64, dt: f64, fps: f64) -> u64 
 
 /// Loads the scene and applies the overrides; prints its warnings.
 pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
-    let mut scene = motes_scene::load(&args.scene)?;
+    let limits = limits(args);
+    let mut scene = motes_scene::load_with_limits(&args.scene, &limits)?;
     if !quiet {
         for w in scene.warnings_plain() {
             eprintln!("{w}");
@@ -88,12 +89,42 @@ pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
         if !(f > 0.0 && f.is_finite()) {
             return Err(CliError::Usage(format!("--fps must be positive, got {f}")));
         }
+        if f as f64 > 1.0 / scene.step_length() * (1.0 + 1e-6) {
+            return Err(CliError::Usage(format!(
+                "--fps {f} asks for more frames than there are steps ({:.4} per second): give at most that, or a scene with a smaller dt",
+                1.0 / scene.step_length()
+            )));
+        }
         scene.fps = f;
     }
     if let Some(s) = args.seed {
         scene.system.settings.seed = s;
     }
+    within_limits(&scene, &limits)?;
     Ok(scene)
+}
+
+/// The limits of the command line over the defaults.
+pub fn limits(args: &SimArgs) -> motes_scene::Limits {
+    let d = motes_scene::Limits::default();
+    motes_scene::Limits {
+        max_memory: args.max_memory.map_or(d.max_memory, |m| m.saturating_mul(1 << 20)),
+        max_steps: args.max_steps.unwrap_or(d.max_steps),
+    }
+}
+
+/// The run's sub-steps (after --duration, --steps, --frame or --time) within the limit.
+pub fn within_limits(scene: &Scene, limits: &motes_scene::Limits) -> Result<(), CliError> {
+    let substeps = scene.steps.checked_mul(scene.system.settings.substeps.max(1) as u64);
+    let max = limits.max_steps.max(scene.budget.substeps.unwrap_or(0));
+    match substeps {
+        Some(n) if n <= max => Ok(()),
+        _ => Err(CliError::Usage(format!(
+            "the run asks for {} sub-steps, above the limit of {max:.3e}: shorten it, or allow it with --max-steps N",
+            substeps.map_or("more than 1.8e19".into(), |n| format!("{:.3e}", n as f64)),
+            max = max as f64
+        ))),
+    }
 }
 
 /// The thread pool the run uses.
@@ -103,18 +134,32 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
         if n == 0 {
             return Err(CliError::Usage("--threads must be at least 1".into()));
         }
+        if n > 1024 {
+            return Err(CliError::Usage(format!("--threads {n} is more than 1024; results do not depend on it, so give at most the cores you have")));
+        }
         b = b.num_threads(n);
     }
     b.build().map_err(|e| CliError::Run(format!("cannot start the thread pool: {e}")))
 }
 
-/// Ctrl-C sets this; the frame loop finishes the current frame and stops.
+/// Ctrl-C, SIGTERM or SIGHUP set this; the frame loop finishes the current step and stops
+/// (writing its final checkpoint and logs). A second one ends the process at once with exit
+/// code 130, after removing the temporary files being written: no partial file is left.
 pub fn interrupt_flag() -> Arc<AtomicBool> {
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = flag.clone();
-    // A second handler (tests call this twice in one process) is refused: ignore that.
-    let _ = ctrlc::set_handler(move || f.store(true, Ordering::SeqCst));
-    flag
+    static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let f = flag.clone();
+        let _ = ctrlc::set_handler(move || {
+            if f.swap(true, Ordering::SeqCst) {
+                motes_io::remove_pending();
+                eprintln!("motes: interrupted again: stopped at once; no partial file is left");
+                std::process::exit(130);
+            }
+        });
+        flag
+    })
+    .clone()
 }
 
 /// Steps `scene` frame by frame, calling `on_step` after each step (with the steps done since
@@ -148,6 +193,13 @@ pub fn run_frames(
         let target = frame_end(k, frames, steps, dt, scene.fps as f64);
         let mut fs = FrameStats { index: k, ..Default::default() };
         while steps_done < target {
+            // Looked at before every step, so a long frame stops within one step.
+            if interrupted.load(Ordering::SeqCst) {
+                if let Some(b) = &bar {
+                    b.abandon();
+                }
+                return Ok((k, true));
+            }
             let st: StepStats = sys.step().map_err(|e| CliError::Run(e.to_string()))?;
             fs.born += st.born;
             fs.died += st.died;

@@ -186,6 +186,11 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     if let Some(n) = a.frames {
         scene.set_duration(n as f64 / fps as f64);
     }
+    if let Some(t) = a.time
+        && !(t.is_finite() && t >= 0.0)
+    {
+        return Err(CliError::Usage(format!("--time must be a time in seconds, 0 or more, got {t}")));
+    }
     // A still is the frame at --time (or --frame), by default the last one.
     let still_frame = match (&out, a.frame, a.time) {
         (Output::Still(_), Some(f), _) => Some(f),
@@ -196,9 +201,11 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     // The run ends with the still's frame, which is then its last frame (with steps longer
     // than frames, frames are one per step: the last is the one at or before the still's time).
     let still_frame = still_frame.map(|f| {
-        scene.set_duration((f + 1) as f64 / fps as f64);
+        scene.set_duration(f.saturating_add(1) as f64 / fps as f64);
         frames::frame_count(scene.steps, scene.step_length(), fps as f64) - 1
     });
+    // --frame, --time and --frames may ask for a longer run than the scene.
+    frames::within_limits(&scene, &frames::limits(&a.sim))?;
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut renderer = Renderer::default();
     let props = props(&scene)?;
@@ -256,7 +263,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             drop(f.child.stdin.take());
             let status = f.child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
             if stopped {
-                return Err(CliError::Run(format!("interrupted after frame {done}; no video was written")));
+                return Err(CliError::Interrupted(format!("interrupted after frame {done}; no video was written")));
             }
             if !status.success() {
                 return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
@@ -272,7 +279,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         out!("{what} rendered at {}x{} to {}", s.width, s.height, a.out.display());
     }
     if stopped {
-        return Err(CliError::Run(format!("interrupted after frame {done}; every file written is complete")));
+        return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
 }
@@ -293,6 +300,7 @@ impl Drop for Ffmpeg {
             let _ = self.child.wait();
             let _ = std::fs::remove_file(&self.tmp);
         }
+        motes_io::forget_pending(&self.tmp);
     }
 }
 
@@ -303,6 +311,7 @@ fn start_ffmpeg(path: &Path, w: u32, h: u32, fps: f32) -> Result<Ffmpeg, CliErro
         path.file_name().map_or("video".into(), |n| n.to_string_lossy()),
         std::process::id()
     ));
+    motes_io::note_pending(&tmp);
     let mut cmd = Command::new("ffmpeg");
     cmd.args([
         "-loglevel",

@@ -150,13 +150,15 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         } else {
             "run with --checkpoint-every N to be able to resume".to_string()
         };
-        return Err(CliError::Run(format!("interrupted after frame {done}; {how}")));
+        return Err(CliError::Interrupted(format!("interrupted after frame {done}; {how}")));
     }
     Ok(())
 }
 
 pub fn validate(scene: &str) -> Result<(), CliError> {
     let s = motes_scene::load(scene)?;
+    // What it asks for, before it is run: the same figures the limits are checked against.
+    out!("{}: {}", s.file, s.budget.describe());
     for w in s.warnings_plain() {
         eprintln!("{w}");
     }

@@ -1,6 +1,7 @@
 //! Every file in `tests/bad-scenes/` is run through `motes validate`: each must give its
-//! expected message at a file:line:column, with exit code 2 for errors (0 for warnings), and
-//! never a panic.
+//! expected message at a file:line:column, with exit code 2 for errors (0 for warnings), never
+//! a panic, and within a time limit (a scene that asks for 10¹² particles or 10¹⁹ steps is
+//! refused at load time, not attempted).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -28,7 +29,7 @@ fn issue_3_every_bad_scene_gets_a_clear_message_and_no_panic() {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 30, "at least 30 bad scenes, found {}", files.len());
+    assert!(files.len() >= 95, "at least 95 bad scenes, found {}", files.len());
     let mut failures = vec![];
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
@@ -40,11 +41,16 @@ fn issue_3_every_bad_scene_gets_a_clear_message_and_no_panic() {
         } else {
             panic!("{} has no `# expect:` first line", f.display());
         };
+        let t = std::time::Instant::now();
         let out = Command::new(env!("CARGO_BIN_EXE_motes")).arg("validate").arg(f).output().unwrap();
+        let secs = t.elapsed().as_secs_f64();
         let stderr = String::from_utf8_lossy(&out.stderr);
         let name = f.display().to_string();
         let code = out.status.code();
         let mut problems = vec![];
+        if secs > 20.0 {
+            problems.push(format!("took {secs:.1} s (limit 20 s, a debug build)"));
+        }
         if stderr.contains("panicked") {
             problems.push("panicked".to_string());
         }

@@ -21,5 +21,5 @@ pub mod ply;
 pub mod usda;
 pub mod vtp;
 
-pub use atomic::{temp_path, write_atomic};
+pub use atomic::{forget_pending, note_pending, remove_pending, temp_path, write_atomic};
 pub use attributes::{ATTRIBUTES, Attribute};

@@ -194,6 +194,25 @@ impl Checker {
                 Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
             },
         };
+        // The smallest value a uniform distribution draws: its mean less its range.
+        let curve_min = |c: &Curve<f32>| match c {
+            Curve::Constant(v) => *v,
+            Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
+        };
+        let curve_max = |c: &Curve<f32>| match c {
+            Curve::Constant(v) => *v,
+            Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::NEG_INFINITY, f32::max),
+        };
+        if let (Some((lo, strict)), Distribution::Uniform { mean, range }) = (lower, &d) {
+            let low = curve_min(mean) - curve_max(range).abs();
+            if min_mean >= lo && (low < lo || (strict && low <= lo && what == "mass")) {
+                self.error(
+                    format!("{what} is drawn from mean − range = {low} up: below {lo} {unit}"),
+                    span.clone(),
+                    Some(&format!("keep range below the mean so that every {what} is above {lo}")),
+                );
+            }
+        }
         if let Some((lo, strict)) = lower
             && (min_mean < lo || (strict && min_mean <= lo))
         {

@@ -21,9 +21,10 @@ pub(crate) struct Run {
     pub render: RenderConfig,
     pub props: Vec<PropConfig>,
     pub diagnostics: Option<crate::DiagnosticsConfig>,
+    pub budget: crate::limits::Budget,
 }
 
-pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run) {
+pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) -> (ParticleSystem, Run) {
     let sim = &spec.simulation;
     let dt = match &sim.dt {
         None => 1.0 / 60.0,
@@ -76,6 +77,15 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         (None, _) => crate::steps_in(duration as f64, if precision == Precision::F64 { dt } else { dt as f32 as f64 }),
     };
     let fps = sim.fps.as_ref().map_or(30.0, |s| ck.positive(s, "fps", "frames per second"));
+    if let Some(s) = &sim.fps
+        && fps as f64 > 1.0 / dt * (1.0 + 1e-6)
+    {
+        ck.error(
+            format!("fps = {fps} asks for more frames than there are steps (dt = {dt} s is {:.4} steps per second)", 1.0 / dt),
+            span_of(s),
+            Some("a frame shows the state after whole steps: lower fps to at most 1/dt, or lower dt"),
+        );
+    }
     let integrator = match &sim.integrator {
         None => Integrator::SymplecticEuler,
         Some(s) => match Integrator::ALL.iter().find(|i| i.name() == s.get_ref().as_str()) {
@@ -98,6 +108,15 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         Some(s) => *s.get_ref() as usize,
         None => 100_000,
     };
+    let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
+    // The budget, before anything is allocated: a scene beyond it loads with a capacity of 1.
+    let budget = crate::limits::Budget {
+        memory: (capacity as u64).checked_mul(motes::Particles::bytes_per_particle(trail as u64, precision == Precision::F64)),
+        substeps: steps.checked_mul(substeps as u64),
+        capacity: capacity as u64,
+    };
+    let capacity = if within_budget(spec, sim, &budget, limits, ck) { capacity } else { 1 };
+    let trail = if capacity == 1 { 0 } else { trail };
     let contact_speed = sim.contact_speed.as_ref().map_or(0.0, |s| ck.non_negative(s, "contact_speed"));
     let settings = Settings {
         dt,
@@ -110,7 +129,6 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         precision,
     };
     let mut sys = ParticleSystem::new(settings);
-    let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
     if trail > 0 {
         sys.particles_mut().enable_history(trail as usize);
     }
@@ -152,6 +170,17 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
     let mut render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     render.layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, ck)).collect();
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
+    // Names find emitters (layers, carriers, parents, sub-emitters): each names one.
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let Some(n) = &e.name else { continue };
+        if let Some(first) = spec.emitters[..k].iter().position(|o| o.name.as_ref().is_some_and(|m| m.get_ref() == n.get_ref())) {
+            ck.error(
+                format!("two emitters are named \"{}\" (the first is emitter {first})", n.get_ref()),
+                span_of(n),
+                Some("names pick emitters for layers, carriers, attach and sub-emitters: give each emitter its own"),
+            );
+        }
+    }
     // Attached (hierarchical) emitters, by name, now that every emitter is known.
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(a) = &e.attach else { continue };
@@ -159,6 +188,28 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
             Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
             Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
             None => {}
+        }
+    }
+    // A chain of attachments that comes back to where it started has no root to emit from.
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let (mut at, mut hops) = (sys.emitters[k].attach, 0);
+        while let Some(p) = at {
+            hops += 1;
+            if p as usize == k || hops > sys.emitters.len() {
+                break;
+            }
+            at = sys.emitters[p as usize].attach;
+        }
+        if at.is_some_and(|p| p as usize == k)
+            && hops > 1
+            && let Some(a) = &e.attach
+        {
+            ck.error(
+                format!("the attachments of emitter {k} form a cycle ({hops} emitters each attached to the next): none of them can emit"),
+                span_of(a),
+                Some("one emitter of a hierarchy must stand on its own (no `attach`); the others attach to it or its children"),
+            );
+            break;
         }
     }
     for s in &spec.sub_emitters {
@@ -194,7 +245,7 @@ pub(crate) fn build(spec: &SceneSpec, ck: &mut Checker) -> (ParticleSystem, Run)
         }
     }
     let diagnostics = spec.diagnostics.as_ref().map(|d| diagnostics(d, ck));
-    (sys, Run { steps, fps, trail, render, props, diagnostics })
+    (sys, Run { steps, fps, trail, render, props, diagnostics, budget })
 }
 
 /// `[diagnostics]`: a file name (non-empty) and a sampling interval of at least one step.
@@ -239,7 +290,7 @@ fn diagnostics(d: &Spanned<DiagnosticsSpec>, ck: &mut Checker) -> crate::Diagnos
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
-    let mut em = Emitter { name: e.name.clone().unwrap_or_else(|| format!("emitter {k}")), ..Default::default() };
+    let mut em = Emitter { name: e.name.as_ref().map_or_else(|| format!("emitter {k}"), |n| n.get_ref().clone()), ..Default::default() };
     if let Some(shape) = &e.shape {
         em.shape = match shape {
             ShapeSpec::Point => Shape::Point,
@@ -463,6 +514,51 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
     }
 }
 
+/// True if the scene's memory and work fit its limits (the scene's `[limits]` over `limits`);
+/// an error at the offending key otherwise.
+fn within_budget(
+    spec: &SceneSpec,
+    sim: &SimulationSpec,
+    budget: &crate::limits::Budget,
+    limits: &crate::Limits,
+    ck: &mut Checker,
+) -> bool {
+    let own = spec.limits.as_ref().map(|l| l.get_ref());
+    let max_memory = own
+        .and_then(|l| l.max_memory_mb.as_ref())
+        .map_or(limits.max_memory, |m| m.get_ref().saturating_mul(1 << 20).max(limits.max_memory));
+    let max_steps = own.and_then(|l| l.max_steps.as_ref()).map_or(limits.max_steps, |m| (*m.get_ref()).max(limits.max_steps));
+    let mut ok = true;
+    if budget.memory.is_none_or(|m| m > max_memory) {
+        let asked = budget.memory.map_or("more than 16 EiB".into(), |m| format!("about {}", crate::limits::human_bytes(m)));
+        let at = sim.trail.as_ref().filter(|t| *t.get_ref() > 64).map(span_of).or_else(|| sim.capacity.as_ref().map(span_of));
+        ck.error(
+            format!(
+                "the particle store needs {asked} ({} particles{}), above the limit of {}",
+                budget.capacity,
+                sim.trail.as_ref().map_or(String::new(), |t| format!(" with a trail of {}", t.get_ref())),
+                crate::limits::human_bytes(max_memory)
+            ),
+            at.flatten(),
+            Some("lower capacity (or trail); or allow it: `[limits] max_memory_mb = N` in the scene, or `--max-memory N` (MiB)"),
+        );
+        ok = false;
+    }
+    if budget.substeps.is_none_or(|n| n > max_steps) {
+        let asked = budget.substeps.map_or("more than 1.8e19".into(), |n| format!("{n:.3e}", n = n as f64));
+        let at = sim.substeps.as_ref().filter(|s| *s.get_ref() > 1).map(span_of).or_else(|| {
+            sim.dt.as_ref().map(span_of).or_else(|| sim.steps.as_ref().map(span_of)).or_else(|| sim.duration.as_ref().map(span_of))
+        });
+        ck.error(
+            format!("the run asks for {asked} sub-steps, above the limit of {max_steps:.3e}", max_steps = max_steps as f64),
+            at.flatten(),
+            Some("raise dt, lower substeps or shorten the run; or allow it: `[limits] max_steps = N` in the scene, or `--max-steps N`"),
+        );
+        ok = false;
+    }
+    ok
+}
+
 pub(crate) fn response(
     ck: &mut Checker,
     resilience: &Option<Spanned<f32>>,
@@ -601,7 +697,9 @@ fn semantic_warnings(spec: &SceneSpec, sys: &ParticleSystem, ck: &mut Checker) {
         }
     }
     let cap = sys.settings.capacity as f64;
-    if expected > cap {
+    // Over budget, the capacity is a stand-in already reported.
+    let over_budget = ck.findings.iter().any(|f| f.message.contains("particle store needs"));
+    if expected > cap && !over_budget {
         let span = spec.simulation.capacity.as_ref().map(|c| c.span());
         ck.warn(
             format!("capacity {cap} is below the expected population rate × lifetime ≈ {expected:.0}: births will be dropped"),

@@ -40,6 +40,7 @@ mod fire_config;
 pub mod forces;
 mod initial;
 mod interaction_config;
+pub mod limits;
 mod render_config;
 pub mod schema;
 mod spec;
@@ -47,6 +48,7 @@ mod spec;
 pub use builtin::{BUILTIN, builtin};
 pub use checker::BUILTIN_TEXTURES;
 pub use diagnostic::{Finding, SceneError, Severity};
+pub use limits::{Budget, Limits};
 pub use render_config::{LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
 
 use motes::ParticleSystem;
@@ -76,6 +78,8 @@ pub struct Scene {
     pub props: Vec<PropConfig>,
     /// What `motes run` logs of the conserved quantities (`[diagnostics]`), if the scene asks.
     pub diagnostics: Option<DiagnosticsConfig>,
+    /// What it asks for: memory at full capacity and sub-steps (checked against [`Limits`]).
+    pub budget: Budget,
     /// Where the scene came from.
     pub file: String,
     /// The scene's text.
@@ -153,19 +157,45 @@ impl Scene {
 
 /// Loads a scene from a path, or from a built-in name (see [`BUILTIN`]) if no such file exists.
 pub fn load(name_or_path: &str) -> Result<Scene, SceneError> {
+    load_with_limits(name_or_path, &Limits::default())
+}
+
+/// [`load`] within other [`Limits`] than the defaults (the command line's `--max-memory`).
+pub fn load_with_limits(name_or_path: &str, limits: &Limits) -> Result<Scene, SceneError> {
     let path = Path::new(name_or_path);
     if !path.exists()
         && let Some(text) = builtin(name_or_path)
     {
-        return load_str(&format!("builtin:{name_or_path}"), text, None);
+        return load_str_with_limits(&format!("builtin:{name_or_path}"), text, None, limits);
     }
-    load_file(path)
+    load_file_with_limits(path, limits)
 }
 
 /// Loads a scene file; relative paths inside it are relative to its folder.
 pub fn load_file(path: &Path) -> Result<Scene, SceneError> {
+    load_file_with_limits(path, &Limits::default())
+}
+
+/// The largest scene file read, bytes (a scene is text a person writes).
+const MAX_SCENE_BYTES: u64 = 16 << 20;
+
+fn load_file_with_limits(path: &Path, limits: &Limits) -> Result<Scene, SceneError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let unreadable = |msg: String| SceneError {
+        file: file.clone(),
+        text: Arc::from(""),
+        findings: vec![Finding::error(msg, None).with_help("give a scene file (TOML text) of at most 16 MiB")],
+    };
+    // A device or a pipe is refused before reading; a huge file is refused by its size.
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() {
+            return Err(unreadable("cannot read the scene file: it is not a regular file".into()));
+        }
+        if meta.len() > MAX_SCENE_BYTES {
+            return Err(unreadable(format!("the scene file is {}, too large for a scene", limits::human_bytes(meta.len()))));
+        }
+    }
+    let bytes = std::fs::read(path).map_err(|e| {
         let mut f = Finding::error(format!("cannot read the scene file: {e}"), None);
         if e.kind() == std::io::ErrorKind::NotFound {
             f = f.with_help(format!(
@@ -175,17 +205,35 @@ pub fn load_file(path: &Path) -> Result<Scene, SceneError> {
         }
         SceneError { file: file.clone(), text: Arc::from(""), findings: vec![f] }
     })?;
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            // Where the bad byte is, as line and column: the valid part before it is text.
+            let ok = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let line = ok.iter().filter(|&&b| b == b'\n').count() + 1;
+            let col = ok.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+            return Err(unreadable(format!(
+                "{file}:{line}:{col}: the scene file is not UTF-8 text (a byte 0x{:02x} there)",
+                e.as_bytes()[ok.len()]
+            )));
+        }
+    };
     let dir = path.parent().map(Path::to_path_buf);
-    load_str(&file, &text, dir)
+    load_str_with_limits(&file, &text, dir, limits)
 }
 
 /// Loads a scene from text; `file` names it in messages, `dir` resolves relative paths.
 pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, SceneError> {
+    load_str_with_limits(file, text, dir, &Limits::default())
+}
+
+/// [`load_str`] within other [`Limits`] than the defaults.
+pub fn load_str_with_limits(file: &str, text: &str, dir: Option<PathBuf>, limits: &Limits) -> Result<Scene, SceneError> {
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
     let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
     let mut ck = checker::Checker { findings: Vec::new(), dir: dir.clone() };
-    let (mut system, run) = convert::build(&spec, &mut ck);
+    let (mut system, run) = convert::build(&spec, limits, &mut ck);
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();
         let path = dir.clone().unwrap_or_default().join(rel);
@@ -211,6 +259,7 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
         render: run.render,
         props: run.props,
         diagnostics: run.diagnostics,
+        budget: run.budget,
         file: file.to_string(),
         text: shared,
     })

@@ -35,6 +35,7 @@ pub struct SceneSpec {
     #[serde(default, rename = "interaction")]
     pub interactions: Vec<Spanned<InteractionSpec>>,
     pub diagnostics: Option<Spanned<DiagnosticsSpec>>,
+    pub limits: Option<Spanned<crate::limits::LimitsSpec>>,
 }
 
 /// `[diagnostics]`: what `motes run` logs of the conserved quantities.
@@ -465,7 +466,7 @@ pub struct BurstSpec {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub struct EmitterSpec {
-    pub name: Option<String>,
+    pub name: Option<Spanned<String>>,
     pub shape: Option<ShapeSpec>,
     pub position: Option<PositionSpec>,
     pub rotation: Option<Spanned<RotationSpec>>,

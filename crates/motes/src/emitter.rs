@@ -235,20 +235,30 @@ impl Emitter {
         let rng = &mut state.rng;
         let mut offsets = std::mem::take(&mut state.offsets);
         offsets.clear();
+        // Births wait while the emitter has max_alive particles, and cannot pass the store's
+        // capacity: at most `room` are made, whatever the rate or the burst count (the others
+        // are counted as dropped at once, so a rate of 1e12 costs no more than one of `room`).
+        let room = self
+            .max_alive
+            .map_or(usize::MAX, |m| m.saturating_sub(state.alive))
+            .min(particles.capacity().saturating_sub(particles.len()));
         // Rate: a Poisson count, birth times uniform over the active part of the step.
         let n = rng.poisson(self.expected_births(a, b));
-        for _ in 0..n {
+        let mut asked = n;
+        for _ in 0..n.min(room as u64) {
             offsets.push(a + (b - a) * rng.unit());
         }
         for burst in &self.bursts {
             for k in burst.firings(a, b) {
                 let tb = burst.time + k as f32 * burst.interval;
-                offsets.extend(std::iter::repeat_n(tb, burst.count as usize));
+                asked = asked.saturating_add(burst.count as u64);
+                offsets.extend(std::iter::repeat_n(tb, (burst.count as usize).min(room)));
             }
         }
         offsets.sort_by(f32::total_cmp);
-        let room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
-        for &tau in offsets.iter().take(room) {
+        offsets.truncate(room);
+        state.dropped = state.dropped.saturating_add(asked.saturating_sub(offsets.len() as u64));
+        for &tau in &offsets {
             let p = self.sample_particle_in(tau, step.tag, frame.as_ref(), rng);
             let birth = self.start + tau;
             match particles.push(NewParticle { birth, ..p }) {

@@ -244,6 +244,15 @@ impl Particles {
         }
     }
 
+    /// Bytes one particle costs at full capacity, an estimate for budgets (within a factor of
+    /// two): its columns (88 bytes), the step's per-particle buffers (integrator stages, kept
+    /// forces, newborns' steps: about 64 more), `history` trail positions of 12 bytes each, and
+    /// for double precision the f64 state and its buffers (about 128 more).
+    #[must_use]
+    pub const fn bytes_per_particle(history: u64, f64_state: bool) -> u64 {
+        88 + 64 + 12 * history + if f64_state { 128 } else { 0 }
+    }
+
     /// A count of the edits made to the store from outside the step's integration: it changes
     /// whenever particles are added, removed or reordered, or the columns are handed out
     /// through [`Particles::columns_mut`]. State derived from the particles (velocity

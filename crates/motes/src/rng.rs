@@ -71,8 +71,13 @@ impl Stream {
 
     /// A Poisson-distributed count with mean `lambda` (≥ 0; 0 for non-finite or negative).
     pub fn poisson(&mut self, lambda: f64) -> u64 {
-        if lambda.is_nan() || lambda <= 0.0 || lambda.is_infinite() {
+        if lambda.is_nan() || lambda <= 0.0 {
             return 0;
+        }
+        // Beyond 1e15 the relative spread 1/√λ is below 3e-8: the count is its mean (and any
+        // caller bounds it by its room long before it matters), saturating at u64::MAX.
+        if lambda > 1e15 {
+            return lambda.min(u64::MAX as f64) as u64;
         }
         match rand_distr::Poisson::new(lambda) {
             Ok(p) => p.sample(&mut self.pcg) as u64,
