@@ -47,7 +47,7 @@ pub fn resume(path: &Path, scene: &mut Scene) -> Result<u64, CliError> {
         if version != VERSION {
             return Err(bad(format!("checkpoint version {version}, this build reads version {VERSION}")));
         }
-        return Err(bad("it is damaged (its checksum does not match): it cannot be trusted".into()));
+        return Err(bad("it is corrupt: its checksum does not match, so it cannot be trusted".into()));
     }
     let word = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().expect("8 bytes"));
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));

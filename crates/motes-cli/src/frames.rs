@@ -135,7 +135,9 @@ pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
             return Err(CliError::Usage("--threads must be at least 1".into()));
         }
         if n > 1024 {
-            return Err(CliError::Usage(format!("--threads {n} is more than 1024; results do not depend on it, so give at most the cores you have")));
+            return Err(CliError::Usage(format!(
+                "--threads {n} is more than 1024; results do not depend on it, so give at most the cores you have"
+            )));
         }
         b = b.num_threads(n);
     }

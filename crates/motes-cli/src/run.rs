@@ -23,6 +23,13 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let first = match &a.resume {
         Some(path) => {
             let done = checkpoint::resume(path, &mut scene)?;
+            let frames = frames::frame_count(scene.steps, scene.step_length(), scene.fps as f64) as u64;
+            if done >= frames {
+                return Err(CliError::Usage(format!(
+                    "the checkpoint {} is at frame {done}, and this run has {frames} frames: nothing is left to run; give a longer --duration (or --steps) to go on",
+                    path.display()
+                )));
+            }
             if !a.quiet {
                 eprintln!("resuming {} from frame {done} (t = {:.4} s)", a.sim.scene, scene.system.time());
             }
@@ -141,18 +148,37 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     if stopped {
         let how = if every.is_some() {
-            format!(
-                "checkpoint written to {}; resume with: motes run {} --resume {}",
-                ckp_path.display(),
-                a.sim.scene,
-                ckp_path.display()
-            )
+            format!("checkpoint written to {}; resume with: {}", ckp_path.display(), resume_command(&ckp_path))
         } else {
             "run with --checkpoint-every N to be able to resume".to_string()
         };
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; {how}")));
     }
     Ok(())
+}
+
+/// This command line again, every flag kept, with `--resume CHECKPOINT` in place of any
+/// earlier one: what continues the run as it was asked for.
+fn resume_command(checkpoint: &std::path::Path) -> String {
+    let mut words = vec!["motes".to_string()];
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        if arg == "--resume" {
+            args.next();
+        } else if !arg.starts_with("--resume=") {
+            words.push(arg);
+        }
+    }
+    words.push("--resume".into());
+    words.push(checkpoint.display().to_string());
+    let quote = |w: &String| {
+        if w.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=:".contains(c)) {
+            w.clone()
+        } else {
+            format!("'{}'", w.replace('\'', "'\\''"))
+        }
+    };
+    words.iter().map(quote).collect::<Vec<_>>().join(" ")
 }
 
 pub fn validate(scene: &str) -> Result<(), CliError> {

@@ -291,7 +291,7 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
     }
     Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
     let files: Vec<_> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
     assert!(files.len() >= 3);
@@ -301,35 +301,69 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
         let rows = csv::Reader::from_path(f).unwrap().records().count();
         assert_eq!(rows, 1000, "{name} is incomplete");
     }
-    // A run with checkpoints says how to resume.
-    let ckp = d.join("box.ckp");
-    let child = Command::new(env!("CARGO_BIN_EXE_motes"))
-        .args([
-            "run",
-            "box",
-            "--duration",
-            "10000",
-            "-q",
-            "--checkpoint-every",
-            "5",
-            "--checkpoint",
-            ckp.to_str().unwrap(),
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let t0 = std::time::Instant::now();
-    while !ckp.exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
+    // A run with checkpoints, stopped by SIGINT or by SIGTERM (what timeout, systemd and
+    // Slurm send), writes its checkpoint, leaves no temporary file and says how to resume with
+    // every flag it was given.
+    for signal in ["-INT", "-TERM"] {
+        let ckp = d.join(format!("box{signal}.ckp"));
+        let log = d.join(format!("energy{signal}.csv"));
+        let child = Command::new(env!("CARGO_BIN_EXE_motes"))
+            .args(["run", "box", "--duration", "10000", "-q", "--checkpoint-every", "5", "--checkpoint"])
+            .arg(&ckp)
+            .arg("--diagnostics")
+            .arg(&log)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        while !ckp.exists() && t0.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(130), "{signal}: {stderr}");
+        assert!(stderr.contains("--resume") && stderr.contains("--duration 10000"), "{stderr}");
+        let left: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.contains(".tmp-"))
+            .collect();
+        assert!(left.is_empty(), "{signal} left {left:?}");
+        assert!(log.exists(), "{signal}: the diagnostics log was not kept");
+        // Resuming at or past the run's end is an error, not "0 frames" and success.
+        let resumed = motes(&["run", "box", "--duration", "0.1", "--resume", ckp.to_str().unwrap(), "-q"]);
+        assert_eq!(resumed.status.code(), Some(2), "{}", String::from_utf8_lossy(&resumed.stderr));
+        assert!(String::from_utf8_lossy(&resumed.stderr).contains("nothing is left to run"));
     }
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(stderr.contains("--resume"), "{stderr}");
-    // The checkpoint it names resumes (a duration already reached runs no more frames).
-    let resumed = motes(&["run", "box", "--duration", "0.1", "--resume", ckp.to_str().unwrap(), "-q"]);
-    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+}
+
+/// Every byte of a checkpoint matters: flipping any one of them (header included) makes
+/// `--resume` refuse it (issue 15).
+#[test]
+fn issue_15_a_checkpoint_with_any_byte_flipped_is_refused() {
+    let d = temp_dir("flip");
+    let ckp = d.join("c.ckp");
+    let out =
+        motes(&["run", "box", "--steps", "3", "-q", "--checkpoint-every", "1", "--checkpoint", ckp.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let good = std::fs::read(&ckp).unwrap();
+    // Every byte of the headers (the command line's and the core's, the first 96) and of the
+    // checksums (the last 16), and every 997th between.
+    let n = good.len();
+    let picks: Vec<usize> = (0..96).chain((96..n - 16).step_by(997)).chain(n - 16..n).collect();
+    let bad = d.join("bad.ckp");
+    for &i in &picks {
+        let mut b = good.clone();
+        b[i] ^= 0x20;
+        std::fs::write(&bad, &b).unwrap();
+        let r = motes(&["run", "box", "--steps", "6", "-q", "--resume", bad.to_str().unwrap()]);
+        assert_eq!(r.status.code(), Some(2), "byte {i} of {n} flipped was accepted");
+    }
+    // A device is refused before a byte is read.
+    let r = motes(&["run", "box", "--steps", "6", "-q", "--resume", "/dev/zero"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("not a regular file"));
 }
 
 #[test]

@@ -81,7 +81,10 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         && fps as f64 > 1.0 / dt * (1.0 + 1e-6)
     {
         ck.error(
-            format!("fps = {fps} asks for more frames than there are steps (dt = {dt} s is {:.4} steps per second)", 1.0 / dt),
+            format!(
+                "fps = {fps} asks for more frames than there are steps (dt = {dt} s is {:.4} steps per second)",
+                1.0 / dt
+            ),
             span_of(s),
             Some("a frame shows the state after whole steps: lower fps to at most 1/dt, or lower dt"),
         );
@@ -111,7 +114,8 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
     // The budget, before anything is allocated: a scene beyond it loads with a capacity of 1.
     let budget = crate::limits::Budget {
-        memory: (capacity as u64).checked_mul(motes::Particles::bytes_per_particle(trail as u64, precision == Precision::F64)),
+        memory: (capacity as u64)
+            .checked_mul(motes::Particles::bytes_per_particle(trail as u64, precision == Precision::F64)),
         substeps: steps.checked_mul(substeps as u64),
         capacity: capacity as u64,
     };
@@ -173,7 +177,9 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     // Names find emitters (layers, carriers, parents, sub-emitters): each names one.
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(n) = &e.name else { continue };
-        if let Some(first) = spec.emitters[..k].iter().position(|o| o.name.as_ref().is_some_and(|m| m.get_ref() == n.get_ref())) {
+        if let Some(first) =
+            spec.emitters[..k].iter().position(|o| o.name.as_ref().is_some_and(|m| m.get_ref() == n.get_ref()))
+        {
             ck.error(
                 format!("two emitters are named \"{}\" (the first is emitter {first})", n.get_ref()),
                 span_of(n),
@@ -290,7 +296,10 @@ fn diagnostics(d: &Spanned<DiagnosticsSpec>, ck: &mut Checker) -> crate::Diagnos
 }
 
 fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
-    let mut em = Emitter { name: e.name.as_ref().map_or_else(|| format!("emitter {k}"), |n| n.get_ref().clone()), ..Default::default() };
+    let mut em = Emitter {
+        name: e.name.as_ref().map_or_else(|| format!("emitter {k}"), |n| n.get_ref().clone()),
+        ..Default::default()
+    };
     if let Some(shape) = &e.shape {
         em.shape = match shape {
             ShapeSpec::Point => Shape::Point,
@@ -527,11 +536,18 @@ fn within_budget(
     let max_memory = own
         .and_then(|l| l.max_memory_mb.as_ref())
         .map_or(limits.max_memory, |m| m.get_ref().saturating_mul(1 << 20).max(limits.max_memory));
-    let max_steps = own.and_then(|l| l.max_steps.as_ref()).map_or(limits.max_steps, |m| (*m.get_ref()).max(limits.max_steps));
+    let max_steps =
+        own.and_then(|l| l.max_steps.as_ref()).map_or(limits.max_steps, |m| (*m.get_ref()).max(limits.max_steps));
     let mut ok = true;
     if budget.memory.is_none_or(|m| m > max_memory) {
-        let asked = budget.memory.map_or("more than 16 EiB".into(), |m| format!("about {}", crate::limits::human_bytes(m)));
-        let at = sim.trail.as_ref().filter(|t| *t.get_ref() > 64).map(span_of).or_else(|| sim.capacity.as_ref().map(span_of));
+        let asked =
+            budget.memory.map_or("more than 16 EiB".into(), |m| format!("about {}", crate::limits::human_bytes(m)));
+        let at = sim
+            .trail
+            .as_ref()
+            .filter(|t| *t.get_ref() > 64)
+            .map(span_of)
+            .or_else(|| sim.capacity.as_ref().map(span_of));
         ck.error(
             format!(
                 "the particle store needs {asked} ({} particles{}), above the limit of {}",
@@ -547,7 +563,11 @@ fn within_budget(
     if budget.substeps.is_none_or(|n| n > max_steps) {
         let asked = budget.substeps.map_or("more than 1.8e19".into(), |n| format!("{n:.3e}", n = n as f64));
         let at = sim.substeps.as_ref().filter(|s| *s.get_ref() > 1).map(span_of).or_else(|| {
-            sim.dt.as_ref().map(span_of).or_else(|| sim.steps.as_ref().map(span_of)).or_else(|| sim.duration.as_ref().map(span_of))
+            sim.dt
+                .as_ref()
+                .map(span_of)
+                .or_else(|| sim.steps.as_ref().map(span_of))
+                .or_else(|| sim.duration.as_ref().map(span_of))
         });
         ck.error(
             format!("the run asks for {asked} sub-steps, above the limit of {max_steps:.3e}", max_steps = max_steps as f64),

@@ -192,7 +192,10 @@ fn load_file_with_limits(path: &Path, limits: &Limits) -> Result<Scene, SceneErr
             return Err(unreadable("cannot read the scene file: it is not a regular file".into()));
         }
         if meta.len() > MAX_SCENE_BYTES {
-            return Err(unreadable(format!("the scene file is {}, too large for a scene", limits::human_bytes(meta.len()))));
+            return Err(unreadable(format!(
+                "the scene file is {}, too large for a scene",
+                limits::human_bytes(meta.len())
+            )));
         }
     }
     let bytes = std::fs::read(path).map_err(|e| {
@@ -228,7 +231,12 @@ pub fn load_str(file: &str, text: &str, dir: Option<PathBuf>) -> Result<Scene, S
 }
 
 /// [`load_str`] within other [`Limits`] than the defaults.
-pub fn load_str_with_limits(file: &str, text: &str, dir: Option<PathBuf>, limits: &Limits) -> Result<Scene, SceneError> {
+pub fn load_str_with_limits(
+    file: &str,
+    text: &str,
+    dir: Option<PathBuf>,
+    limits: &Limits,
+) -> Result<Scene, SceneError> {
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
     let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;

@@ -245,8 +245,20 @@ impl Emitter {
         // Rate: a Poisson count, birth times uniform over the active part of the step.
         let n = rng.poisson(self.expected_births(a, b));
         let mut asked = n;
-        for _ in 0..n.min(room as u64) {
-            offsets.push(a + (b - a) * rng.unit());
+        if n <= 4 * room as u64 + 1024 {
+            for _ in 0..n {
+                offsets.push(a + (b - a) * rng.unit());
+            }
+        } else {
+            // Far more births than room: only the earliest `room` of the n uniform birth times
+            // can be made, and they are drawn directly, in order (the k-th order statistic
+            // follows from the (k−1)-th: the least of n − k uniforms above it), O(room).
+            let mut u = 0.0f64;
+            for k in 0..room as u64 {
+                let v = rng.unit() as f64;
+                u += (1.0 - u) * (1.0 - (1.0 - v).powf(1.0 / (n - k) as f64));
+                offsets.push(a + (b - a) * u as f32);
+            }
         }
         for burst in &self.bursts {
             for k in burst.firings(a, b) {
