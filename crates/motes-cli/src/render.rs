@@ -4,8 +4,8 @@ use crate::cli::RenderArgs;
 use crate::error::CliError;
 use crate::frames;
 use motes_io::write_atomic;
-use motes_render::{Blend, Camera, Mesh, Projection, Prop, RenderSettings, Renderer, Style, ToneMap};
-use motes_scene::{PropShape, RenderBlend, RenderConfig, RenderStyle, Scene};
+use motes_render::{Blend, Camera, Projection, Prop, RenderSettings, Renderer, Style, ToneMap};
+use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -160,13 +160,7 @@ fn props(scene: &Scene) -> Result<Vec<Prop>, CliError> {
         .props
         .iter()
         .map(|p| {
-            let mesh = match p.shape {
-                PropShape::Sphere { radius, slices, stacks } => Mesh::sphere(radius, slices, stacks),
-                PropShape::Cylinder { radius, height, taper, slices } => {
-                    Mesh::tapered_cylinder(radius, height, taper, slices)
-                }
-                PropShape::Torus { major, minor, slices, stacks } => Mesh::torus(major, minor, slices, stacks),
-            };
+            let mesh = motes_view::gizmos::prop_mesh(&p.shape);
             let texture = texture(p.texture.as_deref())?;
             Ok(Prop { mesh: mesh.transformed(glam_translation(p.position)), color: p.color, texture })
         })

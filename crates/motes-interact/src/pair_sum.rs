@@ -133,7 +133,13 @@ pub fn pair_forces(
                 buf[j - lo] -= f;
             };
             if all_pairs {
-                (i + 1..n).for_each(&mut pair);
+                // A scoped law (the list's mask) sums only the pairs inside its scope.
+                let keep = &list.keep;
+                if keep.len() != n {
+                    (i + 1..n).for_each(&mut pair);
+                } else if keep[i] {
+                    (i + 1..n).filter(|&j| keep[j]).for_each(&mut pair);
+                }
             } else {
                 list.of(i).iter().for_each(|&j| pair(j as usize));
             }

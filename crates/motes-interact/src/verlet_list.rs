@@ -37,6 +37,12 @@ pub struct VerletList {
     /// The caller holds the list for this update (with `every`: an evaluation that is not a
     /// step's first, which neither counts nor rebuilds).
     pub hold: bool,
+    /// Only pairs of particles both marked here are kept (a law scoped to some emitters'
+    /// particles: the others neither feel nor exert it). Empty: every pair. Indexed like the
+    /// positions the list is built from; the caller keeps it in their order.
+    pub keep: Vec<bool>,
+    /// The build count at which `keep` was last applied.
+    kept_at: usize,
 }
 
 impl VerletList {
@@ -74,6 +80,8 @@ impl VerletList {
         }
         let f = |k: usize| f64::from_bits(u64_at(rest, 8 * k));
         let reference: Vec<DVec3> = (0..n).map(|i| DVec3::new(f(3 * i), f(3 * i + 1), f(3 * i + 2))).collect();
+        // Built whole: the caller's mask, in the restored order, is applied at its next use.
+        self.keep.clear();
         if builds > 0 {
             self.build_with(&reference, domain, sorted);
         } else {
@@ -82,6 +90,7 @@ impl VerletList {
         self.builds = builds;
         self.since_build = since_build;
         self.fresh = fresh;
+        self.kept_at = usize::MAX;
         Ok(())
     }
 
@@ -235,6 +244,38 @@ impl VerletList {
         self.builds += 1;
         self.since_build = 0;
         self.fresh = true;
+        self.apply_keep();
+    }
+
+    /// Drops the pairs `keep` excludes, once per build (a no-op without a mask, or when it no
+    /// longer fits the particles, which the caller's next mask fixes). Returns whether the list
+    /// is filtered for this build.
+    pub fn apply_keep(&mut self) -> bool {
+        if self.keep.is_empty() || self.kept_at == self.builds {
+            return self.kept_at == self.builds;
+        }
+        if self.keep.len() != self.len() {
+            return false;
+        }
+        let mut w = 0;
+        let mut from = 0;
+        for i in 0..self.len() {
+            let end = self.start[i + 1] as usize;
+            if self.keep[i] {
+                for k in from..end {
+                    let j = self.neighbors[k];
+                    if self.keep[j as usize] {
+                        self.neighbors[w] = j;
+                        w += 1;
+                    }
+                }
+            }
+            from = end;
+            self.start[i + 1] = w as u32;
+        }
+        self.neighbors.truncate(w);
+        self.kept_at = self.builds;
+        true
     }
 
     /// The neighbours `j > i` of particle `i`, ascending.

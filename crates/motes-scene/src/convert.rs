@@ -26,8 +26,9 @@ pub(crate) struct Run {
 
 pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) -> (ParticleSystem, Run) {
     let sim = &spec.simulation;
+    let defaults = Settings::default();
     let dt = match &sim.dt {
-        None => 1.0 / 60.0,
+        None => defaults.dt,
         Some(s) if s.get_ref().is_finite() && *s.get_ref() > 0.0 => *s.get_ref(),
         Some(s) => {
             let what = if s.get_ref().is_finite() { "must be positive" } else { "must be a finite number" };
@@ -36,7 +37,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
                 span_of(s),
                 Some("give the time step dt in seconds, greater than 0"),
             );
-            1.0 / 60.0
+            defaults.dt
         }
     };
     let precision = match sim.precision.as_ref().map(|s| (s, s.get_ref().as_str())) {
@@ -109,7 +110,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             1
         }
         Some(s) => *s.get_ref() as usize,
-        None => 100_000,
+        None => defaults.capacity,
     };
     let trail = sim.trail.as_ref().map_or(0, |t| *t.get_ref());
     // The budget, before anything is allocated: a scene beyond it loads with a capacity of 1.

@@ -187,7 +187,7 @@ pub fn kind_keys() -> Vec<&'static str> {
 
 /// The field names a serde type accepts at its top level (empty for a bare value or a
 /// `Spanned` one): its derived `Deserialize` tells a deserializer that asks.
-fn fields_of<T: serde::de::DeserializeOwned>() -> Vec<&'static str> {
+pub(crate) fn fields_of<T: serde::de::DeserializeOwned>() -> Vec<&'static str> {
     use serde::de::{self, Visitor};
     struct Ask<'a>(&'a mut Vec<&'static str>);
     #[derive(Debug)]

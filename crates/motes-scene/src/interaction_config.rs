@@ -74,6 +74,7 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         }
         let mut pair = PairInteraction::new(PairForce { kind, cutoff, shift }, skin);
         pair.reorder = p.reorder.unwrap_or(true);
+        pair.scope = crate::convert::scope_of(sys, &p.emitters, ck);
         if let Some(n) = &p.rebuild_every {
             if *n.get_ref() == 0 {
                 ck.error(

@@ -191,20 +191,26 @@ fn style(
         "metaballs-density" => RenderStyle::MetaballDensity { density: density.unwrap_or(4.0).max(0.0) },
         "sprites" => RenderStyle::Sprites,
         other => {
-            let styles = ["points", "splats", "stretched", "trails", "metaballs", "metaballs-density", "sprites"];
-            let hint = crate::diagnostic::did_you_mean(other, styles)
+            let hint = crate::diagnostic::did_you_mean(other, RENDER_STYLES)
                 .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
             ck.error(
                 format!("unknown style \"{other}\""),
                 span_of(s),
-                Some(&format!(
-                    "{hint}the styles are points, splats, stretched, trails, metaballs, metaballs-density, sprites"
-                )),
+                Some(&format!("{hint}the styles are {}", RENDER_STYLES.join(", "))),
             );
             RenderStyle::Splats
         }
     }
 }
+
+/// The styles `[render] style` takes; a `[[layer]]` takes those before the metaballs
+/// ([`LAYER_STYLES`]). The schema's choices and the errors' hints both read these.
+pub const RENDER_STYLES: [&str; 7] =
+    ["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"];
+/// The styles of a `[[layer]]`: metaballs are a whole scene's.
+pub const LAYER_STYLES: [&str; 5] = ["points", "sprites", "splats", "stretched", "trails"];
+/// The blends of `[render]`; a layer takes the first two.
+pub const BLENDS: [&str; 3] = ["alpha", "additive", "opaque"];
 
 /// A blend's name.
 fn blend(b: &Spanned<String>, ck: &mut Checker) -> RenderBlend {
@@ -213,7 +219,11 @@ fn blend(b: &Spanned<String>, ck: &mut Checker) -> RenderBlend {
         "additive" => RenderBlend::Additive,
         "opaque" => RenderBlend::Opaque,
         other => {
-            ck.error(format!("unknown blend \"{other}\""), span_of(b), Some("the blends are alpha, additive, opaque"));
+            ck.error(
+                format!("unknown blend \"{other}\""),
+                span_of(b),
+                Some(&format!("the blends are {}", BLENDS.join(", "))),
+            );
             RenderBlend::Alpha
         }
     }

@@ -240,18 +240,23 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
     Some(match (section, key) {
         ("simulation", "integrator") => &crate::convert::INTEGRATORS,
         ("simulation", "precision") => &["f32", "f64"],
-        ("render", "style") => {
-            &["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"]
-        }
-        ("render", "blend") => &["alpha", "additive", "opaque"],
-        ("layer", "style") => &["points", "sprites", "splats", "stretched", "trails"],
-        ("layer", "blend") => &["alpha", "additive"],
+        ("render", "style") => &crate::render_config::RENDER_STYLES,
+        ("render", "blend") => &crate::render_config::BLENDS,
+        ("layer", "style") => &crate::render_config::LAYER_STYLES,
+        ("layer", "blend") => &crate::render_config::BLENDS[..2],
         ("force", key) => return crate::forces::choices(key),
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
         _ => return None,
     })
+}
+
+/// The kinds a `[[collider]]` table may hold (`plane`, `sphere`, `box`): the keys of its serde
+/// type but the layer's `emitters`, so a new kind reaches the editor's switches by itself.
+#[must_use]
+pub fn collider_kinds() -> Vec<&'static str> {
+    crate::forces::fields_of::<crate::spec::ColliderSpec>().into_iter().filter(|k| *k != "emitters").collect()
 }
 
 /// Starting points for new entries of a section: (name, TOML body of one table).
@@ -308,18 +313,26 @@ pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
 #[must_use]
 pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
     match section {
-        "simulation" => &[
-            ("dt", "0.016666"),
-            ("substeps", "1"),
-            ("duration", "10.0"),
-            ("fps", "30.0"),
-            ("seed", "0"),
-            ("integrator", "\"symplectic-euler\""),
-            ("precision", "\"f32\""),
-            ("capacity", "100000"),
-            ("contact_speed", "0.0"),
-            ("trail", "0"),
-        ],
+        "simulation" => {
+            // The core's defaults, so the editor's starting values cannot drift from them.
+            static SIMULATION: std::sync::LazyLock<Vec<(&str, &str)>> = std::sync::LazyLock::new(|| {
+                let d = motes::Settings::default();
+                let leak = |s: String| -> &'static str { s.leak() };
+                vec![
+                    ("dt", leak(format!("{:?}", d.dt))),
+                    ("substeps", leak(d.substeps.to_string())),
+                    ("duration", "10.0"),
+                    ("fps", "30.0"),
+                    ("seed", leak(d.seed.to_string())),
+                    ("integrator", leak(format!("\"{}\"", d.integrator.name()))),
+                    ("precision", "\"f32\""),
+                    ("capacity", leak(d.capacity.to_string())),
+                    ("contact_speed", leak(format!("{:?}", d.contact_speed))),
+                    ("trail", "0"),
+                ]
+            });
+            &SIMULATION
+        }
         "emitter" => &[
             ("name", "\"emitter\""),
             ("rate", "100.0"),

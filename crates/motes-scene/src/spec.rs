@@ -67,6 +67,8 @@ pub struct PairSpec {
     pub periodic: Option<Spanned<f64>>,
     /// Fill a periodic cube with an fcc lattice (which sets the side).
     pub fcc: Option<FccSpec>,
+    /// The emitters whose particles interact (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
     /// Charge of each emitter's particles, coulombs, by emitter name (for `coulomb`).
     pub charges: Option<Spanned<std::collections::BTreeMap<String, f64>>>,
     /// Keep the store in cell order for the neighbour list (default true).

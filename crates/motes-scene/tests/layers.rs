@@ -109,3 +109,52 @@ fn issue_14_unknown_and_empty_layers_are_errors_at_the_name() {
     let Err(err) = motes_scene::load_str("fireworks.toml", &empty, None) else { panic!("an error") };
     assert!(format!("{err:?}").contains("empty emitters list"), "{err:?}");
 }
+
+/// A pair law scoped to one emitter (`emitters = ["a"]` on `[[interaction]]`): its particles
+/// repel one another, the other emitter's particles, as close together, neither feel it nor
+/// push the first ones; with the law on every particle they all move. A checkpoint taken
+/// mid-run resumes bit for bit (the mask is rebuilt in the restored order).
+#[test]
+fn issue_14_a_scoped_pair_law_acts_only_among_its_emitters_particles() {
+    let scene = |scope: &str| {
+        format!(
+            r#"
+[simulation]
+dt = 0.001
+[[emitter]]
+name = "a"
+shape = {{ box = {{ half = [0.05, 0.05, 0.05] }} }}
+bursts = [{{ time = 0, count = 40 }}]
+speed = 0
+lifetime = 100
+[[emitter]]
+name = "b"
+shape = {{ box = {{ half = [0.05, 0.05, 0.05] }} }}
+bursts = [{{ time = 0, count = 40 }}]
+speed = 0
+lifetime = 100
+[[interaction]]
+pair = {{ law = {{ inverse_square = {{ k = 0.001, softening = 0.01 }} }}, cutoff = 0.5, skin = 0.05 {scope} }}
+"#
+        )
+    };
+    let spread = |s: &ParticleSystem, tag: u32| {
+        let p = s.particles();
+        (0..p.len()).filter(|&i| p.tags()[i] == tag).map(|i| p.velocities()[i].length()).fold(0.0f32, f32::max)
+    };
+    let mut scoped = system("scoped.toml", &scene(r#", emitters = ["a"]"#));
+    let mut whole = system("whole.toml", &scene(""));
+    run(&mut scoped, 50);
+    run(&mut whole, 50);
+    assert!(spread(&scoped, 0) > 0.01, "the scope's particles repel: {}", spread(&scoped, 0));
+    assert_eq!(spread(&scoped, 1), 0.0, "the others feel nothing");
+    assert!(spread(&whole, 1) > 0.01, "unscoped, every particle feels it");
+    // Resume: a checkpoint at step 20 and 30 more steps equal 50 straight steps.
+    let mut a = system("scoped.toml", &scene(r#", emitters = ["a"]"#));
+    run(&mut a, 20);
+    let snap = a.snapshot();
+    let mut b = system("scoped.toml", &scene(r#", emitters = ["a"]"#));
+    b.restore(&snap).expect("restores");
+    run(&mut b, 30);
+    assert_eq!(b.snapshot(), scoped.snapshot());
+}

@@ -158,19 +158,24 @@ pub fn velocity_lines(out: &mut Lines, frame: &crate::worker::Frame, seconds: f3
     }
 }
 
+/// A prop's shape as a mesh about its own origin: what the viewer draws and `motes render`
+/// renders (one function, so the two cannot differ).
+#[must_use]
+pub fn prop_mesh(shape: &PropShape) -> motes_render::Mesh {
+    match *shape {
+        PropShape::Sphere { radius, slices, stacks } => motes_render::Mesh::sphere(radius, slices, stacks),
+        PropShape::Cylinder { radius, height, taper, slices } => {
+            motes_render::Mesh::tapered_cylinder(radius, height, taper, slices)
+        }
+        PropShape::Torus { major, minor, slices, stacks } => motes_render::Mesh::torus(major, minor, slices, stacks),
+    }
+}
+
 /// The props as shaded triangles (x, y, z, nx, ny, nz, r, g, b per vertex).
 pub fn prop_triangles(props: &[PropConfig]) -> Vec<f32> {
     let mut out = Vec::new();
     for prop in props {
-        let mesh = match prop.shape {
-            PropShape::Sphere { radius, slices, stacks } => motes_render::Mesh::sphere(radius, slices, stacks),
-            PropShape::Cylinder { radius, height, taper, slices } => {
-                motes_render::Mesh::tapered_cylinder(radius, height, taper, slices)
-            }
-            PropShape::Torus { major, minor, slices, stacks } => {
-                motes_render::Mesh::torus(major, minor, slices, stacks)
-            }
-        };
+        let mesh = prop_mesh(&prop.shape);
         let c = prop.color;
         for tri in &mesh.triangles {
             for &v in tri {

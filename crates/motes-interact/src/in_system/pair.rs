@@ -22,6 +22,9 @@ pub struct PairInteraction {
     /// Charge of the particles of each emitter, coulombs, by emitter index (the particles'
     /// tag); particles of other tags carry none. Default: none (Coulomb's law does nothing).
     pub charges: Vec<f64>,
+    /// The particles the law acts among (a layer: emitters' tags); the others neither feel nor
+    /// exert it. Default all.
+    pub scope: motes::Scope,
     /// Ask the system to put the particles in cell order ([`Interaction::reorder`]; from
     /// 2,048 particles, with a finite cutoff) when the list is about to need rebuilding (some
     /// particle carried on for a sub-step by its velocity and acceleration would have moved 0.49 skin,
@@ -63,6 +66,7 @@ impl PairInteraction {
             law,
             domain: Domain::open(),
             charges: Vec::new(),
+            scope: motes::Scope::All,
             reorder: true,
             sort_cells: CellList::default(),
             order: Vec::new(),
@@ -114,7 +118,24 @@ impl PairInteraction {
     /// potential energy and virial. With `rebuild_every`, only the first evaluation of sub-step
     /// `tick` counts towards the rebuilds (`None`: a diagnostic, which never counts), so that N
     /// means N steps.
+    /// The list's mask for a scoped law: which particles, in `order` of the store (or its own
+    /// order), are in the scope.
+    fn mark(&mut self, tags: &[u32], order: Option<&[u32]>) {
+        if self.scope.is_all() {
+            return;
+        }
+        let scope = self.scope;
+        self.list.keep.clear();
+        match order {
+            Some(o) => self.list.keep.extend(o.iter().map(|&k| scope.contains(tags[k as usize]))),
+            None => self.list.keep.extend(tags.iter().map(|&t| scope.contains(t))),
+        }
+    }
+
     fn compute(&mut self, p: &Particles, tick: Option<u64>, out: &mut [DVec3]) -> PairSums {
+        self.mark(p.tags(), None);
+        // A list built before the mask was known (a restored one) is filtered now.
+        self.list.apply_keep();
         let weight = self.law.weight();
         let mass = (weight == crate::pair::Weight::Mass).then_some(&mut self.mass);
         read(p, &self.domain, &mut self.pos, mass);
@@ -305,11 +326,15 @@ impl Interaction for PairInteraction {
         self.sort_cells.build_fine(&self.sorted_pos, reach, 1, &self.domain);
         self.resort = false;
         if self.sort_cells.in_cell_order() {
+            self.mark(p.tags(), None);
             self.list.build_sorted(&self.sorted_pos, &self.domain);
             return None;
         }
         self.order.clear();
         self.order.extend_from_slice(self.sort_cells.order());
+        let order = std::mem::take(&mut self.order);
+        self.mark(p.tags(), Some(&order));
+        self.order = order;
         // Built now, in the order the store will hold (`resort` would have waited for the
         // forces, after velocity Verlet's drift has moved the particles).
         self.pos.clear();

@@ -52,7 +52,7 @@ impl ViewerApp {
         let mut changes = Vec::new();
         if self.stash.resilience.is_empty() {
             for i in 0..self.entries("collider") {
-                for kind in ["plane", "sphere", "box"] {
+                for kind in motes_scene::schema::collider_kinds() {
                     let base = vec![Seg::Key("collider".into()), Seg::Index(i), Seg::Key(kind.into())];
                     if self.doc.get(&base).is_none() {
                         continue;
