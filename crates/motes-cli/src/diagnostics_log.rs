@@ -123,6 +123,17 @@ impl DiagnosticsLog {
         f(out).map_err(|e| CliError::Run(format!("cannot write the diagnostics log {}: {e}", self.path.display())))
     }
 
+    /// Puts the rows so far at the log's name, atomically, the log staying open: done with
+    /// every checkpoint, so that a run killed outright (kill -9, a power cut) and resumed from its
+    /// last checkpoint keeps every row before it.
+    pub fn publish(&mut self) -> Result<(), CliError> {
+        let fail =
+            |e: std::io::Error| CliError::Run(format!("cannot write the diagnostics log {}: {e}", self.path.display()));
+        self.out.as_mut().expect("an open log").flush().map_err(fail)?;
+        let rows = std::fs::read(&self.tmp).map_err(fail)?;
+        motes_io::write_atomic(&self.path, &rows).map_err(fail)
+    }
+
     /// A row for `sys` after `step` steps, if `step` is a multiple of the interval.
     pub fn sample(&mut self, step: u64, sys: &mut ParticleSystem) -> Result<(), CliError> {
         if step.is_multiple_of(self.every) { self.row(step, sys) } else { Ok(()) }

@@ -75,7 +75,8 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let every = a.checkpoint_every;
     let mut last_written = None;
     let ran = pool.install(|| {
-        let on_step = |steps: u64, sys: &mut motes::ParticleSystem| match &mut log {
+        let log = std::cell::RefCell::new(&mut log);
+        let on_step = |steps: u64, sys: &mut motes::ParticleSystem| match log.borrow_mut().as_mut() {
             Some(log) => log.sample(steps, sys),
             None => Ok(()),
         };
@@ -99,6 +100,10 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             }
             let frames_done = fs.index as u64 + 1;
             if every.is_some_and(|n| frames_done.is_multiple_of(n)) {
+                // The log's rows first: the checkpoint never gets ahead of the published log.
+                if let Some(log) = log.borrow_mut().as_mut() {
+                    log.publish()?;
+                }
                 checkpoint::write(&ckp_path, scene, frames_done)?;
                 last_written = Some(frames_done);
             }

@@ -830,3 +830,45 @@ fn issue_5_plasma_ions_pair_up_with_unlike_charges() {
     println!("plasma: unlike/like nearest-neighbour distance {start:.2} at the start, {paired:.2} after 1.5 s");
     assert!(paired < 0.65, "unlike neighbours {paired}× as far as like ones after 1.5 s");
 }
+
+/// A run killed outright (SIGKILL: no handler runs) and resumed from its last checkpoint has the
+/// same diagnostics log, row for row, as a run never stopped (issue 15): the log is published
+/// with every checkpoint.
+#[cfg(unix)]
+#[test]
+fn issue_15_the_diagnostics_log_survives_kill_9_and_resume() {
+    let d = temp_dir("kill9");
+    let (ckp, log, whole) = (d.join("box.ckp"), d.join("log.csv"), d.join("whole.csv"));
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let child = Command::new(env!("CARGO_BIN_EXE_motes"))
+        .args(["run", "box", "--steps", "1000000", "-q", "--checkpoint-every", "2", "--checkpoint", &s(&ckp)])
+        .args(["--diagnostics", &s(&log), "--diagnostics-every", "3"])
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !ckp.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    Command::new("kill").args(["-KILL", &child.id().to_string()]).status().unwrap();
+    let _ = child.wait_with_output();
+    let resumed = motes(&[
+        "run",
+        "box",
+        "--steps",
+        "400",
+        "-q",
+        "--resume",
+        &s(&ckp),
+        "--diagnostics",
+        &s(&log),
+        "--diagnostics-every",
+        "3",
+    ]);
+    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+    let straight =
+        motes(&["run", "box", "--steps", "400", "-q", "--diagnostics", &s(&whole), "--diagnostics-every", "3"]);
+    assert!(straight.status.success());
+    let (a, b) = (std::fs::read_to_string(&log).unwrap(), std::fs::read_to_string(&whole).unwrap());
+    assert_eq!(a.lines().count(), b.lines().count(), "rows lost");
+    assert!(a == b, "the resumed log differs from the uninterrupted one");
+}

@@ -70,6 +70,11 @@ pub fn pair_forces(
         list.update(pos, domain);
     }
     let list = &*list;
+    if !all_pairs && list.overfull {
+        // The particles collapsed (see `VerletList::overfull`): no meaningful force.
+        force.fill(DVec3::NAN);
+        return PairSums { potential: f64::NAN, virial: f64::NAN };
+    }
     // Small systems in one chunk, serially (thread hand-offs would cost more than the sum).
     let chunks = if n < SERIAL_BELOW { 1 } else { CHUNKS };
     buffers.resize_with(chunks, Vec::new);

@@ -43,7 +43,16 @@ pub struct VerletList {
     pub keep: Vec<bool>,
     /// The build count at which `keep` was last applied.
     kept_at: usize,
+    /// The last build stopped at [`MAX_PAIRS_PER_PARTICLE`] pairs a particle on average: the
+    /// particles have collapsed onto one another (a blown-up step), and forces from this list
+    /// would be meaningless. The pair law then reports non-finite forces, which stop the run
+    /// with the system's blow-up message, instead of a list of n²/2 pairs exhausting memory.
+    pub overfull: bool,
 }
+
+/// More later neighbours than this a particle on average, within one chunk of particles, is a
+/// collapse, not a simulation (a dense liquid has ~40 within 2.8σ).
+pub const MAX_PAIRS_PER_PARTICLE: usize = 1024;
 
 impl VerletList {
     /// What rebuilds the list exactly as it is, for checkpoints: the positions of its last
@@ -174,6 +183,8 @@ impl VerletList {
         }
         let r2 = reach * reach;
         let per = 2048;
+        let max_pairs = per * MAX_PAIRS_PER_PARTICLE;
+        let overfull = std::sync::atomic::AtomicBool::new(false);
         self.chunks.resize_with(pos.len().div_ceil(per), Default::default);
         let cells = &self.cells;
         if self.sorted_build {
@@ -196,6 +207,11 @@ impl VerletList {
                     }
                     let x = w.at(i);
                     let first = neighbors.len();
+                    if first > max_pairs {
+                        overfull.store(true, std::sync::atomic::Ordering::Relaxed);
+                        counts.push(0);
+                        continue;
+                    }
                     for &(other, shift) in &stencil {
                         let mut range = cells.cell_range(other as usize);
                         if other as usize == cell {
@@ -206,6 +222,7 @@ impl VerletList {
                     counts.push((neighbors.len() - first) as u32);
                 }
             });
+            self.overfull = overfull.into_inner();
             self.join_chunks(pos);
             return;
         }
@@ -215,6 +232,11 @@ impl VerletList {
             for i in c * per..((c + 1) * per).min(pos.len()) {
                 let x = pos[i];
                 let first = neighbors.len();
+                if first > max_pairs {
+                    overfull.store(true, std::sync::atomic::Ordering::Relaxed);
+                    counts.push(0);
+                    continue;
+                }
                 cells.for_each_candidate(x, domain, |j| {
                     if j as usize > i && domain.delta(x, pos[j as usize]).length_squared() <= r2 {
                         neighbors.push(j);
@@ -224,6 +246,7 @@ impl VerletList {
                 counts.push((neighbors.len() - first) as u32);
             }
         });
+        self.overfull = overfull.into_inner();
         self.join_chunks(pos);
     }
 

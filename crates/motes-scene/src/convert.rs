@@ -61,6 +61,29 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         None => 1,
     };
     let duration = sim.duration.as_ref().map_or(10.0, |s| ck.positive(s, "the duration", "seconds"));
+    // The step and the clock are f32 in an f32 system: dt must be an ordinary f32, and a step
+    // cannot be longer than the whole run.
+    if let Some(s) = &sim.dt
+        && dt.is_finite()
+        && dt > 0.0
+    {
+        let as_f32 = dt as f32;
+        if !(as_f32.is_normal()) {
+            ck.error(
+                format!("the time step dt = {dt} s is outside what an f32 clock can step by (about 1e-38 to 3e38 s)"),
+                span_of(s),
+                Some("give dt in seconds, for example 0.004"),
+            );
+        } else if sim.steps.is_none() && dt > duration as f64 {
+            ck.error(
+                format!(
+                    "the time step dt = {dt} s is longer than the run (duration = {duration} s): no whole step fits"
+                ),
+                span_of(s),
+                Some("lower dt, or lengthen the duration"),
+            );
+        }
+    }
     let steps = match (&sim.steps, &sim.duration) {
         (Some(n), Some(_)) => {
             ck.error(

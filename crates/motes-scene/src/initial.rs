@@ -142,7 +142,20 @@ fn add(sys: &mut ParticleSystem, row: Row, id: Option<u64>, line: usize) -> Resu
 
 /// Reads `path` (CSV, or PLY by its extension) and adds its particles to `sys`. Errors name
 /// the row and column.
-pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
+pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem, max_bytes: u64) -> Result<usize, String> {
+    // A device or a pipe (`/dev/zero`) is refused before a byte is read, a file beyond the
+    // memory budget by its size (its particles could not fit anyway).
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if !meta.is_file() {
+        return Err("not a regular file".into());
+    }
+    if meta.len() > max_bytes {
+        return Err(format!(
+            "the file is {}, beyond the memory limit of {}: raise it with `[limits] max_memory_mb` or --max-memory",
+            crate::limits::human_bytes(meta.len()),
+            crate::limits::human_bytes(max_bytes)
+        ));
+    }
     if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply")) {
         return load_ply(path, sys);
     }

@@ -280,7 +280,8 @@ impl Emitter {
                     }
                     state.alive += 1;
                     state.emitted += 1;
-                    step.remaining.push((step.t1 - birth).clamp(0.0, step.t1 - step.t0));
+                    // max/min, not clamp: a non-finite step (reported as a blow-up later) must not panic here.
+                    step.remaining.push((step.t1 - birth).min(step.t1 - step.t0).max(0.0));
                     step.births.push(crate::events::BirthEvent {
                         id,
                         emitter: step.tag,
