@@ -181,7 +181,7 @@ impl Mutator {
         let at = self.below(lines.len());
         match self.below(9) {
             // A number replaced by an extreme.
-            0 | 1 | 2 => {
+            0..=2 => {
                 let line = &lines[at];
                 let spans = number_spans(line);
                 if let Some(&(a, b)) = spans.get(self.below(spans.len().max(1))) {
@@ -307,7 +307,7 @@ pub fn check(text: &str, steps: usize, bound: Duration, rng: &mut Stream) -> Out
             }
         }
         // One input in four also damages a checkpoint of what it loaded (the reader's share).
-        if flip % 4 != 0 {
+        if !flip.is_multiple_of(4) {
             return Outcome::Ran;
         }
         let mut snap = sys.snapshot();
