@@ -51,6 +51,9 @@ fn issue_3_every_bad_scene_gets_a_clear_message_and_no_panic() {
         if secs > 20.0 {
             problems.push(format!("took {secs:.1} s (limit 20 s, a debug build)"));
         }
+        if stderr.len() > 8192 {
+            problems.push(format!("{} bytes of messages (a huge value echoed whole?)", stderr.len()));
+        }
         if stderr.contains("panicked") {
             problems.push("panicked".to_string());
         }

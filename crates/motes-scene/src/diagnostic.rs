@@ -88,6 +88,40 @@ impl SceneError {
     }
 }
 
+/// `s` cut to about 240 bytes, with `…` where it was cut.
+fn shorten(s: &str) -> String {
+    if s.len() <= 240 {
+        return s.to_string();
+    }
+    let mut end = 200;
+    while !s.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}… ({} bytes)", &s[..end], s.len())
+}
+
+/// The part of a long source line worth echoing around byte column `col`: at most 160 bytes
+/// (a 0.8 MB line is not printed whole), with `…` where it was cut; returns the text, the
+/// caret's offset in it, and the bytes left after the caret.
+fn window(line: &str, col: usize) -> (String, usize, usize) {
+    const SHOWN: usize = 160;
+    let col = col.min(line.len());
+    if line.len() <= SHOWN {
+        return (line.to_string(), col, line.len() - col);
+    }
+    let mut from = col.saturating_sub(60);
+    while !line.is_char_boundary(from) {
+        from -= 1;
+    }
+    let mut to = (from + SHOWN).min(line.len());
+    while !line.is_char_boundary(to) {
+        to -= 1;
+    }
+    let (pre, post) = (if from > 0 { "…" } else { "" }, if to < line.len() { "…" } else { "" });
+    let at = line[from..col].chars().count() + pre.chars().count();
+    (format!("{pre}{}{post}", &line[from..to]), at, to.saturating_sub(col))
+}
+
 /// One finding as plain text: location, message, the offending line with a caret, the hint.
 #[must_use]
 pub fn render_plain(file: &str, text: &str, f: &Finding) -> String {
@@ -95,15 +129,19 @@ pub fn render_plain(file: &str, text: &str, f: &Finding) -> String {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
+    // A message quoting a huge value is cut, like the line below it.
+    let message = shorten(&f.message);
+    let f = &Finding { message, ..f.clone() };
     let mut out = match &f.span {
         Some(span) => {
             let (line, col) = line_col(text, span.start);
             let src_line = text.lines().nth(line - 1).unwrap_or("");
-            let width = (span.end.saturating_sub(span.start)).clamp(1, src_line.len().saturating_sub(col - 1).max(1));
+            let (shown, at, room) = window(src_line, col - 1);
+            let width = (span.end.saturating_sub(span.start)).clamp(1, room.max(1));
             format!(
-                "{file}:{line}:{col}: {kind}: {}\n  {line:>4} | {src_line}\n       | {}{}",
+                "{file}:{line}:{col}: {kind}: {}\n  {line:>4} | {shown}\n       | {}{}",
                 f.message,
-                " ".repeat(col - 1),
+                " ".repeat(at),
                 "^".repeat(width)
             )
         }

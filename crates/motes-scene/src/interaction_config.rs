@@ -182,6 +182,15 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
 }
 
 /// `v` when finite and in [lo, hi] (lo excluded when `open_lo`); an error at `at` otherwise.
+/// True if every component of `v` is finite; an error naming `what` otherwise.
+fn finite3(ck: &mut Checker, v: [f32; 3], what: &str, at: Option<std::ops::Range<usize>>) -> bool {
+    let ok = v.iter().all(|c| c.is_finite());
+    if !ok {
+        ck.error(format!("{what} must have finite components, found {v:?}"), at, Some("give metres (or m/s), e.g. [0, 1, 0]"));
+    }
+    ok
+}
+
 fn in_range(
     ck: &mut Checker,
     v: f64,
@@ -259,6 +268,12 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
         if !(central_ok && bodies_ok) {
             continue;
         }
+        let finite = finite3(ck, spec.center, "the disk's centre", span_of(d))
+            & spec.velocity.is_none_or(|v| finite3(ck, v, "the disk's velocity", span_of(d)))
+            & spec.normal.is_none_or(|n| finite3(ck, n, "the disk's normal", span_of(d)));
+        if !finite {
+            continue;
+        }
         let centre = Vec3::from(spec.center);
         let drift = spec.velocity.map_or(Vec3::ZERO, Vec3::from);
         let normal = spec.normal.map_or(Vec3::Y, Vec3::from).normalize_or(Vec3::Y);
@@ -326,6 +341,17 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
             "the drag coefficient",
             at.clone(),
         );
+    // Every point and velocity of the network: finite, or an error (not a silent NaN cloth).
+    let points: Vec<(&str, Option<[f32; 3]>)> = vec![
+        ("the rope's start", s.rope.as_ref().map(|r| r.start)),
+        ("the rope's end", s.rope.as_ref().map(|r| r.end)),
+        ("the cloth's origin", s.cloth.as_ref().map(|c| c.origin)),
+        ("the lattice's origin", s.lattice.as_ref().map(|l| l.origin)),
+        ("the wind", s.wind),
+    ];
+    let ok = points.into_iter().filter_map(|(what, p)| p.map(|p| (what, p))).fold(ok, |ok, (what, p)| {
+        finite3(ck, p, what, at.clone()) & ok
+    });
     let (count, spacing) = match (&s.rope, &s.cloth, &s.lattice) {
         (Some(r), None, None) => (u64::from(r.points), 1.0),
         (None, Some(c), None) => (u64::from(c.width) * u64::from(c.height), c.spacing),
