@@ -377,6 +377,20 @@ impl ParticleSystem {
         if let Some(cause) = self.forces.iter().find_map(|f| f.kind.blow_up_cause(h)) {
             return cause;
         }
+        // The forces between particles on this one, when they are what grew: name them.
+        if let Some(f) = self.scratch.interaction_forces.get(index).copied()
+            && !self.interactions.is_empty()
+            && (!f.is_finite() || f.length() > 1e6 * m.max(1e-30))
+        {
+            let names: Vec<String> = self.interactions.iter().map(|i| i.describe()).collect();
+            let size = if f.is_finite() { format!("{:.3e} N", f.length()) } else { "a non-finite value".into() };
+            return format!(
+                "the forces between particles ({}) on this particle grew to {size} with Δt = {h} s: particles came \
+                 too close or moved too far in one step; lower dt or raise substeps (a pair law: raise its softening; \
+                 springs: implicit = true)",
+                names.join("; ")
+            );
+        }
         format!("forces too strong for the time step Δt = {h} s; lower dt or raise substeps")
     }
 }
