@@ -37,6 +37,10 @@ pub fn resume(path: &Path, scene: &mut Scene) -> Result<u64, CliError> {
     if !meta.is_file() {
         return Err(bad("not a regular file".into()));
     }
+    // Its state must fit the scene's memory limit; a larger file is not its checkpoint.
+    if meta.len() > scene.budget.max_memory.saturating_mul(2).saturating_add(1 << 20) {
+        return Err(bad(format!("it is {} bytes, beyond what this scene's state can be", meta.len())));
+    }
     let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
     if bytes.len() < 52 || &bytes[..8] != MAGIC {
         return Err(bad("not a motes checkpoint".into()));

@@ -150,6 +150,16 @@ pub struct ExportArgs {
     /// Print nothing but errors and the final line.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write a checkpoint every N frames (and at the end, and when interrupted).
+    #[arg(long, value_name = "N")]
+    pub checkpoint_every: Option<u64>,
+    /// Where checkpoints go. Default: OUT/SCENE.checkpoint.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue an interrupted export from its checkpoint: the frames after it are written,
+    /// those before it are kept (not for USDA, which is one file).
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

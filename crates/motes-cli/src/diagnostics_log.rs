@@ -131,7 +131,22 @@ impl DiagnosticsLog {
             |e: std::io::Error| CliError::Run(format!("cannot write the diagnostics log {}: {e}", self.path.display()));
         self.out.as_mut().expect("an open log").flush().map_err(fail)?;
         let rows = std::fs::read(&self.tmp).map_err(fail)?;
-        motes_io::write_atomic(&self.path, &rows).map_err(fail)
+        // Not `write_atomic`: its temporary name is this log's own streaming file.
+        let mut copy = self.tmp.clone().into_os_string();
+        copy.push(".pub");
+        let copy = PathBuf::from(copy);
+        motes_io::note_pending(&copy);
+        let done = (|| {
+            let mut f = std::fs::File::create(&copy)?;
+            f.write_all(&rows)?;
+            f.sync_all()?;
+            std::fs::rename(&copy, &self.path)
+        })();
+        if done.is_err() {
+            let _ = std::fs::remove_file(&copy);
+        }
+        motes_io::forget_pending(&copy);
+        done.map_err(fail)
     }
 
     /// A row for `sys` after `step` steps, if `step` is a multiple of the interval.

@@ -100,7 +100,7 @@ pub fn load(args: &SimArgs, quiet: bool) -> Result<Scene, CliError> {
     if let Some(s) = args.seed {
         scene.system.settings.seed = s;
     }
-    within_limits(&scene, &limits)?;
+    within_limits(&scene)?;
     Ok(scene)
 }
 
@@ -110,13 +110,17 @@ pub fn limits(args: &SimArgs) -> motes_scene::Limits {
     motes_scene::Limits {
         max_memory: args.max_memory.map_or(d.max_memory, |m| m.saturating_mul(1 << 20)),
         max_steps: args.max_steps.unwrap_or(d.max_steps),
+        hard_memory: args.max_memory.is_some(),
+        hard_steps: args.max_steps.is_some(),
     }
 }
 
 /// The run's sub-steps (after --duration, --steps, --frame or --time) within the limit.
-pub fn within_limits(scene: &Scene, limits: &motes_scene::Limits) -> Result<(), CliError> {
+/// The limit is the one in force for the scene (its `[limits]` over the defaults, or the
+/// command line's), as loading found it.
+pub fn within_limits(scene: &Scene) -> Result<(), CliError> {
     let substeps = scene.steps.checked_mul(scene.system.settings.substeps.max(1) as u64);
-    let max = limits.max_steps.max(scene.budget.substeps.unwrap_or(0));
+    let max = scene.budget.max_steps;
     match substeps {
         Some(n) if n <= max => Ok(()),
         _ => Err(CliError::Usage(format!(

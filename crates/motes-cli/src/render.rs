@@ -199,7 +199,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         frames::frame_count(scene.steps, scene.step_length(), fps as f64) - 1
     });
     // --frame, --time and --frames may ask for a longer run than the scene.
-    frames::within_limits(&scene, &frames::limits(&a.sim))?;
+    frames::within_limits(&scene)?;
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut renderer = Renderer::default();
     let props = props(&scene)?;

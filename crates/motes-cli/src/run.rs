@@ -164,9 +164,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
 
 /// This command line again, every flag kept, with `--resume CHECKPOINT` in place of any
 /// earlier one: what continues the run as it was asked for.
-fn resume_command(checkpoint: &std::path::Path) -> String {
+pub fn resume_command(checkpoint: &std::path::Path) -> String {
     let mut words = vec!["motes".to_string()];
-    let mut args = std::env::args().skip(1);
+    let mut args = std::env::args_os().skip(1).map(|a| a.to_string_lossy().into_owned());
     while let Some(arg) = args.next() {
         if arg == "--resume" {
             args.next();

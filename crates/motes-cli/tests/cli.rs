@@ -872,3 +872,81 @@ fn issue_15_the_diagnostics_log_survives_kill_9_and_resume() {
     assert_eq!(a.lines().count(), b.lines().count(), "rows lost");
     assert!(a == b, "the resumed log differs from the uninterrupted one");
 }
+
+/// `motes export --resume` continues an interrupted export (issue 15): the frames after the
+/// checkpoint are written, and every file equals the one an uninterrupted export writes; the
+/// VTP collection lists every frame.
+#[test]
+fn issue_15_an_export_resumes_from_its_checkpoint() {
+    let d = temp_dir("export-resume");
+    let (split, whole) = (d.join("split"), d.join("whole"));
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let ckp = d.join("f.ckp");
+    // The first 0.2 s with checkpoints, then resumed to 0.5 s.
+    let first = motes(&[
+        "export",
+        "fountain",
+        "--format",
+        "vtp",
+        "--out",
+        &s(&split),
+        "--duration",
+        "0.2",
+        "-q",
+        "--checkpoint-every",
+        "2",
+        "--checkpoint",
+        &s(&ckp),
+    ]);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let rest = motes(&[
+        "export",
+        "fountain",
+        "--format",
+        "vtp",
+        "--out",
+        &s(&split),
+        "--duration",
+        "0.5",
+        "-q",
+        "--resume",
+        &s(&ckp),
+    ]);
+    assert!(rest.status.success(), "{}", String::from_utf8_lossy(&rest.stderr));
+    let all = motes(&["export", "fountain", "--format", "vtp", "--out", &s(&whole), "--duration", "0.5", "-q"]);
+    assert!(all.status.success());
+    let mut names: Vec<String> =
+        std::fs::read_dir(&whole).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+    names.sort();
+    assert!(names.len() >= 15, "{names:?}");
+    for n in &names {
+        let (a, b) = (std::fs::read(split.join(n)).unwrap(), std::fs::read(whole.join(n)).unwrap());
+        assert!(a == b, "{n} differs between the resumed and the uninterrupted export");
+    }
+    // A USDA export cannot be resumed: a clear error.
+    let usda = motes(&["export", "fountain", "--format", "usda", "--out", &s(&split), "--resume", &s(&ckp)]);
+    assert_eq!(usda.status.code(), Some(2));
+}
+
+/// A scene may raise the default limits with `[limits]`; `--max-memory` on the command line
+/// is a hard cap that the scene cannot raise (issue 15).
+#[test]
+fn issue_15_the_command_lines_memory_limit_is_a_hard_cap() {
+    let d = temp_dir("limits");
+    let scene = d.join("big.toml");
+    std::fs::write(
+        &scene,
+        "[simulation]\ncapacity = 100000000\n[limits]\nmax_memory_mb = 20000\n[[emitter]]\nrate = 10\n",
+    )
+    .unwrap();
+    let ok = motes(&["validate", scene.to_str().unwrap()]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(
+        String::from_utf8_lossy(&ok.stdout).contains("needs about 14.2 GiB"),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
+    let capped = motes(&["run", scene.to_str().unwrap(), "--steps", "1", "-q", "--max-memory", "64"]);
+    assert_eq!(capped.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&capped.stderr).contains("above the limit of 64.0 MiB"));
+}

@@ -282,7 +282,7 @@ pub enum Outcome {
 /// Limits for fuzzed scenes: small, so a mutated capacity cannot take the machine.
 #[must_use]
 pub fn limits() -> motes_scene::Limits {
-    motes_scene::Limits { max_memory: 256 << 20, max_steps: 10_000_000 }
+    motes_scene::Limits { max_memory: 256 << 20, max_steps: 10_000_000, hard_memory: true, hard_steps: true }
 }
 
 /// Loads `text` and, if it loads, takes `steps` steps, then checkpoints the system and

@@ -70,11 +70,10 @@ pub fn pair_forces(
         list.update(pos, domain);
     }
     let list = &*list;
-    if !all_pairs && list.overfull {
-        // The particles collapsed (see `VerletList::overfull`): no meaningful force.
-        force.fill(DVec3::NAN);
-        return PairSums { potential: f64::NAN, virial: f64::NAN };
-    }
+    // A list that stopped at its cap (more than `MAX_PAIRS_PER_PARTICLE` neighbours a particle:
+    // everything within one reach) gives way to the sum over all pairs, each law still cut
+    // off: the same forces, O(n²) time, no memory.
+    let all_pairs = all_pairs || list.overfull;
     // Small systems in one chunk, serially (thread hand-offs would cost more than the sum).
     let chunks = if n < SERIAL_BELOW { 1 } else { CHUNKS };
     buffers.resize_with(chunks, Vec::new);

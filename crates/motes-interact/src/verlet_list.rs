@@ -43,15 +43,17 @@ pub struct VerletList {
     pub keep: Vec<bool>,
     /// The build count at which `keep` was last applied.
     kept_at: usize,
-    /// The last build stopped at [`MAX_PAIRS_PER_PARTICLE`] pairs a particle on average: the
-    /// particles have collapsed onto one another (a blown-up step), and forces from this list
-    /// would be meaningless. The pair law then reports non-finite forces, which stop the run
-    /// with the system's blow-up message, instead of a list of n²/2 pairs exhausting memory.
+    /// Scratch for [`VerletList::set_keep`].
+    scratch_keep: Vec<bool>,
+    /// The last build stopped at [`MAX_PAIRS_PER_PARTICLE`] pairs a particle on average (nearly
+    /// every particle within one reach of the others: a dense burst, or a step that collapsed
+    /// them): the pair sum then goes over all pairs instead (`pair_sum::pair_forces`), rather
+    /// than keep a list of n²/2 pairs that would exhaust memory.
     pub overfull: bool,
 }
 
-/// More later neighbours than this a particle on average, within one chunk of particles, is a
-/// collapse, not a simulation (a dense liquid has ~40 within 2.8σ).
+/// More later neighbours than this a particle on average, within one chunk of particles, and
+/// the list is not worth keeping (a dense liquid has ~40 within 2.8σ).
 pub const MAX_PAIRS_PER_PARTICLE: usize = 1024;
 
 impl VerletList {
@@ -270,6 +272,21 @@ impl VerletList {
         self.apply_keep();
     }
 
+    /// Sets the mask of the particles kept; a mask that differs from the one in force (a
+    /// particle's slot now holds one of another emitter, with nothing moved far enough to
+    /// rebuild) forces a rebuild at the next update, since filtered pairs cannot come back.
+    pub fn set_keep(&mut self, keep: impl Iterator<Item = bool>) {
+        self.scratch_keep.clear();
+        self.scratch_keep.extend(keep);
+        if self.scratch_keep != self.keep {
+            std::mem::swap(&mut self.keep, &mut self.scratch_keep);
+            if self.kept_at == self.builds && self.builds > 0 {
+                // Built and filtered with another mask: stale.
+                self.reference.clear();
+            }
+        }
+    }
+
     /// Drops the pairs `keep` excludes, once per build (a no-op without a mask, or when it no
     /// longer fits the particles, which the caller's next mask fixes). Returns whether the list
     /// is filtered for this build.
@@ -486,4 +503,42 @@ fn moved_beyond<A: Fn(usize) -> DVec3 + Sync>(
         return (0..blocks).into_par_iter().with_min_len(16).any(|k| farthest(k) > limit);
     }
     (0..blocks).any(|k| farthest(k) > limit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(n: usize) -> Vec<DVec3> {
+        (0..n).map(|i| DVec3::new(i as f64 * 0.125, 0.0, 0.0)).collect()
+    }
+
+    /// A mask drops the pairs with an unmarked particle; a different mask on the same,
+    /// unmoved particles forces a rebuild (filtered pairs cannot come back otherwise).
+    #[test]
+    fn a_changed_mask_rebuilds_the_list() {
+        let (pos, domain) = (line(10), Domain::open());
+        let mut list = VerletList::new(0.25, 0.05);
+        list.set_keep((0..10).map(|i| i % 2 == 0));
+        assert!(list.update(&pos, &domain));
+        let kept: usize = (0..10).map(|i| list.of(i).len()).sum();
+        // Even particles 0.25 apart, within the reach 0.3: 0-2, 2-4, 4-6, 6-8.
+        assert_eq!(kept, 4);
+        assert!(!list.update(&pos, &domain), "nothing moved, same mask: no rebuild");
+        list.set_keep((0..10).map(|_| true));
+        assert!(list.update(&pos, &domain), "a new mask rebuilds");
+        let all: usize = (0..10).map(|i| list.of(i).len()).sum();
+        // Every particle with its next two (0.125 and 0.25 away): 9 + 8.
+        assert_eq!(all, 17);
+    }
+
+    /// Everything within one reach of everything: the build stops at its cap and says so.
+    #[test]
+    fn a_collapsed_cloud_stops_the_build_at_its_cap() {
+        let pos = vec![DVec3::ZERO; 3000];
+        let mut list = VerletList::new(1.0, 0.1);
+        list.build(&pos, &Domain::open());
+        assert!(list.overfull);
+        assert!(list.pairs() <= 3000 * MAX_PAIRS_PER_PARTICLE + 2048 * 3000);
+    }
 }

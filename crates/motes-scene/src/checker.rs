@@ -136,6 +136,33 @@ impl Checker {
         v
     }
 
+    /// Keyframe times must be finite and increase: two keys at one time (or out of order) are
+    /// an error, not a silent jump.
+    pub(crate) fn key_times(
+        &mut self,
+        times: impl Iterator<Item = f32>,
+        what: &str,
+        span: Option<Range<usize>>,
+    ) -> bool {
+        let mut last = f32::NEG_INFINITY;
+        for t in times {
+            if !t.is_finite() {
+                self.error(format!("{what}: a key's time must be a finite number, found {t}"), span, None);
+                return false;
+            }
+            if t <= last {
+                self.error(
+                    format!("{what}: key times must increase, found {t} s after {last} s"),
+                    span,
+                    Some("give each key its own time, in order; for a jump, put two keys a little apart"),
+                );
+                return false;
+            }
+            last = t;
+        }
+        true
+    }
+
     pub(crate) fn curve(&mut self, c: &CurveSpec, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
         match c {
             CurveSpec::Constant(v) => Curve::Constant(self.finite(*v, what, span)),
@@ -151,6 +178,9 @@ impl Checker {
                 let mut out = Vec::with_capacity(keys.len());
                 for [t, v] in keys {
                     out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
+                }
+                if !self.key_times(keys.iter().map(|k| k[0]), what, span) {
+                    return Curve::Constant(out[0].1);
                 }
                 Curve::keys(out)
             }
@@ -194,17 +224,18 @@ impl Checker {
                 Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
             },
         };
-        // The smallest value a uniform distribution draws: its mean less its range.
-        let curve_min = |c: &Curve<f32>| match c {
-            Curve::Constant(v) => *v,
-            Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
-        };
-        let curve_max = |c: &Curve<f32>| match c {
-            Curve::Constant(v) => *v,
-            Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::NEG_INFINITY, f32::max),
-        };
+        // The smallest value a uniform distribution draws, mean − |range|: both are piecewise
+        // linear in time, so its least value is at one of their key times.
         if let (Some((lo, strict)), Distribution::Uniform { mean, range }) = (lower, &d) {
-            let low = curve_min(mean) - curve_max(range).abs();
+            let times = |c: &Curve<f32>| match c {
+                Curve::Constant(_) => vec![0.0],
+                Curve::Keys(k) => k.iter().map(|k| k.t).collect(),
+            };
+            let low = times(mean)
+                .into_iter()
+                .chain(times(range))
+                .map(|t| mean.eval(t) - range.eval(t).abs())
+                .fold(f32::INFINITY, f32::min);
             if min_mean >= lo && (low < lo || (strict && low <= lo && what == "mass")) {
                 self.error(
                     format!("{what} is drawn from mean − range = {low} up: below {lo} {unit}"),

@@ -70,7 +70,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         let as_f32 = dt as f32;
         if !(as_f32.is_normal()) {
             ck.error(
-                format!("the time step dt = {dt} s is outside what an f32 clock can step by (about 1e-38 to 3e38 s)"),
+                format!("the time step dt = {dt:e} s is outside what an f32 clock can step by (about 1e-38 to 3e38 s)"),
                 span_of(s),
                 Some("give dt in seconds, for example 0.004"),
             );
@@ -142,9 +142,13 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             .checked_mul(motes::Particles::bytes_per_particle(trail as u64, precision == Precision::F64)),
         substeps: steps.checked_mul(substeps as u64),
         capacity: capacity as u64,
+        max_memory: 0,
+        max_steps: 0,
     };
-    let capacity = if within_budget(spec, sim, &budget, limits, ck) { capacity } else { 1 };
-    let trail = if capacity == 1 { 0 } else { trail };
+    let (max_memory, max_steps) = limits.with_scene(spec.limits.as_ref().map(|l| l.get_ref()));
+    let budget = crate::limits::Budget { max_memory, max_steps, ..budget };
+    let fits = within_budget(sim, &budget, ck);
+    let (capacity, trail) = if fits { (capacity, trail) } else { (1, 0) };
     let contact_speed = sim.contact_speed.as_ref().map_or(0.0, |s| ck.non_negative(s, "contact_speed"));
     let settings = Settings {
         dt,
@@ -477,30 +481,38 @@ fn scale_dist(d: Distribution, k: f32) -> Distribution {
 
 fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
     let mut t = AnimatedTransform::default();
-    match &e.position {
-        Some(PositionSpec::Fixed(p)) => t.translation = Curve::Constant(ck.vec(*p, "position", None)),
-        Some(PositionSpec::Keys(keys)) if keys.is_empty() => {
-            ck.error("position has no keys", None, Some("give [x, y, z] or [{ t = 0, value = [x, y, z] }, ...]"))
+    if let Some(pos) = &e.position {
+        let at = span_of(pos);
+        match pos.get_ref() {
+            PositionSpec::Fixed(p) => t.translation = Curve::Constant(ck.vec(*p, "position", at)),
+            PositionSpec::Keys(keys) if keys.is_empty() => {
+                ck.error("position has no keys", at, Some("give [x, y, z] or [{ t = 0, value = [x, y, z] }, ...]"))
+            }
+            PositionSpec::Keys(keys) => {
+                if ck.key_times(keys.iter().map(|k| k.t), "position", at.clone()) {
+                    t.translation = Curve::keys(
+                        keys.iter().map(|k| (k.t, ck.vec(k.value, "position", at.clone()))).collect::<Vec<_>>(),
+                    );
+                }
+            }
         }
-        Some(PositionSpec::Keys(keys)) => {
-            t.translation = Curve::keys(keys.iter().map(|k| (k.t, Vec3::from_array(k.value))).collect::<Vec<_>>());
-        }
-        None => {}
     }
     if let Some(r) = &e.rotation {
         let span = r.span();
         let quat = |ck: &mut Checker, axis: V3, deg: f32| {
             Quat::from_axis_angle(
                 ck.direction(&Spanned::new(span.clone(), axis), "the rotation axis"),
-                deg.to_radians(),
+                ck.finite(deg, "the rotation angle", Some(span.clone())).to_radians(),
             )
         };
         match r.get_ref() {
             RotationSpec::Fixed(a) => t.rotation = Curve::Constant(quat(ck, a.axis, a.angle_deg)),
             RotationSpec::Keys(keys) if keys.is_empty() => ck.error("rotation has no keys", Some(span.clone()), None),
             RotationSpec::Keys(keys) => {
-                let ks: Vec<(f32, Quat)> = keys.iter().map(|k| (k.t, quat(ck, k.axis, k.angle_deg))).collect();
-                t.rotation = Curve::keys(ks);
+                if ck.key_times(keys.iter().map(|k| k.t), "rotation", Some(span.clone())) {
+                    let ks: Vec<(f32, Quat)> = keys.iter().map(|k| (k.t, quat(ck, k.axis, k.angle_deg))).collect();
+                    t.rotation = Curve::keys(ks);
+                }
             }
         }
     }
@@ -547,21 +559,11 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
     }
 }
 
-/// True if the scene's memory and work fit its limits (the scene's `[limits]` over `limits`);
-/// an error at the offending key otherwise.
-fn within_budget(
-    spec: &SceneSpec,
-    sim: &SimulationSpec,
-    budget: &crate::limits::Budget,
-    limits: &crate::Limits,
-    ck: &mut Checker,
-) -> bool {
-    let own = spec.limits.as_ref().map(|l| l.get_ref());
-    let max_memory = own
-        .and_then(|l| l.max_memory_mb.as_ref())
-        .map_or(limits.max_memory, |m| m.get_ref().saturating_mul(1 << 20).max(limits.max_memory));
-    let max_steps =
-        own.and_then(|l| l.max_steps.as_ref()).map_or(limits.max_steps, |m| (*m.get_ref()).max(limits.max_steps));
+/// True if the scene's memory and work fit the limits in force (`budget.max_*`: the scene's
+/// `[limits]` over the defaults, or the command line's hard ones); an error at the offending
+/// key otherwise.
+fn within_budget(sim: &SimulationSpec, budget: &crate::limits::Budget, ck: &mut Checker) -> bool {
+    let (max_memory, max_steps) = (budget.max_memory, budget.max_steps);
     let mut ok = true;
     if budget.memory.is_none_or(|m| m > max_memory) {
         let asked =

@@ -186,7 +186,11 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
 fn finite3(ck: &mut Checker, v: [f32; 3], what: &str, at: Option<std::ops::Range<usize>>) -> bool {
     let ok = v.iter().all(|c| c.is_finite());
     if !ok {
-        ck.error(format!("{what} must have finite components, found {v:?}"), at, Some("give metres (or m/s), e.g. [0, 1, 0]"));
+        ck.error(
+            format!("{what} must have finite components, found {v:?}"),
+            at,
+            Some("give metres (or m/s), e.g. [0, 1, 0]"),
+        );
     }
     ok
 }
@@ -349,9 +353,10 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         ("the lattice's origin", s.lattice.as_ref().map(|l| l.origin)),
         ("the wind", s.wind),
     ];
-    let ok = points.into_iter().filter_map(|(what, p)| p.map(|p| (what, p))).fold(ok, |ok, (what, p)| {
-        finite3(ck, p, what, at.clone()) & ok
-    });
+    let ok = points
+        .into_iter()
+        .filter_map(|(what, p)| p.map(|p| (what, p)))
+        .fold(ok, |ok, (what, p)| finite3(ck, p, what, at.clone()) & ok);
     let (count, spacing) = match (&s.rope, &s.cloth, &s.lattice) {
         (Some(r), None, None) => (u64::from(r.points), 1.0),
         (None, Some(c), None) => (u64::from(c.width) * u64::from(c.height), c.spacing),

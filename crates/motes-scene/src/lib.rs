@@ -245,7 +245,7 @@ pub fn load_str_with_limits(
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();
         let path = dir.clone().unwrap_or_default().join(rel);
-        if let Err(e) = initial::load_into(&path, &mut system, limits.max_memory) {
+        if let Err(e) = initial::load_into(&path, &mut system, run.budget.max_memory) {
             ck.findings.push(Finding::error(format!("{}: {e}", path.display()), Some(init.file.span())).with_help(
                 "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), id (kept, unique), vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin, birth; fx, fy, fz, tag, time and step are accepted and not read",
             ));

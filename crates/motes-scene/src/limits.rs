@@ -12,15 +12,37 @@ use toml::Spanned;
 /// Limits on what one scene may ask for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
-    /// Memory for the particle store, bytes. Default 8 GiB.
+    /// Memory for the particle store and `[initial]` files, bytes. Default 8 GiB.
     pub max_memory: u64,
     /// Sub-steps in one run (steps × substeps). Default 10⁹.
     pub max_steps: u64,
+    /// `max_memory` was given explicitly (the command line's `--max-memory`, a fuzzer's): a hard
+    /// cap that a scene's `[limits]` cannot raise. Default false: a default the scene may raise.
+    pub hard_memory: bool,
+    /// The same for `max_steps` (`--max-steps`).
+    pub hard_steps: bool,
 }
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits { max_memory: 8 << 30, max_steps: 1_000_000_000 }
+        Limits { max_memory: 8 << 30, max_steps: 1_000_000_000, hard_memory: false, hard_steps: false }
+    }
+}
+
+impl Limits {
+    /// The limits in force for a scene with `[limits]` `own`: hard limits as they are, default
+    /// ones raised to what the scene declares. (max memory in bytes, max sub-steps)
+    #[must_use]
+    pub fn with_scene(&self, own: Option<&LimitsSpec>) -> (u64, u64) {
+        let memory = own
+            .and_then(|l| l.max_memory_mb.as_ref())
+            .filter(|_| !self.hard_memory)
+            .map_or(self.max_memory, |m| m.get_ref().saturating_mul(1 << 20).max(self.max_memory));
+        let steps = own
+            .and_then(|l| l.max_steps.as_ref())
+            .filter(|_| !self.hard_steps)
+            .map_or(self.max_steps, |m| (*m.get_ref()).max(self.max_steps));
+        (memory, steps)
     }
 }
 
@@ -44,6 +66,11 @@ pub struct Budget {
     pub substeps: Option<u64>,
     /// Most particles alive at once.
     pub capacity: u64,
+    /// The memory limit in force (bytes): the defaults, raised by the scene's `[limits]`, or
+    /// the command line's.
+    pub max_memory: u64,
+    /// The sub-step limit in force.
+    pub max_steps: u64,
 }
 
 impl Budget {

@@ -470,7 +470,7 @@ pub struct BurstSpec {
 pub struct EmitterSpec {
     pub name: Option<Spanned<String>>,
     pub shape: Option<ShapeSpec>,
-    pub position: Option<PositionSpec>,
+    pub position: Option<Spanned<PositionSpec>>,
     pub rotation: Option<Spanned<RotationSpec>>,
     pub scale: Option<CurveSpec>,
     pub direction: Option<Spanned<DirectionSpec>>,

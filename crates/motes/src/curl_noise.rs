@@ -54,7 +54,10 @@ pub fn perlin_with_gradient(p: Vec3, seed: u64) -> (f32, Vec3) {
     let (ix, iy, iz) = (i.x as i32, i.y as i32, i.z as i32);
     let u = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
     let du = f * f * (f * (f - 2.0) + 1.0) * 30.0;
-    let g = |dx, dy, dz| corner_gradient(ix + dx, iy + dy, iz + dz, seed);
+    // Wrapping: far away (a coordinate past i32::MAX saturates) the lattice repeats.
+    let g = |dx: i32, dy: i32, dz: i32| {
+        corner_gradient(ix.wrapping_add(dx), iy.wrapping_add(dy), iz.wrapping_add(dz), seed)
+    };
     let (ga, gb, gc, gd) = (g(0, 0, 0), g(1, 0, 0), g(0, 1, 0), g(1, 1, 0));
     let (ge, gf, gg, gh) = (g(0, 0, 1), g(1, 0, 1), g(0, 1, 1), g(1, 1, 1));
     let va = ga.dot(f);

@@ -238,10 +238,8 @@ impl Emitter {
         // Births wait while the emitter has max_alive particles, and cannot pass the store's
         // capacity: at most `room` are made, whatever the rate or the burst count (the others
         // are counted as dropped at once, so a rate of 1e12 costs no more than one of `room`).
-        let room = self
-            .max_alive
-            .map_or(usize::MAX, |m| m.saturating_sub(state.alive))
-            .min(particles.capacity().saturating_sub(particles.len()));
+        let alive_room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
+        let room = alive_room.min(particles.capacity().saturating_sub(particles.len()));
         // Rate: a Poisson count, birth times uniform over the active part of the step.
         let n = rng.poisson(self.expected_births(a, b));
         let mut asked = n;
@@ -256,7 +254,8 @@ impl Emitter {
             let mut u = 0.0f64;
             for k in 0..room as u64 {
                 let v = rng.unit() as f64;
-                u += (1.0 - u) * (1.0 - (1.0 - v).powf(1.0 / (n - k) as f64));
+                // 1 − (1 − v)^(1/m), without cancellation for m up to u64::MAX.
+                u += (1.0 - u) * -f64::exp_m1(f64::ln_1p(-v) / (n - k) as f64);
                 offsets.push(a + (b - a) * u as f32);
             }
         }
@@ -269,7 +268,9 @@ impl Emitter {
         }
         offsets.sort_by(f32::total_cmp);
         offsets.truncate(room);
-        state.dropped = state.dropped.saturating_add(asked.saturating_sub(offsets.len() as u64));
+        // Births past max_alive wait (they are not made); those the full store refuses count.
+        let wanted = asked.min(alive_room as u64);
+        state.dropped = state.dropped.saturating_add(wanted.saturating_sub(offsets.len() as u64));
         for &tau in &offsets {
             let p = self.sample_particle_in(tau, step.tag, frame.as_ref(), rng);
             let birth = self.start + tau;

@@ -244,10 +244,12 @@ impl Particles {
         }
     }
 
-    /// Bytes one particle costs at full capacity, an estimate for budgets (within a factor of
-    /// two): its columns (88 bytes), the step's per-particle buffers (integrator stages, kept
-    /// forces, newborns' steps: about 64 more), `history` trail positions of 12 bytes each, and
-    /// for double precision the f64 state and its buffers (about 128 more).
+    /// Bytes one particle costs in the store at full capacity, an estimate for budgets: its
+    /// columns (88 bytes), the step's per-particle buffers (integrator stages, kept forces,
+    /// newborns' steps: about 64 more), `history` trail positions of 12 bytes each, and for
+    /// double precision the f64 state and its buffers (about 128 more). Interactions' own
+    /// structures (neighbour lists, up to 4 KiB a particle at their cap; trees; springs) come on
+    /// top and are not counted.
     #[must_use]
     pub const fn bytes_per_particle(history: u64, f64_state: bool) -> u64 {
         88 + 64 + 12 * history + if f64_state { 128 } else { 0 }

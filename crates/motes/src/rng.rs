@@ -69,7 +69,8 @@ impl Stream {
         rand_distr::StandardNormal.sample(&mut self.pcg)
     }
 
-    /// A Poisson-distributed count with mean `lambda` (≥ 0; 0 for non-finite or negative).
+    /// A Poisson-distributed count with mean `lambda`: 0 for NaN or λ ≤ 0; beyond 1e15 the mean
+    /// itself (saturating at `u64::MAX`, which +∞ gives).
     pub fn poisson(&mut self, lambda: f64) -> u64 {
         if lambda.is_nan() || lambda <= 0.0 {
             return 0;

@@ -568,7 +568,10 @@ impl ParticleSystem {
             }
             let Some(e) = self.emitters.get(s.child as usize) else { continue };
             let state = &mut self.state.emitter_states[s.child as usize];
-            for _ in 0..s.count {
+            // At most the room there is: a firing of 4e9 into a full store costs nothing.
+            let room = self.state.particles.capacity().saturating_sub(self.state.particles.len());
+            state.dropped = state.dropped.saturating_add((s.count as u64).saturating_sub(room as u64));
+            for _ in 0..(s.count as usize).min(room) {
                 let mut p = e.sample_particle_at(t1 - e.start, s.child, Some(pos), &mut state.rng);
                 p.birth = t1;
                 p.velocity += vel * s.inherit_velocity;

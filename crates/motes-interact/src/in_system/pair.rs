@@ -114,10 +114,6 @@ impl PairInteraction {
         }
     }
 
-    /// The forces at the present positions added into `out` (one per particle, f64); the
-    /// potential energy and virial. With `rebuild_every`, only the first evaluation of sub-step
-    /// `tick` counts towards the rebuilds (`None`: a diagnostic, which never counts), so that N
-    /// means N steps.
     /// The list's mask for a scoped law: which particles, in `order` of the store (or its own
     /// order), are in the scope.
     fn mark(&mut self, tags: &[u32], order: Option<&[u32]>) {
@@ -125,13 +121,16 @@ impl PairInteraction {
             return;
         }
         let scope = self.scope;
-        self.list.keep.clear();
         match order {
-            Some(o) => self.list.keep.extend(o.iter().map(|&k| scope.contains(tags[k as usize]))),
-            None => self.list.keep.extend(tags.iter().map(|&t| scope.contains(t))),
+            Some(o) => self.list.set_keep(o.iter().map(|&k| scope.contains(tags[k as usize]))),
+            None => self.list.set_keep(tags.iter().map(|&t| scope.contains(t))),
         }
     }
 
+    /// The forces at the present positions added into `out` (one per particle, f64); the
+    /// potential energy and virial. With `rebuild_every`, only the first evaluation of sub-step
+    /// `tick` counts towards the rebuilds (`None`: a diagnostic, which never counts), so that N
+    /// means N steps.
     fn compute(&mut self, p: &Particles, tick: Option<u64>, out: &mut [DVec3]) -> PairSums {
         self.mark(p.tags(), None);
         // A list built before the mask was known (a restored one) is filtered now.

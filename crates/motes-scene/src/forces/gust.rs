@@ -52,6 +52,10 @@ impl ForceEntry for GustSpec {
         }
         if keys.windows(2).any(|w| w[1].t <= w[0].t) || keys.iter().any(|k| !k.t.is_finite()) {
             ck.error("a gust's key times must be finite and increase", span_of(&self.keys), None);
+            return None;
+        }
+        if keys.is_empty() {
+            return None;
         }
         let wind = Curve::keys(keys.iter().map(|k| (k.t, ck.vec(k.wind, "wind", span_of(&self.keys)))));
         Some(ForceKind::Gust(Gust {

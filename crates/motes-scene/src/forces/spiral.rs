@@ -40,7 +40,10 @@ impl ForceEntry for SpiralSpec {
         Some(ForceKind::Spiral(Spiral {
             axis: self.axis.as_ref().map_or(Vec3::Y, |a| ck.direction(a, "the spiral axis")),
             rate: ck.finite(self.rate, "the spiral rate", at.clone()),
-            rate_variation: ck.unit_interval(&self.rate_variation, "the rate variation", d.rate_variation),
+            rate_variation: self
+                .rate_variation
+                .as_ref()
+                .map_or(d.rate_variation, |r| ck.non_negative(r, "the rate variation")),
             axis_variation: self
                 .axis_variation_deg
                 .map_or(d.axis_variation, |a| ck.finite(a, "the axis variation", at).to_radians()),
