@@ -200,7 +200,11 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     });
     // --frame, --time and --frames may ask for a longer run than the scene.
     frames::within_limits(&scene)?;
-    let mut gif_frames: Vec<Vec<u8>> = Vec::new();
+    // A GIF streams to its temporary file frame by frame: a full disk fails at that frame.
+    let mut gif = match &out {
+        Output::Gif(path) => Some(GifFile::start(path, s.width, s.height, fps)?),
+        _ => None,
+    };
     let mut renderer = Renderer::default();
     let props = props(&scene)?;
     let mut ffmpeg = match &out {
@@ -233,7 +237,10 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                         }
                         write(&path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?;
                     }
-                    Output::Gif(_) => gif_frames.push(frame_rgba(&mut renderer, scene, &props, &camera, &s)),
+                    Output::Gif(_) => {
+                        let rgba = frame_rgba(&mut renderer, scene, &props, &camera, &s);
+                        gif.as_mut().expect("started").add(&rgba)?;
+                    }
                     Output::Mp4(_) => {
                         let f = ffmpeg.as_mut().expect("started");
                         let stdin = f.child.stdin.as_mut().expect("piped");
@@ -249,8 +256,11 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     })?;
     match &out {
         Output::Gif(path) => {
-            let bytes = motes_render::encode_gif(s.width, s.height, &gif_frames, fps).map_err(CliError::Run)?;
-            write_atomic(path, &bytes).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+            let g = gif.take().expect("started");
+            if stopped {
+                return Err(CliError::Interrupted(format!("interrupted after frame {done}; no GIF was written")));
+            }
+            g.finish(path)?;
         }
         Output::Mp4(path) => {
             let mut f = ffmpeg.take().expect("started");
@@ -276,6 +286,54 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
+}
+
+/// A GIF being written to its temporary file beside `path`; unless finished, dropping it
+/// removes the file.
+struct GifFile {
+    writer: Option<motes_render::GifWriter<std::io::BufWriter<std::fs::File>>>,
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+impl GifFile {
+    fn start(path: &Path, w: u32, h: u32, fps: f32) -> Result<Self, CliError> {
+        let fail = |e: String| CliError::Run(format!("cannot write {}: {e}", path.display()));
+        let tmp = motes_io::temp_path(path).map_err(|e| fail(e.to_string()))?;
+        motes_io::note_pending(&tmp);
+        let file = std::fs::File::create(&tmp);
+        let mut g = GifFile { writer: None, tmp, path: path.to_path_buf() };
+        let file = file.map_err(|e| fail(e.to_string()))?;
+        g.writer = Some(motes_render::GifWriter::new(std::io::BufWriter::new(file), w, h, fps).map_err(fail)?);
+        Ok(g)
+    }
+
+    fn add(&mut self, rgba: &[u8]) -> Result<(), CliError> {
+        let path = &self.path;
+        self.writer
+            .as_mut()
+            .expect("open")
+            .add(rgba)
+            .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+    }
+
+    fn finish(mut self, path: &Path) -> Result<(), CliError> {
+        let fail = |e: String| CliError::Run(format!("cannot write {}: {e}", path.display()));
+        let buf = self.writer.take().expect("open").finish().map_err(fail)?;
+        let file = buf.into_inner().map_err(|e| fail(e.error().to_string()))?;
+        file.sync_all().map_err(|e| fail(e.to_string()))?;
+        std::fs::rename(&self.tmp, path).map_err(|e| fail(e.to_string()))
+    }
+}
+
+impl Drop for GifFile {
+    fn drop(&mut self) {
+        // Not finished (an error, an interruption): nothing half-written is left. After a
+        // finish the file was renamed and this removes nothing.
+        self.writer = None;
+        let _ = std::fs::remove_file(&self.tmp);
+        motes_io::forget_pending(&self.tmp);
+    }
 }
 
 /// A running ffmpeg and its temporary output: unless the video was completed, dropping it stops

@@ -29,7 +29,7 @@ fn issue_3_every_bad_scene_gets_a_clear_message_and_no_panic() {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 95, "at least 95 bad scenes, found {}", files.len());
+    assert!(files.len() >= 120, "at least 120 bad scenes, found {}", files.len());
     let mut failures = vec![];
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();

@@ -343,25 +343,29 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
 #[test]
 fn issue_15_a_checkpoint_with_any_byte_flipped_is_refused() {
     let d = temp_dir("flip");
+    let scene = d.join("tiny.toml");
+    std::fs::write(&scene, "[[emitter]]\nbursts = [{ time = 0, count = 3 }]\nlifetime = 100\nspeed = 1\n").unwrap();
+    let scene = scene.to_str().unwrap();
     let ckp = d.join("c.ckp");
     let out =
-        motes(&["run", "box", "--steps", "3", "-q", "--checkpoint-every", "1", "--checkpoint", ckp.to_str().unwrap()]);
+        motes(&["run", scene, "--steps", "3", "-q", "--checkpoint-every", "1", "--checkpoint", ckp.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let good = std::fs::read(&ckp).unwrap();
-    // Every byte of the headers (the command line's and the core's, the first 96) and of the
-    // checksums (the last 16), and every 997th between.
     let n = good.len();
-    let picks: Vec<usize> = (0..96).chain((96..n - 16).step_by(997)).chain(n - 16..n).collect();
+    assert!(n < 4096, "a small checkpoint: {n} bytes");
+    // Every byte in turn, headers and checksums included.
     let bad = d.join("bad.ckp");
-    for &i in &picks {
+    for i in 0..n {
         let mut b = good.clone();
         b[i] ^= 0x20;
         std::fs::write(&bad, &b).unwrap();
-        let r = motes(&["run", "box", "--steps", "6", "-q", "--resume", bad.to_str().unwrap()]);
+        let r = motes(&["run", scene, "--steps", "6", "-q", "--resume", bad.to_str().unwrap()]);
         assert_eq!(r.status.code(), Some(2), "byte {i} of {n} flipped was accepted");
     }
+    let r = motes(&["run", scene, "--steps", "6", "-q", "--resume", ckp.to_str().unwrap()]);
+    assert!(r.status.success(), "the undamaged checkpoint resumes: {}", String::from_utf8_lossy(&r.stderr));
     // A device is refused before a byte is read.
-    let r = motes(&["run", "box", "--steps", "6", "-q", "--resume", "/dev/zero"]);
+    let r = motes(&["run", scene, "--steps", "6", "-q", "--resume", "/dev/zero"]);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("not a regular file"));
 }
@@ -949,4 +953,49 @@ fn issue_15_the_command_lines_memory_limit_is_a_hard_cap() {
     let capped = motes(&["run", scene.to_str().unwrap(), "--steps", "1", "-q", "--max-memory", "64"]);
     assert_eq!(capped.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&capped.stderr).contains("above the limit of 64.0 MiB"));
+}
+
+/// `motes render` stopped by SIGTERM (a PNG sequence, then a GIF streaming to its temporary
+/// file) exits 130 and leaves only complete files (issue 15).
+#[cfg(unix)]
+#[test]
+fn issue_15_an_interrupted_render_leaves_only_complete_files() {
+    let d = temp_dir("render-term");
+    let frames = d.join("frames");
+    std::fs::create_dir_all(&frames).unwrap();
+    let gif = d.join("long.gif");
+    for (out, done) in [(frames.join("f%04d.png"), frames.join("f0002.png")), (gif.clone(), d.join(".long.gif.tmp-"))] {
+        let child = Command::new(env!("CARGO_BIN_EXE_motes"))
+            .args(["render", "fountain", "--duration", "10000", "-q", "--size", "64x48", "-o"])
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait for the third PNG, or for the GIF's temporary file to exist.
+        let t0 = std::time::Instant::now();
+        let started = |p: &std::path::Path| {
+            if p.to_string_lossy().ends_with(".tmp-") {
+                std::fs::read_dir(&d)
+                    .unwrap()
+                    .any(|e| e.unwrap().file_name().to_string_lossy().starts_with(".long.gif.tmp-"))
+            } else {
+                p.exists()
+            }
+        };
+        while !started(&done) && t0.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+        for dir in [&d, &frames] {
+            for e in std::fs::read_dir(dir).unwrap() {
+                let name = e.unwrap().file_name().to_string_lossy().to_string();
+                assert!(!name.contains(".tmp-"), "temporary file left behind: {name}");
+            }
+        }
+    }
+    assert!(!gif.exists(), "an interrupted GIF is not written");
+    assert!(std::fs::read_dir(&frames).unwrap().count() >= 3);
 }

@@ -207,22 +207,48 @@ pub fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), String> {
 
 /// GIF bytes of frames of 8-bit RGBA pixels at `fps`, looping forever.
 pub fn encode_gif(width: u32, height: u32, frames: &[Vec<u8>], fps: f32) -> Result<Vec<u8>, String> {
-    let (w, h) = (
-        u16::try_from(width).map_err(|_| "GIF width above 65535")?,
-        u16::try_from(height).map_err(|_| "GIF height above 65535")?,
-    );
     let mut out = Vec::new();
     {
-        let mut enc = gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| e.to_string())?;
-        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
-        let delay = (100.0 / fps.max(1.0)).round().max(1.0) as u16;
+        let mut gif = GifWriter::new(&mut out, width, height, fps)?;
         for f in frames {
-            let mut rgba = f.clone();
-            let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
-            frame.delay = delay;
-            frame.dispose = gif::DisposalMethod::Background;
-            enc.write_frame(&frame).map_err(|e| e.to_string())?;
+            gif.add(f)?;
         }
     }
     Ok(out)
+}
+
+/// A looping GIF written frame by frame as the frames come (each with its own palette), so a
+/// long render holds no frames in memory and a write error (a full disk) shows at the frame
+/// that met it, not after the whole render.
+pub struct GifWriter<W: std::io::Write> {
+    enc: gif::Encoder<W>,
+    size: (u16, u16),
+    delay: u16,
+}
+
+impl<W: std::io::Write> GifWriter<W> {
+    /// Starts a GIF of `width` × `height` pixels at `fps` frames per second on `out`.
+    pub fn new(out: W, width: u32, height: u32, fps: f32) -> Result<Self, String> {
+        let (w, h) = (
+            u16::try_from(width).map_err(|_| "GIF width above 65535")?,
+            u16::try_from(height).map_err(|_| "GIF height above 65535")?,
+        );
+        let mut enc = gif::Encoder::new(out, w, h, &[]).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        Ok(GifWriter { enc, size: (w, h), delay: (100.0 / fps.max(1.0)).round().max(1.0) as u16 })
+    }
+
+    /// Appends one frame of straight RGBA bytes (`width × height × 4`).
+    pub fn add(&mut self, rgba: &[u8]) -> Result<(), String> {
+        let mut rgba = rgba.to_vec();
+        let mut frame = gif::Frame::from_rgba_speed(self.size.0, self.size.1, &mut rgba, 10);
+        frame.delay = self.delay;
+        frame.dispose = gif::DisposalMethod::Background;
+        self.enc.write_frame(&frame).map_err(|e| e.to_string())
+    }
+
+    /// Ends the GIF (its trailer) and hands back the writer.
+    pub fn finish(self) -> Result<W, String> {
+        self.enc.into_inner().map_err(|e| e.to_string())
+    }
 }

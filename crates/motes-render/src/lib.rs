@@ -27,7 +27,7 @@ mod render;
 
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use glam::Mat4;
-pub use image::{Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
+pub use image::{GifWriter, Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
 pub use mesh::Mesh;
 pub use metaballs::BlobMode;
 pub use raster::Prop;

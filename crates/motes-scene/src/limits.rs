@@ -6,6 +6,8 @@
 //! the scene, or `--max-memory` / `--max-steps` on the command line. `motes validate` prints
 //! the same figures ([`Budget`]).
 
+use crate::checker::{Checker, span_of};
+use crate::spec::SimulationSpec;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -94,4 +96,49 @@ pub fn human_bytes(b: u64) -> String {
         u += 1;
     }
     if u == 0 { format!("{b} bytes") } else { format!("{v:.1} {}", units[u]) }
+}
+
+/// True if the scene's memory and work fit the limits in force (`budget.max_*`: the scene's
+/// `[limits]` over the defaults, or the command line's hard ones); an error at the offending
+/// key otherwise.
+pub(crate) fn within_budget(sim: &SimulationSpec, budget: &Budget, ck: &mut Checker) -> bool {
+    let (max_memory, max_steps) = (budget.max_memory, budget.max_steps);
+    let mut ok = true;
+    if budget.memory.is_none_or(|m| m > max_memory) {
+        let asked = budget.memory.map_or("more than 16 EiB".into(), |m| format!("about {}", human_bytes(m)));
+        let at = sim
+            .trail
+            .as_ref()
+            .filter(|t| *t.get_ref() > 64)
+            .map(span_of)
+            .or_else(|| sim.capacity.as_ref().map(span_of));
+        ck.error(
+            format!(
+                "the particle store needs {asked} ({} particles{}), above the limit of {}",
+                budget.capacity,
+                sim.trail.as_ref().map_or(String::new(), |t| format!(" with a trail of {}", t.get_ref())),
+                human_bytes(max_memory)
+            ),
+            at.flatten(),
+            Some("lower capacity (or trail); or allow it: `[limits] max_memory_mb = N` in the scene, or `--max-memory N` (MiB)"),
+        );
+        ok = false;
+    }
+    if budget.substeps.is_none_or(|n| n > max_steps) {
+        let asked = budget.substeps.map_or("more than 1.8e19".into(), |n| format!("{n:.3e}", n = n as f64));
+        let at = sim.substeps.as_ref().filter(|s| *s.get_ref() > 1).map(span_of).or_else(|| {
+            sim.dt
+                .as_ref()
+                .map(span_of)
+                .or_else(|| sim.steps.as_ref().map(span_of))
+                .or_else(|| sim.duration.as_ref().map(span_of))
+        });
+        ck.error(
+            format!("the run asks for {asked} sub-steps, above the limit of {max_steps:.3e}", max_steps = max_steps as f64),
+            at.flatten(),
+            Some("raise dt, lower substeps or shorten the run; or allow it: `[limits] max_steps = N` in the scene, or `--max-steps N`"),
+        );
+        ok = false;
+    }
+    ok
 }
