@@ -58,3 +58,26 @@ fn issue_15_a_burst_of_u32_max_costs_only_the_room() {
     assert_eq!(sys.particles().len(), 100);
     assert_eq!(sys.emitter_state(0).unwrap().dropped, u32::MAX as u64 - 100);
 }
+
+/// A sub-emitter firing 4 294 967 295 children per parent's death into a store of 1000 costs
+/// only the room (the fuzzer's hang: every collision of a rain drew 4e9 particles).
+#[test]
+fn issue_15_a_sub_emitter_of_u32_max_children_costs_only_the_room() {
+    let mut sys = system(1000);
+    sys.emitters.push(Emitter { rate: Curve::Constant(2000.0), lifetime: 0.005.into(), ..Default::default() });
+    sys.emitters.push(Emitter { rate: Curve::Constant(0.0), lifetime: 10.0.into(), ..Default::default() });
+    sys.sub_emitters.push(motes::SubEmitter {
+        parent: 0,
+        child: 1,
+        trigger: motes::Trigger::Death,
+        count: u32::MAX,
+        ..Default::default()
+    });
+    let t = Instant::now();
+    for _ in 0..5 {
+        sys.step().unwrap();
+    }
+    assert!(t.elapsed().as_secs_f64() < 2.0, "five steps took {:?}", t.elapsed());
+    assert_eq!(sys.particles().len(), 1000);
+    assert!(sys.emitter_state(1).unwrap().dropped > u32::MAX as u64);
+}
