@@ -5,7 +5,7 @@ use crate::error::CliError;
 use crate::frames;
 use motes_io::write_atomic;
 use motes_render::{Blend, Camera, Projection, Prop, RenderSettings, Renderer, Style, ToneMap};
-use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene};
+use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene, Tone};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -100,7 +100,16 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         style: style(c.style),
         blend: blend(c.blend),
         size_scale: c.size_scale,
-        tone: if c.exposure > 0.0 { ToneMap::Exponential { exposure: c.exposure } } else { ToneMap::Clamp },
+        tone: match c.tone {
+            Tone::Clamp => ToneMap::Clamp,
+            Tone::Exponential => ToneMap::Exponential { exposure: c.exposure },
+            Tone::Filmic => ToneMap::Filmic { exposure: c.exposure },
+        },
+        bloom: c.bloom.map(|b| motes_render::Bloom {
+            threshold: b.threshold,
+            intensity: b.intensity,
+            radius: b.radius,
+        }),
         texture: texture(c.texture.as_deref())?,
         layers,
         ..Default::default()

@@ -92,4 +92,30 @@ fn main() {
         naive / secs,
         if 1.0 / secs >= 10.0 { "met" } else { "not met" }
     );
+    // Bloom on the 1080p frame (issue 16's target: at most 10 ms), best of five, beside a copy
+    // of the frame (the least a post-process costs).
+    let bloom = Bloom::default();
+    let mut scratch = BloomScratch::default();
+    let mut img = renderer.image.clone();
+    for p in img.pixels.iter_mut().step_by(97) {
+        *p = Vec4::new(4.0, 3.0, 2.0, 1.0);
+    }
+    let (mut best_bloom, mut best_copy) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..5 {
+        let mut frame = img.clone();
+        let t = Instant::now();
+        let copy = std::hint::black_box(img.pixels.clone());
+        best_copy = best_copy.min(t.elapsed().as_secs_f64());
+        drop(copy);
+        let t = Instant::now();
+        motes_render::apply_bloom(&mut frame, &bloom, &mut scratch);
+        best_bloom = best_bloom.min(t.elapsed().as_secs_f64());
+        std::hint::black_box(&frame);
+    }
+    println!(
+        "bloom at 1920x1080: {:.1} ms (a frame copy {:.1} ms); target 10 ms ({})",
+        best_bloom * 1e3,
+        best_copy * 1e3,
+        if best_bloom <= 0.010 { "met" } else { "not met" }
+    );
 }

@@ -23,6 +23,27 @@ pub enum ToneMap {
         /// Exposure multiplier. Default 1.
         exposure: f32,
     },
+    /// A filmic curve (Narkowicz's fit of ACES, x(2.51x + 0.03)/(x(2.43x + 0.59) + 0.14) of
+    /// exposure·c): a toe in the shadows, a long shoulder that keeps HDR highlights' colour.
+    Filmic {
+        /// Exposure multiplier. Default 1.
+        exposure: f32,
+    },
+}
+
+impl ToneMap {
+    /// The displayed linear value of scene-linear `c` (before the sRGB transfer), in [0, 1].
+    #[must_use]
+    pub fn map(&self, c: glam::Vec3) -> glam::Vec3 {
+        match *self {
+            ToneMap::Clamp => c,
+            ToneMap::Exponential { exposure } => glam::Vec3::ONE - (-c * exposure).exp(),
+            ToneMap::Filmic { exposure } => {
+                let x = (c * exposure).max(glam::Vec3::ZERO);
+                (x * (x * 2.51 + 0.03)) / (x * (x * 2.43 + 0.59) + 0.14)
+            }
+        }
+    }
 }
 
 /// Linear to sRGB transfer, per channel.
@@ -55,10 +76,7 @@ impl Image {
         for p in &self.pixels {
             let a = p.w.clamp(0.0, 1.0);
             let mut rgb = if a > 0.0 { p.truncate() / a } else { glam::Vec3::ZERO };
-            rgb = match tone {
-                ToneMap::Clamp => rgb,
-                ToneMap::Exponential { exposure } => glam::Vec3::ONE - (-rgb * exposure).exp(),
-            };
+            rgb = tone.map(rgb);
             for c in rgb.to_array() {
                 out.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
             }

@@ -18,6 +18,7 @@
 
 #![warn(missing_docs)]
 
+mod bloom;
 mod camera;
 mod image;
 mod mesh;
@@ -25,6 +26,7 @@ mod metaballs;
 mod raster;
 mod render;
 
+pub use bloom::{Bloom, BloomScratch, apply as apply_bloom};
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use glam::Mat4;
 pub use image::{GifWriter, Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};

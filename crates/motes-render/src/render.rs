@@ -75,6 +75,8 @@ pub struct RenderSettings {
     /// its tag says, else as the settings above. All layers merge into one back-to-front order.
     /// Default none.
     pub layers: Vec<Layer>,
+    /// Glow added to the linear HDR frame before tone mapping ([`crate::Bloom`]). Default none.
+    pub bloom: Option<crate::bloom::Bloom>,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -146,6 +148,7 @@ impl Default for RenderSettings {
             tone: ToneMap::Clamp,
             texture: None,
             layers: Vec::new(),
+            bloom: None,
         }
     }
 }
@@ -205,6 +208,8 @@ pub struct Timings {
     pub bin: f64,
     /// Blending, all tiles.
     pub blend: f64,
+    /// Post-processing (bloom).
+    pub post: f64,
 }
 
 /// Draws `particles` seen by `camera` at time `t`.
@@ -234,6 +239,7 @@ pub struct Renderer {
     chunks: Vec<Vec<Prim>>,
     /// The last frame drawn.
     pub image: Image,
+    bloom: crate::bloom::BloomScratch,
 }
 
 impl Renderer {
@@ -266,6 +272,7 @@ impl Renderer {
             crate::raster::draw_props(props, &view, &mut self.image, &mut self.zbuf);
             crate::metaballs::render_blobs(particles, &view, s.size_scale, mode, &mut self.image, &self.zbuf);
             tm.blend = clock.elapsed().as_secs_f64();
+            self.post(s, &mut tm);
             return tm;
         }
         project(particles, &view, s, &mut self.prims, &mut self.chunks);
@@ -349,7 +356,17 @@ impl Renderer {
             }
         });
         tm.blend = clock.elapsed().as_secs_f64();
+        self.post(s, &mut tm);
         tm
+    }
+
+    /// Stage: the frame's post-processing in linear HDR (bloom), before any tone map.
+    fn post(&mut self, s: &RenderSettings, tm: &mut Timings) {
+        let clock = std::time::Instant::now();
+        if let Some(b) = &s.bloom {
+            crate::bloom::apply(&mut self.image, b, &mut self.bloom);
+        }
+        tm.post = clock.elapsed().as_secs_f64();
     }
 }
 

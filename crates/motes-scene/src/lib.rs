@@ -49,7 +49,9 @@ pub use builtin::{BUILTIN, builtin};
 pub use checker::BUILTIN_TEXTURES;
 pub use diagnostic::{Finding, SceneError, Severity};
 pub use limits::{Budget, Limits};
-pub use render_config::{LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle};
+pub use render_config::{
+    BloomConfig, LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle, Tone,
+};
 
 use motes::ParticleSystem;
 use std::path::{Path, PathBuf};

@@ -116,6 +116,10 @@ pub struct RenderConfig {
     pub size_scale: f32,
     /// Exposure of the exponential tone map (0: clamp). Default 0, or 1 for additive.
     pub exposure: f32,
+    /// The tone map. Default [`Tone::Exponential`] when `exposure` > 0, else [`Tone::Clamp`].
+    pub tone: Tone,
+    /// Glow of the light above a threshold, before the tone map. Default none.
+    pub bloom: Option<BloomConfig>,
     /// Camera eye, metres. Default (0, 2, 8).
     pub eye: Vec3,
     /// Camera target. Default (0, 1, 0).
@@ -161,6 +165,8 @@ impl Default for RenderConfig {
             blend: RenderBlend::Alpha,
             size_scale: 1.0,
             exposure: 0.0,
+            tone: Tone::Clamp,
+            bloom: None,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -201,6 +207,32 @@ fn style(
             RenderStyle::Splats
         }
     }
+}
+
+/// How the frame's linear HDR light becomes display values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tone {
+    /// Clamped at 1.
+    Clamp,
+    /// 1 − e^(−exposure·c).
+    Exponential,
+    /// A filmic (ACES-like) curve of exposure·c.
+    Filmic,
+}
+
+/// The tone maps `tone` takes.
+pub const TONES: [&str; 3] = ["clamp", "exponential", "filmic"];
+
+/// `bloom`: light above `threshold` (linear luminance) spread over `radius` (a fraction of
+/// the image height) and `intensity` of it added back.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BloomConfig {
+    /// Default 1.
+    pub threshold: f32,
+    /// Default 0.6.
+    pub intensity: f32,
+    /// Default 0.04.
+    pub radius: f32,
 }
 
 /// The styles `[render] style` takes; a `[[layer]]` takes those before the metaballs
@@ -296,6 +328,47 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(e) = &r.exposure {
         c.exposure = ck.non_negative(e, "exposure");
+    }
+    c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
+    if let Some(t) = &r.tone {
+        c.tone = match t.get_ref().as_str() {
+            "clamp" => Tone::Clamp,
+            "exponential" => Tone::Exponential,
+            "filmic" => Tone::Filmic,
+            other => {
+                let hint = crate::diagnostic::did_you_mean(other, TONES)
+                    .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+                ck.error(
+                    format!("unknown tone map \"{other}\""),
+                    span_of(t),
+                    Some(&format!("{hint}the tone maps are {}", TONES.join(", "))),
+                );
+                Tone::Clamp
+            }
+        };
+        // A tone map that scales needs an exposure: 1 unless given.
+        if c.tone != Tone::Clamp && r.exposure.is_none() {
+            c.exposure = 1.0;
+        }
+    }
+    if let Some(b) = &r.bloom {
+        let spec = b.get_ref();
+        let mut v = |s: &Option<Spanned<f32>>, what: &str, default: f32| {
+            s.as_ref().map_or(default, |s| ck.non_negative(s, what))
+        };
+        let bloom = BloomConfig {
+            threshold: v(&spec.threshold, "the bloom threshold", 1.0),
+            intensity: v(&spec.intensity, "the bloom intensity", 0.6),
+            radius: v(&spec.radius, "the bloom radius", 0.04),
+        };
+        if bloom.radius > 1.0 {
+            ck.error(
+                format!("the bloom radius is a fraction of the image height, at most 1; found {}", bloom.radius),
+                span_of(b),
+                Some("0.02 to 0.1 is a glow; 0.3 a haze"),
+            );
+        }
+        c.bloom = Some(bloom);
     }
     if let Some(cam) = &r.camera {
         if let Some(e) = cam.eye {

@@ -202,6 +202,9 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.threshold", k("", 0.0, 1.0, false, "metaball iso level")),
     ("render.density", k("", 0.0, 20.0, false, "metaball density")),
     ("render.exposure", k("", 0.0, 10.0, false, "exposure")),
+    ("render.bloom.threshold", k("", 0.0, 10.0, false, "luminance above which light glows")),
+    ("render.bloom.intensity", k("", 0.0, 4.0, false, "share of the bright light added back as glow")),
+    ("render.bloom.radius", k("", 0.0, 0.5, false, "reach of the glow, a fraction of the image height")),
     ("render.fov_deg", k("°", 5.0, 120.0, false, "field of view")),
     ("render.ortho_height", k("m", 0.1, 100.0, true, "orthographic view height")),
     ("render.orbit_period", k("s", 0.0, 120.0, false, "camera orbit period (0: still)")),
@@ -242,6 +245,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("simulation", "precision") => &["f32", "f64"],
         ("render", "style") => &crate::render_config::RENDER_STYLES,
         ("render", "blend") => &crate::render_config::BLENDS,
+        ("render", "tone") => &crate::render_config::TONES,
         ("layer", "style") => &crate::render_config::LAYER_STYLES,
         ("layer", "blend") => &crate::render_config::BLENDS[..2],
         ("force", key) => return crate::forces::choices(key),
@@ -403,7 +407,8 @@ const SECTIONS: [&str; 10] =
     ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
 
 /// Every word a key takes, by (section, key), for the reference.
-const WORD_KEYS: [(&str, &str); 9] = [
+const WORD_KEYS: [(&str, &str); 10] = [
+    ("render", "tone"),
     ("simulation", "integrator"),
     ("simulation", "precision"),
     ("render", "style"),

@@ -286,7 +286,19 @@ pub struct RenderSpec {
     pub texture: Option<Spanned<String>>,
     pub density: Option<f32>,
     pub exposure: Option<Spanned<f32>>,
+    /// `"clamp"`, `"exponential"` or `"filmic"`.
+    pub tone: Option<Spanned<String>>,
+    pub bloom: Option<Spanned<BloomSpec>>,
     pub camera: Option<CameraSpec>,
+}
+
+/// `bloom = { threshold, intensity, radius }`: glow of the light above a threshold.
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct BloomSpec {
+    pub threshold: Option<Spanned<f32>>,
+    pub intensity: Option<Spanned<f32>>,
+    pub radius: Option<Spanned<f32>>,
 }
 
 #[derive(Deserialize, Debug, Default, Clone)]

@@ -100,14 +100,17 @@ impl Default for ColorDistribution {
 }
 
 impl ColorDistribution {
-    /// One draw at emitter time `t`.
+    /// One draw at emitter time `t`. Colour channels stay at or above 0 and at or below 1,
+    /// unless the mean itself is above 1 (an emissive HDR colour, for glow): then up to the
+    /// mean. Alpha stays in [0, 1].
     pub fn sample(&self, t: f32, rng: &mut Stream) -> Vec4 {
         let m = self.mean.eval(t);
+        let hi = Vec4::new(m.x.max(1.0), m.y.max(1.0), m.z.max(1.0), 1.0);
         if self.range == Vec4::ZERO {
-            return m.clamp(Vec4::ZERO, Vec4::ONE);
+            return m.clamp(Vec4::ZERO, hi);
         }
         let jitter = Vec4::new(rng.signed(), rng.signed(), rng.signed(), rng.signed());
-        (m + self.range * jitter).clamp(Vec4::ZERO, Vec4::ONE)
+        (m + self.range * jitter).clamp(Vec4::ZERO, hi)
     }
 }
 
