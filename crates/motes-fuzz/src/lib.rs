@@ -296,6 +296,13 @@ pub fn check(text: &str, steps: usize, bound: Duration, rng: &mut Stream) -> Out
             return Outcome::Refused;
         };
         let mut sys = scene.system;
+        // The loader is checked at the scene's full capacity; the steps run with at most 3000
+        // particles, since some legitimate runs cost n² a step (a burst of 10⁵ all within one
+        // pair law's cutoff, 10⁴ carried vortices each acting on every particle): minutes, not
+        // a bug, at full size.
+        let cap = sys.settings.capacity.min(3000).max(sys.particles().len());
+        sys.settings.capacity = cap;
+        sys.particles_mut().set_capacity(cap);
         // Big loaded scenes (the LJ melt's 32,000 atoms) are stepped once: the loader is the
         // main target, and a step of them costs a hundred small inputs.
         if sys.particles().len() > 2000 {

@@ -86,6 +86,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.duration", k("s", 0.0, 60.0, false, "seconds the emitter runs")),
     ("emitter.scale", k("", 0.01, 10.0, true, "scale of the emitter's shape")),
     ("emitter.alpha_over_life", k("", 0.0, 1.0, false, "opacity over the particle's life")),
+    ("emitter.color_over_life", k("", 0.0, 8.0, false, "colour over life, linear [r, g, b, a] (above 1: emissive)")),
     ("emitter.size_over_life", k("", 0.0, 4.0, false, "size factor over the particle's life")),
     ("emitter.radius", k("m", 0.0, 10.0, false, "shape radius")),
     ("emitter.half", k("m", 0.0, 10.0, false, "box half-extents")),

@@ -510,8 +510,9 @@ impl Particles {
         &mut self.tag
     }
 
-    /// Changes the most particles alive at once; live particles above it are kept.
-    pub(crate) fn set_capacity(&mut self, capacity: usize) {
+    /// Changes the most particles alive at once (births beyond it are dropped); live particles
+    /// above it are kept. The columns' allocation is not changed.
+    pub fn set_capacity(&mut self, capacity: usize) {
         self.capacity = capacity;
     }
 
