@@ -68,6 +68,11 @@ fn luminance(c: Vec3) -> f32 {
 /// Adds the glow of `image`'s bright light to it (premultiplied linear RGBA, alpha untouched
 /// where the image is opaque; the glow's luminance is added to alpha elsewhere, clamped to 1).
 pub fn apply(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch) {
+    apply_with(image, b, scratch, true);
+}
+
+/// [`apply`], the even-size fast path of the last pass allowed or not (for its test).
+fn apply_with(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch, fast: bool) {
     let (w, h) = (image.width as usize, image.height as usize);
     if w < 2 || h < 2 || b.intensity <= 0.0 || b.radius <= 0.0 {
         return;
@@ -140,11 +145,35 @@ pub fn apply(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch) {
     // Each level carried the whole bright light once: `count` times in all.
     let gain = b.intensity / count as f32;
     let (sx, sy) = (l0.w as f32 / w as f32, l0.h as f32 / h as f32);
+    let add = |p: &mut Vec4, glow: Vec3| {
+        let a = (p.w + luminance(glow)).min(1.0).max(p.w);
+        *p = Vec4::new(p.x + glow.x, p.y + glow.y, p.z + glow.z, a);
+    };
+    if fast && w % 2 == 0 && h % 2 == 0 {
+        // Even sizes: the bilinear weights of a 2× upsample are fixed (¾ and ¼ by parity), so
+        // each output row interpolates one half-resolution row vertically, then each pixel
+        // once across: the same values as the general path, without per-pixel index math.
+        let scale = 0.25 * gain;
+        image.pixels.par_chunks_mut(w).enumerate().for_each_init(Vec::new, |vrow: &mut Vec<Vec3>, (y, row)| {
+            let (iy, ty) = if y % 2 == 0 { (y as isize / 2 - 1, 0.75) } else { (y as isize / 2, 0.25) };
+            vrow.clear();
+            vrow.extend((0..l0.w as isize).map(|i| l0.at(i, iy).lerp(l0.at(i, iy + 1), ty) * scale));
+            let last = l0.w - 1;
+            for (x, p) in row.iter_mut().enumerate() {
+                let i = x / 2;
+                let glow = if x % 2 == 0 {
+                    vrow[i.saturating_sub(1)].lerp(vrow[i], 0.75)
+                } else {
+                    vrow[i].lerp(vrow[(i + 1).min(last)], 0.25)
+                };
+                add(p, glow);
+            }
+        });
+        return;
+    }
     image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         for (x, p) in row.iter_mut().enumerate() {
-            let glow = l0.sample((x as f32 + 0.5) * sx, (y as f32 + 0.5) * sy) * (sx * sy * gain);
-            let a = (p.w + luminance(glow)).min(1.0).max(p.w);
-            *p = Vec4::new(p.x + glow.x, p.y + glow.y, p.z + glow.z, a);
+            add(p, l0.sample((x as f32 + 0.5) * sx, (y as f32 + 0.5) * sy) * (sx * sy * gain));
         }
     });
 }
@@ -159,6 +188,24 @@ mod tests {
 
     fn light(img: &Image) -> f64 {
         img.pixels.iter().map(|p| luminance(p.truncate()) as f64).sum()
+    }
+
+    /// The even-size fast path of the last pass gives the general path's values, to rounding.
+    #[test]
+    fn the_even_size_fast_path_matches_the_general_path() {
+        let mut img = black(96, 64);
+        for y in 20..24 {
+            for x in 30..34 {
+                img.pixels[y * 96 + x] = Vec4::new(6.0, 4.0, 2.0, 1.0);
+            }
+        }
+        let (mut fast, mut general) = (img.clone(), img);
+        let b = Bloom { threshold: 1.0, intensity: 0.5, radius: 0.1 };
+        apply_with(&mut fast, &b, &mut BloomScratch::default(), true);
+        apply_with(&mut general, &b, &mut BloomScratch::default(), false);
+        for (i, (a, g)) in fast.pixels.iter().zip(&general.pixels).enumerate() {
+            assert!((*a - *g).abs().max_element() <= 1e-5 * g.abs().max_element().max(1.0), "pixel {i}: {a} vs {g}");
+        }
     }
 
     /// Light below the threshold does not bloom: the image is unchanged, bit for bit.
