@@ -32,7 +32,8 @@ fn issue_3_every_bad_scene_gets_a_clear_message_and_no_panic() {
     assert!(files.len() >= 120, "at least 120 bad scenes, found {}", files.len());
     let mut failures = vec![];
     for f in &files {
-        let text = std::fs::read_to_string(f).unwrap();
+        // Bytes, not a String: one case is not UTF-8 on purpose.
+        let text = String::from_utf8_lossy(&std::fs::read(f).unwrap()).into_owned();
         let first = text.lines().next().unwrap_or("");
         let (warning, expected) = if let Some(e) = first.strip_prefix("# expect-warning:") {
             (true, e.trim())

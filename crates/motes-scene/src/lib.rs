@@ -213,14 +213,17 @@ fn load_file_with_limits(path: &Path, limits: &Limits) -> Result<Scene, SceneErr
     let text = match String::from_utf8(bytes) {
         Ok(t) => t,
         Err(e) => {
-            // Where the bad byte is, as line and column: the valid part before it is text.
-            let ok = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-            let line = ok.iter().filter(|&&b| b == b'\n').count() + 1;
-            let col = ok.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-            return Err(unreadable(format!(
-                "{file}:{line}:{col}: the scene file is not UTF-8 text (a byte 0x{:02x} there)",
-                e.as_bytes()[ok.len()]
-            )));
+            // Pointed at like any finding: the text up to the bad byte is valid, so its place is
+            // the same in the text read with replacement characters.
+            let at = e.utf8_error().valid_up_to();
+            let byte = e.as_bytes()[at];
+            let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            let f = Finding::error(
+                format!("the scene file is not UTF-8 text (a byte 0x{byte:02x} here)"),
+                Some(at..at + 3),
+            )
+            .with_help("save the scene file as UTF-8");
+            return Err(SceneError { file: file.clone(), text: Arc::from(text), findings: vec![f] });
         }
     };
     let dir = path.parent().map(Path::to_path_buf);
