@@ -1,6 +1,6 @@
 //! The kinds of force a `[[force]]` table may hold, each defined once.
 //!
-//! Every kind is one file under `forces/`: its table's serde type and an `impl` [`ForceEntry`]
+//! Every kind is one file under `forces/`: its table's serde type and an `impl ForceEntry`
 //! holding everything the scene format knows of it — the title and doc line, the template the
 //! editor's Add menu offers, each key's unit, slider range and help, the words its word keys
 //! take, and how its table becomes a core [`ForceKind`] (with the checks that point at the line).
@@ -59,17 +59,17 @@ pub(crate) trait ForceEntry: serde::de::DeserializeOwned {
 pub struct ForceDescription {
     /// Its key in a `[[force]]` table.
     pub key: &'static str,
-    /// See [`ForceEntry::TITLE`].
+    /// A title for the editor's Add menu and the docs.
     pub title: &'static str,
-    /// See [`ForceEntry::DOC`].
+    /// One line: what it does, with its formula.
     pub doc: &'static str,
-    /// See [`ForceEntry::TEMPLATE`].
+    /// The value after `key = ` that a new one starts from (TOML).
     pub template: &'static str,
-    /// See [`ForceEntry::KEYS`].
+    /// Its numeric keys with unit, slider range and help, by name inside its table.
     pub keys: &'static [(&'static str, KeyInfo)],
-    /// See [`ForceEntry::WORDS`].
+    /// Its keys that take one of a few words, with the words.
     pub words: &'static [(&'static str, &'static [&'static str])],
-    /// See [`ForceEntry::TABLES`].
+    /// The tables nested inside its own.
     pub tables: &'static [&'static str],
     /// The keys its serde type accepts (empty for a bare value), for the completeness test.
     pub fields: fn() -> Vec<&'static str>,
