@@ -133,6 +133,16 @@ mod tests {
     use super::*;
     use crate::rng::Stream;
 
+    /// Far from the origin (a coordinate past i32::MAX, where the lattice index saturates) the
+    /// noise is still finite and does not overflow (issue 15: the fuzzer's debug-build panic).
+    #[test]
+    fn noise_far_from_the_origin_is_finite() {
+        for p in [Vec3::splat(1e30), Vec3::new(-1e30, 3e9, f32::MAX), Vec3::splat(2_147_483_647.5)] {
+            let (v, g) = perlin_with_gradient(p, 3);
+            assert!(v.is_finite() && g.is_finite(), "{p}: {v} {g}");
+        }
+    }
+
     #[test]
     fn analytic_gradient_matches_finite_differences() {
         let mut rng = Stream::new(9, 9);
