@@ -29,7 +29,7 @@ pub fn write(path: &Path, scene: &Scene, frames_done: u64) -> Result<(), CliErro
         .map_err(|e| CliError::Run(format!("cannot write the checkpoint {}: {e}", path.display())))
 }
 
-/// Restores `scene` from a checkpoint; returns the frames already done.
+/// Restores `scene` from a checkpoint; returns the frames already done, fewer than the run's.
 pub fn resume(path: &Path, scene: &mut Scene) -> Result<u64, CliError> {
     let bad = |m: String| CliError::Usage(format!("cannot resume from {}: {m}", path.display()));
     // A device or a pipe (`--resume /dev/zero`) is refused before reading a byte.
@@ -76,5 +76,14 @@ pub fn resume(path: &Path, scene: &mut Scene) -> Result<u64, CliError> {
         )));
     }
     scene.system.restore(&bytes[44..]).map_err(|e| bad(e.to_string()))?;
-    Ok(word(36))
+    // A checkpoint at or past the end of what this command runs leaves nothing to do: an
+    // error, not "0 frames" and success.
+    let (done, frames) =
+        (word(36), crate::frames::frame_count(scene.steps, scene.step_length(), scene.fps as f64) as u64);
+    if done >= frames {
+        return Err(bad(format!(
+            "it is at frame {done}, and this run has {frames} frames: nothing is left to run; give a longer --duration (or --steps) to go on"
+        )));
+    }
+    Ok(done)
 }

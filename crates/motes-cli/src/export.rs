@@ -28,12 +28,6 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         Some(path) => {
             let done = crate::checkpoint::resume(path, &mut scene)?;
             let frames = frames::frame_count(scene.steps, scene.step_length(), scene.fps as f64) as u64;
-            if done >= frames {
-                return Err(CliError::Usage(format!(
-                    "the checkpoint {} is at frame {done}, and this export has {frames} frames: nothing is left to export",
-                    path.display()
-                )));
-            }
             if matches!(a.format, FormatArg::Vtp) {
                 // The collection lists the frames already written, at their times.
                 // Each at the time the system had after the frame's last step, as written then.

@@ -23,13 +23,6 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let first = match &a.resume {
         Some(path) => {
             let done = checkpoint::resume(path, &mut scene)?;
-            let frames = frames::frame_count(scene.steps, scene.step_length(), scene.fps as f64) as u64;
-            if done >= frames {
-                return Err(CliError::Usage(format!(
-                    "the checkpoint {} is at frame {done}, and this run has {frames} frames: nothing is left to run; give a longer --duration (or --steps) to go on",
-                    path.display()
-                )));
-            }
             if !a.quiet {
                 eprintln!("resuming {} from frame {done} (t = {:.4} s)", a.sim.scene, scene.system.time());
             }
