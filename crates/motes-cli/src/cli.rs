@@ -127,14 +127,35 @@ pub struct RenderArgs {
 
 #[derive(ValueEnum, Clone, Copy, Debug)]
 pub enum FormatArg {
-    /// Binary little-endian PLY, one file per frame (Blender, Houdini).
+    /// Binary little-endian PLY, one file per frame, colour as sRGB bytes red, green, blue,
+    /// alpha and the radius as radius (Blender, MeshLab, CloudCompare, Houdini).
     Ply,
-    /// VTK XML PolyData per frame plus a .pvd collection (ParaView).
+    /// VTK XML PolyData per frame, compressed binary, plus a .pvd collection (ParaView).
     Vtp,
     /// CSV with a header, one file per frame.
     Csv,
-    /// USD text, one file with time samples (Blender, Houdini).
+    /// USD text, one file with time samples, streamed (Blender, Houdini, usdview).
     Usda,
+}
+
+/// How exported attributes are named.
+#[derive(ValueEnum, Clone, Copy, Debug, Default)]
+pub enum AttributesArg {
+    /// position, velocity, mass, birth, lifetime, color, size (diameter), rotation, spin, tag, id.
+    #[default]
+    Motes,
+    /// Houdini's: P, v, mass, age, life, Cd, Alpha, pscale (radius), rotation, spin, tag, id.
+    Houdini,
+}
+
+/// How a PLY export writes colour.
+#[derive(ValueEnum, Clone, Copy, Debug, Default)]
+pub enum PlyColorArg {
+    /// sRGB bytes red, green, blue, alpha (what PLY readers look for), and radius.
+    #[default]
+    Srgb8,
+    /// Linear float r, g, b, a, which keeps colours above 1, and size (diameter).
+    Linear,
 }
 
 #[derive(Args, Debug)]
@@ -147,6 +168,20 @@ pub struct ExportArgs {
     /// Output folder (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// Attribute names: motes' own, or Houdini's (P, v, Cd, Alpha, pscale, age, life, id).
+    #[arg(long, value_enum, default_value_t)]
+    pub attributes: AttributesArg,
+    /// Also write the force accumulators (force, newtons: the forces added into them in the
+    /// last evaluation; uniform accelerations such as gravity are not among them).
+    #[arg(long)]
+    pub force: bool,
+    /// PLY colour: sRGB bytes (default) or linear floats.
+    #[arg(long, value_enum, default_value_t)]
+    pub ply_color: PlyColorArg,
+    /// With --format vtp: also write each particle's trail as a polyline
+    /// (SCENE.trails.NNNNN.vtp and SCENE.trails.pvd); 16 positions unless the scene keeps a trail.
+    #[arg(long)]
+    pub trails: bool,
     /// Print nothing but errors and the final line.
     #[arg(long, short)]
     pub quiet: bool,

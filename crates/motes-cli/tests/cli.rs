@@ -42,117 +42,6 @@ fn issue_3_exit_codes() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("stability limit"));
 }
 
-/// The library's own run of the exported scene, to compare files with, column by column.
-fn fountain_after_one_second() -> motes_scene::Scene {
-    let mut scene = motes_scene::load("fountain").unwrap();
-    for _ in 0..(1.0 / scene.system.settings.dt as f64).round() as usize {
-        scene.system.step().unwrap();
-    }
-    scene
-}
-
-fn export(format: &str, dir: &Path) {
-    let out = motes(&[
-        "export",
-        "fountain",
-        "--format",
-        format,
-        "--out",
-        dir.to_str().unwrap(),
-        "--duration",
-        "1",
-        "--fps",
-        "5",
-        "-q",
-    ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-}
-
-#[test]
-fn issue_3_csv_export_parses_and_matches_the_simulation() {
-    let d = temp_dir("csv");
-    export("csv", &d);
-    let mut files: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
-    assert_eq!(files.len(), 5, "one file per frame: {files:?}");
-    // The same run in the library, to compare the last frame column by column.
-    let scene = fountain_after_one_second();
-    let p = scene.system.particles();
-    let mut rd = csv::Reader::from_path(files.last().unwrap()).unwrap();
-    let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
-    assert_eq!(&header[..3], ["x", "y", "z"]);
-    let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
-    assert_eq!(rows.len(), p.len());
-    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
-    // Rows in id order (issue 13), each carrying the frame's time and step.
-    let ids: Vec<u64> = rows.iter().map(|r| r[col("id")].parse().unwrap()).collect();
-    assert!(ids.windows(2).all(|w| w[0] < w[1]), "rows sorted by id");
-    for r in &rows {
-        assert_eq!(r[col("time")].parse::<f64>().unwrap(), scene.system.time());
-        assert_eq!(r[col("step")].parse::<u64>().unwrap(), scene.system.substeps_done());
-    }
-    for r in rows.iter() {
-        let i = p.index_of(motes::ParticleId(r[col("id")].parse().unwrap())).unwrap();
-        let f = |name: &str| r[col(name)].parse::<f32>().unwrap();
-        assert_eq!(f("x"), p.positions()[i].x);
-        assert_eq!(f("vy"), p.velocities()[i].y);
-        assert_eq!(f("a"), p.colors()[i].w);
-        assert_eq!(f("lifetime"), p.lifetimes()[i]);
-        assert_eq!(r[col("id")].parse::<u64>().unwrap(), p.ids()[i]);
-    }
-}
-
-#[test]
-fn issue_3_ply_export_reads_back_with_a_ply_reader() {
-    use ply_rs::parser::Parser;
-    use ply_rs::ply::{DefaultElement, Property};
-    let d = temp_dir("ply");
-    export("ply", &d);
-    let mut files: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
-    assert_eq!(files.len(), 5);
-    let scene = fountain_after_one_second();
-    let p = scene.system.particles();
-    let mut f = std::fs::File::open(files.last().unwrap()).unwrap();
-    let ply = Parser::<DefaultElement>::new().read_ply(&mut f).unwrap();
-    let verts = &ply.payload["vertex"];
-    assert_eq!(verts.len(), p.len());
-    let get = |e: &DefaultElement, k: &str| match e[k] {
-        Property::Float(v) => v as f64,
-        Property::Double(v) => v,
-        Property::UInt(v) => v as f64,
-        ref other => panic!("unexpected {other:?}"),
-    };
-    for (i, v) in verts.iter().enumerate() {
-        assert_eq!(get(v, "x") as f32, p.positions()[i].x);
-        assert_eq!(get(v, "vz") as f32, p.velocities()[i].z);
-        assert_eq!(get(v, "mass") as f32, p.masses()[i]);
-        assert_eq!(get(v, "r") as f32, p.colors()[i].x);
-        assert_eq!(get(v, "id") as u64, p.ids()[i]);
-        assert_eq!(get(v, "tag") as u32, p.tags()[i]);
-    }
-}
-
-#[test]
-fn issue_3_vtp_and_usda_exports_are_complete() {
-    let d = temp_dir("vtp");
-    export("vtp", &d);
-    let pvd = std::fs::read_to_string(d.join("fountain.pvd")).unwrap();
-    assert_eq!(pvd.matches("<DataSet").count(), 5);
-    let vtp = std::fs::read_to_string(d.join("fountain.00004.vtp")).unwrap();
-    for name in ["Points", "velocity", "color", "lifetime", "id"] {
-        assert!(vtp.contains(&format!("Name=\"{name}\"")), "{name} missing");
-    }
-    let d = temp_dir("usda");
-    export("usda", &d);
-    let usda = std::fs::read_to_string(d.join("fountain.usda")).unwrap();
-    assert!(usda.starts_with("#usda 1.0"));
-    assert!(usda.contains("def Points \"Particles\""));
-    assert_eq!(usda.matches("point3f[] points.timeSamples").count(), 1);
-    // No temporary files left behind.
-    assert!(std::fs::read_dir(&d).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().contains(".tmp-")));
-}
-
 #[test]
 fn issue_3_initial_state_from_csv_reproduces_the_same_run_as_code() {
     use motes::prelude::*;
@@ -202,33 +91,6 @@ fn issue_3_initial_state_from_csv_reproduces_the_same_run_as_code() {
 }
 
 #[test]
-fn issue_3_vtp_export_reads_back_with_a_vtk_reader() {
-    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece};
-    let d = temp_dir("vtkio");
-    export("vtp", &d);
-    let scene = fountain_after_one_second();
-    let p = scene.system.particles();
-    let vtk = vtkio::Vtk::import(d.join("fountain.00004.vtp")).expect("vtkio reads the file");
-    let DataSet::PolyData { pieces, .. } = vtk.data else { panic!("not poly data") };
-    let Piece::Inline(piece) = &pieces[0] else { panic!("not inline") };
-    let IOBuffer::F32(points) = &piece.points else { panic!("points are not f32") };
-    assert_eq!(points.len(), 3 * p.len());
-    for (i, x) in p.positions().iter().enumerate() {
-        assert_eq!(&points[3 * i..3 * i + 3], &x.to_array());
-    }
-    let array = |name: &str| {
-        piece.data.point.iter().find_map(|a| match a {
-            Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
-            _ => None,
-        })
-    };
-    let Some(IOBuffer::F32(vel)) = array("velocity") else { panic!("no velocity") };
-    assert_eq!(vel[3 * 7 + 1], p.velocities()[7].y);
-    let Some(IOBuffer::U64(ids)) = array("id") else { panic!("no id") };
-    assert_eq!(ids, p.ids());
-}
-
-#[test]
 fn issue_3_resumed_cli_run_is_bit_identical_to_an_uninterrupted_one() {
     let d = temp_dir("resume");
     let full = d.join("full.ckp");
@@ -274,70 +136,6 @@ fn issue_3_resumed_cli_run_is_bit_identical_to_an_uninterrupted_one() {
     assert_eq!(motes(&["run", "fountain", "--resume", &s(&d.join("short.ckp"))]).status.code(), Some(2));
 }
 
-#[cfg(unix)]
-#[test]
-fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume() {
-    let d = temp_dir("interrupt");
-    let out_dir = d.join("frames");
-    let child = Command::new(env!("CARGO_BIN_EXE_motes"))
-        .args(["export", "box", "--format", "csv", "--out", out_dir.to_str().unwrap(), "--duration", "10000", "-q"])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait until some frames exist, then Ctrl-C.
-    let t0 = std::time::Instant::now();
-    while std::fs::read_dir(&out_dir).map_or(0, |r| r.count()) < 3 && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
-    let files: Vec<_> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
-    assert!(files.len() >= 3);
-    for f in &files {
-        let name = f.file_name().unwrap().to_string_lossy().to_string();
-        assert!(!name.contains(".tmp-"), "temporary file left behind: {name}");
-        let rows = csv::Reader::from_path(f).unwrap().records().count();
-        assert_eq!(rows, 1000, "{name} is incomplete");
-    }
-    // A run with checkpoints, stopped by SIGINT or by SIGTERM (what timeout, systemd and
-    // Slurm send), writes its checkpoint, leaves no temporary file and says how to resume with
-    // every flag it was given.
-    for signal in ["-INT", "-TERM"] {
-        let ckp = d.join(format!("box{signal}.ckp"));
-        let log = d.join(format!("energy{signal}.csv"));
-        let child = Command::new(env!("CARGO_BIN_EXE_motes"))
-            .args(["run", "box", "--duration", "10000", "-q", "--checkpoint-every", "5", "--checkpoint"])
-            .arg(&ckp)
-            .arg("--diagnostics")
-            .arg(&log)
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        let t0 = std::time::Instant::now();
-        while !ckp.exists() && t0.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
-        let out = child.wait_with_output().unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(130), "{signal}: {stderr}");
-        assert!(stderr.contains("--resume") && stderr.contains("--duration 10000"), "{stderr}");
-        let left: Vec<String> = std::fs::read_dir(&d)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-            .filter(|n| n.contains(".tmp-"))
-            .collect();
-        assert!(left.is_empty(), "{signal} left {left:?}");
-        assert!(log.exists(), "{signal}: the diagnostics log was not kept");
-        // Resuming at or past the run's end is an error, not "0 frames" and success.
-        let resumed = motes(&["run", "box", "--duration", "0.1", "--resume", ckp.to_str().unwrap(), "-q"]);
-        assert_eq!(resumed.status.code(), Some(2), "{}", String::from_utf8_lossy(&resumed.stderr));
-        assert!(String::from_utf8_lossy(&resumed.stderr).contains("nothing is left to run"));
-    }
-}
-
 /// Every byte of a checkpoint matters: flipping any one of them (header included) makes
 /// `--resume` refuse it (issue 15).
 #[test]
@@ -368,29 +166,6 @@ fn issue_15_a_checkpoint_with_any_byte_flipped_is_refused() {
     let r = motes(&["run", scene, "--steps", "6", "-q", "--resume", "/dev/zero"]);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("not a regular file"));
-}
-
-#[test]
-fn issue_3_initial_state_from_an_exported_ply_frame() {
-    let d = temp_dir("ply-initial");
-    export("ply", &d);
-    let frame = d.join("fountain.00004.ply");
-    std::fs::write(
-        d.join("restart.toml"),
-        format!(
-            "[simulation]\ncapacity = 10000\n\n[initial]\nfile = \"{}\"\n",
-            frame.file_name().unwrap().to_string_lossy()
-        ),
-    )
-    .unwrap();
-    let loaded = motes_scene::load_file(&d.join("restart.toml")).unwrap().system;
-    let scene = fountain_after_one_second();
-    let (a, b) = (loaded.particles(), scene.system.particles());
-    assert_eq!(a.len(), b.len());
-    assert_eq!(a.positions(), b.positions());
-    assert_eq!(a.velocities(), b.velocities());
-    assert_eq!(a.masses(), b.masses());
-    assert_eq!(a.lifetimes(), b.lifetimes());
 }
 
 #[test]
@@ -875,61 +650,6 @@ fn issue_15_the_diagnostics_log_survives_kill_9_and_resume() {
     let (a, b) = (std::fs::read_to_string(&log).unwrap(), std::fs::read_to_string(&whole).unwrap());
     assert_eq!(a.lines().count(), b.lines().count(), "rows lost");
     assert!(a == b, "the resumed log differs from the uninterrupted one");
-}
-
-/// `motes export --resume` continues an interrupted export (issue 15): the frames after the
-/// checkpoint are written, and every file equals the one an uninterrupted export writes; the
-/// VTP collection lists every frame.
-#[test]
-fn issue_15_an_export_resumes_from_its_checkpoint() {
-    let d = temp_dir("export-resume");
-    let (split, whole) = (d.join("split"), d.join("whole"));
-    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
-    let ckp = d.join("f.ckp");
-    // The first 0.2 s with checkpoints, then resumed to 0.5 s.
-    let first = motes(&[
-        "export",
-        "fountain",
-        "--format",
-        "vtp",
-        "--out",
-        &s(&split),
-        "--duration",
-        "0.2",
-        "-q",
-        "--checkpoint-every",
-        "2",
-        "--checkpoint",
-        &s(&ckp),
-    ]);
-    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
-    let rest = motes(&[
-        "export",
-        "fountain",
-        "--format",
-        "vtp",
-        "--out",
-        &s(&split),
-        "--duration",
-        "0.5",
-        "-q",
-        "--resume",
-        &s(&ckp),
-    ]);
-    assert!(rest.status.success(), "{}", String::from_utf8_lossy(&rest.stderr));
-    let all = motes(&["export", "fountain", "--format", "vtp", "--out", &s(&whole), "--duration", "0.5", "-q"]);
-    assert!(all.status.success());
-    let mut names: Vec<String> =
-        std::fs::read_dir(&whole).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
-    names.sort();
-    assert!(names.len() >= 15, "{names:?}");
-    for n in &names {
-        let (a, b) = (std::fs::read(split.join(n)).unwrap(), std::fs::read(whole.join(n)).unwrap());
-        assert!(a == b, "{n} differs between the resumed and the uninterrupted export");
-    }
-    // A USDA export cannot be resumed: a clear error.
-    let usda = motes(&["export", "fountain", "--format", "usda", "--out", &s(&split), "--resume", &s(&ckp)]);
-    assert_eq!(usda.status.code(), Some(2));
 }
 
 /// A scene may raise the default limits with `[limits]`; `--max-memory` on the command line

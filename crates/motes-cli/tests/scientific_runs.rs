@@ -105,14 +105,22 @@ fn issue_13_f64_exports_round_trip_exactly() {
     let ply_dir = d.join("ply");
     let out = motes(&["export", scene.to_str().unwrap(), "--format", "ply", "--out", ply_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mut plys: Vec<PathBuf> = std::fs::read_dir(&ply_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut plys: Vec<PathBuf> = std::fs::read_dir(&ply_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ply"))
+        .collect();
     plys.sort();
     let bytes = std::fs::read(plys.last().unwrap()).unwrap();
     let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
     let header = std::str::from_utf8(&bytes[..end]).unwrap();
     let props: Vec<(&str, &str)> =
         header.lines().filter_map(|l| l.strip_prefix("property ")).map(|l| l.split_once(' ').unwrap()).collect();
-    let size = |ty: &str| if ty == "double" { 8 } else { 4 };
+    let size = |ty: &str| match ty {
+        "double" => 8,
+        "uchar" => 1,
+        _ => 4,
+    };
     assert!(props.iter().filter(|(ty, _)| *ty == "double").any(|(_, n)| *n == "x"), "{header}");
     let record: usize = props.iter().map(|(ty, _)| size(ty)).sum();
     let field = |row: usize, name: &str| -> f64 {
@@ -146,10 +154,12 @@ fn issue_13_f64_exports_round_trip_exactly() {
         .filter(|p| p.extension().is_some_and(|e| e == "vtp"))
         .collect();
     vtps.sort();
-    let xml = std::fs::read_to_string(vtps.last().unwrap()).unwrap();
-    assert!(xml.contains("type=\"Float64\" Name=\"Points\""), "points in f64");
-    let x = a.positions64().unwrap()[0];
-    assert!(xml.contains(&format!("{} {} {}", x.x, x.y, x.z)), "the f64 position, to the last digit");
+    let arrays = common::vtp_arrays(vtps.last().unwrap());
+    let (_, ty, points) = arrays.iter().find(|a| a.0 == "Points").expect("points");
+    assert_eq!(ty, "Float64", "points in f64");
+    let points: Vec<f64> = points.chunks(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+    let want: Vec<f64> = a.positions64().unwrap().iter().flat_map(|x| x.to_array()).collect();
+    assert_eq!(points, want, "the f64 positions, to the last bit");
 }
 
 /// `motes run lj-melt` logs LAMMPS's thermo (issue 13): per atom in reduced units, and at

@@ -1,25 +1,29 @@
 //! # motes-io — particle caches other tools open
 //!
-//! Every column of a [`motes::Particles`] store, written as:
+//! Every column of a [`motes::Particles`] store ([`columns`]), named by motes' convention or
+//! Houdini's ([`Naming`]), written as:
 //! - **PLY** (binary little-endian): one file per frame, a `vertex` element with one property
-//!   per component; Blender and Houdini read it.
-//! - **VTP** (VTK XML PolyData) with a **PVD** collection, so ParaView opens the frames as one
-//!   animation.
+//!   per component; colour as sRGB bytes `red, green, blue, alpha` and the radius as `radius`,
+//!   as Blender, MeshLab and CloudCompare read them.
+//! - **VTP** (VTK XML PolyData, appended binary data compressed with zlib, as ParaView writes
+//!   it) with a **PVD** collection, so ParaView opens the frames as one animation; trails as
+//!   polylines.
 //! - **CSV** with a header, one row per particle.
 //! - **USDA** (USD text): one file, a `Points` prim whose positions, widths, velocities and
-//!   primvars are time samples; Blender and Houdini import it.
+//!   primvars are time samples, streamed to disk frame by frame; Blender and Houdini import it.
 //!
-//! Files are written to a temporary name beside the target and renamed when complete
-//! ([`write_atomic`]), so no reader ever sees half a file.
+//! Each export also writes what its tags mean ([`TagNames`]). Files are written to a temporary
+//! name beside the target and renamed when complete ([`write_atomic`]), so no reader ever sees
+//! half a file.
 
 #![warn(missing_docs)]
 
 mod atomic;
-mod attributes;
+pub mod columns;
 pub mod csv;
 pub mod ply;
 pub mod usda;
 pub mod vtp;
 
 pub use atomic::{forget_pending, note_pending, remove_pending, temp_path, write_atomic};
-pub use attributes::{ATTRIBUTES, Attribute};
+pub use columns::{Column, ExportOptions, Naming, Role, TagNames, Values, clean_time, columns};

@@ -22,6 +22,7 @@ pub(crate) struct Run {
     pub props: Vec<PropConfig>,
     pub diagnostics: Option<crate::DiagnosticsConfig>,
     pub budget: crate::limits::Budget,
+    pub tags: Vec<(u32, String)>,
 }
 
 pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) -> (ParticleSystem, Run) {
@@ -279,7 +280,8 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         }
     }
     let diagnostics = spec.diagnostics.as_ref().map(|d| diagnostics(d, ck));
-    (sys, Run { steps, fps, trail, render, props, diagnostics, budget })
+    let tags = crate::interaction_config::tag_names(spec, &sys);
+    (sys, Run { steps, fps, trail, render, props, diagnostics, budget, tags })
 }
 
 /// `[diagnostics]`: a file name (non-empty) and a sampling interval of at least one step.

@@ -2,7 +2,8 @@
 //!
 //! A CSV header (or the PLY `vertex` element's properties) names the columns; `x, y, z` are
 //! required, and `vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin, birth` are read
-//! when present. An `id` column keeps the file's ids (each must be unique, and not one the
+//! when present; so are the conventions of PLY tools, `red, green, blue, alpha` (sRGB, 0 to
+//! 255) for the colour and `radius` (half the size). An `id` column keeps the file's ids (each must be unique, and not one the
 //! scene's other particles hold), so that springs, exports and logs name the same particles;
 //! without it ids count from 0 in row order. The columns an export writes that describe the
 //! state rather than set it (`fx, fy, fz, tag, time, step`) are accepted and left aside; any other
@@ -26,13 +27,46 @@ const DERIVED: [&str; 6] = ["fx", "fy", "fz", "tag", "time", "step"];
 /// Ids in a file are below this (2^62), leaving room for the ids of particles born later.
 const MAX_ID: u64 = 1 << 62;
 
+/// The PLY tools' columns: sRGB bytes for the colour (in place of `r, g, b, a`) and the radius
+/// (in place of `size`).
+const CONVENTIONAL: [&str; 5] = ["red", "green", "blue", "alpha", "radius"];
+
 /// Names people write for a known column.
-const ALIASES: [(&str, &str); 6] =
-    [("m", "mass"), ("px", "x"), ("py", "y"), ("pz", "z"), ("radius", "size"), ("life", "lifetime")];
+const ALIASES: [(&str, &str); 5] = [("m", "mass"), ("px", "x"), ("py", "y"), ("pz", "z"), ("life", "lifetime")];
 
 /// Every column the loader knows, for messages.
 fn known() -> Vec<&'static str> {
-    ["x", "y", "z", "id"].into_iter().chain(OPTIONAL).chain(DERIVED).collect()
+    ["x", "y", "z", "id"].into_iter().chain(OPTIONAL).chain(CONVENTIONAL).chain(DERIVED).collect()
+}
+
+/// The optional values with the conventional columns' folded in: `red, green, blue, alpha`
+/// (sRGB, 0 to 255) as the linear `r, g, b, a`, `radius` as half the `size`. A column given both
+/// ways is an error.
+fn fold_conventional(
+    mut values: [Option<f64>; 13],
+    extra: [Option<f64>; 5],
+    line: usize,
+) -> Result<[Option<f64>; 13], String> {
+    for (k, v) in extra.iter().enumerate() {
+        let Some(v) = *v else { continue };
+        let (slot, value) = if k < 4 {
+            if !(0.0..=255.0).contains(&v) {
+                return Err(format!(
+                    "row {line}, column `{}`: {v} is not a colour byte from 0 to 255",
+                    CONVENTIONAL[k]
+                ));
+            }
+            let c = (v / 255.0) as f32;
+            (4 + k, if k < 3 { f64::from(motes::color::srgb_to_linear(c)) } else { f64::from(c) })
+        } else {
+            (8, 2.0 * v)
+        };
+        if values[slot].is_some() {
+            return Err(format!("row {line}: both `{}` and `{}` are given; keep one", OPTIONAL[slot], CONVENTIONAL[k]));
+        }
+        values[slot] = Some(value);
+    }
+    Ok(values)
 }
 
 /// An error for an unknown column `name`, with a hint.
@@ -171,6 +205,7 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem, max_bytes: u64) -
         return Err(format!("the header must name columns x, y and z; it has {}", header.join(", ")));
     };
     let opt = OPTIONAL.map(col);
+    let conventional = CONVENTIONAL.map(col);
     let mut n = 0;
     for (row, rec) in rd.records().enumerate() {
         let rec = rec.map_err(|e| e.to_string())?;
@@ -185,6 +220,13 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem, max_bytes: u64) -
                 values[k] = Some(get(*i, OPTIONAL[k])?);
             }
         }
+        let mut extra = [None; 5];
+        for (k, c) in conventional.iter().enumerate() {
+            if let Some(i) = c {
+                extra[k] = Some(get(*i, CONVENTIONAL[k])?);
+            }
+        }
+        let values = fold_conventional(values, extra, line)?;
         let id = match id_col {
             Some(i) => {
                 let s = rec.get(i).unwrap_or("");
@@ -235,7 +277,11 @@ fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
                 .ok_or_else(|| format!("vertex {line} has no numeric property `{k}` (x, y and z are required)"))
         };
         let xyz = [req("x")?, req("y")?, req("z")?];
-        let values = OPTIONAL.map(|k| v.get(k).and_then(num));
+        let values = fold_conventional(
+            OPTIONAL.map(|k| v.get(k).and_then(num)),
+            CONVENTIONAL.map(|k| v.get(k).and_then(num)),
+            line,
+        )?;
         let id = match v.get("id") {
             Some(ply_rs::ply::Property::UInt(id)) => Some(*id as u64),
             Some(ply_rs::ply::Property::Int(id)) if *id >= 0 => Some(*id as u64),

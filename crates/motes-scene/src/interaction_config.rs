@@ -12,9 +12,50 @@ use motes_interact::pair::{PairForce, PairKind};
 use motes_interact::springs::{Air, SpringNet};
 use toml::Spanned;
 
-/// Tag of the particles interaction `k` creates: clear of emitters' and fires' tags.
-fn tag(k: usize) -> u32 {
-    (u32::MAX / 2) + k as u32
+/// Tag of the particles of group `group` (a galaxy's disk; 0 for the others) that interaction
+/// `k` creates: clear of emitters' and fires' tags, so that each group can be told apart.
+fn tag(k: usize, group: usize) -> u32 {
+    (u32::MAX / 2).wrapping_add((k as u32).wrapping_mul(4096)).wrapping_add(group.min(4095) as u32)
+}
+
+/// What each tag of the scene's particles means, for the exports' tag tables: the emitters by
+/// name, the fires, the interactions' particle groups, and the initial state's particles.
+pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> Vec<(u32, String)> {
+    let mut out: Vec<(u32, String)> = sys
+        .emitters
+        .iter()
+        .enumerate()
+        .map(|(k, e)| (k as u32, if e.name.is_empty() { format!("emitter {}", k + 1) } else { e.name.clone() }))
+        .collect();
+    out.extend((0..sys.fires.len()).map(|j| (motes::FireSource::tag(j), format!("fire {}", j + 1))));
+    for (k, i) in spec.interactions.iter().enumerate() {
+        let i = i.get_ref();
+        let n = k + 1;
+        if let Some(p) = &i.pair
+            && p.fcc.is_some()
+        {
+            out.push((tag(k, 0), format!("interaction {n}: fcc lattice")));
+        }
+        if let Some(g) = &i.tree_gravity {
+            for d in 0..g.disks.len() {
+                out.push((tag(k, d), format!("interaction {n}: disk {}", d + 1)));
+            }
+        }
+        if let Some(s) = &i.springs {
+            let what = if s.rope.is_some() {
+                "rope"
+            } else if s.cloth.is_some() {
+                "cloth"
+            } else {
+                "lattice"
+            };
+            out.push((tag(k, 0), format!("interaction {n}: {what}")));
+        }
+    }
+    if spec.initial.is_some() {
+        out.push((motes::particles::NO_EMITTER, "initial state".into()));
+    }
+    out
 }
 
 /// Adds the interaction a table describes (and its particles) to `sys`.
@@ -145,7 +186,7 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
                     lifetime: f32::INFINITY,
                     color,
                     size: f.size.unwrap_or(0.5),
-                    tag: tag(k),
+                    tag: tag(k, 0),
                     ..Default::default()
                 };
                 // The lattice and its velocities are f64: an f64 system keeps them exactly.
@@ -251,7 +292,7 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
     in_range(ck, big_g, (0.0, f64::INFINITY), false, "G", None);
     in_range(ck, g.softening.unwrap_or(0.01), (0.0, f64::INFINITY), false, "the softening", None);
     let big_g = if big_g.is_finite() { big_g.max(0.0) } else { 1.0 };
-    for d in &g.disks {
+    for (dk, d) in g.disks.iter().enumerate() {
         let spec = d.get_ref();
         let radius = *spec.radius.get_ref();
         let mass = *spec.mass.get_ref();
@@ -295,7 +336,7 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
                 lifetime: f32::INFINITY,
                 color,
                 size,
-                tag: tag(k),
+                tag: tag(k, dk),
                 ..Default::default()
             });
         };
@@ -450,7 +491,7 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         }
     }
     let color = s.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
-    let particle = NewParticle { color, size: s.size.unwrap_or(0.03), tag: tag(k), ..Default::default() };
+    let particle = NewParticle { color, size: s.size.unwrap_or(0.03), tag: tag(k, 0), ..Default::default() };
     let mut net = net;
     net.pinned = pinned;
     net.air = Air {

@@ -82,6 +82,9 @@ pub struct Scene {
     pub diagnostics: Option<DiagnosticsConfig>,
     /// What it asks for: memory at full capacity and sub-steps (checked against [`Limits`]).
     pub budget: Budget,
+    /// What each particle tag means: `(tag, name)` for every emitter (by name), fire,
+    /// interaction particle group (a galaxy's disks apart) and the initial state.
+    pub tags: Vec<(u32, String)>,
     /// Where the scene came from.
     pub file: String,
     /// The scene's text.
@@ -252,7 +255,7 @@ pub fn load_str_with_limits(
         let path = dir.clone().unwrap_or_default().join(rel);
         if let Err(e) = initial::load_into(&path, &mut system, run.budget.max_memory) {
             ck.findings.push(Finding::error(format!("{}: {e}", path.display()), Some(init.file.span())).with_help(
-                "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), id (kept, unique), vx, vy, vz, mass, r, g, b, a, size, lifetime, rotation, spin, birth; fx, fy, fz, tag, time and step are accepted and not read",
+                "the initial state is a CSV file with a header naming its columns, or a PLY file whose vertex properties are named so: x, y, z (required), id (kept, unique), vx, vy, vz, mass, r, g, b, a (or red, green, blue, alpha as sRGB bytes), size (or radius), lifetime, rotation, spin, birth; fx, fy, fz, tag, time and step are accepted and not read",
             ));
         }
     }
@@ -273,6 +276,7 @@ pub fn load_str_with_limits(
         props: run.props,
         diagnostics: run.diagnostics,
         budget: run.budget,
+        tags: run.tags,
         file: file.to_string(),
         text: shared,
     })

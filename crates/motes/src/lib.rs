@@ -98,7 +98,7 @@ pub use events::{BirthEvent, CollisionEvent, DeathCause, DeathEvent, Events};
 pub use fire::{FireSource, FireState, Flame, Piece, Spine, SpineMotion};
 pub use flow::{Field, FlowField};
 pub use force::{Force, ForceClass, ForceKind, ForceLaw};
-pub use glam::{Quat, Vec3, Vec4};
+pub use glam::{DVec3, Quat, Vec3, Vec4};
 pub use gust::Gust;
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};
 pub use interaction::{Interaction, SubStep};
