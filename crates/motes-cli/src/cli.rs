@@ -4,9 +4,15 @@ use crate::error::CliError;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-/// A particle-system engine: simulate scenes written as TOML files, export particle caches.
+/// A particle-system engine: run, render, view, export, check and describe scenes written as
+/// TOML files (or built in: `motes scenes`).
 #[derive(Parser, Debug)]
-#[command(name = "motes", version, about, long_about = None)]
+#[command(
+    name = "motes",
+    version,
+    about = "A particle-system engine: run, render, view, export, check and describe particle-system scenes written as TOML files",
+    after_help = "Examples:\n  motes render fountain --out fountain.png      a still of a built-in scene\n  motes render fire --out fire.mp4              a video (needs ffmpeg)\n  motes view fireworks                          the live viewer and editor\n  motes export galaxy --format usda --out out/  a cache for Blender or Houdini\n  motes run my-scene.toml --diagnostics e.csv   a run logging energy and momentum\n  motes info campfire                           what a scene holds, in words\n\nScene format: docs/scene-format.md; `motes completions bash` and `motes man` for the shell."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -30,10 +36,23 @@ pub enum Command {
     /// Open the live viewer and editor: the scene running in a window, every parameter on a
     /// slider, physics plotted as it runs.
     View(ViewArgs),
-    /// Describe a scene: emitters, forces, colliders, expected particle counts and memory.
+    /// Describe a scene in words: every table, what each emitter, force, collider and
+    /// interaction does, the particles expected alive and the memory.
     Info {
         /// A scene file, or the name of a built-in scene.
         scene: String,
+    },
+    /// Print a completion script for a shell: `motes completions bash > /etc/bash_completion.d/motes`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), or with --out write one page per command into a folder.
+    Man {
+        /// A folder for motes.1, motes-run.1, motes-render.1 … (created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -105,7 +124,8 @@ pub struct RenderArgs {
     /// Output: out.png (a still), frames/%04d.png (a sequence), out.gif or out.mp4 (needs ffmpeg).
     #[arg(long, short)]
     pub out: PathBuf,
-    /// For a still: the frame number to draw (default: the last).
+    /// For a still: the frame number to draw (default: the scene's `[render] still` time, else
+    /// the frame with the most light).
     #[arg(long)]
     pub frame: Option<usize>,
     /// For a still: the simulation time to draw, seconds.
@@ -241,7 +261,14 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
             }
             Ok(())
         }
-        Command::Info { scene } => crate::run::info(&scene),
+        Command::Info { scene } => crate::info::info(&scene),
+        Command::Completions { shell } => {
+            let mut cmd = <Cli as clap::CommandFactory>::command();
+            let mut buf = Vec::new();
+            clap_complete::generate(shell, &mut cmd, "motes", &mut buf);
+            std::io::Write::write_all(&mut std::io::stdout(), &buf).or_else(ignore_closed_pipe)
+        }
+        Command::Man { out } => man(out.as_deref()),
         Command::View(a) => {
             // A bad scene is bad input (exit code 2), reported before any window opens.
             motes_scene::load(&a.scene).map_err(|e| CliError::Scene(Box::new(e)))?;
@@ -262,4 +289,36 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
             .map_err(CliError::Run)
         }
     }
+}
+
+/// A closed stdout (`motes man | head`) is the end of the output, not a failure.
+fn ignore_closed_pipe(e: std::io::Error) -> Result<(), CliError> {
+    if e.kind() == std::io::ErrorKind::BrokenPipe { Ok(()) } else { Err(CliError::Run(format!("cannot write: {e}"))) }
+}
+
+/// `motes man`: the top page to stdout, or every command's page into `out`.
+fn man(out: Option<&std::path::Path>) -> Result<(), CliError> {
+    let cmd = <Cli as clap::CommandFactory>::command();
+    let render = |c: clap::Command| -> Result<Vec<u8>, CliError> {
+        let mut buf = Vec::new();
+        clap_mangen::Man::new(c)
+            .render(&mut buf)
+            .map_err(|e| CliError::Run(format!("cannot render the manual: {e}")))?;
+        Ok(buf)
+    };
+    let Some(dir) = out else {
+        return std::io::Write::write_all(&mut std::io::stdout(), &render(cmd)?).or_else(ignore_closed_pipe);
+    };
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        motes_io::write_atomic(&path, bytes).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+    };
+    for sub in cmd.get_subcommands().filter(|s| s.get_name() != "help") {
+        let name = format!("motes-{}", sub.get_name());
+        write(&format!("{name}.1"), &render(sub.clone().name(name.clone()))?)?;
+    }
+    write("motes.1", &render(cmd)?)?;
+    out!("manual pages written to {}", dir.display());
+    Ok(())
 }

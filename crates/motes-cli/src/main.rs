@@ -16,6 +16,7 @@ mod diagnostics_log;
 mod error;
 mod export;
 mod frames;
+mod info;
 mod render;
 mod run;
 

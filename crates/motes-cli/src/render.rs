@@ -194,11 +194,12 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     {
         return Err(CliError::Usage(format!("--time must be a time in seconds, 0 or more, got {t}")));
     }
-    // A still is the frame at --time (or --frame), by default the last one.
-    let still_frame = match (&out, a.frame, a.time) {
+    // A still is the frame at --time (or --frame, or the scene's `[render] still`), by
+    // default the frame with the most light.
+    let still_frame = match (&out, a.frame, a.time.or(scene.render.still)) {
         (Output::Still(_), Some(f), _) => Some(f),
         (Output::Still(_), None, Some(t)) => Some(((t * fps).round() as usize).max(1) - 1),
-        (Output::Still(_), None, None) => Some(((scene.duration * fps).round() as usize).max(1) - 1),
+        (Output::Still(_), None, None) => Some(brightest_frame(a, &pool, &interrupted)?),
         _ => None,
     };
     // The run ends with the still's frame, which is then its last frame (with steps longer
@@ -263,20 +264,31 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             },
         )
     })?;
+    // Interrupted, a GIF or a video keeps the frames drawn so far (a shorter animation).
+    let kept = |what: &str| {
+        if written == 0 {
+            format!("interrupted before the first frame; no {what} was written")
+        } else {
+            format!("interrupted after frame {done}; {} holds the {written} frames drawn so far", a.out.display())
+        }
+    };
     match &out {
         Output::Gif(path) => {
             let g = gif.take().expect("started");
-            if stopped {
-                return Err(CliError::Interrupted(format!("interrupted after frame {done}; no GIF was written")));
+            if stopped && written == 0 {
+                return Err(CliError::Interrupted(kept("GIF")));
             }
             g.finish(path)?;
+            if stopped {
+                return Err(CliError::Interrupted(kept("GIF")));
+            }
         }
         Output::Mp4(path) => {
             let mut f = ffmpeg.take().expect("started");
             drop(f.child.stdin.take());
             let status = f.child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
-            if stopped {
-                return Err(CliError::Interrupted(format!("interrupted after frame {done}; no video was written")));
+            if stopped && written == 0 {
+                return Err(CliError::Interrupted(kept("video")));
             }
             if !status.success() {
                 return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
@@ -284,6 +296,9 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             std::fs::rename(&f.tmp, path)
                 .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
             f.done = true;
+            if stopped {
+                return Err(CliError::Interrupted(kept("video")));
+            }
         }
         _ => {}
     }
@@ -295,6 +310,51 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
+}
+
+/// The frame with the most light (the sum over particles of luminance × alpha × size², what an
+/// additive image adds up), from a run of its own: the default still, so that a fireworks
+/// still shows the bursts and not the empty sky after them. The earliest such frame on a tie.
+fn brightest_frame(
+    a: &RenderArgs,
+    pool: &rayon::ThreadPool,
+    interrupted: &std::sync::atomic::AtomicBool,
+) -> Result<usize, CliError> {
+    let mut scene = frames::load(&a.sim, true)?;
+    if let Some(n) = a.frames {
+        scene.set_duration(n as f64 / scene.fps as f64);
+    }
+    let mut best = (f64::NEG_INFINITY, 0usize);
+    let (_, stopped) = pool.install(|| {
+        frames::run_frames(
+            &mut scene,
+            0,
+            true,
+            interrupted,
+            |_, _| Ok(()),
+            |fs, scene| {
+                let p = scene.system.particles();
+                let light: f64 = p
+                    .colors()
+                    .iter()
+                    .zip(p.sizes())
+                    .map(|(c, s)| {
+                        f64::from((0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z).max(0.0) * c.w.clamp(0.0, 1.0) * s * s)
+                    })
+                    .sum();
+                if light > best.0 {
+                    best = (light, fs.index);
+                }
+                Ok(())
+            },
+        )
+    })?;
+    if stopped {
+        return Err(CliError::Interrupted(
+            "interrupted while looking for the brightest frame; nothing was written".into(),
+        ));
+    }
+    Ok(best.1)
 }
 
 /// A GIF being written to its temporary file beside `path`; unless finished, dropping it

@@ -716,6 +716,11 @@ fn issue_15_an_interrupted_render_leaves_only_complete_files() {
             }
         }
     }
-    assert!(!gif.exists(), "an interrupted GIF is not written");
+    // An interrupted GIF keeps the frames drawn so far (issue 23): if any were, it is a whole
+    // GIF that decodes to its end.
+    if gif.exists() {
+        let mut rd = gif::DecodeOptions::new().read_info(std::fs::File::open(&gif).unwrap()).unwrap();
+        while rd.read_next_frame().expect("a complete GIF").is_some() {}
+    }
     assert!(std::fs::read_dir(&frames).unwrap().count() >= 3);
 }

@@ -64,6 +64,21 @@ pub struct PairForce {
     pub shift: bool,
 }
 
+impl std::fmt::Display for PairKind {
+    /// The law in words with its parameters: `Coulomb, k_e = 0.02, softening 0.03`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            PairKind::InverseSquare { k, softening } => write!(f, "inverse square, k = {k}, softening {softening}"),
+            PairKind::Coulomb { k_e, softening } => write!(f, "Coulomb, k_e = {k_e}, softening {softening}"),
+            PairKind::Gravity { g, softening } => write!(f, "gravity, G = {g}, softening {softening}"),
+            PairKind::LennardJones { epsilon, sigma } => write!(f, "Lennard-Jones 12-6, ε = {epsilon}, σ = {sigma}"),
+            PairKind::Mie { epsilon, sigma, c, m, n } => {
+                write!(f, "the general form ε·(c·(σ/d)^{m} − (σ/d)^{n}), ε = {epsilon}, σ = {sigma}, c = {c}")
+            }
+        }
+    }
+}
+
 impl PairForce {
     /// `kind` with no cutoff and no shift.
     #[must_use]

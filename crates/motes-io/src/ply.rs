@@ -66,8 +66,7 @@ pub fn to_ply(p: &Particles, time: f64, comment: &str, tags: &TagNames, opts: &E
     header.push_str("end_header\n");
     let mut out = header.into_bytes();
     out.reserve(p.len() * props.len() * 4);
-    let colors = p.colors();
-    for i in 0..p.len() {
+    for (i, color) in p.colors().iter().enumerate() {
         for prop in &props {
             match prop {
                 Prop::Plain { col, k, .. } => {
@@ -80,13 +79,13 @@ pub fn to_ply(p: &Particles, time: f64, comment: &str, tags: &TagNames, opts: &E
                     }
                 }
                 Prop::Byte { k, .. } => {
-                    let c = colors[i][*k];
+                    let c = color[*k];
                     let c = if *k < 3 { motes::color::linear_to_srgb(c.clamp(0.0, 1.0)) } else { c.clamp(0.0, 1.0) };
                     out.push((c * 255.0).round() as u8);
                 }
                 Prop::Radius(col) => {
-                    let Values::F32(v) = &col.values else { unreachable!("sizes are f32") };
-                    out.extend_from_slice(&(0.5 * v[i]).to_le_bytes());
+                    // Half an f32 in f64 and back: exact.
+                    out.extend_from_slice(&((0.5 * col.values.as_f64(i)) as f32).to_le_bytes());
                 }
             }
         }

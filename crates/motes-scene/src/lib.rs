@@ -36,6 +36,7 @@ mod builtin;
 mod checker;
 mod convert;
 pub mod diagnostic;
+pub mod estimate;
 mod fire_config;
 pub mod forces;
 mod initial;
@@ -206,10 +207,18 @@ fn load_file_with_limits(path: &Path, limits: &Limits) -> Result<Scene, SceneErr
     let bytes = std::fs::read(path).map_err(|e| {
         let mut f = Finding::error(format!("cannot read the scene file: {e}"), None);
         if e.kind() == std::io::ErrorKind::NotFound {
-            f = f.with_help(format!(
-                "check the path; built-in scenes are {}",
-                BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
-            ));
+            // A bare word is a built-in scene's name, perhaps misspelt (`fountian`).
+            let word = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+            let near = diagnostic::did_you_mean(&word, BUILTIN.iter().map(|b| b.0));
+            f = match near {
+                Some(name) => {
+                    f.with_help(format!("did you mean the built-in scene `{name}`? (`motes scenes` lists them all)"))
+                }
+                None => f.with_help(format!(
+                    "check the path; built-in scenes are {}",
+                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+                )),
+            };
         }
         SceneError { file: file.clone(), text: Arc::from(""), findings: vec![f] }
     })?;

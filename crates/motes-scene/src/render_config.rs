@@ -137,6 +137,9 @@ pub struct RenderConfig {
     /// `[[layer]]` tables: some emitters' particles drawn their own way, merged with the rest
     /// into one back-to-front order. Default none.
     pub layers: Vec<LayerConfig>,
+    /// The simulation time a still (`motes render out.png`) shows, seconds. Default none: the
+    /// frame with the most light.
+    pub still: Option<f32>,
 }
 
 /// A `[[layer]]` table, checked: the look of the particles of some emitters.
@@ -167,6 +170,7 @@ impl Default for RenderConfig {
             exposure: 0.0,
             tone: Tone::Clamp,
             bloom: None,
+            still: None,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -328,6 +332,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(e) = &r.exposure {
         c.exposure = ck.non_negative(e, "exposure");
+    }
+    if let Some(t) = &r.still {
+        c.still = Some(ck.non_negative(t, "still"));
     }
     c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
     if let Some(t) = &r.tone {

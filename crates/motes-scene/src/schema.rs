@@ -203,6 +203,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.threshold", k("", 0.0, 1.0, false, "metaball iso level")),
     ("render.density", k("", 0.0, 20.0, false, "metaball density")),
     ("render.exposure", k("", 0.0, 10.0, false, "exposure")),
+    ("render.still", k("s", 0.0, 60.0, false, "time of the default still")),
     ("render.bloom.threshold", k("", 0.0, 10.0, false, "luminance above which light glows")),
     ("render.bloom.intensity", k("", 0.0, 4.0, false, "share of the bright light added back as glow")),
     ("render.bloom.radius", k("", 0.0, 0.5, false, "reach of the glow, a fraction of the image height")),

@@ -289,6 +289,8 @@ pub struct RenderSpec {
     /// `"clamp"`, `"exponential"` or `"filmic"`.
     pub tone: Option<Spanned<String>>,
     pub bloom: Option<Spanned<BloomSpec>>,
+    /// Seconds: the time `motes render out.png` draws by default.
+    pub still: Option<Spanned<f32>>,
     pub camera: Option<CameraSpec>,
 }
 

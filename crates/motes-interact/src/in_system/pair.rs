@@ -348,7 +348,8 @@ impl Interaction for PairInteraction {
 
     fn describe(&self) -> String {
         let domain = if self.domain.periodic {
-            format!("periodic box {:?} to {:?}", self.domain.min.to_array(), self.domain.max.to_array())
+            let (a, b) = (self.domain.min, self.domain.max);
+            format!("periodic box from ({}, {}, {}) to ({}, {}, {})", a.x, a.y, a.z, b.x, b.y, b.z)
         } else {
             "open space".to_string()
         };
@@ -367,7 +368,7 @@ impl Interaction for PairInteraction {
             "no cutoff (every pair: N²/2 per evaluation)".to_string()
         };
         format!(
-            "pair law {:?}{}, {cost}, {domain}",
+            "pair law {}{}, {cost}, {domain}",
             self.law.kind,
             if self.law.shift { " shifted to 0 at the cutoff" } else { "" }
         )

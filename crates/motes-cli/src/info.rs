@@ -1,0 +1,363 @@
+//! `motes info`: a scene described in plain words — every table, what each emitter, force,
+//! collider, kill rule, sub-emitter, fire and interaction does — with the particles expected
+//! alive (estimated from the description: [`motes_scene::estimate`]) and the memory.
+
+use crate::error::CliError;
+use motes::{ColliderShape, Direction, Distribution, KillWhen, Region, Scope, Shape, Trigger, Vec3};
+use motes_scene::{RenderBlend, RenderStyle, Scene};
+
+pub fn info(scene: &str) -> Result<(), CliError> {
+    let s = motes_scene::load(scene)?;
+    for line in describe(&s) {
+        out!("{line}");
+    }
+    Ok(())
+}
+
+/// A number as people write it: whole numbers without decimals, others to 3 significant digits.
+fn num(x: f32) -> String {
+    let x = f64::from(x);
+    if !x.is_finite() {
+        return if x > 0.0 { "forever".into() } else { x.to_string() };
+    }
+    if x == x.round() && x.abs() < 1e9 {
+        return format!("{}", x as i64);
+    }
+    let s = format!("{:.3}", x);
+    let digits = x.abs().log10().floor() as i32;
+    if digits >= 2 {
+        format!("{x:.0}")
+    } else if digits >= 0 {
+        s
+    } else {
+        format!("{:.*}", (2 - digits) as usize, x)
+    }
+    .trim_end_matches('0')
+    .trim_end_matches('.')
+    .to_string()
+}
+
+fn vec(v: Vec3) -> String {
+    format!("({}, {}, {})", num(v.x), num(v.y), num(v.z))
+}
+
+/// A count with thousands separated: 18,000.
+fn count(x: f64) -> String {
+    let n = x.round().max(0.0) as u64;
+    let s = n.to_string();
+    let mut out = String::new();
+    for (k, c) in s.chars().enumerate() {
+        if k > 0 && (s.len() - k).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+fn seconds(x: f64) -> String {
+    if x < 1.0 && x > 0.0 { format!("{} ms", num((x * 1000.0) as f32)) } else { format!("{} s", num(x as f32)) }
+}
+
+fn distribution(d: &Distribution, unit: &str) -> String {
+    match d {
+        Distribution::Constant(v) => format!("{}{unit}", num(*v)),
+        Distribution::Uniform { mean, range } => {
+            let (m, r) = (mean.eval(0.0), range.eval(0.0));
+            if r == 0.0 { format!("{}{unit}", num(m)) } else { format!("{} ± {}{unit}", num(m), num(r)) }
+        }
+        Distribution::Normal { mean, deviation } => {
+            format!("{}{unit} (normal, deviation {})", num(mean.eval(0.0)), num(deviation.eval(0.0)))
+        }
+    }
+}
+
+fn shape(s: &Shape) -> String {
+    match *s {
+        Shape::Point => "a point".into(),
+        Shape::Line { a, b } => format!("the line from {} to {}", vec(a), vec(b)),
+        Shape::Box { half, surface } => {
+            format!(
+                "{} a box {} × {} × {} m",
+                if surface { "the faces of" } else { "inside" },
+                num(2.0 * half.x),
+                num(2.0 * half.y),
+                num(2.0 * half.z)
+            )
+        }
+        Shape::Sphere { radius, surface } => {
+            format!("{} a sphere of radius {} m", if surface { "the surface of" } else { "inside" }, num(radius))
+        }
+        Shape::Disk { radius } => format!("a disk of radius {} m", num(radius)),
+        Shape::Circle { radius } => format!("a circle of radius {} m", num(radius)),
+        Shape::Cone { angle } => format!("a point, into a cone of {}°", num(angle.to_degrees())),
+        Shape::GenesisRing { radius, growth } => {
+            format!("a ring on a sphere of radius {} m, growing at {} m/s (Genesis)", num(radius), num(growth))
+        }
+        Shape::Fountain { steps, rays, step_angle } => {
+            format!("a nozzle of {steps} rings × {rays} rays, {}° apart", num(step_angle.to_degrees()))
+        }
+    }
+}
+
+/// Which particles a scope takes, by the emitters' names.
+fn scope(sys: &motes::ParticleSystem, sc: Scope) -> String {
+    if sc.is_all() {
+        return "every particle".into();
+    }
+    let names: Vec<String> = sys
+        .emitters
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| sc.contains(*k as u32))
+        .map(|(_, e)| format!("\"{}\"", e.name))
+        .collect();
+    format!("the particles of {}", names.join(", "))
+}
+
+fn region(r: &Region) -> String {
+    match *r {
+        Region::Box { min, max } => format!("the box from {} to {}", vec(min), vec(max)),
+        Region::Sphere { center, radius } => format!("the ball of radius {} m about {}", num(radius), vec(center)),
+    }
+}
+
+fn style(s: RenderStyle) -> String {
+    match s {
+        RenderStyle::Points { pixels } => format!("points of {} px", num(pixels)),
+        RenderStyle::Splats => "round splats".into(),
+        RenderStyle::Stretched { seconds } => format!("streaks over {} s of motion", num(seconds)),
+        RenderStyle::Trails => "trails".into(),
+        RenderStyle::MetaballSurface { threshold } => format!("a metaball surface at {}", num(threshold)),
+        RenderStyle::MetaballDensity { density } => format!("metaball density {}", num(density)),
+        RenderStyle::Sprites => "textured sprites".into(),
+    }
+}
+
+fn blend(b: RenderBlend) -> &'static str {
+    match b {
+        RenderBlend::Alpha => "alpha-blended back to front",
+        RenderBlend::Additive => "added up (glow)",
+        RenderBlend::Opaque => "opaque, depth-tested",
+    }
+}
+
+/// The scene in words, one line each.
+#[must_use]
+pub fn describe(s: &Scene) -> Vec<String> {
+    let sys = &s.system;
+    let st = &sys.settings;
+    let mut out = vec![format!("scene {}", s.file)];
+    let sub = if st.substeps > 1 { format!(" of {} sub-steps", st.substeps) } else { String::new() };
+    out.push(format!(
+        "simulation: {} of {} steps of {}{sub}, integrated by {} in {}; {} frames per second; seed {}; room for {} particles",
+        seconds(s.end_time()),
+        count(s.steps as f64),
+        seconds(st.dt),
+        st.integrator.name(),
+        if matches!(st.precision, motes::Precision::F64) { "double precision" } else { "single precision" },
+        num(s.fps),
+        st.seed,
+        count(st.capacity as f64)
+    ));
+    let p = sys.particles();
+    if !p.is_empty() {
+        out.push(format!(
+            "starts with {} particles (the initial state, lattices, disks or spring networks)",
+            count(p.len() as f64)
+        ));
+    }
+    for (k, e) in sys.emitters.iter().enumerate() {
+        let pose = e.transform.pose(0.0);
+        let mut what = Vec::new();
+        let rate = e.rate.eval(0.0);
+        if rate > 0.0 || !matches!(e.rate, motes::Curve::Constant(_)) {
+            let varies =
+                if matches!(e.rate, motes::Curve::Constant(_)) { "" } else { " at first (it varies over time)" };
+            what.push(format!("{} particles per second{varies}", num(rate)));
+        }
+        for b in &e.bursts {
+            let times = match b.cycles {
+                0 => format!("every {} s from t = {} s", num(b.interval), num(b.time)),
+                1 => format!("at t = {} s", num(b.time)),
+                n => format!("{n} times, every {} s from t = {} s", num(b.interval), num(b.time)),
+            };
+            what.push(format!("bursts of {} {times}", count(f64::from(b.count))));
+        }
+        if what.is_empty() {
+            what.push("only when a sub-emitter fires it".into());
+        }
+        let window = match e.duration {
+            Some(d) => format!(" for {} s from t = {} s", num(d), num(e.start)),
+            None if e.start > 0.0 => format!(" from t = {} s", num(e.start)),
+            None => String::new(),
+        };
+        let dir = match e.direction {
+            Direction::Normal => "along the shape's normal".to_string(),
+            Direction::Axis(a) => format!("along {}", vec(a)),
+        };
+        let spread = if e.spread > 0.0 { format!(" within {}°", num(e.spread.to_degrees())) } else { String::new() };
+        let attach = match e.attach {
+            Some(pk) => format!(
+                "; it runs once per living particle of \"{}\", in that particle's frame",
+                sys.emitters.get(pk as usize).map_or("?", |p| p.name.as_str())
+            ),
+            None => String::new(),
+        };
+        let cap = e.max_alive.map_or(String::new(), |m| format!("; at most {} alive", count(m as f64)));
+        out.push(format!(
+            "emitter {} \"{}\": from {} at {}, {}{window}; each leaves at {} {dir}{spread}, lives {}, is {} across{attach}{cap}",
+            k + 1,
+            e.name,
+            shape(&e.shape),
+            vec(pose.translation),
+            what.join(" and "),
+            distribution(&e.speed, " m/s"),
+            match &e.lifetime {
+                Distribution::Constant(v) if v.is_infinite() => "forever".into(),
+                d => distribution(d, " s"),
+            },
+            distribution(&e.size, " m"),
+        ));
+    }
+    for sube in &sys.sub_emitters {
+        let name = |k: u32| sys.emitters.get(k as usize).map_or("?".to_string(), |e| format!("\"{}\"", e.name));
+        let when = match sube.trigger {
+            Trigger::Birth => "is born".to_string(),
+            Trigger::Death => "dies".to_string(),
+            Trigger::Collision => "hits a collider".to_string(),
+            Trigger::Periodic { interval } => format!("has lived another {} s", num(interval)),
+        };
+        let chance = if sube.probability < 1.0 {
+            format!(" (with probability {})", num(sube.probability))
+        } else {
+            String::new()
+        };
+        out.push(format!(
+            "sub-emitter: when a particle of {} {when}, {} particles of {} are born there{chance}",
+            name(sube.parent),
+            count(f64::from(sube.count)),
+            name(sube.child)
+        ));
+    }
+    for (k, f) in sys.fires.iter().enumerate() {
+        out.push(format!(
+            "fire {}: {} flames on a disk of radius {} m at {}, spines of up to {} particles living {} s; {} candidate samples per flame per step; smoke above {} m",
+            k + 1,
+            f.flames,
+            num(f.spread),
+            vec(f.position),
+            f.spine_points,
+            num(f.spine_lifetime),
+            count(f64::from(f.samples)),
+            num(f.smoke_height)
+        ));
+    }
+    for f in &sys.forces {
+        let kind = f.kind.name();
+        let a = f.kind.uniform_acceleration();
+        let what = if a != Vec3::ZERO { format!("{kind} {} m/s²", vec(a)) } else { kind.to_string() };
+        let window = match (f.start, f.end) {
+            (Some(a), Some(b)) => format!(", from t = {} s to {} s", num(a), num(b)),
+            (Some(a), None) => format!(", from t = {} s", num(a)),
+            (None, Some(b)) => format!(", until t = {} s", num(b)),
+            (None, None) => String::new(),
+        };
+        let carried = f.carrier.map_or(String::new(), |c| {
+            format!(
+                ", carried by each particle of \"{}\"",
+                sys.emitters.get(c as usize).map_or("?", |e| e.name.as_str())
+            )
+        });
+        out.push(format!("force: {what} on {}{window}{carried}", scope(sys, f.scope)));
+    }
+    for c in &sys.colliders {
+        let what = match c.shape {
+            ColliderShape::Plane { point, normal } => {
+                format!("the plane through {} facing {}", vec(point), vec(normal))
+            }
+            ColliderShape::Sphere { center, radius, container } => format!(
+                "{} of radius {} m at {}",
+                if container { "the inside of a sphere" } else { "a solid sphere" },
+                num(radius),
+                vec(center)
+            ),
+            ColliderShape::Box { min, max, container } => format!(
+                "{} from {} to {}",
+                if container { "the inside of a box" } else { "a solid box" },
+                vec(min),
+                vec(max)
+            ),
+        };
+        let response = if c.kill {
+            "kills the particles that reach it".to_string()
+        } else {
+            format!("bounces them back with resilience {} and friction {}", num(c.resilience), num(c.friction))
+        };
+        out.push(format!("collider: {what}; {response}; for {}", scope(sys, c.scope)));
+    }
+    for r in &sys.kill_rules {
+        let when = match &r.when {
+            KillWhen::Enter(g) => format!("inside {}", region(g)),
+            KillWhen::Leave(g) => format!("outside {}", region(g)),
+            KillWhen::DistanceFromSource { max } => format!("farther than {} m from their emitter", num(*max)),
+        };
+        out.push(format!("kill rule: {} die {when}", scope(sys, r.scope)));
+    }
+    for i in &sys.interactions {
+        let per_step = if i.held() { 1 } else { sys.interaction_evaluations_per_step() };
+        let times = if per_step == 1 { "once per step".to_string() } else { format!("{per_step} times per step") };
+        out.push(format!("interaction: {}; evaluated {times}", i.describe()));
+    }
+    for (t, name) in &s.tags {
+        if name.starts_with("interaction") {
+            out.push(format!("tag {t}: {name}"));
+        }
+    }
+    for prop in &s.props {
+        let what = match prop.shape {
+            motes_scene::PropShape::Sphere { radius, .. } => format!("a sphere of radius {} m", num(radius)),
+            motes_scene::PropShape::Cylinder { radius, height, .. } => {
+                format!("a cylinder of radius {} m and height {} m", num(radius), num(height))
+            }
+            motes_scene::PropShape::Torus { major, minor, .. } => {
+                format!("a torus of radii {} m and {} m", num(major), num(minor))
+            }
+        };
+        out.push(format!("prop: {what} at {}", vec(prop.position)));
+    }
+    let r = &s.render;
+    let layers =
+        if r.layers.is_empty() { String::new() } else { format!(", with {} layers of their own", r.layers.len()) };
+    out.push(format!(
+        "render: {}×{} pixels, particles drawn as {}, {}{layers}; camera at {} looking at {}",
+        r.width,
+        r.height,
+        style(r.style),
+        blend(r.blend),
+        vec(r.eye),
+        vec(r.target)
+    ));
+    if let Some(d) = &s.diagnostics {
+        let file = d.file.as_ref().map_or("a file named on the command line".to_string(), |f| f.display().to_string());
+        out.push(format!("diagnostics: energy and momentum every {} steps to {file}", d.every));
+    }
+    // Alive estimate and memory.
+    let est = motes_scene::estimate::alive(s, s.end_time());
+    out.push(format!(
+        "expected alive: about {} at most (around t = {}), about {} at the end",
+        count(est.peak),
+        seconds(est.peak_time),
+        count(est.end)
+    ));
+    let sources: Vec<String> =
+        est.sources.iter().filter(|(_, n)| *n >= 0.5).map(|(name, n)| format!("{name} {}", count(*n))).collect();
+    if sources.len() > 1 {
+        out.push(format!("  at most, by source: {}", sources.join(", ")));
+    }
+    out.push(match s.budget.memory {
+        Some(bytes) => format!("memory for the capacity: {}", motes_scene::limits::human_bytes(bytes)),
+        None => "memory for the capacity: more than a 64-bit count of bytes".into(),
+    });
+    out
+}
