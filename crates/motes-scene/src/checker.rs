@@ -281,13 +281,39 @@ impl Checker {
         }
     }
 
+    /// An over-life ramp from its stops: values spread evenly over the life, or each `[t, value]`
+    /// at normalised age t (from 0 to 1, increasing). The two forms do not mix.
     pub(crate) fn ramp<T: Copy + motes::curve::Lerp>(
         &mut self,
-        items: &[T],
+        stops: &[(Option<f32>, T)],
         what: &str,
         span: Option<Range<usize>>,
     ) -> Option<Curve<T>> {
-        match items.len() {
+        let keyed = stops.iter().filter(|s| s.0.is_some()).count();
+        if keyed > 0 && keyed < stops.len() {
+            self.error(
+                format!("{what} mixes plain stops with [t, value] stops"),
+                span,
+                Some("give every stop as a value (spread evenly) or every stop as [t, value]"),
+            );
+            return None;
+        }
+        if keyed > 0 {
+            let ts: Vec<f32> = stops.iter().filter_map(|s| s.0).collect();
+            if ts.iter().any(|t| !(0.0..=1.0).contains(t)) || ts.windows(2).any(|w| w[1] <= w[0]) {
+                self.error(
+                    format!("the stops of {what} must be at ages t from 0 to 1, increasing; found {ts:?}"),
+                    span,
+                    Some("t is the particle's age over its lifetime: 0 at birth, 1 at death"),
+                );
+                return None;
+            }
+            return Some(match stops.len() {
+                1 => Curve::Constant(stops[0].1),
+                _ => Curve::Keys(stops.iter().map(|&(t, value)| Key { t: t.unwrap_or(0.0), value }).collect()),
+            });
+        }
+        match stops.len() {
             0 => {
                 self.error(
                     format!("{what} is a ramp with no stops"),
@@ -296,9 +322,9 @@ impl Checker {
                 );
                 None
             }
-            1 => Some(Curve::Constant(items[0])),
+            1 => Some(Curve::Constant(stops[0].1)),
             n => Some(Curve::Keys(
-                items.iter().enumerate().map(|(i, &v)| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
+                stops.iter().enumerate().map(|(i, &(_, v))| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
             )),
         }
     }

@@ -455,14 +455,29 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
     em.start = e.start.map_or(0.0, |v| ck.finite(v, "start", None));
     em.duration = e.duration.as_ref().map(|d| ck.positive(d, "the emitter duration", "seconds"));
     if let Some(c) = &e.color_over_life {
-        let colors: Vec<Vec4> = c.get_ref().iter().map(|x| ck.color(x, span_of(c))).collect();
-        em.over_life.color = ck.ramp(&colors, "color_over_life", span_of(c));
+        let stops: Vec<(Option<f32>, Vec4)> = c
+            .get_ref()
+            .iter()
+            .map(|x| match x {
+                StopSpec::Even(v) => (None, ck.color(v, span_of(c))),
+                StopSpec::At(t, v) => (Some(*t), ck.color(v, span_of(c))),
+            })
+            .collect();
+        em.over_life.color = ck.ramp(&stops, "color_over_life", span_of(c));
     }
+    let numbers = |s: &[StopSpec<f32>]| -> Vec<(Option<f32>, f32)> {
+        s.iter()
+            .map(|x| match x {
+                StopSpec::Even(v) => (None, *v),
+                StopSpec::At(t, v) => (Some(*t), *v),
+            })
+            .collect()
+    };
     if let Some(a) = &e.alpha_over_life {
-        em.over_life.alpha = ck.ramp(a.get_ref(), "alpha_over_life", span_of(a));
+        em.over_life.alpha = ck.ramp(&numbers(a.get_ref()), "alpha_over_life", span_of(a));
     }
     if let Some(s) = &e.size_over_life {
-        em.over_life.size = ck.ramp(s.get_ref(), "size_over_life", span_of(s));
+        em.over_life.size = ck.ramp(&numbers(s.get_ref()), "size_over_life", span_of(s));
     }
     em
 }

@@ -49,13 +49,14 @@ pub(crate) fn fire(spec: &Spanned<FireSpec>, ck: &mut Checker) -> FireSource {
                     ck.error(format!("a flame radius must be ≥ 0 metres, not {v}"), span_of(r), None);
                 }
             }
-            ck.ramp(r.get_ref(), "the flame radius", span_of(r)).unwrap_or(d.radius.clone())
+            let stops: Vec<_> = r.get_ref().iter().map(|&v| (None, v)).collect();
+            ck.ramp(&stops, "the flame radius", span_of(r)).unwrap_or(d.radius.clone())
         }
         None => d.radius.clone(),
     };
     let color = match &f.color {
         Some(c) => {
-            let stops: Vec<_> = c.get_ref().iter().map(|x| ck.color(x, span_of(c))).collect();
+            let stops: Vec<_> = c.get_ref().iter().map(|x| (None, ck.color(x, span_of(c)))).collect();
             ck.ramp(&stops, "the flame colour", span_of(c)).unwrap_or(d.color.clone())
         }
         None => d.color.clone(),

@@ -327,6 +327,10 @@ fn clarify(raw: &str) -> String {
             "expected a colour (\"#rrggbb\", \"#rrggbbaa\" or [r, g, b, a]) or { mean = colour, range = [r, g, b, a] }",
         ),
         ("untagged enum ColorSpec", "expected a colour: \"#rrggbb\", \"#rrggbbaa\" or [r, g, b, a]"),
+        (
+            "untagged enum StopSpec",
+            "expected a ramp stop: a value (stops spread evenly over the life), or [t, value] at age t from 0 to 1",
+        ),
         ("untagged enum DirectionSpec", "expected \"normal\" or an axis [x, y, z]"),
         ("untagged enum PositionSpec", "expected a position [x, y, z] or keys [{ t, value = [x, y, z] }, ...]"),
         (

@@ -503,14 +503,23 @@ pub struct EmitterSpec {
     pub inherit_velocity: Option<f32>,
     pub start: Option<f32>,
     pub duration: Option<Spanned<f32>>,
-    pub color_over_life: Option<Spanned<Vec<ColorSpec>>>,
-    pub alpha_over_life: Option<Spanned<Vec<f32>>>,
-    pub size_over_life: Option<Spanned<Vec<f32>>>,
+    pub color_over_life: Option<Spanned<Vec<StopSpec<ColorSpec>>>>,
+    pub alpha_over_life: Option<Spanned<Vec<StopSpec<f32>>>>,
+    pub size_over_life: Option<Spanned<Vec<StopSpec<f32>>>>,
     /// Name of the emitter whose particles carry this one as a child system.
     pub attach: Option<Spanned<String>>,
 }
 
 pub use crate::forces::ForceSpec;
+
+/// A stop of an over-life ramp: a value (stops spread evenly over the life), or `[t, value]`
+/// at normalised age t.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(untagged)]
+pub enum StopSpec<T> {
+    Even(T),
+    At(f32, T),
+}
 
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]

@@ -54,6 +54,10 @@ pub struct ViewerApp {
     show_plots: bool,
     point_scale: f32,
     speed: f32,
+    /// Start again from time 0 when the scene's duration is reached.
+    looping: bool,
+    /// A loop's restart was sent and the worker has not yet gone back before the end.
+    loop_sent: bool,
     seek_to: f64,
     seeking: bool,
     seen_until: f64,
@@ -108,6 +112,8 @@ impl ViewerApp {
             show_plots: true,
             point_scale: 1.0,
             speed: 1.0,
+            looping: true,
+            loop_sent: false,
             seek_to: 0.0,
             seeking: false,
             seen_until: 0.0,
@@ -265,7 +271,18 @@ impl ViewerApp {
 
     fn transport(&mut self, ui: &mut Ui) {
         let status = self.worker.status();
-        ui.horizontal(|ui| {
+        // Looping: past the scene's duration, playback starts again from time 0 (not while a
+        // `--frames` script drives the window, which runs on in lock step).
+        let now = self.worker.with_frame(|f| f.time);
+        let past_end = now >= self.look.duration as f64;
+        if self.looping && status.playing && self.script.is_none() && past_end && !self.loop_sent {
+            self.worker.send(Command::Restart);
+            self.plots.clear();
+            self.loop_sent = true;
+        }
+        self.loop_sent &= past_end;
+        // Wraps onto a second row in a narrow window rather than clipping the controls.
+        ui.horizontal_wrapped(|ui| {
             if status.playing {
                 if ui.button("Pause").clicked() {
                     self.worker.send(Command::Pause);
@@ -280,6 +297,7 @@ impl ViewerApp {
                 self.worker.send(Command::Restart);
                 self.plots.clear();
             }
+            ui.checkbox(&mut self.looping, "loop").on_hover_text("start again at the scene's duration");
             let speed = ui.add(egui::Slider::new(&mut self.speed, 0.05..=10.0).logarithmic(true).text("speed ×"));
             if speed.changed() {
                 self.worker.send(Command::Speed(self.speed));

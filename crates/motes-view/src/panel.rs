@@ -151,7 +151,7 @@ fn table_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, table: &
         match item {
             Item::Value(v) => value_ui(ui, ctx, &p, parent, key, v),
             Item::Table(t) => {
-                egui::CollapsingHeader::new(key).id_salt(path_text(&p)).default_open(true).show(ui, |ui| {
+                egui::CollapsingHeader::new(pretty(key)).id_salt(path_text(&p)).default_open(true).show(ui, |ui| {
                     table_ui(ui, ctx, &p, key, t);
                 });
             }
@@ -178,13 +178,32 @@ fn info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
     }
 }
 
-fn label(ui: &mut Ui, key: &str, info: Option<KeyInfo>) -> egui::Response {
-    let r = ui.label(key);
-    match info {
-        Some(i) if i.unit.is_empty() => r.on_hover_text(i.doc),
-        Some(i) => r.on_hover_text(format!("{} ({})", i.doc, i.unit)),
-        None => r,
+/// A key as a person reads it: words for the underscores, the unit suffix dropped (the slider
+/// shows the unit), `colour` spelt as the docs spell it: `color_over_life` → "colour over life",
+/// `spread_deg` → "spread".
+#[must_use]
+pub fn pretty(key: &str) -> String {
+    let base = key.strip_suffix("_deg").or_else(|| key.strip_suffix("_mb")).unwrap_or(key);
+    let words: Vec<&str> = base.split('_').filter(|w| !w.is_empty()).collect();
+    let text = words.iter().map(|w| if *w == "color" { "colour" } else { w }).collect::<Vec<_>>().join(" ");
+    match text.as_str() {
+        "fov" => "field of view".into(),
+        "dt" => "time step".into(),
+        _ => text,
     }
+}
+
+/// What a key's tooltip says: its documentation, unit and the name to write in the file.
+fn tooltip(key: &str, info: Option<KeyInfo>) -> String {
+    match info {
+        Some(i) if i.unit.is_empty() => format!("{}\nin the file: {key}", i.doc),
+        Some(i) => format!("{} ({})\nin the file: {key}", i.doc, i.unit),
+        None => format!("in the file: {key}"),
+    }
+}
+
+fn label(ui: &mut Ui, key: &str, info: Option<KeyInfo>) -> egui::Response {
+    ui.label(pretty(key)).on_hover_text(tooltip(key, info))
 }
 
 fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &str, v: &Value) {
@@ -200,7 +219,7 @@ fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &st
         }
         Value::Boolean(b) => {
             let mut x = *b.value();
-            if ui.checkbox(&mut x, key).changed() {
+            if ui.checkbox(&mut x, pretty(key)).on_hover_text(tooltip(key, info)).changed() {
                 ctx.changes.push(Change::Set(path.to_vec(), Value::from(x)));
             }
         }
@@ -233,7 +252,7 @@ fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &st
         }
         Value::Array(a) => array_ui(ui, ctx, path, parent, key, a, info),
         Value::InlineTable(t) => {
-            egui::CollapsingHeader::new(key).id_salt(path_text(path)).default_open(true).show(ui, |ui| {
+            egui::CollapsingHeader::new(pretty(key)).id_salt(path_text(path)).default_open(true).show(ui, |ui| {
                 for (k, x) in t.iter() {
                     let mut p = path.to_vec();
                     p.push(Seg::Key(k.to_string()));
@@ -337,9 +356,18 @@ fn array_ui(
         });
         return;
     }
-    // Colour stops: the gradient editor.
-    if colour_key && a.len() >= 2 && a.iter().all(is_colour) {
-        gradient_ui(ui, ctx, path, key, a);
+    // Colour stops, even or at ages: the gradient editor.
+    if colour_key && let Some(stops) = timed_stops(a, is_colour).filter(|s| s.len() >= 2) {
+        gradient_ui(ui, ctx, path, key, &stops);
+        return;
+    }
+    // Number stops at ages `[[t, v], ...]` over a life: the curve editor.
+    if key.ends_with("_over_life")
+        && numbers.is_none()
+        && let Some(stops) = timed_stops(a, |v| number(v).is_some())
+    {
+        let points: Vec<(f32, f64)> = stops.iter().map(|(t, v)| (*t, number(v).unwrap_or(0.0))).collect();
+        curve_ui(ui, ctx, path, key, &points, info);
         return;
     }
     match numbers {
@@ -350,8 +378,9 @@ fn array_ui(
                 let speed = info.map_or(0.01, |i| ((i.max - i.min) / 400.0).max(1e-4));
                 let mut m = n.clone();
                 let mut changed = false;
-                for x in &mut m {
-                    changed |= ui.add(egui::DragValue::new(x).speed(speed).max_decimals(4)).labelled_by(l.id).changed();
+                for (x, axis) in m.iter_mut().zip(["x ", "y ", "z ", "w "]) {
+                    let field = egui::DragValue::new(x).speed(speed).max_decimals(4).prefix(axis);
+                    changed |= ui.add(field).labelled_by(l.id).changed();
                 }
                 if changed {
                     let all_int = a.iter().all(|x| x.as_integer().is_some()) && m.iter().all(|x| x.fract() == 0.0);
@@ -367,10 +396,14 @@ fn array_ui(
             });
         }
         // Number stops over a life or a spine: the curve editor.
-        Some(n) => curve_ui(ui, ctx, path, key, &n, info),
+        Some(n) => {
+            let even = even_ages(n.len());
+            let points: Vec<(f32, f64)> = even.into_iter().zip(n).collect();
+            curve_ui(ui, ctx, path, key, &points, info);
+        }
         // Anything else: element by element.
         None => {
-            egui::CollapsingHeader::new(key).id_salt(path_text(path)).default_open(true).show(ui, |ui| {
+            egui::CollapsingHeader::new(pretty(key)).id_salt(path_text(path)).default_open(true).show(ui, |ui| {
                 for (i, x) in a.iter().enumerate() {
                     let mut p = path.to_vec();
                     p.push(Seg::Index(i));
@@ -401,86 +434,216 @@ fn numbers_value(xs: impl Iterator<Item = f64>) -> Value {
     Value::Array(arr)
 }
 
-/// Evenly spread number stops: a drawn curve, a field per stop, add and remove.
-fn curve_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, n: &[f64], info: Option<KeyInfo>) {
+/// Ages 0 to 1 spread evenly over `n` stops.
+fn even_ages(n: usize) -> Vec<f32> {
+    (0..n).map(|i| if n > 1 { i as f32 / (n - 1) as f32 } else { 0.0 }).collect()
+}
+
+/// A ramp's stops with their ages: plain values spread evenly, or `[t, value]` pairs; `None`
+/// when the array is neither (or mixes the two).
+fn timed_stops(a: &toml_edit::Array, is_value: impl Fn(&Value) -> bool) -> Option<Vec<(f32, Value)>> {
+    if a.iter().all(&is_value) {
+        return Some(even_ages(a.len()).into_iter().zip(a.iter().cloned()).collect());
+    }
+    a.iter()
+        .map(|x| match x {
+            Value::Array(pair) if pair.len() == 2 => {
+                let t = number(pair.get(0)?)? as f32;
+                let v = pair.get(1)?;
+                is_value(v).then(|| (t, v.clone()))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// `[[t, v], ...]`, ages to 3 decimals.
+fn timed_value(stops: impl Iterator<Item = (f32, Value)>) -> Value {
+    let mut arr = toml_edit::Array::new();
+    for (t, v) in stops {
+        let mut pair = toml_edit::Array::new();
+        pair.push(round_significant(f64::from(t), 3));
+        let mut v = v;
+        v.decor_mut().clear();
+        pair.push(v);
+        arr.push(Value::Array(pair));
+    }
+    Value::Array(arr)
+}
+
+/// Moves stop `i`'s age by a drag of `dx` pixels over a bar `width` wide, kept between its
+/// neighbours (the first stays at 0 and the last at 1 unless dragged).
+fn drag_age(ages: &mut [f32], i: usize, dx: f32, width: f32) {
+    let lo = if i == 0 { 0.0 } else { ages[i - 1] + 1e-3 };
+    let hi = if i + 1 == ages.len() { 1.0 } else { ages[i + 1] - 1e-3 };
+    ages[i] = (ages[i] + dx / width.max(1.0)).clamp(lo, hi.max(lo));
+}
+
+/// Number stops at ages: the curve drawn with a handle per stop (drag it: left and right moves
+/// the stop in age, up and down changes its value), a field per stop, add and remove. Stops
+/// written evenly stay so until one is moved in age.
+fn curve_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, points: &[(f32, f64)], info: Option<KeyInfo>) {
+    let even = points.iter().map(|p| p.0).eq(even_ages(points.len()));
+    let (lo, hi) = info.map_or((0.0, 1.0), |i| (i.min, i.max));
+    let top = points.iter().map(|p| p.1).fold(hi, f64::max);
+    let mut ages: Vec<f32> = points.iter().map(|p| p.0).collect();
+    let mut values: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let mut changed = false;
+    let mut moved_in_age = false;
     ui.horizontal(|ui| {
         label(ui, key, info);
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(90.0, 24.0), egui::Sense::hover());
-        let (lo, hi) = info.map_or((0.0, 1.0), |i| (i.min, i.max));
-        let top = n.iter().copied().fold(hi, f64::max);
-        let pts: Vec<egui::Pos2> = n
-            .iter()
-            .enumerate()
-            .map(|(i, &y)| {
-                let t = if n.len() > 1 { i as f32 / (n.len() - 1) as f32 } else { 0.5 };
-                let f = ((y - lo) / (top - lo).max(1e-9)) as f32;
-                egui::pos2(rect.left() + t * rect.width(), rect.bottom() - f.clamp(0.0, 1.0) * rect.height())
-            })
-            .collect();
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 40.0), egui::Sense::hover());
+        let at = |t: f32, y: f64| {
+            let f = ((y - lo) / (top - lo).max(1e-9)) as f32;
+            egui::pos2(rect.left() + t * rect.width(), rect.bottom() - f.clamp(0.0, 1.0) * rect.height())
+        };
+        let pts: Vec<egui::Pos2> = ages.iter().zip(&values).map(|(&t, &y)| at(t, y)).collect();
         ui.painter().rect_stroke(rect, 2.0, (1.0, Color32::DARK_GRAY), egui::StrokeKind::Inside);
-        ui.painter().add(egui::Shape::line(pts, (1.5, Color32::LIGHT_BLUE)));
+        ui.painter().add(egui::Shape::line(pts.clone(), (1.5, Color32::LIGHT_BLUE)));
+        for (i, p) in pts.iter().enumerate() {
+            let id = ui.scope_id().with((path_text(path), "stop", i));
+            let handle = ui.interact(egui::Rect::from_center_size(*p, egui::vec2(10.0, 10.0)), id, egui::Sense::drag());
+            let hot = handle.hovered() || handle.dragged();
+            ui.painter().circle_filled(*p, if hot { 4.5 } else { 3.0 }, Color32::WHITE);
+            if handle.dragged() {
+                let d = handle.drag_delta();
+                if d.x != 0.0 {
+                    drag_age(&mut ages, i, d.x, rect.width());
+                    moved_in_age = true;
+                }
+                values[i] = (values[i] - f64::from(d.y) / f64::from(rect.height()) * (top - lo)).max(lo.min(0.0));
+                changed = true;
+            }
+            handle.on_hover_text(format!("age {:.2}: {:.3} — drag to move", ages[i], values[i]));
+        }
     });
     ui.horizontal_wrapped(|ui| {
-        let mut m = n.to_vec();
-        let mut changed = false;
         let speed = info.map_or(0.01, |i| ((i.max - i.min) / 400.0).max(1e-4));
-        for x in &mut m {
+        for x in &mut values {
             changed |= ui.add(egui::DragValue::new(x).speed(speed).max_decimals(3)).changed();
         }
         if ui.small_button("+").on_hover_text("add a stop").clicked() {
-            m.push(*m.last().unwrap_or(&1.0));
+            if even || ages.len() < 2 {
+                ages.push(1.0);
+                values.push(*values.last().unwrap_or(&1.0));
+            } else {
+                // In the widest gap, on the curve.
+                let k = (0..ages.len() - 1)
+                    .max_by(|&a, &b| (ages[a + 1] - ages[a]).total_cmp(&(ages[b + 1] - ages[b])))
+                    .unwrap_or(0);
+                ages.insert(k + 1, 0.5 * (ages[k] + ages[k + 1]));
+                values.insert(k + 1, 0.5 * (values[k] + values[k + 1]));
+            }
             changed = true;
         }
-        if m.len() > 1 && ui.small_button("−").on_hover_text("remove the last stop").clicked() {
-            m.pop();
+        if values.len() > 1 && ui.small_button("−").on_hover_text("remove the last stop").clicked() {
+            ages.pop();
+            values.pop();
             changed = true;
-        }
-        if changed {
-            ctx.changes.push(Change::Set(path.to_vec(), numbers_value(m.iter().map(|&x| round_significant(x, 4)))));
         }
     });
+    if changed {
+        // Even stops stay a plain list (added and removed ones re-spread) until one moves in age.
+        let value = if even && !moved_in_age {
+            numbers_value(values.iter().map(|&x| round_significant(x, 4)))
+        } else {
+            timed_value(ages.iter().zip(&values).map(|(&t, &v)| (t, Value::from(round_significant(v, 4)))))
+        };
+        ctx.changes.push(Change::Set(path.to_vec(), value));
+    }
 }
 
-/// Evenly spread colour stops: the gradient drawn, a picker per stop, add and remove.
-fn gradient_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, a: &toml_edit::Array) {
-    let stops: Vec<[u8; 4]> = a.iter().map(colour_of).collect();
-    ui.label(key);
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width().min(220.0), 16.0), egui::Sense::hover());
+/// The colour of a gradient at age `t`, from stops at ages (sRGB bytes, mixed linearly).
+fn gradient_at(stops: &[(f32, [u8; 4])], t: f32) -> [u8; 4] {
+    let j = stops.iter().position(|s| s.0 >= t).unwrap_or(stops.len() - 1);
+    if j == 0 {
+        return stops[0].1;
+    }
+    let (a, b) = (stops[j - 1], stops[j]);
+    let f = ((t - a.0) / (b.0 - a.0).max(1e-6)).clamp(0.0, 1.0);
+    std::array::from_fn(|k| (f32::from(a.1[k]) * (1.0 - f) + f32::from(b.1[k]) * f).round() as u8)
+}
+
+/// Colour stops at ages: the gradient drawn with a handle under each stop (drag it to move the
+/// stop in age), a picker per stop (its alpha is the stop's opacity), add (in the widest gap)
+/// and remove. Stops written evenly stay so until one is moved.
+fn gradient_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, stops: &[(f32, Value)]) {
+    let even = stops.iter().map(|p| p.0).eq(even_ages(stops.len()));
+    let mut m: Vec<(f32, [u8; 4])> = stops.iter().map(|(t, v)| (*t, colour_of(v))).collect();
+    let mut changed = false;
+    let mut moved = false;
+    ui.label(pretty(key)).on_hover_text(tooltip(key, None));
+    let width = ui.available_width().min(220.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 26.0), egui::Sense::hover());
+    let bar = egui::Rect::from_min_size(rect.min, egui::vec2(rect.width(), 16.0));
     let columns = 64;
     for c in 0..columns {
         let t = c as f32 / (columns - 1) as f32;
-        let x = t * (stops.len() - 1) as f32;
-        let (i, f) = (x.floor() as usize, x.fract());
-        let j = (i + 1).min(stops.len() - 1);
-        let mix = |k: usize| (stops[i][k] as f32 * (1.0 - f) + stops[j][k] as f32 * f) as u8;
-        let colour = Color32::from_rgba_unmultiplied(mix(0), mix(1), mix(2), mix(3).max(40));
-        let w = rect.width() / columns as f32;
-        let r = egui::Rect::from_min_size(
-            egui::pos2(rect.left() + c as f32 * w, rect.top()),
-            egui::vec2(w + 0.5, rect.height()),
+        let [r, g, b, a] = gradient_at(&m, t);
+        let w = bar.width() / columns as f32;
+        let cell = egui::Rect::from_min_size(
+            egui::pos2(bar.left() + c as f32 * w, bar.top()),
+            egui::vec2(w + 0.5, bar.height()),
         );
-        ui.painter().rect_filled(r, 0.0, colour);
+        ui.painter().rect_filled(cell, 0.0, Color32::from_rgba_unmultiplied(r, g, b, a.max(40)));
+    }
+    let mut ages: Vec<f32> = m.iter().map(|s| s.0).collect();
+    for i in 0..m.len() {
+        let x = bar.left() + ages[i] * bar.width();
+        let tip = egui::pos2(x, bar.bottom());
+        let id = ui.scope_id().with((path_text(path), "stop", i));
+        let handle = ui.interact(
+            egui::Rect::from_center_size(egui::pos2(x, bar.bottom() + 5.0), egui::vec2(10.0, 10.0)),
+            id,
+            egui::Sense::drag(),
+        );
+        let hot = handle.hovered() || handle.dragged();
+        let [r, g, b, _] = m[i].1;
+        ui.painter().add(egui::Shape::convex_polygon(
+            vec![tip, egui::pos2(x - 5.0, tip.y + 9.0), egui::pos2(x + 5.0, tip.y + 9.0)],
+            Color32::from_rgb(r, g, b),
+            (if hot { 2.0 } else { 1.0 }, Color32::WHITE),
+        ));
+        if handle.dragged() && handle.drag_delta().x != 0.0 {
+            drag_age(&mut ages, i, handle.drag_delta().x, bar.width());
+            changed = true;
+            moved = true;
+        }
+        handle.on_hover_text(format!("age {:.2} — drag to move", ages[i]));
+    }
+    for (s, t) in m.iter_mut().zip(&ages) {
+        s.0 = *t;
     }
     ui.horizontal_wrapped(|ui| {
-        let mut m = stops.clone();
-        let mut changed = false;
-        for c in &mut m {
-            changed |= srgba_button(ui, c).changed();
+        for s in &mut m {
+            changed |= srgba_button(ui, &mut s.1).changed();
         }
-        if ui.small_button("+").on_hover_text("add a stop").clicked() {
-            m.push(*m.last().expect("two stops or more"));
+        if ui.small_button("+").on_hover_text("add a stop in the widest gap").clicked() {
+            let (k, _) = m
+                .windows(2)
+                .enumerate()
+                .fold((0, -1.0f32), |best, (k, w)| if w[1].0 - w[0].0 > best.1 { (k, w[1].0 - w[0].0) } else { best });
+            let t = 0.5 * (m[k].0 + m[k + 1].0);
+            m.insert(k + 1, (t, gradient_at(&m, t)));
             changed = true;
+            moved |= !even;
         }
         if m.len() > 2 && ui.small_button("−").on_hover_text("remove the last stop").clicked() {
             m.pop();
             changed = true;
         }
-        if changed {
-            let mut arr = toml_edit::Array::new();
-            m.iter().for_each(|c| arr.push(hex(*c)));
-            ctx.changes.push(Change::Set(path.to_vec(), Value::Array(arr)));
-        }
     });
+    if changed {
+        let value = if even && !moved {
+            let mut arr = toml_edit::Array::new();
+            // Still even: added or removed stops re-spread.
+            m.iter().for_each(|c| arr.push(hex(c.1)));
+            Value::Array(arr)
+        } else {
+            timed_value(m.iter().map(|(t, c)| (*t, Value::from(hex(*c)))))
+        };
+        ctx.changes.push(Change::Set(path.to_vec(), value));
+    }
 }
 
 /// A stop as sRGB bytes: "#rrggbb[aa]" as written, [r, g, b, a] (linear) converted.
@@ -516,4 +679,52 @@ pub fn parse_hex(s: &str) -> Option<[u8; 4]> {
 #[must_use]
 pub fn hex(c: [u8; 4]) -> String {
     motes::color::to_hex(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_read_as_words() {
+        assert_eq!(pretty("color_over_life"), "colour over life");
+        assert_eq!(pretty("spread_deg"), "spread");
+        assert_eq!(pretty("fov_deg"), "field of view");
+        assert_eq!(pretty("max_memory_mb"), "max memory");
+    }
+
+    #[test]
+    fn stops_are_even_or_at_their_ages() {
+        let even: toml_edit::Array =
+            "[\"#ffffff\", \"#ff8800\", \"#330000\"]".parse::<Value>().unwrap().as_array().unwrap().clone();
+        let ages: Vec<f32> = timed_stops(&even, is_colour).unwrap().iter().map(|s| s.0).collect();
+        assert_eq!(ages, [0.0, 0.5, 1.0]);
+        let keyed: toml_edit::Array = "[[0, \"#ffffff\"], [0.2, \"#ff8800\"], [1, \"#330000\"]]"
+            .parse::<Value>()
+            .unwrap()
+            .as_array()
+            .unwrap()
+            .clone();
+        let ages: Vec<f32> = timed_stops(&keyed, is_colour).unwrap().iter().map(|s| s.0).collect();
+        assert_eq!(ages, [0.0, 0.2, 1.0]);
+        let mixed: toml_edit::Array =
+            "[\"#ffffff\", [0.2, \"#ff8800\"]]".parse::<Value>().unwrap().as_array().unwrap().clone();
+        assert!(timed_stops(&mixed, is_colour).is_none());
+        // Written back as pairs that the loader reads.
+        let v = timed_value([(0.0, Value::from("#ffffff")), (0.333_33, Value::from("#000000"))].into_iter());
+        assert_eq!(v.to_string().replace(' ', ""), "[[0.0,\"#ffffff\"],[0.333,\"#000000\"]]");
+    }
+
+    #[test]
+    fn a_dragged_stop_stays_between_its_neighbours() {
+        let mut ages = vec![0.0, 0.5, 1.0];
+        drag_age(&mut ages, 1, 1000.0, 100.0);
+        assert!(ages[1] < 1.0 && ages[1] > 0.99);
+        drag_age(&mut ages, 1, -1000.0, 100.0);
+        assert!(ages[1] > 0.0 && ages[1] < 0.01);
+        drag_age(&mut ages, 0, 50.0, 100.0);
+        assert!(ages[0] < ages[1]);
+        let g = gradient_at(&[(0.0, [0, 0, 0, 255]), (0.5, [200, 100, 0, 255]), (1.0, [200, 100, 0, 0])], 0.25);
+        assert_eq!(g, [100, 50, 0, 255]);
+    }
 }

@@ -65,7 +65,12 @@ impl Plots {
             Plot::new(id.to_string()).height(height).width(width).legend(Legend::default()).allow_scroll(false)
         };
         ui.horizontal(|ui| {
-            plot("alive").show(ui, |p| p.line(Line::new("alive", self.series(|s| s.alive as f64))));
+            plot("alive").show(ui, |p| {
+                p.line(Line::new("alive", self.series(|s| s.alive as f64)));
+                if self.samples.iter().any(|s| s.fire > 0) {
+                    p.line(Line::new("fire particles", self.series(|s| s.fire as f64)));
+                }
+            });
             plot("births").show(ui, |p| {
                 p.line(Line::new("births/s", self.series(|s| s.born as f64 / s.dt.max(1e-12))));
                 p.line(Line::new("deaths/s", self.series(|s| s.died as f64 / s.dt.max(1e-12))));

@@ -56,6 +56,8 @@ pub struct Sample {
     pub time: f64,
     /// Particles alive.
     pub alive: usize,
+    /// Of them, fire particles (the samples of the scene's fires, alive for one step).
+    pub fire: usize,
     /// Births during the step.
     pub born: usize,
     /// Deaths during the step.
@@ -379,6 +381,15 @@ impl Sim {
                 let sample = Sample {
                     time: stats.time,
                     alive: stats.alive,
+                    fire: {
+                        let fires = self.system.fires.len();
+                        let tags = self.system.particles().tags();
+                        if fires == 0 {
+                            0
+                        } else {
+                            tags.iter().filter(|&&t| motes::FireSource::is_fire_tag(t, fires)).count()
+                        }
+                    },
                     born: stats.born,
                     died: stats.died,
                     collisions: stats.collisions,

@@ -69,7 +69,7 @@ fn issue_7_slider_changes_the_scene_and_the_next_steps_and_undo_restores_it() {
     h.state().worker.send(Command::Step(50));
     h.state().worker.sync();
 
-    h.get_by_role_and_label(Role::Slider, "linear_drag").set_value_accesskit(2.0);
+    h.get_by_role_and_label(Role::Slider, "linear drag").set_value_accesskit(2.0);
     h.run_steps(2);
     let value = h.state().doc.get(&drag_path()).and_then(toml_edit::Value::as_float);
     assert_eq!(value, Some(2.0), "the document holds the new value");
@@ -232,7 +232,7 @@ fn issue_7_a_seek_across_an_edit_replays_it() {
     let app = ViewerApp::new(doc, None, false).unwrap();
     let mut h = harness(app);
     h.state().worker.send(Command::Step(130));
-    h.get_by_role_and_label(Role::Slider, "linear_drag").set_value_accesskit(2.0);
+    h.get_by_role_and_label(Role::Slider, "linear drag").set_value_accesskit(2.0);
     h.run_steps(2);
     let edited = h.state().doc.text();
     h.state().worker.send(Command::Step(70));
@@ -353,4 +353,32 @@ curl_noise = { amplitude = 1.0, frequency = 0.5 }
     let step = samples.iter().map(|s| s.step_seconds).sum::<f64>() / samples.len().max(1) as f64;
     assert!(!samples.is_empty());
     assert!(per_frame < step, "a frame took {per_frame:.3} s, a step {step:.3} s: the window waited");
+}
+
+/// Issue 23: keys read as words with their documentation as tooltips, vectors label their
+/// components, colour stops can be placed at ages, and playback loops.
+#[test]
+fn issue_23_the_panel_speaks_words_labels_components_and_loops() {
+    let text = SCENE.replace(
+        "[[emitter]]\nname = \"jet\"",
+        "[[emitter]]\nname = \"jet\"\nspread_deg = 30\ncolor_over_life = [[0, \"#ffffff\"], [0.25, \"#ff8800\"], [1, \"#33000000\"]]\nposition = [1, 2, 3]",
+    );
+    assert_ne!(text, SCENE);
+    let doc = SceneDocument::parse("test.toml", &text, None).unwrap();
+    let app = ViewerApp::new(doc, None, false).unwrap();
+    let mut h = harness(app);
+    for words in ["spread", "colour over life", "linear drag", "loop"] {
+        assert!(h.query_all_by_label(words).next().is_some(), "no control labelled {words:?}");
+    }
+    assert!(h.query_all_by_label("spread_deg").next().is_none(), "raw key names are not labels");
+    // The three components of a vector are told apart.
+    for axis in ["x 1.0", "y 2.0", "z 3.0"] {
+        assert!(h.query_all_by_value(axis).next().is_some(), "no field {axis:?}");
+    }
+    // Keyed stops load, and the gradient shows one handle per stop.
+    assert!(h.state().load_error.is_none(), "{:?}", h.state().load_error);
+    let scene = motes_scene::load_str("t", &text, None).unwrap();
+    let Some(motes::Curve::Keys(keys)) = &scene.system.emitters[0].over_life.color else { panic!("a keyed ramp") };
+    assert_eq!(keys.iter().map(|k| k.t).collect::<Vec<_>>(), [0.0, 0.25, 1.0]);
+    h.run_steps(1);
 }
