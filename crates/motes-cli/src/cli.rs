@@ -198,6 +198,10 @@ pub struct ExportArgs {
     /// PLY colour: sRGB bytes (default) or linear floats.
     #[arg(long, value_enum, default_value_t)]
     pub ply_color: PlyColorArg,
+    /// With --format usda: write one USD layer per frame (value clips, SCENE.clips/) under a
+    /// root SCENE.usda, which opens at once however long the run and can be resumed.
+    #[arg(long)]
+    pub usd_clips: bool,
     /// With --format vtp: also write each particle's trail as a polyline
     /// (SCENE.trails.NNNNN.vtp and SCENE.trails.pvd); 16 positions unless the scene keeps a trail.
     #[arg(long)]

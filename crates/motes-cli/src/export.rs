@@ -4,7 +4,8 @@
 use crate::cli::{AttributesArg, ExportArgs, FormatArg, PlyColorArg};
 use crate::error::CliError;
 use crate::frames;
-use motes_io::{ExportOptions, Naming, TagNames, usda::UsdaWriter, write_atomic};
+use motes_io::usda::{UsdClipWriter, UsdaWriter};
+use motes_io::{ExportOptions, Naming, TagNames, write_atomic};
 use std::path::Path;
 use std::time::Instant;
 
@@ -20,6 +21,7 @@ struct Exporter<'a> {
     pvd: Vec<(f64, String)>,
     trail_pvd: Vec<(f64, String)>,
     usda: Option<UsdaWriter>,
+    clips: Option<UsdClipWriter>,
 }
 
 impl Exporter<'_> {
@@ -61,8 +63,12 @@ impl Exporter<'_> {
                 }
             }
             FormatArg::Usda => {
-                let w = self.usda.as_mut().expect("made for USDA exports");
-                w.add_frame(time, p).map_err(|e| CliError::Run(format!("cannot write the USDA spool: {e}")))?;
+                let result = match (&mut self.usda, &mut self.clips) {
+                    (Some(w), _) => w.add_frame(time, p),
+                    (None, Some(w)) => w.add_frame(time, p),
+                    (None, None) => unreachable!("a USD writer is made for USDA exports"),
+                };
+                result.map_err(|e| CliError::Run(format!("cannot write frame {index} of the USD export: {e}")))?;
             }
         }
         Ok(())
@@ -101,7 +107,18 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         linear_color: matches!(a.ply_color, PlyColorArg::Linear),
     };
     let tags = TagNames(scene.tags.clone());
+    if a.usd_clips && !matches!(a.format, FormatArg::Usda) {
+        return Err(CliError::Usage("--usd-clips is a way of writing USD: use it with --format usda".into()));
+    }
+    let clips = match a.format {
+        FormatArg::Usda if a.usd_clips => Some(
+            UsdClipWriter::create(&a.out, &stem, scene.fps as f64, tags.clone(), opts)
+                .map_err(|e| CliError::Run(format!("cannot start the USD clips in {}: {e}", a.out.display())))?,
+        ),
+        _ => None,
+    };
     let usda = match a.format {
+        FormatArg::Usda if a.usd_clips => None,
         FormatArg::Usda => Some(
             UsdaWriter::create(&a.out.join(format!("{stem}.usda")), scene.fps as f64, tags.clone(), opts)
                 .map_err(|e| CliError::Run(format!("cannot start the USDA file in {}: {e}", a.out.display())))?,
@@ -118,26 +135,29 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         pvd: Vec::new(),
         trail_pvd: Vec::new(),
         usda,
+        clips,
     };
     ex.write(&format!("{stem}.tags.csv"), ex.tags.to_csv().as_bytes())?;
     let ckp_path = a.checkpoint.clone().unwrap_or_else(|| a.out.join(format!("{stem}.checkpoint")));
     let substeps = scene.system.settings.substeps.max(1) as u64;
     let first = match &a.resume {
-        Some(_) if matches!(a.format, FormatArg::Usda) => {
+        Some(_) if matches!(a.format, FormatArg::Usda) && !a.usd_clips => {
             return Err(CliError::Usage(
-                "a USDA export is one file written at the end: it cannot be resumed; export it again".into(),
+                "a single-file USDA export is written at the end: it cannot be resumed; export it again, or export with --usd-clips (one layer per frame), which resumes".into(),
             ));
         }
         Some(path) => {
             let done = crate::checkpoint::resume(path, &mut scene)?;
+            // The frames already written, at their times: t = 0, then each frame at the time
+            // the system had after its last step.
+            let (steps, dt, fps) = (scene.steps, scene.step_length(), scene.fps as f64);
+            let frames = frames::frame_count(steps, dt, fps);
+            let h = scene.system.settings.dt;
+            let at = |k: usize| if k == 0 { 0.0 } else { frames::frame_end(k - 1, frames, steps, dt, fps) as f64 * h };
+            if let Some(w) = &mut ex.clips {
+                w.resume((0..=done as usize).map(|k| (at(k) * fps).round()).collect(), scene.system.particles());
+            }
             if matches!(a.format, FormatArg::Vtp) {
-                // The collection lists the frames already written, at their times: t = 0, then
-                // each frame at the time the system had after its last step.
-                let (steps, dt, fps) = (scene.steps, scene.step_length(), scene.fps as f64);
-                let frames = frames::frame_count(steps, dt, fps);
-                let h = scene.system.settings.dt;
-                let at =
-                    |k: usize| if k == 0 { 0.0 } else { frames::frame_end(k - 1, frames, steps, dt, fps) as f64 * h };
                 ex.pvd.extend((0..=done as usize).map(|k| (at(k), format!("{stem}.{k:05}.vtp"))));
                 if a.trails {
                     ex.trail_pvd.extend((0..=done as usize).map(|k| (at(k), format!("{stem}.trails.{k:05}.vtp"))));
@@ -172,6 +192,11 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
             },
         )
     })?;
+    if let Some(w) = &ex.clips
+        && stopped
+    {
+        out!("interrupted: the USD clips hold the {} frames written so far", w.frames());
+    }
     if let Some(w) = ex.usda.take() {
         if stopped {
             // The frames so far make a whole file: the animation ends where the run stopped.

@@ -260,9 +260,16 @@ fn issue_23_dcc_readers_open_the_galaxy_exports() {
         return;
     }
     let d = temp_dir("readers");
-    for f in ["csv", "usda", "vtp", "ply"] {
-        let dir = d.join(f);
-        let out = motes(&[
+    let exports: [(&str, &str, Option<&str>); 5] = [
+        ("csv", "csv", None),
+        ("usda", "usda", None),
+        ("usda", "usdclips", Some("--usd-clips")),
+        ("vtp", "vtp", None),
+        ("ply", "ply", None),
+    ];
+    for (f, dir, extra) in exports {
+        let dir = d.join(dir);
+        let mut args = vec![
             "export",
             "galaxy",
             "--format",
@@ -274,7 +281,9 @@ fn issue_23_dcc_readers_open_the_galaxy_exports() {
             "--fps",
             "10",
             "-q",
-        ]);
+        ];
+        args.extend(extra);
+        let out = motes(&args);
         assert!(out.status.success(), "{f}: {}", String::from_utf8_lossy(&out.stderr));
     }
     // The two galaxies carry their own tags.
@@ -435,7 +444,32 @@ fn issue_15_an_export_resumes_from_its_checkpoint() {
         let (a, b) = (std::fs::read(split.join(n)).unwrap(), std::fs::read(whole.join(n)).unwrap());
         assert!(a == b, "{n} differs between the resumed and the uninterrupted export");
     }
-    // A USDA export cannot be resumed: a clear error.
+    // A single-file USDA export cannot be resumed: a clear error that names the way that can.
     let usda = motes(&["export", "fountain", "--format", "usda", "--out", &s(&split), "--resume", &s(&ckp)]);
     assert_eq!(usda.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&usda.stderr).contains("--usd-clips"));
+    // USD value clips resume like the VTP frames: every layer and the root as uninterrupted.
+    let (split, whole) = (d.join("clips-split"), d.join("clips-whole"));
+    let ckp = d.join("clips.ckp");
+    let run = |out: &Path, duration: &str, extra: &[&str]| {
+        let out = s(out);
+        let mut args = vec!["export", "fountain", "--format", "usda", "--usd-clips", "--out", &out];
+        args.extend(["--duration", duration, "-q"]);
+        args.extend_from_slice(extra);
+        let o = motes(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run(&split, "0.2", &["--checkpoint-every", "2", "--checkpoint", &s(&ckp)]);
+    run(&split, "0.5", &["--resume", &s(&ckp)]);
+    run(&whole, "0.5", &[]);
+    let names = [
+        "fountain.usda",
+        "fountain.manifest.usda",
+        "fountain.clips/fountain.00015.usda",
+        "fountain.clips/fountain.00003.usda",
+    ];
+    for name in names {
+        let (a, b) = (std::fs::read(split.join(name)).unwrap(), std::fs::read(whole.join(name)).unwrap());
+        assert!(a == b, "{name} differs between the resumed and the uninterrupted export");
+    }
 }

@@ -39,7 +39,6 @@ pub struct UsdaWriter {
     tags: TagNames,
     spools: Vec<Spool>,
     codes: Vec<f64>,
-    line: String,
 }
 
 impl std::fmt::Debug for UsdaWriter {
@@ -149,83 +148,122 @@ fn layout(cols: &[Column]) -> Vec<(String, bool, usize, std::ops::Range<usize>)>
     out
 }
 
+/// One attribute's sample of one frame: its declaration, whether it is a primvar, and the
+/// `        CODE: [...],` line.
+struct Sample {
+    decl: String,
+    primvar: bool,
+    sample: String,
+}
+
+/// One frame as USD time samples at its time code.
+struct FrameSamples {
+    code: f64,
+    attributes: Vec<Sample>,
+}
+
+/// The time samples of the frame at simulation time `time`: every attribute of [`layout`], then
+/// the extent (the points' bounds padded by their radii, as UsdGeomPoints computes them).
+fn samples(time: f64, p: &Particles, opts: &ExportOptions, fps: f64) -> FrameSamples {
+    let cols = columns(p, time, opts);
+    let code = (time * fps).round();
+    let n = p.len();
+    let mut attributes: Vec<Sample> = layout(&cols)
+        .into_iter()
+        .map(|(decl, primvar, k, comps)| {
+            let mut line = format!("        {code}: ");
+            let c = &cols[k];
+            if decl == "float[] widths" {
+                // Widths are diameters.
+                let d = Column { values: Values::F32(p.sizes().to_vec()), ..c.clone() };
+                usd_array(&mut line, &d, 0..1, n);
+            } else {
+                usd_array(&mut line, c, comps, n);
+            }
+            line.push_str(",\n");
+            Sample { decl, primvar, sample: line }
+        })
+        .collect();
+    let (mut lo, mut hi) = (motes::Vec3::splat(f32::INFINITY), motes::Vec3::splat(f32::NEG_INFINITY));
+    for (x, s) in p.positions().iter().zip(p.sizes()) {
+        let r = motes::Vec3::splat(0.5 * s.max(0.0));
+        if x.is_finite() {
+            lo = lo.min(*x - r);
+            hi = hi.max(*x + r);
+        }
+    }
+    if lo.x > hi.x {
+        (lo, hi) = (motes::Vec3::ZERO, motes::Vec3::ZERO);
+    }
+    let mut line = format!("        {code}: [(");
+    for (m, v) in lo.to_array().into_iter().chain(hi.to_array()).enumerate() {
+        if m == 3 {
+            line.push_str("), (");
+        } else if m > 0 {
+            line.push_str(", ");
+        }
+        num(&mut line, f64::from(v), Some(v));
+    }
+    line.push_str(")],\n");
+    attributes.push(Sample { decl: "float3[] extent".into(), primvar: false, sample: line });
+    FrameSamples { code, attributes }
+}
+
+/// The layer metadata every motes USD layer opens with (after `#usda 1.0`).
+fn layer_metadata(start: f64, end: f64, fps: f64, tags: &TagNames) -> String {
+    let mut head = format!(
+        "(\n    defaultPrim = \"Particles\"\n    startTimeCode = {start}\n    endTimeCode = {end}\n    timeCodesPerSecond = {fps}\n    framesPerSecond = {fps}\n    upAxis = \"Y\"\n    metersPerUnit = 1\n"
+    );
+    if !tags.0.is_empty() {
+        head.push_str("    customLayerData = {\n        string[] motesTagNames = [");
+        for (k, (t, name)) in tags.0.iter().enumerate() {
+            if k > 0 {
+                head.push_str(", ");
+            }
+            let _ = write!(head, "\"{t} = {}\"", name.replace(['\\', '"'], "_"));
+        }
+        head.push_str("]\n    }\n");
+    }
+    head.push_str(")\n");
+    head
+}
+
+/// The attributes' declarations (no values), primvars with vertex interpolation.
+fn declarations(attrs: &[(String, bool)]) -> String {
+    let mut s = String::new();
+    for (decl, primvar) in attrs {
+        if *primvar {
+            let _ = writeln!(s, "    {decl} (\n        interpolation = \"vertex\"\n    )");
+        } else {
+            let _ = writeln!(s, "    {decl}");
+        }
+    }
+    s
+}
+
 impl UsdaWriter {
     /// A writer of `path` whose time codes run at `fps` per second; the spool files and the
     /// temporary file go beside `path`.
     pub fn create(path: &Path, fps: f64, tags: TagNames, opts: ExportOptions) -> std::io::Result<Self> {
         let tmp = crate::temp_path(path)?;
-        Ok(UsdaWriter {
-            path: path.to_path_buf(),
-            tmp,
-            fps,
-            opts,
-            tags,
-            spools: Vec::new(),
-            codes: Vec::new(),
-            line: String::new(),
-        })
+        Ok(UsdaWriter { path: path.to_path_buf(), tmp, fps, opts, tags, spools: Vec::new(), codes: Vec::new() })
     }
 
     /// Adds the frame at simulation time `time` (seconds).
     pub fn add_frame(&mut self, time: f64, p: &Particles) -> std::io::Result<()> {
-        let cols = columns(p, time, &self.opts);
-        let layout = layout(&cols);
+        let frame = samples(time, p, &self.opts, self.fps);
         if self.spools.is_empty() {
-            for (k, (decl, primvar, ..)) in layout.iter().enumerate() {
+            for (k, a) in frame.attributes.iter().enumerate() {
                 let path = self.tmp.with_extension(format!("spool{k}"));
                 crate::note_pending(&path);
                 let file = Some(BufWriter::new(File::create(&path)?));
-                self.spools.push(Spool { decl: decl.clone(), primvar: *primvar, path, file });
-            }
-            self.spools.push({
-                let path = self.tmp.with_extension("spool-extent");
-                crate::note_pending(&path);
-                let file = Some(BufWriter::new(File::create(&path)?));
-                Spool { decl: "float3[] extent".into(), primvar: false, path, file }
-            });
-        }
-        let code = (time * self.fps).round();
-        let n = p.len();
-        for (spool, (_, _, k, comps)) in self.spools.iter_mut().zip(&layout) {
-            self.line.clear();
-            let _ = write!(self.line, "        {code}: ");
-            let c = &cols[*k];
-            if matches!(c.role, Role::Size) && comps.len() == 1 && spool.decl == "float[] widths" {
-                // Widths are diameters.
-                let d = Column { values: Values::F32(p.sizes().to_vec()), ..c.clone() };
-                usd_array(&mut self.line, &d, 0..1, n);
-            } else {
-                usd_array(&mut self.line, c, comps.clone(), n);
-            }
-            self.line.push_str(",\n");
-            spool.file.as_mut().expect("open until finish").write_all(self.line.as_bytes())?;
-        }
-        // The bounds of the points padded by their radii, as UsdGeomPoints computes them.
-        let (mut lo, mut hi) = (motes::Vec3::splat(f32::INFINITY), motes::Vec3::splat(f32::NEG_INFINITY));
-        for (x, s) in p.positions().iter().zip(p.sizes()) {
-            let r = motes::Vec3::splat(0.5 * s.max(0.0));
-            if x.is_finite() {
-                lo = lo.min(*x - r);
-                hi = hi.max(*x + r);
+                self.spools.push(Spool { decl: a.decl.clone(), primvar: a.primvar, path, file });
             }
         }
-        if lo.x > hi.x {
-            (lo, hi) = (motes::Vec3::ZERO, motes::Vec3::ZERO);
+        for (spool, a) in self.spools.iter_mut().zip(&frame.attributes) {
+            spool.file.as_mut().expect("open until finish").write_all(a.sample.as_bytes())?;
         }
-        self.line.clear();
-        let _ = write!(self.line, "        {code}: [(");
-        for (m, v) in lo.to_array().into_iter().chain(hi.to_array()).enumerate() {
-            if m == 3 {
-                self.line.push_str("), (");
-            } else if m > 0 {
-                self.line.push_str(", ");
-            }
-            num(&mut self.line, f64::from(v), Some(v));
-        }
-        self.line.push_str(")],\n");
-        let extent = self.spools.last_mut().expect("made above");
-        extent.file.as_mut().expect("open until finish").write_all(self.line.as_bytes())?;
-        self.codes.push(code);
+        self.codes.push(frame.code);
         Ok(())
     }
 
@@ -241,21 +279,8 @@ impl UsdaWriter {
         let end = self.codes.last().copied().unwrap_or(0.0);
         crate::note_pending(&self.tmp);
         let mut out = BufWriter::new(File::create(&self.tmp)?);
-        let mut head = format!(
-            "#usda 1.0\n(\n    defaultPrim = \"Particles\"\n    startTimeCode = {start}\n    endTimeCode = {end}\n    timeCodesPerSecond = {fps}\n    framesPerSecond = {fps}\n    upAxis = \"Y\"\n    metersPerUnit = 1\n",
-            fps = self.fps
-        );
-        if !self.tags.0.is_empty() {
-            head.push_str("    customLayerData = {\n        string[] motesTagNames = [");
-            for (k, (t, name)) in self.tags.0.iter().enumerate() {
-                if k > 0 {
-                    head.push_str(", ");
-                }
-                let _ = write!(head, "\"{t} = {}\"", name.replace(['\\', '"'], "_"));
-            }
-            head.push_str("]\n    }\n");
-        }
-        head.push_str(")\n\ndef Points \"Particles\"\n{\n");
+        let mut head = format!("#usda 1.0\n{}", layer_metadata(start, end, self.fps, &self.tags));
+        head.push_str("\ndef Points \"Particles\"\n{\n");
         out.write_all(head.as_bytes())?;
         for spool in &mut self.spools {
             let mut f = spool.file.take().expect("open until finish");
@@ -287,5 +312,97 @@ impl Drop for UsdaWriter {
         }
         let _ = std::fs::remove_file(&self.tmp);
         crate::forget_pending(&self.tmp);
+    }
+}
+
+/// Streams frames as USD value clips: one small layer per frame (`STEM.clips/STEM.NNNNN.usda`,
+/// each written whole and renamed into place), a manifest naming the clip-valued attributes
+/// (`STEM.manifest.usda`), and the root layer `STEM.usda` whose `clips` metadata lists the
+/// frames. USD opens only the root and manifest, then reads a frame's layer when that time is
+/// asked for, so a long cache opens at once; the root is rewritten after every frame, so an
+/// interrupted export opens with the frames written so far, and an export can be resumed.
+#[derive(Debug)]
+pub struct UsdClipWriter {
+    dir: PathBuf,
+    stem: String,
+    fps: f64,
+    opts: ExportOptions,
+    tags: TagNames,
+    /// The attributes (declaration, primvar), from the first frame.
+    attrs: Vec<(String, bool)>,
+    /// The time code of every frame so far.
+    codes: Vec<f64>,
+}
+
+impl UsdClipWriter {
+    /// A writer of `STEM.usda` and its clips in `dir`, time codes at `fps` per second.
+    pub fn create(dir: &Path, stem: &str, fps: f64, tags: TagNames, opts: ExportOptions) -> std::io::Result<Self> {
+        std::fs::create_dir_all(dir.join(format!("{stem}.clips")))?;
+        Ok(UsdClipWriter {
+            dir: dir.to_path_buf(),
+            stem: stem.to_string(),
+            fps,
+            opts,
+            tags,
+            attrs: Vec::new(),
+            codes: Vec::new(),
+        })
+    }
+
+    /// Continues an export whose frames `codes` (their time codes, in order) were written: the
+    /// layout comes from `p` (any frame of the same scene).
+    pub fn resume(&mut self, codes: Vec<f64>, p: &Particles) {
+        let frame = samples(0.0, p, &self.opts, self.fps);
+        self.attrs = frame.attributes.into_iter().map(|a| (a.decl, a.primvar)).collect();
+        self.codes = codes;
+    }
+
+    fn clip_name(&self, k: usize) -> String {
+        format!("{}.clips/{}.{k:05}.usda", self.stem, self.stem)
+    }
+
+    /// Writes the layer of the frame at simulation time `time` (seconds), then the root.
+    pub fn add_frame(&mut self, time: f64, p: &Particles) -> std::io::Result<()> {
+        let frame = samples(time, p, &self.opts, self.fps);
+        let mut layer =
+            String::from("#usda 1.0\n(\n    defaultPrim = \"Particles\"\n)\n\ndef Points \"Particles\"\n{\n");
+        for a in &frame.attributes {
+            let _ = write!(layer, "    {}.timeSamples = {{\n{}    }}\n", a.decl, a.sample);
+        }
+        layer.push_str("}\n");
+        crate::write_atomic(&self.dir.join(self.clip_name(self.codes.len())), layer.as_bytes())?;
+        if self.attrs.is_empty() {
+            self.attrs = frame.attributes.iter().map(|a| (a.decl.clone(), a.primvar)).collect();
+            let manifest = format!("#usda 1.0\n\nover \"Particles\"\n{{\n{}}}\n", declarations(&self.attrs));
+            crate::write_atomic(&self.dir.join(format!("{}.manifest.usda", self.stem)), manifest.as_bytes())?;
+        }
+        self.codes.push(frame.code);
+        self.write_root()
+    }
+
+    /// Frames written so far.
+    #[must_use]
+    pub fn frames(&self) -> usize {
+        self.codes.len()
+    }
+
+    /// The root layer over the frames so far.
+    fn write_root(&self) -> std::io::Result<()> {
+        let start = self.codes.first().copied().unwrap_or(0.0);
+        let end = self.codes.last().copied().unwrap_or(0.0);
+        let mut s = format!("#usda 1.0\n{}", layer_metadata(start, end, self.fps, &self.tags));
+        let pairs = |f: &dyn Fn(usize, f64) -> String| -> String {
+            self.codes.iter().enumerate().map(|(k, &c)| f(k, c)).collect::<Vec<_>>().join(", ")
+        };
+        let _ = write!(
+            s,
+            "\ndef Points \"Particles\" (\n    clips = {{\n        dictionary default = {{\n            double2[] active = [{}]\n            asset[] assetPaths = [{}]\n            asset manifestAssetPath = @./{}.manifest.usda@\n            string primPath = \"/Particles\"\n            double2[] times = [{}]\n        }}\n    }}\n)\n{{\n{}}}\n",
+            pairs(&|k, c| format!("({c}, {k})")),
+            pairs(&|k, _| format!("@./{}@", self.clip_name(k))),
+            self.stem,
+            pairs(&|_, c| format!("({c}, {c})")),
+            declarations(&self.attrs)
+        );
+        crate::write_atomic(&self.dir.join(format!("{}.usda", self.stem)), s.as_bytes())
     }
 }

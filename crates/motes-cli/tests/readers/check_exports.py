@@ -82,6 +82,32 @@ for k in picks:
             fail(f"USD frame {k}: extent {ext} != {want}")
     print(f"usd: time code {tc}: {len(ids)} points agree with the CSV")
 
+# USD value clips (--usd-clips): the same samples as the single file, frame by frame.
+clips_root = os.path.join(root, "usdclips", f"{stem}.usda")
+if os.path.exists(clips_root):
+    t0 = time.time()
+    clipped = Usd.Stage.Open(clips_root)
+    cpoints = UsdGeom.Points(clipped.GetPrimAtPath("/Particles"))
+    _ = cpoints.GetPointsAttr().Get(picks[-1])
+    print(f"usd clips: opened in {time.time() - t0:.2f} s")
+    if clipped.GetFramesPerSecond() != fps or clipped.GetEndTimeCode() != stage.GetEndTimeCode():
+        fail("USD clips: layer metadata differs from the single file")
+    cpv = UsdGeom.PrimvarsAPI(cpoints.GetPrim())
+    for k in picks:
+        for name, a, b in [
+            ("points", points.GetPointsAttr().Get(k), cpoints.GetPointsAttr().Get(k)),
+            ("widths", points.GetWidthsAttr().Get(k), cpoints.GetWidthsAttr().Get(k)),
+            ("velocities", points.GetVelocitiesAttr().Get(k), cpoints.GetVelocitiesAttr().Get(k)),
+            ("ids", points.GetIdsAttr().Get(k), cpoints.GetIdsAttr().Get(k)),
+            ("displayColor", pv.GetPrimvar("displayColor").Get(k), cpv.GetPrimvar("displayColor").Get(k)),
+            ("extent", points.GetExtentAttr().Get(k), cpoints.GetExtentAttr().Get(k)),
+        ]:
+            if a is None or b is None or list(a) != list(b):
+                fail(f"USD clips: {name} at time code {k} differs from the single file")
+        if cpv.GetPrimvar("lifetime").GetInterpolation() != "vertex":
+            fail("USD clips: primvars lose their interpolation")
+    print(f"usd clips: time codes {picks} equal the single file's")
+
 # VTP: VTK reads every array, equal to the CSV's values; the collection's times are clean.
 import vtk  # noqa: E402
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
