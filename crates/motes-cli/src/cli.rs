@@ -154,8 +154,12 @@ pub enum FormatArg {
     Vtp,
     /// CSV with a header, one file per frame.
     Csv,
-    /// USD text, one file with time samples, streamed (Blender, Houdini, usdview).
+    /// USD text, one file with time samples, streamed (Blender, Houdini, usdview); with
+    /// --usd-clips one layer per frame.
     Usda,
+    /// Houdini's classic ASCII geometry, one file per frame, Houdini's attribute names and the
+    /// emitter's name as a string attribute.
+    Geo,
 }
 
 /// How exported attributes are named.

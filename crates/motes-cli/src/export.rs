@@ -45,6 +45,7 @@ impl Exporter<'_> {
                     &self.opts,
                 ),
             )?,
+            FormatArg::Geo => self.write(&name("geo"), motes_io::geo::to_geo(p, time, &self.tags).as_bytes())?,
             FormatArg::Csv => self.write(&name("csv"), motes_io::csv::to_csv(p, time, step, &self.opts).as_bytes())?,
             FormatArg::Vtp => {
                 let file = name("vtp");

@@ -473,3 +473,60 @@ fn issue_15_an_export_resumes_from_its_checkpoint() {
         assert!(a == b, "{name} differs between the resumed and the uninterrupted export");
     }
 }
+
+/// Houdini's classic `.geo`, read back by the grammar SideFX documents: the header's counts,
+/// the attribute dictionary, one line `x y z 1 (values)` per point.
+#[test]
+fn issue_23_houdini_geo_frames_hold_every_particle_with_houdinis_attributes() {
+    let d = temp_dir("geo");
+    export("geo", &d);
+    let files = frames(&d, "geo");
+    assert_eq!(files.len(), 6);
+    let text = std::fs::read_to_string(files.last().unwrap()).unwrap();
+    let scene = fountain_after_one_second();
+    let p = scene.system.particles();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("PGEOMETRY V5"));
+    assert_eq!(lines.next().unwrap(), format!("NPoints {} NPrims 0", p.len()));
+    assert_eq!(lines.next(), Some("NPointGroups 0 NPrimGroups 0"));
+    let counts = lines.next().unwrap();
+    let attribs: usize = counts.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert_eq!(lines.next(), Some("PointAttrib"));
+    // Name, size, type, default; an index attribute lists its strings instead.
+    let mut layout: Vec<(String, usize)> = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    for _ in 0..attribs {
+        let l: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
+        let size: usize = l[1].parse().unwrap();
+        if l[2] == "index" {
+            names = l[4..].iter().map(|s| s.to_string()).collect();
+        } else {
+            assert_eq!(l.len(), 3 + size, "the default has {size} values: {l:?}");
+        }
+        layout.push((l[0].to_string(), size));
+    }
+    for want in ["Cd", "Alpha", "pscale", "v", "age", "life", "mass", "id", "emitter"] {
+        assert!(layout.iter().any(|(n, _)| n == want), "{want} missing");
+    }
+    assert_eq!(names, ["jet"]);
+    let width: usize = layout.iter().map(|a| a.1).sum();
+    for i in 0..p.len() {
+        let l = lines.next().unwrap();
+        let (xyz, rest) = l.split_once(" (").unwrap();
+        let xyz: Vec<f32> = xyz.split_whitespace().map(|v| v.parse().unwrap()).collect();
+        assert_eq!(&xyz[..3], &p.positions()[i].to_array());
+        assert_eq!(xyz[3], 1.0, "the homogeneous w");
+        let values: Vec<&str> = rest.trim_end_matches(')').split_whitespace().collect();
+        assert_eq!(values.len(), width);
+        let at = |name: &str| {
+            let k: usize = layout.iter().take_while(|(n, _)| n != name).map(|a| a.1).sum();
+            values[k]
+        };
+        assert_eq!(at("Cd").parse::<f32>().unwrap(), p.colors()[i].x);
+        assert_eq!(at("pscale").parse::<f32>().unwrap(), 0.5 * p.sizes()[i]);
+        assert_eq!(at("id").parse::<u64>().unwrap(), p.ids()[i]);
+        assert_eq!(names[at("emitter").parse::<usize>().unwrap()], "jet");
+    }
+    assert_eq!(lines.next(), Some("beginExtra"));
+    assert_eq!(lines.next(), Some("endExtra"));
+}

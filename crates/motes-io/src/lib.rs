@@ -9,6 +9,8 @@
 //!   it) with a **PVD** collection, so ParaView opens the frames as one animation; trails as
 //!   polylines.
 //! - **CSV** with a header, one row per particle.
+//! - **GEO** (Houdini's classic ASCII geometry) per frame, with Houdini's attribute names and
+//!   the emitter's name as a string attribute.
 //! - **USDA** (USD text): one file, a `Points` prim whose positions, widths, velocities and
 //!   primvars are time samples, streamed to disk frame by frame; Blender and Houdini import it.
 //!
@@ -21,6 +23,7 @@
 mod atomic;
 pub mod columns;
 pub mod csv;
+pub mod geo;
 pub mod ply;
 pub mod usda;
 pub mod vtp;
