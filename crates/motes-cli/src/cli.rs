@@ -178,7 +178,7 @@ pub enum PlyColorArg {
     /// sRGB bytes red, green, blue, alpha (what PLY readers look for), and radius.
     #[default]
     Srgb8,
-    /// Linear float r, g, b, a, which keeps colours above 1, and size (diameter).
+    /// Linear float r, g, b, a, which keeps colours above 1.
     Linear,
 }
 

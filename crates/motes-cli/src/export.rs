@@ -154,9 +154,16 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
             let (steps, dt, fps) = (scene.steps, scene.step_length(), scene.fps as f64);
             let frames = frames::frame_count(steps, dt, fps);
             let h = scene.system.settings.dt;
-            let at = |k: usize| if k == 0 { 0.0 } else { frames::frame_end(k - 1, frames, steps, dt, fps) as f64 * h };
+            // The checkpoint's own frame at the time it holds (it may be a part frame: the
+            // first run ended between two frames), the others where their last step fell.
+            let resumed_at = nominal_time(&scene.system);
+            let at = |k: usize| match k {
+                0 => 0.0,
+                k if k == done as usize => resumed_at,
+                k => frames::frame_end(k - 1, frames, steps, dt, fps) as f64 * h,
+            };
             if let Some(w) = &mut ex.clips {
-                w.resume((0..=done as usize).map(|k| (at(k) * fps).round()).collect(), scene.system.particles());
+                w.resume(done as usize + 1, scene.system.particles());
             }
             if matches!(a.format, FormatArg::Vtp) {
                 ex.pvd.extend((0..=done as usize).map(|k| (at(k), format!("{stem}.{k:05}.vtp"))));

@@ -14,27 +14,22 @@ pub fn info(scene: &str) -> Result<(), CliError> {
     Ok(())
 }
 
-/// A number as people write it: whole numbers without decimals, others to 3 significant digits.
+/// A number as people write it: whole numbers (and those within 10⁻⁴ of one, as f32 degrees
+/// often are) without decimals, others to 3 significant digits, none below the units from 100.
 fn num(x: f32) -> String {
     let x = f64::from(x);
     if !x.is_finite() {
         return if x > 0.0 { "forever".into() } else { x.to_string() };
     }
-    if x == x.round() && x.abs() < 1e9 {
-        return format!("{}", x as i64);
+    let r = x.round();
+    if (x - r).abs() <= 1e-4 * x.abs().max(1.0) && r.abs() < 1e15 {
+        return format!("{}", r as i64);
     }
-    let s = format!("{:.3}", x);
-    let digits = x.abs().log10().floor() as i32;
-    if digits >= 2 {
-        format!("{x:.0}")
-    } else if digits >= 0 {
-        s
-    } else {
-        format!("{:.*}", (2 - digits) as usize, x)
+    if x.abs() >= 100.0 {
+        return format!("{x:.0}");
     }
-    .trim_end_matches('0')
-    .trim_end_matches('.')
-    .to_string()
+    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}").trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 fn vec(v: Vec3) -> String {
@@ -360,4 +355,22 @@ pub fn describe(s: &Scene) -> Vec<String> {
         None => "memory for the capacity: more than a 64-bit count of bytes".into(),
     });
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_read_as_people_write_them() {
+        assert_eq!(num(150.2), "150");
+        assert_eq!(num(1000.4), "1000");
+        assert_eq!(num(120.00001), "120");
+        assert_eq!(num(0.0333333), "0.0333");
+        assert_eq!(num(3.605), "3.61");
+        assert_eq!(num(33.333), "33.3");
+        assert_eq!(num(0.157_079_64), "0.157");
+        assert_eq!(num(-2.5), "-2.5");
+        assert_eq!(num(f32::INFINITY), "forever");
+    }
 }

@@ -195,11 +195,33 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         return Err(CliError::Usage(format!("--time must be a time in seconds, 0 or more, got {t}")));
     }
     // A still is the frame at --time (or --frame, or the scene's `[render] still`), by
-    // default the frame with the most light.
+    // default the frame with the most light: found in one run, which keeps a snapshot of the
+    // brightest frame so far and draws it at the end.
+    if let Output::Still(path) = &out
+        && a.frame.is_none()
+        && a.time.or(scene.render.still).is_none()
+    {
+        frames::within_limits(&scene)?;
+        let (index, snapshot) = brightest_frame(&mut scene, &pool, &interrupted)?;
+        scene.system.restore(&snapshot).map_err(|e| CliError::Run(format!("cannot return to frame {index}: {e}")))?;
+        let props = props(&scene)?;
+        let rgba = frame_rgba(&mut Renderer::default(), &scene, &props, &camera, &s);
+        let png = motes_render::encode_png(s.width, s.height, &rgba).map_err(CliError::Run)?;
+        write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+        if !a.quiet {
+            out!(
+                "frame {index} (t = {:.3} s, the one with the most light) rendered at {}x{} to {}",
+                scene.system.time(),
+                s.width,
+                s.height,
+                path.display()
+            );
+        }
+        return Ok(());
+    }
     let still_frame = match (&out, a.frame, a.time.or(scene.render.still)) {
         (Output::Still(_), Some(f), _) => Some(f),
         (Output::Still(_), None, Some(t)) => Some(((t * fps).round() as usize).max(1) - 1),
-        (Output::Still(_), None, None) => Some(brightest_frame(a, &pool, &interrupted)?),
         _ => None,
     };
     // The run ends with the still's frame, which is then its last frame (with steps longer
@@ -313,21 +335,18 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
 }
 
 /// The frame with the most light (the sum over particles of luminance × alpha × size², what an
-/// additive image adds up), from a run of its own: the default still, so that a fireworks
-/// still shows the bursts and not the empty sky after them. The earliest such frame on a tie.
+/// additive image adds up; the camera's view is not considered) and a snapshot of the system
+/// at it, from running `scene` to its end: the default still, so that a fireworks still shows
+/// the bursts and not the empty sky after them. The earliest such frame on a tie.
 fn brightest_frame(
-    a: &RenderArgs,
+    scene: &mut Scene,
     pool: &rayon::ThreadPool,
     interrupted: &std::sync::atomic::AtomicBool,
-) -> Result<usize, CliError> {
-    let mut scene = frames::load(&a.sim, true)?;
-    if let Some(n) = a.frames {
-        scene.set_duration(n as f64 / scene.fps as f64);
-    }
-    let mut best = (f64::NEG_INFINITY, 0usize);
+) -> Result<(usize, Vec<u8>), CliError> {
+    let mut best = (f64::NEG_INFINITY, 0usize, Vec::new());
     let (_, stopped) = pool.install(|| {
         frames::run_frames(
-            &mut scene,
+            scene,
             0,
             true,
             interrupted,
@@ -343,7 +362,7 @@ fn brightest_frame(
                     })
                     .sum();
                 if light > best.0 {
-                    best = (light, fs.index);
+                    best = (light, fs.index, scene.system.snapshot());
                 }
                 Ok(())
             },
@@ -354,7 +373,7 @@ fn brightest_frame(
             "interrupted while looking for the brightest frame; nothing was written".into(),
         ));
     }
-    Ok(best.1)
+    Ok((best.1, best.2))
 }
 
 /// A GIF being written to its temporary file beside `path`; unless finished, dropping it

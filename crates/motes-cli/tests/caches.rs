@@ -120,14 +120,14 @@ fn issue_23_ply_export_writes_srgb_colour_bytes_and_the_radius() {
         assert_eq!(get(v, "id") as u64, p.ids()[i]);
         assert_eq!(get(v, "tag") as u32, p.tags()[i]);
     }
-    // On request, linear float colour (which keeps HDR values above 1) and the size as written.
+    // On request, linear float colour (which keeps HDR values above 1); the radius as before.
     let d = temp_dir("ply-linear");
     export_with("ply", &d, &["--ply-color", "linear"]);
     let mut f = std::fs::File::open(frames(&d, "ply").last().unwrap()).unwrap();
     let ply = Parser::<DefaultElement>::new().read_ply(&mut f).unwrap();
     let v = &ply.payload["vertex"][3];
     assert_eq!(get(v, "r") as f32, p.colors()[3].x);
-    assert_eq!(get(v, "size") as f32, p.sizes()[3]);
+    assert_eq!(get(v, "radius") as f32, 0.5 * p.sizes()[3]);
 }
 
 fn f32s(b: &[u8]) -> Vec<f32> {
@@ -240,6 +240,27 @@ fn issue_23_usda_has_layer_metadata_extents_and_spells_extreme_values() {
     assert!(usda.contains("[inf, inf, inf, inf, inf]"), "immortal lifetimes are inf");
     assert!(usda.contains("1e-12"), "tiny values in exponent form");
     assert!(!usda.contains("0000000000"), "no long digit runs");
+    // Frames one step short of k/fps (dt 0.02 s at 40 fps) still get one time code each, k.
+    let d2 = temp_dir("usda-codes");
+    let out = motes(&[
+        "export",
+        "clouds",
+        "--format",
+        "usda",
+        "--out",
+        d2.to_str().unwrap(),
+        "--fps",
+        "40",
+        "--duration",
+        "0.5",
+        "-q",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(d2.join("clouds.usda")).unwrap();
+    let block = text.split("point3f[] points.timeSamples = {").nth(1).unwrap().split("    }").next().unwrap();
+    let codes: Vec<u32> = block.lines().filter_map(|l| l.trim().split(':').next()?.parse().ok()).collect();
+    assert_eq!(codes, (0..codes.len() as u32).collect::<Vec<_>>(), "one code per frame, in order");
+    assert_eq!(codes.len(), 21);
     // No spool or temporary file is left.
     let names: Vec<String> =
         std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
@@ -286,6 +307,11 @@ fn issue_23_dcc_readers_open_the_galaxy_exports() {
         let out = motes(&args);
         assert!(out.status.success(), "{f}: {}", String::from_utf8_lossy(&out.stderr));
     }
+    // An empty frame (the fountain at t = 0) is a file VTK reads too.
+    let empty = d.join("emptyvtp");
+    let out =
+        motes(&["export", "fountain", "--format", "vtp", "--out", empty.to_str().unwrap(), "--duration", "0.1", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     // The two galaxies carry their own tags.
     let tags = std::fs::read_to_string(d.join("csv/galaxy.tags.csv")).unwrap();
     assert!(tags.contains("disk 1") && tags.contains("disk 2"), "{tags}");
@@ -307,7 +333,8 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
         .unwrap();
     // Wait until some frames exist, then Ctrl-C.
     let t0 = std::time::Instant::now();
-    while std::fs::read_dir(&out_dir).map_or(0, |r| r.count()) < 3 && t0.elapsed().as_secs() < 60 {
+    // The tag table, the state at t = 0, then three frames.
+    while std::fs::read_dir(&out_dir).map_or(0, |r| r.count()) < 5 && t0.elapsed().as_secs() < 60 {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
@@ -315,7 +342,7 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
     let files: Vec<_> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
-    assert!(files.len() >= 3);
+    assert!(files.len() >= 5);
     for f in &files {
         let name = f.file_name().unwrap().to_string_lossy().to_string();
         assert!(!name.contains(".tmp-"), "temporary file left behind: {name}");

@@ -6,6 +6,17 @@ use std::path::PathBuf;
 mod common;
 use common::{motes, temp_dir};
 
+/// An export's frame files in order (not its tag table).
+fn frame_files(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| !p.file_name().unwrap().to_string_lossy().contains(".tags."))
+        .collect();
+    files.sort();
+    files
+}
+
 /// The clock counts whole steps (issue 13): `duration` ends on the last whole step at or
 /// before it (10 s of 0.004 s is 2,500 steps, though neither is exact in binary), `steps = N`
 /// runs N steps, `validate` says both the step count and the end time, and the last frame
@@ -47,8 +58,7 @@ fn issue_13_initial_state_keeps_the_files_ids_and_refuses_unknown_columns() {
     let out_dir = d.join("out");
     let out = motes(&["export", scene.to_str().unwrap(), "--format", "csv", "--out", out_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
+    let files = frame_files(&out_dir);
     let text = std::fs::read_to_string(files.last().unwrap()).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
@@ -80,9 +90,8 @@ fn issue_13_f64_exports_round_trip_exactly() {
     let out_dir = d.join("out");
     let out = motes(&["export", scene.to_str().unwrap(), "--format", "csv", "--out", out_dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&out_dir).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
-    assert_eq!(files.len(), 7);
+    let files = frame_files(&out_dir);
+    assert_eq!(files.len(), 8, "the state at t = 0 and one file per step");
     let mut lib = motes_scene::load_file(&scene).unwrap();
     for _ in 0..7 {
         lib.system.step().unwrap();

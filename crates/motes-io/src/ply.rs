@@ -1,7 +1,7 @@
 //! Binary little-endian PLY: one `vertex` element, one property per component, by the
 //! conventions Blender, MeshLab and CloudCompare read: `x, y, z`, colour as sRGB bytes `red,
-//! green, blue, alpha` and the radius as `radius` (or, on request, colour as linear floats and
-//! the size as written). A double-precision store's positions, velocities and masses are
+//! green, blue, alpha` (or, on request, linear floats `r, g, b, a`, which keep colours above 1)
+//! and the radius as `radius` (half the size; Houdini naming writes `pscale`, also a radius). A double-precision store's positions, velocities and masses are
 //! `double` properties.
 
 use crate::columns::{Column, ExportOptions, Role, TagNames, Values, columns};
@@ -37,7 +37,7 @@ pub fn to_ply(p: &Particles, time: f64, comment: &str, tags: &TagNames, opts: &E
                     color_done = true;
                 }
             }
-            Role::Size if c.name == "size" && !opts.linear_color => props.push(Prop::Radius(c)),
+            Role::Size if c.name == "size" => props.push(Prop::Radius(c)),
             _ => props.extend(c.components.iter().enumerate().map(|(k, name)| Prop::Plain { col: c, k, name })),
         }
     }

@@ -162,11 +162,12 @@ struct FrameSamples {
     attributes: Vec<Sample>,
 }
 
-/// The time samples of the frame at simulation time `time`: every attribute of [`layout`], then
+/// The time samples of the frame at simulation time `time`, at time code `code` (the frame's
+/// number: frames are 1/fps apart, and a frame's last whole step may end short of k/fps, so
+/// rounding time × fps could give two frames one code): every attribute of [`layout`], then
 /// the extent (the points' bounds padded by their radii, as UsdGeomPoints computes them).
-fn samples(time: f64, p: &Particles, opts: &ExportOptions, fps: f64) -> FrameSamples {
+fn samples(time: f64, code: f64, p: &Particles, opts: &ExportOptions) -> FrameSamples {
     let cols = columns(p, time, opts);
-    let code = (time * fps).round();
     let n = p.len();
     let mut attributes: Vec<Sample> = layout(&cols)
         .into_iter()
@@ -211,6 +212,8 @@ fn samples(time: f64, p: &Particles, opts: &ExportOptions, fps: f64) -> FrameSam
 
 /// The layer metadata every motes USD layer opens with (after `#usda 1.0`).
 fn layer_metadata(start: f64, end: f64, fps: f64, tags: &TagNames) -> String {
+    // The rate as the scene wrote it (an f32: 29.97, not 29.969999313354492).
+    let fps = fps as f32;
     let mut head = format!(
         "(\n    defaultPrim = \"Particles\"\n    startTimeCode = {start}\n    endTimeCode = {end}\n    timeCodesPerSecond = {fps}\n    framesPerSecond = {fps}\n    upAxis = \"Y\"\n    metersPerUnit = 1\n"
     );
@@ -251,10 +254,11 @@ impl UsdaWriter {
 
     /// Adds the frame at simulation time `time` (seconds).
     pub fn add_frame(&mut self, time: f64, p: &Particles) -> std::io::Result<()> {
-        let frame = samples(time, p, &self.opts, self.fps);
+        let frame = samples(time, self.codes.len() as f64, p, &self.opts);
         if self.spools.is_empty() {
             for (k, a) in frame.attributes.iter().enumerate() {
-                let path = self.tmp.with_extension(format!("spool{k}"));
+                // Beside the temporary file, with its process id: `.NAME.tmp-PID.spoolK`.
+                let path = PathBuf::from(format!("{}.spool{k}", self.tmp.display()));
                 crate::note_pending(&path);
                 let file = Some(BufWriter::new(File::create(&path)?));
                 self.spools.push(Spool { decl: a.decl.clone(), primvar: a.primvar, path, file });
@@ -349,12 +353,12 @@ impl UsdClipWriter {
         })
     }
 
-    /// Continues an export whose frames `codes` (their time codes, in order) were written: the
-    /// layout comes from `p` (any frame of the same scene).
-    pub fn resume(&mut self, codes: Vec<f64>, p: &Particles) {
-        let frame = samples(0.0, p, &self.opts, self.fps);
+    /// Continues an export whose first `frames` frames were written: the layout comes from `p`
+    /// (any frame of the same scene).
+    pub fn resume(&mut self, frames: usize, p: &Particles) {
+        let frame = samples(0.0, 0.0, p, &self.opts);
         self.attrs = frame.attributes.into_iter().map(|a| (a.decl, a.primvar)).collect();
-        self.codes = codes;
+        self.codes = (0..frames).map(|k| k as f64).collect();
     }
 
     fn clip_name(&self, k: usize) -> String {
@@ -363,7 +367,7 @@ impl UsdClipWriter {
 
     /// Writes the layer of the frame at simulation time `time` (seconds), then the root.
     pub fn add_frame(&mut self, time: f64, p: &Particles) -> std::io::Result<()> {
-        let frame = samples(time, p, &self.opts, self.fps);
+        let frame = samples(time, self.codes.len() as f64, p, &self.opts);
         let mut layer =
             String::from("#usda 1.0\n(\n    defaultPrim = \"Particles\"\n)\n\ndef Points \"Particles\"\n{\n");
         for a in &frame.attributes {
@@ -386,22 +390,17 @@ impl UsdClipWriter {
         self.codes.len()
     }
 
-    /// The root layer over the frames so far.
+    /// The root layer over the frames so far: template clip metadata (frame k is the layer
+    /// numbered k, active from time code k), so the root stays a few hundred bytes however long
+    /// the run.
     fn write_root(&self) -> std::io::Result<()> {
-        let start = self.codes.first().copied().unwrap_or(0.0);
-        let end = self.codes.last().copied().unwrap_or(0.0);
-        let mut s = format!("#usda 1.0\n{}", layer_metadata(start, end, self.fps, &self.tags));
-        let pairs = |f: &dyn Fn(usize, f64) -> String| -> String {
-            self.codes.iter().enumerate().map(|(k, &c)| f(k, c)).collect::<Vec<_>>().join(", ")
-        };
+        let end = self.codes.len().saturating_sub(1);
+        let mut s = format!("#usda 1.0\n{}", layer_metadata(0.0, end as f64, self.fps, &self.tags));
         let _ = write!(
             s,
-            "\ndef Points \"Particles\" (\n    clips = {{\n        dictionary default = {{\n            double2[] active = [{}]\n            asset[] assetPaths = [{}]\n            asset manifestAssetPath = @./{}.manifest.usda@\n            string primPath = \"/Particles\"\n            double2[] times = [{}]\n        }}\n    }}\n)\n{{\n{}}}\n",
-            pairs(&|k, c| format!("({c}, {k})")),
-            pairs(&|k, _| format!("@./{}@", self.clip_name(k))),
-            self.stem,
-            pairs(&|_, c| format!("({c}, {c})")),
-            declarations(&self.attrs)
+            "\ndef Points \"Particles\" (\n    clips = {{\n        dictionary default = {{\n            asset manifestAssetPath = @./{stem}.manifest.usda@\n            string primPath = \"/Particles\"\n            string templateAssetPath = \"./{stem}.clips/{stem}.#####.usda\"\n            double templateEndTime = {end}\n            double templateStartTime = 0\n            double templateStride = 1\n        }}\n    }}\n)\n{{\n{}}}\n",
+            declarations(&self.attrs),
+            stem = self.stem,
         );
         crate::write_atomic(&self.dir.join(format!("{}.usda", self.stem)), s.as_bytes())
     }

@@ -357,8 +357,11 @@ fn array_ui(
         return;
     }
     // Colour stops, even or at ages: the gradient editor.
+    // Only the over-life ramps take stops at ages (`[[t, value]]`); the others (a flame's
+    // colour and radius along its spine) are spread evenly.
+    let movable = key.ends_with("_over_life");
     if colour_key && let Some(stops) = timed_stops(a, is_colour).filter(|s| s.len() >= 2) {
-        gradient_ui(ui, ctx, path, key, &stops);
+        gradient_ui(ui, ctx, path, key, &stops, info, movable);
         return;
     }
     // Number stops at ages `[[t, v], ...]` over a life: the curve editor.
@@ -367,7 +370,7 @@ fn array_ui(
         && let Some(stops) = timed_stops(a, |v| number(v).is_some())
     {
         let points: Vec<(f32, f64)> = stops.iter().map(|(t, v)| (*t, number(v).unwrap_or(0.0))).collect();
-        curve_ui(ui, ctx, path, key, &points, info);
+        curve_ui(ui, ctx, path, key, &points, info, true);
         return;
     }
     match numbers {
@@ -399,7 +402,7 @@ fn array_ui(
         Some(n) => {
             let even = even_ages(n.len());
             let points: Vec<(f32, f64)> = even.into_iter().zip(n).collect();
-            curve_ui(ui, ctx, path, key, &points, info);
+            curve_ui(ui, ctx, path, key, &points, info, movable);
         }
         // Anything else: element by element.
         None => {
@@ -482,7 +485,15 @@ fn drag_age(ages: &mut [f32], i: usize, dx: f32, width: f32) {
 /// Number stops at ages: the curve drawn with a handle per stop (drag it: left and right moves
 /// the stop in age, up and down changes its value), a field per stop, add and remove. Stops
 /// written evenly stay so until one is moved in age.
-fn curve_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, points: &[(f32, f64)], info: Option<KeyInfo>) {
+fn curve_ui(
+    ui: &mut Ui,
+    ctx: &mut Ctx<'_>,
+    path: &[Seg],
+    key: &str,
+    points: &[(f32, f64)],
+    info: Option<KeyInfo>,
+    movable: bool,
+) {
     let even = points.iter().map(|p| p.0).eq(even_ages(points.len()));
     let (lo, hi) = info.map_or((0.0, 1.0), |i| (i.min, i.max));
     let top = points.iter().map(|p| p.1).fold(hi, f64::max);
@@ -507,7 +518,7 @@ fn curve_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, points: &[(
             ui.painter().circle_filled(*p, if hot { 4.5 } else { 3.0 }, Color32::WHITE);
             if handle.dragged() {
                 let d = handle.drag_delta();
-                if d.x != 0.0 {
+                if d.x != 0.0 && movable {
                     drag_age(&mut ages, i, d.x, rect.width());
                     moved_in_age = true;
                 }
@@ -567,12 +578,20 @@ fn gradient_at(stops: &[(f32, [u8; 4])], t: f32) -> [u8; 4] {
 /// Colour stops at ages: the gradient drawn with a handle under each stop (drag it to move the
 /// stop in age), a picker per stop (its alpha is the stop's opacity), add (in the widest gap)
 /// and remove. Stops written evenly stay so until one is moved.
-fn gradient_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, stops: &[(f32, Value)]) {
+fn gradient_ui(
+    ui: &mut Ui,
+    ctx: &mut Ctx<'_>,
+    path: &[Seg],
+    key: &str,
+    stops: &[(f32, Value)],
+    info: Option<KeyInfo>,
+    movable: bool,
+) {
     let even = stops.iter().map(|p| p.0).eq(even_ages(stops.len()));
     let mut m: Vec<(f32, [u8; 4])> = stops.iter().map(|(t, v)| (*t, colour_of(v))).collect();
     let mut changed = false;
     let mut moved = false;
-    ui.label(pretty(key)).on_hover_text(tooltip(key, None));
+    ui.label(pretty(key)).on_hover_text(tooltip(key, info));
     let width = ui.available_width().min(220.0);
     let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 26.0), egui::Sense::hover());
     let bar = egui::Rect::from_min_size(rect.min, egui::vec2(rect.width(), 16.0));
@@ -592,10 +611,11 @@ fn gradient_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, stops: &
         let x = bar.left() + ages[i] * bar.width();
         let tip = egui::pos2(x, bar.bottom());
         let id = ui.scope_id().with((path_text(path), "stop", i));
+        let sense = if movable { egui::Sense::drag() } else { egui::Sense::hover() };
         let handle = ui.interact(
             egui::Rect::from_center_size(egui::pos2(x, bar.bottom() + 5.0), egui::vec2(10.0, 10.0)),
             id,
-            egui::Sense::drag(),
+            sense,
         );
         let hot = handle.hovered() || handle.dragged();
         let [r, g, b, _] = m[i].1;
@@ -609,7 +629,11 @@ fn gradient_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], key: &str, stops: &
             changed = true;
             moved = true;
         }
-        handle.on_hover_text(format!("age {:.2} — drag to move", ages[i]));
+        handle.on_hover_text(if movable {
+            format!("age {:.2} — drag to move", ages[i])
+        } else {
+            format!("at {:.2}", ages[i])
+        });
     }
     for (s, t) in m.iter_mut().zip(&ages) {
         s.0 = *t;

@@ -148,6 +148,16 @@ for k in picks:
     if abs(tv - k / fps) > 1e-9:
         fail(f"VTP frame {k}: TimeValue {tv}, expected {k / fps}")
     print(f"vtp: frame {k}: {n} points, every array agrees with the CSV")
+empty = os.path.join(root, "emptyvtp", "fountain.00000.vtp")
+if os.path.exists(empty):
+    rd = vtk.vtkXMLPolyDataReader()
+    rd.SetFileName(empty)
+    rd.Update()
+    if rd.GetErrorCode() != 0 or rd.GetOutput().GetNumberOfPoints() != 0:
+        fail("VTK does not read the empty frame as empty")
+    if rd.GetOutput().GetPointData().GetNumberOfArrays() != len(names):
+        fail("the empty frame lacks its arrays")
+    print("vtp: an empty frame reads as 0 points with every array")
 text = open(os.path.join(root, "vtp", f"{stem}.pvd")).read()
 steps = [float(s.split('"')[0]) for s in text.split('timestep="')[1:]]
 if len(steps) != n_frames or steps[0] != 0.0:
