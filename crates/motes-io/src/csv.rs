@@ -6,7 +6,7 @@ use motes::Particles;
 use std::fmt::Write;
 
 /// The CSV text of one frame at simulation time `time` (seconds) after `step` steps: every
-/// column [`columns`] gives, then `time` and `step`; rows sorted by id. Values are printed as
+/// column [`columns()`] gives, then `time` and `step`; rows sorted by id. Values are printed as
 /// the shortest text that reads back to the same value (f64 for a double-precision store's
 /// positions, velocities and masses, f32 otherwise).
 #[must_use]

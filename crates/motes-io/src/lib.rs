@@ -1,6 +1,6 @@
 //! # motes-io — particle caches other tools open
 //!
-//! Every column of a [`motes::Particles`] store ([`columns`]), named by motes' convention or
+//! Every column of a [`motes::Particles`] store ([`columns()`]), named by motes' convention or
 //! Houdini's ([`Naming`]), written as:
 //! - **PLY** (binary little-endian): one file per frame, a `vertex` element with one property
 //!   per component; colour as sRGB bytes `red, green, blue, alpha` and the radius as `radius`,
