@@ -90,6 +90,8 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
                 blend: blend(l.blend),
                 size_scale: l.size_scale,
                 texture: texture(l.texture.as_deref())?,
+                falloff: falloff(l.falloff),
+                soft: l.soft,
             })
         })
         .collect::<Result<Vec<_>, CliError>>()?;
@@ -112,6 +114,8 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         }),
         texture: texture(c.texture.as_deref())?,
         layers,
+        falloff: falloff(c.falloff),
+        soft: c.soft,
         ..Default::default()
     };
     Ok((camera, s))
@@ -127,6 +131,17 @@ fn style(s: RenderStyle) -> Style {
         RenderStyle::MetaballSurface { threshold } => Style::Metaballs(motes_render::BlobMode::Surface { threshold }),
         RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
         RenderStyle::Sprites => Style::Sprite,
+    }
+}
+
+/// The renderer's falloff for a scene's.
+fn falloff(f: motes_scene::SplatFalloff) -> motes_render::SplatFalloff {
+    match f {
+        motes_scene::SplatFalloff::Quadratic => motes_render::SplatFalloff::Quadratic,
+        motes_scene::SplatFalloff::Gaussian => motes_render::SplatFalloff::Gaussian,
+        motes_scene::SplatFalloff::Smooth => motes_render::SplatFalloff::Smooth,
+        motes_scene::SplatFalloff::Linear => motes_render::SplatFalloff::Linear,
+        motes_scene::SplatFalloff::Hard => motes_render::SplatFalloff::Hard,
     }
 }
 

@@ -33,4 +33,6 @@ pub use image::{GifWriter, Image, Texture, ToneMap, decode_png, encode_gif, enco
 pub use mesh::Mesh;
 pub use metaballs::BlobMode;
 pub use raster::Prop;
-pub use render::{Blend, Layer, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};
+pub use render::{
+    Blend, Layer, RenderSettings, Renderer, SplatFalloff, Style, Timings, difference, pixel, render, render_timed,
+};

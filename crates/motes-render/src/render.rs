@@ -36,6 +36,45 @@ pub enum Style {
     Sprite,
 }
 
+/// How a round splat's alpha falls from its centre to its rim (d is the distance from the
+/// centre, r the radius).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SplatFalloff {
+    /// (1 − (d/r)²)²: smooth at the centre and the rim. Default.
+    #[default]
+    Quadratic,
+    /// A Gaussian, e^(−4.5 (d/r)²) (the rim at three standard deviations), shifted and scaled
+    /// to 1 at the centre and 0 at the rim: a soft puff.
+    Gaussian,
+    /// Smoothstep of 1 − d/r: flat in the middle, a soft edge.
+    Smooth,
+    /// 1 − d/r, the lecture's alpha falling linearly toward the rim.
+    Linear,
+    /// 1 inside the disc: a hard dot.
+    Hard,
+}
+
+impl SplatFalloff {
+    /// The weight at `u` = 1 − (d/r)², in (0, 1].
+    #[inline(always)]
+    #[must_use]
+    pub fn weight(self, u: f32) -> f32 {
+        match self {
+            SplatFalloff::Quadratic => u * u,
+            SplatFalloff::Gaussian => {
+                const RIM: f32 = 0.011_108_996; // e^(−4.5)
+                ((-4.5 * (1.0 - u)).exp() - RIM) / (1.0 - RIM)
+            }
+            SplatFalloff::Smooth => {
+                let t = 1.0 - (1.0 - u).max(0.0).sqrt();
+                t * t * (3.0 - 2.0 * t)
+            }
+            SplatFalloff::Linear => 1.0 - (1.0 - u).max(0.0).sqrt(),
+            SplatFalloff::Hard => 1.0,
+        }
+    }
+}
+
 /// How a particle's colour meets what is behind it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Blend {
@@ -77,6 +116,12 @@ pub struct RenderSettings {
     pub layers: Vec<Layer>,
     /// Glow added to the linear HDR frame before tone mapping ([`crate::Bloom`]). Default none.
     pub bloom: Option<crate::bloom::Bloom>,
+    /// How round splats fall off to their rim. Default [`SplatFalloff::Quadratic`].
+    pub falloff: SplatFalloff,
+    /// Soft particles: within this many metres of view depth in front of a prop, a particle's
+    /// alpha fades to 0 where it meets the prop, so smoke does not cut a hard line into the
+    /// ground. 0 (the default) is a hard depth test.
+    pub soft: f32,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -94,6 +139,10 @@ pub struct Layer {
     pub size_scale: f32,
     /// Their sprites' texture; default the settings'.
     pub texture: Option<std::sync::Arc<crate::image::Texture>>,
+    /// How their splats fall off to the rim.
+    pub falloff: SplatFalloff,
+    /// Their soft-particle depth, metres (see [`RenderSettings::soft`]).
+    pub soft: f32,
 }
 
 /// What a particle is drawn with: its layer's, or the settings'.
@@ -128,6 +177,14 @@ impl RenderSettings {
         }
     }
 
+    /// The falloff and soft depth of primitives that name `tex` (see [`Look::tex`]).
+    fn edge_of(&self, tex: u8) -> (SplatFalloff, f32) {
+        match tex {
+            0 => (self.falloff, self.soft),
+            k => self.layers.get(k as usize - 1).map_or((self.falloff, self.soft), |l| (l.falloff, l.soft)),
+        }
+    }
+
     /// Whether every particle is drawn with added light (no sort needed).
     fn all_additive(&self) -> bool {
         self.blend == Blend::Additive && self.layers.iter().all(|l| l.blend == Blend::Additive)
@@ -149,6 +206,8 @@ impl Default for RenderSettings {
             texture: None,
             layers: Vec::new(),
             bloom: None,
+            falloff: SplatFalloff::Quadratic,
+            soft: 0.0,
         }
     }
 }
@@ -579,19 +638,21 @@ fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: 
         for p in list {
             let one = std::slice::from_ref(p);
             let tex = s.texture_of(p.tex);
+            let edge = s.edge_of(p.tex);
             match p.mode {
-                0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, tex),
-                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, tex),
+                0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, tex, edge),
+                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, tex, edge),
             }
         }
         return;
     }
     // One loop per blend mode, so the pixel loop does not branch on it.
     let tex = s.texture.as_deref();
+    let edge = (s.falloff, s.soft);
     match s.blend {
-        Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, tex),
-        Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, tex),
-        Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, tex),
+        Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, tex, edge),
+        Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, tex, edge),
+        Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, tex, edge),
     }
 }
 
@@ -621,7 +682,13 @@ fn blend_tile_with<const MODE: u8>(
     list: &[Prim],
     w: u32,
     tex: Option<&crate::image::Texture>,
+    (falloff, soft): (SplatFalloff, f32),
 ) {
+    // Soft particles: the fraction of `soft` metres between the particle and the prop behind
+    // it (1 where no prop is, or with `soft` 0: the plain depth test).
+    let inv_soft = if soft > 0.0 { 1.0 / soft } else { f32::INFINITY };
+    let fade = |prop: f32, depth: f32| ((prop - depth) * inv_soft).clamp(0.0, 1.0);
+    let plain = falloff == SplatFalloff::Quadratic && soft <= 0.0;
     let x0 = tx * TILE;
     let x1 = (x0 + TILE).min(w);
     let rows = (band.len() as u32) / w;
@@ -661,7 +728,24 @@ fn blend_tile_with<const MODE: u8>(
                     let texel = tex.map_or(Vec4::ONE, |t| t.sample(0.5 * (u + 1.0), 0.5 * (v + 1.0)));
                     let src = texel * p.color;
                     if src.w > 0.0 || MODE == 1 {
-                        blend_pixel::<MODE>(&mut row[x as usize], src, 1.0);
+                        blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth));
+                    }
+                }
+            }
+        } else if p.kind == Kind::Round && p.a == p.b && !plain {
+            // Round splats with another falloff, or soft against props.
+            let inv_r2 = 1.0 / (p.r * p.r);
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
+                let dy = (y + y_base) as f32 + 0.5 - p.a.y;
+                let dy2 = dy * dy;
+                for x in px0..px1 {
+                    let dx = x as f32 + 0.5 - p.a.x;
+                    let u = 1.0 - (dx * dx + dy2) * inv_r2;
+                    let prop = zrow[x as usize];
+                    if u > 0.0 && prop > p.depth {
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, falloff.weight(u) * fade(prop, p.depth));
                     }
                 }
             }
@@ -696,8 +780,9 @@ fn blend_tile_with<const MODE: u8>(
                     let q = Vec2::new(x as f32 + 0.5 - p.a.x, qy);
                     let t = (q.dot(ab) * inv_len2).clamp(0.0, 1.0);
                     let u = 1.0 - (q - ab * t).length_squared() * inv_r2;
-                    if u > 0.0 && zrow[x as usize] > p.depth {
-                        blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
+                    let prop = zrow[x as usize];
+                    if u > 0.0 && prop > p.depth {
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, falloff.weight(u) * fade(prop, p.depth));
                     }
                 }
             }

@@ -201,7 +201,8 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     }
     semantic_warnings(spec, &sys, ck);
     let mut render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
-    render.layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, ck)).collect();
+    let layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, &render, ck)).collect();
+    render.layers = layers;
     let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
     // Names find emitters (layers, carriers, parents, sub-emitters): each names one.
     for (k, e) in spec.emitters.iter().enumerate() {

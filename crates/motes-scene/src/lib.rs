@@ -51,7 +51,7 @@ pub use checker::BUILTIN_TEXTURES;
 pub use diagnostic::{Finding, SceneError, Severity};
 pub use limits::{Budget, Limits};
 pub use render_config::{
-    BloomConfig, LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle, Tone,
+    BloomConfig, LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig, RenderStyle, SplatFalloff, Tone,
 };
 
 use motes::ParticleSystem;

@@ -140,6 +140,51 @@ pub struct RenderConfig {
     /// The simulation time a still (`motes render out.png`) shows, seconds. Default none: the
     /// frame with the most light.
     pub still: Option<f32>,
+    /// How round splats fall off to their rim. Default [`SplatFalloff::Quadratic`].
+    pub falloff: SplatFalloff,
+    /// Soft particles: metres of view depth over which a particle fades into a prop behind it
+    /// (0: a hard depth test). Default 0.
+    pub soft: f32,
+}
+
+/// How a round splat's alpha falls from its centre to its rim (`falloff`; the renderer's
+/// profiles of the same names).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SplatFalloff {
+    /// (1 − (d/r)²)². Default.
+    #[default]
+    Quadratic,
+    /// A Gaussian, zero at the rim.
+    Gaussian,
+    /// Smoothstep of 1 − d/r.
+    Smooth,
+    /// 1 − d/r (the lecture's).
+    Linear,
+    /// A hard dot.
+    Hard,
+}
+
+/// The words `falloff` takes, in the order of [`SplatFalloff`].
+pub const FALLOFFS: [&str; 5] = ["quadratic", "gaussian", "smooth", "linear", "hard"];
+
+fn falloff(f: &Spanned<String>, ck: &mut Checker) -> SplatFalloff {
+    match f.get_ref().as_str() {
+        "quadratic" => SplatFalloff::Quadratic,
+        "gaussian" => SplatFalloff::Gaussian,
+        "smooth" => SplatFalloff::Smooth,
+        "linear" => SplatFalloff::Linear,
+        "hard" => SplatFalloff::Hard,
+        other => {
+            let hint = crate::diagnostic::did_you_mean(other, FALLOFFS)
+                .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+            ck.error(
+                format!("unknown falloff \"{other}\""),
+                span_of(f),
+                Some(&format!("{hint}the falloffs are {}", FALLOFFS.join(", "))),
+            );
+            SplatFalloff::Quadratic
+        }
+    }
 }
 
 /// A `[[layer]]` table, checked: the look of the particles of some emitters.
@@ -155,6 +200,10 @@ pub struct LayerConfig {
     pub size_scale: f32,
     /// Their sprites' texture file, resolved against the scene's folder. Default `[render]`'s.
     pub texture: Option<std::path::PathBuf>,
+    /// Their splats' falloff. Default `[render]`'s.
+    pub falloff: SplatFalloff,
+    /// Their soft-particle depth, metres. Default `[render]`'s.
+    pub soft: f32,
 }
 
 impl Default for RenderConfig {
@@ -171,6 +220,8 @@ impl Default for RenderConfig {
             tone: Tone::Clamp,
             bloom: None,
             still: None,
+            falloff: SplatFalloff::Quadratic,
+            soft: 0.0,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -265,8 +316,9 @@ fn blend(b: &Spanned<String>, ck: &mut Checker) -> RenderBlend {
     }
 }
 
-/// A `[[layer]]` table: the look of some emitters' particles.
-pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, ck: &mut Checker) -> LayerConfig {
+/// A `[[layer]]` table: the look of some emitters' particles (`render` gives the falloff and
+/// soft depth it does not set).
+pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, render: &RenderConfig, ck: &mut Checker) -> LayerConfig {
     let scope = crate::convert::scope_of(sys, &Some(l.emitters.clone()), ck);
     let style = l.style.as_ref().map_or(RenderStyle::Splats, |s| style(s, l.point_pixels, l.stretch, None, None, ck));
     if matches!(style, RenderStyle::MetaballSurface { .. } | RenderStyle::MetaballDensity { .. }) {
@@ -293,6 +345,8 @@ pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, ck: &mut Checker) -> La
             .as_ref()
             .map_or(1.0, |s| ck.positive(s, "size_scale", "a multiple of the particle size")),
         texture: l.texture.as_ref().map(|t| ck.existing_file(t, "texture")),
+        falloff: l.falloff.as_ref().map_or(render.falloff, |f| falloff(f, ck)),
+        soft: l.soft.as_ref().map_or(render.soft, |s| ck.non_negative(s, "soft")),
     }
 }
 
@@ -335,6 +389,12 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(t) = &r.still {
         c.still = Some(ck.non_negative(t, "still"));
+    }
+    if let Some(f) = &r.falloff {
+        c.falloff = falloff(f, ck);
+    }
+    if let Some(s) = &r.soft {
+        c.soft = ck.non_negative(s, "soft");
     }
     c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
     if let Some(t) = &r.tone {

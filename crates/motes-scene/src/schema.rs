@@ -204,6 +204,8 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.density", k("", 0.0, 20.0, false, "metaball density")),
     ("render.exposure", k("", 0.0, 10.0, false, "exposure")),
     ("render.still", k("s", 0.0, 60.0, false, "time of the default still")),
+    ("render.soft", k("m", 0.0, 2.0, false, "depth over which particles fade into props behind them")),
+    ("layer.soft", k("m", 0.0, 2.0, false, "the layer's soft-particle depth")),
     ("render.bloom.threshold", k("", 0.0, 10.0, false, "luminance above which light glows")),
     ("render.bloom.intensity", k("", 0.0, 4.0, false, "share of the bright light added back as glow")),
     ("render.bloom.radius", k("", 0.0, 0.5, false, "reach of the glow, a fraction of the image height")),
@@ -250,6 +252,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("render", "tone") => &crate::render_config::TONES,
         ("layer", "style") => &crate::render_config::LAYER_STYLES,
         ("layer", "blend") => &crate::render_config::BLENDS[..2],
+        ("render" | "layer", "falloff") => &crate::render_config::FALLOFFS,
         ("force", key) => return crate::forces::choices(key),
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
@@ -409,7 +412,9 @@ const SECTIONS: [&str; 10] =
     ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
 
 /// Every word a key takes, by (section, key), for the reference.
-const WORD_KEYS: [(&str, &str); 10] = [
+const WORD_KEYS: [(&str, &str); 12] = [
+    ("render", "falloff"),
+    ("layer", "falloff"),
     ("render", "tone"),
     ("simulation", "integrator"),
     ("simulation", "precision"),

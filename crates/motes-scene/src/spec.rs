@@ -268,6 +268,8 @@ pub struct LayerSpec {
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
     pub texture: Option<Spanned<String>>,
+    pub falloff: Option<Spanned<String>>,
+    pub soft: Option<Spanned<f32>>,
 }
 
 /// How `motes render` draws the scene.
@@ -291,6 +293,10 @@ pub struct RenderSpec {
     pub bloom: Option<Spanned<BloomSpec>>,
     /// Seconds: the time `motes render out.png` draws by default.
     pub still: Option<Spanned<f32>>,
+    /// How splats fall off to their rim.
+    pub falloff: Option<Spanned<String>>,
+    /// Metres of depth over which particles fade into the props behind them.
+    pub soft: Option<Spanned<f32>>,
     pub camera: Option<CameraSpec>,
 }
 
