@@ -73,6 +73,34 @@ impl SplatFalloff {
             SplatFalloff::Hard => 1.0,
         }
     }
+
+    /// [`SplatFalloff::weight`] for the pixel loops: the Gaussian by a degree-7 polynomial in u
+    /// fitted by least squares (within 5e-5 of the exp, which costs as much as the rest of the
+    /// blend), the others as they are.
+    #[inline(always)]
+    fn fast_weight(self, u: f32) -> f32 {
+        match self {
+            SplatFalloff::Gaussian => {
+                const C: [f32; 8] = [
+                    -3.477_182_5e-5,
+                    0.052_984_62,
+                    0.072_725_82,
+                    0.457_069_37,
+                    -0.812_729_05,
+                    2.067_237_7,
+                    -1.753_351_1,
+                    0.916_052_1,
+                ];
+                // Estrin's scheme: the pairs in parallel, so the pixel loop is not held up by a
+                // chain of seven dependent multiply-adds.
+                let (u2, u4) = (u * u, u * u * u * u);
+                let lo = (C[0] + C[1] * u) + (C[2] + C[3] * u) * u2;
+                let hi = (C[4] + C[5] * u) + (C[6] + C[7] * u) * u2;
+                (lo + hi * u4).clamp(0.0, 1.0)
+            }
+            other => other.weight(u),
+        }
+    }
 }
 
 /// How a particle's colour meets what is behind it.
@@ -745,7 +773,11 @@ fn blend_tile_with<const MODE: u8>(
                     let u = 1.0 - (dx * dx + dy2) * inv_r2;
                     let prop = zrow[x as usize];
                     if u > 0.0 && prop > p.depth {
-                        blend_pixel::<MODE>(&mut row[x as usize], p.color, falloff.weight(u) * fade(prop, p.depth));
+                        blend_pixel::<MODE>(
+                            &mut row[x as usize],
+                            p.color,
+                            falloff.fast_weight(u) * fade(prop, p.depth),
+                        );
                     }
                 }
             }
@@ -782,7 +814,11 @@ fn blend_tile_with<const MODE: u8>(
                     let u = 1.0 - (q - ab * t).length_squared() * inv_r2;
                     let prop = zrow[x as usize];
                     if u > 0.0 && prop > p.depth {
-                        blend_pixel::<MODE>(&mut row[x as usize], p.color, falloff.weight(u) * fade(prop, p.depth));
+                        blend_pixel::<MODE>(
+                            &mut row[x as usize],
+                            p.color,
+                            falloff.fast_weight(u) * fade(prop, p.depth),
+                        );
                     }
                 }
             }
@@ -819,4 +855,19 @@ pub fn difference(a: &[u8], b: &[u8]) -> (f64, u8) {
         worst = worst.max(d);
     }
     (sum as f64 / a.len().max(1) as f64, worst)
+}
+
+#[cfg(test)]
+mod falloff_tests {
+    use super::*;
+
+    #[test]
+    fn the_fast_gaussian_matches_the_profile() {
+        for k in 0..=4000 {
+            let u = k as f32 / 4000.0;
+            let (a, b) = (SplatFalloff::Gaussian.fast_weight(u), SplatFalloff::Gaussian.weight(u));
+            assert!((a - b).abs() < 1e-4, "at {u}: {a} against {b}");
+        }
+        assert_eq!(SplatFalloff::Linear.fast_weight(0.75), SplatFalloff::Linear.weight(0.75));
+    }
 }
