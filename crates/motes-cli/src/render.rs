@@ -92,6 +92,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
                 texture: texture(l.texture.as_deref())?,
                 falloff: falloff(l.falloff),
                 soft: l.soft,
+                flipbook: flipbook(l.flipbook, l.texture.as_deref().or(c.texture.as_deref())),
             })
         })
         .collect::<Result<Vec<_>, CliError>>()?;
@@ -116,6 +117,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         layers,
         falloff: falloff(c.falloff),
         soft: c.soft,
+        flipbook: flipbook(c.flipbook, c.texture.as_deref()),
         ..Default::default()
     };
     Ok((camera, s))
@@ -131,6 +133,28 @@ fn style(s: RenderStyle) -> Style {
         RenderStyle::MetaballSurface { threshold } => Style::Metaballs(motes_render::BlobMode::Surface { threshold }),
         RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
         RenderStyle::Sprites => Style::Sprite,
+    }
+}
+
+/// The renderer's flipbook for a scene's; a built-in sheet (`builtin:smoke-sheet`) brings its
+/// own layout when the scene gives none.
+fn flipbook(f: Option<motes_scene::FlipbookConfig>, texture: Option<&Path>) -> Option<motes_render::Flipbook> {
+    match f {
+        Some(f) => Some(motes_render::Flipbook {
+            rows: f.rows,
+            cols: f.cols,
+            by: match f.by {
+                motes_scene::FlipByConfig::Age => motes_render::FlipBy::Age,
+                motes_scene::FlipByConfig::Rate(fps) => motes_render::FlipBy::Rate(fps),
+                motes_scene::FlipByConfig::Random => motes_render::FlipBy::Random,
+            },
+            blend: f.blend,
+        }),
+        None => {
+            let name = texture?.to_str()?.strip_prefix("builtin:")?;
+            let (rows, cols) = motes_render::Texture::builtin_sheet(name)?;
+            Some(motes_render::Flipbook { rows, cols, by: motes_render::FlipBy::Age, blend: true })
+        }
     }
 }
 

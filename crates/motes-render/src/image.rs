@@ -129,12 +129,60 @@ impl Texture {
                 let glint = (-(u * u) * 400.0).exp() * (1.0 - v.abs()) + (-(v * v) * 400.0).exp() * (1.0 - u.abs());
                 (core + 0.6 * glint).clamp(0.0, 1.0)
             })),
+            // Flipbook sheets (4 × 4 frames of 64 texels): a smoke puff that grows, thins and
+            // curls over its frames; a flame tongue that licks upward and flickers.
+            "smoke-sheet" => Some(Texture::sheet(64, 4, 4, |k, u, v| {
+                let age = k as f32 / 15.0;
+                let grow = 0.55 + 0.45 * age;
+                let (u, v) = (u / grow, v / grow);
+                let r2 = u * u + v * v;
+                let curl = (0..3)
+                    .map(|o| {
+                        let f = (3 << o) as f32;
+                        value_noise(u * f + 1.7 * age * f, v * f - 1.1 * age * f, 7 + o) / (1 << o) as f32
+                    })
+                    .sum::<f32>()
+                    / 1.75;
+                ((1.0 - r2).max(0.0).powf(1.2) * (0.35 + 0.65 * curl) * (1.0 - 0.6 * age)).clamp(0.0, 1.0)
+            })),
+            "flame-sheet" => Some(Texture::sheet(64, 4, 4, |k, u, v| {
+                // v = −1 at the top: the tongue narrows upward and sways with the frame.
+                let up = (1.0 - v) * 0.5;
+                let sway = 0.18 * (k as f32 * 0.785 + up * 5.0).sin() * up;
+                let width = 0.6 * (1.0 - up).max(0.0).powf(0.7);
+                let across = ((u - sway) / width.max(1e-3)).abs();
+                let body = (1.0 - across * across).max(0.0) * (1.0 - up * up);
+                let flicker = 0.75 + 0.25 * value_noise(u * 6.0, v * 6.0 + k as f32 * 0.9, 21);
+                (body * flicker * 1.3).clamp(0.0, 1.0)
+            })),
             _ => None,
         }
     }
 
     /// The names [`Texture::builtin`] knows.
-    pub const BUILTIN: [&'static str; 2] = ["puff", "spark"];
+    pub const BUILTIN: [&'static str; 4] = ["puff", "spark", "smoke-sheet", "flame-sheet"];
+
+    /// The flipbook layout of a built-in sheet: (rows, columns); none for single textures.
+    #[must_use]
+    pub fn builtin_sheet(name: &str) -> Option<(u32, u32)> {
+        matches!(name, "smoke-sheet" | "flame-sheet").then_some((4, 4))
+    }
+
+    /// A white sheet of `rows` × `cols` square frames of side `n`, frame k's alpha
+    /// `alpha(k, u, v)` with u and v in [−1, 1].
+    fn sheet(n: u32, rows: u32, cols: u32, alpha: impl Fn(u32, f32, f32) -> f32) -> Self {
+        let (w, h) = (n * cols, n * rows);
+        let texels = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let k = (y / n) * cols + x / n;
+                let at = |i: u32| 2.0 * ((i % n) as f32 + 0.5) / n as f32 - 1.0;
+                let a = alpha(k, at(x), at(y));
+                Vec4::new(a, a, a, a)
+            })
+            .collect();
+        Texture { width: w, height: h, texels }
+    }
 
     /// A white square texture of side `n` whose alpha is `alpha(u, v)`, u and v in [−1, 1].
     fn procedural(n: u32, alpha: impl Fn(f32, f32) -> f32) -> Self {

@@ -103,6 +103,54 @@ impl SplatFalloff {
     }
 }
 
+/// A sprite texture that is a sheet of frames, `rows` × `cols`, read left to right and top to
+/// bottom; which frame a particle shows is chosen by `by`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Flipbook {
+    /// Rows of frames. Default 1.
+    pub rows: u32,
+    /// Columns of frames. Default 1.
+    pub cols: u32,
+    /// How the frame is chosen. Default [`FlipBy::Age`].
+    pub by: FlipBy,
+    /// Cross-fade between successive frames (else each frame shows whole). Default true.
+    pub blend: bool,
+}
+
+/// How a particle's flipbook frame is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FlipBy {
+    /// By its normalised age, age / lifetime: the first frame at birth, the last at death (an
+    /// immortal particle shows the first).
+    Age,
+    /// At a rate, frames per second of the particle's age, looping.
+    Rate(f32),
+    /// One frame per particle, at random (by its id), held for its life.
+    Random,
+}
+
+impl Flipbook {
+    /// Frames on the sheet.
+    #[must_use]
+    pub fn frames(&self) -> u32 {
+        (self.rows * self.cols).max(1)
+    }
+
+    /// The frame position of a particle `age` seconds old with `lifetime` and `id`: the frame
+    /// index plus the fraction toward the next (0 without blending).
+    #[must_use]
+    pub fn position(&self, age: f32, lifetime: f32, id: u64) -> f32 {
+        let n = self.frames() as f32;
+        let x = match self.by {
+            FlipBy::Age if lifetime.is_finite() && lifetime > 0.0 => (age / lifetime).clamp(0.0, 1.0) * (n - 1.0),
+            FlipBy::Age => 0.0,
+            FlipBy::Rate(fps) => (age.max(0.0) * fps).rem_euclid(n),
+            FlipBy::Random => (id.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 40) as f32 % n,
+        };
+        if self.blend { x } else { x.floor() }
+    }
+}
+
 /// How a particle's colour meets what is behind it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Blend {
@@ -150,6 +198,8 @@ pub struct RenderSettings {
     /// alpha fades to 0 where it meets the prop, so smoke does not cut a hard line into the
     /// ground. 0 (the default) is a hard depth test.
     pub soft: f32,
+    /// The sprite texture as a sheet of frames. Default none.
+    pub flipbook: Option<Flipbook>,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -171,6 +221,8 @@ pub struct Layer {
     pub falloff: SplatFalloff,
     /// Their soft-particle depth, metres (see [`RenderSettings::soft`]).
     pub soft: f32,
+    /// Their sprite texture as a sheet of frames; default the settings'.
+    pub flipbook: Option<Flipbook>,
 }
 
 /// What a particle is drawn with: its layer's, or the settings'.
@@ -205,6 +257,14 @@ impl RenderSettings {
         }
     }
 
+    /// The flipbook of primitives that name `tex` (see [`Look::tex`]).
+    fn flipbook_of(&self, tex: u8) -> Option<Flipbook> {
+        match tex {
+            0 => self.flipbook,
+            k => self.layers.get(k as usize - 1).and_then(|l| l.flipbook).or(self.flipbook),
+        }
+    }
+
     /// The falloff and soft depth of primitives that name `tex` (see [`Look::tex`]).
     fn edge_of(&self, tex: u8) -> (SplatFalloff, f32) {
         match tex {
@@ -236,6 +296,7 @@ impl Default for RenderSettings {
             bloom: None,
             falloff: SplatFalloff::Quadratic,
             soft: 0.0,
+            flipbook: None,
         }
     }
 }
@@ -251,6 +312,8 @@ struct Prim {
     depth: f32,
     /// Rotation of a sprite, radians.
     rot: f32,
+    /// A sprite's flipbook frame position (index + fraction toward the next).
+    frame: f32,
     kind: Kind,
     /// Its layer's blend (0 alpha, 1 additive) and texture (see [`Look`]), where layers are.
     mode: u8,
@@ -276,6 +339,7 @@ const HIDDEN: Prim = Prim {
     color: Vec4::ZERO,
     depth: 0.0,
     rot: 0.0,
+    frame: 0.0,
     kind: Kind::Round,
     mode: 0,
     tex: 0,
@@ -362,7 +426,7 @@ impl Renderer {
             self.post(s, &mut tm);
             return tm;
         }
-        project(particles, &view, s, &mut self.prims, &mut self.chunks);
+        project(particles, &view, t, s, &mut self.prims, &mut self.chunks);
         let prims = &self.prims;
         tm.project = clock.elapsed().as_secs_f64();
 
@@ -476,7 +540,7 @@ fn far_first_key(depth: f32) -> u32 {
     !depth.max(0.0).to_bits()
 }
 
-fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, chunks: &mut Vec<Vec<Prim>>) {
+fn project(p: &Particles, view: &View, t: f32, s: &RenderSettings, out: &mut Vec<Prim>, chunks: &mut Vec<Vec<Prim>>) {
     let history = p.history_len().unwrap_or(0);
     if s.style == Style::Trail || s.layers.iter().any(|l| l.style == Style::Trail) {
         // Several primitives per particle.
@@ -487,7 +551,7 @@ fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, 
         chunks.par_iter_mut().enumerate().for_each(|(c, v)| {
             v.clear();
             for i in c * 8192..((c + 1) * 8192).min(p.len()) {
-                prims_of(p, i, view, s, history, v);
+                prims_of(p, i, view, t, s, history, v);
             }
         });
         out.reserve(chunks.iter().map(Vec::len).sum());
@@ -504,13 +568,13 @@ fn project(p: &Particles, view: &View, s: &RenderSettings, out: &mut Vec<Prim>, 
         let mut one = Vec::with_capacity(1);
         for (j, slot) in chunk.iter_mut().enumerate() {
             one.clear();
-            prims_of(p, c * 8192 + j, view, s, history, &mut one);
+            prims_of(p, c * 8192 + j, view, t, s, history, &mut one);
             *slot = one.first().copied().unwrap_or(HIDDEN);
         }
     });
 }
 
-fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: usize, out: &mut Vec<Prim>) {
+fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, history: usize, out: &mut Vec<Prim>) {
     let Some(c) = view.project(p.positions()[i]) else { return };
     let look = if s.layers.is_empty() {
         Look { style: s.style, size_scale: s.size_scale, mode: 0, tex: 0 }
@@ -531,17 +595,27 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             color,
             depth: c.depth,
             rot: 0.0,
+            frame: 0.0,
             kind: Kind::Square,
             mode,
             tex,
         }),
-        Style::Splat => {
-            out.push(Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex })
-        }
+        Style::Splat => out.push(Prim {
+            a: here,
+            b: here,
+            r,
+            color,
+            depth: c.depth,
+            rot: 0.0,
+            frame: 0.0,
+            kind: Kind::Round,
+            mode,
+            tex,
+        }),
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
-            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex });
+            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex });
         }
         Style::Metaballs(_) => {}
         Style::Sprite => out.push(Prim {
@@ -551,6 +625,7 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             color,
             depth: c.depth,
             rot: p.rotations()[i],
+            frame: s.flipbook_of(tex).map_or(0.0, |f| f.position(t - p.births()[i], p.lifetimes()[i], p.ids()[i])),
             kind: Kind::Sprite,
             mode,
             tex,
@@ -560,7 +635,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, s: &RenderSettings, history: u
             // light: each segment's colour weighted by its footprint (πr² + 2rL), over the
             // merged footprint. The head's disc joins the first capsule when that is short;
             // long trails are drawn head and segment by segment.
-            let head = Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, kind: Kind::Round, mode, tex };
+            let head =
+                Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex };
             let mut head_pending = true;
             let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
             let flush = |run: &TrailRun, out: &mut Vec<Prim>, head_pending: &mut bool| {
@@ -630,6 +706,7 @@ impl TrailRun {
             color: self.light / footprint(r, self.len).max(1e-12),
             depth: 0.5 * (self.start.1 + self.end.1),
             rot: 0.0,
+            frame: 0.0,
             kind: Kind::Round,
             mode,
             tex,
@@ -665,23 +742,32 @@ fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: 
         // Layers: each primitive with its own blend and texture, in the one depth order.
         for p in list {
             let one = std::slice::from_ref(p);
-            let tex = s.texture_of(p.tex);
-            let edge = s.edge_of(p.tex);
+            let (falloff, soft) = s.edge_of(p.tex);
+            let paint = Paint { tex: s.texture_of(p.tex), falloff, soft, flip: s.flipbook_of(p.tex) };
             match p.mode {
-                0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, tex, edge),
-                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, tex, edge),
+                0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, &paint),
+                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
             }
         }
         return;
     }
     // One loop per blend mode, so the pixel loop does not branch on it.
-    let tex = s.texture.as_deref();
-    let edge = (s.falloff, s.soft);
+    let paint = Paint { tex: s.texture.as_deref(), falloff: s.falloff, soft: s.soft, flip: s.flipbook };
     match s.blend {
-        Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, tex, edge),
-        Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, tex, edge),
-        Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, tex, edge),
+        Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, &paint),
+        Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, &paint),
+        Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, &paint),
     }
+}
+
+/// What the primitives of one blend call are painted with: their texture, splat falloff,
+/// soft-particle depth and flipbook (their layer's, or the settings').
+#[derive(Clone, Copy)]
+struct Paint<'a> {
+    tex: Option<&'a crate::image::Texture>,
+    falloff: SplatFalloff,
+    soft: f32,
+    flip: Option<Flipbook>,
 }
 
 #[inline(always)]
@@ -709,9 +795,9 @@ fn blend_tile_with<const MODE: u8>(
     (tx, ty): (u32, u32),
     list: &[Prim],
     w: u32,
-    tex: Option<&crate::image::Texture>,
-    (falloff, soft): (SplatFalloff, f32),
+    paint: &Paint<'_>,
 ) {
+    let Paint { tex, falloff, soft, flip } = *paint;
     // Soft particles: the fraction of `soft` metres between the particle and the prop behind
     // it (1 where no prop is, or with `soft` 0: the plain depth test).
     let inv_soft = if soft > 0.0 { 1.0 / soft } else { f32::INFINITY };
@@ -753,7 +839,12 @@ fn blend_tile_with<const MODE: u8>(
                     if u.abs() > 1.0 || v.abs() > 1.0 {
                         continue;
                     }
-                    let texel = tex.map_or(Vec4::ONE, |t| t.sample(0.5 * (u + 1.0), 0.5 * (v + 1.0)));
+                    let (su, sv) = (0.5 * (u + 1.0), 0.5 * (v + 1.0));
+                    let texel = match (tex, flip) {
+                        (Some(t), Some(f)) => flip_sample(t, &f, p.frame, su, sv),
+                        (Some(t), None) => t.sample(su, sv),
+                        (None, _) => Vec4::ONE,
+                    };
                     let src = texel * p.color;
                     if src.w > 0.0 || MODE == 1 {
                         blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth));
@@ -835,6 +926,30 @@ fn blend_tile_with<const MODE: u8>(
             }
         }
     }
+}
+
+/// Texel (u, v) of flipbook frame position `frame` of sheet `t`: frame ⌊frame⌋ cross-faded to
+/// the next by its fraction (the last frame holds for ages past it).
+fn flip_sample(t: &crate::image::Texture, f: &Flipbook, frame: f32, u: f32, v: f32) -> Vec4 {
+    let n = f.frames();
+    let k0 = (frame.floor().max(0.0) as u32).min(n - 1);
+    let frac = frame - frame.floor();
+    let cell = |k: u32| {
+        let (col, row) = ((k % f.cols.max(1)) as f32, (k / f.cols.max(1)) as f32);
+        // Half a texel in from the cell's edges, so bilinear filtering stays in the frame.
+        let (iu, iv) = (0.5 / t.width as f32 * f.cols as f32, 0.5 / t.height as f32 * f.rows as f32);
+        let (uu, vv) = (u.clamp(iu, 1.0 - iu), v.clamp(iv, 1.0 - iv));
+        t.sample((col + uu) / f.cols.max(1) as f32, (row + vv) / f.rows.max(1) as f32)
+    };
+    let a = cell(k0);
+    if frac <= 0.0 {
+        return a;
+    }
+    let k1 = match f.by {
+        FlipBy::Age => (k0 + 1).min(n - 1),
+        _ => (k0 + 1) % n,
+    };
+    a.lerp(cell(k1), frac)
 }
 
 /// A convenience for tests and tools: the pixel at `(x, y)`.

@@ -54,6 +54,7 @@ fn issue_14_alpha_and_additive_layers_merge_in_one_depth_order() {
         texture: None,
         falloff: SplatFalloff::default(),
         soft: 0.0,
+        flipbook: None,
     };
     let s = settings(vec![additive]);
     // Red nearer (z = 1 is nearer the eye at z = 5): red covers.
@@ -85,6 +86,7 @@ fn issue_14_layers_draw_their_particles_in_their_own_style() {
         texture: texture.map(std::sync::Arc::new),
         falloff: SplatFalloff::default(),
         soft: 0.0,
+        flipbook: None,
     };
     let base = lit(&render(store(&[p(1)]).particles(), &camera(), 0.0, &settings(vec![])));
     let point = lit(&render(

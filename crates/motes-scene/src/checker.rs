@@ -10,7 +10,7 @@ use toml::Spanned;
 
 /// The renderer's built-in textures (`texture = "builtin:puff"`); this crate does not depend on
 /// the renderer, whose `Texture::BUILTIN` a test checks this against.
-pub const BUILTIN_TEXTURES: [&str; 2] = ["puff", "spark"];
+pub const BUILTIN_TEXTURES: [&str; 4] = ["puff", "spark", "smoke-sheet", "flame-sheet"];
 
 /// Collects findings while converting.
 pub(crate) struct Checker {

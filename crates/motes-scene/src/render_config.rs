@@ -145,6 +145,84 @@ pub struct RenderConfig {
     /// Soft particles: metres of view depth over which a particle fades into a prop behind it
     /// (0: a hard depth test). Default 0.
     pub soft: f32,
+    /// The sprite texture as a sheet of frames (`flipbook`). Default none (a built-in sheet
+    /// texture brings its own layout).
+    pub flipbook: Option<FlipbookConfig>,
+}
+
+/// `flipbook`, checked: a sheet of `rows` × `cols` frames, one chosen per particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlipbookConfig {
+    /// Rows of frames. Default 1.
+    pub rows: u32,
+    /// Columns of frames. Default 1.
+    pub cols: u32,
+    /// How the frame is chosen. Default by age.
+    pub by: FlipByConfig,
+    /// Cross-fade between frames. Default true.
+    pub blend: bool,
+}
+
+/// How a flipbook frame is chosen (`by`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FlipByConfig {
+    /// Normalised age: the first frame at birth, the last at death.
+    Age,
+    /// `fps` frames per second of age, looping.
+    Rate(f32),
+    /// One random frame per particle.
+    Random,
+}
+
+/// The words `flipbook.by` takes.
+pub const FLIP_BY: [&str; 3] = ["age", "rate", "random"];
+
+fn flipbook(f: &Spanned<crate::spec::FlipbookSpec>, ck: &mut Checker) -> Option<FlipbookConfig> {
+    let spec = f.get_ref();
+    let mut count = |v: &Option<Spanned<u32>>, what: &str| -> u32 {
+        match v {
+            Some(n) if (1..=64).contains(n.get_ref()) => *n.get_ref(),
+            Some(n) => {
+                ck.error(format!("a flipbook has 1 to 64 {what}, not {}", n.get_ref()), span_of(n), None);
+                1
+            }
+            None => 1,
+        }
+    };
+    let (rows, cols) = (count(&spec.rows, "rows"), count(&spec.cols, "columns"));
+    let by = match spec.by.as_ref().map(|b| (b, b.get_ref().as_str())) {
+        None | Some((_, "age")) => FlipByConfig::Age,
+        Some((_, "random")) => FlipByConfig::Random,
+        Some((b, "rate")) => match &spec.fps {
+            Some(fps) => {
+                FlipByConfig::Rate(ck.positive(fps, "the flipbook fps", "frames per second of the particle's age"))
+            }
+            None => {
+                ck.error(
+                    "a flipbook by rate needs its fps",
+                    span_of(b),
+                    Some("give fps = frames per second of the particle's age"),
+                );
+                FlipByConfig::Age
+            }
+        },
+        Some((b, other)) => {
+            ck.error(
+                format!("unknown flipbook order \"{other}\""),
+                span_of(b),
+                Some(&format!("a flipbook's frame is chosen by {}", FLIP_BY.join(", "))),
+            );
+            FlipByConfig::Age
+        }
+    };
+    if spec.fps.is_some() && !matches!(by, FlipByConfig::Rate(_)) {
+        ck.error(
+            "fps is for a flipbook by rate",
+            spec.fps.as_ref().and_then(span_of),
+            Some("add by = \"rate\", or leave fps out"),
+        );
+    }
+    Some(FlipbookConfig { rows, cols, by, blend: spec.blend.unwrap_or(true) })
 }
 
 /// How a round splat's alpha falls from its centre to its rim (`falloff`; the renderer's
@@ -204,6 +282,8 @@ pub struct LayerConfig {
     pub falloff: SplatFalloff,
     /// Their soft-particle depth, metres. Default `[render]`'s.
     pub soft: f32,
+    /// Their sprite texture's flipbook. Default `[render]`'s.
+    pub flipbook: Option<FlipbookConfig>,
 }
 
 impl Default for RenderConfig {
@@ -222,6 +302,7 @@ impl Default for RenderConfig {
             still: None,
             falloff: SplatFalloff::Quadratic,
             soft: 0.0,
+            flipbook: None,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -347,6 +428,7 @@ pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, render: &RenderConfig, 
         texture: l.texture.as_ref().map(|t| ck.existing_file(t, "texture")),
         falloff: l.falloff.as_ref().map_or(render.falloff, |f| falloff(f, ck)),
         soft: l.soft.as_ref().map_or(render.soft, |s| ck.non_negative(s, "soft")),
+        flipbook: l.flipbook.as_ref().map_or(render.flipbook, |f| flipbook(f, ck)),
     }
 }
 
@@ -395,6 +477,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(s) = &r.soft {
         c.soft = ck.non_negative(s, "soft");
+    }
+    if let Some(f) = &r.flipbook {
+        c.flipbook = flipbook(f, ck);
     }
     c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
     if let Some(t) = &r.tone {

@@ -270,6 +270,7 @@ pub struct LayerSpec {
     pub texture: Option<Spanned<String>>,
     pub falloff: Option<Spanned<String>>,
     pub soft: Option<Spanned<f32>>,
+    pub flipbook: Option<Spanned<FlipbookSpec>>,
 }
 
 /// How `motes render` draws the scene.
@@ -297,7 +298,21 @@ pub struct RenderSpec {
     pub falloff: Option<Spanned<String>>,
     /// Metres of depth over which particles fade into the props behind them.
     pub soft: Option<Spanned<f32>>,
+    /// The sprite texture as a sheet of frames.
+    pub flipbook: Option<Spanned<FlipbookSpec>>,
     pub camera: Option<CameraSpec>,
+}
+
+/// `flipbook = { rows, cols, by, fps, blend }`: a sprite texture as a sheet of frames.
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct FlipbookSpec {
+    pub rows: Option<Spanned<u32>>,
+    pub cols: Option<Spanned<u32>>,
+    /// `"age"`, `"rate"` or `"random"`.
+    pub by: Option<Spanned<String>>,
+    pub fps: Option<Spanned<f32>>,
+    pub blend: Option<bool>,
 }
 
 /// `bloom = { threshold, intensity, radius }`: glow of the light above a threshold.

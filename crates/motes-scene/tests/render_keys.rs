@@ -21,3 +21,22 @@ fn issue_16_a_misspelt_falloff_or_a_negative_soft_depth_is_an_error_at_its_place
     let e = motes_scene::load_str("t.toml", "[render]\nsoft = -1\n", None).unwrap_err().to_string();
     assert!(e.contains("t.toml:2:") && e.contains("soft must not be negative"), "{e}");
 }
+
+#[test]
+fn issue_16_flipbooks_load_and_wrong_ones_are_errors_at_their_place() {
+    let text = "[[emitter]]\nname = \"smoke\"\nrate = 1\n\n[render]\nstyle = \"sprites\"\ntexture = \"builtin:smoke-sheet\"\nflipbook = { rows = 4, cols = 4, by = \"rate\", fps = 12 }\n\n[[layer]]\nemitters = [\"smoke\"]\nflipbook = { rows = 2, cols = 3, by = \"random\", blend = false }\n";
+    let s = motes_scene::load_str("t.toml", text, None).unwrap();
+    let f = s.render.flipbook.unwrap();
+    assert_eq!((f.rows, f.cols, f.by, f.blend), (4, 4, motes_scene::FlipByConfig::Rate(12.0), true));
+    let l = s.render.layers[0].flipbook.unwrap();
+    assert_eq!((l.rows, l.cols, l.by, l.blend), (2, 3, motes_scene::FlipByConfig::Random, false));
+    for (bad, says) in [
+        ("flipbook = { rows = 0 }", "1 to 64 rows"),
+        ("flipbook = { by = \"rate\" }", "needs its fps"),
+        ("flipbook = { fps = 3 }", "fps is for a flipbook by rate"),
+        ("flipbook = { by = \"time\" }", "unknown flipbook order"),
+    ] {
+        let e = motes_scene::load_str("t.toml", &format!("[render]\n{bad}\n"), None).unwrap_err().to_string();
+        assert!(e.contains("t.toml:2:") && e.contains(says), "{bad}: {e}");
+    }
+}
