@@ -118,6 +118,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         falloff: falloff(c.falloff),
         soft: c.soft,
         flipbook: flipbook(c.flipbook, c.texture.as_deref()),
+        motion_blur: c.motion_blur,
         ..Default::default()
     };
     Ok((camera, s))

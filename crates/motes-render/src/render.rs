@@ -200,6 +200,9 @@ pub struct RenderSettings {
     pub soft: f32,
     /// The sprite texture as a sheet of frames. Default none.
     pub flipbook: Option<Flipbook>,
+    /// Motion blur: round splats are smeared over the last `motion_blur` seconds of their
+    /// motion (the shutter), their light spread along the streak. 0 (the default) is none.
+    pub motion_blur: f32,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -297,6 +300,7 @@ impl Default for RenderSettings {
             falloff: SplatFalloff::Quadratic,
             soft: 0.0,
             flipbook: None,
+            motion_blur: 0.0,
         }
     }
 }
@@ -600,6 +604,17 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             mode,
             tex,
         }),
+        Style::Splat if s.motion_blur > 0.0 => {
+            // Motion blur: the splat smeared over the path of the shutter's interval, its light
+            // spread along it (the quadratic profile's integral: πr²/3 for the disc, 16r/15 per
+            // unit of length), so a fast particle is a faint streak, not a brighter one.
+            let tail = p.positions()[i] - p.velocities()[i] * s.motion_blur;
+            let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
+            let len = (b - here).length();
+            let disc = std::f32::consts::PI * r * r / 3.0;
+            let color = color * (disc / (disc + 16.0 * r * len / 15.0));
+            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex });
+        }
         Style::Splat => out.push(Prim {
             a: here,
             b: here,

@@ -148,6 +148,8 @@ pub struct RenderConfig {
     /// The sprite texture as a sheet of frames (`flipbook`). Default none (a built-in sheet
     /// texture brings its own layout).
     pub flipbook: Option<FlipbookConfig>,
+    /// Motion blur: seconds of motion (the shutter) a round splat is smeared over. Default 0.
+    pub motion_blur: f32,
 }
 
 /// `flipbook`, checked: a sheet of `rows` × `cols` frames, one chosen per particle.
@@ -303,6 +305,7 @@ impl Default for RenderConfig {
             falloff: SplatFalloff::Quadratic,
             soft: 0.0,
             flipbook: None,
+            motion_blur: 0.0,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -480,6 +483,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(f) = &r.flipbook {
         c.flipbook = flipbook(f, ck);
+    }
+    if let Some(m) = &r.motion_blur {
+        c.motion_blur = ck.non_negative(m, "motion_blur");
     }
     c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
     if let Some(t) = &r.tone {

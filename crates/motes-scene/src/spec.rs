@@ -300,6 +300,8 @@ pub struct RenderSpec {
     pub soft: Option<Spanned<f32>>,
     /// The sprite texture as a sheet of frames.
     pub flipbook: Option<Spanned<FlipbookSpec>>,
+    /// Seconds of motion a splat is smeared over.
+    pub motion_blur: Option<Spanned<f32>>,
     pub camera: Option<CameraSpec>,
 }
 

@@ -40,3 +40,11 @@ fn issue_16_flipbooks_load_and_wrong_ones_are_errors_at_their_place() {
         assert!(e.contains("t.toml:2:") && e.contains(says), "{bad}: {e}");
     }
 }
+
+#[test]
+fn issue_16_motion_blur_loads_and_a_negative_shutter_is_an_error() {
+    let s = motes_scene::load_str("t.toml", "[render]\nmotion_blur = 0.02\n", None).unwrap();
+    assert_eq!(s.render.motion_blur, 0.02);
+    let e = motes_scene::load_str("t.toml", "[render]\nmotion_blur = -1\n", None).unwrap_err().to_string();
+    assert!(e.contains("t.toml:2:") && e.contains("motion_blur must not be negative"), "{e}");
+}
