@@ -119,6 +119,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         soft: c.soft,
         flipbook: flipbook(c.flipbook, c.texture.as_deref()),
         motion_blur: c.motion_blur,
+        light: c.light.map(|l| motes_render::Light { direction: l.direction, ambient: l.ambient }),
         ..Default::default()
     };
     Ok((camera, s))

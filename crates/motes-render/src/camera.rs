@@ -167,6 +167,13 @@ impl View {
         self.perspective
     }
 
+    /// A world direction in the view's frame: x to the right of the image, y up it, z toward
+    /// the camera.
+    #[must_use]
+    pub fn direction_in_view(&self, d: Vec3) -> Vec3 {
+        Vec3::new(d.dot(self.right), d.dot(self.up), -d.dot(self.forward))
+    }
+
     /// Projects a world point; `None` behind the camera.
     #[must_use]
     pub fn project(&self, p: Vec3) -> Option<ScreenPoint> {

@@ -34,6 +34,6 @@ pub use mesh::Mesh;
 pub use metaballs::BlobMode;
 pub use raster::Prop;
 pub use render::{
-    Blend, FlipBy, Flipbook, Layer, RenderSettings, Renderer, SplatFalloff, Style, Timings, difference, pixel, render,
-    render_timed,
+    Blend, FlipBy, Flipbook, Layer, Light, RenderSettings, Renderer, SplatFalloff, Style, Timings, difference, pixel,
+    render, render_timed,
 };

@@ -203,6 +203,18 @@ pub struct RenderSettings {
     /// Motion blur: round splats are smeared over the last `motion_blur` seconds of their
     /// motion (the shutter), their light spread along the streak. 0 (the default) is none.
     pub motion_blur: f32,
+    /// Lit particles: round splats and sprites shaded as spheres (the normal from the disc) by
+    /// a directional light. Default none (unlit, their colour as it is).
+    pub light: Option<Light>,
+}
+
+/// A directional light that shades particles as small spheres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// The direction toward the light, world space (normalised when used).
+    pub direction: glam::Vec3,
+    /// Light that reaches the side turned away, a fraction of the full light, in [0, 1].
+    pub ambient: f32,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -301,6 +313,7 @@ impl Default for RenderSettings {
             soft: 0.0,
             flipbook: None,
             motion_blur: 0.0,
+            light: None,
         }
     }
 }
@@ -501,13 +514,17 @@ impl Renderer {
         self.zbuf.resize((s.width * s.height) as usize, f32::INFINITY);
         crate::raster::draw_props(props, &view, img, &mut self.zbuf);
         let (binned, start) = (&self.binned, &self.start);
+        // The light in the view's frame, once per frame.
+        let light = s
+            .light
+            .map(|l| (view.direction_in_view(l.direction).normalize_or(glam::Vec3::Z), l.ambient.clamp(0.0, 1.0)));
         let band_len = (s.width * TILE) as usize;
         let rows: Vec<(&mut [Vec4], &[f32])> =
             img.pixels.chunks_mut(band_len).zip(self.zbuf.chunks(band_len)).collect();
         rows.into_par_iter().enumerate().for_each(|(ty, (band, zband))| {
             for tx in 0..tiles_x {
                 let t = (ty as u32 * tiles_x + tx) as usize;
-                blend_tile(band, zband, tx, ty as u32, &binned[start[t]..start[t + 1]], s);
+                blend_tile(band, zband, tx, ty as u32, &binned[start[t]..start[t + 1]], s, light);
             }
         });
         tm.blend = clock.elapsed().as_secs_f64();
@@ -752,13 +769,21 @@ fn coverage(p: &Prim, q: Vec2) -> f32 {
     u * u
 }
 
-fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: &RenderSettings) {
+fn blend_tile(
+    band: &mut [Vec4],
+    z: &[f32],
+    tx: u32,
+    ty: u32,
+    list: &[Prim],
+    s: &RenderSettings,
+    light: Option<(glam::Vec3, f32)>,
+) {
     if !s.layers.is_empty() {
         // Layers: each primitive with its own blend and texture, in the one depth order.
         for p in list {
             let one = std::slice::from_ref(p);
             let (falloff, soft) = s.edge_of(p.tex);
-            let paint = Paint { tex: s.texture_of(p.tex), falloff, soft, flip: s.flipbook_of(p.tex) };
+            let paint = Paint { tex: s.texture_of(p.tex), falloff, soft, flip: s.flipbook_of(p.tex), light };
             match p.mode {
                 0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, &paint),
                 _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
@@ -767,7 +792,7 @@ fn blend_tile(band: &mut [Vec4], z: &[f32], tx: u32, ty: u32, list: &[Prim], s: 
         return;
     }
     // One loop per blend mode, so the pixel loop does not branch on it.
-    let paint = Paint { tex: s.texture.as_deref(), falloff: s.falloff, soft: s.soft, flip: s.flipbook };
+    let paint = Paint { tex: s.texture.as_deref(), falloff: s.falloff, soft: s.soft, flip: s.flipbook, light };
     match s.blend {
         Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, &paint),
         Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, &paint),
@@ -783,6 +808,22 @@ struct Paint<'a> {
     falloff: SplatFalloff,
     soft: f32,
     flip: Option<Flipbook>,
+    /// The light toward which a particle's disc normal is shaded, in view space, and the ambient.
+    light: Option<(glam::Vec3, f32)>,
+}
+
+/// The shade of a sphere's point at screen offset (dx, dy) (y down) from its centre, radius r
+/// pixels, where u = 1 − (d/r)² > 0: ambient + (1 − ambient)·max(0, n·l).
+#[inline(always)]
+fn shade((l, ambient): (glam::Vec3, f32), dx: f32, dy: f32, inv_r: f32, u: f32) -> f32 {
+    let n = glam::Vec3::new(dx * inv_r, -dy * inv_r, u.max(0.0).sqrt());
+    ambient + (1.0 - ambient) * n.dot(l).max(0.0)
+}
+
+/// A premultiplied colour with its light scaled by `k` (alpha unchanged).
+#[inline(always)]
+fn lit(c: Vec4, k: f32) -> Vec4 {
+    Vec4::new(c.x * k, c.y * k, c.z * k, c.w)
 }
 
 #[inline(always)]
@@ -812,12 +853,12 @@ fn blend_tile_with<const MODE: u8>(
     w: u32,
     paint: &Paint<'_>,
 ) {
-    let Paint { tex, falloff, soft, flip } = *paint;
+    let Paint { tex, falloff, soft, flip, light } = *paint;
     // Soft particles: the fraction of `soft` metres between the particle and the prop behind
     // it (1 where no prop is, or with `soft` 0: the plain depth test).
     let inv_soft = if soft > 0.0 { 1.0 / soft } else { f32::INFINITY };
     let fade = |prop: f32, depth: f32| ((prop - depth) * inv_soft).clamp(0.0, 1.0);
-    let plain = falloff == SplatFalloff::Quadratic && soft <= 0.0;
+    let plain = falloff == SplatFalloff::Quadratic && soft <= 0.0 && light.is_none();
     let x0 = tx * TILE;
     let x1 = (x0 + TILE).min(w);
     let rows = (band.len() as u32) / w;
@@ -860,15 +901,21 @@ fn blend_tile_with<const MODE: u8>(
                         (Some(t), None) => t.sample(su, sv),
                         (None, _) => Vec4::ONE,
                     };
-                    let src = texel * p.color;
+                    let mut src = texel * p.color;
+                    if let Some(l) = light {
+                        // Shaded as the sphere inscribed in the sprite's square.
+                        let u2 = 1.0 - (dx * dx + dy * dy) * inv_r * inv_r;
+                        src = lit(src, if u2 > 0.0 { shade(l, dx, dy, inv_r, u2) } else { l.1 });
+                    }
                     if src.w > 0.0 || MODE == 1 {
                         blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth));
                     }
                 }
             }
         } else if p.kind == Kind::Round && p.a == p.b && !plain {
-            // Round splats with another falloff, or soft against props.
+            // Round splats with another falloff, soft against props, or lit.
             let inv_r2 = 1.0 / (p.r * p.r);
+            let inv_r = 1.0 / p.r;
             for y in py0..py1 {
                 let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
                 let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
@@ -879,11 +926,11 @@ fn blend_tile_with<const MODE: u8>(
                     let u = 1.0 - (dx * dx + dy2) * inv_r2;
                     let prop = zrow[x as usize];
                     if u > 0.0 && prop > p.depth {
-                        blend_pixel::<MODE>(
-                            &mut row[x as usize],
-                            p.color,
-                            falloff.fast_weight(u) * fade(prop, p.depth),
-                        );
+                        let color = match light {
+                            Some(l) => lit(p.color, shade(l, dx, dy, inv_r, u)),
+                            None => p.color,
+                        };
+                        blend_pixel::<MODE>(&mut row[x as usize], color, falloff.fast_weight(u) * fade(prop, p.depth));
                     }
                 }
             }

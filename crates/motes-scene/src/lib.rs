@@ -51,8 +51,8 @@ pub use checker::BUILTIN_TEXTURES;
 pub use diagnostic::{Finding, SceneError, Severity};
 pub use limits::{Budget, Limits};
 pub use render_config::{
-    BloomConfig, FlipByConfig, FlipbookConfig, LayerConfig, PropConfig, PropShape, RenderBlend, RenderConfig,
-    RenderStyle, SplatFalloff, Tone,
+    BloomConfig, FlipByConfig, FlipbookConfig, LayerConfig, LightConfig, PropConfig, PropShape, RenderBlend,
+    RenderConfig, RenderStyle, SplatFalloff, Tone,
 };
 
 use motes::ParticleSystem;

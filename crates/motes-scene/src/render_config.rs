@@ -150,6 +150,17 @@ pub struct RenderConfig {
     pub flipbook: Option<FlipbookConfig>,
     /// Motion blur: seconds of motion (the shutter) a round splat is smeared over. Default 0.
     pub motion_blur: f32,
+    /// Lit particles (`light`): splats and sprites shaded as spheres. Default none.
+    pub light: Option<LightConfig>,
+}
+
+/// `light`, checked: a directional light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightConfig {
+    /// Toward the light, world space, unit. Default (0.4, 1, 0.3) normalised: from above.
+    pub direction: Vec3,
+    /// The share of light on the side turned away, 0 to 1. Default 0.35.
+    pub ambient: f32,
 }
 
 /// `flipbook`, checked: a sheet of `rows` × `cols` frames, one chosen per particle.
@@ -306,6 +317,7 @@ impl Default for RenderConfig {
             soft: 0.0,
             flipbook: None,
             motion_blur: 0.0,
+            light: None,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -486,6 +498,26 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(m) = &r.motion_blur {
         c.motion_blur = ck.non_negative(m, "motion_blur");
+    }
+    if let Some(l) = &r.light {
+        let spec = l.get_ref();
+        let direction = spec.direction.map_or(Vec3::new(0.4, 1.0, 0.3), |d| ck.vec(d, "the light direction", None));
+        if direction.length_squared() == 0.0 {
+            ck.error(
+                "the light direction is zero",
+                span_of(l),
+                Some("give the direction toward the light, like [0.4, 1, 0.3]"),
+            );
+        }
+        let ambient = spec.ambient.as_ref().map_or(0.35, |a| ck.non_negative(a, "the light's ambient"));
+        if ambient > 1.0 {
+            ck.error(
+                format!("the ambient is a share of the light, at most 1; found {ambient}"),
+                spec.ambient.as_ref().and_then(span_of),
+                None,
+            );
+        }
+        c.light = Some(LightConfig { direction: direction.normalize_or(Vec3::Y), ambient: ambient.min(1.0) });
     }
     c.tone = if c.exposure > 0.0 { Tone::Exponential } else { Tone::Clamp };
     if let Some(t) = &r.tone {

@@ -206,6 +206,8 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.still", k("s", 0.0, 60.0, false, "time of the default still")),
     ("render.soft", k("m", 0.0, 2.0, false, "depth over which particles fade into props behind them")),
     ("render.motion_blur", k("s", 0.0, 0.1, false, "shutter: seconds of motion a splat is smeared over")),
+    ("render.light.direction", k("", -1.0, 1.0, false, "direction toward the light that shades particles as spheres")),
+    ("render.light.ambient", k("", 0.0, 1.0, false, "share of light on the particles' dark side")),
     ("layer.soft", k("m", 0.0, 2.0, false, "the layer's soft-particle depth")),
     ("render.flipbook.rows", k("", 1.0, 16.0, false, "rows of frames on the sprite sheet")),
     ("render.flipbook.cols", k("", 1.0, 16.0, false, "columns of frames on the sprite sheet")),

@@ -302,7 +302,17 @@ pub struct RenderSpec {
     pub flipbook: Option<Spanned<FlipbookSpec>>,
     /// Seconds of motion a splat is smeared over.
     pub motion_blur: Option<Spanned<f32>>,
+    /// A directional light that shades particles as spheres.
+    pub light: Option<Spanned<LightSpec>>,
     pub camera: Option<CameraSpec>,
+}
+
+/// `light = { direction, ambient }`: particles shaded as spheres.
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct LightSpec {
+    pub direction: Option<V3>,
+    pub ambient: Option<Spanned<f32>>,
 }
 
 /// `flipbook = { rows, cols, by, fps, blend }`: a sprite texture as a sheet of frames.

@@ -48,3 +48,17 @@ fn issue_16_motion_blur_loads_and_a_negative_shutter_is_an_error() {
     let e = motes_scene::load_str("t.toml", "[render]\nmotion_blur = -1\n", None).unwrap_err().to_string();
     assert!(e.contains("t.toml:2:") && e.contains("motion_blur must not be negative"), "{e}");
 }
+
+#[test]
+fn issue_16_a_light_loads_normalised_and_a_zero_or_too_bright_one_is_an_error() {
+    let s =
+        motes_scene::load_str("t.toml", "[render]\nlight = { direction = [0, 2, 0], ambient = 0.5 }\n", None).unwrap();
+    let l = s.render.light.unwrap();
+    assert_eq!((l.direction, l.ambient), (glam::Vec3::Y, 0.5));
+    for (bad, says) in
+        [("light = { direction = [0, 0, 0] }", "the light direction is zero"), ("light = { ambient = 2 }", "at most 1")]
+    {
+        let e = motes_scene::load_str("t.toml", &format!("[render]\n{bad}\n"), None).unwrap_err().to_string();
+        assert!(e.contains("t.toml:2:") && e.contains(says), "{bad}: {e}");
+    }
+}
