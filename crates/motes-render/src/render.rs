@@ -856,8 +856,8 @@ fn blend_tile_with<const MODE: u8>(
     let Paint { tex, falloff, soft, flip, light } = *paint;
     // Soft particles: the fraction of `soft` metres between the particle and the prop behind
     // it (1 where no prop is, or with `soft` 0: the plain depth test).
-    let inv_soft = if soft > 0.0 { 1.0 / soft } else { f32::INFINITY };
-    let fade = |prop: f32, depth: f32| ((prop - depth) * inv_soft).clamp(0.0, 1.0);
+    let inv_soft = inv_soft(soft);
+    let fade = |prop: f32, depth: f32| soft_fade(prop, depth, inv_soft);
     let plain = falloff == SplatFalloff::Quadratic && soft <= 0.0 && light.is_none();
     let x0 = tx * TILE;
     let x1 = (x0 + TILE).min(w);
@@ -912,44 +912,12 @@ fn blend_tile_with<const MODE: u8>(
                     }
                 }
             }
-        } else if p.kind == Kind::Round && p.a == p.b && !plain {
-            // Round splats with another falloff, soft against props, or lit.
-            let inv_r2 = 1.0 / (p.r * p.r);
-            let inv_r = 1.0 / p.r;
-            for y in py0..py1 {
-                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
-                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
-                let dy = (y + y_base) as f32 + 0.5 - p.a.y;
-                let dy2 = dy * dy;
-                for x in px0..px1 {
-                    let dx = x as f32 + 0.5 - p.a.x;
-                    let u = 1.0 - (dx * dx + dy2) * inv_r2;
-                    let prop = zrow[x as usize];
-                    if u > 0.0 && prop > p.depth {
-                        let color = match light {
-                            Some(l) => lit(p.color, shade(l, dx, dy, inv_r, u)),
-                            None => p.color,
-                        };
-                        blend_pixel::<MODE>(&mut row[x as usize], color, falloff.fast_weight(u) * fade(prop, p.depth));
-                    }
-                }
-            }
         } else if p.kind == Kind::Round && p.a == p.b {
-            // Round splats, the common case: (1 − (d/r)²)² inside the disc.
-            let inv_r2 = 1.0 / (p.r * p.r);
-            for y in py0..py1 {
-                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
-                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
-                let dy = (y + y_base) as f32 + 0.5 - p.a.y;
-                let dy2 = dy * dy;
-                for x in px0..px1 {
-                    let dx = x as f32 + 0.5 - p.a.x;
-                    let u = 1.0 - (dx * dx + dy2) * inv_r2;
-                    // Hidden where a prop is nearer (the depth test against meshes).
-                    if u > 0.0 && zrow[x as usize] > p.depth {
-                        blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
-                    }
-                }
+            let bounds = (px0, px1, py0, py1, y_base);
+            if plain {
+                blend_splat::<MODE, true>(band, z, p, bounds, w, paint);
+            } else {
+                blend_splat::<MODE, false>(band, z, p, bounds, w, paint);
             }
         } else if p.kind == Kind::Round {
             // Capsules (trails, streaks): the same coverage as `coverage`, with the divisions
@@ -985,6 +953,59 @@ fn blend_tile_with<const MODE: u8>(
                         blend_pixel::<MODE>(&mut row[x as usize], p.color, cov);
                     }
                 }
+            }
+        }
+    }
+}
+
+/// 1 / the soft depth, infinite for none (so that [`soft_fade`] is 1 in front of any prop).
+fn inv_soft(soft: f32) -> f32 {
+    if soft > 0.0 { 1.0 / soft } else { f32::INFINITY }
+}
+
+/// Soft particles: the share of the soft depth between a particle at view depth `depth` and
+/// the prop at `prop` behind it, in [0, 1] (`prop` > `depth`; infinite where no prop is).
+#[inline(always)]
+fn soft_fade(prop: f32, depth: f32, inv_soft: f32) -> f32 {
+    ((prop - depth) * inv_soft).clamp(0.0, 1.0)
+}
+
+/// Round splats (a disc of radius `p.r` at `p.a`): the falloff's weight times the soft fade,
+/// lit when the paint has a light, hidden where a prop is nearer. `PLAIN` (the quadratic
+/// falloff, no soft depth, no light: the common case) compiles to the bare loop, weight u².
+#[inline(always)]
+fn blend_splat<const MODE: u8, const PLAIN: bool>(
+    band: &mut [Vec4],
+    z: &[f32],
+    p: &Prim,
+    (px0, px1, py0, py1, y_base): (u32, u32, u32, u32, u32),
+    w: u32,
+    paint: &Paint<'_>,
+) {
+    let inv_r2 = 1.0 / (p.r * p.r);
+    let inv_r = 1.0 / p.r;
+    let inv_soft = inv_soft(paint.soft);
+    for y in py0..py1 {
+        let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+        let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
+        let dy = (y + y_base) as f32 + 0.5 - p.a.y;
+        let dy2 = dy * dy;
+        for x in px0..px1 {
+            let dx = x as f32 + 0.5 - p.a.x;
+            let u = 1.0 - (dx * dx + dy2) * inv_r2;
+            let prop = zrow[x as usize];
+            if u <= 0.0 || prop <= p.depth {
+                continue;
+            }
+            if PLAIN {
+                blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
+            } else {
+                let color = match paint.light {
+                    Some(l) => lit(p.color, shade(l, dx, dy, inv_r, u)),
+                    None => p.color,
+                };
+                let fade = soft_fade(prop, p.depth, inv_soft);
+                blend_pixel::<MODE>(&mut row[x as usize], color, paint.falloff.fast_weight(u) * fade);
             }
         }
     }
