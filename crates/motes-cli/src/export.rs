@@ -20,8 +20,38 @@ struct Exporter<'a> {
     /// The VTP collection: `(time, file)` of every frame written.
     pvd: Vec<(f64, String)>,
     trail_pvd: Vec<(f64, String)>,
-    usda: Option<UsdaWriter>,
-    clips: Option<UsdClipWriter>,
+    usd: Option<UsdOut>,
+}
+
+/// A USD export: one streamed file, or value clips (a layer per frame).
+enum UsdOut {
+    File(UsdaWriter),
+    Clips(UsdClipWriter),
+}
+
+impl UsdOut {
+    fn add_frame(&mut self, time: f64, p: &motes::Particles) -> std::io::Result<()> {
+        match self {
+            UsdOut::File(w) => w.add_frame(time, p),
+            UsdOut::Clips(w) => w.add_frame(time, p),
+        }
+    }
+
+    fn frames(&self) -> usize {
+        match self {
+            UsdOut::File(w) => w.frames(),
+            UsdOut::Clips(w) => w.frames(),
+        }
+    }
+
+    /// Completes the export: the file is joined from its spools (clips are complete after
+    /// every frame).
+    fn finish(self) -> std::io::Result<()> {
+        match self {
+            UsdOut::File(w) => w.finish(),
+            UsdOut::Clips(_) => Ok(()),
+        }
+    }
 }
 
 impl Exporter<'_> {
@@ -64,12 +94,9 @@ impl Exporter<'_> {
                 }
             }
             FormatArg::Usda => {
-                let result = match (&mut self.usda, &mut self.clips) {
-                    (Some(w), _) => w.add_frame(time, p),
-                    (None, Some(w)) => w.add_frame(time, p),
-                    (None, None) => unreachable!("a USD writer is made for USDA exports"),
-                };
-                result.map_err(|e| CliError::Run(format!("cannot write frame {index} of the USD export: {e}")))?;
+                let w = self.usd.as_mut().expect("made for USDA exports");
+                w.add_frame(time, p)
+                    .map_err(|e| CliError::Run(format!("cannot write frame {index} of the USD export: {e}")))?;
             }
         }
         Ok(())
@@ -111,19 +138,15 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
     if a.usd_clips && !matches!(a.format, FormatArg::Usda) {
         return Err(CliError::Usage("--usd-clips is a way of writing USD: use it with --format usda".into()));
     }
-    let clips = match a.format {
-        FormatArg::Usda if a.usd_clips => Some(
+    let usd = match a.format {
+        FormatArg::Usda if a.usd_clips => Some(UsdOut::Clips(
             UsdClipWriter::create(&a.out, &stem, scene.fps as f64, tags.clone(), opts)
                 .map_err(|e| CliError::Run(format!("cannot start the USD clips in {}: {e}", a.out.display())))?,
-        ),
-        _ => None,
-    };
-    let usda = match a.format {
-        FormatArg::Usda if a.usd_clips => None,
-        FormatArg::Usda => Some(
+        )),
+        FormatArg::Usda => Some(UsdOut::File(
             UsdaWriter::create(&a.out.join(format!("{stem}.usda")), scene.fps as f64, tags.clone(), opts)
                 .map_err(|e| CliError::Run(format!("cannot start the USDA file in {}: {e}", a.out.display())))?,
-        ),
+        )),
         _ => None,
     };
     let mut ex = Exporter {
@@ -135,8 +158,7 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         trails: a.trails,
         pvd: Vec::new(),
         trail_pvd: Vec::new(),
-        usda,
-        clips,
+        usd,
     };
     ex.write(&format!("{stem}.tags.csv"), ex.tags.to_csv().as_bytes())?;
     let ckp_path = a.checkpoint.clone().unwrap_or_else(|| a.out.join(format!("{stem}.checkpoint")));
@@ -162,7 +184,7 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
                 k if k == done as usize => resumed_at,
                 k => frames::frame_end(k - 1, frames, steps, dt, fps) as f64 * h,
             };
-            if let Some(w) = &mut ex.clips {
+            if let Some(UsdOut::Clips(w)) = &mut ex.usd {
                 w.resume(done as usize + 1, scene.system.particles());
             }
             if matches!(a.format, FormatArg::Vtp) {
@@ -200,15 +222,10 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
             },
         )
     })?;
-    if let Some(w) = &ex.clips
-        && stopped
-    {
-        out!("interrupted: the USD clips hold the {} frames written so far", w.frames());
-    }
-    if let Some(w) = ex.usda.take() {
+    if let Some(w) = ex.usd.take() {
         if stopped {
-            // The frames so far make a whole file: the animation ends where the run stopped.
-            out!("interrupted: the USDA file holds the {} frames written so far", w.frames());
+            // The frames so far make a whole export: the animation ends where the run stopped.
+            out!("interrupted: the USD export holds the {} frames written so far", w.frames());
         }
         let path = a.out.join(format!("{stem}.usda"));
         w.finish().map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;

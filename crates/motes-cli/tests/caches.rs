@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 mod common;
-use common::{motes, temp_dir, vtp_arrays};
+use common::{motes, temp_dir, temp_files, vtp_arrays};
 
 /// The library's own run of the exported scene, to compare files with, column by column.
 fn fountain_after_one_second() -> motes_scene::Scene {
@@ -375,11 +375,7 @@ fn issue_3_interrupted_export_leaves_only_complete_files_and_says_how_to_resume(
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(130), "{signal}: {stderr}");
         assert!(stderr.contains("--resume") && stderr.contains("--duration 10000"), "{stderr}");
-        let left: Vec<String> = std::fs::read_dir(&d)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-            .filter(|n| n.contains(".tmp-"))
-            .collect();
+        let left = temp_files(&d);
         assert!(left.is_empty(), "{signal} left {left:?}");
         assert!(log.exists(), "{signal}: the diagnostics log was not kept");
         // Resuming at or past the run's end is an error, not "0 frames" and success.

@@ -5,7 +5,7 @@
 use std::process::Command;
 
 mod common;
-use common::{motes, temp_dir};
+use common::{interrupt, motes, temp_dir, temp_files};
 
 const COMMANDS: [&str; 9] = ["run", "validate", "export", "render", "scenes", "view", "info", "completions", "man"];
 
@@ -143,8 +143,7 @@ fn issue_23_an_interrupted_gif_keeps_the_frames_drawn_so_far() {
     while !grown() && t0.elapsed().as_secs() < 120 {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = interrupt(child);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
     assert!(err.contains("frames drawn so far"), "{err}");
@@ -156,10 +155,6 @@ fn issue_23_an_interrupted_gif_keeps_the_frames_drawn_so_far() {
         frames += 1;
     }
     assert!(frames >= 2, "{frames} frames");
-    let left: Vec<String> = std::fs::read_dir(&d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .filter(|n| n.contains(".tmp"))
-        .collect();
+    let left = temp_files(&d);
     assert!(left.is_empty(), "{left:?}");
 }

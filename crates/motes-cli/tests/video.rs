@@ -5,7 +5,7 @@
 use std::process::Command;
 
 mod common;
-use common::{motes, temp_dir};
+use common::{interrupt, motes, temp_dir, temp_files};
 
 /// The largest peak resident size of this process's finished children, KiB.
 fn children_peak_kib() -> i64 {
@@ -71,17 +71,12 @@ fn issue_23_an_interrupted_mp4_keeps_the_frames_drawn_so_far() {
     while t0.elapsed().as_millis() < 1500 {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = interrupt(child);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
     assert!(err.contains("frames drawn so far"), "{err}");
     let bytes = std::fs::read(&mp4).expect("the video of the frames so far");
     assert_eq!(&bytes[4..8], b"ftyp", "a whole MP4 file");
-    let left: Vec<String> = std::fs::read_dir(&d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .filter(|n| n.contains(".tmp"))
-        .collect();
+    let left = temp_files(&d);
     assert!(left.is_empty(), "{left:?}");
 }

@@ -174,9 +174,14 @@ fn samples(time: f64, code: f64, p: &Particles, opts: &ExportOptions) -> FrameSa
         .map(|(decl, primvar, k, comps)| {
             let mut line = format!("        {code}: ");
             let c = &cols[k];
-            if decl == "float[] widths" {
-                // Widths are diameters.
-                let d = Column { values: Values::F32(p.sizes().to_vec()), ..c.clone() };
+            if decl == "float[] widths" && c.name != "size" {
+                // Widths are diameters: the sizes, not Houdini's pscale (a radius).
+                let d = Column {
+                    name: "size",
+                    components: &["size"],
+                    role: Role::Size,
+                    values: Values::F32(p.sizes().to_vec()),
+                };
                 usd_array(&mut line, &d, 0..1, n);
             } else {
                 usd_array(&mut line, c, comps, n);

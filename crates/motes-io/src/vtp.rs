@@ -127,8 +127,11 @@ pub fn trails_to_vtp(p: &Particles, time: f64) -> Vec<u8> {
     let mut pts: Vec<f32> = Vec::with_capacity(n * (k + 1) * 3);
     let mut offs: Vec<i64> = Vec::with_capacity(n);
     if k > 0 {
+        // One particle's kept positions, newest first, reused from particle to particle.
+        let mut hist: Vec<motes::Vec3> = Vec::with_capacity(k);
         for i in 0..n {
-            let hist: Vec<motes::Vec3> = p.history(i).collect();
+            hist.clear();
+            hist.extend(p.history(i));
             for x in hist.iter().rev().chain(std::iter::once(&p.positions()[i])) {
                 pts.extend_from_slice(&x.to_array());
             }

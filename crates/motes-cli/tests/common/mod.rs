@@ -50,3 +50,20 @@ pub fn vtp_arrays(path: &Path) -> Vec<(String, String, Vec<u8>)> {
     }
     out
 }
+
+/// The temporary files (`.NAME.tmp-PID…`) left in `dir`: none after any run that ended.
+#[allow(dead_code)] // used by some of the test files
+pub fn temp_files(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}
+
+/// Sends Ctrl-C (SIGINT) to `child` and waits for it to end.
+#[allow(dead_code)] // used by some of the test files
+pub fn interrupt(child: std::process::Child) -> std::process::Output {
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    child.wait_with_output().unwrap()
+}
