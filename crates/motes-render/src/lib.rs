@@ -23,6 +23,7 @@ mod camera;
 mod image;
 mod mesh;
 mod metaballs;
+mod paint;
 mod raster;
 mod render;
 
@@ -32,8 +33,6 @@ pub use glam::Mat4;
 pub use image::{GifWriter, Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
 pub use mesh::Mesh;
 pub use metaballs::BlobMode;
+pub use paint::{FlipBy, Flipbook, Light, SplatFalloff};
 pub use raster::Prop;
-pub use render::{
-    Blend, FlipBy, Flipbook, Layer, Light, RenderSettings, Renderer, SplatFalloff, Style, Timings, difference, pixel,
-    render, render_timed,
-};
+pub use render::{Blend, Layer, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};
