@@ -1,0 +1,66 @@
+//! The renderer's looks through the binary (issue 16): a scene file's `motion_blur`, `light`,
+//! `soft` and `flipbook` change what `motes render` writes, the way each should.
+
+mod common;
+use common::{motes, temp_dir};
+
+const BASE: &str = "[simulation]\ndt = 0.01\nduration = 5\n\n[[emitter]]\nbursts = [{ count = 1 }]\ndirection = [1, 0, 0]\nspeed = SPEED\nlifetime = 5\nsize = 0.8\n\n[render]\nwidth = 96\nheight = 64\nbackground = \"#000000\"\nblend = \"additive\"\ncamera = { eye = [0, 0, 5], target = [0, 0, 0], ortho_height = 4 }\n";
+
+/// The red channel of `motes render` of BASE (with `speed` and `extra` [render] keys) at `time`.
+fn frame(name: &str, speed: f32, extra: &str, time: &str) -> Vec<u8> {
+    let d = temp_dir(&format!("looks-{name}"));
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, format!("{}{extra}\n", BASE.replace("SPEED", &speed.to_string()))).unwrap();
+    let png = d.join("f.png");
+    let out = motes(&["render", scene.to_str().unwrap(), "--out", png.to_str().unwrap(), "--time", time, "-q"]);
+    assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    let mut rd = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap())).read_info().unwrap();
+    let mut buf = vec![0; rd.output_buffer_size().unwrap()];
+    let info = rd.next_frame(&mut buf).unwrap();
+    buf[..info.buffer_size()].chunks(4).map(|p| p[0]).collect()
+}
+
+fn lit_columns(img: &[u8]) -> usize {
+    (0..96).filter(|&x| (0..64).any(|y| img[y * 96 + x] > 8)).count()
+}
+
+#[test]
+fn issue_16_motion_blur_and_light_from_a_scene_file() {
+    // 8 m/s for 0.1 s of shutter: a streak 0.8 m (19 px) longer than the dot.
+    let (sharp, blurred) = (frame("sharp", 8.0, "", "0.2"), frame("blur", 8.0, "motion_blur = 0.1", "0.2"));
+    assert!(lit_columns(&blurred) >= lit_columns(&sharp) + 12, "{} {}", lit_columns(&sharp), lit_columns(&blurred));
+    // Light from +x: the particle's right half is brighter than its left (in sRGB bytes), where
+    // the unlit particle is symmetric.
+    let halves = |img: &[u8]| -> (u32, u32) {
+        let sum = |cols: std::ops::Range<usize>| -> u32 {
+            (0..64).flat_map(|y| cols.clone().map(move |x| u32::from(img[y * 96 + x]))).sum()
+        };
+        (sum(0..48), sum(48..96))
+    };
+    let (l0, r0) = halves(&frame("unlit", 0.0, "", "1"));
+    assert!(l0.abs_diff(r0) * 10 < r0, "unlit: {l0} {r0}");
+    let (l, r) = halves(&frame("lit", 0.0, "light = { direction = [1, 0, 0.3], ambient = 0.1 }", "1"));
+    assert!(2 * r > 3 * l, "lit: {l} {r}");
+}
+
+#[test]
+fn issue_16_a_built_in_flipbook_changes_frames_with_age() {
+    let sheet = "style = \"sprites\"\ntexture = \"builtin:smoke-sheet\"";
+    let (young, old) = (frame("young", 0.0, sheet, "0.1"), frame("old", 0.0, sheet, "4.5"));
+    let differ = young.iter().zip(&old).filter(|(a, b)| a.abs_diff(**b) > 4).count();
+    assert!(differ > 100, "{differ} pixels differ between ages");
+    // Without the sheet's layout the whole sheet would be drawn on the sprite: the young frame
+    // is one puff, so the image's corners are dark.
+    assert!(young[0] < 8 && young[95] < 8);
+}
+
+#[test]
+fn issue_16_soft_particles_fade_into_a_prop_from_a_scene_file() {
+    // A large sphere just behind the particle: with a soft depth of 2 m the particle fades into
+    // it; with none it is drawn whole in front.
+    let prop = "\n[[prop]]\nmesh = { sphere = { radius = 3 } }\nposition = [0, 0, -3.3]\ncolor = \"#000000\"";
+    let total = |img: &[u8]| img.iter().map(|&v| u32::from(v)).sum::<u32>();
+    let hard = total(&frame("hard", 0.0, prop, "1"));
+    let soft = total(&frame("soft", 0.0, &format!("soft = 2{prop}"), "1"));
+    assert!(hard > 1000 && soft * 10 < hard * 7, "hard {hard}, soft {soft}");
+}
