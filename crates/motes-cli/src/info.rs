@@ -3,6 +3,7 @@
 //! alive (estimated from the description: [`motes_scene::estimate`]) and the memory.
 
 use crate::error::CliError;
+use motes::Primitive;
 use motes::{ColliderShape, Direction, Distribution, KillWhen, Region, Scope, Shape, Trigger, Vec3};
 use motes_scene::{RenderBlend, RenderStyle, Scene};
 
@@ -267,23 +268,63 @@ pub fn describe(s: &Scene) -> Vec<String> {
         out.push(format!("force: {what} on {}{window}{carried}", scope(sys, f.scope)));
     }
     for c in &sys.colliders {
-        let what = match c.shape {
+        let what = match &c.shape {
             ColliderShape::Plane { point, normal } => {
-                format!("the plane through {} facing {}", vec(point), vec(normal))
+                format!("the plane through {} facing {}", vec(*point), vec(*normal))
             }
             ColliderShape::Sphere { center, radius, container } => format!(
                 "{} of radius {} m at {}",
-                if container { "the inside of a sphere" } else { "a solid sphere" },
-                num(radius),
-                vec(center)
+                if *container { "the inside of a sphere" } else { "a solid sphere" },
+                num(*radius),
+                vec(*center)
             ),
             ColliderShape::Box { min, max, container } => format!(
                 "{} from {} to {}",
-                if container { "the inside of a box" } else { "a solid box" },
-                vec(min),
-                vec(max)
+                if *container { "the inside of a box" } else { "a solid box" },
+                vec(*min),
+                vec(*max)
+            ),
+            ColliderShape::Primitive(Primitive::Capsule { a, b, radius }) => {
+                format!("a capsule of radius {} m from {} to {}", num(*radius), vec(*a), vec(*b))
+            }
+            ColliderShape::Primitive(Primitive::Cylinder { radius, top_radius, height }) => {
+                if *top_radius == 0.0 {
+                    format!("a cone {} m high on a base of radius {} m", num(*height), num(*radius))
+                } else {
+                    format!(
+                        "a cylinder {} m high, radius {} m at the base and {} m at the top",
+                        num(*height),
+                        num(*radius),
+                        num(*top_radius)
+                    )
+                }
+            }
+            ColliderShape::Primitive(Primitive::Torus { major, minor }) => {
+                format!("a torus of radius {} m with a tube of radius {} m", num(*major), num(*minor))
+            }
+            ColliderShape::HeightField(f) => format!(
+                "a height field of {} × {} samples over {} × {} m, up to y = {}",
+                f.nx,
+                f.nz,
+                num(f.size.x),
+                num(f.size.y),
+                num(f.top())
+            ),
+            ColliderShape::Mesh(m) => format!(
+                "{} of {} triangles",
+                if m.is_solid() { "a solid mesh" } else { "a two-sided mesh" },
+                m.triangles().len()
             ),
         };
+        let placed = match &c.motion {
+            None => String::new(),
+            Some(m) if m.is_moving() => {
+                let p = m.pose(0.0);
+                format!(", moving (at {} at t = 0)", vec(p.translation))
+            }
+            Some(m) => format!(", placed at {}", vec(m.pose(0.0).translation)),
+        };
+        let what = what + &placed;
         let response = if c.kill {
             "kills the particles that reach it".to_string()
         } else {

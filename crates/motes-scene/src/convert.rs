@@ -590,6 +590,7 @@ pub(crate) fn response(
         friction: friction.as_ref().map_or(0.0, |f| ck.non_negative(f, "friction")),
         kill,
         scope: Scope::All,
+        motion: None,
     }
 }
 

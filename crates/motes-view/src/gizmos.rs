@@ -63,6 +63,13 @@ const VELOCITY: Vec4 = Vec4::new(0.3, 0.9, 1.0, 0.7);
 /// drawing of unbounded things (planes), metres.
 pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
     for c in &sys.colliders {
+        // Meshes, height fields, primitives and placed or moving colliders: their box at `t`.
+        if c.motion.is_some() || c.shape.lifts_off() {
+            if let Some((lo, hi)) = c.world_bounds(t) {
+                out.aabb(lo, hi, COLLIDER);
+            }
+            continue;
+        }
         match c.shape {
             ColliderShape::Plane { point, normal } => {
                 let q = Quat::from_rotation_arc(Vec3::Y, normal.normalize_or(Vec3::Y));
@@ -83,6 +90,7 @@ pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
             }
             ColliderShape::Sphere { center, radius, .. } => out.sphere(center, radius, COLLIDER),
             ColliderShape::Box { min, max, .. } => out.aabb(min, max, COLLIDER),
+            ColliderShape::Primitive(_) | ColliderShape::HeightField(_) | ColliderShape::Mesh(_) => {}
         }
     }
     for k in &sys.kill_rules {

@@ -1,15 +1,28 @@
-//! Colliders: planes, spheres and axis-aligned boxes, solid or as containers.
+//! Colliders: planes, spheres and boxes (solid or as containers), the signed-distance
+//! primitives of [`crate::sdf`], height fields and triangle meshes, each static or moving.
 //!
 //! Detection is continuous. Each step a particle moves along the segment from where it was to
 //! where the integrator put it; the collider finds where that segment first enters the solid,
 //! the response of lecture 000 turns the velocity there, v' = (1 − μ)·v_T − ε·v_N, and the rest
 //! of the segment is reflected the same way, so particles never tunnel and several bounces fit
 //! in one step. Signed distances are positive in free space.
+//!
+//! A collider with a [`Motion`] is placed and moved by it: the shape is given in its local frame,
+//! the particle's segment is carried into that frame (its start at the collider's pose when the
+//! segment starts, its end at the pose when the step ends), and the response acts on the
+//! velocity relative to the surface at the contact, v_rel = v − (v_c + ω × r), so a moving paddle
+//! bats particles and a collider that moves onto a particle pushes it ahead.
 
-use glam::Vec3;
+use crate::height_field::HeightField;
+use crate::sdf::Primitive;
+use crate::transform::{AnimatedTransform, Pose};
+use crate::tri_mesh::TriMesh;
+use glam::{Quat, Vec3};
+use std::sync::Arc;
 
-/// The geometry of a collider, in world space (metres).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The geometry of a collider (metres): in world space, or in its local frame when the collider
+/// has a [`Motion`].
+#[derive(Clone, Debug, PartialEq)]
 pub enum ColliderShape {
     /// The half-space behind the plane through `point` with unit `normal` is solid.
     Plane {
@@ -36,10 +49,46 @@ pub enum ColliderShape {
         /// Keep particles inside instead of outside.
         container: bool,
     },
+    /// A solid capsule, tapered cylinder or torus, by sphere tracing its exact distance.
+    Primitive(Primitive),
+    /// A terrain: solid under its surface, within its footprint.
+    HeightField(Arc<HeightField>),
+    /// A triangle mesh, solid (closed) or two-sided.
+    Mesh(Arc<TriMesh>),
+}
+
+/// How a collider moves: a keyframed transform (translation, rotation, uniform scale over time)
+/// and a steady spin on top of it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// The placement over time (seconds).
+    pub transform: AnimatedTransform,
+    /// Angular velocity in rad/s about a world axis through the collider's origin (its
+    /// direction the axis, its length the rate), applied after the keyed rotation. Default 0.
+    pub spin: Vec3,
+}
+
+impl Motion {
+    /// The pose at time `t` (seconds).
+    #[must_use]
+    pub fn pose(&self, t: f32) -> Pose {
+        let mut p = self.transform.pose(t);
+        if self.spin != Vec3::ZERO {
+            p.rotation = (Quat::from_scaled_axis(self.spin * t) * p.rotation).normalize();
+        }
+        p
+    }
+
+    /// Whether the pose changes over time.
+    #[must_use]
+    pub fn is_moving(&self) -> bool {
+        let t = &self.transform;
+        self.spin != Vec3::ZERO || !(t.translation.is_constant() && t.rotation.is_constant() && t.scale.is_constant())
+    }
 }
 
 /// A collider and its surface response.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Collider {
     /// The geometry.
     pub shape: ColliderShape,
@@ -55,13 +104,72 @@ pub struct Collider {
     /// The particles it stops (a layer: the emitters named in the scene); the others pass
     /// through. Default all.
     pub scope: crate::Scope,
+    /// Where the shape is and how it moves; `None`: the shape is in world space, still.
+    pub motion: Option<Arc<Motion>>,
 }
 
 impl Collider {
-    /// A collider with the default response.
+    /// A still collider in world space with the default response.
     #[must_use]
     pub fn new(shape: ColliderShape) -> Self {
-        Collider { shape, resilience: 0.5, friction: 0.0, kill: false, scope: crate::Scope::All }
+        Collider { shape, resilience: 0.5, friction: 0.0, kill: false, scope: crate::Scope::All, motion: None }
+    }
+
+    /// The collider placed and moved by `motion`.
+    #[must_use]
+    pub fn with_motion(mut self, motion: Motion) -> Self {
+        self.motion = Some(Arc::new(motion));
+        self
+    }
+
+    /// Fills `out` with each collider's poses at `t0` and `t0 + h` (`None` for a collider with
+    /// no motion), reusing its storage.
+    pub(crate) fn poses_into(colliders: &[Collider], t0: f32, h: f32, out: &mut Vec<Option<(Pose, Pose)>>) {
+        out.clear();
+        out.extend(colliders.iter().map(|c| c.motion.as_ref().map(|m| (m.pose(t0), m.pose(t0 + h)))));
+    }
+
+    /// The pose at `t` (identity when the collider has no motion).
+    #[must_use]
+    pub fn pose(&self, t: f32) -> Pose {
+        self.motion
+            .as_ref()
+            .map_or(Pose { translation: Vec3::ZERO, rotation: Quat::IDENTITY, scale: 1.0, velocity: Vec3::ZERO }, |m| {
+                m.pose(t)
+            })
+    }
+
+    /// Signed distance from the world point `p` at time `t`: positive in free space.
+    #[must_use]
+    pub fn signed_distance_at(&self, p: Vec3, t: f32) -> f32 {
+        match &self.motion {
+            None => self.shape.signed_distance(p),
+            Some(m) => {
+                let pose = m.pose(t);
+                self.shape.signed_distance(pose.to_local(p)) * pose.scale
+            }
+        }
+    }
+
+    /// The world box `(min, max)` the collider occupies at `t`, or `None` when it is unbounded
+    /// (a plane, a container).
+    #[must_use]
+    pub fn world_bounds(&self, t: f32) -> Option<(Vec3, Vec3)> {
+        let (lo, hi) = self.shape.bounds()?;
+        let Some(m) = &self.motion else { return Some((lo, hi)) };
+        let pose = m.pose(t);
+        let (mut a, mut b) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+        for k in 0..8 {
+            let c = Vec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let w = pose.point(c);
+            a = a.min(w);
+            b = b.max(w);
+        }
+        Some((a, b))
     }
 }
 
@@ -80,6 +188,9 @@ impl ColliderShape {
     #[must_use]
     pub fn signed_distance(&self, p: Vec3) -> f32 {
         match *self {
+            ColliderShape::Primitive(ref s) => s.distance(p),
+            ColliderShape::HeightField(ref f) => f.signed_distance(p),
+            ColliderShape::Mesh(ref m) => m.signed_distance(p),
             ColliderShape::Plane { point, normal } => (p - point).dot(normal),
             ColliderShape::Sphere { center, radius, container } => {
                 let d = (p - center).length() - radius;
@@ -99,6 +210,9 @@ impl ColliderShape {
     #[must_use]
     pub fn normal_at(&self, p: Vec3) -> Vec3 {
         match *self {
+            ColliderShape::Primitive(ref s) => s.normal(p),
+            ColliderShape::HeightField(ref f) => f.normal_at(p.x, p.z),
+            ColliderShape::Mesh(ref m) => m.closest_point(p).1,
             ColliderShape::Plane { normal, .. } => normal,
             ColliderShape::Sphere { center, container, .. } => {
                 let n = (p - center).normalize_or(Vec3::Y);
@@ -146,6 +260,12 @@ impl ColliderShape {
     #[must_use]
     pub fn first_hit(&self, p0: Vec3, p1: Vec3) -> Option<Hit> {
         match *self {
+            ColliderShape::Primitive(ref shape) => {
+                let s = shape.first_hit(p0, p1)?;
+                Some(Hit { s, normal: shape.normal(p0 + (p1 - p0) * s) })
+            }
+            ColliderShape::HeightField(ref f) => f.first_hit(p0, p1).map(|(s, normal)| Hit { s, normal }),
+            ColliderShape::Mesh(ref m) => m.first_hit(p0, p1).map(|(s, normal)| Hit { s, normal }),
             ColliderShape::Plane { point, normal } => {
                 let d0 = (p0 - point).dot(normal);
                 let d1 = (p1 - point).dot(normal);
@@ -203,6 +323,60 @@ impl ColliderShape {
                 let mut normal = Vec3::ZERO;
                 normal[axis] = -d[axis].signum();
                 Some(Hit { s: enter, normal })
+            }
+        }
+    }
+}
+
+impl ColliderShape {
+    /// The shape's box `(min, max)`, or `None` for the unbounded ones (planes, containers).
+    #[must_use]
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        match self {
+            ColliderShape::Plane { .. }
+            | ColliderShape::Sphere { container: true, .. }
+            | ColliderShape::Box { container: true, .. } => None,
+            ColliderShape::Sphere { center, radius, .. } => Some((*center - *radius, *center + *radius)),
+            ColliderShape::Box { min, max, .. } => Some((*min, *max)),
+            ColliderShape::Primitive(s) => Some(s.bounds()),
+            ColliderShape::HeightField(f) => Some(f.bounds()),
+            ColliderShape::Mesh(m) => Some(m.bounds()),
+        }
+    }
+
+    /// Whether impacts are found by a numerical walk (sphere tracing, a triangulation) whose
+    /// impact point may round into the solid, so the response lifts it off by a hair.
+    #[must_use]
+    pub fn lifts_off(&self) -> bool {
+        matches!(self, ColliderShape::Primitive(_) | ColliderShape::HeightField(_) | ColliderShape::Mesh(_))
+    }
+
+    /// Moves `p` out of the solid if it is in: the new point and the normal there. Meshes are
+    /// left to continuous detection (their inside test casts a ray), so this is `None` for them.
+    #[must_use]
+    pub fn project_out(&self, p: Vec3) -> Option<(Vec3, Vec3)> {
+        match self {
+            ColliderShape::HeightField(f) => f.project_out(p),
+            ColliderShape::Mesh(_) => None,
+            _ => {
+                let mut d = self.signed_distance(p);
+                if d >= 0.0 {
+                    return None;
+                }
+                let (mut q, mut n) = (p, Vec3::Y);
+                let mut tries = 0;
+                while d < 0.0 && tries < 5 {
+                    n = self.normal_at(q);
+                    let nudge = if tries == 0 {
+                        0.0
+                    } else {
+                        f32::EPSILON * q.abs().max_element().max(1.0) * (1 << tries) as f32
+                    };
+                    q += n * (nudge - d);
+                    d = self.signed_distance(q);
+                    tries += 1;
+                }
+                Some((q, n))
             }
         }
     }

@@ -14,6 +14,7 @@
 //! velocities, whose end-of-step velocities are half a kick behind): one force evaluation per
 //! step. Checkpoints hold them, so a resumed run takes the same path bit for bit.
 
+use crate::collider::Collider;
 use crate::force::ForceKind;
 use crate::integrator::{Integrator, OdeSystem, Scratch};
 use crate::interaction::{Interaction, SubStep};
@@ -222,6 +223,7 @@ impl ParticleSystem {
             self.scratch.tile_out.resize_with(tiles, TileOutput::default);
         }
         self.scratch.tiles_used = tiles;
+        Collider::poses_into(&self.colliders, t0, h, &mut self.scratch.collider_poses);
         let ctx = StepCtx {
             t0,
             h,
@@ -229,6 +231,7 @@ impl ParticleSystem {
             plan: &self.scratch.plan,
             integrator: self.settings.integrator,
             colliders: &self.colliders,
+            poses: &self.scratch.collider_poses,
             rest_speed,
             fused_box: None,
             interaction_forces: &[],

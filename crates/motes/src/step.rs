@@ -12,6 +12,7 @@
 //! record history → publish events and check health
 //! ```
 
+use crate::collider::Collider;
 use crate::emitter::EmitStep;
 use crate::events::{CollisionEvent, DeathCause, DeathEvent};
 use crate::force::ForceClass;
@@ -339,6 +340,7 @@ impl ParticleSystem {
             self.scratch.tile_out.resize_with(tiles_old + tiles_new, TileOutput::default);
         }
         let rest_speed = 2.0 * self.scratch.plan.uniform.length() * h + self.settings.contact_speed;
+        Collider::poses_into(&self.colliders, t0, h, &mut self.scratch.collider_poses);
         let ctx = StepCtx {
             t0,
             h,
@@ -346,6 +348,7 @@ impl ParticleSystem {
             plan: &self.scratch.plan,
             integrator: self.settings.integrator,
             colliders: &self.colliders,
+            poses: &self.scratch.collider_poses,
             rest_speed,
             fused_box: StepCtx::box_fusion(self.settings.integrator, &self.scratch.plan, &self.colliders, rest_speed),
             interaction_forces: if self.scratch.plan.interaction_forces {

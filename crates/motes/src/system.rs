@@ -197,6 +197,8 @@ pub(crate) struct StepScratch {
     /// Each newborn's share of the step, seconds.
     pub(crate) newborn_dt: Vec<f32>,
     pub(crate) tile_out: Vec<TileOutput>,
+    /// Each collider's poses at the start and end of the current step (`None`: still).
+    pub(crate) collider_poses: Vec<Option<(crate::transform::Pose, crate::transform::Pose)>>,
     /// Entries of `tile_out` the last advance wrote.
     pub(crate) tiles_used: usize,
     pub(crate) dead: Vec<(usize, crate::events::DeathCause)>,

@@ -11,16 +11,12 @@ use crate::events::CollisionEvent;
 use crate::force::{Force, ForceInputs, ForceKind};
 use crate::integrator::{Integrator, OdeSystem, Scratch, StepSize};
 use crate::kernels;
-use crate::particles::ParticleId;
 use crate::scope::Scope;
 use glam::Vec3;
 use std::cell::RefCell;
 
 /// Particles per tile.
 pub(crate) const TILE: usize = 1024;
-
-/// Most bounces followed within one step before the particle is projected out.
-const MAX_BOUNCES: usize = 4;
 
 /// Speed (m/s, per component) above which a particle counts as blown up.
 pub(crate) const RUNAWAY_SPEED: f32 = 1.0e8;
@@ -67,6 +63,9 @@ pub(crate) struct StepCtx<'a> {
     pub plan: &'a ForcePlan,
     pub integrator: Integrator,
     pub colliders: &'a [Collider],
+    /// Each moving collider's poses at the start and the end of the step (`None`: still, in
+    /// world space), indexed like `colliders`.
+    pub poses: &'a [Option<(crate::transform::Pose, crate::transform::Pose)>],
     /// Impacts slower than this (m/s) end in resting contact, not a bounce.
     pub rest_speed: f32,
     /// Set when the step is symplectic Euler under uniform accelerations alone, inside one
@@ -93,6 +92,7 @@ impl<'a> StepCtx<'a> {
             plan,
             integrator: Integrator::Euler,
             colliders: &[],
+            poses: &[],
             rest_speed: 0.0,
             fused_box: None,
             interaction_forces,
@@ -111,7 +111,7 @@ impl<'a> StepCtx<'a> {
             && !plan.has_kinematic()
             && plan.modifiers.is_empty();
         match colliders {
-            [c] if simple && !c.kill && c.friction == 0.0 && c.scope.is_all() => match c.shape {
+            [c] if simple && !c.kill && c.friction == 0.0 && c.scope.is_all() && c.motion.is_none() => match c.shape {
                 crate::collider::ColliderShape::Box { min, max, container: true } => {
                     Some(kernels::BoxResponse { min, max, resilience: c.resilience, rest: rest_speed })
                 }
@@ -142,7 +142,7 @@ pub(crate) struct Tile<'a> {
 }
 
 impl<'a> Tile<'a> {
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.pos.len()
     }
 
@@ -319,7 +319,7 @@ fn finish_tile<D: StepSize>(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, dt: D, prev:
     }
     modify_velocities(ctx, tile, dt);
     if !ctx.colliders.is_empty() {
-        collide_and_constrain(ctx, tile, dt, prev, out);
+        crate::collide::collide_and_constrain(ctx, tile, dt, prev, out);
     }
 }
 
@@ -334,7 +334,7 @@ fn advance_tile(ctx: &StepCtx<'_>, mut tile: Tile<'_>, out: &mut TileOutput) {
     if tile.dt.is_empty()
         && let Some(r) = ctx.fused_box
     {
-        integrate_and_collide_in_box(ctx, &mut tile, r, out);
+        crate::collide::integrate_and_collide_in_box(ctx, &mut tile, r, out);
         check_health(&tile, out);
         return;
     }
@@ -364,7 +364,7 @@ fn run_stages<D: StepSize>(
     integrate(ctx, tile, dt, scratch);
     modify_velocities(ctx, tile, dt);
     if !ctx.colliders.is_empty() {
-        collide_and_constrain(ctx, tile, dt, prev, out);
+        crate::collide::collide_and_constrain(ctx, tile, dt, prev, out);
     }
 }
 
@@ -507,374 +507,6 @@ fn scoped2(scope: Scope, tags: &[u32], a: &mut [Vec3], b: &mut [Vec3], apply: im
     apply(a, b);
     scope.keep_inside(tags, &a0[..n], a);
     scope.keep_inside(tags, &b0[..n], b);
-}
-
-/// Marks the particles whose step may have met collider `c`: the end point is in the solid
-/// (half-spaces and containers cannot be crossed otherwise), or the segment's bounding box
-/// overlaps the solid's (spheres and boxes, which a fast particle could pass through).
-fn flag_candidates(c: &Collider, prev: &[Vec3], pos: &[Vec3], flags: &mut [u8]) {
-    use crate::collider::ColliderShape as S;
-    match c.shape {
-        S::Plane { point, normal } => kernels::flag_behind_plane(pos, point, normal, flags),
-        S::Box { min, max, container: true } => kernels::flag_outside_box(pos, min, max, flags),
-        S::Sphere { center, radius, container: true } => {
-            for (f, p) in flags.iter_mut().zip(pos) {
-                *f |= ((*p - center).length_squared() > radius * radius) as u8;
-            }
-        }
-        S::Sphere { center, radius, container: false } => {
-            overlap_flags(prev, pos, center - radius, center + radius, flags)
-        }
-        S::Box { min, max, container: false } => overlap_flags(prev, pos, min, max, flags),
-    }
-}
-
-fn overlap_flags(prev: &[Vec3], pos: &[Vec3], min: Vec3, max: Vec3, flags: &mut [u8]) {
-    for ((f, a), b) in flags.iter_mut().zip(prev).zip(pos) {
-        let lo = a.min(*b);
-        let hi = a.max(*b);
-        *f |= (lo.cmple(max).all() & hi.cmpge(min).all()) as u8;
-    }
-}
-
-/// Stage: continuous collision detection and response along each particle's step segment,
-/// then a projection that leaves no particle inside a solid.
-fn collide_and_constrain<D: StepSize>(
-    ctx: &StepCtx<'_>,
-    tile: &mut Tile<'_>,
-    dt: D,
-    prev: &[Vec3],
-    out: &mut TileOutput,
-) {
-    if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
-        && let crate::collider::ColliderShape::Plane { point, normal } = c.shape
-        && !c.kill
-        && c.scope.is_all()
-    {
-        return collide_with_one_plane(ctx, tile, h, prev, c, point, normal, out);
-    }
-    if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
-        && let crate::collider::ColliderShape::Box { min, max, container: true } = c.shape
-        && !c.kill
-        && c.friction == 0.0
-        && c.scope.is_all()
-    {
-        return collide_with_box_container(ctx, tile, h, prev, c, min, max, out);
-    }
-    let n = tile.len();
-    let mut flags = [0u8; TILE];
-    let flags = &mut flags[..n];
-    for c in ctx.colliders {
-        flag_candidates(c, prev, tile.pos, flags);
-    }
-    // Only velocity Verlet's kept forces ask (`touched`), and only where interactions act.
-    if !ctx.interaction_forces.is_empty() || ctx.integrator == Integrator::VelocityVerlet {
-        out.touched |= flags.iter().any(|&f| f != 0);
-    }
-    for_each_flagged(flags, |i| {
-        let killed = collide_particle(
-            ctx,
-            prev[i],
-            &mut tile.pos[i],
-            &mut tile.vel[i],
-            dt.at(i),
-            (tile.id[i], tile.tag[i]),
-            out,
-        );
-        if let Some(c) = killed {
-            out.killed.push((tile.first + i, c));
-        }
-    });
-}
-
-/// The common case of a single plane (a floor), vectorised: events first, from the state before
-/// the response, then the response for every particle at once.
-#[allow(clippy::too_many_arguments)]
-fn collide_with_one_plane(
-    ctx: &StepCtx<'_>,
-    tile: &mut Tile<'_>,
-    h: f32,
-    prev: &[Vec3],
-    c: &Collider,
-    point: Vec3,
-    normal: Vec3,
-    out: &mut TileOutput,
-) {
-    let n = tile.len();
-    let mut flags = [0u8; TILE];
-    let flags = &mut flags[..n];
-    kernels::flag_plane_impacts(prev, tile.pos, tile.vel, point, normal, ctx.rest_speed, flags);
-    for_each_flagged(flags, |i| {
-        let (p0, p1, v) = (prev[i], tile.pos[i], tile.vel[i]);
-        let d0 = (p0 - point).dot(normal);
-        let d1 = (p1 - point).dot(normal);
-        let s = (d0 / (d0 - d1)).clamp(0.0, 1.0);
-        out.collisions.push(CollisionEvent {
-            id: ParticleId(tile.id[i]),
-            tag: tile.tag[i],
-            collider: 0,
-            time: s * h,
-            point: p0 + (p1 - p0) * s,
-            normal,
-            normal_speed: -v.dot(normal),
-        });
-    });
-    flags.fill(0);
-    kernels::flag_behind_plane(tile.pos, point, normal, flags);
-    let behind = count_flagged(flags);
-    out.touched |= behind > 0;
-    let r =
-        kernels::PlaneResponse { point, normal, resilience: c.resilience, friction: c.friction, rest: ctx.rest_speed };
-    // Many in contact (a floor full of resting particles): one vector pass over all; few: only
-    // those. Both run the same arithmetic per particle.
-    if behind * 8 > n {
-        kernels::plane_response(prev, tile.pos, tile.vel, r);
-    } else {
-        for_each_flagged(flags, |i| kernels::plane_response_one(prev[i], &mut tile.pos[i], &mut tile.vel[i], &r));
-    }
-}
-
-/// Calls `f` with the index of every non-zero flag, skipping clear runs eight at a time.
-fn for_each_flagged(flags: &[u8], mut f: impl FnMut(usize)) {
-    for (chunk, w) in flags.chunks(8).enumerate() {
-        if w.len() == 8 && u64::from_ne_bytes(w.try_into().expect("8 bytes")) == 0 {
-            continue;
-        }
-        for (j, _) in w.iter().enumerate().filter(|(_, b)| **b != 0) {
-            f(chunk * 8 + j);
-        }
-    }
-}
-
-fn count_flagged(flags: &[u8]) -> usize {
-    flags.iter().map(|&b| (b != 0) as usize).sum()
-}
-
-/// A frictionless box container alone (particles.c), vectorised axis by axis: events first,
-/// from the state before the response, then the response for every particle at once.
-#[allow(clippy::too_many_arguments)]
-fn collide_with_box_container(
-    ctx: &StepCtx<'_>,
-    tile: &mut Tile<'_>,
-    h: f32,
-    prev: &[Vec3],
-    c: &Collider,
-    min: Vec3,
-    max: Vec3,
-    out: &mut TileOutput,
-) {
-    let n = tile.len();
-    let mut flags = [0u8; TILE];
-    let flags = &mut flags[..n];
-    kernels::flag_outside_box(tile.pos, min, max, flags);
-    let outside = count_flagged(flags);
-    out.touched |= outside > 0;
-    for_each_flagged(flags, |i| {
-        box_container_events(
-            prev[i],
-            tile.pos[i],
-            tile.vel[i],
-            min,
-            max,
-            ctx.rest_speed,
-            h,
-            (tile.id[i], tile.tag[i]),
-            out,
-        );
-    });
-    let r = kernels::BoxResponse { min, max, resilience: c.resilience, rest: ctx.rest_speed };
-    if outside * 8 > n {
-        kernels::box_container_response(tile.pos, tile.vel, r);
-    } else {
-        for_each_flagged(flags, |i| kernels::box_container_response_one(&mut tile.pos[i], &mut tile.vel[i], &r));
-    }
-}
-
-/// Stages integrate and collide, fused for particles in a frictionless box under uniform
-/// accelerations: the impacts are found from the state before the step (and recorded), then one
-/// vector pass advances and reflects every particle. The arithmetic is that of
-/// `uniform_symplectic` followed by `box_container_response`.
-fn integrate_and_collide_in_box(ctx: &StepCtx<'_>, tile: &mut Tile<'_>, r: kernels::BoxResponse, out: &mut TileOutput) {
-    let h = ctx.h;
-    let ah = ctx.plan.uniform * h;
-    let n = tile.len();
-    let mut flags = [0u8; TILE];
-    let flags = &mut flags[..n];
-    kernels::flag_box_exits(tile.pos, tile.vel, ah, h, r.min, r.max, flags);
-    for_each_flagged(flags, |i| {
-        let (p0, v) = (tile.pos[i], tile.vel[i] + ah);
-        box_container_events(p0, p0 + v * h, v, r.min, r.max, r.rest, h, (tile.id[i], tile.tag[i]), out);
-    });
-    kernels::bounce_in_box(tile.pos, tile.vel, ah, h, r);
-    for (rot, w) in tile.rotation.iter_mut().zip(tile.spin) {
-        *rot += *w * h;
-    }
-}
-
-/// The impacts (faster than `rest`) on the walls of the box container `[min, max]` of a
-/// particle moving in a straight line from `p0` to `p1` at velocity `v` during `h` seconds.
-#[allow(clippy::too_many_arguments)]
-fn box_container_events(
-    p0: Vec3,
-    p1: Vec3,
-    v: Vec3,
-    min: Vec3,
-    max: Vec3,
-    rest: f32,
-    h: f32,
-    (id, tag): (u64, u32),
-    out: &mut TileOutput,
-) {
-    let d = p1 - p0;
-    for a in 0..3 {
-        let (wall, sign) = if p1[a] > max[a] {
-            (max[a], -1.0)
-        } else if p1[a] < min[a] {
-            (min[a], 1.0)
-        } else {
-            continue;
-        };
-        let normal_speed = -sign * v[a];
-        if normal_speed <= rest || d[a] == 0.0 {
-            continue;
-        }
-        let s = ((wall - p0[a]) / d[a]).clamp(0.0, 1.0);
-        let mut normal = Vec3::ZERO;
-        normal[a] = sign;
-        out.collisions.push(CollisionEvent {
-            id: ParticleId(id),
-            tag,
-            collider: 0,
-            time: s * h,
-            point: p0 + d * s,
-            normal,
-            normal_speed,
-        });
-    }
-}
-
-/// Follows one particle's segment through its collisions. Returns the collider that killed it.
-fn collide_particle(
-    ctx: &StepCtx<'_>,
-    p0: Vec3,
-    p1: &mut Vec3,
-    v: &mut Vec3,
-    dt: f32,
-    (id, tag): (u64, u32),
-    out: &mut TileOutput,
-) -> Option<u32> {
-    let (mut start, mut end) = (p0, *p1);
-    // Fraction of this particle's step already travelled when the current segment starts.
-    let mut done = 0.0f32;
-    let step_start = ctx.h - dt;
-    for _ in 0..MAX_BOUNCES {
-        let mut best: Option<(usize, crate::collider::Hit)> = None;
-        // The colliders of this particle's layers only.
-        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag)) {
-            if let Some(hit) = c.shape.first_hit(start, end)
-                && best.is_none_or(|(_, b)| hit.s < b.s)
-            {
-                best = Some((ci, hit));
-            }
-        }
-        let Some((ci, hit)) = best else { break };
-        let c = &ctx.colliders[ci];
-        let n = hit.normal;
-        let q = start + (end - start) * hit.s;
-        done += hit.s * (1.0 - done);
-        let vn = v.dot(n);
-        let normal_speed = (-vn).max(0.0);
-        let contact = normal_speed <= ctx.rest_speed;
-        if !contact || c.kill {
-            out.collisions.push(CollisionEvent {
-                id: ParticleId(id),
-                tag,
-                collider: ci as u32,
-                time: step_start + done * dt,
-                point: q,
-                normal: n,
-                normal_speed,
-            });
-        }
-        if c.kill {
-            *p1 = q;
-            return Some(ci as u32);
-        }
-        let bounce = if contact { 0.0 } else { c.resilience };
-        // Coulomb: the tangential impulse at most μ times the normal one, (1 + ε)·m·|v_N|.
-        let vt = *v - n * vn;
-        let keep_t = kernels::coulomb_keep(c.friction, normal_speed * (1.0 + bounce), vt);
-        if vn < 0.0 {
-            *v = vt * keep_t - n * (vn * bounce);
-        }
-        let r = end - q;
-        let rn = r.dot(n);
-        let r_after = (r - n * rn) * keep_t - n * (rn.min(0.0) * bounce);
-        start = q;
-        end = q + r_after;
-    }
-    // Out of bounces: if the last reflected segment still meets a solid, stop on it.
-    if let Some(hit) = ctx
-        .colliders
-        .iter()
-        .filter(|c| c.scope.contains(tag))
-        .filter_map(|c| c.shape.first_hit(start, end))
-        .min_by(|a, b| a.s.total_cmp(&b.s))
-    {
-        end = start + (end - start) * hit.s;
-        let vn = v.dot(hit.normal);
-        if vn < 0.0 {
-            *v -= hit.normal * vn;
-        }
-    }
-    *p1 = end;
-    constrain(ctx, p1, v, tag);
-    None
-}
-
-/// Pushes a point that ended inside a solid (after the bounce limit, or by rounding) back to
-/// the surface, and removes any velocity into it (the solids of the particle's layers, tag
-/// `tag`).
-fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3, tag: u32) {
-    for _ in 0..2 {
-        let mut moved = false;
-        for c in ctx.colliders.iter().filter(|c| c.scope.contains(tag)) {
-            let mut d = c.shape.signed_distance(*p);
-            if d >= 0.0 {
-                continue;
-            }
-            moved = true;
-            if let crate::collider::ColliderShape::Box { min, max, container: true } = c.shape {
-                // Beyond a container's corner the nearest point is found axis by axis.
-                for a in 0..3 {
-                    if p[a] > max[a] {
-                        p[a] = max[a];
-                        v[a] = v[a].min(0.0);
-                    } else if p[a] < min[a] {
-                        p[a] = min[a];
-                        v[a] = v[a].max(0.0);
-                    }
-                }
-                continue;
-            }
-            let mut tries = 0;
-            while d < 0.0 && tries < 5 {
-                let n = c.shape.normal_at(*p);
-                let nudge =
-                    if tries == 0 { 0.0 } else { f32::EPSILON * p.abs().max_element().max(1.0) * (1 << tries) as f32 };
-                *p += n * (nudge - d);
-                let vn = v.dot(n);
-                if vn < 0.0 {
-                    *v -= n * vn;
-                }
-                d = c.shape.signed_distance(*p);
-                tries += 1;
-            }
-        }
-        if !moved {
-            break;
-        }
-    }
 }
 
 /// Stage: check that the tile's state is finite and has not run away.

@@ -1,4 +1,4 @@
-//! Animated rigid transforms for emitters (and later props): translation, rotation and uniform
+//! Animated rigid transforms for emitters and colliders: translation, rotation and uniform
 //! scale, each a keyframed [`Curve`] over the owner's time.
 
 use crate::curve::Curve;
@@ -48,6 +48,24 @@ impl Pose {
     #[must_use]
     pub fn direction(&self, d: Vec3) -> Vec3 {
         self.rotation * d
+    }
+
+    /// A world point in the local frame (the inverse of [`Pose::point`]).
+    #[must_use]
+    pub fn to_local(&self, p: Vec3) -> Vec3 {
+        (self.rotation.inverse() * (p - self.translation)) / self.scale
+    }
+
+    /// The pose a fraction `s` of the way to `other`: translation and scale linear, rotation
+    /// spherical, velocity the mean over the interval.
+    #[must_use]
+    pub fn lerp(&self, other: &Pose, s: f32) -> Pose {
+        Pose {
+            translation: self.translation.lerp(other.translation, s),
+            rotation: self.rotation.slerp(other.rotation, s),
+            scale: self.scale + (other.scale - self.scale) * s,
+            velocity: self.velocity,
+        }
     }
 }
 

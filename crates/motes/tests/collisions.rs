@@ -72,7 +72,8 @@ fn dense_shower_onto_a_plane_never_enters_a_solid() {
         ColliderShape::Sphere { center: Vec3::new(0.3, 0.25, 0.0), radius: 0.25, container: false },
         ColliderShape::Box { min: Vec3::new(-0.6, 0.0, -0.2), max: Vec3::new(-0.2, 0.3, 0.2), container: false },
     ];
-    let colliders = solids.iter().map(|&s| Collider { resilience: 0.6, friction: 0.1, ..Collider::new(s) }).collect();
+    let colliders =
+        solids.iter().map(|s| Collider { resilience: 0.6, friction: 0.1, ..Collider::new(s.clone()) }).collect();
     let emitter = Emitter {
         shape: Shape::Disk { radius: 0.7 },
         transform: AnimatedTransform::at(Vec3::new(0.0, 1.5, 0.0)),
@@ -90,7 +91,7 @@ fn dense_shower_onto_a_plane_never_enters_a_solid() {
 #[test]
 fn dense_spray_into_a_box_never_leaves_it() {
     let container = ColliderShape::Box { min: Vec3::splat(-1.0), max: Vec3::splat(1.0), container: true };
-    let colliders = vec![Collider { resilience: 1.0, friction: 0.0, ..Collider::new(container) }];
+    let colliders = vec![Collider { resilience: 1.0, friction: 0.0, ..Collider::new(container.clone()) }];
     let emitter = Emitter {
         shape: Shape::Sphere { radius: 0.9, surface: false },
         speed: Distribution::uniform(40.0, 20.0),
@@ -118,7 +119,7 @@ fn resting_particle_stays_at_rest() {
         let start = Vec3::new(0.5, 0.0, 0.5);
         let start = if matches!(collider.shape, ColliderShape::Sphere { .. }) { Vec3::ZERO } else { start };
         let mut sys = single(start, Vec3::ZERO, 1.0, 1e-3, Integrator::SymplecticEuler, vec![ForceKind::Gravity(G)]);
-        sys.colliders.push(collider);
+        sys.colliders.push(collider.clone());
         for _ in 0..10_000 {
             sys.step().unwrap();
             let (p, v) = (sys.particles().positions()[0], sys.particles().velocities()[0]);
@@ -312,9 +313,9 @@ fn vectorised_collider_paths_agree_with_the_general_path() {
                 ..Default::default()
             });
             sys.forces.push(ForceKind::Gravity(G).into());
-            sys.colliders.push(collider);
+            sys.colliders.push(collider.clone());
             if extra {
-                sys.colliders.push(far_away);
+                sys.colliders.push(far_away.clone());
             }
             let mut events = 0;
             for _ in 0..1500 {

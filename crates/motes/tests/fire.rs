@@ -92,7 +92,7 @@ fn issue_6_fire_particles_are_density_samples_with_smoke_above_its_height() {
     let (k, n, smoke_h, smoke) = (src.brightness, src.samples as f32, src.smoke_height, src.smoke_color);
     let mut sys = fire_system(src.clone(), 1.0 / 30.0);
     let stone = ColliderShape::Sphere { center: Vec3::new(0.1, 0.3, 0.0), radius: 0.2, container: false };
-    sys.colliders.push(Collider::new(stone));
+    sys.colliders.push(Collider::new(stone.clone()));
     let (mut flame, mut smoky) = (0usize, 0usize);
     for step in 0..60 {
         let stats = sys.step().unwrap();

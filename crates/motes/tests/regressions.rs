@@ -39,7 +39,7 @@ fn issue_2_kill_lists_of_earlier_steps_are_not_replayed() {
 fn issue_2_box_container_corner_projection() {
     let mut sys = ParticleSystem::new(Settings { dt: 0.01, capacity: 10, ..Default::default() });
     let container = ColliderShape::Box { min: Vec3::splat(-1.0), max: Vec3::splat(1.0), container: true };
-    sys.colliders.push(Collider { friction: 0.5, ..Collider::new(container) });
+    sys.colliders.push(Collider { friction: 0.5, ..Collider::new(container.clone()) });
     sys.add_particle(NewParticle {
         position: Vec3::new(2.0, 2.0, 0.0),
         velocity: Vec3::new(1.0, 1.0, 0.0),
