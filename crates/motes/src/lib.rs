@@ -102,7 +102,7 @@ pub use events::{BirthEvent, CollisionEvent, DeathCause, DeathEvent, Events};
 pub use fire::{FireSource, FireState, Flame, Piece, Spine, SpineMotion};
 pub use flow::{Field, FlowField};
 pub use force::{Force, ForceClass, ForceKind, ForceLaw};
-pub use glam::{DVec3, Quat, Vec3, Vec4};
+pub use glam::{DVec3, Quat, Vec2, Vec3, Vec4};
 pub use gust::Gust;
 pub use height_field::{HeightField, HeightFormula};
 pub use integrator::{Integrator, OdeSystem, Scratch, StepSize};
