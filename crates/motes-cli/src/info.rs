@@ -351,16 +351,21 @@ pub fn describe(s: &Scene) -> Vec<String> {
         }
     }
     for prop in &s.props {
-        let what = match prop.shape {
-            motes_scene::PropShape::Sphere { radius, .. } => format!("a sphere of radius {} m", num(radius)),
+        let what = match &prop.shape {
+            motes_scene::PropShape::Sphere { radius, .. } => format!("a sphere of radius {} m", num(*radius)),
             motes_scene::PropShape::Cylinder { radius, height, .. } => {
-                format!("a cylinder of radius {} m and height {} m", num(radius), num(height))
+                format!("a cylinder of radius {} m and height {} m", num(*radius), num(*height))
             }
             motes_scene::PropShape::Torus { major, minor, .. } => {
-                format!("a torus of radii {} m and {} m", num(major), num(minor))
+                format!("a torus of radii {} m and {} m", num(*major), num(*minor))
+            }
+            motes_scene::PropShape::Mesh(m) => format!("a mesh of {} triangles", m.triangles().len()),
+            motes_scene::PropShape::HeightField(f) => {
+                format!("a height field of {} × {} samples over {} × {} m", f.nx, f.nz, num(f.size.x), num(f.size.y))
             }
         };
-        out.push(format!("prop: {what} at {}", vec(prop.position)));
+        let moving = if prop.motion.is_moving() { ", moving" } else { "" };
+        out.push(format!("prop: {what} at {}{moving}", vec(prop.pose(0.0).translation)));
     }
     let r = &s.render;
     let layers =

@@ -200,21 +200,52 @@ fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, 
     r.image.to_srgb8(s.tone)
 }
 
-fn glam_translation(v: motes::Vec3) -> motes_render::Mat4 {
-    motes_render::Mat4::from_translation(v)
+/// The scene's props: meshes in their own frames, posed at each frame's time (once, when none
+/// moves).
+struct Props {
+    local: Vec<Prop>,
+    motions: Vec<motes::Motion>,
+    posed: Vec<Prop>,
+    moving: bool,
 }
 
-/// The scene's props as meshes in world space.
-fn props(scene: &Scene) -> Result<Vec<Prop>, CliError> {
-    scene
+impl Props {
+    /// The props in world space at time `t`.
+    fn at(&mut self, t: f32) -> &[Prop] {
+        if self.moving || self.posed.len() != self.local.len() {
+            self.posed = self
+                .local
+                .iter()
+                .zip(&self.motions)
+                .map(|(p, m)| {
+                    let pose = m.pose(t);
+                    let mat = motes_render::Mat4::from_scale_rotation_translation(
+                        motes::Vec3::splat(pose.scale),
+                        pose.rotation,
+                        pose.translation,
+                    );
+                    Prop { mesh: p.mesh.transformed(mat), ..p.clone() }
+                })
+                .collect();
+        }
+        &self.posed
+    }
+}
+
+/// The scene's props as meshes in their own frames.
+fn props(scene: &Scene) -> Result<Props, CliError> {
+    let local = scene
         .props
         .iter()
         .map(|p| {
             let mesh = motes_view::gizmos::prop_mesh(&p.shape);
             let texture = texture(p.texture.as_deref())?;
-            Ok(Prop { mesh: mesh.transformed(glam_translation(p.position)), color: p.color, texture })
+            Ok(Prop { mesh, color: p.color, texture })
         })
-        .collect()
+        .collect::<Result<Vec<_>, CliError>>()?;
+    let motions: Vec<motes::Motion> = scene.props.iter().map(|p| p.motion.clone()).collect();
+    let moving = motions.iter().any(motes::Motion::is_moving);
+    Ok(Props { local, motions, posed: Vec::new(), moving })
 }
 
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
@@ -245,8 +276,8 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         frames::within_limits(&scene)?;
         let (index, snapshot) = brightest_frame(&mut scene, &pool, &interrupted)?;
         scene.system.restore(&snapshot).map_err(|e| CliError::Run(format!("cannot return to frame {index}: {e}")))?;
-        let props = props(&scene)?;
-        let rgba = frame_rgba(&mut Renderer::default(), &scene, &props, &camera, &s);
+        let mut props = props(&scene)?;
+        let rgba = frame_rgba(&mut Renderer::default(), &scene, props.at(scene.system.time() as f32), &camera, &s);
         let png = motes_render::encode_png(s.width, s.height, &rgba).map_err(CliError::Run)?;
         write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
         if !a.quiet {
@@ -279,7 +310,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         _ => None,
     };
     let mut renderer = Renderer::default();
-    let props = props(&scene)?;
+    let mut props = props(&scene)?;
     let mut ffmpeg = match &out {
         Output::Mp4(path) => Some(start_ffmpeg(path, s.width, s.height, fps)?),
         _ => None,
@@ -293,13 +324,14 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             &interrupted,
             |_, _| Ok(()),
             |fs, scene| {
+                let props = props.at(scene.system.time() as f32);
                 let write = |path: &Path, bytes: Vec<u8>| {
                     let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
                     write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
                 };
                 match &out {
                     Output::Still(path) if Some(fs.index) == still_frame => {
-                        write(path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?
+                        write(path, frame_rgba(&mut renderer, scene, props, &camera, &s))?
                     }
                     Output::Still(_) => return Ok(()),
                     Output::Sequence(p) => {
@@ -308,17 +340,17 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                             std::fs::create_dir_all(dir)
                                 .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
                         }
-                        write(&path, frame_rgba(&mut renderer, scene, &props, &camera, &s))?;
+                        write(&path, frame_rgba(&mut renderer, scene, props, &camera, &s))?;
                     }
                     Output::Gif(_) => {
-                        let rgba = frame_rgba(&mut renderer, scene, &props, &camera, &s);
+                        let rgba = frame_rgba(&mut renderer, scene, props, &camera, &s);
                         gif.as_mut().expect("started").add(&rgba)?;
                     }
                     Output::Mp4(_) => {
                         let f = ffmpeg.as_mut().expect("started");
                         let stdin = f.child.stdin.as_mut().expect("piped");
                         stdin
-                            .write_all(&frame_rgba(&mut renderer, scene, &props, &camera, &s))
+                            .write_all(&frame_rgba(&mut renderer, scene, props, &camera, &s))
                             .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
                     }
                 }

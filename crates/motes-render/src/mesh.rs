@@ -76,6 +76,57 @@ impl Mesh {
         m
     }
 
+    /// A faceted mesh from positions and counter-clockwise triangles (a file's mesh): each
+    /// triangle gets its own corners and its face normal, so edges stay sharp.
+    #[must_use]
+    pub fn faceted(positions: &[Vec3], triangles: &[[u32; 3]]) -> Mesh {
+        let mut m = Mesh::default();
+        for t in triangles {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
+            let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
+            let base = m.positions.len() as u32;
+            m.positions.extend([a, b, c]);
+            m.normals.extend([n; 3]);
+            m.uvs.extend([Vec2::ZERO, Vec2::X, Vec2::Y]);
+            m.triangles.push([base, base + 1, base + 2]);
+        }
+        m
+    }
+
+    /// The surface of a height field (lecture 001's y = f(x, z)), triangulated as the collider
+    /// is, with normals from the heights' central differences and uv across the footprint.
+    #[must_use]
+    pub fn height_field(f: &motes::HeightField) -> Mesh {
+        let (nx, nz) = (f.nx, f.nz);
+        let cell = f.cell();
+        let h = |i: usize, j: usize| f.heights[j.min(nz - 1) * nx + i.min(nx - 1)];
+        let mut m = Mesh::default();
+        for j in 0..nz {
+            for i in 0..nx {
+                let p = f.origin + Vec3::new(i as f32 * cell.x, h(i, j), j as f32 * cell.y);
+                let dx = (h(i + 1, j) - h(i.saturating_sub(1), j)) / ((i + 1).min(nx - 1) - i.saturating_sub(1)) as f32;
+                let dz = (h(i, j + 1) - h(i, j.saturating_sub(1))) / ((j + 1).min(nz - 1) - j.saturating_sub(1)) as f32;
+                m.positions.push(p);
+                m.normals.push(Vec3::new(-dx / cell.x, 1.0, -dz / cell.y).normalize());
+                m.uvs.push(Vec2::new(i as f32 / (nx - 1) as f32, j as f32 / (nz - 1) as f32));
+            }
+        }
+        for j in 0..nz - 1 {
+            for i in 0..nx - 1 {
+                let (a, b, c, d) = (
+                    (j * nx + i) as u32,
+                    (j * nx + i + 1) as u32,
+                    ((j + 1) * nx + i + 1) as u32,
+                    ((j + 1) * nx + i) as u32,
+                );
+                // The collider's split: along the (0, 0)–(1, 1) diagonal, wound to face up.
+                m.triangles.push([a, c, b]);
+                m.triangles.push([a, d, c]);
+            }
+        }
+        m
+    }
+
     /// A flat disc of `radius` at `center` facing `normal` (±Y).
     fn disc(radius: f32, slices: u32, center: Vec3, normal: Vec3) -> Mesh {
         let mut m = Mesh::default();

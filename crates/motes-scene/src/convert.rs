@@ -188,7 +188,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         }
     }
     for c in &spec.colliders {
-        if let Some(mut collider) = collider(c.get_ref(), Some(c.span()), ck) {
+        if let Some(mut collider) = crate::collider_config::collider(c.get_ref(), Some(c.span()), ck) {
             collider.scope = scope_of(&sys, &c.get_ref().emitters, ck);
             sys.colliders.push(collider);
         }
@@ -498,8 +498,19 @@ fn scale_dist(d: Distribution, k: f32) -> Distribution {
 }
 
 fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
+    animated(&e.position, &e.rotation, &e.scale, ck)
+}
+
+/// A transform from the `position`, `rotation` and `scale` keys an emitter, a collider or a prop
+/// may have (each fixed or keyed over time).
+pub(crate) fn animated(
+    position: &Option<Spanned<PositionSpec>>,
+    rotation: &Option<Spanned<RotationSpec>>,
+    scale: &Option<CurveSpec>,
+    ck: &mut Checker,
+) -> AnimatedTransform {
     let mut t = AnimatedTransform::default();
-    if let Some(pos) = &e.position {
+    if let Some(pos) = position {
         let at = span_of(pos);
         match pos.get_ref() {
             PositionSpec::Fixed(p) => t.translation = Curve::Constant(ck.vec(*p, "position", at)),
@@ -515,7 +526,7 @@ fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
             }
         }
     }
-    if let Some(r) = &e.rotation {
+    if let Some(r) = rotation {
         let span = r.span();
         let quat = |ck: &mut Checker, axis: V3, deg: f32| {
             Quat::from_axis_angle(
@@ -534,7 +545,7 @@ fn transform(e: &EmitterSpec, ck: &mut Checker) -> AnimatedTransform {
             }
         }
     }
-    if let Some(s) = &e.scale {
+    if let Some(s) = scale {
         t.scale = ck.curve(s, "scale", None);
     }
     t
@@ -591,58 +602,6 @@ pub(crate) fn response(
         kill,
         scope: Scope::All,
         motion: None,
-    }
-}
-
-fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Collider> {
-    let mut out = vec![];
-    if let Some(p) = &c.plane {
-        let shape = ColliderShape::Plane {
-            point: ck.vec(p.point, "point", None),
-            normal: ck.direction(&p.normal, "the plane normal"),
-        };
-        out.push(response(ck, &p.resilience, &p.friction, p.kill, shape));
-    }
-    if let Some(s) = &c.sphere {
-        let shape = ColliderShape::Sphere {
-            center: ck.vec(s.center, "center", None),
-            radius: ck.positive(&s.radius, "the sphere radius", "metres"),
-            container: s.container,
-        };
-        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
-    }
-    if let Some(b) = &c.aabb {
-        let min = ck.vec(*b.min.get_ref(), "min", span_of(&b.min));
-        let max = ck.vec(b.max, "max", span_of(&b.min));
-        if !min.cmplt(max).all() {
-            ck.error(format!("the box's min {min} must be below its max {max} on every axis"), span_of(&b.min), None);
-        }
-        out.push(response(
-            ck,
-            &b.resilience,
-            &b.friction,
-            b.kill,
-            ColliderShape::Box { min, max, container: b.container },
-        ));
-    }
-    match out.len() {
-        1 => out.pop(),
-        0 => {
-            ck.error(
-                "a [[collider]] table needs one of plane, sphere or box",
-                at.clone(),
-                Some("for example `plane = { normal = [0, 1, 0] }`"),
-            );
-            None
-        }
-        _ => {
-            ck.error(
-                "a [[collider]] table holds one collider; this one holds several",
-                at.clone(),
-                Some("start a new [[collider]] table for each"),
-            );
-            None
-        }
     }
 }
 

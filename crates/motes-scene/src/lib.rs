@@ -33,7 +33,9 @@
 #![warn(missing_docs)]
 
 mod builtin;
+pub mod builtin_mesh;
 mod checker;
+mod collider_config;
 mod convert;
 pub mod diagnostic;
 pub mod estimate;

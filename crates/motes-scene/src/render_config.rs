@@ -7,7 +7,7 @@ use motes::prelude::*;
 use toml::Spanned;
 
 /// The shape of a prop's mesh (metres; the mesh's axis is +Y).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum PropShape {
     /// The generic sphere of slices × stacks.
     Sphere {
@@ -40,6 +40,10 @@ pub enum PropShape {
         /// Stacks around the tube. Default 12.
         stacks: u32,
     },
+    /// A triangle mesh from a file or built in (`builtin:house`), as loaded.
+    Mesh(std::sync::Arc<motes::TriMesh>),
+    /// A height field: the footprint centred on the prop's origin.
+    HeightField(std::sync::Arc<motes::HeightField>),
 }
 
 /// A prop of `[[prop]]`, checked.
@@ -47,8 +51,8 @@ pub enum PropShape {
 pub struct PropConfig {
     /// The mesh's shape.
     pub shape: PropShape,
-    /// Where its origin sits, metres.
-    pub position: Vec3,
+    /// Where its origin sits and how it moves (position, rotation and scale over time, spin).
+    pub motion: motes::Motion,
     /// Base colour, linear RGBA. Default light grey.
     pub color: Vec4,
     /// Texture file (resolved against the scene's folder), sampled at the mesh's (u, v).
@@ -601,7 +605,7 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
 pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<PropConfig> {
     let at = span_of(p);
     let p = p.get_ref();
-    let position = ck.vec(p.position, "prop position", at.clone());
+    let motion = crate::collider_config::motion(&p.position, &p.rotation, &p.scale, &p.spin, ck).unwrap_or_default();
     let shape = match &p.mesh {
         MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {
             radius: ck.positive(radius, "the prop radius", "metres"),
@@ -620,23 +624,61 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
             slices: slices.unwrap_or(32).max(3),
             stacks: stacks.unwrap_or(12).max(3),
         },
+        MeshSpec::File(file) => PropShape::Mesh(crate::collider_config::mesh_file(file, p.solid.unwrap_or(true), ck)?),
+        MeshSpec::HeightField(h) => {
+            let spanned = Spanned::new(at.clone().unwrap_or(0..0), (**h).clone());
+            PropShape::HeightField(crate::collider_config::height_field(&spanned, ck)?)
+        }
     };
     let color = p.color.as_ref().map_or(Vec4::new(0.6, 0.6, 0.62, 1.0), |c| ck.color(c.get_ref(), span_of(c)));
     let texture = p.texture.as_ref().map(|t| ck.existing_file(t, "texture"));
-    if let Some(c) = &p.collider {
-        match shape {
+    let response = match (&p.collider, p.collide) {
+        (Some(c), _) => Some(c.clone()),
+        (None, true) => Some(PropColliderSpec { emitters: None, resilience: None, friction: None, kill: false }),
+        (None, false) => None,
+    };
+    if let Some(c) = response {
+        let collider_shape = match &shape {
             PropShape::Sphere { radius, .. } => {
-                let shape = ColliderShape::Sphere { center: position, radius, container: false };
-                let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, shape);
-                collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);
-                sys.colliders.push(collider);
+                ColliderShape::Sphere { center: Vec3::ZERO, radius: *radius, container: false }
             }
-            _ => ck.error(
-                "only sphere props can also be colliders",
-                at.clone(),
-                Some("the core collides with planes, spheres and boxes: add a [[collider]] of one of those beside the prop"),
-            ),
-        }
+            PropShape::Cylinder { radius, height, taper, .. } => ColliderShape::Primitive(motes::Primitive::Cylinder {
+                radius: *radius,
+                top_radius: radius * taper,
+                height: *height,
+            }),
+            PropShape::Torus { major, minor, .. } => {
+                ColliderShape::Primitive(motes::Primitive::Torus { major: *major, minor: *minor })
+            }
+            PropShape::Mesh(m) => ColliderShape::Mesh(m.clone()),
+            PropShape::HeightField(f) => ColliderShape::HeightField(f.clone()),
+        };
+        let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, collider_shape);
+        collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);
+        // A still sphere at the origin stays a world-space sphere (the fast analytic path).
+        collider = match (&collider.shape, motion.is_moving()) {
+            (ColliderShape::Sphere { radius, .. }, false) if motion.transform.rotation.is_constant() => {
+                let pose = motion.pose(0.0);
+                Collider {
+                    shape: ColliderShape::Sphere {
+                        center: pose.translation,
+                        radius: radius * pose.scale,
+                        container: false,
+                    },
+                    ..collider
+                }
+            }
+            _ => collider.with_motion(motion.clone()),
+        };
+        sys.colliders.push(collider);
     }
-    Some(PropConfig { shape, position, color, texture })
+    Some(PropConfig { shape, motion, color, texture })
+}
+
+impl PropConfig {
+    /// The prop's pose at time `t` (seconds).
+    #[must_use]
+    pub fn pose(&self, t: f32) -> motes::Pose {
+        self.motion.pose(t)
+    }
 }

@@ -118,6 +118,34 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("collider.radius", k("m", 0.0, 20.0, false, "radius")),
     ("collider.min", k("m", -20.0, 20.0, false, "minimum corner")),
     ("collider.max", k("m", -20.0, 20.0, false, "maximum corner")),
+    ("collider.a", k("m", -20.0, 20.0, false, "one end of the capsule's axis")),
+    ("collider.b", k("m", -20.0, 20.0, false, "the other end of the capsule's axis")),
+    ("collider.height", k("m", 0.0, 20.0, false, "cylinder height along its +Y axis")),
+    ("collider.top_radius", k("m", 0.0, 20.0, false, "cylinder top radius (0: a cone); default the base radius")),
+    ("collider.major", k("m", 0.0, 20.0, false, "torus centre-circle radius")),
+    ("collider.minor", k("m", 0.0, 5.0, false, "torus tube radius")),
+    ("collider.image", k("", 0.0, 0.0, false, "grey-scale PNG of heights, black low, white high")),
+    ("collider.formula", k("", 0.0, 0.0, false, "hill, ripples, saddle or waves")),
+    ("collider.size", k("m", 0.0, 200.0, false, "footprint along x and z, centred on the position")),
+    (
+        "collider.heights",
+        k("m", -50.0, 50.0, false, "[low, high]: black and white of an image, the noise's extremes, a formula's base"),
+    ),
+    ("collider.amplitude", k("m", -10.0, 10.0, false, "formula amplitude")),
+    ("collider.width", k("m", 0.0, 50.0, false, "formula length scale; default a quarter of the size")),
+    ("collider.resolution", k("", 2.0, 2049.0, false, "samples per side (noise and formulas); default 129")),
+    ("collider.frequency", k("1/m", 0.0, 5.0, false, "noise cycles per metre of the first octave")),
+    ("collider.octaves", k("", 1.0, 12.0, false, "noise octaves, each twice the frequency; default 5")),
+    ("collider.gain", k("", 0.0, 1.0, false, "amplitude of each octave over the one before; default 0.5")),
+    ("collider.seed", k("", 0.0, 1000.0, false, "noise seed")),
+    ("collider.file", k("", 0.0, 0.0, false, "OBJ or PLY file, or builtin:house, car, bowl, cube")),
+    ("collider.solid", k("", 0.0, 0.0, false, "closed with an inside (default), or false: a two-sided sheet")),
+    ("collider.position", k("m", -20.0, 20.0, false, "where the collider's frame is (fixed or keys)")),
+    ("collider.axis", k("", -1.0, 1.0, false, "rotation or spin axis")),
+    ("collider.angle_deg", k("°", -360.0, 360.0, false, "rotation angle")),
+    ("collider.deg_per_s", k("°/s", -3600.0, 3600.0, false, "spin rate")),
+    ("collider.t", k("s", 0.0, 60.0, false, "key time")),
+    ("collider.value", k("m", -20.0, 20.0, false, "key value")),
     ("kill.min", k("m", -50.0, 50.0, false, "minimum corner")),
     ("kill.max", k("m", -50.0, 50.0, false, "maximum corner")),
     ("kill.center", k("m", -50.0, 50.0, false, "centre")),
@@ -275,7 +303,8 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
 /// type but the layer's `emitters`, so a new kind reaches the editor's switches by itself.
 #[must_use]
 pub fn collider_kinds() -> Vec<&'static str> {
-    crate::forces::fields_of::<crate::spec::ColliderSpec>().into_iter().filter(|k| *k != "emitters").collect()
+    const PLACEMENT: [&str; 5] = ["emitters", "position", "rotation", "scale", "spin"];
+    crate::forces::fields_of::<crate::spec::ColliderSpec>().into_iter().filter(|k| !PLACEMENT.contains(k)).collect()
 }
 
 /// Starting points for new entries of a section: (name, TOML body of one table).
@@ -311,6 +340,19 @@ pub fn templates(section: &str) -> &'static [(&'static str, &'static str)] {
             ("ground plane", "plane = { point = [0, 0, 0], normal = [0, 1, 0], resilience = 0.5, friction = 0.1 }\n"),
             ("sphere", "sphere = { center = [0, 1, 0], radius = 0.5, resilience = 0.6 }\n"),
             ("box container", "box = { min = [-1, -1, -1], max = [1, 1, 1], container = true, resilience = 0.9 }\n"),
+            ("capsule", "capsule = { a = [-0.5, 0.3, 0], b = [0.5, 0.3, 0], radius = 0.2, resilience = 0.5 }\n"),
+            ("cone", "cylinder = { radius = 0.5, top_radius = 0, height = 1, resilience = 0.5 }\n"),
+            ("torus", "torus = { major = 1.0, minor = 0.2 }\nposition = [0, 0.5, 0]\n"),
+            (
+                "terrain",
+                "height_field = { noise = { frequency = 0.15, octaves = 5 }, size = [20, 20], heights = [0, 3] }\n",
+            ),
+            ("hill", "height_field = { formula = \"hill\", amplitude = 1.5, size = [10, 10] }\n"),
+            ("house", "mesh = { file = \"builtin:house\" }\nposition = [0, 0, 0]\n"),
+            (
+                "spinning wheel",
+                "cylinder = { radius = 0.5, height = 0.1 }\nrotation = { axis = [1, 0, 0], angle_deg = 90 }\nspin = { axis = [0, 0, 1], deg_per_s = 720 }\n",
+            ),
         ],
         "kill" => &[
             ("outside a sphere", "outside_sphere = { center = [0, 0, 0], radius = 20 }\n"),
@@ -374,7 +416,12 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
             ("duration", "10.0"),
         ],
         "force" => &[("start", "0.0"), ("end", "10.0")],
-        "collider.plane" => &[("resilience", "0.5"), ("friction", "0.0"), ("kill", "false")],
+        "collider.plane"
+        | "collider.capsule"
+        | "collider.cylinder"
+        | "collider.torus"
+        | "collider.height_field"
+        | "collider.mesh" => &[("resilience", "0.5"), ("friction", "0.0"), ("kill", "false")],
         "collider.sphere" | "collider.box" => {
             &[("resilience", "0.5"), ("friction", "0.0"), ("kill", "false"), ("container", "false")]
         }
@@ -562,9 +609,16 @@ mod tests {
                 crate::load_str(name, &text, None).unwrap_or_else(|e| panic!("{section} {name}: {}", e.plain()));
             }
         }
-        for (kind, body) in
-            [("plane", "normal = [0, 1, 0]"), ("sphere", "radius = 1.0"), ("box", "min = [0, 0, 0], max = [1, 1, 1]")]
-        {
+        for (kind, body) in [
+            ("plane", "normal = [0, 1, 0]"),
+            ("sphere", "radius = 1.0"),
+            ("box", "min = [0, 0, 0], max = [1, 1, 1]"),
+            ("capsule", "b = [0, 1, 0], radius = 0.2"),
+            ("cylinder", "radius = 0.5, height = 1"),
+            ("torus", "major = 1, minor = 0.2"),
+            ("height_field", "formula = \"hill\", size = [4, 4]"),
+            ("mesh", "file = \"builtin:cube\""),
+        ] {
             let extra: Vec<String> =
                 optional_keys(&format!("collider.{kind}")).iter().map(|(k, v)| format!("{k} = {v}")).collect();
             let text = format!("[[collider]]\n{kind} = {{ {body}, {} }}\n", extra.join(", "));

@@ -230,19 +230,43 @@ pub struct SubEmitterSpec {
 #[serde(deny_unknown_fields)]
 pub struct PropSpec {
     pub mesh: MeshSpec,
-    #[serde(default)]
-    pub position: V3,
+    pub position: Option<Spanned<PositionSpec>>,
+    pub rotation: Option<Spanned<RotationSpec>>,
+    pub scale: Option<CurveSpec>,
+    pub spin: Option<Spanned<SpinSpec>>,
     pub color: Option<Spanned<ColorSpec>>,
     pub texture: Option<Spanned<String>>,
+    /// Also a collider of its own shape, with the default response.
+    #[serde(default)]
+    pub collide: bool,
+    /// A mesh file's solidity as a collider: closed (the default) or a two-sided sheet.
+    pub solid: Option<bool>,
     pub collider: Option<PropColliderSpec>,
 }
 
 #[derive(Deserialize, Debug, Clone)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum MeshSpec {
-    Sphere { radius: Spanned<f32>, slices: Option<u32>, stacks: Option<u32> },
-    Cylinder { radius: Spanned<f32>, height: Spanned<f32>, taper: Option<f32>, slices: Option<u32> },
-    Torus { major: Spanned<f32>, minor: Spanned<f32>, slices: Option<u32>, stacks: Option<u32> },
+    Sphere {
+        radius: Spanned<f32>,
+        slices: Option<u32>,
+        stacks: Option<u32>,
+    },
+    Cylinder {
+        radius: Spanned<f32>,
+        height: Spanned<f32>,
+        taper: Option<f32>,
+        slices: Option<u32>,
+    },
+    Torus {
+        major: Spanned<f32>,
+        minor: Spanned<f32>,
+        slices: Option<u32>,
+        stacks: Option<u32>,
+    },
+    /// A mesh file (OBJ or PLY) or a built-in mesh (`builtin:house`).
+    File(Spanned<String>),
+    HeightField(Box<HeightFieldSpec>),
 }
 
 #[derive(Deserialize, Debug, Clone)]
@@ -563,6 +587,107 @@ pub struct ColliderSpec {
     pub sphere: Option<SphereColliderSpec>,
     #[serde(rename = "box")]
     pub aabb: Option<BoxColliderSpec>,
+    pub capsule: Option<CapsuleSpec>,
+    pub cylinder: Option<CylinderColliderSpec>,
+    pub torus: Option<TorusColliderSpec>,
+    pub height_field: Option<Spanned<HeightFieldSpec>>,
+    pub mesh: Option<Spanned<MeshFileSpec>>,
+    /// Where the collider's frame is (fixed or keyed), like an emitter's.
+    pub position: Option<Spanned<PositionSpec>>,
+    pub rotation: Option<Spanned<RotationSpec>>,
+    pub scale: Option<CurveSpec>,
+    pub spin: Option<Spanned<SpinSpec>>,
+}
+
+/// `spin = { axis = [0, 0, 1], deg_per_s = 720 }`: a steady rotation about an axis through the
+/// collider's origin.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SpinSpec {
+    pub axis: Spanned<V3>,
+    pub deg_per_s: Spanned<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct CapsuleSpec {
+    #[serde(default)]
+    pub a: V3,
+    pub b: Spanned<V3>,
+    pub radius: Spanned<f32>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderColliderSpec {
+    pub radius: Spanned<f32>,
+    pub top_radius: Option<Spanned<f32>>,
+    pub height: Spanned<f32>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub struct TorusColliderSpec {
+    pub major: Spanned<f32>,
+    pub minor: Spanned<f32>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+/// A height field: from a grey-scale PNG, fractal noise, or one of lecture 001's formulas.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct HeightFieldSpec {
+    pub image: Option<Spanned<String>>,
+    pub noise: Option<Spanned<NoiseSpec>>,
+    pub formula: Option<Spanned<String>>,
+    /// Footprint along x and z, metres, centred on the collider's position.
+    pub size: Spanned<[f32; 2]>,
+    /// Heights of black and white (image) or of the lowest and highest sample (noise); the
+    /// base height of a formula.
+    pub heights: Option<Spanned<[f32; 2]>>,
+    pub amplitude: Option<Spanned<f32>>,
+    pub width: Option<Spanned<f32>>,
+    /// Samples per side for noise and formulas.
+    pub resolution: Option<Spanned<u32>>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Cycles per metre of the first octave.
+    pub frequency: Spanned<f32>,
+    pub octaves: Option<Spanned<u32>>,
+    pub gain: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// A triangle mesh from an OBJ or PLY file (or a built-in one), solid or two-sided.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct MeshFileSpec {
+    pub file: Spanned<String>,
+    /// Closed with an inside (the default), or a two-sided sheet.
+    pub solid: Option<bool>,
+    pub resilience: Option<Spanned<f32>>,
+    pub friction: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub kill: bool,
 }
 
 #[derive(Deserialize, Debug)]

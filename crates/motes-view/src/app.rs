@@ -640,7 +640,7 @@ fn look_of(scene: &motes_scene::Scene) -> SceneLook {
     SceneLook {
         config: scene.system.clone(),
         render: r.clone(),
-        props: gizmos::prop_triangles(&scene.props),
+        props: gizmos::prop_triangles(&scene.props, 0.0),
         duration: scene.duration,
         fps: scene.fps,
         extent,

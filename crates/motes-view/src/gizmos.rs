@@ -171,6 +171,8 @@ pub fn velocity_lines(out: &mut Lines, frame: &crate::worker::Frame, seconds: f3
 #[must_use]
 pub fn prop_mesh(shape: &PropShape) -> motes_render::Mesh {
     match *shape {
+        PropShape::Mesh(ref m) => motes_render::Mesh::faceted(m.vertices(), m.triangles()),
+        PropShape::HeightField(ref f) => motes_render::Mesh::height_field(f),
         PropShape::Sphere { radius, slices, stacks } => motes_render::Mesh::sphere(radius, slices, stacks),
         PropShape::Cylinder { radius, height, taper, slices } => {
             motes_render::Mesh::tapered_cylinder(radius, height, taper, slices)
@@ -179,16 +181,17 @@ pub fn prop_mesh(shape: &PropShape) -> motes_render::Mesh {
     }
 }
 
-/// The props as shaded triangles (x, y, z, nx, ny, nz, r, g, b per vertex).
-pub fn prop_triangles(props: &[PropConfig]) -> Vec<f32> {
+/// The props as shaded triangles (x, y, z, nx, ny, nz, r, g, b per vertex), posed at time `t`.
+pub fn prop_triangles(props: &[PropConfig], t: f32) -> Vec<f32> {
     let mut out = Vec::new();
     for prop in props {
         let mesh = prop_mesh(&prop.shape);
         let c = prop.color;
+        let pose = prop.pose(t);
         for tri in &mesh.triangles {
             for &v in tri {
-                let p = mesh.positions[v as usize] + prop.position;
-                let n = mesh.normals[v as usize];
+                let p = pose.point(mesh.positions[v as usize]);
+                let n = pose.direction(mesh.normals[v as usize]);
                 out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, c.x, c.y, c.z]);
             }
         }

@@ -1,0 +1,414 @@
+//! `[[collider]]` tables (and props that collide): the analytic shapes, the signed-distance
+//! primitives, height fields from images, noise or formulas, triangle meshes from OBJ and PLY
+//! files, and the placement and motion every collider may have.
+
+use crate::checker::{Checker, span_of};
+use crate::convert::response;
+use crate::spec::*;
+use motes::prelude::*;
+use motes::{HeightField, HeightFormula, Motion, Primitive, TriMesh, Vec2};
+use std::ops::Range;
+use std::path::Path;
+use std::sync::Arc;
+use toml::Spanned;
+
+/// Most samples per side of a height field (2049² samples, 16 MiB).
+const MAX_SAMPLES: u32 = 2049;
+
+pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Collider> {
+    let mut out = vec![];
+    if let Some(p) = &c.plane {
+        let shape = ColliderShape::Plane {
+            point: ck.vec(p.point, "point", None),
+            normal: ck.direction(&p.normal, "the plane normal"),
+        };
+        out.push(response(ck, &p.resilience, &p.friction, p.kill, shape));
+    }
+    if let Some(s) = &c.sphere {
+        let shape = ColliderShape::Sphere {
+            center: ck.vec(s.center, "center", None),
+            radius: ck.positive(&s.radius, "the sphere radius", "metres"),
+            container: s.container,
+        };
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
+    }
+    if let Some(b) = &c.aabb {
+        let min = ck.vec(*b.min.get_ref(), "min", span_of(&b.min));
+        let max = ck.vec(b.max, "max", span_of(&b.min));
+        if !min.cmplt(max).all() {
+            ck.error(format!("the box's min {min} must be below its max {max} on every axis"), span_of(&b.min), None);
+        }
+        out.push(response(
+            ck,
+            &b.resilience,
+            &b.friction,
+            b.kill,
+            ColliderShape::Box { min, max, container: b.container },
+        ));
+    }
+    if let Some(s) = &c.capsule {
+        let a = ck.vec(s.a, "a", span_of(&s.b));
+        let b = ck.vec(*s.b.get_ref(), "b", span_of(&s.b));
+        let radius = ck.positive(&s.radius, "the capsule radius", "metres");
+        let shape = ColliderShape::Primitive(Primitive::Capsule { a, b, radius });
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
+    }
+    if let Some(s) = &c.cylinder {
+        let radius = ck.positive(&s.radius, "the cylinder radius", "metres");
+        let top_radius = s.top_radius.as_ref().map_or(radius, |r| ck.non_negative(r, "top_radius"));
+        let height = ck.positive(&s.height, "the cylinder height", "metres");
+        let shape = ColliderShape::Primitive(Primitive::Cylinder { radius, top_radius, height });
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
+    }
+    if let Some(s) = &c.torus {
+        let major = ck.positive(&s.major, "the torus major radius", "metres");
+        let minor = ck.positive(&s.minor, "the torus minor radius", "metres");
+        if minor >= major {
+            ck.error(
+                format!("the torus tube (minor = {minor}) must be thinner than its ring (major = {major})"),
+                span_of(&s.minor),
+                Some("a torus with minor ≥ major closes up on its axis; use a sphere or a capsule"),
+            );
+        }
+        let shape = ColliderShape::Primitive(Primitive::Torus { major, minor });
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
+    }
+    if let Some(h) = &c.height_field
+        && let Some(field) = height_field(h, ck)
+    {
+        let s = h.get_ref();
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, ColliderShape::HeightField(field)));
+    }
+    if let Some(m) = &c.mesh
+        && let Some(mesh) = mesh_file(&m.get_ref().file, m.get_ref().solid.unwrap_or(true), ck)
+    {
+        let s = m.get_ref();
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, ColliderShape::Mesh(mesh)));
+    }
+    let motion = motion(&c.position, &c.rotation, &c.scale, &c.spin, ck);
+    match out.len() {
+        1 => out.pop().map(|mut c| {
+            c.motion = motion.map(Arc::new);
+            c
+        }),
+        0 => {
+            if c.height_field.is_none() && c.mesh.is_none() {
+                ck.error(
+                    "a [[collider]] table needs one of plane, sphere, box, capsule, cylinder, torus, height_field or mesh",
+                    at,
+                    Some("for example `plane = { normal = [0, 1, 0] }`"),
+                );
+            }
+            None
+        }
+        _ => {
+            ck.error(
+                "a [[collider]] table holds one collider; this one holds several",
+                at,
+                Some("start a new [[collider]] table for each"),
+            );
+            None
+        }
+    }
+}
+
+/// The placement and motion from `position`, `rotation`, `scale` and `spin`; `None` when the
+/// table has none of them (the shape is in world space).
+pub(crate) fn motion(
+    position: &Option<Spanned<PositionSpec>>,
+    rotation: &Option<Spanned<RotationSpec>>,
+    scale: &Option<CurveSpec>,
+    spin: &Option<Spanned<SpinSpec>>,
+    ck: &mut Checker,
+) -> Option<Motion> {
+    if position.is_none() && rotation.is_none() && scale.is_none() && spin.is_none() {
+        return None;
+    }
+    let transform = crate::convert::animated(position, rotation, scale, ck);
+    if let Curve::Keys(keys) = &transform.scale
+        && keys.iter().any(|k| k.value <= 0.0)
+    {
+        ck.error("a collider's scale must stay above 0", None, Some("scale is a uniform factor; 1 keeps the size"));
+    }
+    if let Curve::Constant(s) = transform.scale
+        && s <= 0.0
+    {
+        ck.error(format!("a collider's scale must be above 0, found {s}"), None, None);
+    }
+    let spin = spin.as_ref().map_or(Vec3::ZERO, |s| {
+        let axis = ck.direction(&s.get_ref().axis, "the spin axis");
+        let rate = ck.finite(*s.get_ref().deg_per_s.get_ref(), "deg_per_s", span_of(&s.get_ref().deg_per_s));
+        axis * rate.to_radians()
+    });
+    Some(Motion { transform, spin })
+}
+
+/// A height field in its local frame: the footprint centred on the origin, heights above y = 0.
+pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Option<Arc<HeightField>> {
+    let at = span_of(h);
+    let s = h.get_ref();
+    let [sx, sz] = *s.size.get_ref();
+    if !(sx.is_finite() && sz.is_finite() && sx > 0.0 && sz > 0.0) {
+        ck.error(
+            format!("a height field's size must be two positive lengths, found [{sx}, {sz}]"),
+            span_of(&s.size),
+            Some("size = [x extent, z extent] in metres"),
+        );
+        return None;
+    }
+    let size = Vec2::new(sx, sz);
+    let origin = Vec3::new(-0.5 * sx, 0.0, -0.5 * sz);
+    let sources = [s.image.is_some(), s.noise.is_some(), s.formula.is_some()].iter().filter(|b| **b).count();
+    if sources != 1 {
+        ck.error(
+            "a height field needs exactly one of image, noise or formula",
+            at,
+            Some("for example `noise = { frequency = 0.1, octaves = 5 }` or `image = \"terrain.png\"`"),
+        );
+        return None;
+    }
+    let (lo, hi) = match &s.heights {
+        Some(r) => {
+            let [a, b] = *r.get_ref();
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                ck.error(format!("heights = [low, high] needs low below high, found [{a}, {b}]"), span_of(r), None);
+                return None;
+            }
+            (a, b)
+        }
+        None => (0.0, 1.0),
+    };
+    let resolution = match &s.resolution {
+        Some(r) if !(2..=MAX_SAMPLES).contains(r.get_ref()) => {
+            ck.error(
+                format!("resolution must be between 2 and {MAX_SAMPLES} samples per side, found {}", r.get_ref()),
+                span_of(r),
+                None,
+            );
+            return None;
+        }
+        Some(r) => *r.get_ref() as usize,
+        None => 129,
+    };
+    if let Some(image) = &s.image {
+        let path = resolve(ck, image, "height-field image")?;
+        return match grey_png(&path) {
+            Ok((w, hgt, values)) => {
+                let heights = values.iter().map(|v| lo + (hi - lo) * v).collect();
+                Some(Arc::new(HeightField::new(origin, size, w, hgt, heights)))
+            }
+            Err(why) => {
+                ck.error(
+                    format!("the height-field image {}: {why}", path.display()),
+                    span_of(image),
+                    Some("give a grey-scale PNG (8 or 16 bits), black the lowest and white the highest"),
+                );
+                None
+            }
+        };
+    }
+    if let Some(n) = &s.noise {
+        let spec = n.get_ref();
+        let frequency = ck.positive(&spec.frequency, "the noise frequency", "cycles per metre");
+        let octaves = spec.octaves.as_ref().map_or(5, |o| *o.get_ref());
+        if !(1..=12).contains(&octaves) {
+            ck.error(
+                format!("octaves must be between 1 and 12, found {octaves}"),
+                spec.octaves.as_ref().and_then(span_of),
+                None,
+            );
+            return None;
+        }
+        let gain = spec.gain.as_ref().map_or(0.5, |g| ck.positive(g, "the noise gain", ""));
+        let raw = HeightField::from_fn(origin, size, resolution, resolution, |x, z| {
+            HeightField::fbm(x, z, frequency, octaves, gain, spec.seed)
+        });
+        // Spread the samples over [low, high].
+        let (mn, mx) = raw.heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), h| (a.min(*h), b.max(*h)));
+        let span = (mx - mn).max(1e-12);
+        let heights = raw.heights.iter().map(|h| lo + (hi - lo) * (h - mn) / span).collect();
+        return Some(Arc::new(HeightField::new(origin, size, resolution, resolution, heights)));
+    }
+    let f = s.formula.as_ref().expect("one source");
+    let formula = match f.get_ref().as_str() {
+        "hill" => HeightFormula::Hill,
+        "ripples" => HeightFormula::Ripples,
+        "saddle" => HeightFormula::Saddle,
+        "waves" => HeightFormula::Waves,
+        other => {
+            ck.error(
+                format!("there is no height formula \"{other}\""),
+                span_of(f),
+                Some("the formulas are hill, ripples, saddle and waves"),
+            );
+            return None;
+        }
+    };
+    let amplitude = s.amplitude.as_ref().map_or(1.0, |a| ck.finite(*a.get_ref(), "amplitude", span_of(a)));
+    let width = s.width.as_ref().map_or(0.25 * sx.min(sz), |w| ck.positive(w, "the formula's width", "metres"));
+    Some(Arc::new(HeightField::from_fn(origin, size, resolution, resolution, |x, z| {
+        lo + formula.eval(x, z, amplitude, width)
+    })))
+}
+
+fn resolve(ck: &mut Checker, name: &Spanned<String>, what: &str) -> Option<std::path::PathBuf> {
+    let path = ck.dir.clone().unwrap_or_default().join(name.get_ref());
+    if path.is_file() {
+        Some(path)
+    } else {
+        ck.error(
+            format!("the {what} {} does not exist", path.display()),
+            span_of(name),
+            Some("paths are relative to the scene file's folder"),
+        );
+        None
+    }
+}
+
+/// A grey-scale PNG as (width, height, values in [0, 1], row-major, the top row first).
+fn grey_png(path: &Path) -> Result<(usize, usize, Vec<f32>), String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::IDENTITY);
+    let mut reader = decoder.read_info().map_err(|e| format!("not a readable PNG ({e})"))?;
+    let info = reader.info();
+    let (w, h) = (info.width as usize, info.height as usize);
+    let (color, depth) = (info.color_type, info.bit_depth);
+    let channels = match color {
+        png::ColorType::Grayscale => 1,
+        png::ColorType::GrayscaleAlpha => 2,
+        other => return Err(format!("it is {other:?}, not grey-scale")),
+    };
+    if w < 2 || h < 2 {
+        return Err(format!("it is {w} × {h} pixels; a height field needs at least 2 × 2"));
+    }
+    let mut buf = vec![0; reader.output_buffer_size().ok_or("too large")?];
+    let frame = reader.next_frame(&mut buf).map_err(|e| format!("not a readable PNG ({e})"))?;
+    let bytes = &buf[..frame.buffer_size()];
+    let values = match depth {
+        png::BitDepth::Eight => bytes.chunks(channels).map(|c| c[0] as f32 / 255.0).collect(),
+        png::BitDepth::Sixteen => {
+            bytes.chunks(2 * channels).map(|c| u16::from_be_bytes([c[0], c[1]]) as f32 / 65535.0).collect()
+        }
+        other => return Err(format!("its samples are {other:?}; give 8 or 16 bits per sample")),
+    };
+    Ok((w, h, values))
+}
+
+/// A mesh from a file (OBJ or PLY, resolved against the scene's folder) or a built-in one.
+pub(crate) fn mesh_file(file: &Spanned<String>, solid: bool, ck: &mut Checker) -> Option<Arc<TriMesh>> {
+    let name = file.get_ref();
+    let (vertices, triangles) = if let Some(b) = name.strip_prefix("builtin:") {
+        match crate::builtin_mesh::named(b) {
+            Some(m) => m,
+            None => {
+                ck.error(
+                    format!("there is no built-in mesh \"{b}\""),
+                    span_of(file),
+                    Some(&format!(
+                        "the built-in meshes are {}",
+                        crate::builtin_mesh::NAMES.map(|n| format!("builtin:{n}")).join(", ")
+                    )),
+                );
+                return None;
+            }
+        }
+    } else {
+        let path = resolve(ck, file, "mesh file")?;
+        let loaded = match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("obj") => load_obj(&path),
+            Some("ply") => load_ply(&path),
+            _ => Err("it is neither .obj nor .ply".to_string()),
+        };
+        match loaded {
+            Ok(m) => m,
+            Err(why) => {
+                ck.error(
+                    format!("the mesh file {}: {why}", path.display()),
+                    span_of(file),
+                    Some("give a Wavefront OBJ or a PLY file of triangles (polygons are split into fans)"),
+                );
+                return None;
+            }
+        }
+    };
+    match TriMesh::new(vertices, triangles, solid) {
+        Ok(m) => Some(Arc::new(m)),
+        Err(e) => {
+            let hint = match e {
+                motes::MeshError::NotClosed { .. } => {
+                    "close the mesh, or give `solid = false` to collide with both sides of an open sheet"
+                }
+                _ => "check the file in a mesh editor",
+            };
+            ck.error(format!("the mesh {name}: {e}"), span_of(file), Some(hint));
+            None
+        }
+    }
+}
+
+type MeshData = (Vec<Vec3>, Vec<[u32; 3]>);
+
+fn load_obj(path: &Path) -> Result<MeshData, String> {
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+    let (models, _) = tobj::load_obj(path, &options).map_err(|e| format!("not a readable OBJ file ({e})"))?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for m in models {
+        let base = vertices.len() as u32;
+        let mesh = m.mesh;
+        vertices.extend(mesh.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        triangles.extend(mesh.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
+    }
+    if triangles.is_empty() {
+        return Err("it has no faces".into());
+    }
+    Ok((vertices, triangles))
+}
+
+fn load_ply(path: &Path) -> Result<MeshData, String> {
+    use ply_rs::ply::Property;
+    let mut f = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let ply = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new()
+        .read_ply(&mut f)
+        .map_err(|e| format!("not a readable PLY file ({e})"))?;
+    let num = |p: &Property| -> Option<f32> {
+        Some(match *p {
+            Property::Float(v) => v,
+            Property::Double(v) => v as f32,
+            Property::Int(v) => v as f32,
+            Property::UInt(v) => v as f32,
+            Property::Short(v) => v as f32,
+            Property::UShort(v) => v as f32,
+            Property::Char(v) => v as f32,
+            Property::UChar(v) => v as f32,
+            _ => return None,
+        })
+    };
+    let verts = ply.payload.get("vertex").ok_or("it has no `vertex` element")?;
+    let mut vertices = Vec::with_capacity(verts.len());
+    for (i, v) in verts.iter().enumerate() {
+        let c = |k: &str| v.get(k).and_then(num).ok_or_else(|| format!("vertex {i} has no numeric `{k}`"));
+        vertices.push(Vec3::new(c("x")?, c("y")?, c("z")?));
+    }
+    let faces = ply.payload.get("face").ok_or("it has no `face` element (a point cloud is not a mesh)")?;
+    let mut triangles = Vec::new();
+    for (i, f) in faces.iter().enumerate() {
+        let list: Vec<i64> = match f.get("vertex_indices").or_else(|| f.get("vertex_index")) {
+            Some(Property::ListInt(l)) => l.iter().map(|&x| x as i64).collect(),
+            Some(Property::ListUInt(l)) => l.iter().map(|&x| x as i64).collect(),
+            Some(Property::ListUChar(l)) => l.iter().map(|&x| x as i64).collect(),
+            Some(Property::ListShort(l)) => l.iter().map(|&x| x as i64).collect(),
+            Some(Property::ListUShort(l)) => l.iter().map(|&x| x as i64).collect(),
+            Some(Property::ListChar(l)) => l.iter().map(|&x| x as i64).collect(),
+            _ => return Err(format!("face {i} has no `vertex_indices` list")),
+        };
+        if list.len() < 3 || list.iter().any(|&x| x < 0 || x > u32::MAX as i64) {
+            return Err(format!("face {i} is not a polygon of valid vertex indices"));
+        }
+        for k in 1..list.len() - 1 {
+            triangles.push([list[0] as u32, list[k] as u32, list[k + 1] as u32]);
+        }
+    }
+    Ok((vertices, triangles))
+}

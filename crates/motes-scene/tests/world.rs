@@ -1,0 +1,180 @@
+//! Issue 17's colliders and props from scene files: every new kind loads, mesh files (OBJ and
+//! PLY) and height-field images are read, and bad ones are errors that name the file and say
+//! what is wrong, at the key's place.
+
+use motes::{ColliderShape, Primitive, Vec3};
+use std::path::PathBuf;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("motes-world-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const CUBE_OBJ: &str = "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n\
+f 1 3 4 2\nf 5 6 8 7\nf 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\n";
+
+fn png(path: &std::path::Path, color: png::ColorType, depth: png::BitDepth, w: u32, h: u32, data: &[u8]) {
+    let f = std::fs::File::create(path).unwrap();
+    let mut e = png::Encoder::new(std::io::BufWriter::new(f), w, h);
+    e.set_color(color);
+    e.set_depth(depth);
+    e.write_header().unwrap().write_image_data(data).unwrap();
+}
+
+#[test]
+fn issue_17_every_new_collider_kind_loads_with_its_placement_and_motion() {
+    let text = r#"
+[[collider]]
+capsule = { a = [0, 0, 0], b = [0, 1, 0], radius = 0.2, resilience = 0.3 }
+[[collider]]
+cylinder = { radius = 0.5, top_radius = 0, height = 1 }
+position = [1, 0, 0]
+[[collider]]
+torus = { major = 1, minor = 0.2, friction = 0.4 }
+rotation = { axis = [1, 0, 0], angle_deg = 90 }
+spin = { axis = [0, 0, 1], deg_per_s = 360 }
+[[collider]]
+height_field = { noise = { frequency = 0.2, octaves = 4, seed = 3 }, size = [10, 8], heights = [-1, 2], resolution = 33 }
+[[collider]]
+height_field = { formula = "ripples", amplitude = 0.2, size = [4, 4] }
+[[collider]]
+mesh = { file = "builtin:house", kill = true }
+position = [{ t = 0, value = [0, 0, 0] }, { t = 2, value = [4, 0, 0] }]
+"#;
+    let s = motes_scene::load_str("t.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let c = &s.system.colliders;
+    assert_eq!(c.len(), 6);
+    assert!(matches!(c[0].shape, ColliderShape::Primitive(Primitive::Capsule { radius: 0.2, .. })));
+    assert_eq!(c[0].resilience, 0.3);
+    assert!(matches!(c[1].shape, ColliderShape::Primitive(Primitive::Cylinder { top_radius: 0.0, .. })));
+    assert_eq!(c[1].pose(0.0).translation, Vec3::X);
+    let m = c[2].motion.as_ref().unwrap();
+    assert!(m.is_moving() && (m.spin.z - std::f32::consts::TAU).abs() < 1e-5);
+    let ColliderShape::HeightField(f) = &c[3].shape else { panic!() };
+    assert_eq!((f.nx, f.nz), (33, 33));
+    let (lo, hi) = f.heights.iter().fold((f32::MAX, f32::MIN), |(a, b), h| (a.min(*h), b.max(*h)));
+    assert_eq!((lo, hi), (-1.0, 2.0), "noise spread over heights = [-1, 2]");
+    let ColliderShape::Mesh(house) = &c[5].shape else { panic!() };
+    assert!(house.is_solid() && c[5].kill);
+    assert_eq!(c[5].pose(1.0).translation, Vec3::new(2.0, 0.0, 0.0));
+}
+
+#[test]
+fn issue_17_obj_and_ply_meshes_load_as_colliders_and_props() {
+    let dir = temp_dir("meshes");
+    std::fs::write(dir.join("cube.obj"), CUBE_OBJ).unwrap();
+    let ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 0 1\n0 0 1\n3 0 2 1\n3 0 3 2\n";
+    std::fs::write(dir.join("sheet.ply"), ply).unwrap();
+    let text = r#"
+[[collider]]
+mesh = { file = "cube.obj" }
+[[collider]]
+mesh = { file = "sheet.ply", solid = false }
+[[prop]]
+mesh = { file = "cube.obj" }
+position = [0, 3, 0]
+collide = true
+"#;
+    let s = motes_scene::load_str("t.toml", text, Some(dir.clone())).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let c = &s.system.colliders;
+    assert_eq!(c.len(), 3, "two colliders and the prop's own");
+    let ColliderShape::Mesh(cube) = &c[0].shape else { panic!() };
+    assert_eq!(cube.triangles().len(), 12, "quads are split into triangles");
+    assert!(cube.contains(Vec3::ZERO));
+    let ColliderShape::Mesh(sheet) = &c[1].shape else { panic!() };
+    assert!(!sheet.is_solid() && sheet.triangles().len() == 2);
+    // The prop's collider is the prop's shape where the prop is.
+    assert!(c[2].signed_distance_at(Vec3::new(0.0, 3.0, 0.0), 0.0) < 0.0);
+    assert!(c[2].signed_distance_at(Vec3::ZERO, 0.0) > 0.0);
+    assert!(matches!(s.props[0].shape, motes_scene::PropShape::Mesh(_)));
+}
+
+#[test]
+fn issue_17_a_grey_png_is_a_height_field_and_a_colour_one_is_refused() {
+    let dir = temp_dir("png");
+    // 3 × 2 grey, 8 bits: black, mid, white / white, mid, black.
+    png(&dir.join("grey.png"), png::ColorType::Grayscale, png::BitDepth::Eight, 3, 2, &[0, 128, 255, 255, 128, 0]);
+    // 2 × 2 grey, 16 bits.
+    png(
+        &dir.join("grey16.png"),
+        png::ColorType::Grayscale,
+        png::BitDepth::Sixteen,
+        2,
+        2,
+        &[0, 0, 255, 255, 0, 0, 255, 255],
+    );
+    png(&dir.join("rgb.png"), png::ColorType::Rgb, png::BitDepth::Eight, 2, 2, &[0; 12]);
+    let text = "[[collider]]\nheight_field = { image = \"grey.png\", size = [2, 1], heights = [0, 10] }\n\
+[[collider]]\nheight_field = { image = \"grey16.png\", size = [1, 1], heights = [1, 2] }\n";
+    let s = motes_scene::load_str("t.toml", text, Some(dir.clone())).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let ColliderShape::HeightField(f) = &s.system.colliders[0].shape else { panic!() };
+    assert_eq!((f.nx, f.nz), (3, 2));
+    assert_eq!(f.heights[0], 0.0);
+    assert_eq!(f.heights[2], 10.0);
+    assert!((f.heights[1] - 10.0 * 128.0 / 255.0).abs() < 1e-5);
+    // The footprint is centred on the collider's position: x from −1 to 1.
+    assert!((f.height_at(1.0, -0.5) - 10.0).abs() < 1e-5);
+    let ColliderShape::HeightField(g) = &s.system.colliders[1].shape else { panic!() };
+    assert_eq!(g.heights, vec![1.0, 2.0, 1.0, 2.0]);
+    let e = motes_scene::load_str(
+        "t.toml",
+        "[[collider]]\nheight_field = { image = \"rgb.png\", size = [1, 1] }\n",
+        Some(dir.clone()),
+    )
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("t.toml:2:") && msg.contains("rgb.png") && msg.contains("not grey-scale"), "{msg}");
+    assert!(e.findings[0].help.as_deref().unwrap_or("").contains("grey-scale PNG"));
+}
+
+#[test]
+fn issue_17_bad_meshes_are_errors_naming_the_file_and_the_fault() {
+    let dir = temp_dir("bad");
+    // An open box (one face missing), a file that is not OBJ, a face past the vertices.
+    let open: String = CUBE_OBJ.lines().take(13).map(|l| format!("{l}\n")).collect();
+    std::fs::write(dir.join("open.obj"), open).unwrap();
+    std::fs::write(dir.join("broken.obj"), "v 0 0 0\nf 1 2 x\n").unwrap();
+    std::fs::write(dir.join("cloud.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n").unwrap();
+    std::fs::write(dir.join("mesh.stl"), "solid\n").unwrap();
+    for (file, extra, says) in [
+        ("missing.obj", "", "does not exist"),
+        ("open.obj", "", "not closed"),
+        ("broken.obj", "", "not a readable OBJ file"),
+        ("cloud.ply", "", "no `face` element"),
+        ("mesh.stl", "", "neither .obj nor .ply"),
+        ("builtin:teapot", "", "no built-in mesh"),
+    ] {
+        let text = format!("[[collider]]\nmesh = {{ file = \"{file}\"{extra} }}\n");
+        let e = motes_scene::load_str("t.toml", &text, Some(dir.clone())).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("t.toml:2:") && msg.contains(says), "{file}: {msg}");
+    }
+    // The open box is a fine two-sided sheet, and the hint says so.
+    let text = "[[collider]]\nmesh = { file = \"open.obj\" }\n";
+    let e = motes_scene::load_str("t.toml", text, Some(dir.clone())).unwrap_err();
+    assert!(e.findings[0].help.as_deref().unwrap_or("").contains("solid = false"));
+    let text = "[[collider]]\nmesh = { file = \"open.obj\", solid = false }\n";
+    motes_scene::load_str("t.toml", text, Some(dir)).unwrap();
+}
+
+#[test]
+fn issue_17_bad_height_fields_and_primitives_are_errors_at_their_place() {
+    for (body, says) in [
+        ("height_field = { size = [4, 4] }", "exactly one of image, noise or formula"),
+        ("height_field = { formula = \"dome\", size = [4, 4] }", "no height formula \"dome\""),
+        ("height_field = { formula = \"hill\", size = [0, 4] }", "two positive lengths"),
+        ("height_field = { noise = { frequency = 0.1 }, size = [4, 4], resolution = 100000 }", "between 2 and 2049"),
+        ("height_field = { noise = { frequency = 0.1 }, size = [4, 4], heights = [3, 1] }", "low below high"),
+        ("torus = { major = 0.2, minor = 0.5 }", "thinner than its ring"),
+        ("capsule = { b = [0, 1, 0], radius = -1 }", "capsule radius"),
+    ] {
+        let e = motes_scene::load_str("t.toml", &format!("[[collider]]\n{body}\n"), None).unwrap_err().to_string();
+        assert!(e.contains("t.toml:2:") && e.contains(says), "{body}: {e}");
+    }
+    let e = motes_scene::load_str("t.toml", "[[collider]]\ntorus = { major = 1, minor = 0.1 }\nscale = 0\n", None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("scale must be above 0"), "{e}");
+}
