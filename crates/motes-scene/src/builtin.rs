@@ -98,6 +98,27 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         "a vortex of lecture 000 swirling a column of rising particles",
         include_str!("../../../scenes/vortex.toml"),
     ),
+    (
+        "terrain",
+        "a fly-over of a fractal height field with low clouds drifting onto its hills",
+        include_str!("../../../scenes/terrain.toml"),
+    ),
+    (
+        "house",
+        "rain on a house: a closed mesh whose roof stops every drop (and splashes)",
+        include_str!("../../../scenes/house.toml"),
+    ),
+    (
+        "car",
+        "a car (a moving mesh collider) driving through a layer of smoke, pushing it aside",
+        include_str!("../../../scenes/car.toml"),
+    ),
+    (
+        "grinder",
+        "sparks thrown off a spinning grinder wheel (a moving collider, relative-velocity friction)",
+        include_str!("../../../scenes/grinder.toml"),
+    ),
+    ("sand", "sand poured into a mesh bowl, sliding down its wall", include_str!("../../../scenes/sand.toml")),
 ];
 
 /// The text of the built-in scene `name`.
