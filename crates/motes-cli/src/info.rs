@@ -325,7 +325,14 @@ pub fn describe(s: &Scene) -> Vec<String> {
             Some(m) => format!(", placed at {}", vec(m.pose(0.0).translation)),
         };
         let what = what + &placed;
-        let response = if c.kill {
+        let response = if let Some(p) = c.penalty {
+            format!(
+                "pushes them away by a penalty spring of {} N/m (damping {} N·s/m) from {} m off its surface",
+                num(p.stiffness),
+                num(p.damping),
+                num(p.reach)
+            )
+        } else if c.kill {
             "kills the particles that reach it".to_string()
         } else {
             format!("bounces them back with resilience {} and friction {}", num(c.resilience), num(c.friction))

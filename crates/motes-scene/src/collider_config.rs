@@ -86,9 +86,11 @@ pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Chec
         out.push(response(ck, &s.resilience, &s.friction, s.kill, ColliderShape::Mesh(mesh)));
     }
     let motion = motion(&c.position, &c.rotation, &c.scale, &c.spin, ck);
+    let penalty = c.penalty.as_ref().map(|p| penalty(p, ck));
     match out.len() {
         1 => out.pop().map(|mut c| {
             c.motion = motion.map(Arc::new);
+            c.penalty = penalty;
             c
         }),
         0 => {
@@ -109,6 +111,16 @@ pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Chec
             );
             None
         }
+    }
+}
+
+/// Collision by repulsion: `penalty = { stiffness, damping, reach }`.
+pub(crate) fn penalty(p: &Spanned<PenaltySpec>, ck: &mut Checker) -> motes::Penalty {
+    let p = p.get_ref();
+    motes::Penalty {
+        stiffness: ck.positive(&p.stiffness, "the penalty stiffness", "N/m"),
+        damping: p.damping.as_ref().map_or(0.0, |d| ck.non_negative(d, "the penalty damping")),
+        reach: p.reach.as_ref().map_or(0.0, |r| ck.non_negative(r, "the penalty reach")),
     }
 }
 

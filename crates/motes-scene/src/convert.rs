@@ -602,6 +602,7 @@ pub(crate) fn response(
         kill,
         scope: Scope::All,
         motion: None,
+        penalty: None,
     }
 }
 

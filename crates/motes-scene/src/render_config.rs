@@ -634,7 +634,9 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
     let texture = p.texture.as_ref().map(|t| ck.existing_file(t, "texture"));
     let response = match (&p.collider, p.collide) {
         (Some(c), _) => Some(c.clone()),
-        (None, true) => Some(PropColliderSpec { emitters: None, resilience: None, friction: None, kill: false }),
+        (None, true) => {
+            Some(PropColliderSpec { emitters: None, penalty: None, resilience: None, friction: None, kill: false })
+        }
         (None, false) => None,
     };
     if let Some(c) = response {
@@ -655,6 +657,7 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
         };
         let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, collider_shape);
         collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);
+        collider.penalty = c.penalty.as_ref().map(|p| crate::collider_config::penalty(p, ck));
         // A still sphere at the origin stays a world-space sphere (the fast analytic path).
         collider = match (&collider.shape, motion.is_moving()) {
             (ColliderShape::Sphere { radius, .. }, false) if motion.transform.rotation.is_constant() => {

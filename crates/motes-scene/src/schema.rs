@@ -145,6 +145,9 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("collider.angle_deg", k("°", -360.0, 360.0, false, "rotation angle")),
     ("collider.deg_per_s", k("°/s", -3600.0, 3600.0, false, "spin rate")),
     ("collider.t", k("s", 0.0, 60.0, false, "key time")),
+    ("collider.stiffness", k("N/m", 0.0, 1e5, false, "penalty spring k: push k·(reach − d) along the normal")),
+    ("collider.damping", k("N·s/m", 0.0, 1e3, false, "penalty dashpot on the normal speed")),
+    ("collider.reach", k("m", 0.0, 1.0, false, "distance from the surface where the push starts")),
     ("collider.value", k("m", -20.0, 20.0, false, "key value")),
     ("kill.min", k("m", -50.0, 50.0, false, "minimum corner")),
     ("kill.max", k("m", -50.0, 50.0, false, "maximum corner")),
@@ -303,7 +306,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
 /// type but the layer's `emitters`, so a new kind reaches the editor's switches by itself.
 #[must_use]
 pub fn collider_kinds() -> Vec<&'static str> {
-    const PLACEMENT: [&str; 5] = ["emitters", "position", "rotation", "scale", "spin"];
+    const PLACEMENT: [&str; 6] = ["emitters", "position", "rotation", "scale", "spin", "penalty"];
     crate::forces::fields_of::<crate::spec::ColliderSpec>().into_iter().filter(|k| !PLACEMENT.contains(k)).collect()
 }
 

@@ -274,6 +274,7 @@ pub enum MeshSpec {
 pub struct PropColliderSpec {
     /// The emitters whose particles it stops (a layer); default all.
     pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
+    pub penalty: Option<Spanned<PenaltySpec>>,
     pub resilience: Option<Spanned<f32>>,
     pub friction: Option<Spanned<f32>>,
     #[serde(default)]
@@ -597,6 +598,16 @@ pub struct ColliderSpec {
     pub rotation: Option<Spanned<RotationSpec>>,
     pub scale: Option<CurveSpec>,
     pub spin: Option<Spanned<SpinSpec>>,
+    pub penalty: Option<Spanned<PenaltySpec>>,
+}
+
+/// `penalty = { stiffness, damping, reach }`: collision by repulsion instead of an exact bounce.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct PenaltySpec {
+    pub stiffness: Spanned<f32>,
+    pub damping: Option<Spanned<f32>>,
+    pub reach: Option<Spanned<f32>>,
 }
 
 /// `spin = { axis = [0, 0, 1], deg_per_s = 720 }`: a steady rotation about an axis through the

@@ -178,3 +178,21 @@ fn issue_17_bad_height_fields_and_primitives_are_errors_at_their_place() {
         .to_string();
     assert!(e.contains("scale must be above 0"), "{e}");
 }
+
+#[test]
+fn issue_17_a_penalty_contact_loads_on_a_collider_and_a_prop() {
+    let text = "[[collider]]\nplane = { normal = [0, 1, 0] }\npenalty = { stiffness = 500, damping = 2, reach = 0.01 }\n\
+[[prop]]\nmesh = { sphere = { radius = 1 } }\ncollider = { penalty = { stiffness = 100 } }\n";
+    let s = motes_scene::load_str("t.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let p = s.system.colliders[0].penalty.unwrap();
+    assert_eq!((p.stiffness, p.damping, p.reach), (500.0, 2.0, 0.01));
+    assert_eq!(s.system.colliders[1].penalty.unwrap().stiffness, 100.0);
+    let e = motes_scene::load_str(
+        "t.toml",
+        "[[collider]]\nplane = { normal = [0, 1, 0] }\npenalty = { stiffness = -5 }\n",
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("t.toml:3:") && e.contains("penalty stiffness"), "{e}");
+}

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo bench -p motes                 # all three
-//! cargo bench -p motes -- bounce       # one of: bounce, free, effect
+//! cargo bench -p motes -- bounce       # one of: bounce, free, effect, world
 //! MOTES_BENCH_SCALE=0.1 cargo bench    # smaller populations, for a quick look
 //! ```
 
@@ -205,6 +205,65 @@ fn effect(scale: f64) {
     println!("         (mean alive {mean_alive:.0}, born per step ≈ {:.0})", alive / (lifetime / dt) as f64);
 }
 
+/// Issue 17's colliders at scale: particles raining onto terrain (a 512² height field, and the
+/// same hills as a mesh of about 100,000 triangles), beside a solid box in the same run.
+fn world(scale: f64) {
+    use motes::{HeightField, TriMesh, Vec2};
+    use std::sync::Arc;
+    let n = (1_000_000.0 * scale) as usize;
+    let hills = |x: f32, z: f32| 0.5 + 0.5 * HeightField::fbm(x, z, 0.4, 4, 0.5, 7);
+    let field = Arc::new(HeightField::from_fn(Vec3::new(-6.0, 0.0, -6.0), Vec2::new(12.0, 12.0), 512, 512, hills));
+    // The same hills as a grid mesh of 224 × 224 cells, two triangles each (100,352 triangles).
+    let cells = 224;
+    let mut verts = Vec::new();
+    for j in 0..=cells {
+        for i in 0..=cells {
+            let (x, z) = (-6.0 + 12.0 * i as f32 / cells as f32, -6.0 + 12.0 * j as f32 / cells as f32);
+            verts.push(Vec3::new(x, hills(x, z), z));
+        }
+    }
+    let w = cells + 1;
+    let mut tris = Vec::new();
+    for j in 0..cells {
+        for i in 0..cells {
+            let (a, b, c, d) = (j * w + i, j * w + i + 1, (j + 1) * w + i + 1, (j + 1) * w + i);
+            tris.push([a as u32, c as u32, b as u32]);
+            tris.push([a as u32, d as u32, c as u32]);
+        }
+    }
+    let t = Instant::now();
+    let mesh = Arc::new(TriMesh::new(verts, tris, false).expect("a valid sheet"));
+    let build = t.elapsed().as_secs_f64();
+    let cases = [
+        (
+            "box",
+            ColliderShape::Box { min: Vec3::new(-6.0, -1.0, -6.0), max: Vec3::new(6.0, 0.5, 6.0), container: false },
+        ),
+        ("field512", ColliderShape::HeightField(field)),
+        ("mesh100k", ColliderShape::Mesh(mesh)),
+    ];
+    let mut box_rate = 0.0;
+    for (name, shape) in cases {
+        let mut sys = filled(n, 4, Shape::Box { half: Vec3::new(5.0, 1.0, 5.0), surface: false }, 1.0);
+        for p in sys.particles_mut().columns_mut().pos.iter_mut() {
+            p.y += 2.5;
+        }
+        sys.settings.dt = 0.01;
+        sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -9.81, 0.0)).into());
+        sys.colliders.push(Collider { resilience: 0.3, friction: 0.2, ..Collider::new(shape) });
+        // Warm up until the first particles land; then most of the timed steps see impacts and
+        // resting contact.
+        time_steps(&mut sys, 40);
+        let (secs, alive) = time_steps(&mut sys, 20);
+        let r = rate(alive, 20, secs);
+        if name == "box" {
+            box_rate = r;
+        }
+        println!("{name:<8} motes {r:>10.3e} particle-steps/s | against the box in this run {:>5.2}x", r / box_rate);
+    }
+    println!("         (BVH of 100,352 triangles built in {:.1} ms)", build * 1e3);
+}
+
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let which: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
@@ -218,5 +277,8 @@ fn main() {
     }
     if want("effect") {
         effect(scale);
+    }
+    if want("world") {
+        world(scale);
     }
 }

@@ -91,6 +91,7 @@ pub(crate) fn collide_and_constrain<D: StepSize>(
     if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
         && let ColliderShape::Plane { point, normal } = c.shape
         && c.motion.is_none()
+        && c.penalty.is_none()
         && !c.kill
         && c.scope.is_all()
     {
@@ -99,6 +100,7 @@ pub(crate) fn collide_and_constrain<D: StepSize>(
     if let (Some(h), [c]) = (dt.uniform(), ctx.colliders)
         && let ColliderShape::Box { min, max, container: true } = c.shape
         && c.motion.is_none()
+        && c.penalty.is_none()
         && !c.kill
         && c.friction == 0.0
         && c.scope.is_all()
@@ -108,7 +110,7 @@ pub(crate) fn collide_and_constrain<D: StepSize>(
     let n = tile.len();
     let mut flags = [0u8; TILE];
     let flags = &mut flags[..n];
-    for (ci, c) in ctx.colliders.iter().enumerate() {
+    for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.penalty.is_none()) {
         flag_candidates(c, ctx.poses.get(ci).copied().flatten(), prev, tile.pos, flags);
     }
     // Only velocity Verlet's kept forces ask (`touched`), and only where interactions act.
@@ -374,7 +376,7 @@ fn collide_particle(
         let g0 = of_step(done);
         let mut best: Option<(usize, Contact)> = None;
         // The colliders of this particle's layers only.
-        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag)) {
+        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag) && c.penalty.is_none()) {
             if let Some(hit) = contact(ctx, ci, c, start, end, g0)
                 && best.is_none_or(|(_, b)| hit.s < b.s)
             {
@@ -439,7 +441,7 @@ fn collide_particle(
         .colliders
         .iter()
         .enumerate()
-        .filter(|(_, c)| c.scope.contains(tag))
+        .filter(|(_, c)| c.scope.contains(tag) && c.penalty.is_none())
         .filter_map(|(ci, c)| contact(ctx, ci, c, start, end, g0))
         .min_by(|a, b| a.s.total_cmp(&b.s))
     {
@@ -465,7 +467,7 @@ fn collide_particle(
 fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3, tag: u32) {
     for _ in 0..2 {
         let mut moved = false;
-        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag)) {
+        for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag) && c.penalty.is_none()) {
             let pose = ctx.poses.get(ci).copied().flatten();
             if pose.is_some() || c.shape.lifts_off() {
                 moved |= constrain_general(ctx, c, pose, p, v);

@@ -106,13 +106,38 @@ pub struct Collider {
     pub scope: crate::Scope,
     /// Where the shape is and how it moves; `None`: the shape is in world space, still.
     pub motion: Option<Arc<Motion>>,
+    /// Push particles away with a penalty force instead of bouncing them exactly. Default
+    /// `None` (exact, continuous collisions).
+    pub penalty: Option<Penalty>,
+}
+
+/// Collision by repulsion (lecture 001): within `reach` of the surface a particle feels
+/// k·(reach − d)·n − c·(v_rel·n)·n, a spring pushing it out along the normal and a dashpot on
+/// its normal speed relative to the surface. Soft contacts: particles sink in a little, by
+/// about v·√(m/k) for an impact at speed v.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Penalty {
+    /// Spring constant k, N/m.
+    pub stiffness: f32,
+    /// Damping coefficient c, N·s/m. Default 0.
+    pub damping: f32,
+    /// Distance d₀ from the surface at which the push starts, metres. Default 0.
+    pub reach: f32,
 }
 
 impl Collider {
     /// A still collider in world space with the default response.
     #[must_use]
     pub fn new(shape: ColliderShape) -> Self {
-        Collider { shape, resilience: 0.5, friction: 0.0, kill: false, scope: crate::Scope::All, motion: None }
+        Collider {
+            shape,
+            resilience: 0.5,
+            friction: 0.0,
+            kill: false,
+            scope: crate::Scope::All,
+            motion: None,
+            penalty: None,
+        }
     }
 
     /// The collider placed and moved by `motion`.
@@ -149,6 +174,36 @@ impl Collider {
                 self.shape.signed_distance(pose.to_local(p)) * pose.scale
             }
         }
+    }
+
+    /// The penalty force on a particle at `p` moving at `v` at time `t` (zero without a
+    /// [`Penalty`], or beyond its reach), newtons.
+    #[must_use]
+    pub fn penalty_force(&self, p: Vec3, v: Vec3, t: f32) -> Vec3 {
+        let Some(k) = self.penalty else { return Vec3::ZERO };
+        let (local, pose) = match &self.motion {
+            None => (p, None),
+            Some(m) => {
+                let pose = m.pose(t);
+                (pose.to_local(p), Some((pose, m)))
+            }
+        };
+        let d_local = self.shape.signed_distance(local);
+        let (d, n, vc) = match pose {
+            None => (d_local, self.shape.normal_at(local), Vec3::ZERO),
+            Some((pose, m)) => {
+                let n = pose.direction(self.shape.normal_at(local)).normalize_or(Vec3::Y);
+                // The surface's velocity there, from the pose a millisecond on.
+                let dt = 1e-3;
+                let vc = (m.pose(t + dt).point(local) - pose.point(local)) / dt;
+                (d_local * pose.scale, n, vc)
+            }
+        };
+        if d >= k.reach {
+            return Vec3::ZERO;
+        }
+        let push = k.stiffness * (k.reach - d) - k.damping * (v - vc).dot(n);
+        n * push.max(0.0)
     }
 
     /// The world box `(min, max)` the collider occupies at `t`, or `None` when it is unbounded

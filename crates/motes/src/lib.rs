@@ -91,7 +91,7 @@ pub mod tri_mesh;
 pub mod vortex;
 
 pub use attractor::{AnchorSpring, PointAttractor};
-pub use collider::{Collider, ColliderShape, Hit, Motion};
+pub use collider::{Collider, ColliderShape, Hit, Motion, Penalty};
 pub use curl_noise::CurlNoise;
 pub use curve::{Curve, Key};
 pub use diagnostics::Diagnostics;

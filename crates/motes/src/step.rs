@@ -177,6 +177,8 @@ impl ParticleSystem {
         plan.modifiers.clear();
         plan.carried.clear();
         plan.interaction_forces = !self.interactions.is_empty();
+        plan.penalties.clear();
+        plan.penalties.extend(self.colliders.iter().filter(|c| c.penalty.is_some()).cloned());
         for f in self.forces.iter().filter(|f| f.active_at(t0)) {
             let Some(tag) = f.carrier else { continue };
             // One instance per living carrier, centred on it (a second-order system).

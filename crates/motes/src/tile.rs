@@ -37,12 +37,16 @@ pub(crate) struct ForcePlan {
     pub carried: Vec<Force>,
     /// Interactions' forces are in the interaction-forces column this step.
     pub interaction_forces: bool,
+    /// The colliders that push by a penalty force (collision by repulsion) instead of
+    /// bouncing, as forces through the accumulator.
+    pub penalties: Vec<Collider>,
 }
 
 impl ForcePlan {
     /// True if any force adds into the accumulator.
     pub(crate) fn has_accumulating(&self) -> bool {
         self.interaction_forces
+            || !self.penalties.is_empty()
             || !self.accumulating.is_empty()
             || self.carried.iter().any(|f| f.kind.class() == crate::force::ForceClass::Accumulating)
     }
@@ -111,12 +115,20 @@ impl<'a> StepCtx<'a> {
             && !plan.has_kinematic()
             && plan.modifiers.is_empty();
         match colliders {
-            [c] if simple && !c.kill && c.friction == 0.0 && c.scope.is_all() && c.motion.is_none() => match c.shape {
-                crate::collider::ColliderShape::Box { min, max, container: true } => {
-                    Some(kernels::BoxResponse { min, max, resilience: c.resilience, rest: rest_speed })
+            [c] if simple
+                && !c.kill
+                && c.friction == 0.0
+                && c.scope.is_all()
+                && c.motion.is_none()
+                && c.penalty.is_none() =>
+            {
+                match c.shape {
+                    crate::collider::ColliderShape::Box { min, max, container: true } => {
+                        Some(kernels::BoxResponse { min, max, resilience: c.resilience, rest: rest_speed })
+                    }
+                    _ => None,
                 }
-                _ => None,
-            },
+            }
             _ => None,
         }
     }
@@ -429,6 +441,13 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
         } else {
             // Over the whole tile, then kept only for the layer's particles (a select each).
             scoped(f.scope, tile.tag, tile.force, |force| f.kind.accumulate(t, &inputs, force));
+        }
+    }
+    for c in &ctx.plan.penalties {
+        for (((f, p), v), tag) in tile.force.iter_mut().zip(tile.pos.iter()).zip(tile.vel.iter()).zip(tile.tag) {
+            if c.scope.contains(*tag) {
+                *f += c.penalty_force(*p, *v, t);
+            }
         }
     }
     if let Some(ext) = ctx.interaction_forces.get(tile.first..tile.first + tile.force.len()) {

@@ -295,3 +295,57 @@ fn a_spinning_wheel_throws_sparks_off_tangentially() {
     assert!((v.x - expected).abs() < 0.02 * expected, "the grit left at {v}, expected v_x = {expected}");
     assert!((v.y - 0.2 * ev.normal_speed).abs() < 0.05, "bounced up at {}", v.y);
 }
+
+#[test]
+fn a_penalty_contact_stops_a_drop_within_the_spring_penetration_and_gives_it_back() {
+    // A ball of 0.2 kg at 3 m/s onto a plane that pushes with k = 2000 N/m from its surface (no
+    // reach, no damping), under gravity: energy gives the deepest point, ½kδ² = ½mv² + mgδ.
+    let (m, v0, k) = (0.2f64, 3.0f64, 2000.0f64);
+    let depth = (m * 9.81 + ((m * 9.81).powi(2) + k * m * v0 * v0).sqrt()) / k;
+    for integrator in [Integrator::SymplecticEuler, Integrator::Rk4, Integrator::VelocityVerlet] {
+        let mut sys = single(
+            Vec3::ZERO,
+            Vec3::new(0.0, -v0 as f32, 0.0),
+            m as f32,
+            1e-4,
+            integrator,
+            vec![ForceKind::Gravity(G)],
+        );
+        sys.colliders.push(Collider {
+            penalty: Some(motes::Penalty { stiffness: k as f32, damping: 0.0, reach: 0.0 }),
+            ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+        });
+        let (mut deepest, mut left_at) = (0.0f64, None);
+        for _ in 0..1000 {
+            let was_in = sys.particles().positions()[0].y < 0.0;
+            sys.step().unwrap();
+            let (y, v) = (sys.particles().positions()[0].y, sys.particles().velocities()[0].y);
+            deepest = deepest.min(y as f64);
+            if was_in && y >= 0.0 && left_at.is_none() {
+                left_at = Some(v as f64);
+            }
+            assert!(sys.events().collisions.is_empty(), "a penalty contact is not an exact bounce");
+        }
+        assert!((-deepest / depth - 1.0).abs() < 0.01, "{integrator:?}: sank {} m, expected {depth}", -deepest);
+        // Undamped, it leaves the surface at the speed it came (within the step's error).
+        let v = left_at.expect("it came back out");
+        assert!((v / v0 - 1.0).abs() < 0.01, "{integrator:?}: left at {v}");
+    }
+    // With damping it leaves slower, and with a reach it stops above the surface.
+    let mut sys = single(
+        Vec3::new(0.0, 0.5, 0.0),
+        Vec3::ZERO,
+        0.2,
+        1e-4,
+        Integrator::SymplecticEuler,
+        vec![ForceKind::Gravity(G)],
+    );
+    sys.colliders.push(Collider {
+        penalty: Some(motes::Penalty { stiffness: 2000.0, damping: 20.0, reach: 0.05 }),
+        ..Collider::new(ColliderShape::Plane { point: Vec3::ZERO, normal: Vec3::Y })
+    });
+    run(&mut sys, 30_000);
+    // At rest where the spring holds the weight: 0.05 − m·g/k above the plane.
+    let y = sys.particles().positions()[0].y;
+    assert!((y - (0.05 - 0.2 * 9.81 / 2000.0)).abs() < 1e-4, "rests at {y}");
+}
