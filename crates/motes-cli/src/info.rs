@@ -70,6 +70,10 @@ fn distribution(d: &Distribution, unit: &str) -> String {
 
 fn shape(s: &Shape) -> String {
     match *s {
+        Shape::Mesh(ref m) if m.is_volume() => {
+            format!("inside a closed mesh of {} triangles, by volume", m.triangles())
+        }
+        Shape::Mesh(ref m) => format!("the surface of {} triangles, by area", m.triangles()),
         Shape::Point => "a point".into(),
         Shape::Line { a, b } => format!("the line from {} to {}", vec(a), vec(b)),
         Shape::Box { half, surface } => {

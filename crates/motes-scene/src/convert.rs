@@ -376,6 +376,15 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
                 radius: ck.positive(radius, "the Genesis sphere radius", "metres"),
                 growth: ck.finite(*growth, "growth", None),
             },
+            ShapeSpec::Mesh { file, volume } => match crate::collider_config::mesh_file(file, *volume, ck) {
+                Some(m) if *volume => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::volume(m))),
+                Some(m) => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::surface(&m))),
+                None => Shape::Point,
+            },
+            ShapeSpec::HeightField(h) => match crate::collider_config::height_field(h, ck) {
+                Some(f) => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::height_field(&f))),
+                None => Shape::Point,
+            },
         };
     }
     em.transform = transform(e, ck);

@@ -479,6 +479,14 @@ pub enum ShapeSpec {
         rays: u32,
         step_deg: Spanned<f32>,
     },
+    /// On a mesh's surface by area (or inside it by volume).
+    Mesh {
+        file: Spanned<String>,
+        #[serde(default)]
+        volume: bool,
+    },
+    /// On a height field's surface by area.
+    HeightField(Box<Spanned<HeightFieldSpec>>),
 }
 
 /// `"normal"` or an axis `[x, y, z]`.

@@ -196,3 +196,22 @@ fn issue_17_a_penalty_contact_loads_on_a_collider_and_a_prop() {
     .to_string();
     assert!(e.contains("t.toml:3:") && e.contains("penalty stiffness"), "{e}");
 }
+
+#[test]
+fn issue_17_emitters_draw_from_mesh_surfaces_volumes_and_height_fields() {
+    let text = "[[emitter]]\nshape = { mesh = { file = \"builtin:bowl\" } }\n\
+[[emitter]]\nshape = { mesh = { file = \"builtin:cube\", volume = true } }\n\
+[[emitter]]\nshape = { height_field = { formula = \"hill\", size = [4, 4], resolution = 17 } }\n";
+    let s = motes_scene::load_str("t.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let shapes: Vec<_> = s.system.emitters.iter().map(|e| e.shape.clone()).collect();
+    let motes::Shape::Mesh(bowl) = &shapes[0] else { panic!() };
+    assert!(!bowl.is_volume() && bowl.triangles() > 100);
+    let motes::Shape::Mesh(cube) = &shapes[1] else { panic!() };
+    assert!(cube.is_volume());
+    let motes::Shape::Mesh(hill) = &shapes[2] else { panic!() };
+    assert_eq!(hill.triangles(), 2 * 16 * 16);
+    let e = motes_scene::load_str("t.toml", "[[emitter]]\nshape = { mesh = { file = \"nope.obj\" } }\n", None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("t.toml:2:") && e.contains("does not exist"), "{e}");
+}

@@ -112,7 +112,7 @@ pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
         let p = |v: Vec3| pose.point(v);
         let axis = pose.direction(Vec3::Y);
         match e.shape {
-            Shape::Point | Shape::Fountain { .. } => {
+            Shape::Point | Shape::Fountain { .. } | Shape::Mesh(_) => {
                 let s = 0.05 * extent;
                 for d in [Vec3::X, Vec3::Y, Vec3::Z] {
                     out.segment(p(-d * s), p(d * s), EMITTER);

@@ -9,7 +9,7 @@ use glam::Vec3;
 use std::f32::consts::{PI, TAU};
 
 /// The geometric source of an emitter, in its local frame (metres, radians).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub enum Shape {
     /// The origin.
     #[default]
@@ -70,12 +70,16 @@ pub enum Shape {
         /// Angle between successive rings, radians.
         step_angle: f32,
     },
+    /// A triangle mesh or height field: uniformly by area on its surface (the triangle's normal
+    /// the emission normal), or by volume inside a closed mesh.
+    Mesh(std::sync::Arc<crate::mesh_source::MeshSource>),
 }
 
 impl Shape {
     /// One birth place and its normal at emitter time `t` (seconds), in the local frame.
     pub fn sample(&self, t: f32, rng: &mut Stream) -> (Vec3, Vec3) {
         match *self {
+            Shape::Mesh(ref m) => m.sample(rng),
             Shape::Point => (Vec3::ZERO, rng.unit_vector()),
             Shape::Line { a, b } => (a.lerp(b, rng.unit()), rng.unit_vector()),
             Shape::Box { half, surface: false } => {

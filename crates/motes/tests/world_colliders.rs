@@ -349,3 +349,77 @@ fn a_penalty_contact_stops_a_drop_within_the_spring_penetration_and_gives_it_bac
     let y = sys.particles().positions()[0].y;
     assert!((y - (0.05 - 0.2 * 9.81 / 2000.0)).abs() < 1e-4, "rests at {y}");
 }
+
+#[test]
+fn mesh_emission_is_uniform_by_area_over_triangles_and_leaves_along_their_normals() {
+    // A fan of six triangles of areas 1 : 2 : … : 6 in the plane y = 0, wound to face +y.
+    let mut v = vec![Vec3::ZERO];
+    let mut t = vec![];
+    let mut angle = 0.0f32;
+    for k in 1..=6 {
+        let a0 = Vec3::new(angle.cos(), 0.0, angle.sin()) * 2.0;
+        // Triangle area ½·|a0|·|a1|·sin(Δ) = 2·sin(Δ): pick Δ for area k/6 of the largest.
+        let d = (k as f32 / 7.0).asin() * 0.9;
+        angle += d;
+        let a1 = Vec3::new(angle.cos(), 0.0, angle.sin()) * 2.0;
+        let i = v.len() as u32;
+        v.push(a0);
+        v.push(a1);
+        t.push([0, i + 1, i]);
+    }
+    let mesh = TriMesh::new(v, t, false).unwrap();
+    let areas = mesh.areas();
+    let total: f32 = areas.iter().sum();
+    let mut sys = ParticleSystem::new(Settings { dt: 0.01, seed: 12, capacity: 70_000, ..Default::default() });
+    sys.emitters.push(Emitter {
+        shape: Shape::Mesh(Arc::new(motes::MeshSource::surface(&mesh))),
+        direction: Direction::Normal,
+        speed: 1.0.into(),
+        lifetime: f32::INFINITY.into(),
+        bursts: vec![Burst { time: 0.0, count: 60_000, interval: 1.0, cycles: 1 }],
+        ..Default::default()
+    });
+    sys.step().unwrap();
+    let mut counts = [0usize; 6];
+    for (p, vel) in sys.particles().positions().iter().zip(sys.particles().velocities()) {
+        // Back to the birth place (they moved along +y for part of the step).
+        let q = Vec3::new(p.x, 0.0, p.z);
+        assert!((vel.normalize() - Vec3::Y).length() < 1e-5, "left along {vel}, not the normal");
+        let k = (0..6)
+            .find(|&k| {
+                let ([a, b, c], _) = mesh.triangle(k);
+                let inside = |u: Vec3, w: Vec3| (w - u).cross(q - u).y;
+                let s = [inside(a, b), inside(b, c), inside(c, a)];
+                s.iter().all(|x| *x >= -1e-5) || s.iter().all(|x| *x <= 1e-5)
+            })
+            .expect("every birth is on a triangle");
+        counts[k] += 1;
+    }
+    let n = 60_000.0;
+    let chi2: f64 = (0..6)
+        .map(|k| {
+            let e = n * (areas[k] / total) as f64;
+            (counts[k] as f64 - e).powi(2) / e
+        })
+        .sum();
+    // 5 degrees of freedom: 20.5 at p = 0.001.
+    assert!(chi2 < 20.5, "χ² = {chi2} over {counts:?}");
+}
+
+#[test]
+fn volume_emission_fills_a_closed_mesh_uniformly() {
+    let (v, t) = box_mesh(Vec3::new(-1.0, 0.0, -0.5), Vec3::new(1.0, 1.0, 0.5));
+    let mesh = Arc::new(TriMesh::new(v, t, true).unwrap());
+    let src = motes::MeshSource::volume(mesh.clone());
+    let mut rng = motes::rng::Stream::new(4, 0);
+    let n = 20_000;
+    let mut left = 0;
+    for _ in 0..n {
+        let (p, _) = src.sample(&mut rng);
+        assert!(mesh.contains(p), "{p} is outside");
+        left += (p.x < 0.0) as usize;
+    }
+    // Half the volume is at x < 0: within 4 standard errors.
+    let se = (0.25 / n as f64).sqrt();
+    assert!((left as f64 / n as f64 - 0.5).abs() < 4.0 * se);
+}

@@ -1,0 +1,130 @@
+//! Emission from meshes: birth places drawn uniformly by area on a triangle mesh's surface
+//! (with the triangle's normal as the emission normal), uniformly by volume inside a closed
+//! mesh, or on a height field's surface.
+
+use crate::height_field::HeightField;
+use crate::rng::Stream;
+use crate::tri_mesh::TriMesh;
+use glam::Vec3;
+use std::sync::Arc;
+
+/// Triangles to draw from, with their cumulative areas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshSource {
+    corners: Vec<[Vec3; 3]>,
+    normals: Vec<Vec3>,
+    /// Cumulative area fraction after each triangle (the last is 1).
+    cdf: Vec<f32>,
+    /// For volume emission: the closed mesh to draw inside.
+    volume: Option<Arc<TriMesh>>,
+}
+
+impl MeshSource {
+    /// Uniform by area over the surface of `mesh`.
+    #[must_use]
+    pub fn surface(mesh: &TriMesh) -> Self {
+        let (corners, normals) = (0..mesh.triangles().len()).map(|t| mesh.triangle(t)).unzip();
+        Self::from_triangles(corners, normals, None)
+    }
+
+    /// Uniform by volume inside the closed `mesh` (normals uniformly random).
+    ///
+    /// # Panics
+    /// If the mesh is not solid; loaders check this.
+    #[must_use]
+    pub fn volume(mesh: Arc<TriMesh>) -> Self {
+        assert!(mesh.is_solid(), "volume emission needs a closed mesh");
+        let mut s = Self::surface(&mesh);
+        s.volume = Some(mesh);
+        s
+    }
+
+    /// Uniform by area over a height field's surface (its triangulation), normals up.
+    #[must_use]
+    pub fn height_field(f: &HeightField) -> Self {
+        let c = f.cell();
+        let at = |i: usize, j: usize| f.origin + Vec3::new(i as f32 * c.x, f.heights[j * f.nx + i], j as f32 * c.y);
+        let mut corners = Vec::with_capacity(2 * (f.nx - 1) * (f.nz - 1));
+        for j in 0..f.nz - 1 {
+            for i in 0..f.nx - 1 {
+                let (a, b, cc, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                corners.push([a, cc, b]);
+                corners.push([a, d, cc]);
+            }
+        }
+        let normals = corners.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).normalize_or(Vec3::Y)).collect();
+        Self::from_triangles(corners, normals, None)
+    }
+
+    fn from_triangles(corners: Vec<[Vec3; 3]>, normals: Vec<Vec3>, volume: Option<Arc<TriMesh>>) -> Self {
+        let mut total = 0.0f64;
+        let mut cdf: Vec<f64> = corners
+            .iter()
+            .map(|[a, b, c]| {
+                total += 0.5 * ((*b - *a).cross(*c - *a).length() as f64);
+                total
+            })
+            .collect();
+        for x in &mut cdf {
+            *x /= total.max(f64::MIN_POSITIVE);
+        }
+        let cdf = cdf.into_iter().map(|x| x as f32).collect();
+        MeshSource { corners, normals, cdf, volume }
+    }
+
+    /// How many triangles it draws from.
+    #[must_use]
+    pub fn triangles(&self) -> usize {
+        self.corners.len()
+    }
+
+    /// Whether it draws inside a closed mesh rather than on a surface.
+    #[must_use]
+    pub fn is_volume(&self) -> bool {
+        self.volume.is_some()
+    }
+
+    /// The index of the triangle a uniform number `u` in [0, 1) picks, by area.
+    #[must_use]
+    pub fn pick(&self, u: f32) -> usize {
+        self.cdf.partition_point(|&c| c <= u).min(self.cdf.len() - 1)
+    }
+
+    /// One birth place and its normal.
+    pub fn sample(&self, rng: &mut Stream) -> (Vec3, Vec3) {
+        if let Some(m) = &self.volume {
+            let (lo, hi) = m.bounds();
+            for _ in 0..256 {
+                let p = lo + (hi - lo) * Vec3::new(rng.unit(), rng.unit(), rng.unit());
+                if m.contains(p) {
+                    return (p, rng.unit_vector());
+                }
+            }
+            // A mesh that fills almost none of its box: fall back to its surface.
+        }
+        let t = self.pick(rng.unit());
+        let [a, b, c] = self.corners[t];
+        let (r1, r2) = (rng.unit().sqrt(), rng.unit());
+        let p = a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2);
+        (p, self.normals[t])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn triangles_are_picked_in_proportion_to_their_areas() {
+        // Two triangles, areas 1 and 3 (a chi-squared test of the pick over 40,000 draws).
+        let v = vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -3.0)];
+        let m = TriMesh::new(v, vec![[0, 2, 1], [0, 1, 3]], false).unwrap();
+        let s = MeshSource::surface(&m);
+        let mut rng = Stream::new(3, 0);
+        let n = 40_000;
+        let first = (0..n).filter(|_| s.pick(rng.unit()) == 0).count() as f64;
+        let expected = [n as f64 * 0.25, n as f64 * 0.75];
+        let chi2 = (first - expected[0]).powi(2) / expected[0] + (n as f64 - first - expected[1]).powi(2) / expected[1];
+        assert!(chi2 < 10.8, "χ² = {chi2} (1 degree of freedom, p = 0.001)");
+    }
+}
