@@ -83,7 +83,30 @@ pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Chec
         && let Some(mesh) = mesh_file(&m.get_ref().file, m.get_ref().solid.unwrap_or(true), ck)
     {
         let s = m.get_ref();
-        out.push(response(ck, &s.resilience, &s.friction, s.kill, ColliderShape::Mesh(mesh)));
+        let shape = match &s.sdf {
+            None => ColliderShape::Mesh(mesh),
+            Some(cells) if !(4..=256).contains(cells.get_ref()) => {
+                ck.error(
+                    format!(
+                        "sdf is the distance grid's cells along the mesh's longest side, 4 to 256; found {}",
+                        cells.get_ref()
+                    ),
+                    span_of(cells),
+                    None,
+                );
+                ColliderShape::Mesh(mesh)
+            }
+            Some(_) if !mesh.is_solid() => {
+                ck.error(
+                    "a distance grid needs a closed mesh with an inside",
+                    span_of(m),
+                    Some("drop `solid = false`, or collide with the triangles (no `sdf`)"),
+                );
+                ColliderShape::Mesh(mesh)
+            }
+            Some(cells) => ColliderShape::Sdf(Arc::new(motes::SdfGrid::bake(&mesh, *cells.get_ref() as usize))),
+        };
+        out.push(response(ck, &s.resilience, &s.friction, s.kill, shape));
     }
     let motion = motion(&c.position, &c.rotation, &c.scale, &c.spin, ck);
     let penalty = c.penalty.as_ref().map(|p| penalty(p, ck));

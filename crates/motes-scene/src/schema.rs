@@ -145,6 +145,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("gain", k("", 0.0, 1.0, false, "amplitude of each octave over the one before; default 0.5")),
     ("seed", k("", 0.0, 1000.0, false, "noise seed")),
     ("file", k("", 0.0, 0.0, false, "OBJ or PLY file, or builtin:house, car, bowl, cube")),
+    ("sdf", k("", 4.0, 256.0, false, "collide with a distance grid of this many cells along the longest side")),
     ("solid", k("", 0.0, 0.0, false, "closed with an inside (default), or false: a two-sided sheet")),
     ("collider.position", k("m", -20.0, 20.0, false, "where the collider's frame is (fixed or keys)")),
     ("collider.axis", k("", -1.0, 1.0, false, "rotation or spin axis")),

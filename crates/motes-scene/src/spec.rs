@@ -703,6 +703,9 @@ pub struct MeshFileSpec {
     pub file: Spanned<String>,
     /// Closed with an inside (the default), or a two-sided sheet.
     pub solid: Option<bool>,
+    /// Collide with a signed-distance grid of this many cells along the longest side, baked
+    /// from the (closed) mesh, instead of the triangles.
+    pub sdf: Option<Spanned<u32>>,
     pub resilience: Option<Spanned<f32>>,
     pub friction: Option<Spanned<f32>>,
     #[serde(default)]

@@ -215,3 +215,19 @@ fn issue_17_emitters_draw_from_mesh_surfaces_volumes_and_height_fields() {
         .to_string();
     assert!(e.contains("t.toml:2:") && e.contains("does not exist"), "{e}");
 }
+
+#[test]
+fn issue_17_a_mesh_baked_into_a_distance_grid_collides_by_its_distance() {
+    let s = motes_scene::load_str("t.toml", "[[collider]]\nmesh = { file = \"builtin:bowl\", sdf = 48 }\n", None)
+        .unwrap_or_else(|e| panic!("{}", e.plain()));
+    let ColliderShape::Sdf(g) = &s.system.colliders[0].shape else { panic!("not a grid") };
+    // The bowl's wall 8 cm thick at its bottom: inside at y = 0.04 on the axis, outside above.
+    assert!(g.distance(Vec3::new(0.0, 0.04, 0.0)) < 0.0 && g.distance(Vec3::new(0.0, 0.3, 0.0)) > 0.0);
+    for (body, says) in [
+        ("mesh = { file = \"builtin:bowl\", sdf = 1000 }", "4 to 256"),
+        ("mesh = { file = \"builtin:bowl\", sdf = 16, solid = false }", "needs a closed mesh"),
+    ] {
+        let e = motes_scene::load_str("t.toml", &format!("[[collider]]\n{body}\n"), None).unwrap_err().to_string();
+        assert!(e.contains("t.toml:2:") && e.contains(says), "{body}: {e}");
+    }
+}

@@ -90,7 +90,10 @@ pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
             }
             ColliderShape::Sphere { center, radius, .. } => out.sphere(center, radius, COLLIDER),
             ColliderShape::Box { min, max, .. } => out.aabb(min, max, COLLIDER),
-            ColliderShape::Primitive(_) | ColliderShape::HeightField(_) | ColliderShape::Mesh(_) => {}
+            ColliderShape::Primitive(_)
+            | ColliderShape::HeightField(_)
+            | ColliderShape::Mesh(_)
+            | ColliderShape::Sdf(_) => {}
         }
     }
     for k in &sys.kill_rules {

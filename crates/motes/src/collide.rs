@@ -48,7 +48,7 @@ fn flag_candidates(c: &Collider, pose: Option<(Pose, Pose)>, prev: &[Vec3], pos:
                 *flag |= f.may_hit(*a, *b) as u8;
             }
         }
-        S::Primitive(_) | S::Mesh(_) => {
+        S::Primitive(_) | S::Mesh(_) | S::Sdf(_) => {
             let (lo, hi) = c.shape.bounds().expect("bounded");
             overlap_flags(prev, pos, lo, hi, flags)
         }

@@ -55,6 +55,8 @@ pub enum ColliderShape {
     HeightField(Arc<HeightField>),
     /// A triangle mesh, solid (closed) or two-sided.
     Mesh(Arc<TriMesh>),
+    /// A signed-distance grid baked from a closed mesh, by sphere tracing.
+    Sdf(Arc<crate::sdf_grid::SdfGrid>),
 }
 
 /// How a collider moves: a keyframed transform (translation, rotation, uniform scale over time)
@@ -246,6 +248,7 @@ impl ColliderShape {
             ColliderShape::Primitive(ref s) => s.distance(p),
             ColliderShape::HeightField(ref f) => f.signed_distance(p),
             ColliderShape::Mesh(ref m) => m.signed_distance(p),
+            ColliderShape::Sdf(ref g) => g.distance(p),
             ColliderShape::Plane { point, normal } => (p - point).dot(normal),
             ColliderShape::Sphere { center, radius, container } => {
                 let d = (p - center).length() - radius;
@@ -268,6 +271,7 @@ impl ColliderShape {
             ColliderShape::Primitive(ref s) => s.normal(p),
             ColliderShape::HeightField(ref f) => f.normal_at(p.x, p.z),
             ColliderShape::Mesh(ref m) => m.closest_point(p).1,
+            ColliderShape::Sdf(ref g) => g.normal(p),
             ColliderShape::Plane { normal, .. } => normal,
             ColliderShape::Sphere { center, container, .. } => {
                 let n = (p - center).normalize_or(Vec3::Y);
@@ -321,6 +325,10 @@ impl ColliderShape {
             }
             ColliderShape::HeightField(ref f) => f.first_hit(p0, p1).map(|(s, normal)| Hit { s, normal }),
             ColliderShape::Mesh(ref m) => m.first_hit(p0, p1).map(|(s, normal)| Hit { s, normal }),
+            ColliderShape::Sdf(ref g) => {
+                let s = g.first_hit(p0, p1)?;
+                Some(Hit { s, normal: g.normal(p0 + (p1 - p0) * s) })
+            }
             ColliderShape::Plane { point, normal } => {
                 let d0 = (p0 - point).dot(normal);
                 let d1 = (p1 - point).dot(normal);
@@ -396,6 +404,7 @@ impl ColliderShape {
             ColliderShape::Primitive(s) => Some(s.bounds()),
             ColliderShape::HeightField(f) => Some(f.bounds()),
             ColliderShape::Mesh(m) => Some(m.bounds()),
+            ColliderShape::Sdf(g) => Some(g.bounds()),
         }
     }
 
@@ -403,7 +412,13 @@ impl ColliderShape {
     /// impact point may round into the solid, so the response lifts it off by a hair.
     #[must_use]
     pub fn lifts_off(&self) -> bool {
-        matches!(self, ColliderShape::Primitive(_) | ColliderShape::HeightField(_) | ColliderShape::Mesh(_))
+        matches!(
+            self,
+            ColliderShape::Primitive(_)
+                | ColliderShape::HeightField(_)
+                | ColliderShape::Mesh(_)
+                | ColliderShape::Sdf(_)
+        )
     }
 
     /// Moves `p` out of the solid if it is in: the new point and the normal there. Meshes are

@@ -423,3 +423,25 @@ fn volume_emission_fills_a_closed_mesh_uniformly() {
     let se = (0.25 / n as f64).sqrt();
     assert!((left as f64 / n as f64 - 0.5).abs() < 4.0 * se);
 }
+
+#[test]
+fn dense_shower_onto_a_baked_distance_grid_never_goes_below_its_zero_level() {
+    // An octahedron (8 faces), baked on a grid of 24 cells across.
+    let v = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z].into_iter().map(|p| p * 0.5).collect();
+    let t = vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+    let mesh = TriMesh::new(v, t, true).unwrap();
+    let grid = Arc::new(motes::SdfGrid::bake(&mesh, 24));
+    // The grid's distance is within a cell of the mesh's exact one.
+    for p in [Vec3::ZERO, Vec3::new(0.3, 0.3, 0.0), Vec3::new(0.7, -0.2, 0.1)] {
+        assert!((grid.distance(p) - mesh.signed_distance(p)).abs() < grid.cell(), "{p}");
+    }
+    let c = Collider { resilience: 0.5, friction: 0.2, ..Collider::new(ColliderShape::Sdf(grid.clone())) };
+    let tol = 1e-4 * grid.cell();
+    shower(
+        vec![c, floor()],
+        &|p, _| (grid.distance(p) < -tol).then(|| format!("{} m under the grid's surface", -grid.distance(p))),
+        20.0,
+        40_000,
+        6,
+    );
+}
