@@ -376,6 +376,7 @@ pub fn describe(s: &Scene) -> Vec<String> {
                 format!("a torus of radii {} m and {} m", num(*major), num(*minor))
             }
             motes_scene::PropShape::Mesh(m) => format!("a mesh of {} triangles", m.triangles().len()),
+            motes_scene::PropShape::Surface(m) => format!("a procedural surface of {} triangles", m.triangles.len()),
             motes_scene::PropShape::HeightField(f) => {
                 format!("a height field of {} × {} samples over {} × {} m", f.nx, f.nz, num(f.size.x), num(f.size.y))
             }

@@ -21,7 +21,6 @@
 mod bloom;
 mod camera;
 mod image;
-mod mesh;
 mod metaballs;
 mod paint;
 mod raster;
@@ -31,8 +30,9 @@ pub use bloom::{Bloom, BloomScratch, apply as apply_bloom};
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use glam::Mat4;
 pub use image::{GifWriter, Image, Texture, ToneMap, decode_png, encode_gif, encode_png, linear_to_srgb};
-pub use mesh::Mesh;
 pub use metaballs::BlobMode;
+/// A prop's triangles, normals and texture coordinates (the core's procedural surfaces).
+pub use motes::surface::Surface as Mesh;
 pub use paint::{FlipBy, Flipbook, Light, SplatFalloff};
 pub use raster::Prop;
 pub use render::{Blend, Layer, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};

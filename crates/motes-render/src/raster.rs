@@ -2,9 +2,9 @@
 //! coordinates, smooth (per-pixel Lambert) shading, a depth buffer the particles are tested
 //! against.
 
+use crate::Mesh;
 use crate::camera::View;
 use crate::image::{Image, Texture};
-use crate::mesh::Mesh;
 use glam::{Vec2, Vec3, Vec4};
 use std::sync::Arc;
 

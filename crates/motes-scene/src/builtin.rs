@@ -119,6 +119,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/grinder.toml"),
     ),
     ("sand", "sand poured into a mesh bowl, sliding down its wall", include_str!("../../../scenes/sand.toml")),
+    (
+        "surfaces",
+        "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
+        include_str!("../../../scenes/surfaces.toml"),
+    ),
 ];
 
 /// The text of the built-in scene `name`.

@@ -447,3 +447,108 @@ fn load_ply(path: &Path) -> Result<MeshData, String> {
     }
     Ok((vertices, triangles))
 }
+
+/// One of lecture 001's procedural surfaces from a prop's `mesh` table.
+pub(crate) fn procedural(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<motes::Surface> {
+    use motes::Surface;
+    let segs = |s: &Option<u32>, d: u32| s.unwrap_or(d).clamp(3, 1024);
+    Some(match m {
+        MeshSpec::Revolution { profile, slices } => {
+            let pts = profile.get_ref();
+            if pts.len() < 2 || pts.iter().any(|p| !(p[0].is_finite() && p[1].is_finite()) || p[0] < 0.0) {
+                ck.error(
+                    "a profile needs two or more [radius, height] points, radii not negative",
+                    span_of(profile),
+                    Some("for example profile = [[0.5, 0], [0.3, 1], [0, 1.2]]"),
+                );
+                return None;
+            }
+            let prof: Vec<(f32, f32)> = pts.iter().map(|p| (p[0], p[1])).collect();
+            Surface::revolution(&prof, segs(slices, 32))
+        }
+        MeshSpec::Tube { points, radius, sides, segments } => {
+            let pts: Vec<Vec3> = points.get_ref().iter().map(|p| Vec3::from_array(*p)).collect();
+            if pts.len() < 2 || pts.iter().any(|p| !p.is_finite()) {
+                ck.error("a tube needs two or more finite points along its spine", span_of(points), None);
+                return None;
+            }
+            let r = ck.positive(radius, "the tube radius", "metres");
+            Surface::tube(move |t| catmull_rom(&pts, t), r, segs(segments, 64), segs(sides, 12))
+        }
+        MeshSpec::RibbonCandy { radius, height, amplitude, waves, segments } => Surface::ribbon_candy(
+            ck.positive(radius, "the radius", "metres"),
+            ck.positive(height, "the height", "metres"),
+            amplitude.unwrap_or(0.2 * radius.get_ref()),
+            waves.unwrap_or(6),
+            segs(segments, 128),
+        ),
+        MeshSpec::DoubleHelix { radius, height, turns, segments } => Surface::double_helix(
+            ck.positive(radius, "the radius", "metres"),
+            ck.positive(height, "the height", "metres"),
+            turns.unwrap_or(2.0),
+            segs(segments, 96),
+        ),
+        MeshSpec::Mobius { radius, width, segments } => Surface::mobius(
+            ck.positive(radius, "the radius", "metres"),
+            ck.positive(width, "the width", "metres"),
+            segs(segments, 96),
+        ),
+        MeshSpec::VaultedRoof { half, height, segments } => Surface::vaulted_roof(
+            ck.positive(half, "the half-width", "metres"),
+            ck.positive(height, "the height", "metres"),
+            segs(segments, 24),
+        ),
+        MeshSpec::Coons { corners, bulge, segments } => {
+            let c = corners.get_ref().map(Vec3::from_array);
+            if c.iter().any(|p| !p.is_finite()) {
+                ck.error("the patch's corners must be finite", span_of(corners), None);
+                return None;
+            }
+            let b = bulge.unwrap_or([0.0; 4]);
+            // Corners in order round the patch: (u, v) = (0, 0), (1, 0), (1, 1), (0, 1); each
+            // edge a parabola from corner to corner, lifted by its bulge along +Y at its middle.
+            let edge =
+                move |a: Vec3, e: Vec3, lift: f32| move |t: f32| a.lerp(e, t) + Vec3::Y * (4.0 * lift * t * (1.0 - t));
+            Surface::coons(
+                edge(c[0], c[1], b[0]),
+                edge(c[3], c[2], b[1]),
+                edge(c[0], c[3], b[2]),
+                edge(c[1], c[2], b[3]),
+                segs(segments, 16),
+            )
+        }
+        MeshSpec::Platonic { solid, radius } => {
+            let r = ck.positive(radius, "the radius", "metres");
+            match Surface::platonic(solid.get_ref(), r) {
+                Some(m) => m,
+                None => {
+                    ck.error(
+                        format!("there is no Platonic solid \"{}\"", solid.get_ref()),
+                        span_of(solid),
+                        Some("the five are tetrahedron, cube, octahedron, dodecahedron and icosahedron"),
+                    );
+                    return None;
+                }
+            }
+        }
+        _ => {
+            ck.error("not a procedural surface", at, None);
+            return None;
+        }
+    })
+}
+
+/// The Catmull–Rom spline through `pts` at `t` in [0, 1] (clamped at the ends).
+fn catmull_rom(pts: &[Vec3], t: f32) -> Vec3 {
+    let n = pts.len() - 1;
+    let x = (t.clamp(0.0, 1.0) * n as f32).min(n as f32 - 1e-6);
+    let i = x.floor() as usize;
+    let f = x - i as f32;
+    let p = |k: isize| pts[(k.clamp(0, n as isize)) as usize];
+    let (p0, p1, p2, p3) = (p(i as isize - 1), p(i as isize), p(i as isize + 1), p(i as isize + 2));
+    let (f2, f3) = (f * f, f * f * f);
+    0.5 * ((2.0 * p1)
+        + (p2 - p0) * f
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * f2
+        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * f3)
+}

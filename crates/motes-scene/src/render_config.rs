@@ -44,6 +44,8 @@ pub enum PropShape {
     Mesh(std::sync::Arc<motes::TriMesh>),
     /// A height field: the footprint centred on the prop's origin.
     HeightField(std::sync::Arc<motes::HeightField>),
+    /// One of lecture 001's procedural surfaces (revolution, tube, ruled, Coons, Platonic).
+    Surface(std::sync::Arc<motes::Surface>),
 }
 
 /// A prop of `[[prop]]`, checked.
@@ -625,6 +627,16 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
             stacks: stacks.unwrap_or(12).max(3),
         },
         MeshSpec::File(file) => PropShape::Mesh(crate::collider_config::mesh_file(file, p.solid.unwrap_or(true), ck)?),
+        MeshSpec::Revolution { .. }
+        | MeshSpec::Tube { .. }
+        | MeshSpec::RibbonCandy { .. }
+        | MeshSpec::DoubleHelix { .. }
+        | MeshSpec::Mobius { .. }
+        | MeshSpec::VaultedRoof { .. }
+        | MeshSpec::Coons { .. }
+        | MeshSpec::Platonic { .. } => {
+            PropShape::Surface(std::sync::Arc::new(crate::collider_config::procedural(&p.mesh, at.clone(), ck)?))
+        }
         MeshSpec::HeightField(h) => {
             let spanned = Spanned::new(at.clone().unwrap_or(0..0), (**h).clone());
             PropShape::HeightField(crate::collider_config::height_field(&spanned, ck)?)
@@ -654,6 +666,7 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
             }
             PropShape::Mesh(m) => ColliderShape::Mesh(m.clone()),
             PropShape::HeightField(f) => ColliderShape::HeightField(f.clone()),
+            PropShape::Surface(m) => ColliderShape::Mesh(std::sync::Arc::new(m.to_tri_mesh())),
         };
         let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, collider_shape);
         collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);

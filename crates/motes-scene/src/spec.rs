@@ -266,6 +266,49 @@ pub enum MeshSpec {
     },
     /// A mesh file (OBJ or PLY) or a built-in mesh (`builtin:house`).
     File(Spanned<String>),
+    /// Lecture 001's procedural surfaces.
+    Revolution {
+        profile: Spanned<Vec<[f32; 2]>>,
+        slices: Option<u32>,
+    },
+    Tube {
+        points: Spanned<Vec<V3>>,
+        radius: Spanned<f32>,
+        sides: Option<u32>,
+        segments: Option<u32>,
+    },
+    RibbonCandy {
+        radius: Spanned<f32>,
+        height: Spanned<f32>,
+        amplitude: Option<f32>,
+        waves: Option<u32>,
+        segments: Option<u32>,
+    },
+    DoubleHelix {
+        radius: Spanned<f32>,
+        height: Spanned<f32>,
+        turns: Option<f32>,
+        segments: Option<u32>,
+    },
+    Mobius {
+        radius: Spanned<f32>,
+        width: Spanned<f32>,
+        segments: Option<u32>,
+    },
+    VaultedRoof {
+        half: Spanned<f32>,
+        height: Spanned<f32>,
+        segments: Option<u32>,
+    },
+    Coons {
+        corners: Spanned<[V3; 4]>,
+        bulge: Option<[f32; 4]>,
+        segments: Option<u32>,
+    },
+    Platonic {
+        solid: Spanned<String>,
+        radius: Spanned<f32>,
+    },
     HeightField(Box<HeightFieldSpec>),
 }
 

@@ -231,3 +231,30 @@ fn issue_17_a_mesh_baked_into_a_distance_grid_collides_by_its_distance() {
         assert!(e.contains("t.toml:2:") && e.contains(says), "{body}: {e}");
     }
 }
+
+#[test]
+fn issue_17_lecture_001_surfaces_are_props_that_collide_as_themselves() {
+    let s = motes_scene::load("surfaces").unwrap_or_else(|e| panic!("{}", e.plain()));
+    assert_eq!(s.props.len(), 12);
+    // One collider per prop, plus the ground; the Platonic solids are solid, the strips sheets.
+    assert_eq!(s.system.colliders.len(), 13);
+    let solid: Vec<bool> = s.system.colliders[1..]
+        .iter()
+        .map(|c| match &c.shape {
+            ColliderShape::Mesh(m) => m.is_solid(),
+            _ => panic!("a procedural prop collides as its triangles"),
+        })
+        .collect();
+    assert!(!solid[1], "the Möbius strip has no inside");
+    assert!(solid[7..].iter().all(|s| *s), "the Platonic solids close up");
+    for (body, says) in [
+        ("platonic = { solid = \"teapot\", radius = 1 }", "no Platonic solid \"teapot\""),
+        ("revolution = { profile = [[1, 0]] }", "two or more [radius, height] points"),
+        ("tube = { points = [[0, 0, 0]], radius = 0.1 }", "two or more finite points"),
+        ("mobius = { radius = 1, width = -1 }", "the width"),
+    ] {
+        let e =
+            motes_scene::load_str("t.toml", &format!("[[prop]]\nmesh = {{ {body} }}\n"), None).unwrap_err().to_string();
+        assert!(e.contains("t.toml:2:") && e.contains(says), "{body}: {e}");
+    }
+}

@@ -176,6 +176,7 @@ pub fn prop_mesh(shape: &PropShape) -> motes_render::Mesh {
     match *shape {
         PropShape::Mesh(ref m) => motes_render::Mesh::faceted(m.vertices(), m.triangles()),
         PropShape::HeightField(ref f) => motes_render::Mesh::height_field(f),
+        PropShape::Surface(ref m) => (**m).clone(),
         PropShape::Sphere { radius, slices, stacks } => motes_render::Mesh::sphere(radius, slices, stacks),
         PropShape::Cylinder { radius, height, taper, slices } => {
             motes_render::Mesh::tapered_cylinder(radius, height, taper, slices)
