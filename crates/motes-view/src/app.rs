@@ -27,7 +27,10 @@ struct SceneLook {
     /// The configuration at time 0, for gizmos.
     config: ParticleSystem,
     render: RenderConfig,
+    /// The props' shaded triangles at time 0.
     props: Vec<f32>,
+    /// The props themselves when some move (posed again at each frame's time), else empty.
+    moving_props: Vec<motes_scene::PropConfig>,
     duration: f32,
     fps: f32,
     /// A length that sizes gizmos and walking, metres.
@@ -518,7 +521,11 @@ impl ViewerApp {
             list.size_scale = look.render.size_scale * self.point_scale;
             list.min_pixels = 0.75 * self.point_scale.sqrt();
             list.lines = lines.0;
-            list.triangles.clone_from(&look.props);
+            if look.moving_props.is_empty() {
+                list.triangles.clone_from(&look.props);
+            } else {
+                list.triangles = gizmos::prop_triangles(&look.moving_props, time);
+            }
             let order = &mut self.order;
             let sprites = &mut list.sprites;
             let widest = self.worker.with_frame(|f| push_sprites(sprites, order, f, eye, alpha));
@@ -641,6 +648,7 @@ fn look_of(scene: &motes_scene::Scene) -> SceneLook {
         config: scene.system.clone(),
         render: r.clone(),
         props: gizmos::prop_triangles(&scene.props, 0.0),
+        moving_props: if scene.props.iter().any(|p| p.motion.is_moving()) { scene.props.clone() } else { Vec::new() },
         duration: scene.duration,
         fps: scene.fps,
         extent,

@@ -445,3 +445,42 @@ fn dense_shower_onto_a_baked_distance_grid_never_goes_below_its_zero_level() {
         6,
     );
 }
+
+#[test]
+fn fast_particles_in_a_height_field_crease_bounce_consistently_and_keep_their_speed() {
+    // A V valley y = |x| (45° walls, its crease on a grid line): elastic drops at 30 m/s hit
+    // both walls within single steps, never end under either, and keep their speed.
+    let f = Arc::new(HeightField::from_fn(Vec3::new(-2.0, 0.0, -2.0), Vec2::new(4.0, 4.0), 41, 41, |x, _| x.abs()));
+    let mut sys = ParticleSystem::new(Settings { dt: 2e-3, seed: 2, capacity: 512, ..Default::default() });
+    for k in 0..200 {
+        let x = -0.3 + 0.003 * k as f32;
+        let v = Vec3::new(0.2 * (k as f32 * 0.37).sin(), -30.0, 0.1 * (k as f32 * 0.11).cos());
+        let p = Vec3::new(x, 1.0, 0.013 * (k % 17) as f32);
+        sys.add_particle(NewParticle { position: p, velocity: v, lifetime: f32::INFINITY, ..Default::default() })
+            .unwrap();
+    }
+    let speeds: Vec<f32> = sys.particles().velocities().iter().map(|v| v.length()).collect();
+    sys.colliders.push(Collider { resilience: 1.0, ..Collider::new(ColliderShape::HeightField(f.clone())) });
+    let mut hits = 0;
+    for step in 0..400 {
+        sys.step().unwrap();
+        hits += sys.events().collisions.len();
+        for (p, v) in sys.particles().positions().iter().zip(sys.particles().velocities()) {
+            if f.covers(p.x, p.z) {
+                assert!(f.signed_distance(*p) >= -1e-5, "step {step}: {p} under the valley");
+            }
+            assert!(v.is_finite());
+        }
+    }
+    assert!(hits > 200, "{hits} impacts");
+    let ids = sys.particles().ids().to_vec();
+    for (i, v) in sys.particles().velocities().iter().enumerate() {
+        let k = ids[i] as usize;
+        assert!(
+            (v.length() / speeds[k] - 1.0).abs() < 1e-3,
+            "particle {k} changed speed: {} → {}",
+            speeds[k],
+            v.length()
+        );
+    }
+}
