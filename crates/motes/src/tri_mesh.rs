@@ -80,6 +80,18 @@ pub struct TriMesh {
     solid: bool,
     nodes: Vec<Node>,
     order: Vec<u32>,
+    /// Each triangle's corners and normal in leaf order (`order`), so that a leaf's triangles
+    /// are read in one run instead of through three indirections each.
+    packed: Vec<Packed>,
+}
+
+/// A triangle as the segment query reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Packed {
+    a: Vec3,
+    e1: Vec3,
+    e2: Vec3,
+    normal: Vec3,
 }
 
 impl TriMesh {
@@ -109,8 +121,17 @@ impl TriMesh {
                 (b - a).cross(c - a).normalize_or_zero()
             })
             .collect();
-        let mut mesh = TriMesh { vertices, triangles, normals, solid, nodes: Vec::new(), order: Vec::new() };
+        let mut mesh =
+            TriMesh { vertices, triangles, normals, solid, nodes: Vec::new(), order: Vec::new(), packed: Vec::new() };
         mesh.build();
+        mesh.packed = mesh
+            .order
+            .iter()
+            .map(|&t| {
+                let [a, b, c] = mesh.corners(t);
+                Packed { a, e1: b - a, e2: c - a, normal: mesh.normals[t as usize] }
+            })
+            .collect();
         Ok(mesh)
     }
 
@@ -191,34 +212,64 @@ impl TriMesh {
     #[must_use]
     pub fn first_hit(&self, p0: Vec3, p1: Vec3) -> Option<(f32, Vec3)> {
         let d = p1 - p0;
-        let inv = d.recip();
+        // A zero component gets a tiny stand-in, so the slab test needs no branch and no NaN.
+        let safe = Vec3::select(d.abs().cmplt(Vec3::splat(1e-30)), Vec3::splat(1e-30), d);
+        let inv = glam::Vec3A::from(safe.recip());
+        let o = glam::Vec3A::from(p0);
+        // Where the segment enters a node's box (a fraction), or None if it misses it before `limit`.
+        let enter = |n: &Node, limit: f32| {
+            let t0 = (glam::Vec3A::from(n.min) - o) * inv;
+            let t1 = (glam::Vec3A::from(n.max) - o) * inv;
+            let near = t0.min(t1).max_element().max(0.0);
+            (near <= t1.max(t0).min_element().min(limit)).then_some(near)
+        };
         let mut best: Option<(f32, Vec3)> = None;
-        let mut stack = [0u32; 64];
+        enter(&self.nodes[0], 1.0)?;
+        // Nodes still to visit, with where the segment enters them: nearer ones on top.
+        let mut stack = [(0u32, 0.0f32); 64];
         let mut top = 1usize;
         while top > 0 {
             top -= 1;
-            let node = &self.nodes[stack[top] as usize];
+            let (index, near) = stack[top];
             let limit = best.map_or(1.0, |b| b.0);
-            if !segment_meets_box(p0, inv, limit, node.min, node.max) {
+            if near > limit {
                 continue;
             }
+            let node = &self.nodes[index as usize];
             if node.count > 0 {
-                for &t in &self.order[node.start as usize..(node.start + node.count) as usize] {
-                    let n = self.normals[t as usize];
-                    let facing = d.dot(n);
-                    if n == Vec3::ZERO || (self.solid && facing >= 0.0) {
+                for tri in &self.packed[node.start as usize..(node.start + node.count) as usize] {
+                    let facing = d.dot(tri.normal);
+                    if tri.normal == Vec3::ZERO || (self.solid && facing >= 0.0) {
                         continue;
                     }
-                    if let Some(s) = segment_triangle(p0, d, self.corners(t))
+                    if let Some(s) = packed_hit(p0, d, tri, 1e-6)
                         && best.is_none_or(|b| s < b.0)
                     {
-                        best = Some((s, if facing < 0.0 { n } else { -n }));
+                        best = Some((s, if facing < 0.0 { tri.normal } else { -tri.normal }));
                     }
                 }
-            } else if top + 2 <= stack.len() {
-                stack[top] = node.start;
-                stack[top + 1] = node.start + 1;
-                top += 2;
+                continue;
+            }
+            let (l, r) = (node.start, node.start + 1);
+            let (el, er) = (enter(&self.nodes[l as usize], limit), enter(&self.nodes[r as usize], limit));
+            let mut push = |i: u32, t: f32| {
+                if top < stack.len() {
+                    stack[top] = (i, t);
+                    top += 1;
+                }
+            };
+            match (el, er) {
+                (Some(a), Some(b)) if a <= b => {
+                    push(r, b);
+                    push(l, a);
+                }
+                (Some(a), Some(b)) => {
+                    push(l, a);
+                    push(r, b);
+                }
+                (Some(a), None) => push(l, a),
+                (None, Some(b)) => push(r, b),
+                (None, None) => {}
             }
         }
         best
@@ -392,21 +443,20 @@ fn segment_meets_box(p0: Vec3, inv: Vec3, limit: f32, min: Vec3, max: Vec3) -> b
     near <= far
 }
 
-/// Möller–Trumbore for the segment `p0 + s·d`, s in [0, 1], with a margin of 10⁻⁶ on the
-/// barycentric bounds so that a segment through a shared edge meets at least one of its two
-/// triangles whatever the rounding.
-fn segment_triangle(p0: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f32> {
-    hit_with_margin(p0, d, [a, b, c], 1e-6)
-}
-
-/// The same with no margin, for counting crossings (where a doubled edge hit would flip parity).
+/// Möller–Trumbore for the segment `p0 + s·d`, s in [0, 1], with no margin on the barycentric
+/// bounds, for counting crossings (where a doubled edge hit would flip parity). The segment
+/// query uses a margin of 10⁻⁶, so that a segment through a shared edge meets at least one of
+/// its two triangles whatever the rounding.
 fn segment_triangle_exact(p0: Vec3, d: Vec3, tri: [Vec3; 3]) -> Option<f32> {
     hit_with_margin(p0, d, tri, 0.0)
 }
 
 fn hit_with_margin(p0: Vec3, d: Vec3, [a, b, c]: [Vec3; 3], margin: f32) -> Option<f32> {
-    let e1 = b - a;
-    let e2 = c - a;
+    packed_hit(p0, d, &Packed { a, e1: b - a, e2: c - a, normal: Vec3::ZERO }, margin)
+}
+
+fn packed_hit(p0: Vec3, d: Vec3, tri: &Packed, margin: f32) -> Option<f32> {
+    let (a, e1, e2) = (tri.a, tri.e1, tri.e2);
     let pv = d.cross(e2);
     let det = e1.dot(pv);
     if det == 0.0 || !det.is_finite() {
