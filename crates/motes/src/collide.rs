@@ -316,6 +316,11 @@ struct Contact {
     normal: Vec3,
     /// Velocity of the collider's surface at the impact, for a placed or moving collider.
     velocity: Option<Vec3>,
+    /// The impact point carried with the surface to the end of the step (lifted off it like
+    /// `point`); `point` itself for a still collider.
+    carried: Vec3,
+    /// `point` is lifted off a surface found numerically.
+    lifted: bool,
 }
 
 /// A lift off the surface at `q`, a few ulps of its coordinates.
@@ -333,7 +338,14 @@ fn contact(ctx: &StepCtx<'_>, ci: usize, c: &Collider, start: Vec3, end: Vec3, g
             if c.shape.lifts_off() {
                 point += hit.normal * hair(point);
             }
-            Some(Contact { s: hit.s, point, normal: hit.normal, velocity: None })
+            Some(Contact {
+                s: hit.s,
+                point,
+                normal: hit.normal,
+                velocity: None,
+                carried: point,
+                lifted: c.shape.lifts_off(),
+            })
         }
         Some((p0, p1)) => {
             // The segment in the collider's frame: its start where the collider was then, its
@@ -348,7 +360,12 @@ fn contact(ctx: &StepCtx<'_>, ci: usize, c: &Collider, start: Vec3, end: Vec3, g
                 point += normal * hair(point);
             }
             let velocity = if ctx.h > 0.0 { (p1.point(lq) - p0.point(lq)) / ctx.h } else { Vec3::ZERO };
-            Some(Contact { s: hit.s, point, normal, velocity: Some(velocity) })
+            let end_normal = p1.direction(hit.normal).normalize_or(hit.normal);
+            let mut carried = p1.point(lq);
+            if c.shape.lifts_off() {
+                carried += end_normal * hair(carried);
+            }
+            Some(Contact { s: hit.s, point, normal, velocity: Some(velocity), carried, lifted: c.shape.lifts_off() })
         }
     }
 }
@@ -372,6 +389,7 @@ fn collide_particle(
     let mut done = 0.0f32;
     let step_start = ctx.h - dt;
     let of_step = |done: f32| if ctx.h > 0.0 { ((step_start + done * dt) / ctx.h).clamp(0.0, 1.0) } else { 1.0 };
+    let mut exhausted = true;
     for _ in 0..MAX_BOUNCES {
         let g0 = of_step(done);
         let mut best: Option<(usize, Contact)> = None;
@@ -383,7 +401,10 @@ fn collide_particle(
                 best = Some((ci, hit));
             }
         }
-        let Some((ci, hit)) = best else { break };
+        let Some((ci, hit)) = best else {
+            exhausted = false;
+            break;
+        };
         let c = &ctx.colliders[ci];
         let n = hit.normal;
         let q = hit.point;
@@ -445,9 +466,12 @@ fn collide_particle(
         .filter_map(|(ci, c)| contact(ctx, ci, c, start, end, g0))
         .min_by(|a, b| a.s.total_cmp(&b.s))
     {
+        // Stop on it: where the segment met it (lifted off a numerically found surface), or,
+        // for a moving collider, where that point of its surface is at the end of the step.
         end = match hit.velocity {
+            None if hit.lifted => hit.point,
             None => start + (end - start) * hit.s,
-            Some(_) => hit.point,
+            Some(_) => hit.carried,
         };
         let rel = *v - hit.velocity.unwrap_or(Vec3::ZERO);
         let vn = rel.dot(hit.normal);
@@ -456,7 +480,7 @@ fn collide_particle(
         }
     }
     *p1 = end;
-    constrain(ctx, p1, v, tag);
+    constrain(ctx, p1, v, tag, exhausted);
     None
 }
 
@@ -464,12 +488,19 @@ fn collide_particle(
 /// the surface, and removes any velocity into it (the solids of the particle's layers, tag
 /// `tag`). Placed and moving colliders are taken at their pose at the end of the step, and the
 /// velocity removed is the part into the surface relative to the surface's own.
-fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3, tag: u32) {
+///
+/// Meshes are tested only when it may matter (their inside test casts a ray): when the bounces
+/// ran out (`exhausted`) or the mesh moves.
+fn constrain(ctx: &StepCtx<'_>, p: &mut Vec3, v: &mut Vec3, tag: u32, exhausted: bool) {
     for _ in 0..2 {
         let mut moved = false;
         for (ci, c) in ctx.colliders.iter().enumerate().filter(|(_, c)| c.scope.contains(tag) && c.penalty.is_none()) {
             let pose = ctx.poses.get(ci).copied().flatten();
             if pose.is_some() || c.shape.lifts_off() {
+                let moving = pose.is_some_and(|(a, b)| a != b);
+                if matches!(c.shape, ColliderShape::Mesh(_)) && !(exhausted || moving) {
+                    continue;
+                }
                 moved |= constrain_general(ctx, c, pose, p, v);
                 continue;
             }

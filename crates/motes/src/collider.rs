@@ -421,13 +421,14 @@ impl ColliderShape {
         )
     }
 
-    /// Moves `p` out of the solid if it is in: the new point and the normal there. Meshes are
-    /// left to continuous detection (their inside test casts a ray), so this is `None` for them.
+    /// Moves `p` out of the solid if it is in: the new point and the normal there. (For a
+    /// mesh this casts a ray and finds the nearest triangle: the collision stage asks only when
+    /// continuous detection may not have sufficed.)
     #[must_use]
     pub fn project_out(&self, p: Vec3) -> Option<(Vec3, Vec3)> {
         match self {
             ColliderShape::HeightField(f) => f.project_out(p),
-            ColliderShape::Mesh(_) => None,
+            ColliderShape::Mesh(m) => m.project_out(p),
             _ => {
                 let mut d = self.signed_distance(p);
                 if d >= 0.0 {

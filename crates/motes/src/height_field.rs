@@ -248,26 +248,31 @@ impl HeightField {
         let (gdx, gdz) = (d.x / c.x, d.z / c.y);
         let y = |s: f32| p0.y - self.origin.y + d.y * s;
         let mut s = s_in;
-        // Walk the cells in order along the segment.
-        for _ in 0..(self.nx + self.nz + 4) {
-            let (gx, gz) = (gx0 + gdx * s, gz0 + gdz * s);
-            // The cell the segment is in just after s (ties go the way it moves).
-            let nudge = |g: f32, dg: f32| if dg < 0.0 && g == g.floor() { g - 1.0 } else { g };
-            let (i, j, ..) = self.locate(nudge(gx, gdx), nudge(gz, gdz));
-            // Where the segment leaves this cell.
-            let exit = |g0: f32, dg: f32, k: usize| -> f32 {
-                if dg > 0.0 {
-                    ((k + 1) as f32 - g0) / dg
-                } else if dg < 0.0 {
-                    (k as f32 - g0) / dg
-                } else {
-                    f32::INFINITY
-                }
-            };
-            let s_next = exit(gx0, gdx, i).min(exit(gz0, gdz, j)).min(s_out).max(s);
+        // Walk the cells in order along the segment, by integer cell steps (a 2D DDA): the
+        // next cell is the neighbour across the border the segment leaves by, so rounding can
+        // neither stall the walk nor skip a cell.
+        let (gx, gz) = (gx0 + gdx * s_in, gz0 + gdz * s_in);
+        let nudge = |g: f32, dg: f32| if dg < 0.0 && g == g.floor() { g - 1.0 } else { g };
+        let (i0, j0, ..) = self.locate(nudge(gx, gdx), nudge(gz, gdz));
+        let (mut i, mut j) = (i0 as isize, j0 as isize);
+        // Where the segment leaves cell k along an axis.
+        let exit = |g0: f32, dg: f32, k: isize| -> f32 {
+            if dg > 0.0 {
+                ((k + 1) as f32 - g0) / dg
+            } else if dg < 0.0 {
+                (k as f32 - g0) / dg
+            } else {
+                f32::INFINITY
+            }
+        };
+        let (last_i, last_j) = ((self.nx - 2) as isize, (self.nz - 2) as isize);
+        while (0..=last_i).contains(&i) && (0..=last_j).contains(&j) {
+            let (ex, ez) = (exit(gx0, gdx, i), exit(gz0, gdz, j));
+            let s_next = ex.min(ez).min(s_out).max(s);
+            let (ci, cj) = (i as usize, j as usize);
             // The cell's diagonal u = w splits [s, s_next] into at most two pieces.
             let (du, dw) = (gdx, gdz);
-            let (u0, w0) = (gx0 - i as f32, gz0 - j as f32);
+            let (u0, w0) = (gx0 - ci as f32, gz0 - cj as f32);
             let mut cuts = [s, s_next, s_next];
             if du != dw {
                 let sd = (w0 - u0) / (du - dw);
@@ -282,23 +287,28 @@ impl HeightField {
                 }
                 let m = 0.5 * (a + b);
                 let upper = u0 + du * m < w0 + dw * m;
-                let (h0, sx, sz) = self.plane(i, j, upper);
+                let (h0, sx, sz) = self.plane(ci, cj, upper);
                 let f = |t: f32| y(t) - (h0 + sx * (u0 + du * t) + sz * (w0 + dw * t));
                 let (fa, fb) = (f(a), f(b));
+                let n = || Vec3::new(-sx / c.x, 1.0, -sz / c.y).normalize();
                 if fa >= 0.0 && fb < 0.0 {
                     let t = (a + (b - a) * fa / (fa - fb)).clamp(a, b);
-                    let n = Vec3::new(-sx / c.x, 1.0, -sz / c.y).normalize();
-                    return Some((t, n));
+                    return Some((t, n()));
                 }
                 if fa < 0.0 && a == s && s > s_in {
                     // Rounding at a cell border put the start of this cell below: the entry
                     // was at the border.
-                    let n = Vec3::new(-sx / c.x, 1.0, -sz / c.y).normalize();
-                    return Some((a, n));
+                    return Some((a, n()));
                 }
             }
             if s_next >= s_out {
                 break;
+            }
+            if ex <= ez {
+                i += if gdx > 0.0 { 1 } else { -1 };
+            }
+            if ez <= ex {
+                j += if gdz > 0.0 { 1 } else { -1 };
             }
             s = s_next;
         }
@@ -386,6 +396,42 @@ mod tests {
         let f = slope();
         let (s, n) = f.first_hit(Vec3::new(5.0, 0.5, 2.0), Vec3::new(3.0, 0.5, 2.0)).unwrap();
         assert!((s - 0.5).abs() < 1e-6 && n == Vec3::X, "{s} {n}");
+    }
+
+    /// Brute force against the walk: random segments, fast and slow, against a rough field;
+    /// the first sign change of height above the surface, found by dense sampling, is where the
+    /// walk says (or the walk finds an earlier one, between samples).
+    #[test]
+    fn the_cell_walk_finds_the_first_crossing_dense_sampling_finds() {
+        let f = HeightField::from_fn(Vec3::new(-3.0, 0.0, -2.0), Vec2::new(6.0, 4.0), 49, 33, |x, z| {
+            0.5 + 0.4 * (2.3 * x).sin() * (1.7 * z).cos() + 0.1 * (9.0 * x + 4.0 * z).sin()
+        });
+        let mut rng = crate::rng::Stream::new(9, 0);
+        let (mut hits, mut agree) = (0, 0);
+        for k in 0..3000 {
+            let p0 = Vec3::new(rng.signed() * 3.5, 1.2 + rng.unit() * 0.5, rng.signed() * 2.5);
+            // Short and long segments, some crossing dozens of cells in one step.
+            let reach = if k % 2 == 0 { 0.2 } else { 6.0 };
+            let p1 = p0 + Vec3::new(rng.signed(), -rng.unit() * 0.5, rng.signed()) * reach;
+            let d0 = f.signed_distance(p0);
+            if d0 < 0.0 {
+                continue;
+            }
+            let n = 8000;
+            let brute = (1..=n).map(|m| m as f32 / n as f32).find(|&t| f.signed_distance(p0 + (p1 - p0) * t) < 0.0);
+            let walk = f.first_hit(p0, p1).map(|h| h.0);
+            match (brute, walk) {
+                (Some(b), Some(w)) => {
+                    hits += 1;
+                    assert!(w <= b + 1e-4, "segment {k}: the walk hits at {w}, after the sampled crossing at {b}");
+                    agree += ((b - w).abs() < 2.0 / n as f32) as usize;
+                }
+                (Some(b), None) => panic!("segment {k} from {p0} to {p1}: the walk missed the crossing at {b}"),
+                (None, Some(_)) | (None, None) => {}
+            }
+        }
+        assert!(hits > 400, "{hits} hits");
+        assert!(agree * 100 > hits * 95, "{agree} of {hits} agree");
     }
 
     #[test]

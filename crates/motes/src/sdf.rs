@@ -109,6 +109,10 @@ impl Primitive {
         }
         let tol = 1e-6 * self.size();
         let mut s = 0.0f32;
+        // On the surface and leaving it: not an entry; march on.
+        if dist <= tol && d.dot(self.normal(p0)) >= 0.0 {
+            dist = tol * 1.0001;
+        }
         for _ in 0..96 {
             if dist <= tol {
                 return Some(s);

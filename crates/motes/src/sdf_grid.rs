@@ -114,6 +114,10 @@ impl SdfGrid {
         }
         let tol = 1e-4 * self.cell;
         let mut s = 0.0f32;
+        // On the surface and leaving it: not an entry; march on.
+        if dist <= tol && d.dot(self.normal(p0)) >= 0.0 {
+            dist = tol * 1.0001;
+        }
         for _ in 0..256 {
             if dist <= tol {
                 return Some(s);
@@ -134,7 +138,16 @@ impl SdfGrid {
             }
             (s, dist) = (next, dn);
         }
-        None
+        // Grazing for a long way: settle it by the sign at the end and bisection.
+        if self.distance(p1) >= 0.0 {
+            return None;
+        }
+        let (mut a, mut b) = (s, 1.0f32);
+        for _ in 0..40 {
+            let m = 0.5 * (a + b);
+            if self.distance(p0 + d * m) >= 0.0 { a = m } else { b = m }
+        }
+        Some(a)
     }
 }
 
