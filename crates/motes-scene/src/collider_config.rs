@@ -112,9 +112,9 @@ pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Chec
     let penalty = c.penalty.as_ref().map(|p| penalty(p, ck));
     match out.len() {
         1 => out.pop().map(|mut c| {
-            c.motion = motion.map(Arc::new);
             c.penalty = penalty;
-            c
+            check_penalty_on_sheet(&c, at.clone(), ck);
+            place(c, motion)
         }),
         0 => {
             if c.height_field.is_none() && c.mesh.is_none() {
@@ -134,6 +134,63 @@ pub(crate) fn collider(c: &ColliderSpec, at: Option<Range<usize>>, ck: &mut Chec
             );
             None
         }
+    }
+}
+
+/// The collider placed by `motion`. A still placement of a mesh or a height field (and a
+/// sphere) is baked into the shape, so the collider stays in world space with its fast paths
+/// and its broad phase; anything else keeps the motion.
+pub(crate) fn place(mut c: Collider, motion: Option<Motion>) -> Collider {
+    let Some(motion) = motion else { return c };
+    if motion.is_moving() {
+        return c.with_motion(motion);
+    }
+    let pose = motion.pose(0.0);
+    let upright = pose.rotation.abs_diff_eq(motes::Quat::IDENTITY, 1e-7);
+    let baked = match &c.shape {
+        ColliderShape::Mesh(m) => {
+            let v = m.vertices().iter().map(|p| pose.point(*p)).collect();
+            TriMesh::new(v, m.triangles().to_vec(), m.is_solid()).ok().map(|m| ColliderShape::Mesh(Arc::new(m)))
+        }
+        ColliderShape::HeightField(f) if upright => {
+            let heights = f.heights.iter().map(|h| h * pose.scale).collect();
+            let origin = pose.point(f.origin);
+            Some(ColliderShape::HeightField(Arc::new(HeightField::new(
+                origin,
+                f.size * pose.scale,
+                f.nx,
+                f.nz,
+                heights,
+            ))))
+        }
+        ColliderShape::Sphere { center, radius, container } => Some(ColliderShape::Sphere {
+            center: pose.point(*center),
+            radius: radius * pose.scale,
+            container: *container,
+        }),
+        _ => None,
+    };
+    match baked {
+        Some(shape) => {
+            c.shape = shape;
+            c
+        }
+        None => c.with_motion(motion),
+    }
+}
+
+/// A penalty on a two-sided mesh needs a reach: a sheet has no inside, so its distance is never
+/// below 0.
+pub(crate) fn check_penalty_on_sheet(c: &Collider, at: Option<Range<usize>>, ck: &mut Checker) {
+    if let (Some(p), ColliderShape::Mesh(m)) = (c.penalty, &c.shape)
+        && !m.is_solid()
+        && p.reach <= 0.0
+    {
+        ck.error(
+            "a penalty on a two-sided mesh needs a reach above 0",
+            at,
+            Some("a sheet has no inside: it pushes particles within `reach` of either side"),
+        );
     }
 }
 
@@ -230,7 +287,7 @@ pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Op
         return match grey_png(&path) {
             Ok((w, hgt, values)) => {
                 let heights = values.iter().map(|v| lo + (hi - lo) * v).collect();
-                Some(Arc::new(HeightField::new(origin, size, w, hgt, heights)))
+                finite_field(origin, size, w, hgt, heights, at, ck)
             }
             Err(why) => {
                 ck.error(
@@ -255,14 +312,20 @@ pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Op
             return None;
         }
         let gain = spec.gain.as_ref().map_or(0.5, |g| ck.positive(g, "the noise gain", ""));
-        let raw = HeightField::from_fn(origin, size, resolution, resolution, |x, z| {
-            HeightField::fbm(x, z, frequency, octaves, gain, spec.seed)
-        });
+        let nyquist = (resolution - 1) as f32 / (2.0 * sx.max(sz));
+        if frequency > nyquist {
+            ck.warn(
+                format!("noise of {frequency} cycles per metre is finer than the grid resolves ({nyquist} at most): it aliases"),
+                span_of(&spec.frequency),
+                "lower the frequency or raise the resolution",
+            );
+        }
+        let raw = samples(origin, size, resolution, |x, z| HeightField::fbm(x, z, frequency, octaves, gain, spec.seed));
         // Spread the samples over [low, high].
-        let (mn, mx) = raw.heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), h| (a.min(*h), b.max(*h)));
+        let (mn, mx) = raw.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), h| (a.min(*h), b.max(*h)));
         let span = (mx - mn).max(1e-12);
-        let heights = raw.heights.iter().map(|h| lo + (hi - lo) * (h - mn) / span).collect();
-        return Some(Arc::new(HeightField::new(origin, size, resolution, resolution, heights)));
+        let heights = raw.iter().map(|h| lo + (hi - lo) * (h - mn) / span).collect();
+        return finite_field(origin, size, resolution, resolution, heights, at, ck);
     }
     let f = s.formula.as_ref().expect("one source");
     let formula = match f.get_ref().as_str() {
@@ -281,9 +344,39 @@ pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Op
     };
     let amplitude = s.amplitude.as_ref().map_or(1.0, |a| ck.finite(*a.get_ref(), "amplitude", span_of(a)));
     let width = s.width.as_ref().map_or(0.25 * sx.min(sz), |w| ck.positive(w, "the formula's width", "metres"));
-    Some(Arc::new(HeightField::from_fn(origin, size, resolution, resolution, |x, z| {
-        lo + formula.eval(x, z, amplitude, width)
-    })))
+    let heights = samples(origin, size, resolution, |x, z| lo + formula.eval(x, z, amplitude, width));
+    finite_field(origin, size, resolution, resolution, heights, at, ck)
+}
+
+/// `f(x, z)` at the `n × n` nodes of the footprint.
+fn samples(origin: Vec3, size: Vec2, n: usize, f: impl Fn(f32, f32) -> f32) -> Vec<f32> {
+    let (dx, dz) = (size.x / (n - 1) as f32, size.y / (n - 1) as f32);
+    (0..n)
+        .flat_map(|j| (0..n).map(move |i| (origin.x + i as f32 * dx, origin.z + j as f32 * dz)))
+        .map(|(x, z)| f(x, z))
+        .collect()
+}
+
+/// The field, if every height is a finite number (huge sizes, frequencies or heights, or a
+/// vanishing width, can overflow).
+fn finite_field(
+    origin: Vec3,
+    size: Vec2,
+    nx: usize,
+    nz: usize,
+    heights: Vec<f32>,
+    at: Option<Range<usize>>,
+    ck: &mut Checker,
+) -> Option<Arc<HeightField>> {
+    if !origin.is_finite() || !size.is_finite() || heights.iter().any(|h| !h.is_finite()) {
+        ck.error(
+            "this height field's heights overflow to infinity or are not numbers",
+            at,
+            Some("check heights, size, frequency and width: they must stay well within f32's range"),
+        );
+        return None;
+    }
+    Some(Arc::new(HeightField::new(origin, size, nx, nz, heights)))
 }
 
 fn resolve(ck: &mut Checker, name: &Spanned<String>, what: &str) -> Option<std::path::PathBuf> {
@@ -316,6 +409,9 @@ fn grey_png(path: &Path) -> Result<(usize, usize, Vec<f32>), String> {
     };
     if w < 2 || h < 2 {
         return Err(format!("it is {w} × {h} pixels; a height field needs at least 2 × 2"));
+    }
+    if w > MAX_SAMPLES as usize || h > MAX_SAMPLES as usize {
+        return Err(format!("it is {w} × {h} pixels; a height field takes at most {MAX_SAMPLES} per side"));
     }
     let mut buf = vec![0; reader.output_buffer_size().ok_or("too large")?];
     let frame = reader.next_frame(&mut buf).map_err(|e| format!("not a readable PNG ({e})"))?;
@@ -450,6 +546,15 @@ fn load_ply(path: &Path) -> Result<MeshData, String> {
 
 /// One of lecture 001's procedural surfaces from a prop's `mesh` table.
 pub(crate) fn procedural(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<motes::Surface> {
+    let s = surface(m, at.clone(), ck)?;
+    if s.positions.iter().any(|p| !p.is_finite()) {
+        ck.error("this surface's points overflow to infinity or are not numbers", at, Some("check its numbers"));
+        return None;
+    }
+    Some(s)
+}
+
+fn surface(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<motes::Surface> {
     use motes::Surface;
     let segs = |s: &Option<u32>, d: u32| s.unwrap_or(d).clamp(3, 1024);
     Some(match m {
@@ -478,14 +583,14 @@ pub(crate) fn procedural(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checke
         MeshSpec::RibbonCandy { radius, height, amplitude, waves, segments } => Surface::ribbon_candy(
             ck.positive(radius, "the radius", "metres"),
             ck.positive(height, "the height", "metres"),
-            amplitude.unwrap_or(0.2 * radius.get_ref()),
-            waves.unwrap_or(6),
+            ck.finite(amplitude.unwrap_or(0.2 * radius.get_ref()), "amplitude", at.clone()),
+            waves.unwrap_or(6).min(1000),
             segs(segments, 128),
         ),
         MeshSpec::DoubleHelix { radius, height, turns, segments } => Surface::double_helix(
             ck.positive(radius, "the radius", "metres"),
             ck.positive(height, "the height", "metres"),
-            turns.unwrap_or(2.0),
+            ck.finite(turns.unwrap_or(2.0), "turns", at.clone()).clamp(-1000.0, 1000.0),
             segs(segments, 96),
         ),
         MeshSpec::Mobius { radius, width, segments } => Surface::mobius(
@@ -504,7 +609,7 @@ pub(crate) fn procedural(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checke
                 ck.error("the patch's corners must be finite", span_of(corners), None);
                 return None;
             }
-            let b = bulge.unwrap_or([0.0; 4]);
+            let b = bulge.unwrap_or([0.0; 4]).map(|x| ck.finite(x, "bulge", span_of(corners)));
             // Corners in order round the patch: (u, v) = (0, 0), (1, 0), (1, 1), (0, 1); each
             // edge a parabola from corner to corner, lifted by its bulge along +Y at its middle.
             let edge =

@@ -666,26 +666,19 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
             }
             PropShape::Mesh(m) => ColliderShape::Mesh(m.clone()),
             PropShape::HeightField(f) => ColliderShape::HeightField(f.clone()),
-            PropShape::Surface(m) => ColliderShape::Mesh(std::sync::Arc::new(m.to_tri_mesh())),
+            PropShape::Surface(m) => match m.to_tri_mesh() {
+                Ok(t) => ColliderShape::Mesh(std::sync::Arc::new(t)),
+                Err(e) => {
+                    ck.error(format!("this surface cannot be a collider: {e}"), at.clone(), Some("check its numbers"));
+                    return None;
+                }
+            },
         };
         let mut collider = crate::convert::response(ck, &c.resilience, &c.friction, c.kill, collider_shape);
         collider.scope = crate::convert::scope_of(sys, &c.emitters, ck);
         collider.penalty = c.penalty.as_ref().map(|p| crate::collider_config::penalty(p, ck));
-        // A still sphere at the origin stays a world-space sphere (the fast analytic path).
-        collider = match (&collider.shape, motion.is_moving()) {
-            (ColliderShape::Sphere { radius, .. }, false) if motion.transform.rotation.is_constant() => {
-                let pose = motion.pose(0.0);
-                Collider {
-                    shape: ColliderShape::Sphere {
-                        center: pose.translation,
-                        radius: radius * pose.scale,
-                        container: false,
-                    },
-                    ..collider
-                }
-            }
-            _ => collider.with_motion(motion.clone()),
-        };
+        crate::collider_config::check_penalty_on_sheet(&collider, at.clone(), ck);
+        let collider = crate::collider_config::place(collider, Some(motion.clone()));
         sys.colliders.push(collider);
     }
     Some(PropConfig { shape, motion, color, texture })

@@ -258,3 +258,45 @@ fn issue_17_lecture_001_surfaces_are_props_that_collide_as_themselves() {
         assert!(e.contains("t.toml:2:") && e.contains(says), "{body}: {e}");
     }
 }
+
+#[test]
+fn issue_17_hostile_numbers_in_new_shapes_are_errors_not_panics() {
+    for body in [
+        "[[collider]]\nheight_field = { noise = { frequency = 0.1 }, size = [4, 4], heights = [-3e38, 3e38] }",
+        "[[collider]]\nheight_field = { formula = \"hill\", size = [4, 4], width = 1e-30 }",
+        "[[collider]]\nheight_field = { formula = \"ripples\", size = [1e20, 1e20] }",
+        "[[prop]]\nmesh = { ribbon_candy = { radius = 1, height = 1, amplitude = nan } }\ncollide = true",
+        "[[prop]]\nmesh = { double_helix = { radius = 1, height = 1, turns = inf } }\ncollide = true",
+        "[[prop]]\nmesh = { coons = { corners = [[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]], bulge = [nan, 0, 0, 0] } }\ncollide = true",
+        "[[collider]]\nmesh = { file = \"builtin:cube\", solid = false }\npenalty = { stiffness = 10 }",
+    ] {
+        let r = std::panic::catch_unwind(|| motes_scene::load_str("t.toml", body, None));
+        let result = r.unwrap_or_else(|_| panic!("panicked on\n{body}"));
+        assert!(result.is_err(), "accepted\n{body}");
+    }
+}
+
+#[test]
+fn issue_17_noise_finer_than_the_grid_is_a_warning() {
+    let s = motes_scene::load_str(
+        "t.toml",
+        "[[collider]]\nheight_field = { noise = { frequency = 1e37 }, size = [4, 4] }\n",
+        None,
+    )
+    .unwrap_or_else(|e| panic!("{}", e.plain()));
+    let w = s.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>().join("; ");
+    assert!(w.contains("finer than the grid"), "{w}");
+}
+
+#[test]
+fn issue_17_a_still_placement_is_baked_into_meshes_and_height_fields() {
+    let text = "[[collider]]\nmesh = { file = \"builtin:cube\" }\nposition = [0, 5, 0]\n\
+[[collider]]\nheight_field = { formula = \"hill\", size = [4, 4] }\nposition = [10, 1, 0]\n";
+    let s = motes_scene::load_str("t.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let c = &s.system.colliders;
+    assert!(c[0].motion.is_none() && c[1].motion.is_none(), "baked, no motion left");
+    let ColliderShape::Mesh(m) = &c[0].shape else { panic!() };
+    assert!(m.contains(Vec3::new(0.0, 5.0, 0.0)) && !m.contains(Vec3::ZERO));
+    let ColliderShape::HeightField(f) = &c[1].shape else { panic!() };
+    assert!(f.covers(10.0, 0.0) && (f.height_at(10.0, 0.0) - 2.0).abs() < 1e-3);
+}

@@ -190,11 +190,19 @@ impl Collider {
                 (pose.to_local(p), Some((pose, m)))
             }
         };
-        let d_local = self.shape.signed_distance(local);
+        // A two-sided sheet pushes away from whichever side the particle is on.
+        let (d_local, n_local) = match &self.shape {
+            ColliderShape::Mesh(m) if !m.is_solid() => {
+                let (q, tri) = m.closest_point(local);
+                let gap = local - q;
+                (gap.length(), gap.try_normalize().unwrap_or(tri))
+            }
+            shape => (shape.signed_distance(local), shape.normal_at(local)),
+        };
         let (d, n, vc) = match pose {
-            None => (d_local, self.shape.normal_at(local), Vec3::ZERO),
+            None => (d_local, n_local, Vec3::ZERO),
             Some((pose, m)) => {
-                let n = pose.direction(self.shape.normal_at(local)).normalize_or(Vec3::Y);
+                let n = pose.direction(n_local).normalize_or(Vec3::Y);
                 // The surface's velocity there, from the pose a millisecond on.
                 let dt = 1e-3;
                 let vc = (m.pose(t + dt).point(local) - pose.point(local)) / dt;

@@ -189,5 +189,21 @@ mod tests {
         assert!(cap.first_hit(Vec3::ZERO, Vec3::new(0.0, 5.0, 0.0)).is_none());
         let n = cap.normal(Vec3::new(0.0, 1.0, 0.0));
         assert!((n - Vec3::Y).length() < 1e-3, "{n}");
+        // A cone of base radius 1 and height 1 (its side at 45°), hit horizontally at height
+        // 0.25 from x = 3: the side is at x = 0.75.
+        let cone = Primitive::Cylinder { radius: 1.0, top_radius: 0.0, height: 1.0 };
+        let s = cone.first_hit(Vec3::new(3.0, 0.25, 0.0), Vec3::new(-3.0, 0.25, 0.0)).unwrap();
+        assert!((s - 2.25 / 6.0).abs() < 1e-6, "{s}");
+        let n = cone.normal(Vec3::new(0.75, 0.25, 0.0));
+        assert!((n - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-3, "{n}");
+        // Down onto the cylinder's cap, and along the torus's axis onto nothing (its hole).
+        let cyl = Primitive::Cylinder { radius: 0.5, top_radius: 0.5, height: 2.0 };
+        let s = cyl.first_hit(Vec3::new(0.1, 5.0, 0.0), Vec3::new(0.1, 0.0, 0.0)).unwrap();
+        assert!((s - 0.6).abs() < 1e-6, "{s}");
+        let torus = Primitive::Torus { major: 2.0, minor: 0.5 };
+        assert!(torus.first_hit(Vec3::new(0.0, 3.0, 0.0), Vec3::new(0.0, -3.0, 0.0)).is_none());
+        // Straight down onto the tube's top at x = 2: y = 0.5.
+        let s = torus.first_hit(Vec3::new(2.0, 3.0, 0.0), Vec3::new(2.0, -3.0, 0.0)).unwrap();
+        assert!((s - 2.5 / 6.0).abs() < 1e-6, "{s}");
     }
 }

@@ -409,11 +409,12 @@ impl Surface {
 
     /// The triangles as a collider's mesh: solid when they close up (vertices welded by
     /// position), a two-sided sheet otherwise.
-    #[must_use]
-    pub fn to_tri_mesh(&self) -> crate::TriMesh {
+    ///
+    /// # Errors
+    /// No triangles, or a vertex not finite.
+    pub fn to_tri_mesh(&self) -> Result<crate::TriMesh, crate::MeshError> {
         crate::TriMesh::new(self.positions.clone(), self.triangles.clone(), true)
             .or_else(|_| crate::TriMesh::new(self.positions.clone(), self.triangles.clone(), false))
-            .expect("a surface of triangles")
     }
 
     /// Appends another mesh.
@@ -482,7 +483,7 @@ mod tests {
             for p in &m.positions {
                 assert!((p.length() - 1.5).abs() < 1e-4, "{name}: a vertex off the circumsphere");
             }
-            let t = m.to_tri_mesh();
+            let t = m.to_tri_mesh().unwrap();
             assert!(t.is_solid() && t.contains(Vec3::ZERO), "{name} closes up around its centre");
         }
         assert!(Surface::platonic("teapot", 1.0).is_none());
@@ -497,10 +498,10 @@ mod tests {
             let mid = (m.positions[i] + m.positions[49 + i]) * 0.5;
             assert!(mid.x.abs() < 1e-5 && mid.z.abs() < 1e-5, "ruling {i} misses the axis at {mid}");
         }
-        let t = m.to_tri_mesh();
+        let t = m.to_tri_mesh().unwrap();
         assert!(!t.is_solid(), "an open strip is a sheet");
         let mob = Surface::mobius(1.0, 0.4, 64);
-        assert!(!mob.to_tri_mesh().is_solid());
+        assert!(!mob.to_tri_mesh().unwrap().is_solid());
         // The Coons patch through four straight edges of the unit square is the square.
         let c = Surface::coons(
             |u| Vec3::new(u, 0.0, 0.0),

@@ -389,19 +389,28 @@ type EdgeUse = (i32, u32, (u32, u32));
 
 fn check_closed(vertices: &[Vec3], triangles: &[[u32; 3]]) -> Result<(), MeshError> {
     use std::collections::HashMap;
-    // Vertices are welded by position first, so files that repeat a vertex per face still close.
-    let mut weld: HashMap<[u32; 3], u32> = HashMap::new();
+    // Vertices are welded by position first (to a millionth of the mesh's size, so that a
+    // seam computed twice, as at θ = 0 and 2π, meets), so files that repeat a vertex per face
+    // still close.
+    let (lo, hi) = vertices.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let quantum = ((hi - lo).max_element() * 1e-6).max(f32::MIN_POSITIVE);
+    let mut weld: HashMap<[i64; 3], u32> = HashMap::new();
     let ids: Vec<u32> = vertices
         .iter()
         .map(|v| {
-            let key = v.to_array().map(f32::to_bits);
+            let key = ((*v - lo) / quantum).round().to_array().map(|x| x as i64);
             let next = weld.len() as u32;
             *weld.entry(key).or_insert(next)
         })
         .collect();
-    // For each undirected edge: uses a → b minus uses b → a, and the total.
+    // For each undirected edge: uses a → b minus uses b → a, and the total. Triangles that
+    // weld to a line or a point (a sphere's poles) have no edges.
     let mut edges: HashMap<(u32, u32), EdgeUse> = HashMap::new();
     for t in triangles {
+        let w = t.map(|i| ids[i as usize]);
+        if w[0] == w[1] || w[1] == w[2] || w[0] == w[2] {
+            continue;
+        }
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
             let (ia, ib) = (ids[a as usize], ids[b as usize]);
@@ -577,6 +586,14 @@ mod tests {
         let (q, n) = m.closest_point(Vec3::new(0.2, 0.9, 0.0));
         assert!((q - Vec3::new(0.2, 1.0, 0.0)).length() < 1e-6 && n == Vec3::Y);
         assert!((m.signed_distance(Vec3::new(0.0, 0.5, 0.0)) + 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn surfaces_with_computed_seams_and_poles_close_up() {
+        for m in [crate::Surface::sphere(1.0, 16, 12), crate::Surface::torus(1.0, 0.3, 24, 12)] {
+            let t = TriMesh::new(m.positions.clone(), m.triangles.clone(), true).unwrap();
+            assert!(t.contains(Vec3::new(0.0, 0.0, 0.0)) != t.contains(Vec3::new(1.0, 0.0, 0.0)));
+        }
     }
 
     #[test]

@@ -219,37 +219,38 @@ fn a_moving_paddle_bats_a_ball_with_the_relative_velocity_law() {
 
 #[test]
 fn a_collider_that_moves_onto_resting_particles_pushes_them_ahead() {
-    // A solid box sweeps at 3 m/s through a grid of still particles (no gravity): after every
-    // step, none is inside it.
+    // A solid box (analytic, then as a closed mesh) sweeps at 3 m/s through a grid of still
+    // particles (no gravity): after every step, none is inside it.
     let half = Vec3::new(0.2, 0.5, 0.5);
-    let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed: 1, capacity: 4096, ..Default::default() });
-    for i in 0..10 {
-        for j in 0..10 {
-            let p = Vec3::new(0.1 * i as f32, -0.4 + 0.09 * j as f32, 0.0);
-            sys.add_particle(NewParticle { position: p, lifetime: f32::INFINITY, ..Default::default() }).unwrap();
+    let (v, t) = box_mesh(-half, half);
+    let mesh = Arc::new(TriMesh::new(v, t, true).unwrap());
+    for shape in [ColliderShape::Box { min: -half, max: half, container: false }, ColliderShape::Mesh(mesh)] {
+        let mut sys = ParticleSystem::new(Settings { dt: 1e-3, seed: 1, capacity: 4096, ..Default::default() });
+        for i in 0..10 {
+            for j in 0..10 {
+                let p = Vec3::new(0.1 * i as f32, -0.4 + 0.09 * j as f32, 0.0);
+                sys.add_particle(NewParticle { position: p, lifetime: f32::INFINITY, ..Default::default() }).unwrap();
+            }
         }
-    }
-    let motion = Motion {
-        transform: AnimatedTransform {
-            translation: Curve::keys([(0.0, Vec3::new(-0.5, 0.0, 0.0)), (1.0, Vec3::new(2.5, 0.0, 0.0))]),
+        let motion = Motion {
+            transform: AnimatedTransform {
+                translation: Curve::keys([(0.0, Vec3::new(-0.5, 0.0, 0.0)), (1.0, Vec3::new(2.5, 0.0, 0.0))]),
+                ..Default::default()
+            },
             ..Default::default()
-        },
-        ..Default::default()
-    };
-    sys.colliders.push(
-        Collider { resilience: 0.0, ..Collider::new(ColliderShape::Box { min: -half, max: half, container: false }) }
-            .with_motion(motion),
-    );
-    for _ in 0..1000 {
-        sys.step().unwrap();
-        let cx = -0.5 + 3.0 * sys.time() as f32;
-        for p in sys.particles().positions() {
-            let q = (*p - Vec3::new(cx, 0.0, 0.0)).abs() - half;
-            assert!(q.max_element() >= -1e-4, "a particle at {p} is inside the box at x = {cx}");
+        };
+        sys.colliders.push(Collider { resilience: 0.0, ..Collider::new(shape.clone()) }.with_motion(motion));
+        for _ in 0..1000 {
+            sys.step().unwrap();
+            let cx = -0.5 + 3.0 * sys.time() as f32;
+            for p in sys.particles().positions() {
+                let q = (*p - Vec3::new(cx, 0.0, 0.0)).abs() - half;
+                assert!(q.max_element() >= -1e-4, "{shape:?}: a particle at {p} is inside the box at x = {cx}");
+            }
         }
+        // Everything the box met was pushed ahead of it, at least at its speed.
+        assert!(sys.particles().velocities().iter().all(|v| v.x >= 3.0 - 1e-3), "{shape:?}");
     }
-    // Everything the box met was pushed ahead of it, at least at its speed.
-    assert!(sys.particles().velocities().iter().all(|v| v.x >= 3.0 - 1e-3));
 }
 
 #[test]
