@@ -596,6 +596,45 @@ mod tests {
         }
     }
 
+    /// The tree against a linear scan of every triangle: random segments, long and short,
+    /// against a closed sphere of 1,152 triangles and the same triangles as a sheet.
+    #[test]
+    fn the_tree_finds_what_a_scan_of_every_triangle_finds() {
+        let s = crate::Surface::sphere(1.0, 24, 24);
+        let mut rng = crate::rng::Stream::new(11, 0);
+        for solid in [true, false] {
+            let m = TriMesh::new(s.positions.clone(), s.triangles.clone(), solid).unwrap();
+            let mut hits = 0;
+            for k in 0..3000 {
+                let p0 = Vec3::new(rng.signed(), rng.signed(), rng.signed()) * 1.6;
+                let reach = if k % 2 == 0 { 0.3 } else { 3.0 };
+                let p1 = p0 + Vec3::new(rng.signed(), rng.signed(), rng.signed()) * reach;
+                let d = p1 - p0;
+                let scan = (0..m.triangles().len())
+                    .filter_map(|t| {
+                        let (c, n) = m.triangle(t);
+                        let facing = d.dot(n);
+                        if n == Vec3::ZERO || (solid && facing >= 0.0) {
+                            return None;
+                        }
+                        segment_triangle_exact(p0, d, c).map(|s| (s, if facing < 0.0 { n } else { -n }))
+                    })
+                    .min_by(|a, b| a.0.total_cmp(&b.0));
+                let tree = m.first_hit(p0, p1);
+                match (scan, tree) {
+                    (Some(a), Some(b)) => {
+                        hits += 1;
+                        assert!((a.0 - b.0).abs() < 1e-5 && (a.1 - b.1).length() < 1e-5, "segment {k}: {a:?} vs {b:?}");
+                    }
+                    (None, Some(b)) => assert!(b.0 >= 0.0, "segment {k}"),
+                    (Some(a), None) => panic!("segment {k} ({solid}): the tree missed the hit at {}", a.0),
+                    (None, None) => {}
+                }
+            }
+            assert!(hits > 150, "{hits} hits");
+        }
+    }
+
     #[test]
     fn an_open_mesh_cannot_be_solid_but_can_be_a_sheet() {
         let (v, mut t) = box_mesh(Vec3::splat(-1.0), Vec3::splat(1.0));
