@@ -428,10 +428,19 @@ fn grey_png(path: &Path) -> Result<(usize, usize, Vec<f32>), String> {
 
 /// A mesh from a file (OBJ or PLY, resolved against the scene's folder) or a built-in one.
 pub(crate) fn mesh_file(file: &Spanned<String>, solid: bool, ck: &mut Checker) -> Option<Arc<TriMesh>> {
+    mesh_file_with_colors(file, solid, ck).map(|(m, _)| m)
+}
+
+/// [`mesh_file`] with the file's vertex colours (linear RGBA, from sRGB), if it has them.
+pub(crate) fn mesh_file_with_colors(
+    file: &Spanned<String>,
+    solid: bool,
+    ck: &mut Checker,
+) -> Option<(Arc<TriMesh>, Option<Vec<Vec4>>)> {
     let name = file.get_ref();
-    let (vertices, triangles) = if let Some(b) = name.strip_prefix("builtin:") {
+    let (vertices, triangles, colors) = if let Some(b) = name.strip_prefix("builtin:") {
         match crate::builtin_mesh::named(b) {
-            Some(m) => m,
+            Some((v, t)) => (v, t, None),
             None => {
                 ck.error(
                     format!("there is no built-in mesh \"{b}\""),
@@ -464,7 +473,7 @@ pub(crate) fn mesh_file(file: &Spanned<String>, solid: bool, ck: &mut Checker) -
         }
     };
     match TriMesh::new(vertices, triangles, solid) {
-        Ok(m) => Some(Arc::new(m)),
+        Ok(m) => Some((Arc::new(m), colors)),
         Err(e) => {
             let hint = match e {
                 motes::MeshError::NotClosed { .. } => {
@@ -478,23 +487,39 @@ pub(crate) fn mesh_file(file: &Spanned<String>, solid: bool, ck: &mut Checker) -
     }
 }
 
-type MeshData = (Vec<Vec3>, Vec<[u32; 3]>);
+/// Vertices, triangles, and vertex colours when the file has them.
+type MeshData = (Vec<Vec3>, Vec<[u32; 3]>, Option<Vec<Vec4>>);
+
+/// An sRGB colour channel in [0, 1] as linear light.
+fn linear(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
 
 fn load_obj(path: &Path) -> Result<MeshData, String> {
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let (models, _) = tobj::load_obj(path, &options).map_err(|e| format!("not a readable OBJ file ({e})"))?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
+    let mut colors = Vec::new();
+    let mut all_colored = true;
     for m in models {
         let base = vertices.len() as u32;
         let mesh = m.mesh;
         vertices.extend(mesh.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
         triangles.extend(mesh.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
+        if mesh.vertex_color.len() == mesh.positions.len() {
+            colors.extend(
+                mesh.vertex_color.chunks_exact(3).map(|c| Vec4::new(linear(c[0]), linear(c[1]), linear(c[2]), 1.0)),
+            );
+        } else {
+            all_colored = false;
+        }
     }
     if triangles.is_empty() {
         return Err("it has no faces".into());
     }
-    Ok((vertices, triangles))
+    Ok((vertices, triangles, (all_colored && !colors.is_empty()).then_some(colors)))
 }
 
 fn load_ply(path: &Path) -> Result<MeshData, String> {
@@ -518,10 +543,21 @@ fn load_ply(path: &Path) -> Result<MeshData, String> {
     };
     let verts = ply.payload.get("vertex").ok_or("it has no `vertex` element")?;
     let mut vertices = Vec::with_capacity(verts.len());
+    let mut colors = Vec::with_capacity(verts.len());
     for (i, v) in verts.iter().enumerate() {
         let c = |k: &str| v.get(k).and_then(num).ok_or_else(|| format!("vertex {i} has no numeric `{k}`"));
         vertices.push(Vec3::new(c("x")?, c("y")?, c("z")?));
+        // Colour as bytes (0–255, sRGB) or floats (0–1), alpha optional.
+        let channel = |k: &str| match v.get(k) {
+            Some(Property::UChar(b)) => Some(*b as f32 / 255.0),
+            Some(p) => num(p),
+            None => None,
+        };
+        if let (Some(r), Some(g), Some(b)) = (channel("red"), channel("green"), channel("blue")) {
+            colors.push(Vec4::new(linear(r), linear(g), linear(b), channel("alpha").unwrap_or(1.0).clamp(0.0, 1.0)));
+        }
     }
+    let colors = (colors.len() == vertices.len()).then_some(colors);
     let faces = ply.payload.get("face").ok_or("it has no `face` element (a point cloud is not a mesh)")?;
     let mut triangles = Vec::new();
     for (i, f) in faces.iter().enumerate() {
@@ -541,7 +577,7 @@ fn load_ply(path: &Path) -> Result<MeshData, String> {
             triangles.push([list[0] as u32, list[k] as u32, list[k + 1] as u32]);
         }
     }
-    Ok((vertices, triangles))
+    Ok((vertices, triangles, colors))
 }
 
 /// One of lecture 001's procedural surfaces from a prop's `mesh` table.

@@ -376,11 +376,28 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
                 radius: ck.positive(radius, "the Genesis sphere radius", "metres"),
                 growth: ck.finite(*growth, "growth", None),
             },
-            ShapeSpec::Mesh { file, volume } => match crate::collider_config::mesh_file(file, *volume, ck) {
-                Some(m) if *volume => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::volume(m))),
-                Some(m) => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::surface(&m))),
-                None => Shape::Point,
-            },
+            ShapeSpec::Mesh { file, volume, colors } => {
+                match crate::collider_config::mesh_file_with_colors(file, *volume, ck) {
+                    Some((m, vc)) => {
+                        let source =
+                            if *volume { motes::MeshSource::volume(m.clone()) } else { motes::MeshSource::surface(&m) };
+                        let source = match (colors, vc) {
+                            (false, _) => source,
+                            (true, Some(vc)) => source.with_vertex_colors(&m, &vc),
+                            (true, None) => {
+                                ck.error(
+                                    format!("the mesh {} has no vertex colours", file.get_ref()),
+                                    span_of(file),
+                                    Some("give colours per vertex (OBJ `v x y z r g b`, PLY red, green, blue), or drop `colors = true`"),
+                                );
+                                source
+                            }
+                        };
+                        Shape::Mesh(std::sync::Arc::new(source))
+                    }
+                    None => Shape::Point,
+                }
+            }
             ShapeSpec::HeightField(h) => match crate::collider_config::height_field(h, ck) {
                 Some(f) => Shape::Mesh(std::sync::Arc::new(motes::MeshSource::height_field(&f))),
                 None => Shape::Point,

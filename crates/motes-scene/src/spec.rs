@@ -527,6 +527,9 @@ pub enum ShapeSpec {
         file: Spanned<String>,
         #[serde(default)]
         volume: bool,
+        /// Births take the file's vertex colours (times the emitter's colour).
+        #[serde(default)]
+        colors: bool,
     },
     /// On a height field's surface by area.
     HeightField(Box<Spanned<HeightFieldSpec>>),

@@ -300,3 +300,42 @@ fn issue_17_a_still_placement_is_baked_into_meshes_and_height_fields() {
     let ColliderShape::HeightField(f) = &c[1].shape else { panic!() };
     assert!(f.covers(10.0, 0.0) && (f.height_at(10.0, 0.0) - 2.0).abs() < 1e-3);
 }
+
+#[test]
+fn issue_17_mesh_emitters_take_vertex_colours_from_obj_and_ply_files() {
+    let dir = temp_dir("colours");
+    // A square in y = 0, red on its x = 0 edge and blue on its x = 1 edge (sRGB in the files).
+    std::fs::write(
+        dir.join("sq.obj"),
+        "v 0 0 0 1 0 0\nv 1 0 0 0 0 1\nv 1 0 1 0 0 1\nv 0 0 1 1 0 0\nf 1 3 2\nf 1 4 3\n",
+    )
+    .unwrap();
+    let ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\nproperty list uchar int vertex_indices\n\
+end_header\n0 0 0 255 0 0\n1 0 0 0 0 255\n1 0 1 0 0 255\n0 0 1 255 0 0\n4 0 3 2 1\n";
+    std::fs::write(dir.join("sq.ply"), ply).unwrap();
+    for file in ["sq.obj", "sq.ply"] {
+        let text = format!(
+            "[simulation]\ndt = 0.01\n[[emitter]]\nshape = {{ mesh = {{ file = \"{file}\", colors = true }} }}\nbursts = [{{ count = 4000 }}]\nspeed = 0\nlifetime = 5\n"
+        );
+        let mut s = motes_scene::load_str("t.toml", &text, Some(dir.clone()))
+            .unwrap_or_else(|e| panic!("{file}: {}", e.plain()));
+        s.system.step().unwrap();
+        let p = s.system.particles();
+        assert_eq!(p.len(), 4000);
+        for (x, c) in p.positions().iter().zip(p.colors()) {
+            // Linear interpolation of linear red (1, 0, 0) and blue (0, 0, 1) across x.
+            assert!((c.x - (1.0 - x.x)).abs() < 1e-4 && (c.z - x.x).abs() < 1e-4 && c.y == 0.0, "{file}: {c} at {x}");
+        }
+    }
+    // Asking for colours a file does not have is an error at the key.
+    std::fs::write(dir.join("plain.obj"), "v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 3 2\n").unwrap();
+    let e = motes_scene::load_str(
+        "t.toml",
+        "[[emitter]]\nshape = { mesh = { file = \"plain.obj\", colors = true } }\n",
+        Some(dir),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("t.toml:2:") && e.contains("no vertex colours"), "{e}");
+}

@@ -315,7 +315,7 @@ impl Emitter {
             // Velocities of attached systems are relative to the parent's frame.
             pose.velocity = Vec3::ZERO;
         }
-        let (local, normal) = self.shape.sample(tau, rng);
+        let (local, normal, tint) = self.shape.sample_tinted(tau, rng);
         let axis = match self.direction {
             Direction::Normal => normal,
             Direction::Axis(a) => a.normalize_or(Vec3::Y),
@@ -328,7 +328,11 @@ impl Emitter {
             mass: self.mass.sample(tau, rng).max(1e-9),
             birth: 0.0,
             lifetime: self.lifetime.sample(tau, rng),
-            color: self.color.sample(tau, rng),
+            // Drawn here, in field order, so the streams stay as they were.
+            color: {
+                let c = self.color.sample(tau, rng);
+                tint.map_or(c, |t| t * c)
+            },
             size: self.size.sample(tau, rng).max(0.0),
             rotation: self.rotation.sample(tau, rng),
             spin: self.spin.sample(tau, rng),

@@ -5,7 +5,7 @@
 use crate::height_field::HeightField;
 use crate::rng::Stream;
 use crate::tri_mesh::TriMesh;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use std::sync::Arc;
 
 /// Triangles to draw from, with their cumulative areas.
@@ -17,6 +17,8 @@ pub struct MeshSource {
     cdf: Vec<f32>,
     /// For volume emission: the closed mesh to draw inside.
     volume: Option<Arc<TriMesh>>,
+    /// Linear RGBA at each triangle's corners, when the mesh has vertex colours.
+    colors: Option<Vec<[Vec4; 3]>>,
 }
 
 impl MeshSource {
@@ -69,7 +71,21 @@ impl MeshSource {
             *x /= total.max(f64::MIN_POSITIVE);
         }
         let cdf = cdf.into_iter().map(|x| x as f32).collect();
-        MeshSource { corners, normals, cdf, volume }
+        MeshSource { corners, normals, cdf, volume, colors: None }
+    }
+
+    /// The same source with `mesh`'s vertex colours (one per vertex, linear RGBA), which births
+    /// take, interpolated at their place (surface emission; inside a volume, the nearest
+    /// surface point's triangle is not looked for, so volume births get the mean colour).
+    ///
+    /// # Panics
+    /// If `colors` is not one per vertex of `mesh`, or the source is not `mesh`'s.
+    #[must_use]
+    pub fn with_vertex_colors(mut self, mesh: &TriMesh, colors: &[Vec4]) -> Self {
+        assert_eq!(colors.len(), mesh.vertices().len(), "one colour per vertex");
+        assert_eq!(self.corners.len(), mesh.triangles().len(), "the source of this mesh");
+        self.colors = Some(mesh.triangles().iter().map(|t| t.map(|i| colors[i as usize])).collect());
+        self
     }
 
     /// How many triangles it draws from.
@@ -88,6 +104,26 @@ impl MeshSource {
     #[must_use]
     pub fn pick(&self, u: f32) -> usize {
         self.cdf.partition_point(|&c| c <= u).min(self.cdf.len() - 1)
+    }
+
+    /// One birth place, its normal and its colour (if the source has vertex colours).
+    pub fn sample_tinted(&self, rng: &mut Stream) -> (Vec3, Vec3, Option<Vec4>) {
+        let Some(colors) = &self.colors else {
+            let (p, n) = self.sample(rng);
+            return (p, n, None);
+        };
+        if self.volume.is_some() {
+            let (p, n) = self.sample(rng);
+            let mean = colors.iter().flatten().copied().sum::<Vec4>() / (3 * colors.len()) as f32;
+            return (p, n, Some(mean));
+        }
+        let t = self.pick(rng.unit());
+        let [a, b, c] = self.corners[t];
+        let (r1, r2) = (rng.unit().sqrt(), rng.unit());
+        let w = [1.0 - r1, r1 * (1.0 - r2), r1 * r2];
+        let p = a * w[0] + b * w[1] + c * w[2];
+        let [ca, cb, cc] = colors[t];
+        (p, self.normals[t], Some(ca * w[0] + cb * w[1] + cc * w[2]))
     }
 
     /// One birth place and its normal.

@@ -118,6 +118,18 @@ impl Shape {
         }
     }
 
+    /// [`Shape::sample`], with the birth place's colour when the shape has one (a mesh with
+    /// vertex colours).
+    pub fn sample_tinted(&self, t: f32, rng: &mut Stream) -> (Vec3, Vec3, Option<glam::Vec4>) {
+        match self {
+            Shape::Mesh(m) => m.sample_tinted(rng),
+            _ => {
+                let (p, n) = self.sample(t, rng);
+                (p, n, None)
+            }
+        }
+    }
+
     /// Polar angle (radians from +Y) of the Genesis ring at emitter time `t`.
     #[must_use]
     pub fn genesis_polar_angle(radius: f32, growth: f32, t: f32) -> f32 {
