@@ -120,6 +120,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
     ),
     ("sand", "sand poured into a mesh bowl, sliding down its wall", include_str!("../../../scenes/sand.toml")),
     (
+        "torch",
+        "a torch swung through the air, its flame emitted per metre of its path",
+        include_str!("../../../scenes/torch.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

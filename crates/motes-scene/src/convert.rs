@@ -405,6 +405,16 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         };
     }
     em.transform = transform(e, ck);
+    if let Some(r) = &e.per_metre {
+        em.per_metre = ck.non_negative(r, "per_metre");
+        if em.per_metre > 0.0 && em.transform.translation.is_constant() {
+            ck.warn(
+                "per_metre emits along the emitter's keyed path, but its position does not move",
+                span_of(r),
+                "key its position, [{ t = 0, value = [..] }, { t = 2, value = [..] }], or use rate",
+            );
+        }
+    }
     if let Some(d) = &e.direction {
         em.direction = match d.get_ref() {
             DirectionSpec::Named(s) if s == "normal" => Direction::Normal,

@@ -187,6 +187,12 @@ pub fn alive(scene: &Scene, span: f64) -> AliveEstimate {
             let tau = at(j) - f64::from(em.start);
             if tau >= 0.0 && em.duration.is_none_or(|d| tau < f64::from(d)) {
                 *b += f64::from(em.rate.eval(tau as f32).max(0.0)) * h;
+                // Births per metre of the keyed path travelled in the interval.
+                if em.per_metre > 0.0 {
+                    let path = &em.transform.translation;
+                    let moved = path.arc_length((tau + h) as f32) - path.arc_length(tau as f32);
+                    *b += f64::from(em.per_metre) * moved;
+                }
             }
         }
         for burst in &em.bursts {

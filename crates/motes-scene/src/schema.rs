@@ -104,6 +104,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.value", k("m", -20.0, 20.0, false, "key value")),
     ("emitter.axis", k("", -1.0, 1.0, false, "axis")),
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
+    ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
     ("emitter.a", k("m", -20.0, 20.0, false, "line start")),
     ("emitter.b", k("m", -20.0, 20.0, false, "line end")),
     // [[force]]: each kind's keys are in its file under forces/; these are every force's.

@@ -595,6 +595,8 @@ pub struct BurstSpec {
 #[serde(deny_unknown_fields)]
 pub struct EmitterSpec {
     pub name: Option<Spanned<String>>,
+    /// Births per metre of the keyed path the emitter travels.
+    pub per_metre: Option<Spanned<f32>>,
     pub shape: Option<ShapeSpec>,
     pub position: Option<Spanned<PositionSpec>>,
     pub rotation: Option<Spanned<RotationSpec>>,

@@ -339,3 +339,15 @@ end_header\n0 0 0 255 0 0\n1 0 0 0 0 255\n1 0 1 0 0 255\n0 0 1 255 0 0\n4 0 3 2 
     .to_string();
     assert!(e.contains("t.toml:2:") && e.contains("no vertex colours"), "{e}");
 }
+
+#[test]
+fn issue_18_per_metre_loads_and_warns_on_a_still_emitter() {
+    let text = "[[emitter]]\nposition = [{ t = 0, value = [0, 0, 0] }, { t = 1, value = [2, 0, 0] }]\nper_metre = 50\n";
+    let s = motes_scene::load_str("t.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    assert_eq!(s.system.emitters[0].per_metre, 50.0);
+    assert!(!s.warnings.iter().any(|w| w.message.contains("does not move")));
+    let s = motes_scene::load_str("t.toml", "[[emitter]]\nper_metre = 50\n", None).unwrap();
+    assert!(s.warnings.iter().any(|w| w.message.contains("does not move")));
+    let e = motes_scene::load_str("t.toml", "[[emitter]]\nper_metre = -1\n", None).unwrap_err().to_string();
+    assert!(e.contains("t.toml:2:") && e.contains("per_metre"), "{e}");
+}

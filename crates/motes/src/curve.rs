@@ -117,6 +117,48 @@ impl Curve<Vec3> {
     }
 }
 
+impl Curve<Vec3> {
+    /// The length of the path the curve traces from its start to `t` (metres for a position
+    /// curve): 0 for a constant, the sum of the key segments' lengths up to `t` otherwise.
+    #[must_use]
+    pub fn arc_length(&self, t: f32) -> f64 {
+        let Curve::Keys(keys) = self else { return 0.0 };
+        let mut total = 0.0f64;
+        for w in keys.windows(2) {
+            let (k0, k1) = (&w[0], &w[1]);
+            if t <= k0.t {
+                break;
+            }
+            let seg = (k1.value - k0.value).length() as f64;
+            if t >= k1.t || k1.t <= k0.t {
+                total += seg;
+            } else {
+                total += seg * ((t - k0.t) / (k1.t - k0.t)) as f64;
+                break;
+            }
+        }
+        total
+    }
+
+    /// The first time at which the path has length `length` (the inverse of
+    /// [`Curve::arc_length`]), or `None` past its end.
+    #[must_use]
+    pub fn time_at_length(&self, length: f64) -> Option<f32> {
+        let Curve::Keys(keys) = self else { return None };
+        let mut total = 0.0f64;
+        for w in keys.windows(2) {
+            let (k0, k1) = (&w[0], &w[1]);
+            let seg = (k1.value - k0.value).length() as f64;
+            if seg > 0.0 && total + seg >= length {
+                let f = ((length - total) / seg).clamp(0.0, 1.0) as f32;
+                return Some(k0.t + (k1.t - k0.t) * f);
+            }
+            total += seg;
+        }
+        None
+    }
+}
+
 /// The segment holding `t` and the fraction along it; `s == 0` means "exactly key `i`".
 fn locate<T>(keys: &[Key<T>], t: f32) -> (usize, f32) {
     let last = keys.len() - 1;
@@ -144,6 +186,17 @@ mod tests {
         assert_eq!(c.eval(1.0), 2.0);
         assert_eq!(c.eval(2.5), 1.5);
         assert_eq!(c.eval(9.0), 0.0);
+    }
+
+    #[test]
+    fn arc_length_and_its_inverse_follow_the_keys() {
+        let c = Curve::keys([(0.0, Vec3::ZERO), (1.0, Vec3::new(3.0, 4.0, 0.0)), (3.0, Vec3::new(3.0, 4.0, 10.0))]);
+        assert_eq!(c.arc_length(0.5), 2.5);
+        assert_eq!(c.arc_length(2.0), 10.0);
+        assert_eq!(c.arc_length(9.0), 15.0);
+        assert_eq!(c.time_at_length(2.5), Some(0.5));
+        assert_eq!(c.time_at_length(10.0), Some(2.0));
+        assert_eq!(c.time_at_length(16.0), None);
     }
 
     #[test]

@@ -92,6 +92,10 @@ pub struct Emitter {
     /// Birth rate in particles per second over emitter time; births per step are Poisson.
     /// Default 0.
     pub rate: Curve<f32>,
+    /// Births per metre the emitter's keyed position travels, on top of the rate: one exactly
+    /// every 1/`per_metre` metres of its path, at the instant it gets there, so a moving torch
+    /// leaves an evenly spaced trail whatever its speed. Default 0 (none).
+    pub per_metre: f32,
     /// Bursts on top of the rate. Default none.
     pub bursts: Vec<Burst>,
     /// Most particles of this emitter alive at once; `None` is unlimited. Default `None`.
@@ -149,6 +153,7 @@ impl Default for Emitter {
             spin: Distribution::Constant(0.0),
             color: ColorDistribution::default(),
             rate: Curve::Constant(0.0),
+            per_metre: 0.0,
             bursts: Vec::new(),
             max_alive: None,
             inherit_velocity: 0.0,
@@ -257,6 +262,20 @@ impl Emitter {
                 // 1 − (1 − v)^(1/m), without cancellation for m up to u64::MAX.
                 u += (1.0 - u) * -f64::exp_m1(f64::ln_1p(-v) / (n - k) as f64);
                 offsets.push(a + (b - a) * u as f32);
+            }
+        }
+        // Distance: births at every 1/ρ metres of the path in [a, b), found from the path's
+        // length (no state to carry, so a resumed run places them the same).
+        if self.per_metre > 0.0 && frame.is_none() {
+            let path = &self.transform.translation;
+            let rho = self.per_metre as f64;
+            let (k0, k1) = ((rho * path.arc_length(a)).floor() as u64, (rho * path.arc_length(b)).floor() as u64);
+            let count = k1.saturating_sub(k0);
+            asked = asked.saturating_add(count);
+            for k in (k0 + 1..=k1).take(room.saturating_add(1)) {
+                if let Some(tau) = path.time_at_length(k as f64 / rho) {
+                    offsets.push(tau.clamp(a, b));
+                }
             }
         }
         for burst in &self.bursts {
