@@ -63,7 +63,44 @@ const VELOCITY: Vec4 = Vec4::new(0.3, 0.9, 1.0, 0.7);
 /// drawing of unbounded things (planes), metres.
 pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
     for c in &sys.colliders {
-        // Meshes, height fields, primitives and placed or moving colliders: their box at `t`.
+        // Meshes and height fields as wireframes where they are at `t`; primitives, distance
+        // grids and placed or moving analytic shapes as their box.
+        let pose = c.pose(t);
+        match &c.shape {
+            ColliderShape::Mesh(m) if m.triangles().len() <= 20_000 => {
+                let v = m.vertices();
+                for tri in m.triangles() {
+                    for k in 0..3 {
+                        let (a, b) = (tri[k] as usize, tri[(k + 1) % 3] as usize);
+                        out.segment(pose.point(v[a]), pose.point(v[b]), COLLIDER);
+                    }
+                }
+                continue;
+            }
+            ColliderShape::HeightField(f) => {
+                // About 32 grid lines each way, following the surface.
+                let cell = f.cell();
+                let step_i = (f.nx / 32).max(1);
+                let step_j = (f.nz / 32).max(1);
+                let at = |i: usize, j: usize| {
+                    pose.point(
+                        f.origin + motes::Vec3::new(i as f32 * cell.x, f.heights[j * f.nx + i], j as f32 * cell.y),
+                    )
+                };
+                for j in (0..f.nz).step_by(step_j) {
+                    for i in 0..f.nx - 1 {
+                        out.segment(at(i, j), at(i + 1, j), COLLIDER);
+                    }
+                }
+                for i in (0..f.nx).step_by(step_i) {
+                    for j in 0..f.nz - 1 {
+                        out.segment(at(i, j), at(i, j + 1), COLLIDER);
+                    }
+                }
+                continue;
+            }
+            _ => {}
+        }
         if c.motion.is_some() || c.shape.lifts_off() {
             if let Some((lo, hi)) = c.world_bounds(t) {
                 out.aabb(lo, hi, COLLIDER);
@@ -201,4 +238,40 @@ pub fn prop_triangles(props: &[PropConfig], t: f32) -> Vec<f32> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    /// The segments' end points, from the 7 floats per vertex (x, y, z, r, g, b, a).
+    fn points(l: &Lines) -> Vec<Vec3> {
+        l.0.chunks(7).map(|v| Vec3::new(v[0], v[1], v[2])).collect()
+    }
+
+    #[test]
+    fn meshes_and_height_fields_are_drawn_where_they_are() {
+        let (v, t) = motes::tri_mesh::box_mesh(Vec3::splat(-1.0), Vec3::splat(1.0));
+        let cube = motes::TriMesh::new(v, t, true).unwrap();
+        let mut sys = ParticleSystem::new(Default::default());
+        let at = motes::AnimatedTransform::at(Vec3::new(5.0, 0.0, 0.0));
+        sys.colliders.push(
+            motes::Collider::new(ColliderShape::Mesh(Arc::new(cube)))
+                .with_motion(motes::Motion { transform: at, ..Default::default() }),
+        );
+        let mut lines = Lines::default();
+        scene_lines(&mut lines, &sys, 0.0, 10.0);
+        let p = points(&lines);
+        assert_eq!(p.len(), 12 * 3 * 2, "every triangle's edges");
+        assert!(p.iter().all(|q| (q.x - 5.0).abs() <= 1.0 + 1e-5 && q.y.abs() <= 1.0 + 1e-5), "around x = 5");
+
+        let f = motes::HeightField::from_fn(Vec3::new(-1.0, 0.0, -1.0), motes::Vec2::new(2.0, 2.0), 5, 5, |x, _| x);
+        let mut sys = ParticleSystem::new(Default::default());
+        sys.colliders.push(motes::Collider::new(ColliderShape::HeightField(Arc::new(f))));
+        let mut lines = Lines::default();
+        scene_lines(&mut lines, &sys, 0.0, 10.0);
+        let p = points(&lines);
+        assert!(!p.is_empty() && p.iter().all(|q| (q.y - q.x).abs() < 1e-5), "on the surface y = x");
+    }
 }
