@@ -319,11 +319,7 @@ pub fn describe(s: &Scene) -> Vec<String> {
                 if m.is_solid() { "a solid mesh" } else { "a two-sided mesh" },
                 m.triangles().len()
             ),
-            ColliderShape::Sdf(_) => String::new(),
-        };
-        let what = match &c.shape {
-            ColliderShape::Sdf(g) => format!("{what}a distance grid of {} m cells", num(g.cell())),
-            _ => what,
+            ColliderShape::Sdf(g) => format!("a distance grid of {} m cells", num(g.cell())),
         };
         let placed = match &c.motion {
             None => String::new(),

@@ -320,7 +320,9 @@ pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Op
                 "lower the frequency or raise the resolution",
             );
         }
-        let raw = samples(origin, size, resolution, |x, z| HeightField::fbm(x, z, frequency, octaves, gain, spec.seed));
+        let raw = HeightField::sample_grid(origin, size, resolution, resolution, |x, z| {
+            HeightField::fbm(x, z, frequency, octaves, gain, spec.seed)
+        });
         // Spread the samples over [low, high].
         let (mn, mx) = raw.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), h| (a.min(*h), b.max(*h)));
         let span = (mx - mn).max(1e-12);
@@ -344,17 +346,10 @@ pub(crate) fn height_field(h: &Spanned<HeightFieldSpec>, ck: &mut Checker) -> Op
     };
     let amplitude = s.amplitude.as_ref().map_or(1.0, |a| ck.finite(*a.get_ref(), "amplitude", span_of(a)));
     let width = s.width.as_ref().map_or(0.25 * sx.min(sz), |w| ck.positive(w, "the formula's width", "metres"));
-    let heights = samples(origin, size, resolution, |x, z| lo + formula.eval(x, z, amplitude, width));
+    let heights = HeightField::sample_grid(origin, size, resolution, resolution, |x, z| {
+        lo + formula.eval(x, z, amplitude, width)
+    });
     finite_field(origin, size, resolution, resolution, heights, at, ck)
-}
-
-/// `f(x, z)` at the `n × n` nodes of the footprint.
-fn samples(origin: Vec3, size: Vec2, n: usize, f: impl Fn(f32, f32) -> f32) -> Vec<f32> {
-    let (dx, dz) = (size.x / (n - 1) as f32, size.y / (n - 1) as f32);
-    (0..n)
-        .flat_map(|j| (0..n).map(move |i| (origin.x + i as f32 * dx, origin.z + j as f32 * dz)))
-        .map(|(x, z)| f(x, z))
-        .collect()
 }
 
 /// The field, if every height is a finite number (huge sizes, frequencies or heights, or a
@@ -528,19 +523,7 @@ fn load_ply(path: &Path) -> Result<MeshData, String> {
     let ply = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new()
         .read_ply(&mut f)
         .map_err(|e| format!("not a readable PLY file ({e})"))?;
-    let num = |p: &Property| -> Option<f32> {
-        Some(match *p {
-            Property::Float(v) => v,
-            Property::Double(v) => v as f32,
-            Property::Int(v) => v as f32,
-            Property::UInt(v) => v as f32,
-            Property::Short(v) => v as f32,
-            Property::UShort(v) => v as f32,
-            Property::Char(v) => v as f32,
-            Property::UChar(v) => v as f32,
-            _ => return None,
-        })
-    };
+    let num = |p: &Property| crate::initial::ply_number(p).map(|x| x as f32);
     let verts = ply.payload.get("vertex").ok_or("it has no `vertex` element")?;
     let mut vertices = Vec::with_capacity(verts.len());
     let mut colors = Vec::with_capacity(verts.len());

@@ -245,26 +245,29 @@ pub(crate) fn load_into(path: &Path, sys: &mut ParticleSystem, max_bytes: u64) -
 }
 
 /// The PLY `vertex` element, properties named as the CSV columns.
-fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
+/// A PLY scalar property as a number (`None` for lists).
+pub(crate) fn ply_number(p: &ply_rs::ply::Property) -> Option<f64> {
     use ply_rs::ply::Property;
+    Some(match *p {
+        Property::Float(v) => v as f64,
+        Property::Double(v) => v,
+        Property::Int(v) => v as f64,
+        Property::UInt(v) => v as f64,
+        Property::Short(v) => v as f64,
+        Property::UShort(v) => v as f64,
+        Property::Char(v) => v as f64,
+        Property::UChar(v) => v as f64,
+        _ => return None,
+    })
+}
+
+fn load_ply(path: &Path, sys: &mut ParticleSystem) -> Result<usize, String> {
     let mut f = std::fs::File::open(path).map_err(|e| e.to_string())?;
     let ply = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new()
         .read_ply(&mut f)
         .map_err(|e| format!("not a readable PLY file: {e}"))?;
     let Some(verts) = ply.payload.get("vertex") else { return Err("the PLY file has no `vertex` element".into()) };
-    let num = |p: &Property| -> Option<f64> {
-        Some(match *p {
-            Property::Float(v) => v as f64,
-            Property::Double(v) => v,
-            Property::Int(v) => v as f64,
-            Property::UInt(v) => v as f64,
-            Property::Short(v) => v as f64,
-            Property::UShort(v) => v as f64,
-            Property::Char(v) => v as f64,
-            Property::UChar(v) => v as f64,
-            _ => return None,
-        })
-    };
+    let num = ply_number;
     if let Some(first) = verts.first() {
         check_header(first.keys().map(String::as_str))?;
     }

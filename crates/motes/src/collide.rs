@@ -23,8 +23,8 @@ fn flag_candidates(c: &Collider, pose: Option<(Pose, Pose)>, prev: &[Vec3], pos:
     if let Some((a, b)) = pose {
         match c.shape.bounds() {
             Some((lo, hi)) => {
-                let (a0, a1) = world_box(&a, lo, hi);
-                let (b0, b1) = world_box(&b, lo, hi);
+                let (a0, a1) = a.bounds_of(lo, hi);
+                let (b0, b1) = b.bounds_of(lo, hi);
                 overlap_flags(prev, pos, a0.min(b0), a1.max(b1), flags);
             }
             None => flags.fill(1),
@@ -53,22 +53,6 @@ fn flag_candidates(c: &Collider, pose: Option<(Pose, Pose)>, prev: &[Vec3], pos:
             overlap_flags(prev, pos, lo, hi, flags)
         }
     }
-}
-
-/// The world box of the local box `[lo, hi]` under `pose`.
-fn world_box(pose: &Pose, lo: Vec3, hi: Vec3) -> (Vec3, Vec3) {
-    let (mut a, mut b) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
-    for k in 0..8 {
-        let c = Vec3::new(
-            if k & 1 == 0 { lo.x } else { hi.x },
-            if k & 2 == 0 { lo.y } else { hi.y },
-            if k & 4 == 0 { lo.z } else { hi.z },
-        );
-        let w = pose.point(c);
-        a = a.min(w);
-        b = b.max(w);
-    }
-    (a, b)
 }
 
 fn overlap_flags(prev: &[Vec3], pos: &[Vec3], min: Vec3, max: Vec3, flags: &mut [u8]) {

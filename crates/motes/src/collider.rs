@@ -178,42 +178,48 @@ impl Collider {
         }
     }
 
-    /// The penalty force on a particle at `p` moving at `v` at time `t` (zero without a
-    /// [`Penalty`], or beyond its reach), newtons.
-    #[must_use]
-    pub fn penalty_force(&self, p: Vec3, v: Vec3, t: f32) -> Vec3 {
-        let Some(k) = self.penalty else { return Vec3::ZERO };
-        let (local, pose) = match &self.motion {
-            None => (p, None),
-            Some(m) => {
-                let pose = m.pose(t);
-                (pose.to_local(p), Some((pose, m)))
+    /// Adds the penalty force on each particle (positions `pos`, velocities `vel`) for which
+    /// `acts(i)` holds into `force`, at time `t`: the collider's pose is found once for all.
+    pub fn add_penalty_forces(
+        &self,
+        t: f32,
+        pos: &[Vec3],
+        vel: &[Vec3],
+        acts: impl Fn(usize) -> bool,
+        force: &mut [Vec3],
+    ) {
+        let Some(k) = self.penalty else { return };
+        // The pose now and a millisecond on: the surface's velocity at a point is their
+        // difference over that millisecond.
+        let dt = 1e-3;
+        let poses = self.motion.as_ref().map(|m| (m.pose(t), m.pose(t + dt)));
+        for (i, ((p, v), f)) in pos.iter().zip(vel).zip(force.iter_mut()).enumerate() {
+            if !acts(i) {
+                continue;
             }
-        };
-        // A two-sided sheet pushes away from whichever side the particle is on.
-        let (d_local, n_local) = match &self.shape {
-            ColliderShape::Mesh(m) if !m.is_solid() => {
-                let (q, tri) = m.closest_point(local);
-                let gap = local - q;
-                (gap.length(), gap.try_normalize().unwrap_or(tri))
+            let local = poses.map_or(*p, |(now, _)| now.to_local(*p));
+            // A two-sided sheet pushes away from whichever side the particle is on.
+            let (d_local, n_local) = match &self.shape {
+                ColliderShape::Mesh(m) if !m.is_solid() => {
+                    let (q, tri) = m.closest_point(local);
+                    let gap = local - q;
+                    (gap.length(), gap.try_normalize().unwrap_or(tri))
+                }
+                shape => (shape.signed_distance(local), shape.normal_at(local)),
+            };
+            let (d, n, vc) = match poses {
+                None => (d_local, n_local, Vec3::ZERO),
+                Some((now, next)) => (
+                    d_local * now.scale,
+                    now.direction(n_local).normalize_or(Vec3::Y),
+                    (next.point(local) - now.point(local)) / dt,
+                ),
+            };
+            if d < k.reach {
+                let push = k.stiffness * (k.reach - d) - k.damping * (*v - vc).dot(n);
+                *f += n * push.max(0.0);
             }
-            shape => (shape.signed_distance(local), shape.normal_at(local)),
-        };
-        let (d, n, vc) = match pose {
-            None => (d_local, n_local, Vec3::ZERO),
-            Some((pose, m)) => {
-                let n = pose.direction(n_local).normalize_or(Vec3::Y);
-                // The surface's velocity there, from the pose a millisecond on.
-                let dt = 1e-3;
-                let vc = (m.pose(t + dt).point(local) - pose.point(local)) / dt;
-                (d_local * pose.scale, n, vc)
-            }
-        };
-        if d >= k.reach {
-            return Vec3::ZERO;
         }
-        let push = k.stiffness * (k.reach - d) - k.damping * (v - vc).dot(n);
-        n * push.max(0.0)
     }
 
     /// The world box `(min, max)` the collider occupies at `t`, or `None` when it is unbounded
@@ -222,19 +228,7 @@ impl Collider {
     pub fn world_bounds(&self, t: f32) -> Option<(Vec3, Vec3)> {
         let (lo, hi) = self.shape.bounds()?;
         let Some(m) = &self.motion else { return Some((lo, hi)) };
-        let pose = m.pose(t);
-        let (mut a, mut b) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
-        for k in 0..8 {
-            let c = Vec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            let w = pose.point(c);
-            a = a.min(w);
-            b = b.max(w);
-        }
-        Some((a, b))
+        Some(m.pose(t).bounds_of(lo, hi))
     }
 }
 

@@ -64,6 +64,13 @@ impl HeightField {
     /// A field sampled from `f(x, z)` (world x and z, returning the height above `origin.y`).
     #[must_use]
     pub fn from_fn(origin: Vec3, size: Vec2, nx: usize, nz: usize, f: impl Fn(f32, f32) -> f32) -> Self {
+        HeightField::new(origin, size, nx, nz, Self::sample_grid(origin, size, nx, nz, f))
+    }
+
+    /// `f(x, z)` at the `nx × nz` nodes over the footprint at `origin` of `size`, row-major as
+    /// [`HeightField::heights`] (the values are not checked: a loader checks them first).
+    #[must_use]
+    pub fn sample_grid(origin: Vec3, size: Vec2, nx: usize, nz: usize, f: impl Fn(f32, f32) -> f32) -> Vec<f32> {
         let (dx, dz) = (size.x / (nx - 1) as f32, size.y / (nz - 1) as f32);
         let mut heights = Vec::with_capacity(nx * nz);
         for j in 0..nz {
@@ -71,7 +78,7 @@ impl HeightField {
                 heights.push(f(origin.x + i as f32 * dx, origin.z + j as f32 * dz));
             }
         }
-        HeightField::new(origin, size, nx, nz, heights)
+        heights
     }
 
     /// Fractal Brownian motion of seeded gradient noise: `octaves` layers of Perlin noise, each

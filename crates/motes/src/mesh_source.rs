@@ -44,16 +44,9 @@ impl MeshSource {
     /// Uniform by area over a height field's surface (its triangulation), normals up.
     #[must_use]
     pub fn height_field(f: &HeightField) -> Self {
-        let c = f.cell();
-        let at = |i: usize, j: usize| f.origin + Vec3::new(i as f32 * c.x, f.heights[j * f.nx + i], j as f32 * c.y);
-        let mut corners = Vec::with_capacity(2 * (f.nx - 1) * (f.nz - 1));
-        for j in 0..f.nz - 1 {
-            for i in 0..f.nx - 1 {
-                let (a, b, cc, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-                corners.push([a, cc, b]);
-                corners.push([a, d, cc]);
-            }
-        }
+        // The triangulation the renderer draws and the collider walks.
+        let s = crate::surface::Surface::height_field(f);
+        let corners: Vec<[Vec3; 3]> = s.triangles.iter().map(|t| t.map(|i| s.positions[i as usize])).collect();
         let normals = corners.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).normalize_or(Vec3::Y)).collect();
         Self::from_triangles(corners, normals, None)
     }
@@ -117,13 +110,17 @@ impl MeshSource {
             let mean = colors.iter().flatten().copied().sum::<Vec4>() / (3 * colors.len()) as f32;
             return (p, n, Some(mean));
         }
-        let t = self.pick(rng.unit());
+        let (t, w) = self.surface_point(rng);
         let [a, b, c] = self.corners[t];
-        let (r1, r2) = (rng.unit().sqrt(), rng.unit());
-        let w = [1.0 - r1, r1 * (1.0 - r2), r1 * r2];
-        let p = a * w[0] + b * w[1] + c * w[2];
         let [ca, cb, cc] = colors[t];
-        (p, self.normals[t], Some(ca * w[0] + cb * w[1] + cc * w[2]))
+        (a * w[0] + b * w[1] + c * w[2], self.normals[t], Some(ca * w[0] + cb * w[1] + cc * w[2]))
+    }
+
+    /// A triangle picked by area and the barycentric weights of a point uniform on it.
+    fn surface_point(&self, rng: &mut Stream) -> (usize, [f32; 3]) {
+        let t = self.pick(rng.unit());
+        let (r1, r2) = (rng.unit().sqrt(), rng.unit());
+        (t, [1.0 - r1, r1 * (1.0 - r2), r1 * r2])
     }
 
     /// One birth place and its normal.
@@ -138,11 +135,9 @@ impl MeshSource {
             }
             // A mesh that fills almost none of its box: fall back to its surface.
         }
-        let t = self.pick(rng.unit());
+        let (t, w) = self.surface_point(rng);
         let [a, b, c] = self.corners[t];
-        let (r1, r2) = (rng.unit().sqrt(), rng.unit());
-        let p = a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2);
-        (p, self.normals[t])
+        (a * w[0] + b * w[1] + c * w[2], self.normals[t])
     }
 }
 

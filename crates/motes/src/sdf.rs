@@ -123,18 +123,24 @@ impl Primitive {
             }
             dist = self.distance(p0 + d * s);
         }
-        // Grazing: the march slows along a surface it runs beside. Settle it by the sign at the
-        // end and bisection between the last outside point and the end.
-        if self.distance(p1) >= 0.0 {
-            return None;
-        }
-        let (mut lo, mut hi) = (s, 1.0f32);
-        for _ in 0..40 {
-            let mid = 0.5 * (lo + hi);
-            if self.distance(p0 + d * mid) >= 0.0 { lo = mid } else { hi = mid }
-        }
-        Some(lo)
+        // Grazing: the march slows along a surface it runs beside.
+        settle_grazing(|t| self.distance(p0 + d * t), s)
     }
+}
+
+/// A sphere trace that ran out of steps at fraction `from` of its segment, along which the
+/// signed distance is `dist(t)`: the entry found by the sign at the end and bisection from
+/// the last outside point, or `None` if the end is outside.
+pub(crate) fn settle_grazing(dist: impl Fn(f32) -> f32, from: f32) -> Option<f32> {
+    if dist(1.0) >= 0.0 {
+        return None;
+    }
+    let (mut lo, mut hi) = (from, 1.0f32);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if dist(mid) >= 0.0 { lo = mid } else { hi = mid }
+    }
+    Some(lo)
 }
 
 /// The exact distance to the capped cone along +Y from 0 to `h`, radius `r1` at the base and

@@ -138,16 +138,8 @@ impl SdfGrid {
             }
             (s, dist) = (next, dn);
         }
-        // Grazing for a long way: settle it by the sign at the end and bisection.
-        if self.distance(p1) >= 0.0 {
-            return None;
-        }
-        let (mut a, mut b) = (s, 1.0f32);
-        for _ in 0..40 {
-            let m = 0.5 * (a + b);
-            if self.distance(p0 + d * m) >= 0.0 { a = m } else { b = m }
-        }
-        Some(a)
+        // Grazing for a long way.
+        crate::sdf::settle_grazing(|t| self.distance(p0 + d * t), s)
     }
 }
 

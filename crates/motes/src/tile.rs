@@ -444,11 +444,7 @@ fn accumulate_forces(ctx: &StepCtx<'_>, t: f32, tile: &mut Tile<'_>) {
         }
     }
     for c in &ctx.plan.penalties {
-        for (((f, p), v), tag) in tile.force.iter_mut().zip(tile.pos.iter()).zip(tile.vel.iter()).zip(tile.tag) {
-            if c.scope.contains(*tag) {
-                *f += c.penalty_force(*p, *v, t);
-            }
-        }
+        c.add_penalty_forces(t, tile.pos, tile.vel, |i| c.scope.contains(tile.tag[i]), tile.force);
     }
     if let Some(ext) = ctx.interaction_forces.get(tile.first..tile.first + tile.force.len()) {
         for (f, e) in tile.force.iter_mut().zip(ext) {

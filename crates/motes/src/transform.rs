@@ -50,6 +50,23 @@ impl Pose {
         self.rotation * d
     }
 
+    /// The world box `(min, max)` holding the local box `[lo, hi]` under this pose.
+    #[must_use]
+    pub fn bounds_of(&self, lo: Vec3, hi: Vec3) -> (Vec3, Vec3) {
+        let (mut a, mut b) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+        for k in 0..8 {
+            let c = Vec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let w = self.point(c);
+            a = a.min(w);
+            b = b.max(w);
+        }
+        (a, b)
+    }
+
     /// A world point in the local frame (the inverse of [`Pose::point`]).
     #[must_use]
     pub fn to_local(&self, p: Vec3) -> Vec3 {
