@@ -264,6 +264,53 @@ fn world(scale: f64) {
     println!("         (BVH of 100,352 triangles built in {:.1} ms)", build * 1e3);
 }
 
+/// Issue 18's formulas against the built-in modifiers they replace, on 1M particles in one
+/// run: each stage's cost is a step's time less the bare step's.
+fn formula(scale: f64) {
+    use motes::{Attribute, ExprForce, Formula, Meaning};
+    let n = (1_000_000.0 * scale) as usize;
+    let base = || {
+        let mut sys = filled(n, 5, Shape::Sphere { radius: 1.0, surface: false }, 1.0);
+        for l in sys.particles_mut().columns_mut().lifetime.iter_mut() {
+            *l = 1000.0;
+        }
+        sys
+    };
+    let time = |sys: &mut ParticleSystem| {
+        time_steps(sys, 3);
+        time_steps(sys, 10).0 / 10.0
+    };
+    let bare = time(&mut base());
+    let mut ramp = base();
+    ramp.emitters.push(Emitter { rate: 0.0.into(), ..Default::default() });
+    ramp.emitters[0].over_life.size = Some(Curve::keys([(0.0, 1.0), (1.0, 0.0)]));
+    let mut by_formula = base();
+    by_formula.emitters.push(Emitter { rate: 0.0.into(), ..Default::default() });
+    let f = Formula::new(Attribute::Size, "base_size * (1 - life)", &[]).expect("compiles");
+    by_formula.emitters[0].formulas.update.push(f);
+    let (ramp_t, formula_t) = (time(&mut ramp) - bare, time(&mut by_formula) - bare);
+    let mut drag = base();
+    drag.forces.push(ForceKind::LinearDrag(LinearDrag { b: 0.5 }).into());
+    let mut drag_formula = base();
+    let f = ExprForce::new("-0.5 * vel", Meaning::Force, &[]).expect("compiles");
+    drag_formula.forces.push(ForceKind::Formula(f).into());
+    let (drag_t, drag_formula_t) = (time(&mut drag) - bare, time(&mut drag_formula) - bare);
+    let per = |t: f64| n as f64 / t.max(1e-9);
+    println!("bare     motes {:>10.3e} particle-steps/s (a step of {n} particles)", per(bare));
+    println!(
+        "size     ramp {:>10.3e} | formula {:>10.3e} particle-steps/s of the stage | formula / ramp time {:>5.2}x",
+        per(ramp_t),
+        per(formula_t),
+        formula_t / ramp_t
+    );
+    println!(
+        "drag     built-in {:>10.3e} | formula {:>10.3e} particle-steps/s of the force | formula / built-in time {:>5.2}x",
+        per(drag_t),
+        per(drag_formula_t),
+        drag_formula_t / drag_t
+    );
+}
+
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let which: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
@@ -280,5 +327,8 @@ fn main() {
     }
     if want("world") {
         world(scale);
+    }
+    if want("formula") {
+        formula(scale);
     }
 }

@@ -108,6 +108,9 @@ pub struct Emitter {
     pub duration: Option<f32>,
     /// Colour, alpha and size over the life of this emitter's particles. Default none.
     pub over_life: crate::over_life::OverLife,
+    /// Attributes written as formulas, at birth and after every step
+    /// ([`crate::formulas`]). Default none.
+    pub formulas: crate::formulas::Formulas,
     /// A hierarchical system (Sims's Particle Dreams): with `Some(k)` the emitter runs once per
     /// living particle of emitter `k`, its transform taken in that particle's frame (origin at
     /// the particle, +Y along its velocity), and its particles keep following that frame as the
@@ -160,6 +163,7 @@ impl Default for Emitter {
             start: 0.0,
             duration: None,
             over_life: crate::over_life::OverLife::default(),
+            formulas: crate::formulas::Formulas::default(),
             attach: None,
         }
     }

@@ -317,6 +317,8 @@ force_kinds! {
     SpeedLimit(SpeedLimit) = "speed limit",
     /// Drag towards a wind whose velocity follows keyframes (gusts).
     Gust(Gust) = "gust",
+    /// A force, an acceleration or a velocity field written as a formula.
+    Formula(crate::expr_force::ExprForce) = "formula force",
 }
 
 /// The columns a force may read, for one tile.

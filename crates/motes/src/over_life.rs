@@ -86,8 +86,7 @@ fn apply_serial<'a>(now: f32, cols: OverLifeColumns<'_>, of: &impl Fn(u32) -> &'
     let OverLifeColumns { birth, lifetime, tag, color, size, base_color, base_size } = cols;
     for i in 0..birth.len() {
         let ol = of(tag[i]);
-        let life = lifetime[i];
-        let u = if life.is_finite() && life > 0.0 { ((now - birth[i]) / life).clamp(0.0, 1.0) } else { 0.0 };
+        let u = normalised_age(now, birth[i], lifetime[i]);
         let mut c = base_color[i];
         if let Some(ramp) = &ol.color {
             c *= ramp.eval(u);
@@ -101,4 +100,11 @@ fn apply_serial<'a>(now: f32, cols: OverLifeColumns<'_>, of: &impl Fn(u32) -> &'
             None => base_size[i],
         };
     }
+}
+
+/// age / lifetime at time `now`, clamped to [0, 1]; 0 for an endless or zero lifetime. The
+/// over-life ramps and the formulas' `life` both read it, so they agree to the bit.
+#[inline(always)]
+pub(crate) fn normalised_age(now: f32, birth: f32, lifetime: f32) -> f32 {
+    if lifetime.is_finite() && lifetime > 0.0 { ((now - birth) / lifetime).clamp(0.0, 1.0) } else { 0.0 }
 }

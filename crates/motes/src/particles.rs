@@ -90,6 +90,9 @@ impl PartialEq for EditCount {
     }
 }
 
+/// The birth colours and sizes, mutably.
+pub(crate) type BaseMut<'a> = (&'a mut [Vec4], &'a mut [f32]);
+
 /// The struct-of-arrays particle store, with a fixed capacity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Particles {
@@ -671,6 +674,52 @@ impl Particles {
             tag: &self.tag,
             id: &self.id,
         }
+    }
+
+    /// The columns the attribute formulas read, as one block-sliceable view (see
+    /// [`crate::expr::Inputs`]); time, step and seed are the caller's.
+    pub(crate) fn formula_inputs(&self) -> crate::expr::Inputs<'_> {
+        crate::expr::Inputs {
+            pos: &self.pos,
+            vel: &self.vel,
+            mass: &self.mass,
+            size: &self.size,
+            base_size: self.base.as_ref().map_or(&[][..], |b| &b.size),
+            color: &self.color,
+            base_color: self.base.as_ref().map_or(&[][..], |b| &b.color),
+            birth: &self.birth,
+            lifetime: &self.lifetime,
+            rotation: &self.rotation,
+            spin: &self.spin,
+            id: &self.id,
+            ..Default::default()
+        }
+    }
+
+    /// Every column mutably, with the birth colour and size when they are kept, for the
+    /// attribute formulas to write. Bookkeeping follows what they may have changed: spins,
+    /// and lifetimes when `lifetimes`. An f64 store must then adopt the f32 edits.
+    pub(crate) fn formula_outputs(&mut self, lifetimes: bool) -> (ColumnsMut<'_>, Option<BaseMut<'_>>) {
+        self.spin_dirty = true;
+        if lifetimes {
+            self.earliest_death = f32::NEG_INFINITY;
+        }
+        let base = self.base.as_mut().map(|b| (&mut b.color[..], &mut b.size[..]));
+        let cols = ColumnsMut {
+            pos: &mut self.pos,
+            vel: &mut self.vel,
+            force: &mut self.force,
+            mass: &mut self.mass,
+            birth: &mut self.birth,
+            lifetime: &mut self.lifetime,
+            color: &mut self.color,
+            size: &mut self.size,
+            rotation: &mut self.rotation,
+            spin: &mut self.spin,
+            tag: &self.tag,
+            id: &self.id,
+        };
+        (cols, base)
     }
 
     /// The over-life view: ages in, colour and size out, birth values alongside.

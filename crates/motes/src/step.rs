@@ -55,6 +55,7 @@ impl ParticleSystem {
         self.plan_forces(t0);
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
+        self.apply_spawn_formulas(t1 - t0, marks.0);
         let newborns = self.kill_stillborn(t1, newborns);
         // Before any force: the store in the order the interactions want, newborns included.
         self.reorder_for_interactions(t0, t1 - t0);
@@ -90,6 +91,9 @@ impl ParticleSystem {
         self.remove_killed_by_contact(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
+        if self.apply_update_formulas(t1, t1 - t0) {
+            self.state.verlet.invalidate();
+        }
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
         self.state.substep_index += 1;
@@ -284,7 +288,9 @@ impl ParticleSystem {
         self.scratch.newborn_dt.clear();
         let before = self.state.particles.len();
         self.scratch.parent_frames.clear();
+        self.scratch.spawned.clear();
         for (k, (e, s)) in self.emitters.iter().zip(self.state.emitter_states.iter_mut()).enumerate() {
+            let first = self.state.particles.len();
             // An attached emitter runs once per living parent, in the parent's frame; any other
             // emitter once, in the world.
             let start = self.scratch.parent_frames.len();
@@ -307,6 +313,10 @@ impl ParticleSystem {
                     births: &mut self.events.births,
                 };
                 e.emit(s, &mut self.state.particles, step, frame);
+            }
+            let end = self.state.particles.len();
+            if !e.formulas.spawn.is_empty() && end > first {
+                self.scratch.spawned.push((k as u32, first..end));
             }
         }
         self.state.particles.len() - before
@@ -406,7 +416,8 @@ impl ParticleSystem {
 
     /// Stage: colour, alpha and size over normalised age.
     fn apply_over_life(&mut self, now: f32) {
-        if !self.over_life.is_active() && !self.emitters.iter().any(|e| e.over_life.is_active()) {
+        let active = |e: &crate::Emitter| e.over_life.is_active() || e.formulas.updates_looks();
+        if !self.over_life.is_active() && !self.emitters.iter().any(active) {
             return;
         }
         self.state.particles.enable_base_columns();
@@ -415,6 +426,79 @@ impl ParticleSystem {
         let (emitters, fallback) = (&self.emitters, &self.over_life);
         let of = |tag: u32| emitters.get(tag as usize).map_or(fallback, |e| &e.over_life);
         OverLife::apply_by_tag_parallel(now, cols, &of, self.settings.parallel);
+    }
+
+    /// Stage: the spawn formulas on this sub-step's newborns (of `h` seconds), each emitter's
+    /// on its own; the birth events then report what the formulas made. `births` is where
+    /// this sub-step's birth events start.
+    fn apply_spawn_formulas(&mut self, h: f32, births: usize) {
+        if self.scratch.spawned.is_empty() {
+            return;
+        }
+        self.state.particles.enable_base_columns();
+        let spawned = std::mem::take(&mut self.scratch.spawned);
+        for (k, range) in &spawned {
+            let run = crate::formulas::Run {
+                time: 0.0,
+                dt: h,
+                seed: self.settings.seed,
+                at_birth: true,
+                tag: None,
+                parallel: self.settings.parallel,
+            };
+            let formulas = &self.emitters[*k as usize].formulas.spawn;
+            crate::formulas::run(
+                formulas,
+                &mut self.state.particles,
+                range.clone(),
+                &run,
+                &mut self.scratch.formula_out,
+            );
+        }
+        let p = &self.state.particles;
+        // Ids within one emitter's newborns are consecutive: an event's index is its offset.
+        let index_of = |id: u64| {
+            spawned.iter().find_map(|(_, r)| {
+                let i = r.start + id.checked_sub(p.ids()[r.start])? as usize;
+                (i < r.end && p.ids()[i] == id).then_some(i)
+            })
+        };
+        for ev in &mut self.events.births[births..] {
+            if let Some(i) = index_of(ev.id.0) {
+                ev.position = p.positions()[i];
+                ev.velocity = p.velocities()[i];
+                ev.color = p.colors()[i];
+            }
+        }
+        self.scratch.spawned = spawned;
+    }
+
+    /// Stage: every emitter's update formulas on its living particles, at the step's end
+    /// `now` (a step of `h` seconds). Returns true if velocities or masses changed.
+    fn apply_update_formulas(&mut self, now: f32, h: f32) -> bool {
+        let mut moved = false;
+        for (k, e) in self.emitters.iter().enumerate() {
+            if e.formulas.update.is_empty() {
+                continue;
+            }
+            let run = crate::formulas::Run {
+                time: now,
+                dt: h,
+                seed: self.settings.seed,
+                at_birth: false,
+                tag: Some(k as u32),
+                parallel: self.settings.parallel,
+            };
+            let n = self.state.particles.len();
+            moved |= crate::formulas::run(
+                &e.formulas.update,
+                &mut self.state.particles,
+                0..n,
+                &run,
+                &mut self.scratch.formula_out,
+            );
+        }
+        moved
     }
 
     /// Stage: push current positions into the trail history, if one is kept.

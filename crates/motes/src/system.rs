@@ -205,6 +205,10 @@ pub(crate) struct StepScratch {
     /// Per-chunk results of the parallel age scan.
     pub(crate) scan_out: Vec<Vec<(usize, crate::events::DeathCause)>>,
     pub(crate) sources: Vec<Vec3>,
+    /// (emitter, newborns) of this sub-step, for emitters with spawn formulas.
+    pub(crate) spawned: Vec<(u32, std::ops::Range<usize>)>,
+    /// The formulas' values, block by block.
+    pub(crate) formula_out: Vec<f32>,
 }
 
 impl ParticleSystem {
