@@ -219,6 +219,16 @@ pub fn describe(s: &Scene) -> Vec<String> {
             },
             distribution(&e.size, " m"),
         ));
+        for (when, list) in [("at birth", &e.formulas.spawn), ("after every step", &e.formulas.update)] {
+            for f in list {
+                out.push(format!(
+                    "  {when}, {} = {} ({} instructions)",
+                    f.attribute.key(),
+                    f.program.source(),
+                    f.program.len()
+                ));
+            }
+        }
     }
     for sube in &sys.sub_emitters {
         let name = |k: u32| sys.emitters.get(k as usize).map_or("?".to_string(), |e| format!("\"{}\"", e.name));
@@ -256,7 +266,18 @@ pub fn describe(s: &Scene) -> Vec<String> {
     for f in &sys.forces {
         let kind = f.kind.name();
         let a = f.kind.uniform_acceleration();
-        let what = if a != Vec3::ZERO { format!("{kind} {} m/s²", vec(a)) } else { kind.to_string() };
+        let what = match &f.kind {
+            motes::ForceKind::Formula(x) => {
+                let meaning = match x.meaning {
+                    motes::Meaning::Force => "force (N)",
+                    motes::Meaning::Acceleration => "acceleration (m/s²)",
+                    motes::Meaning::Velocity => "velocity field (m/s)",
+                };
+                format!("{meaning} = {} ({} instructions)", x.value.source(), x.value.len())
+            }
+            _ if a != Vec3::ZERO => format!("{kind} {} m/s²", vec(a)),
+            _ => kind.to_string(),
+        };
         let window = match (f.start, f.end) {
             (Some(a), Some(b)) => format!(", from t = {} s to {} s", num(a), num(b)),
             (Some(a), None) => format!(", from t = {} s", num(a)),

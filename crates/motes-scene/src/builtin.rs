@@ -125,6 +125,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/torch.toml"),
     ),
     (
+        "swirl",
+        "sparks whose colour, size, fade and swirl are written as formulas",
+        include_str!("../../../scenes/swirl.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -17,6 +17,8 @@ pub(crate) struct Checker {
     pub findings: Vec<Finding>,
     /// The scene file's folder, for relative paths.
     pub dir: Option<std::path::PathBuf>,
+    /// The scene file's text, to place findings inside strings (formulas).
+    pub source: std::sync::Arc<str>,
 }
 
 pub(crate) fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {

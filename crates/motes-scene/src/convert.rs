@@ -516,6 +516,7 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
     if let Some(s) = &e.size_over_life {
         em.over_life.size = ck.ramp(&numbers(s.get_ref()), "size_over_life", span_of(s));
     }
+    em.formulas = crate::formula_config::formulas(&e.params, &e.spawn, &e.update, ck);
     em
 }
 

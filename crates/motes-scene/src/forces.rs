@@ -15,6 +15,7 @@ mod anchor_spring;
 mod attractor;
 mod curl_noise;
 mod flow;
+mod formula;
 mod gravity;
 mod gust;
 mod linear_drag;
@@ -164,6 +165,7 @@ force_entries! {
     radial: radial::RadialSpec,
     speed_limit: speed_limit::SpeedLimitSpec,
     gust: gust::GustSpec,
+    formula: formula::FormulaSpec,
 }
 
 /// What the key `key` inside the table `parent` of a `[[force]]` means, from the kinds'

@@ -41,6 +41,7 @@ pub mod diagnostic;
 pub mod estimate;
 mod fire_config;
 pub mod forces;
+mod formula_config;
 mod initial;
 mod interaction_config;
 pub mod limits;
@@ -260,7 +261,7 @@ pub fn load_str_with_limits(
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
     let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
-    let mut ck = checker::Checker { findings: Vec::new(), dir: dir.clone() };
+    let mut ck = checker::Checker { findings: Vec::new(), dir: dir.clone(), source: shared.clone() };
     let (mut system, run) = convert::build(&spec, limits, &mut ck);
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();

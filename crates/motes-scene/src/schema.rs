@@ -105,6 +105,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.axis", k("", -1.0, 1.0, false, "axis")),
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
+    ("params", k("", -10.0, 10.0, false, "a named number the formulas use")),
     ("emitter.a", k("m", -20.0, 20.0, false, "line start")),
     ("emitter.b", k("m", -20.0, 20.0, false, "line end")),
     // [[force]]: each kind's keys are in its file under forces/; these are every force's.
@@ -287,6 +288,10 @@ pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
     if parent == "charges" {
         // `charges = { EMITTER = coulombs }`: the keys are emitter names.
         return find("interaction.charges");
+    }
+    if parent == "params" {
+        // `params = { NAME = number }`: the keys are the formulas' names.
+        return find("params");
     }
     let kind = if section == "force" { crate::forces::key_info(parent, key) } else { None };
     let info = kind

@@ -622,6 +622,12 @@ pub struct EmitterSpec {
     pub size_over_life: Option<Spanned<Vec<StopSpec<f32>>>>,
     /// Name of the emitter whose particles carry this one as a child system.
     pub attach: Option<Spanned<String>>,
+    /// Named numbers its formulas use.
+    pub params: Option<crate::formula_config::ParamsSpec>,
+    /// Formulas run on each newborn.
+    pub spawn: Option<Spanned<crate::formula_config::FormulasSpec>>,
+    /// Formulas run after every step.
+    pub update: Option<Spanned<crate::formula_config::FormulasSpec>>,
 }
 
 pub use crate::forces::ForceSpec;
