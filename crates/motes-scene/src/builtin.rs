@@ -130,6 +130,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/swirl.toml"),
     ),
     (
+        "jet",
+        "a jet's flame simulated in its engine's frame on a circling plane, its smoke left behind",
+        include_str!("../../../scenes/jet.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -1,12 +1,12 @@
 //! Built-in closed meshes for scenes that ship without files (`file = "builtin:house"`): a
-//! house, a car and a bowl, built as lecture 001 builds surfaces — extrusions of a profile and
+//! house, a car, a bowl, a cube and a jet, built as lecture 001 builds surfaces — extrusions of a profile and
 //! surfaces of revolution — and wound outward.
 
 use motes::Vec2;
 use motes::prelude::*;
 
 /// The built-in meshes' names.
-pub const NAMES: [&str; 4] = ["house", "car", "bowl", "cube"];
+pub const NAMES: [&str; 5] = ["house", "car", "bowl", "cube", "jet"];
 
 /// The built-in mesh `name` (vertices in metres, counter-clockwise triangles), if there is one.
 #[must_use]
@@ -53,9 +53,60 @@ pub fn named(name: &str) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
         ),
         // The unit cube centred on the origin.
         "cube" => motes::tri_mesh::box_mesh(Vec3::splat(-0.5), Vec3::splat(0.5)),
+        // A jet 4.4 m long, nose along +x and its nozzle at x = −2.2, wings 5 m across (z), a
+        // fin on top: closed parts, each wound outward, that overlap where they join (a prop to
+        // draw; as a solid collider, inside-tests fail where two parts overlap).
+        "jet" => return Some(jet()),
         _ => return None,
     };
     Some(outward(m))
+}
+
+/// The jet: a fuselage of revolution laid along x, wings, tailplane and fin as thin prisms.
+fn jet() -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let (fv, ft) = revolve(
+        &[
+            Vec2::new(0.0, -2.2),
+            Vec2::new(0.22, -2.1),
+            Vec2::new(0.32, -1.4),
+            Vec2::new(0.34, 0.9),
+            Vec2::new(0.24, 1.7),
+            Vec2::new(0.0, 2.2),
+        ],
+        24,
+    );
+    // +Y onto +x: a quarter turn about z.
+    let fuselage = (fv.into_iter().map(|p| Vec3::new(p.y, -p.x, p.z)).collect(), ft);
+    let wing = extrude(
+        &[
+            Vec2::new(-0.9, -0.04),
+            Vec2::new(0.5, -0.04),
+            Vec2::new(0.7, 0.0),
+            Vec2::new(0.5, 0.04),
+            Vec2::new(-0.9, 0.04),
+        ],
+        5.0,
+    );
+    let tailplane = extrude(
+        &[
+            Vec2::new(-2.1, 0.06),
+            Vec2::new(-1.5, 0.06),
+            Vec2::new(-1.4, 0.1),
+            Vec2::new(-1.5, 0.14),
+            Vec2::new(-2.1, 0.14),
+        ],
+        1.8,
+    );
+    let fin =
+        extrude(&[Vec2::new(-2.15, 0.1), Vec2::new(-1.4, 0.1), Vec2::new(-1.85, 1.0), Vec2::new(-2.2, 1.0)], 0.08);
+    let (mut v, mut t) = (Vec::new(), Vec::new());
+    for part in [fuselage, wing, tailplane, fin] {
+        let (pv, pt) = outward(part);
+        let base = v.len() as u32;
+        v.extend(pv);
+        t.extend(pt.into_iter().map(|[a, b, c]| [a + base, b + base, c + base]));
+    }
+    (v, t)
 }
 
 /// The prism of the polygon `profile` (x, y; star-shaped about its centroid) from z = −depth/2
@@ -127,6 +178,7 @@ mod tests {
             // A point inside: the house's and car's middle, the bowl's wall.
             let p = match name {
                 "bowl" => Vec3::new(0.0, 0.04, 0.0),
+                "jet" => Vec3::new(1.5, 0.0, 0.0),
                 _ => (lo + hi) * 0.5 * Vec3::new(1.0, 0.5, 1.0) + Vec3::new(0.0, 0.25 * (hi.y + lo.y), 0.0),
             };
             assert!(m.contains(p), "{name}: {p} should be inside");

@@ -232,7 +232,7 @@ pub(crate) fn motion(
         let rate = ck.finite(*s.get_ref().deg_per_s.get_ref(), "deg_per_s", span_of(&s.get_ref().deg_per_s));
         axis * rate.to_radians()
     });
-    Some(Motion { transform, spin })
+    Some(Motion { transform, spin, frame: None })
 }
 
 /// A height field in its local frame: the footprint centred on the origin, heights above y = 0.

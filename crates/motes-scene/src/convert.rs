@@ -184,12 +184,30 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
                     None => {}
                 }
             }
+            if let Some(f) = &f.get_ref().frame {
+                match emitter_named(&sys, f, "frame", ck) {
+                    Some(_) if force.carrier.is_some() => {
+                        ck.error("a carried force cannot also act in an emitter's frame", span_of(f), Some("keep one of carrier and frame"))
+                    }
+                    Some(k) if force.kind.can_be_placed() => force.frame = Some(k as u32),
+                    Some(_) => ck.error(
+                        format!("a {} cannot act in an emitter's frame", force.kind.name()),
+                        span_of(f),
+                        Some("gravity, acceleration, attractor, anchor_spring, vortex, radial and lorentz can: their points and directions turn and move with the emitter"),
+                    ),
+                    None => {}
+                }
+            }
             sys.forces.push(force);
         }
     }
     for c in &spec.colliders {
         if let Some(mut collider) = crate::collider_config::collider(c.get_ref(), Some(c.span()), ck) {
             collider.scope = scope_of(&sys, &c.get_ref().emitters, ck);
+            if let Some(frame) = frame_of(&sys, &c.get_ref().frame, ck) {
+                let motion = collider.motion.take().map(|m| (*m).clone()).unwrap_or_default();
+                collider.motion = Some(std::sync::Arc::new(motes::Motion { frame: Some(frame), ..motion }));
+            }
             sys.colliders.push(collider);
         }
     }
@@ -221,6 +239,11 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(a) = &e.attach else { continue };
         match emitter_named(&sys, a, "parent system", ck) {
+            Some(_) if sys.emitters[k].space == motes::Space::Local => ck.error(
+                "an attached emitter already lives in its parent's frame; it cannot also be local",
+                e.space.as_ref().and_then(span_of),
+                Some("drop `space = \"local\"`: attached particles follow their parent"),
+            ),
             Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
             Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
             None => {}
@@ -517,6 +540,18 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         em.over_life.size = ck.ramp(&numbers(s.get_ref()), "size_over_life", span_of(s));
     }
     em.formulas = crate::formula_config::formulas(&e.params, &e.spawn, &e.update, ck);
+    em.space = match e.space.as_ref().map(|s| (s, s.get_ref().as_str())) {
+        None | Some((_, "world")) => motes::Space::World,
+        Some((_, "local")) => motes::Space::Local,
+        Some((s, other)) => {
+            ck.error(
+                format!("unknown space \"{other}\""),
+                span_of(s),
+                Some("space is \"world\" (particles stay where they were born; the default) or \"local\" (they move and turn with the emitter)"),
+            );
+            motes::Space::World
+        }
+    };
     em
 }
 
@@ -765,6 +800,25 @@ pub(crate) fn scope_of(sys: &ParticleSystem, names: &Option<Spanned<Vec<Spanned<
         );
         Scope::All
     })
+}
+
+/// The moving frame of the emitter `name` (`frame = "jet"` on a collider or prop).
+pub(crate) fn frame_of(
+    sys: &ParticleSystem,
+    name: &Option<Spanned<String>>,
+    ck: &mut Checker,
+) -> Option<std::sync::Arc<motes::EmitterFrame>> {
+    let k = emitter_named(sys, name.as_ref()?, "frame", ck)?;
+    let e = &sys.emitters[k];
+    if e.attach.is_some() {
+        ck.error(
+            "an attached emitter has no frame of its own to ride in",
+            name.as_ref().and_then(span_of),
+            Some("name the emitter at the root of the hierarchy"),
+        );
+        return None;
+    }
+    Some(std::sync::Arc::new(motes::EmitterFrame { transform: e.transform.clone(), start: e.start }))
 }
 
 fn emitter_named(sys: &ParticleSystem, name: &Spanned<String>, role: &str, ck: &mut Checker) -> Option<usize> {

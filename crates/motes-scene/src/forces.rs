@@ -120,6 +120,8 @@ macro_rules! force_entries {
             pub end: Option<Spanned<f32>>,
             /// Name of the emitter whose particles carry this force (attractor or vortex).
             pub carrier: Option<Spanned<String>>,
+            /// Name of the emitter in whose moving frame the force's points and directions are.
+            pub frame: Option<Spanned<String>>,
             $(
                 #[allow(missing_docs)]
                 pub $key: Option<$ty>,

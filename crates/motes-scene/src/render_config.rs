@@ -608,6 +608,7 @@ pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Che
     let at = span_of(p);
     let p = p.get_ref();
     let motion = crate::collider_config::motion(&p.position, &p.rotation, &p.scale, &p.spin, ck).unwrap_or_default();
+    let motion = motes::Motion { frame: crate::convert::frame_of(sys, &p.frame, ck), ..motion };
     let shape = match &p.mesh {
         MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {
             radius: ck.positive(radius, "the prop radius", "metres"),

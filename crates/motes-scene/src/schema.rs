@@ -320,6 +320,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
+        ("emitter", "space") => &["world", "local"],
         _ => return None,
     })
 }
@@ -328,7 +329,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
 /// type but the layer's `emitters`, so a new kind reaches the editor's switches by itself.
 #[must_use]
 pub fn collider_kinds() -> Vec<&'static str> {
-    const PLACEMENT: [&str; 6] = ["emitters", "position", "rotation", "scale", "spin", "penalty"];
+    const PLACEMENT: [&str; 7] = ["emitters", "position", "rotation", "scale", "spin", "penalty", "frame"];
     crate::forces::fields_of::<crate::spec::ColliderSpec>().into_iter().filter(|k| !PLACEMENT.contains(k)).collect()
 }
 
@@ -494,7 +495,7 @@ const SECTIONS: [&str; 10] =
     ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
 
 /// Every word a key takes, by (section, key), for the reference.
-const WORD_KEYS: [(&str, &str); 12] = [
+const WORD_KEYS: [(&str, &str); 13] = [
     ("render", "falloff"),
     ("layer", "falloff"),
     ("render", "tone"),
@@ -507,6 +508,7 @@ const WORD_KEYS: [(&str, &str); 12] = [
     ("sub_emitter", "on"),
     ("interaction", "pin"),
     ("emitter", "direction"),
+    ("emitter", "space"),
 ];
 
 /// The key reference, `docs/scene-keys.md`, generated from this description: per section, each

@@ -242,6 +242,8 @@ pub struct PropSpec {
     /// A mesh file's solidity as a collider: closed (the default) or a two-sided sheet.
     pub solid: Option<bool>,
     pub collider: Option<PropColliderSpec>,
+    /// The emitter whose moving frame the prop's placement is in.
+    pub frame: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize, Debug, Clone)]
@@ -622,6 +624,8 @@ pub struct EmitterSpec {
     pub size_over_life: Option<Spanned<Vec<StopSpec<f32>>>>,
     /// Name of the emitter whose particles carry this one as a child system.
     pub attach: Option<Spanned<String>>,
+    /// "world" (the default) or "local": whether its particles move with it.
+    pub space: Option<Spanned<String>>,
     /// Named numbers its formulas use.
     pub params: Option<crate::formula_config::ParamsSpec>,
     /// Formulas run on each newborn.
@@ -661,6 +665,8 @@ pub struct ColliderSpec {
     pub scale: Option<CurveSpec>,
     pub spin: Option<Spanned<SpinSpec>>,
     pub penalty: Option<Spanned<PenaltySpec>>,
+    /// The emitter whose moving frame the collider's shape and placement are in.
+    pub frame: Option<Spanned<String>>,
 }
 
 /// `penalty = { stiffness, damping, reach }`: collision by repulsion instead of an exact bounce.

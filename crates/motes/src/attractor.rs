@@ -96,6 +96,10 @@ impl crate::force::ForceLaw for PointAttractor {
         Some(PointAttractor { center, ..*self })
     }
 
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        Some(PointAttractor { center: pose.translation + pose.rotation * self.center, ..*self })
+    }
+
     fn oscillates(&self) -> bool {
         true
     }
@@ -114,6 +118,10 @@ impl crate::force::ForceLaw for AnchorSpring {
 
     fn reads_velocity(&self) -> bool {
         self.damping != 0.0
+    }
+
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        Some(AnchorSpring { anchor: pose.translation + pose.rotation * self.anchor, ..*self })
     }
 
     fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {

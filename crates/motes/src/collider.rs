@@ -68,6 +68,19 @@ pub struct Motion {
     /// Angular velocity in rad/s about a world axis through the collider's origin (its
     /// direction the axis, its length the rate), applied after the keyed rotation. Default 0.
     pub spin: Vec3,
+    /// The frame the placement above is in, when it is not the world: an emitter's moving
+    /// frame (a collider or prop riding with a local-space emitter). Default none.
+    pub frame: Option<Arc<EmitterFrame>>,
+}
+
+/// An emitter's frame as a placement moves in it: the emitter's transform over its own time,
+/// which starts at simulation time `start`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EmitterFrame {
+    /// The emitter's transform.
+    pub transform: AnimatedTransform,
+    /// Simulation time (s) of the emitter's time 0.
+    pub start: f32,
 }
 
 impl Motion {
@@ -78,14 +91,24 @@ impl Motion {
         if self.spin != Vec3::ZERO {
             p.rotation = (Quat::from_scaled_axis(self.spin * t) * p.rotation).normalize();
         }
+        if let Some(f) = &self.frame {
+            let q = f.transform.pose(t - f.start);
+            p = Pose {
+                translation: q.point(p.translation),
+                rotation: (q.rotation * p.rotation).normalize(),
+                scale: q.scale * p.scale,
+                velocity: q.velocity + q.rotation * p.velocity,
+            };
+        }
         p
     }
 
     /// Whether the pose changes over time.
     #[must_use]
     pub fn is_moving(&self) -> bool {
-        let t = &self.transform;
-        self.spin != Vec3::ZERO || !(t.translation.is_constant() && t.rotation.is_constant() && t.scale.is_constant())
+        let still =
+            |t: &AnimatedTransform| t.translation.is_constant() && t.rotation.is_constant() && t.scale.is_constant();
+        self.spin != Vec3::ZERO || !still(&self.transform) || self.frame.as_ref().is_some_and(|f| !still(&f.transform))
     }
 }
 

@@ -23,6 +23,20 @@ pub enum Direction {
     Axis(Vec3),
 }
 
+/// Where an emitter's particles live once born.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Space {
+    /// In the world: they stay where they were born as the emitter moves on (smoke left
+    /// behind).
+    #[default]
+    World,
+    /// In the emitter's frame: they move and turn with it (its translation and rotation; its
+    /// scale is not applied to living particles), their velocities relative to it (a jet
+    /// engine's flame on a moving plane). Forces act on them in the world unless a force is
+    /// given the emitter's frame ([`crate::Force::frame`]).
+    Local,
+}
+
 /// A burst: `count` particles at once at emitter time `time`, repeated every `interval`
 /// seconds for `cycles` times in all.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -108,6 +122,8 @@ pub struct Emitter {
     pub duration: Option<f32>,
     /// Colour, alpha and size over the life of this emitter's particles. Default none.
     pub over_life: crate::over_life::OverLife,
+    /// World or local simulation space. Default [`Space::World`].
+    pub space: Space,
     /// Attributes written as formulas, at birth and after every step
     /// ([`crate::formulas`]). Default none.
     pub formulas: crate::formulas::Formulas,
@@ -164,6 +180,7 @@ impl Default for Emitter {
             duration: None,
             over_life: crate::over_life::OverLife::default(),
             formulas: crate::formulas::Formulas::default(),
+            space: Space::World,
             attach: None,
         }
     }

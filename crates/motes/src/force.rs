@@ -45,11 +45,15 @@ pub struct Force {
     pub carrier: Option<u32>,
     /// The particles it acts on (a layer: the emitters named in the scene). Default all.
     pub scope: crate::Scope,
+    /// Acts in this emitter's frame: its points and directions are in the emitter's local
+    /// frame and move and turn with it ([`ForceKind::can_be_placed`] kinds only; others act in
+    /// the world). Default none (the world).
+    pub frame: Option<u32>,
 }
 
 impl From<ForceKind> for Force {
     fn from(kind: ForceKind) -> Self {
-        Force { kind, start: None, end: None, carrier: None, scope: crate::Scope::All }
+        Force { kind, start: None, end: None, carrier: None, scope: crate::Scope::All, frame: None }
     }
 }
 
@@ -124,6 +128,13 @@ pub trait ForceLaw: Sized {
         None
     }
 
+    /// This force with its points and directions taken from an emitter's local frame into the
+    /// world by `pose` (rotation and translation; the pose's scale is not applied), for a kind
+    /// that can act in an emitter's frame. Default none.
+    fn placed(&self, _pose: &crate::transform::Pose) -> Option<Self> {
+        None
+    }
+
     /// True if the motion it drives oscillates or orbits (explicit Euler then gains energy on
     /// every cycle). Default false.
     fn oscillates(&self) -> bool {
@@ -149,6 +160,10 @@ impl ForceLaw for Vec3 {
 
     fn uniform_acceleration(&self) -> Vec3 {
         *self
+    }
+
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        Some(pose.rotation * *self)
     }
 
     fn accumulate(&self, _t: f32, cols: &ForceInputs<'_>, force: &mut [Vec3]) {
@@ -265,6 +280,20 @@ macro_rules! force_kinds {
             #[must_use]
             pub fn can_be_carried(&self) -> bool {
                 self.centred_at(Vec3::ZERO).is_some()
+            }
+
+            /// This force in an emitter's frame at `pose`, in the world ([`ForceLaw::placed`]).
+            #[must_use]
+            pub fn placed(&self, pose: &crate::transform::Pose) -> Option<ForceKind> {
+                match self {
+                    $(ForceKind::$variant(f) => ForceLaw::placed(f, pose).map(ForceKind::$variant),)*
+                }
+            }
+
+            /// True if it can act in an emitter's frame ([`ForceKind::placed`]).
+            #[must_use]
+            pub fn can_be_placed(&self) -> bool {
+                self.placed(&crate::transform::AnimatedTransform::default().pose(0.0)).is_some()
             }
 
             /// See [`ForceLaw::oscillates`].

@@ -97,13 +97,13 @@ pub mod tri_mesh;
 pub mod vortex;
 
 pub use attractor::{AnchorSpring, PointAttractor};
-pub use collider::{Collider, ColliderShape, Hit, Motion, Penalty};
+pub use collider::{Collider, ColliderShape, EmitterFrame, Hit, Motion, Penalty};
 pub use curl_noise::CurlNoise;
 pub use curve::{Curve, Key};
 pub use diagnostics::Diagnostics;
 pub use distribution::{ColorDistribution, Distribution};
 pub use drag::{LinearDrag, QuadraticDrag, StokesDrag};
-pub use emitter::{Burst, Direction, Emitter, EmitterState};
+pub use emitter::{Burst, Direction, Emitter, EmitterState, Space};
 pub use events::{BirthEvent, CollisionEvent, DeathCause, DeathEvent, Events};
 pub use expr::{ExprError, Program};
 pub use expr_force::{ExprForce, Meaning};

@@ -42,6 +42,10 @@ impl crate::force::ForceLaw for Lorentz {
         self.apply(cols.vel, force);
     }
 
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        Some(Lorentz { e: pose.rotation * self.e, b: pose.rotation * self.b, ..*self })
+    }
+
     /// Gyration ω = |qB|/m.
     fn stable_dt(&self, m: f32, _size: f32) -> Option<f32> {
         let w = (self.charge * self.b.length()).abs() / m;

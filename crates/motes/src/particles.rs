@@ -696,8 +696,9 @@ impl Particles {
         }
     }
 
-    /// Every column mutably, with the birth colour and size when they are kept, for the
-    /// attribute formulas to write. Bookkeeping follows what they may have changed: spins,
+    /// Every column mutably, with the birth colour and size when they are kept, for the step's
+    /// own in-place edits (attribute formulas, local-space frames), which neither add, remove
+    /// nor reorder particles, so the edit count stays. Bookkeeping follows what they may have changed: spins,
     /// and lifetimes when `lifetimes`. An f64 store must then adopt the f32 edits.
     pub(crate) fn formula_outputs(&mut self, lifetimes: bool) -> (ColumnsMut<'_>, Option<BaseMut<'_>>) {
         self.spin_dirty = true;

@@ -49,4 +49,9 @@ impl crate::force::ForceLaw for RadialAcceleration {
     fn accumulate(&self, _t: f32, cols: &crate::force::ForceInputs<'_>, force: &mut [Vec3]) {
         self.apply(cols.pos, cols.mass, force);
     }
+
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        let (center, axis) = (pose.translation + pose.rotation * self.center, pose.rotation * self.axis);
+        Some(RadialAcceleration { center, axis, ..*self })
+    }
 }

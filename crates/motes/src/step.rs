@@ -85,6 +85,11 @@ impl ParticleSystem {
         }
         let parents = !self.scratch.parent_frames.is_empty();
         self.follow_parents();
+        let followed = self.follow_emitters(t0, t1);
+        if followed {
+            self.state.verlet.invalidate();
+        }
+        let parents = parents || followed;
         if self.constrain_interactions(parents) {
             self.state.verlet.invalidate();
         }
@@ -189,10 +194,37 @@ impl ParticleSystem {
             let p = &self.state.particles;
             for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
                 let Some(kind) = f.kind.centred_at(*x) else { continue };
-                plan.carried.push(crate::force::Force { kind, start: None, end: None, carrier: None, scope: f.scope });
+                plan.carried.push(crate::force::Force {
+                    kind,
+                    start: None,
+                    end: None,
+                    carrier: None,
+                    scope: f.scope,
+                    frame: None,
+                });
             }
         }
         for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0) && f.carrier.is_none()) {
+            // In an emitter's frame: a copy placed at the emitter's pose at the step's start.
+            if let Some(e) = f.frame.and_then(|k| self.emitters.get(k as usize)) {
+                let pose = e.transform.pose(t0 - e.start);
+                if let Some(kind) = f.kind.placed(&pose) {
+                    if kind.class() == ForceClass::Uniform && f.scope.is_all() {
+                        plan.uniform += kind.uniform_acceleration();
+                    } else {
+                        let placed = crate::force::Force {
+                            kind,
+                            start: None,
+                            end: None,
+                            carrier: None,
+                            scope: f.scope,
+                            frame: None,
+                        };
+                        plan.carried.push(placed);
+                    }
+                    continue;
+                }
+            }
             match f.kind.class() {
                 ForceClass::Uniform if f.scope.is_all() => plan.uniform += f.kind.uniform_acceleration(),
                 // A layer's own gravity: m·a for its particles, through the accumulator.
@@ -691,6 +723,49 @@ impl ParticleSystem {
     /// translated with it and turned as its heading turns — as in a scene graph. Parents are
     /// those recorded before this sub-step's integration; a particle whose parent died stays
     /// where it is, in the world.
+    /// Stage: particles of local-space emitters carried along by their emitter's motion over
+    /// the step, from `t0` (or their birth, for newborns) to `t1`: x ← T₁ + R₁R₀⁻¹(x − T₀),
+    /// v ← R₁R₀⁻¹v. Returns true if any moved.
+    fn follow_emitters(&mut self, t0: f32, t1: f32) -> bool {
+        let mut moved = false;
+        for (k, e) in self.emitters.iter().enumerate() {
+            if e.space != crate::emitter::Space::Local || e.attach.is_some() {
+                continue;
+            }
+            let (start, tr) = (e.start, &e.transform);
+            let frame = |t: f32| {
+                let p = tr.pose(t - start);
+                (p.translation, p.rotation)
+            };
+            let (end_t, end_r) = frame(t1);
+            let (begin_t, begin_r) = frame(t0);
+            if (begin_t, begin_r) == (end_t, end_r) && tr.translation.is_constant() && tr.rotation.is_constant() {
+                continue;
+            }
+            let turn = end_r * begin_r.inverse();
+            let (cols, _) = self.state.particles.formula_outputs(false);
+            for i in 0..cols.pos.len() {
+                if cols.tag[i] != k as u32 {
+                    continue;
+                }
+                // A newborn follows the frame from its birth on.
+                let (from_t, turn) = if cols.birth[i] > t0 {
+                    let (bt, br) = frame(cols.birth[i]);
+                    (bt, end_r * br.inverse())
+                } else {
+                    (begin_t, turn)
+                };
+                cols.pos[i] = end_t + turn * (cols.pos[i] - from_t);
+                cols.vel[i] = turn * cols.vel[i];
+                moved = true;
+            }
+        }
+        if moved && self.state.particles.is_f64() {
+            self.state.particles.adopt_f32_edits();
+        }
+        moved
+    }
+
     fn follow_parents(&mut self) {
         if self.scratch.parent_frames.is_empty() {
             return;

@@ -48,7 +48,9 @@ impl ForcePlan {
         self.interaction_forces
             || !self.penalties.is_empty()
             || !self.accumulating.is_empty()
-            || self.carried.iter().any(|f| f.kind.class() == crate::force::ForceClass::Accumulating)
+            || self.carried.iter().any(|f| {
+                matches!(f.kind.class(), crate::force::ForceClass::Accumulating | crate::force::ForceClass::Uniform)
+            })
     }
 
     /// True if any kinematic field changes dx/dt.

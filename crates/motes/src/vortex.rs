@@ -99,4 +99,12 @@ impl crate::force::ForceLaw for Vortex {
     fn centred_at(&self, center: Vec3) -> Option<Self> {
         Some(Vortex { center, ..*self })
     }
+
+    fn placed(&self, pose: &crate::transform::Pose) -> Option<Self> {
+        Some(Vortex {
+            center: pose.translation + pose.rotation * self.center,
+            axis: pose.rotation * self.axis,
+            ..*self
+        })
+    }
 }

@@ -80,6 +80,7 @@ fn everything_scene() -> ParticleSystem {
         end: Some(2.0),
         carrier: None,
         scope: Scope::All,
+        frame: None,
     });
     // Layers (issue 14): a drag and a vortex on some emitters only.
     sys.forces.push(Force {

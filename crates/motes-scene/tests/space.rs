@@ -1,0 +1,53 @@
+//! Local simulation space from scene files (issue 18): `space = "local"` on emitters, `frame`
+//! on forces, colliders and props, and the mistakes a person can make with them.
+
+use motes::{Space, Vec3};
+
+fn load(text: &str) -> Result<motes_scene::Scene, motes_scene::SceneError> {
+    motes_scene::load_str("space.toml", text, None)
+}
+
+const MOVING: &str = r#"
+[[emitter]]
+name = "jet"
+space = "local"
+rate = 200
+position = [{ t = 0, value = [0, 0, 0] }, { t = 10, value = [10, 0, 0] }]
+rotation = [{ t = 0, axis = [0, 1, 0], angle_deg = 0 }, { t = 10, axis = [0, 1, 0], angle_deg = 90 }]
+"#;
+
+#[test]
+fn issue_18_space_and_frames_load_from_a_scene() {
+    let text = format!(
+        "{MOVING}\n[[force]]\nframe = \"jet\"\nacceleration = [-5, 0, 0]\n\
+         [[collider]]\nframe = \"jet\"\nsphere = {{ center = [2, 0, 0], radius = 0.5 }}\n\
+         [[prop]]\nmesh = {{ file = \"builtin:jet\" }}\nframe = \"jet\"\n"
+    );
+    let scene = load(&text).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let sys = &scene.system;
+    assert_eq!(sys.emitters[0].space, Space::Local);
+    assert_eq!(sys.forces[0].frame, Some(0));
+    // The collider and the prop ride with the emitter: at t = 10 the frame is at (10, 0, 0),
+    // turned a quarter about +Y, so local (2, 0, 0) is world (10, 0, −2).
+    let motion = sys.colliders[0].motion.as_ref().expect("a moving collider");
+    let at = motion.pose(10.0).point(Vec3::new(2.0, 0.0, 0.0));
+    assert!((at - Vec3::new(10.0, 0.0, -2.0)).length() < 1e-4, "{at}");
+    let prop = scene.props[0].pose(10.0);
+    assert!((prop.translation - Vec3::new(10.0, 0.0, 0.0)).length() < 1e-4);
+}
+
+fn first_error(text: &str) -> String {
+    let e = load(text).expect_err("an error");
+    e.first().message.clone()
+}
+
+#[test]
+fn space_and_frame_mistakes_are_errors() {
+    assert_eq!(first_error("[[emitter]]\nrate = 1\nspace = \"emitter\"\n"), "unknown space \"emitter\"");
+    let drag = format!("{MOVING}\n[[force]]\nframe = \"jet\"\nlinear_drag = 0.5\n");
+    assert_eq!(first_error(&drag), "a linear drag cannot act in an emitter's frame");
+    let unknown = format!("{MOVING}\n[[force]]\nframe = \"jets\"\ngravity = [0, -9.81, 0]\n");
+    assert_eq!(first_error(&unknown), "the frame \"jets\" is not the name of an emitter");
+    let attached = format!("{MOVING}\n[[emitter]]\nname = \"child\"\nrate = 1\nattach = \"jet\"\nspace = \"local\"\n");
+    assert_eq!(first_error(&attached), "an attached emitter already lives in its parent's frame; it cannot also be local");
+}
