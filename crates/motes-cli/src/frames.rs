@@ -191,6 +191,8 @@ pub fn run_frames(
         b
     });
     let mut steps_done: u64 = scene.system.substeps_done() / scene.system.settings.substeps.max(1) as u64;
+    // What the scene camera sees, for levels of detail and simulate-when-visible emitters.
+    let view = motes_view::scene_view::SceneView::of(&scene.system, &scene.render);
     if let Some(b) = &bar {
         b.set_position(first_frame.min(frames) as u64);
     }
@@ -205,6 +207,9 @@ pub fn run_frames(
                     b.abandon();
                 }
                 return Ok((k, true));
+            }
+            if let Some(v) = &view {
+                sys.view = Some(v.at(sys.time() as f32));
             }
             let st: StepStats = sys.step().map_err(|e| CliError::Run(e.to_string()))?;
             fs.born += st.born;

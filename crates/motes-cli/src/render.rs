@@ -4,7 +4,7 @@ use crate::cli::RenderArgs;
 use crate::error::CliError;
 use crate::frames;
 use motes_io::write_atomic;
-use motes_render::{Blend, Camera, Projection, Prop, RenderSettings, Renderer, Style, ToneMap};
+use motes_render::{Blend, Camera, Prop, RenderSettings, Renderer, Style, ToneMap};
 use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene, Tone};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -68,18 +68,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
             _ => return Err(CliError::Usage(format!("--background takes a colour like #102030; got {b}"))),
         }
     }
-    let camera = Camera {
-        projection: match c.ortho_height {
-            Some(h) => Projection::Orthographic { height: h },
-            None => Projection::Perspective { fov_y_deg: c.fov_deg },
-        },
-        eye: c.eye,
-        target: c.target,
-        up: c.up,
-        orbit_period: c.orbit_period,
-        near: 0.05,
-        eye_path: (!c.eye_path.is_empty()).then(|| motes::Curve::keys(c.eye_path.iter().copied())),
-    };
+    let camera = motes_view::scene_view::camera_of(c);
     let layers = c
         .layers
         .iter()
@@ -196,7 +185,11 @@ fn texture(path: Option<&std::path::Path>) -> Result<Option<std::sync::Arc<motes
 }
 
 fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, s: &RenderSettings) -> Vec<u8> {
-    r.draw_with_props(scene.system.particles(), props, camera, scene.system.time() as f32, s);
+    let t = scene.system.time() as f32;
+    // Emitters whose bounds are out of view are not drawn.
+    let mut bounds = Vec::new();
+    r.cull(&scene.system, camera, t, (s.width, s.height), &mut bounds);
+    r.draw_with_props(scene.system.particles(), props, camera, t, s);
     r.image.to_srgb8(s.tone)
 }
 

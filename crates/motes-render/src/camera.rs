@@ -174,6 +174,12 @@ impl View {
         Vec3::new(d.dot(self.right), d.dot(self.up), -d.dot(self.forward))
     }
 
+    /// The volume it sees, for culling.
+    #[must_use]
+    pub fn frustum(&self) -> motes::Frustum {
+        motes::Frustum::from_clip(self.view_proj, self.eye)
+    }
+
     /// Projects a world point; `None` behind the camera.
     #[must_use]
     pub fn project(&self, p: Vec3) -> Option<ScreenPoint> {

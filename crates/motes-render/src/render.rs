@@ -285,6 +285,29 @@ pub struct Renderer {
     /// The last frame drawn.
     pub image: Image,
     bloom: crate::bloom::BloomScratch,
+    /// Tags (emitters) not to draw, culled by the caller (their bounds are out of view): their
+    /// particles are skipped before projection, so they cost one look-up each. Default none.
+    pub culled: Vec<bool>,
+}
+
+impl Renderer {
+    /// Culls every emitter of `system` whose bounds are outside what `camera` sees at time `t`
+    /// on an image `width`×`height`, for the next draws; `bounds` is reused storage. Returns how
+    /// many emitters are culled.
+    pub fn cull(
+        &mut self,
+        system: &motes::ParticleSystem,
+        camera: &Camera,
+        t: f32,
+        (width, height): (u32, u32),
+        bounds: &mut Vec<motes::Aabb>,
+    ) -> usize {
+        let seen = camera.view(t, width, height).frustum();
+        system.emitter_bounds(bounds);
+        self.culled.clear();
+        self.culled.extend(bounds.iter().map(|b| !seen.intersects(b)));
+        self.culled.iter().filter(|c| **c).count()
+    }
 }
 
 impl Renderer {
@@ -320,7 +343,7 @@ impl Renderer {
             self.post(s, &mut tm);
             return tm;
         }
-        project(particles, &view, t, s, &mut self.prims, &mut self.chunks);
+        project(particles, &view, t, s, &self.culled, &mut self.prims, &mut self.chunks);
         let prims = &self.prims;
         tm.project = clock.elapsed().as_secs_f64();
 
@@ -438,17 +461,28 @@ fn far_first_key(depth: f32) -> u32 {
     !depth.max(0.0).to_bits()
 }
 
-fn project(p: &Particles, view: &View, t: f32, s: &RenderSettings, out: &mut Vec<Prim>, chunks: &mut Vec<Vec<Prim>>) {
+fn project(
+    p: &Particles,
+    view: &View,
+    t: f32,
+    s: &RenderSettings,
+    culled: &[bool],
+    out: &mut Vec<Prim>,
+    chunks: &mut Vec<Vec<Prim>>,
+) {
     let history = p.history_len().unwrap_or(0);
-    if s.style == Style::Trail || s.layers.iter().any(|l| l.style == Style::Trail) {
-        // Several primitives per particle.
+    let shown = |i: usize| culled.is_empty() || !culled.get(p.tags()[i] as usize).copied().unwrap_or(false);
+    let trails = s.style == Style::Trail || s.layers.iter().any(|l| l.style == Style::Trail);
+    if trails || culled.iter().any(|c| *c) {
+        // Several primitives per particle, or none for the culled: only what is drawn is
+        // written (in store order, so the sort breaks ties as it would without culling).
         out.clear();
         // Per-chunk buffers kept from frame to frame (fresh pages every frame cost more than
         // the projection), then concatenated in chunk order.
         chunks.resize_with(p.len().div_ceil(8192), Vec::new);
         chunks.par_iter_mut().enumerate().for_each(|(c, v)| {
             v.clear();
-            for i in c * 8192..((c + 1) * 8192).min(p.len()) {
+            for i in (c * 8192..((c + 1) * 8192).min(p.len())).filter(|&i| shown(i)) {
                 prims_of(p, i, view, t, s, history, v);
             }
         });
@@ -466,6 +500,10 @@ fn project(p: &Particles, view: &View, t: f32, s: &RenderSettings, out: &mut Vec
         let mut one = Vec::with_capacity(1);
         for (j, slot) in chunk.iter_mut().enumerate() {
             one.clear();
+            if !shown(c * 8192 + j) {
+                *slot = HIDDEN;
+                continue;
+            }
             prims_of(p, c * 8192 + j, view, t, s, history, &mut one);
             *slot = one.first().copied().unwrap_or(HIDDEN);
         }

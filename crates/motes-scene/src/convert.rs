@@ -160,6 +160,16 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         parallel: true,
         contact_speed,
         precision,
+        budget: sim.particle_budget.as_ref().map(|b| {
+            if *b.get_ref() == 0 {
+                ck.error(
+                    "a particle budget of 0 lets nothing be born",
+                    span_of(b),
+                    Some("give the most particles the scene should hold, or leave it out"),
+                );
+            }
+            usize::try_from(*b.get_ref()).unwrap_or(usize::MAX)
+        }),
     };
     let mut sys = ParticleSystem::new(settings);
     if trail > 0 {
@@ -540,6 +550,48 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         em.over_life.size = ck.ramp(&numbers(s.get_ref()), "size_over_life", span_of(s));
     }
     em.formulas = crate::formula_config::formulas(&e.params, &e.spawn, &e.update, ck);
+    em.priority = e.priority.unwrap_or(0);
+    em.simulate = match e.simulate.as_ref().map(|s| (s, s.get_ref().as_str())) {
+        None | Some((_, "always")) => motes::Simulate::Always,
+        Some((_, "when_visible")) => motes::Simulate::WhenVisible,
+        Some((s, other)) => {
+            ck.error(
+                format!("unknown simulate \"{other}\""),
+                span_of(s),
+                Some("simulate is \"always\" (the default) or \"when_visible\" (paused while its bounds are out of the camera's view)"),
+            );
+            motes::Simulate::Always
+        }
+    };
+    if let Some(l) = &e.lod {
+        let spec = l.get_ref();
+        em.lod = Some(motes::Lod {
+            distance: ck.positive(&spec.distance, "the level-of-detail distance", "metres"),
+            min_fraction: spec.min_fraction.as_ref().map_or(0.05, |m| {
+                let v = *m.get_ref();
+                if !(v > 0.0 && v <= 1.0) {
+                    ck.error(
+                        format!("min_fraction must be in (0, 1], found {v}"),
+                        span_of(m),
+                        Some("the least share of the rate kept far away, such as 0.05"),
+                    );
+                }
+                v.clamp(1e-6, 1.0)
+            }),
+        });
+    }
+    if let Some(b) = &e.bounds {
+        let (min, max) =
+            (ck.vec(b.get_ref().min, "bounds min", span_of(b)), ck.vec(b.get_ref().max, "bounds max", span_of(b)));
+        if !(min.cmple(max).all()) {
+            ck.error(
+                "the bounds' min must not be above their max",
+                span_of(b),
+                Some("min is the least corner, max the greatest"),
+            );
+        }
+        em.bounds = motes::Bounds::Fixed { min, max };
+    }
     em.space = match e.space.as_ref().map(|s| (s, s.get_ref().as_str())) {
         None | Some((_, "world")) => motes::Space::World,
         Some((_, "local")) => motes::Space::Local,

@@ -50,6 +50,8 @@ const INTEGER_KEYS: &[&str] = &[
     "height",
     "n",
     "every",
+    "particle_budget",
+    "priority",
 ];
 
 /// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most
@@ -106,6 +108,30 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
     ("params", k("", -10.0, 10.0, false, "a named number the formulas use")),
+    (
+        "emitter.priority",
+        k("", -10.0, 10.0, false, "under a particle budget, higher priorities emit first and shed the lower"),
+    ),
+    (
+        "emitter.lod.distance",
+        k(
+            "m",
+            0.5,
+            200.0,
+            true,
+            "full detail within this distance of the camera; farther, rate × (d₀/d)², sizes × d/d₀",
+        ),
+    ),
+    ("emitter.min_fraction", k("", 0.001, 1.0, true, "the least share of the rate kept far away")),
+    ("emitter.bounds.min", k("m", -50.0, 50.0, false, "least corner of the fixed culling box, in the emitter's frame")),
+    (
+        "emitter.bounds.max",
+        k("m", -50.0, 50.0, false, "greatest corner of the fixed culling box, in the emitter's frame"),
+    ),
+    (
+        "simulation.particle_budget",
+        k("particles", 100.0, 2e6, true, "most particles the scene should hold; emitters give way by priority"),
+    ),
     ("emitter.a", k("m", -20.0, 20.0, false, "line start")),
     ("emitter.b", k("m", -20.0, 20.0, false, "line end")),
     // [[force]]: each kind's keys are in its file under forces/; these are every force's.
@@ -321,6 +347,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
         ("emitter", "space") => &["world", "local"],
+        ("emitter", "simulate") => &["always", "when_visible"],
         _ => return None,
     })
 }
@@ -495,7 +522,7 @@ const SECTIONS: [&str; 10] =
     ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
 
 /// Every word a key takes, by (section, key), for the reference.
-const WORD_KEYS: [(&str, &str); 13] = [
+const WORD_KEYS: [(&str, &str); 14] = [
     ("render", "falloff"),
     ("layer", "falloff"),
     ("render", "tone"),
@@ -509,6 +536,7 @@ const WORD_KEYS: [(&str, &str); 13] = [
     ("interaction", "pin"),
     ("emitter", "direction"),
     ("emitter", "space"),
+    ("emitter", "simulate"),
 ];
 
 /// The key reference, `docs/scene-keys.md`, generated from this description: per section, each

@@ -439,6 +439,8 @@ pub struct SimulationSpec {
     pub capacity: Option<Spanned<u64>>,
     pub contact_speed: Option<Spanned<f32>>,
     pub trail: Option<Spanned<u32>>,
+    /// Most particles the scene should hold; emitters give way by priority.
+    pub particle_budget: Option<Spanned<u64>>,
 }
 
 /// A number, or keys `[[t, value], ...]` over time.
@@ -626,6 +628,15 @@ pub struct EmitterSpec {
     pub attach: Option<Spanned<String>>,
     /// "world" (the default) or "local": whether its particles move with it.
     pub space: Option<Spanned<String>>,
+    /// Under a particle budget, higher priorities emit first.
+    pub priority: Option<i32>,
+    /// "always" (the default) or "when_visible".
+    pub simulate: Option<Spanned<String>>,
+    /// Level of detail by distance from the camera.
+    pub lod: Option<Spanned<LodSpec>>,
+    /// A fixed box in the emitter's frame, for culling, instead of one computed from its
+    /// particles.
+    pub bounds: Option<Spanned<BoundsSpec>>,
     /// Named numbers its formulas use.
     pub params: Option<crate::formula_config::ParamsSpec>,
     /// Formulas run on each newborn.
@@ -635,6 +646,22 @@ pub struct EmitterSpec {
 }
 
 pub use crate::forces::ForceSpec;
+
+/// `lod = { distance = 10, min_fraction = 0.05 }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct LodSpec {
+    pub distance: Spanned<f32>,
+    pub min_fraction: Option<Spanned<f32>>,
+}
+
+/// `bounds = { min = [..], max = [..] }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct BoundsSpec {
+    pub min: V3,
+    pub max: V3,
+}
 
 /// A stop of an over-life ramp: a value (stops spread evenly over the life), or `[t, value]`
 /// at normalised age t.

@@ -49,5 +49,8 @@ fn space_and_frame_mistakes_are_errors() {
     let unknown = format!("{MOVING}\n[[force]]\nframe = \"jets\"\ngravity = [0, -9.81, 0]\n");
     assert_eq!(first_error(&unknown), "the frame \"jets\" is not the name of an emitter");
     let attached = format!("{MOVING}\n[[emitter]]\nname = \"child\"\nrate = 1\nattach = \"jet\"\nspace = \"local\"\n");
-    assert_eq!(first_error(&attached), "an attached emitter already lives in its parent's frame; it cannot also be local");
+    assert_eq!(
+        first_error(&attached),
+        "an attached emitter already lives in its parent's frame; it cannot also be local"
+    );
 }

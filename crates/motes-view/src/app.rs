@@ -89,7 +89,9 @@ impl ViewerApp {
         let look = look_of(&scene);
         let camera = camera_of(&look.render);
         let warnings = scene.warnings_plain();
+        let scene_view = crate::scene_view::SceneView::of(&scene.system, &scene.render);
         let worker = Worker::start(scene.system, play);
+        worker.set_scene_view(scene_view);
         let gl = match gl {
             Some(gl) => match GlView::new(gl) {
                 Ok(v) => Some(Arc::new(Mutex::new((v, DrawList::default())))),
@@ -190,6 +192,7 @@ impl ViewerApp {
                 let interactions = interactions_text(&self.doc);
                 let keep_interactions = !restart && interactions == self.interactions_text;
                 self.interactions_text = interactions;
+                self.worker.set_scene_view(crate::scene_view::SceneView::of(&scene.system, &scene.render));
                 self.worker.send(Command::Replace { system: Box::new(scene.system), restart, keep_interactions });
                 if restart {
                     self.plots.clear();
@@ -494,6 +497,8 @@ impl ViewerApp {
         let look = &self.look;
         let eye = self.camera.eye();
         let aspect = rect.width() / rect.height().max(1.0);
+        // What this camera sees: emitters outside it are culled from the next frames.
+        self.worker.set_view(motes::Frustum::from_clip(self.camera.projection(aspect) * self.camera.view(), eye));
         let alpha = matches!(look.render.blend, RenderBlend::Alpha);
         let bg = look.render.background;
         let srgb = |x: f32| x.clamp(0.0, 1.0).powf(1.0 / 2.2);

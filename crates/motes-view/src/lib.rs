@@ -21,6 +21,7 @@ pub mod gizmos;
 pub mod gl_view;
 pub mod panel;
 pub mod plots;
+pub mod scene_view;
 pub mod worker;
 
 pub use app::{Script, ViewerApp};

@@ -114,6 +114,11 @@ struct Shared {
     status: Mutex<Status>,
     /// Wakes the window when a new frame is ready.
     repaint: Mutex<Option<Box<dyn Fn() + Send>>>,
+    /// What the window's camera sees: emitters outside it are not published (culled).
+    view: Mutex<Option<motes::Frustum>>,
+    /// The scene camera, whose view the simulation's levels of detail and simulate-when-
+    /// visible emitters read (as `motes render` does, so replays are the same bits).
+    scene_view: Mutex<Option<crate::scene_view::SceneView>>,
 }
 
 /// The interface's handle on the simulation thread.
@@ -133,6 +138,8 @@ impl Worker {
             samples: Mutex::new(Vec::new()),
             status: Mutex::new(Status { playing: play, speed: 1.0, ..Default::default() }),
             repaint: Mutex::new(None),
+            view: Mutex::new(None),
+            scene_view: Mutex::new(None),
         });
         let s = shared.clone();
         let thread = std::thread::Builder::new()
@@ -140,6 +147,17 @@ impl Worker {
             .spawn(move || Sim::new(system, play, s).run(rx))
             .expect("spawn the simulation thread");
         Worker { commands: tx, shared, thread: Some(thread) }
+    }
+
+    /// Tells the simulation what the window's camera sees (each painted frame).
+    pub fn set_view(&self, view: motes::Frustum) {
+        *lock(&self.shared.view) = Some(view);
+    }
+
+    /// The scene camera the simulation reads for levels of detail and simulate-when-visible
+    /// emitters (`None`: none of them).
+    pub fn set_scene_view(&self, view: Option<crate::scene_view::SceneView>) {
+        *lock(&self.shared.scene_view) = view;
     }
 
     /// Sends a command (ignored once the thread has ended).
@@ -221,6 +239,9 @@ struct Sim {
     speed: f32,
     shared: Arc<Shared>,
     serial: u64,
+    /// Each emitter's bounds and whether it is culled, for publishing.
+    bounds: Vec<motes::Aabb>,
+    hidden: Vec<bool>,
 }
 
 /// Locks a mutex even if a panicking thread left it poisoned (the data are plain values).
@@ -239,6 +260,8 @@ impl Sim {
             checkpoint_every: 1.0,
             playing,
             speed: 1.0,
+            bounds: Vec::new(),
+            hidden: Vec::new(),
             shared,
             serial: 0,
         };
@@ -375,6 +398,7 @@ impl Sim {
     /// inside the library is caught and reported the same way rather than taking the window down.
     fn step_once(&mut self) -> bool {
         let started = Instant::now();
+        self.system.view = lock(&self.shared.scene_view).as_ref().map(|v| v.at(self.system.time() as f32));
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.system.step()));
         match result {
             Ok(Ok(stats)) => {
@@ -492,18 +516,35 @@ impl Sim {
 
     fn publish(&mut self) {
         self.serial += 1;
+        // Emitters whose bounds are outside the camera's view are culled: not published.
+        let view = *lock(&self.shared.view);
+        self.hidden.clear();
+        if let Some(v) = view {
+            self.system.emitter_bounds(&mut self.bounds);
+            self.hidden.extend(self.bounds.iter().map(|b| !v.intersects(b)));
+        }
         {
             let p = self.system.particles();
             let mut f = lock(&self.shared.frame);
             f.time = self.system.time();
             f.positions.clear();
-            f.positions.extend_from_slice(p.positions());
             f.velocities.clear();
-            f.velocities.extend_from_slice(p.velocities());
             f.colors.clear();
-            f.colors.extend_from_slice(p.colors());
             f.sizes.clear();
-            f.sizes.extend_from_slice(p.sizes());
+            if self.hidden.iter().any(|h| *h) {
+                let hidden = &self.hidden;
+                let seen: Vec<usize> =
+                    (0..p.len()).filter(|&i| !hidden.get(p.tags()[i] as usize).copied().unwrap_or(false)).collect();
+                f.positions.extend(seen.iter().map(|&i| p.positions()[i]));
+                f.velocities.extend(seen.iter().map(|&i| p.velocities()[i]));
+                f.colors.extend(seen.iter().map(|&i| p.colors()[i]));
+                f.sizes.extend(seen.iter().map(|&i| p.sizes()[i]));
+            } else {
+                f.positions.extend_from_slice(p.positions());
+                f.velocities.extend_from_slice(p.velocities());
+                f.colors.extend_from_slice(p.colors());
+                f.sizes.extend_from_slice(p.sizes());
+            }
             f.serial = self.serial;
         }
         if let Some(f) = &*lock(&self.shared.repaint) {

@@ -29,8 +29,17 @@ impl ParticleSystem {
         let map = match_emitters(&old, self);
         // Every field of the state, by name: a new one fails to compile here until it is
         // carried (or, like the kept forces, deliberately dropped).
-        let RunState { mut particles, emitter_states, mut sub_rngs, mut fire_states, substep_index: _, verlet: _ } =
-            old.state;
+        let RunState {
+            mut particles,
+            emitter_states,
+            mut sub_rngs,
+            mut fire_states,
+            substep_index: _,
+            verlet: _,
+            mut parked,
+        } = old.state;
+        // Parked particles (their emitters out of view) come back first, ages as they were.
+        crate::scalability::unpark_into(&old.emitters, &mut particles, &mut parked, time as f32);
         let fresh = &self.state.particles;
         particles.set_capacity(fresh.capacity().max(particles.len()));
         if let Some(k) = fresh.history_len() {
@@ -73,6 +82,7 @@ impl ParticleSystem {
             fire_states,
             substep_index,
             verlet: Default::default(),
+            parked: Vec::new(),
         };
         self.interaction_energies.clear();
         self.scratch.interaction_forces.clear();

@@ -124,6 +124,15 @@ pub struct Emitter {
     pub over_life: crate::over_life::OverLife,
     /// World or local simulation space. Default [`Space::World`].
     pub space: Space,
+    /// How its bounds are found, for culling. Default computed from its particles.
+    pub bounds: crate::bounds::Bounds,
+    /// Whether it is simulated out of view ([`crate::scalability`]). Default always.
+    pub simulate: crate::scalability::Simulate,
+    /// Level of detail by distance from the view ([`crate::scalability`]). Default none.
+    pub lod: Option<crate::scalability::Lod>,
+    /// Under a particle budget, higher priorities emit first ([`crate::Settings::budget`]).
+    /// Default 0.
+    pub priority: i32,
     /// Attributes written as formulas, at birth and after every step
     /// ([`crate::formulas`]). Default none.
     pub formulas: crate::formulas::Formulas,
@@ -181,6 +190,10 @@ impl Default for Emitter {
             over_life: crate::over_life::OverLife::default(),
             formulas: crate::formulas::Formulas::default(),
             space: Space::World,
+            bounds: crate::bounds::Bounds::Computed,
+            simulate: crate::scalability::Simulate::Always,
+            lod: None,
+            priority: 0,
             attach: None,
         }
     }
@@ -227,6 +240,10 @@ pub(crate) struct EmitStep<'a> {
     pub remaining: &'a mut Vec<f32>,
     /// Newborn ids and their emitter, in birth order.
     pub births: &'a mut Vec<crate::events::BirthEvent>,
+    /// Births the scene's budget still allows (`usize::MAX` without one).
+    pub budget: usize,
+    /// The share of the rate kept and the factor on newborn sizes (level of detail).
+    pub detail: (f32, f32),
 }
 
 impl Emitter {
@@ -237,6 +254,21 @@ impl Emitter {
         }
         let r = self.rate.eval(0.5 * (a + b)).max(0.0);
         r as f64 * (b - a) as f64
+    }
+
+    /// How many births it may ask for in the step `[t0, t1)` at rate share `detail`, for the
+    /// budget to make room: the rate's Poisson count four standard deviations up (so a draw
+    /// above it is rarer than one in 30,000) and its bursts' counts.
+    pub(crate) fn demand(&self, t0: f32, t1: f32, detail: f32) -> usize {
+        let Some((a, b)) = self.active(t0, t1) else { return 0 };
+        let mean = self.expected_births(a, b) * f64::from(detail);
+        let rate = if mean > 0.0 { (mean + 4.0 * mean.sqrt() + 1.0).ceil() as usize } else { 0 };
+        let bursts: u64 = self
+            .bursts
+            .iter()
+            .map(|burst| (burst.firings(a, b).end - burst.firings(a, b).start) * u64::from(burst.count))
+            .sum();
+        rate.saturating_add(bursts as usize)
     }
 
     /// The emitter-time interval of the step that falls in the emitter's active window.
@@ -265,9 +297,9 @@ impl Emitter {
         // capacity: at most `room` are made, whatever the rate or the burst count (the others
         // are counted as dropped at once, so a rate of 1e12 costs no more than one of `room`).
         let alive_room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
-        let room = alive_room.min(particles.capacity().saturating_sub(particles.len()));
+        let room = alive_room.min(particles.capacity().saturating_sub(particles.len())).min(step.budget);
         // Rate: a Poisson count, birth times uniform over the active part of the step.
-        let n = rng.poisson(self.expected_births(a, b));
+        let n = rng.poisson(self.expected_births(a, b) * f64::from(step.detail.0));
         let mut asked = n;
         if n <= 4 * room as u64 + 1024 {
             for _ in 0..n {
@@ -312,7 +344,10 @@ impl Emitter {
         let wanted = asked.min(alive_room as u64);
         state.dropped = state.dropped.saturating_add(wanted.saturating_sub(offsets.len() as u64));
         for &tau in &offsets {
-            let p = self.sample_particle_in(tau, step.tag, frame.as_ref(), rng);
+            let mut p = self.sample_particle_in(tau, step.tag, frame.as_ref(), rng);
+            if step.detail.1 != 1.0 {
+                p.size *= step.detail.1;
+            }
             let birth = self.start + tau;
             match particles.push(NewParticle { birth, ..p }) {
                 Some(id) => {

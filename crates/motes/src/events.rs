@@ -33,6 +33,8 @@ pub enum DeathCause {
     Rule(u32),
     /// It touched a collider (index) that kills on contact.
     Collider(u32),
+    /// The scene's particle budget shed it to make room for a more important emitter.
+    Budget,
 }
 
 /// A particle died.

@@ -50,6 +50,7 @@
 #![warn(missing_docs)]
 
 pub mod attractor;
+pub mod bounds;
 mod carry_over;
 mod collide;
 pub mod collider;
@@ -79,6 +80,7 @@ pub mod over_life;
 pub mod particles;
 pub mod radial;
 pub mod rng;
+pub mod scalability;
 pub mod scope;
 pub mod sdf;
 pub mod sdf_grid;
@@ -97,6 +99,7 @@ pub mod tri_mesh;
 pub mod vortex;
 
 pub use attractor::{AnchorSpring, PointAttractor};
+pub use bounds::{Aabb, Bounds, Frustum};
 pub use collider::{Collider, ColliderShape, EmitterFrame, Hit, Motion, Penalty};
 pub use curl_noise::CurlNoise;
 pub use curve::{Curve, Key};
@@ -123,6 +126,7 @@ pub use mesh_source::MeshSource;
 pub use over_life::OverLife;
 pub use particles::{NewParticle, ParticleId, Particles};
 pub use radial::RadialAcceleration;
+pub use scalability::{Lod, Simulate};
 pub use scope::Scope;
 pub use sdf::Primitive;
 pub use sdf_grid::SdfGrid;

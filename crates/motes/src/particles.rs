@@ -7,7 +7,9 @@
 //! Optional columns exist only when something asks for them.
 
 use glam::{Vec3, Vec4};
+pub use parked::Parked;
 
+mod parked;
 mod precise;
 mod snapshot_columns;
 pub(crate) use snapshot_columns::SnapshotParts;

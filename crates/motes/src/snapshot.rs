@@ -160,7 +160,19 @@ impl ParticleSystem {
     #[must_use]
     pub fn snapshot(&self) -> Vec<u8> {
         // Every field of the state, by name: a new one fails to compile here until it is saved.
-        let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet } = &self.state;
+        let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet, parked } = &self.state;
+        // Parked particles (their emitters out of view) are saved in the store, ages as they
+        // were: a resumed run parks them again while their emitter is still out of view.
+        let merged;
+        let particles = if parked.iter().all(|p| p.is_empty()) {
+            particles
+        } else {
+            let mut all = particles.clone();
+            all.set_capacity(all.capacity().max(all.len() + parked.iter().map(|p| p.len()).sum::<usize>()));
+            crate::scalability::unpark_into(&self.emitters, &mut all, &mut parked.clone(), self.time() as f32);
+            merged = all;
+            &merged
+        };
         let mut w = Writer(Vec::with_capacity(64 + particles.len() * 80));
         w.0.extend_from_slice(MAGIC);
         w.u32(SNAPSHOT_VERSION);
@@ -373,7 +385,15 @@ impl ParticleSystem {
                 }
             }
         };
-        self.state = RunState { particles, emitter_states: states, sub_rngs, fire_states, substep_index, verlet };
+        self.state = RunState {
+            particles,
+            emitter_states: states,
+            sub_rngs,
+            fire_states,
+            substep_index,
+            verlet,
+            parked: Vec::new(),
+        };
         self.events.clear();
         Ok(())
     }

@@ -1,14 +1,18 @@
 //! One step: the main loop of lecture 000, each stage a named function, called in order here.
 //!
 //! ```text
-//! clear fire particles → plan forces → kill expired → emit → kill stillborn → reorder (the
+//! clear fire particles → pause unseen (park the particles of simulate-when-visible emitters
+//! out of view, bring back those seen again) → plan forces → kill expired → emit (in priority
+//! order under a budget, shedding the least important first; rates thinned by level of
+//! detail) → spawn formulas → kill stillborn → reorder (the
 //! store in the order an interaction asks for) → interactions
 //! (forces between particles, held over the step by the one-evaluation integrators) → per tile
 //! { integrate (clear forces → accumulate forces → derivative, once per evaluation) → modify
 //! velocities → collide and constrain } (under Heun, RK4 and velocity Verlet with
 //! interactions, integrate runs over the whole store with the interactions at every
-//! evaluation, `staged.rs`) → follow parents → interaction constraints (pins)
-//! → remove killed by contact → fire sub-emitters → over-life modifiers → burn fires (spines, break-aways, sampling) →
+//! evaluation, `staged.rs`) → follow parents → follow local-space emitters' frames →
+//! interaction constraints (pins) → remove killed by contact → fire sub-emitters → over-life
+//! modifiers → update formulas → burn fires (spines, break-aways, sampling) →
 //! record history → publish events and check health
 //! ```
 
@@ -52,6 +56,7 @@ impl ParticleSystem {
         let t1 = self.time_of(self.state.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
         self.clear_fire_particles();
+        self.pause_unseen(t0);
         self.plan_forces(t0);
         self.kill_expired(t0, t1);
         let newborns = self.emit(t0, t1);
@@ -318,10 +323,33 @@ impl ParticleSystem {
             self.state.emitter_states.push(crate::emitter::EmitterState::new(self.settings.seed, k));
         }
         self.scratch.newborn_dt.clear();
+        // Under a budget the most important emitters go first; else in index order.
+        let mut order = std::mem::take(&mut self.scratch.emit_order);
+        order.clear();
+        order.extend(0..self.emitters.len());
+        if let Some(b) = self.settings.budget {
+            order.sort_by_key(|&k| std::cmp::Reverse(self.emitters[k].priority));
+            // Room for what each asks, in that order, shed from less important emitters.
+            let mut asked = 0usize;
+            for &k in &order {
+                let e = &self.emitters[k];
+                asked = asked.saturating_add(e.demand(t0, t1, e.detail(self.view.as_ref(), t0).0));
+                let short = (self.state.particles.len().saturating_add(asked)).saturating_sub(b);
+                if short > 0 {
+                    crate::scalability::shed(&self.emitters, &mut self.state, &mut self.events, k, short, t0);
+                }
+            }
+        }
         let before = self.state.particles.len();
         self.scratch.parent_frames.clear();
         self.scratch.spawned.clear();
-        for (k, (e, s)) in self.emitters.iter().zip(self.state.emitter_states.iter_mut()).enumerate() {
+        for &k in &order {
+            let (e, s) = (&self.emitters[k], &mut self.state.emitter_states[k]);
+            if self.scratch.paused.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            let detail = e.detail(self.view.as_ref(), t0);
+            let budget = self.settings.budget.map_or(usize::MAX, |b| b.saturating_sub(self.state.particles.len()));
             let first = self.state.particles.len();
             // An attached emitter runs once per living parent, in the parent's frame; any other
             // emitter once, in the world.
@@ -343,6 +371,8 @@ impl ParticleSystem {
                     tag: k as u32,
                     remaining: &mut self.scratch.newborn_dt,
                     births: &mut self.events.births,
+                    budget,
+                    detail,
                 };
                 e.emit(s, &mut self.state.particles, step, frame);
             }
@@ -351,6 +381,7 @@ impl ParticleSystem {
                 self.scratch.spawned.push((k as u32, first..end));
             }
         }
+        self.scratch.emit_order = order;
         self.state.particles.len() - before
     }
 

@@ -62,6 +62,10 @@ pub struct Settings {
     pub contact_speed: f32,
     /// Precision of the state. Default [`Precision::F32`].
     pub precision: Precision,
+    /// Most particles the scene should hold, below the capacity: births are granted by the
+    /// emitters' priorities, the least important giving way first ([`crate::scalability`]).
+    /// Default none.
+    pub budget: Option<usize>,
 }
 
 impl Default for Settings {
@@ -75,6 +79,7 @@ impl Default for Settings {
             parallel: true,
             contact_speed: 0.0,
             precision: Precision::F32,
+            budget: None,
         }
     }
 }
@@ -143,6 +148,10 @@ pub struct ParticleSystem {
     /// Forces between particles (springs, pairwise laws, n-body gravity), at every force
     /// evaluation of the integrator (see [`crate::Interaction`]).
     pub interactions: Vec<Box<dyn crate::interaction::Interaction>>,
+    /// What the viewer or renderer sees, set by it before each step (or `None`, the default:
+    /// nothing is culled and every emitter is at full detail). Emitters that simulate only
+    /// when visible, and levels of detail, read it ([`crate::scalability`]).
+    pub view: Option<crate::bounds::Frustum>,
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
@@ -174,6 +183,8 @@ pub(crate) struct RunState {
     pub(crate) substep_index: u64,
     /// Velocity Verlet's forces at the end of the last sub-step, kept for the next.
     pub(crate) verlet: crate::staged::VerletForces,
+    /// Each emitter's particles parked while it is out of view (simulate when visible).
+    pub(crate) parked: Vec<crate::particles::Parked>,
 }
 
 /// Buffers the step reuses (configuration and state are elsewhere).
@@ -209,6 +220,10 @@ pub(crate) struct StepScratch {
     pub(crate) spawned: Vec<(u32, std::ops::Range<usize>)>,
     /// The formulas' values, block by block.
     pub(crate) formula_out: Vec<f32>,
+    /// Emitters paused this sub-step (out of view), by index; empty when none can be.
+    pub(crate) paused: Vec<bool>,
+    /// The order emitters emit in: by priority under a budget, else by index.
+    pub(crate) emit_order: Vec<usize>,
 }
 
 impl ParticleSystem {
@@ -230,6 +245,7 @@ impl ParticleSystem {
             sub_emitters: Vec::new(),
             fires: Vec::new(),
             interactions: Vec::new(),
+            view: None,
             interaction_energies: Vec::new(),
             events: Events::default(),
             state: RunState {
@@ -239,6 +255,7 @@ impl ParticleSystem {
                 fire_states: Vec::new(),
                 substep_index: 0,
                 verlet: Default::default(),
+                parked: Vec::new(),
             },
             scratch: StepScratch {
                 adopted_at: u64::MAX,

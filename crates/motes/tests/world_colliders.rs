@@ -266,6 +266,7 @@ fn a_spinning_wheel_throws_sparks_off_tangentially() {
             ..Default::default()
         },
         spin: Vec3::new(0.0, 0.0, -50.0),
+        frame: None,
     };
     let mut sys = single(
         Vec3::new(0.0, 0.5, 0.0),
