@@ -54,3 +54,38 @@ fn space_and_frame_mistakes_are_errors() {
         "an attached emitter already lives in its parent's frame; it cannot also be local"
     );
 }
+
+#[test]
+fn issue_18_budget_priority_lod_bounds_and_simulate_load_from_a_scene() {
+    let text = r#"
+[simulation]
+particle_budget = 5000
+
+[[emitter]]
+name = "hero"
+rate = 100
+priority = 5
+simulate = "when_visible"
+lod = { distance = 20, min_fraction = 0.1 }
+bounds = { min = [-1, 0, -1], max = [1, 4, 1] }
+"#;
+    let scene = load(text).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let (sys, e) = (&scene.system, &scene.system.emitters[0]);
+    assert_eq!(sys.settings.budget, Some(5000));
+    assert_eq!(e.priority, 5);
+    assert_eq!(e.simulate, motes::Simulate::WhenVisible);
+    assert_eq!(e.lod, Some(motes::Lod { distance: 20.0, min_fraction: 0.1 }));
+    assert_eq!(e.bounds, motes::Bounds::Fixed { min: Vec3::new(-1.0, 0.0, -1.0), max: Vec3::new(1.0, 4.0, 1.0) });
+    for (bad, message) in [
+        ("simulate = \"sometimes\"", "unknown simulate \"sometimes\""),
+        ("lod = { distance = -1 }", "the level-of-detail distance must be positive"),
+        ("lod = { distance = 5, min_fraction = 2 }", "min_fraction must be in (0, 1], found 2"),
+        ("bounds = { min = [1, 1, 1], max = [0, 0, 0] }", "the bounds' min must not be above their max"),
+    ] {
+        let text = format!("[[emitter]]\nrate = 1\n{bad}\n");
+        let e = load(&text).expect_err(bad);
+        assert!(e.first().message.starts_with(message), "{bad}: {}", e.first().message);
+    }
+    let e = load("[simulation]\nparticle_budget = 0\n[[emitter]]\nrate = 1\n").expect_err("zero budget");
+    assert_eq!(e.first().message, "a particle budget of 0 lets nothing be born");
+}
