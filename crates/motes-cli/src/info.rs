@@ -419,14 +419,24 @@ pub fn describe(s: &Scene) -> Vec<String> {
     }
     // Alive estimate and memory.
     let est = motes_scene::estimate::alive(s, s.end_time());
+    let budget = s.system.settings.budget.filter(|b| (*b as f64) < est.peak).map_or(String::new(), |b| {
+        format!("; the particle budget holds the scene to {}, the least important emitters giving way", count(b as f64))
+    });
     out.push(format!(
-        "expected alive: about {} at most (around t = {}), about {} at the end",
+        "expected alive: about {} at most (around t = {}), about {} at the end{budget}",
         count(est.peak),
         seconds(est.peak_time),
         count(est.end)
     ));
-    let sources: Vec<String> =
+    let mut sources: Vec<String> =
         est.sources.iter().filter(|(_, n)| *n >= 0.5).map(|(name, n)| format!("{name} {}", count(*n))).collect();
+    // A city of copies lists a few, and how many more.
+    const LISTED: usize = 8;
+    if sources.len() > LISTED + 1 {
+        let more = sources.len() - LISTED;
+        sources.truncate(LISTED);
+        sources.push(format!("and {more} more"));
+    }
     if sources.len() > 1 {
         out.push(format!("  at most, by source: {}", sources.join(", ")));
     }

@@ -135,6 +135,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/jet.toml"),
     ),
     (
+        "city",
+        "200 chimneys culled out of view and thinned with distance, under a budget a bonfire keeps",
+        include_str!("../../../scenes/city.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -842,8 +842,16 @@ pub(crate) fn scope_of(sys: &ParticleSystem, names: &Option<Spanned<Vec<Spanned<
         );
         return Scope::All;
     }
-    let tags: Vec<u32> =
-        list.get_ref().iter().filter_map(|n| emitter_named(sys, n, "emitter", ck)).map(|k| k as u32).collect();
+    let mut tags: Vec<u32> = Vec::new();
+    for n in list.get_ref() {
+        // A name of copies stands for every copy.
+        let copies = copies_named(sys, n.get_ref());
+        if copies.is_empty() {
+            tags.extend(emitter_named(sys, n, "emitter", ck).map(|k| k as u32));
+        } else {
+            tags.extend(copies.into_iter().map(|k| k as u32));
+        }
+    }
     Scope::of(tags).unwrap_or_else(|| {
         ck.error(
             format!("a layer can name the first {} emitters of a scene only", motes::scope::SCOPE_TAGS),
@@ -873,9 +881,29 @@ pub(crate) fn frame_of(
     Some(std::sync::Arc::new(motes::EmitterFrame { transform: e.transform.clone(), start: e.start }))
 }
 
+/// The emitters `copies` made from a table named `name` (`name:0`, `name:1`, …), if any.
+fn copies_named(sys: &ParticleSystem, name: &str) -> Vec<usize> {
+    let prefix = format!("{name}:");
+    let is_copy =
+        |n: &str| n.strip_prefix(&prefix).is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()));
+    if sys.emitters.iter().any(|e| e.name == name) {
+        return Vec::new();
+    }
+    sys.emitters.iter().enumerate().filter(|(_, e)| is_copy(&e.name)).map(|(k, _)| k).collect()
+}
+
 fn emitter_named(sys: &ParticleSystem, name: &Spanned<String>, role: &str, ck: &mut Checker) -> Option<usize> {
     let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
     let found = names.iter().position(|m| m == name.get_ref());
+    let copies = copies_named(sys, name.get_ref());
+    if found.is_none() && !copies.is_empty() {
+        ck.error(
+            format!("\"{}\" names {} copies, and the {role} is one emitter", name.get_ref(), copies.len()),
+            span_of(name),
+            Some(&format!("name one copy, such as \"{}:0\"", name.get_ref())),
+        );
+        return None;
+    }
     if found.is_none() {
         let list = if names.is_empty() { "(none)".to_string() } else { names.join(", ") };
         let hint = match crate::diagnostic::did_you_mean(name.get_ref(), names.iter().copied()) {

@@ -24,7 +24,7 @@ use toml::Spanned;
 pub type ParamsSpec = Spanned<BTreeMap<String, Spanned<f32>>>;
 
 /// `[emitter.spawn]` or `[emitter.update]`: one formula per attribute.
-#[derive(Deserialize, Debug, Default)]
+#[derive(Deserialize, Debug, Default, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct FormulasSpec {
     pub position: Option<Spanned<String>>,
@@ -40,7 +40,7 @@ pub struct FormulasSpec {
 
 /// `color = "vec4 or vec3 formula"`, or its parts: `color = { rgb = "...", a = "..." }` (so
 /// `color.a = "..."` works as a dotted key).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub enum ColorFormulaSpec {
     Whole(String),
     Parts { rgb: Option<Spanned<String>>, a: Option<Spanned<String>> },

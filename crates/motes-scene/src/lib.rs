@@ -37,6 +37,7 @@ pub mod builtin_mesh;
 mod checker;
 mod collider_config;
 mod convert;
+mod copies;
 pub mod diagnostic;
 pub mod estimate;
 mod fire_config;
@@ -260,8 +261,11 @@ pub fn load_str_with_limits(
 ) -> Result<Scene, SceneError> {
     let shared: Arc<str> = Arc::from(text);
     let fail = |findings: Vec<Finding>| SceneError { file: file.to_string(), text: shared.clone(), findings };
-    let spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
+    let mut spec: spec::SceneSpec = toml::from_str(text).map_err(|e| fail(vec![parse_finding(&e)]))?;
     let mut ck = checker::Checker { findings: Vec::new(), dir: dir.clone(), source: shared.clone() };
+    let mut made = 0;
+    copies::expand(&mut spec.emitters, &mut made, &mut ck);
+    copies::expand(&mut spec.props, &mut made, &mut ck);
     let (mut system, run) = convert::build(&spec, limits, &mut ck);
     if let Some(init) = &spec.initial {
         let rel = init.file.get_ref();

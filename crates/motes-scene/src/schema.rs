@@ -108,6 +108,10 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
     ("params", k("", -10.0, 10.0, false, "a named number the formulas use")),
+    ("emitter.copies.count", k("", 1.0, 100.0, false, "copies along x, y and z")),
+    ("emitter.copies.spacing", k("m", 0.0, 50.0, false, "metres between neighbouring copies along x, y and z")),
+    ("prop.copies.count", k("", 1.0, 100.0, false, "copies along x, y and z")),
+    ("prop.copies.spacing", k("m", 0.0, 50.0, false, "metres between neighbouring copies along x, y and z")),
     (
         "emitter.priority",
         k("", -10.0, 10.0, false, "under a particle budget, higher priorities emit first and shed the lower"),

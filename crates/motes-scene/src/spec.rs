@@ -244,6 +244,8 @@ pub struct PropSpec {
     pub collider: Option<PropColliderSpec>,
     /// The emitter whose moving frame the prop's placement is in.
     pub frame: Option<Spanned<String>>,
+    /// A grid of copies of this prop.
+    pub copies: Option<Spanned<crate::copies::CopiesSpec>>,
 }
 
 #[derive(Deserialize, Debug, Clone)]
@@ -595,7 +597,7 @@ pub struct BurstSpec {
     pub cycles: Option<u32>,
 }
 
-#[derive(Deserialize, Debug, Default)]
+#[derive(Deserialize, Debug, Default, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct EmitterSpec {
     pub name: Option<Spanned<String>>,
@@ -637,6 +639,8 @@ pub struct EmitterSpec {
     /// A fixed box in the emitter's frame, for culling, instead of one computed from its
     /// particles.
     pub bounds: Option<Spanned<BoundsSpec>>,
+    /// A grid of copies of this emitter.
+    pub copies: Option<Spanned<crate::copies::CopiesSpec>>,
     /// Named numbers its formulas use.
     pub params: Option<crate::formula_config::ParamsSpec>,
     /// Formulas run on each newborn.

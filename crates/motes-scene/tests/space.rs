@@ -89,3 +89,41 @@ bounds = { min = [-1, 0, -1], max = [1, 4, 1] }
     let e = load("[simulation]\nparticle_budget = 0\n[[emitter]]\nrate = 1\n").expect_err("zero budget");
     assert_eq!(e.first().message, "a particle budget of 0 lets nothing be born");
 }
+
+#[test]
+fn issue_18_copies_make_a_grid_of_emitters_and_props_that_layers_name_together() {
+    let text = r#"
+[[emitter]]
+name = "chimney"
+rate = 10
+position = [1, 2, 3]
+copies = { count = [4, 1, 3], spacing = [10, 0, -5] }
+
+[[force]]
+emitters = ["chimney"]
+linear_drag = 0.5
+
+[[prop]]
+mesh = { file = "builtin:house" }
+copies = { count = [2, 1, 1], spacing = [7, 0, 0] }
+"#;
+    let scene = load(text).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let sys = &scene.system;
+    assert_eq!(sys.emitters.len(), 12);
+    assert_eq!(sys.emitters[5].name, "chimney:5");
+    // x fastest: copy 5 is x = 1, z = 1.
+    assert_eq!(sys.emitters[5].transform.pose(0.0).translation, Vec3::new(11.0, 2.0, -2.0));
+    assert!((0..12).all(|k| sys.forces[0].scope.contains(k)));
+    assert_eq!(scene.props.len(), 2);
+    assert_eq!(scene.props[1].pose(0.0).translation, Vec3::new(7.0, 0.0, 0.0));
+    // One emitter named by copies is ambiguous; too many copies are refused.
+    let attached = format!("{text}\n[[emitter]]\nname = \"spark\"\nrate = 1\nattach = \"chimney\"\n");
+    assert_eq!(
+        load(&attached).unwrap_err().first().message,
+        "\"chimney\" names 12 copies, and the parent system is one emitter"
+    );
+    let huge = "[[emitter]]\nrate = 1\ncopies = { count = [1000, 1000, 1000], spacing = [1, 1, 1] }\n";
+    assert_eq!(load(huge).unwrap_err().first().message, "copies would make more than 10000 tables");
+    let zero = "[[emitter]]\nrate = 1\ncopies = { count = [0, 1, 1], spacing = [1, 1, 1] }\n";
+    assert_eq!(load(zero).unwrap_err().first().message, "copies need a count of at least 1 along each axis");
+}

@@ -6,29 +6,29 @@
 //! select per particle, only where the tag is in the set: a mask, not a branch per particle.
 
 /// The particles a rule acts on: every one (the default), or those whose tag is in a set of
-/// tags below 64 (a bit mask).
+/// tags below 256 (a bit mask of four words).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Scope {
     /// Every particle.
     #[default]
     All,
-    /// The particles whose tag t has bit t set.
-    Tags(u64),
+    /// The particles whose tag t has bit t set (bit t % 64 of word t / 64).
+    Tags([u64; 4]),
 }
 
-/// Tags a [`Scope`] can name: 0 to 63.
-pub const SCOPE_TAGS: u32 = 64;
+/// Tags a [`Scope`] can name: 0 to 255.
+pub const SCOPE_TAGS: u32 = 256;
 
 impl Scope {
-    /// The particles of these tags (emitter indices); `None` if one is 64 or more.
+    /// The particles of these tags (emitter indices); `None` if one is [`SCOPE_TAGS`] or more.
     #[must_use]
     pub fn of(tags: impl IntoIterator<Item = u32>) -> Option<Scope> {
-        let mut mask = 0u64;
+        let mut mask = [0u64; 4];
         for t in tags {
             if t >= SCOPE_TAGS {
                 return None;
             }
-            mask |= 1 << t;
+            mask[(t / 64) as usize] |= 1 << (t % 64);
         }
         Some(Scope::Tags(mask))
     }
@@ -45,7 +45,7 @@ impl Scope {
     pub fn contains(self, tag: u32) -> bool {
         match self {
             Scope::All => true,
-            Scope::Tags(mask) => tag < SCOPE_TAGS && (mask >> tag) & 1 == 1,
+            Scope::Tags(mask) => tag < SCOPE_TAGS && (mask[(tag / 64) as usize] >> (tag % 64)) & 1 == 1,
         }
     }
 
@@ -66,12 +66,12 @@ mod tests {
 
     #[test]
     fn scopes_hold_their_tags_and_keep_only_their_particles() {
-        let s = Scope::of([0, 2, 63]).unwrap();
-        assert!(s.contains(0) && s.contains(2) && s.contains(63));
-        assert!(!s.contains(1) && !s.contains(64) && !s.contains(u32::MAX));
-        assert!(Scope::of([64]).is_none());
+        let s = Scope::of([0, 2, 63, 200]).unwrap();
+        assert!(s.contains(0) && s.contains(2) && s.contains(63) && s.contains(200));
+        assert!(!s.contains(1) && !s.contains(64) && !s.contains(255) && !s.contains(u32::MAX));
+        assert!(Scope::of([256]).is_none());
         assert!(Scope::All.contains(1000) && Scope::All.is_all() && !s.is_all());
-        let tags = [0, 1, 2, 3, 70];
+        let tags = [0, 1, 2, 3, 270];
         let before = [0.0f32; 5];
         let mut now = [1.0f32; 5];
         s.keep_inside(&tags, &before, &mut now);
