@@ -138,6 +138,9 @@ pub(crate) struct Paint<'a> {
     pub(crate) flip: Option<Flipbook>,
     /// The light toward which a particle's disc normal is shaded, in view space, and the ambient.
     pub(crate) light: Option<(glam::Vec3, f32)>,
+    /// How much the particle's colour tints a sprite's texture (see
+    /// [`crate::RenderSettings::color_blend`]).
+    pub(crate) color_blend: f32,
 }
 
 /// The shade of a sphere's point at screen offset (dx, dy) (y down) from its centre, radius r

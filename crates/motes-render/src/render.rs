@@ -72,6 +72,10 @@ pub struct RenderSettings {
     pub tone: ToneMap,
     /// The texture of [`Style::Sprite`]; without one, sprites are plain squares. Default none.
     pub texture: Option<std::sync::Arc<crate::image::Texture>>,
+    /// How much a particle's colour tints its sprite's texture, in [0, 1]: 0 the texture's own
+    /// colours (the particle's alpha still fades it), 1 the texture times the colour (Xcode's
+    /// colour blend factor). Default 1.
+    pub color_blend: f32,
     /// Layers with looks of their own: a particle is drawn as the first layer whose scope holds
     /// its tag says, else as the settings above. All layers merge into one back-to-front order.
     /// Default none.
@@ -109,6 +113,8 @@ pub struct Layer {
     pub size_scale: f32,
     /// Their sprites' texture; default the settings'.
     pub texture: Option<std::sync::Arc<crate::image::Texture>>,
+    /// How much their colours tint their sprites (see [`RenderSettings::color_blend`]).
+    pub color_blend: f32,
     /// How their splats fall off to the rim.
     pub falloff: SplatFalloff,
     /// Their soft-particle depth, metres (see [`RenderSettings::soft`]).
@@ -149,6 +155,14 @@ impl RenderSettings {
         }
     }
 
+    /// The colour blend factor of primitives that name `tex` (see [`Look::tex`]).
+    fn color_blend_of(&self, tex: u8) -> f32 {
+        match tex {
+            0 => self.color_blend,
+            k => self.layers.get(k as usize - 1).map_or(self.color_blend, |l| l.color_blend),
+        }
+    }
+
     /// The flipbook of primitives that name `tex` (see [`Look::tex`]).
     fn flipbook_of(&self, tex: u8) -> Option<Flipbook> {
         match tex {
@@ -184,6 +198,7 @@ impl Default for RenderSettings {
             sort: true,
             tone: ToneMap::Clamp,
             texture: None,
+            color_blend: 1.0,
             layers: Vec::new(),
             bloom: None,
             falloff: SplatFalloff::Quadratic,
@@ -698,7 +713,14 @@ fn blend_tile(
         for p in list {
             let one = std::slice::from_ref(p);
             let (falloff, soft) = s.edge_of(p.tex);
-            let paint = Paint { tex: s.texture_of(p.tex), falloff, soft, flip: s.flipbook_of(p.tex), light };
+            let paint = Paint {
+                tex: s.texture_of(p.tex),
+                falloff,
+                soft,
+                flip: s.flipbook_of(p.tex),
+                light,
+                color_blend: s.color_blend_of(p.tex),
+            };
             match p.mode {
                 0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, &paint),
                 _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
@@ -707,7 +729,14 @@ fn blend_tile(
         return;
     }
     // One loop per blend mode, so the pixel loop does not branch on it.
-    let paint = Paint { tex: s.texture.as_deref(), falloff: s.falloff, soft: s.soft, flip: s.flipbook, light };
+    let paint = Paint {
+        tex: s.texture.as_deref(),
+        falloff: s.falloff,
+        soft: s.soft,
+        flip: s.flipbook,
+        light,
+        color_blend: s.color_blend,
+    };
     match s.blend {
         Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, &paint),
         Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, &paint),
@@ -742,7 +771,7 @@ fn blend_tile_with<const MODE: u8>(
     w: u32,
     paint: &Paint<'_>,
 ) {
-    let Paint { tex, falloff, soft, flip, light } = *paint;
+    let Paint { tex, falloff, soft, flip, light, color_blend } = *paint;
     // Soft particles: the fraction of `soft` metres between the particle and the prop behind
     // it (1 where no prop is, or with `soft` 0: the plain depth test).
     let inv_soft = inv_soft(soft);
@@ -759,6 +788,14 @@ fn blend_tile_with<const MODE: u8>(
         let py0 = ((lo.y.floor() - y_base as f32).max(0.0) as u32).min(rows);
         let py1 = ((hi.y.ceil() - y_base as f32).clamp(0.0, rows as f32)) as u32;
         if p.kind == Kind::Sprite {
+            // The colour the texture is multiplied by: the particle's (premultiplied) colour, or
+            // with a blend factor f below 1, f of it and 1 − f of white at the same alpha.
+            let tint = if color_blend >= 1.0 {
+                p.color
+            } else {
+                let f = color_blend.max(0.0);
+                (p.color.truncate() * f + glam::Vec3::splat(p.color.w * (1.0 - f))).extend(p.color.w)
+            };
             // A square of side 2r turned by the particle's rotation (its bounding box grows by √2).
             let (sn, cs) = p.rot.sin_cos();
             let inv_r = 1.0 / p.r;
@@ -790,7 +827,7 @@ fn blend_tile_with<const MODE: u8>(
                         (Some(t), None) => t.sample(su, sv),
                         (None, _) => Vec4::ONE,
                     };
-                    let mut src = texel * p.color;
+                    let mut src = texel * tint;
                     if let Some(l) = light {
                         // Shaded as the sphere inscribed in the sprite's square.
                         let u2 = 1.0 - (dx * dx + dy * dy) * inv_r * inv_r;

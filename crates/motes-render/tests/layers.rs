@@ -52,6 +52,7 @@ fn issue_14_alpha_and_additive_layers_merge_in_one_depth_order() {
         blend: Blend::Additive,
         size_scale: 1.0,
         texture: None,
+        color_blend: 1.0,
         falloff: SplatFalloff::default(),
         soft: 0.0,
         flipbook: None,
@@ -84,6 +85,7 @@ fn issue_14_layers_draw_their_particles_in_their_own_style() {
         blend: Blend::Alpha,
         size_scale,
         texture: texture.map(std::sync::Arc::new),
+        color_blend: 1.0,
         falloff: SplatFalloff::default(),
         soft: 0.0,
         flipbook: None,
@@ -115,4 +117,36 @@ fn issue_14_layers_draw_their_particles_in_their_own_style() {
     assert!(mid > 0.2 && edge < 0.5 * mid, "a soft puff: centre {mid}, near the corner {edge}");
     assert!(Texture::BUILTIN.iter().all(|n| Texture::builtin(n).is_some()));
     assert!(Texture::builtin("nonesuch").is_none());
+}
+
+/// Xcode's colour blend factor: 0 draws the texture's own colours, 1 multiplies by the
+/// particle's colour, between them a mix; the alpha fades it either way.
+#[test]
+fn issue_18_the_colour_blend_factor_mixes_the_texture_with_the_particle_colour() {
+    let mut sys = ParticleSystem::new(Settings::default());
+    sys.add_particle(NewParticle {
+        position: Vec3::ZERO,
+        color: Vec4::new(1.0, 0.0, 0.0, 1.0),
+        size: 2.0,
+        ..Default::default()
+    });
+    let white = Texture::builtin("puff").unwrap();
+    let centre = |f: f32| {
+        let s = RenderSettings {
+            width: 64,
+            height: 64,
+            style: Style::Sprite,
+            texture: Some(std::sync::Arc::new(white.clone())),
+            color_blend: f,
+            background: Vec4::new(0.0, 0.0, 0.0, 1.0),
+            ..Default::default()
+        };
+        let img = render(sys.particles(), &camera(), 0.0, &s);
+        img.pixels[(32 * 64 + 32) as usize]
+    };
+    let (texture, half, tinted) = (centre(0.0), centre(0.5), centre(1.0));
+    // The puff is white: at 0 its centre is grey-white, at 1 red, at 0.5 between.
+    assert!(texture.x > 0.1 && (texture.y - texture.x).abs() < 1e-4, "{texture}");
+    assert!(tinted.x > 0.1 && tinted.y < 1e-4, "{tinted}");
+    assert!((half.y - 0.5 * texture.y).abs() < 1e-3 && (half.x - texture.x).abs() < 1e-3, "{half}");
 }

@@ -550,6 +550,9 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         em.over_life.size = ck.ramp(&numbers(s.get_ref()), "size_over_life", span_of(s));
     }
     em.formulas = crate::formula_config::formulas(&e.params, &e.spawn, &e.update, ck);
+    if let Some(s) = &e.size_speed {
+        size_speed(&mut em, s, ck);
+    }
     em.priority = e.priority.unwrap_or(0);
     em.simulate = match e.simulate.as_ref().map(|s| (s, s.get_ref().as_str())) {
         None | Some((_, "always")) => motes::Simulate::Always,
@@ -605,6 +608,35 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
         }
     };
     em
+}
+
+/// Xcode's scale speed and range: the diameter grows by a speed drawn per particle (uniform in
+/// mean ± range, m/s), on top of the over-life ramps, written as an update formula of the
+/// ramped size and the particle's own random number.
+fn size_speed(em: &mut Emitter, s: &Spanned<DistSpec>, ck: &mut Checker) {
+    if em.formulas.update.iter().any(|f| f.attribute == motes::Attribute::Size) {
+        ck.error("the size is set twice, by size_speed and by an update formula", span_of(s), Some("keep one"));
+        return;
+    }
+    let d = ck.dist(s, "size_speed", "m/s", None);
+    let (mean, range) = match &d {
+        Distribution::Constant(v) => (*v, 0.0),
+        Distribution::Uniform { mean: Curve::Constant(m), range: Curve::Constant(r) } => (*m, *r),
+        _ => {
+            ck.error(
+                "size_speed takes a number or { mean, range } of constants",
+                span_of(s),
+                Some("for a speed that changes over time, write an update formula: size = \"size + …\""),
+            );
+            return;
+        }
+    };
+    // rand(1000): a stream of its own, apart from the ones formulas in the file would use.
+    let text = format!("max(0, size + ({mean:?} + {range:?} * (2 * rand(1000) - 1)) * age)");
+    match motes::Formula::new(motes::Attribute::Size, &text, &[]) {
+        Ok(f) => em.formulas.update.push(f),
+        Err(e) => ck.error(format!("size_speed: {e}"), span_of(s), None),
+    }
 }
 
 fn scale_dist(d: Distribution, k: f32) -> Distribution {

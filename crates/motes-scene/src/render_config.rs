@@ -108,6 +108,9 @@ pub enum RenderBlend {
 pub struct RenderConfig {
     /// The sprite texture (a PNG file, resolved against the scene's folder), for `sprites`.
     pub texture: Option<std::path::PathBuf>,
+    /// How much the particles' colours tint the sprite texture, in [0, 1] (Xcode's colour blend
+    /// factor). Default 1.
+    pub color_blend: f32,
     /// Image width in pixels. Default 640.
     pub width: u32,
     /// Image height in pixels. Default 360.
@@ -297,6 +300,9 @@ pub struct LayerConfig {
     pub size_scale: f32,
     /// Their sprites' texture file, resolved against the scene's folder. Default `[render]`'s.
     pub texture: Option<std::path::PathBuf>,
+    /// How much the particles' colours tint their sprites' texture, in [0, 1]: 0 the texture as
+    /// it is, 1 multiplied by the colour (Xcode's colour blend factor). Default `[render]`'s.
+    pub color_blend: f32,
     /// Their splats' falloff. Default `[render]`'s.
     pub falloff: SplatFalloff,
     /// Their soft-particle depth, metres. Default `[render]`'s.
@@ -309,6 +315,7 @@ impl Default for RenderConfig {
     fn default() -> Self {
         RenderConfig {
             texture: None,
+            color_blend: 1.0,
             width: 640,
             height: 360,
             background: Vec4::new(0.01, 0.012, 0.02, 1.0),
@@ -447,6 +454,10 @@ pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, render: &RenderConfig, 
             .as_ref()
             .map_or(1.0, |s| ck.positive(s, "size_scale", "a multiple of the particle size")),
         texture: l.texture.as_ref().map(|t| ck.existing_file(t, "texture")),
+        color_blend: l
+            .color_blend
+            .as_ref()
+            .map_or(render.color_blend, |c| ck.unit_interval(&Some(c.clone()), "color_blend", 1.0)),
         falloff: l.falloff.as_ref().map_or(render.falloff, |f| falloff(f, ck)),
         soft: l.soft.as_ref().map_or(render.soft, |s| ck.non_negative(s, "soft")),
         flipbook: l.flipbook.as_ref().map_or(render.flipbook, |f| flipbook(f, ck)),
@@ -483,6 +494,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(t) = &r.texture {
         c.texture = Some(ck.existing_file(t, "texture"));
+    }
+    if r.color_blend.is_some() {
+        c.color_blend = ck.unit_interval(&r.color_blend, "color_blend", 1.0);
     }
     if let Some(s) = &r.size_scale {
         c.size_scale = ck.positive(s, "size_scale", "a multiple of the particle size");

@@ -108,6 +108,10 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
     ("params", k("", -10.0, 10.0, false, "a named number the formulas use")),
+    (
+        "emitter.size_speed",
+        k("m/s", -1.0, 1.0, false, "diameter growth per second, drawn per particle (Xcode's scale speed ± range)"),
+    ),
     ("emitter.copies.count", k("", 1.0, 100.0, false, "copies along x, y and z")),
     ("emitter.copies.spacing", k("m", 0.0, 50.0, false, "metres between neighbouring copies along x, y and z")),
     ("prop.copies.count", k("", 1.0, 100.0, false, "copies along x, y and z")),
@@ -516,6 +520,15 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
             ("background", "\"#101218\""),
             ("exposure", "1.0"),
             ("point_pixels", "1.0"),
+            ("texture", "\"builtin:puff\""),
+            ("color_blend", "1.0"),
+        ],
+        "layer" => &[
+            ("style", "\"sprites\""),
+            ("blend", "\"alpha\""),
+            ("size_scale", "1.0"),
+            ("texture", "\"builtin:puff\""),
+            ("color_blend", "1.0"),
         ],
         _ => &[],
     }

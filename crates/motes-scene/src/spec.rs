@@ -340,6 +340,9 @@ pub struct LayerSpec {
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
     pub texture: Option<Spanned<String>>,
+    /// How much the particle's colour tints its sprite's texture, in [0, 1] (Xcode's colour
+    /// blend factor).
+    pub color_blend: Option<Spanned<f32>>,
     pub falloff: Option<Spanned<String>>,
     pub soft: Option<Spanned<f32>>,
     pub flipbook: Option<Spanned<FlipbookSpec>>,
@@ -359,6 +362,8 @@ pub struct RenderSpec {
     pub point_pixels: Option<f32>,
     pub threshold: Option<f32>,
     pub texture: Option<Spanned<String>>,
+    /// How much the particle's colour tints its sprite's texture, in [0, 1].
+    pub color_blend: Option<Spanned<f32>>,
     pub density: Option<f32>,
     pub exposure: Option<Spanned<f32>>,
     /// `"clamp"`, `"exponential"` or `"filmic"`.
@@ -632,6 +637,8 @@ pub struct EmitterSpec {
     pub space: Option<Spanned<String>>,
     /// Under a particle budget, higher priorities emit first.
     pub priority: Option<i32>,
+    /// Growth of the diameter, m/s: a number or `{ mean, range }` (Xcode's scale speed).
+    pub size_speed: Option<Spanned<DistSpec>>,
     /// "always" (the default) or "when_visible".
     pub simulate: Option<Spanned<String>>,
     /// Level of detail by distance from the camera.

@@ -93,3 +93,34 @@ fn issue_18_formula_errors_point_at_the_column_inside_the_formula() {
     let text = "[[force]]\nformula = { force = \"vel\", acceleration = \"vel\" }\n";
     assert_eq!(first_error(text).2, "a formula force needs exactly one of force, acceleration or velocity");
 }
+
+#[test]
+fn issue_18_size_speed_grows_each_particle_at_its_own_speed_on_top_of_the_ramp() {
+    let text = "[simulation]\ndt = 0.01\n[[emitter]]\nrate = 2000\nlifetime = 5\nsize = 0.1\nspeed = 0\nsize_speed = { mean = 0.1, range = 0.05 }\n";
+    let mut sys = load(text).unwrap_or_else(|e| panic!("{}", e.plain())).system;
+    for _ in 0..100 {
+        sys.step().unwrap();
+    }
+    let p = sys.particles();
+    let now = sys.time() as f32;
+    let mut rates = Vec::new();
+    for (s, b) in p.sizes().iter().zip(p.births()) {
+        let age = now - b;
+        if age > 0.5 {
+            rates.push((s - 0.1) / age);
+        }
+    }
+    assert!(rates.len() > 500);
+    assert!(
+        rates.iter().all(|r| (0.05 - 1e-4..=0.15 + 1e-4).contains(r)),
+        "{:?}",
+        rates.iter().fold((1f32, 0f32), |a, r| (a.0.min(*r), a.1.max(*r)))
+    );
+    let mean = rates.iter().sum::<f32>() / rates.len() as f32;
+    assert!((mean - 0.1).abs() < 0.005, "mean speed {mean}");
+    let both = "[[emitter]]\nrate = 1\nsize_speed = 0.1\n[emitter.update]\nsize = \"0.2\"\n";
+    assert_eq!(
+        load(both).unwrap_err().first().message,
+        "the size is set twice, by size_speed and by an update formula"
+    );
+}

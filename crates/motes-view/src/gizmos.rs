@@ -57,6 +57,10 @@ impl Lines {
 const COLLIDER: Vec4 = Vec4::new(0.55, 0.6, 0.7, 0.8);
 const KILL: Vec4 = Vec4::new(0.9, 0.3, 0.3, 0.6);
 const EMITTER: Vec4 = Vec4::new(1.0, 0.85, 0.2, 0.9);
+/// The launch direction and its ± spread (Xcode's emission angle and range).
+const LAUNCH: Vec4 = Vec4::new(0.45, 0.95, 1.0, 0.9);
+/// A fixed culling box.
+const BOUNDS: Vec4 = Vec4::new(0.7, 0.5, 1.0, 0.5);
 const VELOCITY: Vec4 = Vec4::new(0.3, 0.9, 1.0, 0.7);
 
 /// Colliders, kill regions and emitter gizmos of the system at time `t`; `extent` sizes the
@@ -193,6 +197,39 @@ pub fn scene_lines(out: &mut Lines, sys: &ParticleSystem, t: f32, extent: f32) {
                 }
             }
         }
+        launch_lines(out, e, &pose, 0.2 * extent);
+        if let motes::Bounds::Fixed { min, max } = e.bounds {
+            let (lo, hi) = pose.bounds_of(min, max);
+            out.aabb(lo, hi, BOUNDS);
+        }
+    }
+}
+
+/// The emission angle ± range: an arrow along an emitter's launch axis, `len` metres long, and
+/// the cone of directions its spread allows (its rim and four generators). Emitters launching
+/// along their shape's normal have no one axis to show.
+fn launch_lines(out: &mut Lines, e: &motes::Emitter, pose: &motes::transform::Pose, len: f32) {
+    let motes::Direction::Axis(a) = e.direction else { return };
+    let dir = pose.direction(a.normalize_or(Vec3::Y)).normalize_or(Vec3::Y);
+    let origin = pose.point(Vec3::ZERO);
+    let tip = origin + dir * len;
+    out.segment(origin, tip, LAUNCH);
+    // The arrow's head.
+    let q = Quat::from_rotation_arc(Vec3::Y, dir);
+    for k in 0..3 {
+        let a = TAU * k as f32 / 3.0;
+        out.segment(tip, tip - dir * 0.12 * len + q * Vec3::new(a.cos(), 0.0, a.sin()) * 0.05 * len, LAUNCH);
+    }
+    let spread = e.spread.clamp(0.0, std::f32::consts::PI);
+    if spread <= 1e-4 {
+        return;
+    }
+    // The rim where directions at the spread from the axis reach, on the sphere of radius len.
+    let (rim, along) = (len * spread.sin(), len * spread.cos());
+    out.circle(origin + dir * along, dir, rim, LAUNCH);
+    for k in 0..4 {
+        let a = TAU * k as f32 / 4.0;
+        out.segment(origin, origin + dir * along + q * Vec3::new(a.cos() * rim, 0.0, a.sin() * rim), LAUNCH);
     }
 }
 
@@ -273,5 +310,27 @@ mod tests {
         scene_lines(&mut lines, &sys, 0.0, 10.0);
         let p = points(&lines);
         assert!(!p.is_empty() && p.iter().all(|q| (q.y - q.x).abs() < 1e-5), "on the surface y = x");
+    }
+
+    /// Xcode's emission angle ± range as a gizmo (issue 18): an arrow along the launch axis
+    /// and the rim of the cone of directions the spread allows.
+    #[test]
+    fn issue_18_the_launch_direction_and_its_spread_are_drawn_as_a_cone() {
+        let mut sys = ParticleSystem::new(Default::default());
+        sys.emitters.push(motes::Emitter {
+            direction: motes::Direction::Axis(Vec3::X),
+            spread: 30f32.to_radians(),
+            ..Default::default()
+        });
+        let mut lines = Lines::default();
+        scene_lines(&mut lines, &sys, 0.0, 10.0);
+        let p = points(&lines);
+        let len = 2.0; // 0.2 × the extent
+        // The arrow: from the origin to len along +x.
+        assert!(p.chunks(2).any(|s| s[0] == Vec3::ZERO && (s[1] - Vec3::new(len, 0.0, 0.0)).length() < 1e-5));
+        // The rim: points at len·cos 30° along x, len·sin 30° from the axis.
+        let rim: Vec<&Vec3> = p.iter().filter(|q| (q.x - len * 30f32.to_radians().cos()).abs() < 1e-4).collect();
+        assert!(rim.len() > 8);
+        assert!(rim.iter().all(|q| ((q.y * q.y + q.z * q.z).sqrt() - len * 0.5).abs() < 1e-4));
     }
 }

@@ -232,6 +232,23 @@ fn value_ui(ui: &mut Ui, ctx: &mut Ctx<'_>, path: &[Seg], parent: &str, key: &st
                     if srgba_button(ui, &mut rgba).labelled_by(l.id).changed() {
                         ctx.changes.push(Change::Set(path.to_vec(), Value::from(hex(rgba))));
                     }
+                } else if key == "texture" {
+                    // The texture chooser: the built-in sheets, or a PNG file typed in.
+                    let mut chosen = s.to_string();
+                    egui::ComboBox::from_id_salt(path_text(path)).selected_text(&chosen).show_ui(ui, |ui| {
+                        for t in motes_scene::BUILTIN_TEXTURES {
+                            let name = format!("builtin:{t}");
+                            ui.selectable_value(&mut chosen, name.clone(), name);
+                        }
+                    });
+                    let mut typed = chosen.clone();
+                    let field = ui.add(egui::TextEdit::singleline(&mut typed).desired_width(120.0)).labelled_by(l.id);
+                    if field.lost_focus() && typed != chosen {
+                        chosen = typed;
+                    }
+                    if chosen != *s {
+                        ctx.changes.push(Change::Set(path.to_vec(), Value::from(chosen)));
+                    }
                 } else if let Some(choices) = schema::choices(ctx.section, key) {
                     let mut chosen = s.to_string();
                     egui::ComboBox::from_id_salt(path_text(path)).selected_text(&chosen).show_ui(ui, |ui| {
