@@ -295,6 +295,14 @@ fn formula(scale: f64) {
     let f = ExprForce::new("-0.5 * vel", Meaning::Force, &[]).expect("compiles");
     drag_formula.forces.push(ForceKind::Formula(f).into());
     let (drag_t, drag_formula_t) = (time(&mut drag) - bare, time(&mut drag_formula) - bare);
+    // Quadratic drag has no fused kernel: both go through the force accumulator.
+    let mut quad = base();
+    quad.forces.push(ForceKind::QuadraticDrag(QuadraticDrag::default()).into());
+    let mut quad_formula = base();
+    let f = ExprForce::new("-vel * (0.5 * 0.47 * 1.2 * pi * 0.25 * size * size * speed)", Meaning::Force, &[])
+        .expect("compiles");
+    quad_formula.forces.push(ForceKind::Formula(f).into());
+    let (quad_t, quad_formula_t) = (time(&mut quad) - bare, time(&mut quad_formula) - bare);
     let per = |t: f64| n as f64 / t.max(1e-9);
     println!("bare     motes {:>10.3e} particle-steps/s (a step of {n} particles)", per(bare));
     println!(
@@ -304,10 +312,16 @@ fn formula(scale: f64) {
         formula_t / ramp_t
     );
     println!(
-        "drag     built-in {:>10.3e} | formula {:>10.3e} particle-steps/s of the force | formula / built-in time {:>5.2}x",
+        "drag     built-in {:>10.3e} | formula {:>10.3e} particle-steps/s of the force | formula / built-in time {:>5.2}x (the built-in fused into the integration)",
         per(drag_t),
         per(drag_formula_t),
         drag_formula_t / drag_t
+    );
+    println!(
+        "qdrag    built-in {:>10.3e} | formula {:>10.3e} particle-steps/s of the force | formula / built-in time {:>5.2}x",
+        per(quad_t),
+        per(quad_formula_t),
+        quad_formula_t / quad_t
     );
 }
 
