@@ -4,10 +4,12 @@
 //! (and from its f32 columns, widened, in a single-precision one). The system evaluates them at
 //! every derivative evaluation of its integrator.
 
+mod boids;
 mod pair;
 mod springs;
 mod tree;
 
+pub use boids::Boids;
 pub use pair::PairInteraction;
 pub use springs::SpringInteraction;
 pub use tree::TreeGravity;

@@ -180,6 +180,65 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         let em = emitter(e, k, ck);
         sys.emitters.push(em);
     }
+    // Attached (hierarchical) emitters, by name, now that every emitter is known.
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let Some(a) = &e.attach else { continue };
+        match emitter_named(&sys, a, "parent system", ck) {
+            Some(_) if sys.emitters[k].space == motes::Space::Local => ck.error(
+                "an attached emitter already lives in its parent's frame; it cannot also be local",
+                e.space.as_ref().and_then(span_of),
+                Some("drop `space = \"local\"`: attached particles follow their parent"),
+            ),
+            Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
+            Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
+            None => {}
+        }
+    }
+    // A chain of attachments that comes back to where it started has no root to emit from.
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let (mut at, mut hops) = (sys.emitters[k].attach, 0);
+        while let Some(p) = at {
+            hops += 1;
+            if p as usize == k || hops > sys.emitters.len() {
+                break;
+            }
+            at = sys.emitters[p as usize].attach;
+        }
+        if at.is_some_and(|p| p as usize == k)
+            && hops > 1
+            && let Some(a) = &e.attach
+        {
+            ck.error(
+                format!("the attachments of emitter {k} form a cycle ({hops} emitters each attached to the next): none of them can emit"),
+                span_of(a),
+                Some("one emitter of a hierarchy must stand on its own (no `attach`); the others attach to it or its children"),
+            );
+            break;
+        }
+    }
+    // What an attached emitter cannot have: it lives in its parent's frame, which has no place
+    // or view of its own.
+    for (k, e) in spec.emitters.iter().enumerate() {
+        if sys.emitters[k].attach.is_none() {
+            continue;
+        }
+        let refuse = |ck: &mut Checker, key: &str, span: Option<Range<usize>>| {
+            ck.error(
+                format!("an attached emitter cannot have `{key}`"),
+                span,
+                Some("it runs once per parent particle, in that particle's frame: give the key to the root emitter"),
+            )
+        };
+        if let Some(b) = &e.bounds {
+            refuse(ck, "bounds", span_of(b));
+        }
+        if let Some(s) = &e.simulate {
+            refuse(ck, "simulate", span_of(s));
+        }
+        if let Some(l) = &e.lod {
+            refuse(ck, "lod", span_of(l));
+        }
+    }
     for f in &spec.forces {
         if let Some(mut force) = force(f.get_ref(), Some(f.span()), ck) {
             force.scope = scope_of(&sys, &f.get_ref().emitters, ck);
@@ -199,6 +258,11 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
                     Some(_) if force.carrier.is_some() => {
                         ck.error("a carried force cannot also act in an emitter's frame", span_of(f), Some("keep one of carrier and frame"))
                     }
+                    Some(k) if sys.emitters[k].attach.is_some() => ck.error(
+                        "a force cannot act in an attached emitter's frame",
+                        span_of(f),
+                        Some("an attached emitter runs once per parent, each in its own frame: name the root emitter"),
+                    ),
                     Some(k) if force.kind.can_be_placed() => force.frame = Some(k as u32),
                     Some(_) => ck.error(
                         format!("a {} cannot act in an emitter's frame", force.kind.name()),
@@ -243,42 +307,6 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
                 span_of(n),
                 Some("names pick emitters for layers, carriers, attach and sub-emitters: give each emitter its own"),
             );
-        }
-    }
-    // Attached (hierarchical) emitters, by name, now that every emitter is known.
-    for (k, e) in spec.emitters.iter().enumerate() {
-        let Some(a) = &e.attach else { continue };
-        match emitter_named(&sys, a, "parent system", ck) {
-            Some(_) if sys.emitters[k].space == motes::Space::Local => ck.error(
-                "an attached emitter already lives in its parent's frame; it cannot also be local",
-                e.space.as_ref().and_then(span_of),
-                Some("drop `space = \"local\"`: attached particles follow their parent"),
-            ),
-            Some(p) if p != k => sys.emitters[k].attach = Some(p as u32),
-            Some(_) => ck.error("an emitter cannot be attached to its own particles", span_of(a), None),
-            None => {}
-        }
-    }
-    // A chain of attachments that comes back to where it started has no root to emit from.
-    for (k, e) in spec.emitters.iter().enumerate() {
-        let (mut at, mut hops) = (sys.emitters[k].attach, 0);
-        while let Some(p) = at {
-            hops += 1;
-            if p as usize == k || hops > sys.emitters.len() {
-                break;
-            }
-            at = sys.emitters[p as usize].attach;
-        }
-        if at.is_some_and(|p| p as usize == k)
-            && hops > 1
-            && let Some(a) = &e.attach
-        {
-            ck.error(
-                format!("the attachments of emitter {k} form a cycle ({hops} emitters each attached to the next): none of them can emit"),
-                span_of(a),
-                Some("one emitter of a hierarchy must stand on its own (no `attach`); the others attach to it or its children"),
-            );
-            break;
         }
     }
     for s in &spec.sub_emitters {

@@ -62,12 +62,15 @@ pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> 
 pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) {
     let at = span_of(spec);
     let s = spec.get_ref();
-    let count = s.pair.is_some() as usize + s.tree_gravity.is_some() as usize + s.springs.is_some() as usize;
+    let count = s.pair.is_some() as usize
+        + s.tree_gravity.is_some() as usize
+        + s.springs.is_some() as usize
+        + s.boids.is_some() as usize;
     if count != 1 {
         ck.error(
             if count == 0 { "an [[interaction]] table needs one interaction" } else { "an [[interaction]] table holds one interaction; this one holds several" },
             at,
-            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }"),
+            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }"),
         );
         return;
     }
@@ -212,6 +215,32 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         Box::new(pair)
     } else if let Some(g) = &s.tree_gravity {
         Box::new(tree_gravity(g, k, sys, ck))
+    } else if let Some(b) = &s.boids {
+        let radius = positive(ck, &b.radius, "the boids' radius");
+        let separation = positive(ck, &b.separation, "the boids' separation");
+        if separation > radius {
+            ck.error(
+                "the separation must not be above the radius the birds see",
+                span_of(&b.separation),
+                Some("a bird can only keep away from neighbours it sees"),
+            );
+        }
+        let weight = |w: &Option<Spanned<f64>>, default: f64, what: &str, ck: &mut Checker| {
+            w.as_ref().map_or(default, |w| {
+                let v = *w.get_ref();
+                in_range(ck, v, (0.0, f64::INFINITY), false, what, span_of(w));
+                if v.is_finite() { v.max(0.0) } else { default }
+            })
+        };
+        let mut boids = motes_interact::in_system::Boids::new(
+            radius,
+            separation,
+            weight(&b.separation_weight, 10.0, "the separation weight", ck),
+            weight(&b.alignment, 1.0, "the alignment", ck),
+            weight(&b.cohesion, 0.5, "the cohesion", ck),
+        );
+        boids.scope = crate::convert::scope_of(sys, &b.emitters, ck);
+        Box::new(boids)
     } else {
         let Some(springs) = &s.springs else { return };
         match spring_network(springs, k, sys, ck) {

@@ -55,6 +55,25 @@ pub struct InteractionSpec {
     pub pair: Option<PairSpec>,
     pub tree_gravity: Option<TreeGravitySpec>,
     pub springs: Option<SpringsSpec>,
+    pub boids: Option<BoidsSpec>,
+}
+
+/// `boids = { radius, separation, separation_weight, alignment, cohesion, emitters }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct BoidsSpec {
+    /// Neighbours within this distance are seen, m.
+    pub radius: Spanned<f64>,
+    /// Neighbours nearer than this push away, m.
+    pub separation: Spanned<f64>,
+    /// m/s² at zero distance. Default 10.
+    pub separation_weight: Option<Spanned<f64>>,
+    /// 1/s. Default 1.
+    pub alignment: Option<Spanned<f64>>,
+    /// 1/s². Default 0.5.
+    pub cohesion: Option<Spanned<f64>>,
+    /// The birds (a layer); default all.
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
 #[derive(Deserialize, Debug, Clone)]

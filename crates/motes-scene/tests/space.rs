@@ -127,3 +127,22 @@ copies = { count = [2, 1, 1], spacing = [7, 0, 0] }
     let zero = "[[emitter]]\nrate = 1\ncopies = { count = [0, 1, 1], spacing = [1, 1, 1] }\n";
     assert_eq!(load(zero).unwrap_err().first().message, "copies need a count of at least 1 along each axis");
 }
+
+#[test]
+fn attached_emitters_refuse_frames_bounds_views_and_levels_of_detail() {
+    let base =
+        "[[emitter]]\nname = \"rocket\"\nrate = 1\n[[emitter]]\nname = \"trail\"\nrate = 1\nattach = \"rocket\"\n";
+    for (extra, message) in [
+        ("simulate = \"when_visible\"\n", "an attached emitter cannot have `simulate`"),
+        ("lod = { distance = 5 }\n", "an attached emitter cannot have `lod`"),
+        ("bounds = { min = [0, 0, 0], max = [1, 1, 1] }\n", "an attached emitter cannot have `bounds`"),
+        ("[[force]]\nframe = \"trail\"\ngravity = [0, -1, 0]\n", "a force cannot act in an attached emitter's frame"),
+        (
+            "[[prop]]\nmesh = { file = \"builtin:cube\" }\nframe = \"trail\"\n",
+            "an attached emitter has no frame of its own to ride in",
+        ),
+    ] {
+        let e = load(&format!("{base}{extra}")).expect_err(extra);
+        assert_eq!(e.first().message, message, "{extra}");
+    }
+}

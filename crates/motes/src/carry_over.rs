@@ -38,8 +38,10 @@ impl ParticleSystem {
             verlet: _,
             mut parked,
         } = old.state;
-        // Parked particles (their emitters out of view) come back first, ages as they were.
+        // Parked particles (their emitters out of view) come back first, ages as they were, in
+        // the places they held.
         crate::scalability::unpark_into(&old.emitters, &mut particles, &mut parked, time as f32);
+        particles.set_reserved(0);
         let fresh = &self.state.particles;
         particles.set_capacity(fresh.capacity().max(particles.len()));
         if let Some(k) = fresh.history_len() {

@@ -263,12 +263,18 @@ impl Emitter {
         let Some((a, b)) = self.active(t0, t1) else { return 0 };
         let mean = self.expected_births(a, b) * f64::from(detail);
         let rate = if mean > 0.0 { (mean + 4.0 * mean.sqrt() + 1.0).ceil() as usize } else { 0 };
-        let bursts: u64 = self
-            .bursts
-            .iter()
-            .map(|burst| (burst.firings(a, b).end - burst.firings(a, b).start) * u64::from(burst.count))
-            .sum();
-        rate.saturating_add(bursts as usize)
+        let bursts = self.bursts.iter().fold(0u64, |sum, burst| {
+            let f = burst.firings(a, b);
+            sum.saturating_add((f.end - f.start).saturating_mul(u64::from(burst.count)))
+        });
+        let per_metre = if self.per_metre > 0.0 {
+            let path = &self.transform.translation;
+            let metres = (path.arc_length(b) - path.arc_length(a)).max(0.0);
+            (f64::from(self.per_metre) * metres).ceil() as usize
+        } else {
+            0
+        };
+        rate.saturating_add(bursts as usize).saturating_add(per_metre)
     }
 
     /// The emitter-time interval of the step that falls in the emitter's active window.
@@ -297,7 +303,7 @@ impl Emitter {
         // capacity: at most `room` are made, whatever the rate or the burst count (the others
         // are counted as dropped at once, so a rate of 1e12 costs no more than one of `room`).
         let alive_room = self.max_alive.map_or(usize::MAX, |m| m.saturating_sub(state.alive));
-        let room = alive_room.min(particles.capacity().saturating_sub(particles.len())).min(step.budget);
+        let room = alive_room.min(particles.room()).min(step.budget);
         // Rate: a Poisson count, birth times uniform over the active part of the step.
         let n = rng.poisson(self.expected_births(a, b) * f64::from(step.detail.0));
         let mut asked = n;
@@ -326,6 +332,11 @@ impl Emitter {
             let count = k1.saturating_sub(k0);
             asked = asked.saturating_add(count);
             for k in (k0 + 1..=k1).take(room.saturating_add(1)) {
+                // Level of detail keeps the k-th birth with a chance of its share, by a hash
+                // of k: the same births whatever the steps.
+                if step.detail.0 < 1.0 && crate::rng::hash_unit(k, 0x10D) >= step.detail.0 {
+                    continue;
+                }
                 if let Some(tau) = path.time_at_length(k as f64 / rho) {
                     offsets.push(tau.clamp(a, b));
                 }
@@ -334,8 +345,14 @@ impl Emitter {
         for burst in &self.bursts {
             for k in burst.firings(a, b) {
                 let tb = burst.time + k as f32 * burst.interval;
-                asked = asked.saturating_add(burst.count as u64);
-                offsets.extend(std::iter::repeat_n(tb, (burst.count as usize).min(room)));
+                // Level of detail: the burst's share, rounded.
+                let count = if step.detail.0 < 1.0 {
+                    (f64::from(burst.count) * f64::from(step.detail.0)).round() as usize
+                } else {
+                    burst.count as usize
+                };
+                asked = asked.saturating_add(count as u64);
+                offsets.extend(std::iter::repeat_n(tb, count.min(room)));
             }
         }
         offsets.sort_by(f32::total_cmp);

@@ -9,7 +9,7 @@
 use glam::{Vec3, Vec4};
 pub use parked::Parked;
 
-mod parked;
+pub(crate) mod parked;
 mod precise;
 mod snapshot_columns;
 pub(crate) use snapshot_columns::SnapshotParts;
@@ -99,6 +99,8 @@ pub(crate) type BaseMut<'a> = (&'a mut [Vec4], &'a mut [f32]);
 #[derive(Clone, Debug, PartialEq)]
 pub struct Particles {
     capacity: usize,
+    /// Places held by particles parked out of the store (simulate when visible).
+    reserved: usize,
     next_id: u64,
     // Hot.
     pos: Vec<Vec3>,
@@ -225,6 +227,7 @@ impl Particles {
     pub fn with_capacity(capacity: usize) -> Self {
         Particles {
             capacity,
+            reserved: 0,
             next_id: 0,
             pos: Vec::with_capacity(capacity),
             vel: Vec::with_capacity(capacity),
@@ -295,7 +298,7 @@ impl Particles {
 
     /// Adds a particle; `None` when the store is full.
     pub fn push(&mut self, p: NewParticle) -> Option<ParticleId> {
-        if self.len() >= self.capacity {
+        if self.len() + self.reserved >= self.capacity {
             return None;
         }
         let id = self.next_id;

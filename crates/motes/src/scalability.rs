@@ -7,13 +7,15 @@
 //!   back into view they resume where they were. Nothing is caught up: births the rate would
 //!   have made meanwhile are not made. The emitter's own clock (its keyed motion) runs on, so
 //!   a moving emitter can come into view. Without a view every emitter is simulated.
-//! - [`Lod`]: far from the view's eye, the rate is thinned by f = (distance / d)⁻² (at least
-//!   `min_fraction`) and each newborn is 1/√f larger, so the number of particles times their
-//!   area, the light they add, stays the same.
+//! - [`Lod`]: far from the view's eye, the births are thinned by f = (distance / d)⁻² (at least
+//!   `min_fraction`: the rate's expectation times f, each burst's count times f rounded, each
+//!   per-metre birth kept with chance f by a hash of its index) and each newborn is 1/√f larger,
+//!   so the number of particles times their area, the light they add, stays the same.
 //! - The budget ([`crate::Settings::budget`]): births are granted in order of the emitters'
 //!   `priority` (highest first, then index), each only while the store holds fewer than the
-//!   budget, so when a scene would pass it the least important emitters stop emitting first.
-//!   Living particles are never removed by the budget.
+//!   budget; when an emitter asks for more than the budget leaves, the oldest particles of less
+//!   important emitters are removed to make room (cause [`crate::DeathCause::Budget`], which
+//!   fires no death sub-emitter). Sub-emitter bursts take only what the budget leaves.
 
 use crate::bounds::{Aabb, Bounds, Frustum};
 use crate::emitter::Emitter;
@@ -133,12 +135,14 @@ fn unpark_one(e: Option<&Emitter>, p: &mut Particles, q: &mut crate::particles::
     if q.is_empty() {
         return 0;
     }
-    let waited = now - q.since;
     let local = e.filter(|e| e.space == crate::emitter::Space::Local && e.attach.is_none());
-    let Some(e) = local else { return p.unpark(q, waited, |x, v| (x, v)) };
-    let (from, to) = (e.transform.pose(q.since - e.start), e.transform.pose(now - e.start));
-    let turn = to.rotation * from.rotation.inverse();
-    p.unpark(q, waited, |x, v| (to.translation + turn * (x - from.translation), turn * v))
+    let Some(e) = local else { return p.unpark(q, now, |_, x, v| (x, v)) };
+    let to = e.transform.pose(now - e.start);
+    p.unpark(q, now, |since, x, v| {
+        let from = e.transform.pose(since - e.start);
+        let turn = to.rotation * from.rotation.inverse();
+        (to.translation + turn * (x - from.translation), turn * v)
+    })
 }
 
 /// Removes up to `n` particles of emitters less important than emitter `k` (the least

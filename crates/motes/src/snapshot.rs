@@ -2,7 +2,8 @@
 //!
 //! A snapshot holds the particle columns (optional ones included), every emitter's random
 //! stream and counters, every fire's spines and pieces, velocity Verlet's end-of-step forces,
-//! each interaction's own state (a pair law's neighbour list), and the clock; not the
+//! each interaction's own state (a pair law's neighbour list), the particles parked while their
+//! emitter is out of view (each with the time it was parked), and the clock; not the
 //! configuration, which the scene provides again.
 //! The format is little-endian binary: a magic word, a version, the data, and an FNV-1a
 //! checksum of all that precedes it. A truncated, corrupt or foreign snapshot is refused.
@@ -16,7 +17,7 @@ use glam::{DVec3, Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 5;
+pub const SNAPSHOT_VERSION: u32 = 6;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -161,18 +162,6 @@ impl ParticleSystem {
     pub fn snapshot(&self) -> Vec<u8> {
         // Every field of the state, by name: a new one fails to compile here until it is saved.
         let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet, parked } = &self.state;
-        // Parked particles (their emitters out of view) are saved in the store, ages as they
-        // were: a resumed run parks them again while their emitter is still out of view.
-        let merged;
-        let particles = if parked.iter().all(|p| p.is_empty()) {
-            particles
-        } else {
-            let mut all = particles.clone();
-            all.set_capacity(all.capacity().max(all.len() + parked.iter().map(|p| p.len()).sum::<usize>()));
-            crate::scalability::unpark_into(&self.emitters, &mut all, &mut parked.clone(), self.time() as f32);
-            merged = all;
-            &merged
-        };
         let mut w = Writer(Vec::with_capacity(64 + particles.len() * 80));
         w.0.extend_from_slice(MAGIC);
         w.u32(SNAPSHOT_VERSION);
@@ -259,6 +248,13 @@ impl ParticleSystem {
             let state = i.save_state();
             w.u64(state.len() as u64);
             w.0.extend_from_slice(&state);
+        }
+        w.u64(parked.len() as u64);
+        for q in parked {
+            w.u64(q.rows().len() as u64);
+            for row in q.rows() {
+                write_parked(&mut w, row);
+            }
         }
         let sum = fnv1a(&w.0);
         w.u64(sum);
@@ -360,6 +356,32 @@ impl ParticleSystem {
             let n = r.len(1)?;
             interaction_states.push(r.take(n)?.to_vec());
         }
+        let np = r.len(8)?;
+        if np > self.emitters.len() {
+            return Err(SnapshotError::Mismatch(format!(
+                "it parks particles of {np} emitters, the scene has {}",
+                self.emitters.len()
+            )));
+        }
+        let mut parked = Vec::with_capacity(np);
+        for _ in 0..np {
+            let rows = r.len(PARKED_ROW_BYTES)?;
+            let mut q = Vec::with_capacity(rows);
+            for _ in 0..rows {
+                q.push(read_parked(&mut r)?);
+            }
+            parked.push(crate::particles::Parked::from_rows(q));
+        }
+        let waiting: usize = parked.iter().map(|q| q.len()).sum();
+        if particles.len() + waiting > particles.capacity() {
+            return Err(SnapshotError::Mismatch(format!(
+                "it holds {} particles and {waiting} parked, more than the capacity {}",
+                particles.len(),
+                particles.capacity()
+            )));
+        }
+        let mut particles = particles;
+        particles.set_reserved(waiting);
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
         }
@@ -385,18 +407,96 @@ impl ParticleSystem {
                 }
             }
         };
-        self.state = RunState {
-            particles,
-            emitter_states: states,
-            sub_rngs,
-            fire_states,
-            substep_index,
-            verlet,
-            parked: Vec::new(),
-        };
+        self.state =
+            RunState { particles, emitter_states: states, sub_rngs, fire_states, substep_index, verlet, parked };
         self.events.clear();
         Ok(())
     }
+}
+
+/// Bytes of one parked row at least (its fixed part), for the reader's length check.
+const PARKED_ROW_BYTES: usize = 17 * 4 + 4 + 8 + 8 + 1;
+
+fn write_parked(w: &mut Writer, row: &crate::particles::parked::Row) {
+    let p = &row.p;
+    let floats = [
+        p.position.x,
+        p.position.y,
+        p.position.z,
+        p.velocity.x,
+        p.velocity.y,
+        p.velocity.z,
+        p.mass,
+        p.birth,
+        p.lifetime,
+        p.color.x,
+        p.color.y,
+        p.color.z,
+        p.color.w,
+        p.size,
+        p.rotation,
+        p.spin,
+        row.since,
+    ];
+    floats.iter().for_each(|x| w.u32(x.to_bits()));
+    w.u32(p.tag);
+    w.u64(row.id);
+    w.u64(row.parent);
+    w.u8(u8::from(row.base.is_some()) | (u8::from(row.precise.is_some()) << 1));
+    if let Some((c, s)) = row.base {
+        [c.x, c.y, c.z, c.w, s].iter().for_each(|x| w.u32(x.to_bits()));
+    }
+    if let Some((x, v, m)) = row.precise {
+        [x.x, x.y, x.z, v.x, v.y, v.z, m].iter().for_each(|x| w.u64(x.to_bits()));
+    }
+}
+
+fn read_parked(r: &mut Reader<'_>) -> Result<crate::particles::parked::Row, SnapshotError> {
+    let mut f = [0f32; 17];
+    for x in &mut f {
+        *x = f32::from_bits(r.u32()?);
+    }
+    let (tag, id, parent, flags) = (r.u32()?, r.u64()?, r.u64()?, r.u8()?);
+    if flags > 3 {
+        return Err(SnapshotError::Corrupt);
+    }
+    let base = if flags & 1 == 1 {
+        let mut b = [0f32; 5];
+        for x in &mut b {
+            *x = f32::from_bits(r.u32()?);
+        }
+        Some((Vec4::new(b[0], b[1], b[2], b[3]), b[4]))
+    } else {
+        None
+    };
+    let precise = if flags & 2 == 2 {
+        let mut d = [0f64; 7];
+        for x in &mut d {
+            *x = f64::from_bits(r.u64()?);
+        }
+        Some((DVec3::new(d[0], d[1], d[2]), DVec3::new(d[3], d[4], d[5]), d[6]))
+    } else {
+        None
+    };
+    Ok(crate::particles::parked::Row {
+        p: crate::particles::NewParticle {
+            position: Vec3::new(f[0], f[1], f[2]),
+            velocity: Vec3::new(f[3], f[4], f[5]),
+            mass: f[6],
+            birth: f[7],
+            lifetime: f[8],
+            color: Vec4::new(f[9], f[10], f[11], f[12]),
+            size: f[13],
+            rotation: f[14],
+            spin: f[15],
+            tag,
+        },
+        id,
+        base,
+        parent,
+        precise,
+        since: f[16],
+    })
 }
 
 /// A column handed to the snapshot writer.

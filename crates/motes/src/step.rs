@@ -329,11 +329,23 @@ impl ParticleSystem {
         order.extend(0..self.emitters.len());
         if let Some(b) = self.settings.budget {
             order.sort_by_key(|&k| std::cmp::Reverse(self.emitters[k].priority));
-            // Room for what each asks, in that order, shed from less important emitters.
+            // Room for what each asks, in that order, shed from less important emitters: not
+            // for a paused emitter or one at its max_alive, and once per parent for an attached
+            // one.
             let mut asked = 0usize;
             for &k in &order {
                 let e = &self.emitters[k];
-                asked = asked.saturating_add(e.demand(t0, t1, e.detail(self.view.as_ref(), t0).0));
+                let paused = self.scratch.paused.get(k).copied().unwrap_or(false);
+                let full = e.max_alive.is_some_and(|m| self.state.emitter_states.get(k).is_some_and(|s| s.alive >= m));
+                if paused || full {
+                    continue;
+                }
+                let runs = match e.attach {
+                    Some(parent) => self.state.particles.tags().iter().filter(|t| **t == parent).count(),
+                    None => 1,
+                };
+                let one = e.demand(t0, t1, e.detail(self.view.as_ref(), t0).0);
+                asked = asked.saturating_add(one.saturating_mul(runs));
                 let short = (self.state.particles.len().saturating_add(asked)).saturating_sub(b);
                 if short > 0 {
                     crate::scalability::shed(&self.emitters, &mut self.state, &mut self.events, k, short, t0);
@@ -349,7 +361,6 @@ impl ParticleSystem {
                 continue;
             }
             let detail = e.detail(self.view.as_ref(), t0);
-            let budget = self.settings.budget.map_or(usize::MAX, |b| b.saturating_sub(self.state.particles.len()));
             let first = self.state.particles.len();
             // An attached emitter runs once per living parent, in the parent's frame; any other
             // emitter once, in the world.
@@ -365,6 +376,8 @@ impl ParticleSystem {
             let runs = if e.attach.is_some() { self.scratch.parent_frames.len() - start } else { 1 };
             for r in 0..runs {
                 let frame = e.attach.map(|_| self.scratch.parent_frames[start + r].1);
+                // What the budget leaves, run by run (an attached emitter runs once per parent).
+                let budget = self.settings.budget.map_or(usize::MAX, |b| b.saturating_sub(self.state.particles.len()));
                 let step = EmitStep {
                     t0,
                     t1,
@@ -540,6 +553,10 @@ impl ParticleSystem {
     /// `now` (a step of `h` seconds). Returns true if velocities or masses changed.
     fn apply_update_formulas(&mut self, now: f32, h: f32) -> bool {
         let mut moved = false;
+        if self.emitters.iter().any(|e| !e.formulas.update.is_empty()) {
+            // `base_size` and `base_color` may be read even where nothing else keeps them.
+            self.state.particles.enable_base_columns();
+        }
         for (k, e) in self.emitters.iter().enumerate() {
             if e.formulas.update.is_empty() {
                 continue;
@@ -662,8 +679,9 @@ impl ParticleSystem {
         for (k, s) in self.sub_emitters.iter().enumerate() {
             match s.trigger {
                 Trigger::Death => {
+                    // A particle the budget shed makes no burst (that would undo the shedding).
                     for d in &self.events.deaths[deaths0..deaths1] {
-                        if d.tag == s.parent {
+                        if d.tag == s.parent && d.cause != DeathCause::Budget {
                             fire.push((k, d.position, d.velocity, d.color));
                         }
                     }
@@ -720,8 +738,10 @@ impl ParticleSystem {
             }
             let Some(e) = self.emitters.get(s.child as usize) else { continue };
             let state = &mut self.state.emitter_states[s.child as usize];
-            // At most the room there is: a firing of 4e9 into a full store costs nothing.
-            let room = self.state.particles.capacity().saturating_sub(self.state.particles.len());
+            // At most the room there is (and the budget leaves): a firing of 4e9 into a full
+            // store costs nothing.
+            let left = self.settings.budget.map_or(usize::MAX, |b| b.saturating_sub(self.state.particles.len()));
+            let room = self.state.particles.room().min(left);
             state.dropped = state.dropped.saturating_add((s.count as u64).saturating_sub(room as u64));
             for _ in 0..(s.count as usize).min(room) {
                 let mut p = e.sample_particle_at(t1 - e.start, s.child, Some(pos), &mut state.rng);
@@ -750,10 +770,6 @@ impl ParticleSystem {
 }
 
 impl ParticleSystem {
-    /// Stage: particles of attached (hierarchical) systems move with their parent's frame —
-    /// translated with it and turned as its heading turns — as in a scene graph. Parents are
-    /// those recorded before this sub-step's integration; a particle whose parent died stays
-    /// where it is, in the world.
     /// Stage: particles of local-space emitters carried along by their emitter's motion over
     /// the step, from `t0` (or their birth, for newborns) to `t1`: x ← T₁ + R₁R₀⁻¹(x − T₀),
     /// v ← R₁R₀⁻¹v. Returns true if any moved.
@@ -797,6 +813,10 @@ impl ParticleSystem {
         moved
     }
 
+    /// Stage: particles of attached (hierarchical) systems move with their parent's frame —
+    /// translated with it and turned as its heading turns — as in a scene graph. Parents are
+    /// those recorded before this sub-step's integration; a particle whose parent died stays
+    /// where it is, in the world.
     fn follow_parents(&mut self) {
         if self.scratch.parent_frames.is_empty() {
             return;

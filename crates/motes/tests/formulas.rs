@@ -175,3 +175,18 @@ fn update_formulas_act_only_on_their_emitters_particles() {
     }
     assert!(a > 100 && b > 100);
 }
+
+#[test]
+fn an_update_formula_may_read_birth_values_with_no_ramp_anywhere() {
+    // Regression (review of issue 18): the birth columns were kept only for ramps.
+    let mut sys = spray(2000.0, false);
+    sys.emitters[0].formulas.update.push(formula(Attribute::Spin, "base_size * 3 + base_color.r"));
+    for _ in 0..10 {
+        sys.step().unwrap();
+    }
+    let p = sys.particles();
+    let (b, c) = (p.base_sizes().unwrap(), p.base_colors().unwrap());
+    for i in 0..p.len() {
+        assert_eq!(p.spins()[i], b[i] * 3.0 + c[i].x);
+    }
+}

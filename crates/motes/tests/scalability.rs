@@ -2,7 +2,7 @@
 //! distance, and emitters simulated only while visible.
 
 use motes::prelude::*;
-use motes::{Aabb, Bounds, Frustum, Lod, Simulate};
+use motes::{Aabb, Bounds, DeathCause, Frustum, Lod, Simulate};
 
 fn system(seed: u64) -> ParticleSystem {
     ParticleSystem::new(Settings { dt: 0.01, seed, capacity: 50_000, parallel: false, ..Default::default() })
@@ -132,8 +132,47 @@ fn issue_18_an_emitter_simulated_when_visible_pauses_out_of_view_and_resumes_as_
 }
 
 #[test]
-fn a_checkpoint_holds_the_parked_particles() {
-    let mut sys = system(7);
+fn a_checkpoint_holds_the_parked_particles_and_resumes_bit_for_bit() {
+    let build = || {
+        let mut sys =
+            ParticleSystem::new(Settings { dt: 0.01, seed: 7, capacity: 3000, parallel: false, ..Default::default() });
+        sys.emitters.push(Emitter { simulate: Simulate::WhenVisible, ..spray(Vec3::new(0.0, 0.0, -10.0), 2000.0) });
+        // Another emitter fills the places the parked ones leave: they must still fit back.
+        sys.emitters.push(Emitter { lifetime: 100.0.into(), ..spray(Vec3::new(0.0, 0.0, 10.0), 4000.0) });
+        sys
+    };
+    let (ahead, behind) = (view(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)), view(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)));
+    let look = |k: usize| if (k / 20) % 2 == 0 { ahead } else { behind };
+    let mut sys = build();
+    let mut saved = None;
+    for k in 0..120 {
+        sys.view = Some(look(k));
+        sys.step().unwrap();
+        assert!(sys.particles().len() + sys.parked() <= 3000, "the parked keep their places");
+        if k == 30 {
+            assert!(sys.parked() > 300);
+            saved = Some(sys.snapshot());
+        }
+    }
+    let mut resumed = build();
+    resumed.restore(&saved.unwrap()).unwrap();
+    assert!(resumed.parked() > 300);
+    for k in 31..120 {
+        resumed.view = Some(look(k));
+        resumed.step().unwrap();
+    }
+    let hash = |s: &ParticleSystem| {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        s.particles().hash_bits(&mut h);
+        std::hash::Hasher::finish(&h)
+    };
+    assert_eq!(hash(&resumed), hash(&sys));
+    assert_eq!(resumed.parked(), sys.parked());
+}
+
+#[test]
+fn a_live_edit_keeps_the_parked_particles() {
+    let mut sys = system(9);
     sys.emitters.push(Emitter { simulate: Simulate::WhenVisible, ..spray(Vec3::new(0.0, 0.0, -10.0), 2000.0) });
     sys.view = Some(view(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)));
     for _ in 0..30 {
@@ -143,10 +182,38 @@ fn a_checkpoint_holds_the_parked_particles() {
     sys.step().unwrap();
     let parked = sys.parked();
     assert!(parked > 300);
-    let mut resumed = system(7);
-    resumed.emitters = sys.emitters.clone();
-    resumed.restore(&sys.snapshot()).unwrap();
-    assert_eq!(resumed.particles().len(), parked);
+    let mut edited = system(9);
+    edited.emitters = sys.emitters.clone();
+    edited.emitters[0].size = 0.2.into();
+    edited.carry_over_from(sys);
+    assert_eq!(edited.particles().len() + edited.parked(), parked);
+}
+
+#[test]
+fn a_paused_emitter_asks_the_budget_for_nothing_and_shed_particles_fire_no_burst() {
+    let mut sys = system(10);
+    sys.settings.budget = Some(1500);
+    // The hero is out of view: it must not make the scenery shed for births it cannot make.
+    sys.emitters.push(Emitter {
+        priority: 5,
+        simulate: Simulate::WhenVisible,
+        ..spray(Vec3::new(0.0, 0.0, 10.0), 5000.0)
+    });
+    sys.emitters.push(Emitter { lifetime: 100.0.into(), ..spray(Vec3::new(0.0, 0.0, -10.0), 1000.0) });
+    sys.emitters.push(Emitter { rate: 0.0.into(), ..spray(Vec3::ZERO, 0.0) });
+    sys.sub_emitters.push(SubEmitter { parent: 1, child: 2, trigger: Trigger::Death, count: 5, ..Default::default() });
+    sys.view = Some(view(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)));
+    for _ in 0..200 {
+        sys.step().unwrap();
+        assert!(sys.events().deaths.iter().all(|d| d.cause != DeathCause::Budget), "nothing shed for a paused hero");
+    }
+    assert_eq!(count(&sys, 1), 1500, "the scenery fills the budget");
+    // In view, the hero takes the scenery's places; the shed scenery makes no bursts.
+    sys.view = Some(view(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)));
+    for _ in 0..20 {
+        sys.step().unwrap();
+    }
+    assert!(count(&sys, 0) > 500 && count(&sys, 2) == 0, "hero {}, bursts {}", count(&sys, 0), count(&sys, 2));
 }
 
 #[test]

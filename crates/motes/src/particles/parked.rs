@@ -1,6 +1,8 @@
 //! Particles taken out of the store while their emitter is paused (simulate when visible),
 //! kept with what is needed to put them back as they were: their birth values, parent and
-//! double-precision state; ages stop while they wait.
+//! double-precision state, and the time each was parked (ages stop while they wait). They keep
+//! their places: the store counts them against its capacity ([`Particles::room`]), so putting
+//! them back always fits, and a checkpoint holds them as they are.
 
 use super::{NewParticle, Particles};
 use glam::{DVec3, Vec4};
@@ -9,17 +11,17 @@ use glam::{DVec3, Vec4};
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Parked {
     rows: Vec<Row>,
-    /// Simulation time (s) they were parked at.
-    pub(crate) since: f32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Row {
-    p: NewParticle,
-    id: u64,
-    base: Option<(Vec4, f32)>,
-    parent: u64,
-    precise: Option<(DVec3, DVec3, f64)>,
+pub(crate) struct Row {
+    pub(crate) p: NewParticle,
+    pub(crate) id: u64,
+    pub(crate) base: Option<(Vec4, f32)>,
+    pub(crate) parent: u64,
+    pub(crate) precise: Option<(DVec3, DVec3, f64)>,
+    /// Simulation time (s) it was parked at.
+    pub(crate) since: f32,
 }
 
 impl Parked {
@@ -43,15 +45,34 @@ impl Parked {
         }
         b
     }
+
+    /// The rows, for checkpoints.
+    pub(crate) fn rows(&self) -> &[Row] {
+        &self.rows
+    }
+
+    /// Parked particles from saved rows.
+    pub(crate) fn from_rows(rows: Vec<Row>) -> Parked {
+        Parked { rows }
+    }
 }
 
 impl Particles {
-    /// Moves every particle tagged `tag` into `into` (from the highest index down, each by a
-    /// swap-remove, so the order left is fixed), at simulation time `now`. Returns how many.
+    /// Places left for new particles: the capacity less the living and the parked.
+    #[must_use]
+    pub fn room(&self) -> usize {
+        self.capacity.saturating_sub(self.len() + self.reserved)
+    }
+
+    /// Places held by parked particles.
+    pub(crate) fn set_reserved(&mut self, n: usize) {
+        self.reserved = n;
+    }
+
+    /// Moves every particle tagged `tag` into `into` at simulation time `now`, in their order
+    /// in the store (removed from the highest index down, each by a swap-remove, so the order
+    /// left is fixed); they keep their places. Returns how many.
     pub(crate) fn park(&mut self, tag: u32, now: f32, into: &mut Parked) -> usize {
-        if into.rows.is_empty() {
-            into.since = now;
-        }
         let before = into.rows.len();
         for i in (0..self.len()).rev() {
             if self.tag[i] != tag {
@@ -74,27 +95,32 @@ impl Particles {
                 base: self.base.as_ref().map(|b| (b.color[i], b.size[i])),
                 parent: self.parent.as_ref().map_or(u64::MAX, |p| p[i]),
                 precise: self.precise.as_ref().map(|q| (q.pos[i], q.vel[i], q.mass[i])),
+                since: now,
             });
             self.swap_remove(i);
         }
-        into.rows.len() - before
+        // In store order, not the removal's.
+        into.rows[before..].reverse();
+        let n = into.rows.len() - before;
+        self.reserved += n;
+        n
     }
 
-    /// Puts `from`'s particles back (in the order they were parked), their births moved on by
-    /// `shift` seconds so their ages are as they were; `place` moves each position and
-    /// velocity first (a local-space emitter's frame moved meanwhile). Those the full store
-    /// cannot take stay parked. Returns how many came back.
+    /// Puts `from`'s particles back at simulation time `now`, in the order they were parked,
+    /// each birth moved on by the time it waited so its age is as it was; `place` moves each
+    /// position and velocity first (a local-space emitter's frame moved meanwhile), given the
+    /// time it was parked. Returns how many came back.
     pub(crate) fn unpark(
         &mut self,
         from: &mut Parked,
-        shift: f32,
-        place: impl Fn(glam::Vec3, glam::Vec3) -> (glam::Vec3, glam::Vec3),
+        now: f32,
+        place: impl Fn(f32, glam::Vec3, glam::Vec3) -> (glam::Vec3, glam::Vec3),
     ) -> usize {
-        let room = self.capacity().saturating_sub(self.len()).min(from.rows.len());
-        let back: Vec<Row> = from.rows.drain(..room).collect();
-        for r in &back {
-            let (position, velocity) = place(r.p.position, r.p.velocity);
-            let p = NewParticle { position, velocity, birth: r.p.birth + shift, ..r.p };
+        let n = from.rows.len();
+        self.reserved = self.reserved.saturating_sub(n);
+        for r in from.rows.drain(..) {
+            let (position, velocity) = place(r.since, r.p.position, r.p.velocity);
+            let p = NewParticle { position, velocity, birth: r.p.birth + (now - r.since), ..r.p };
             let moved = position != r.p.position || velocity != r.p.velocity;
             let added = match r.precise {
                 Some((x, v, m)) if !moved => self.push_f64(p, x, v, m, Some(r.id)),
@@ -112,6 +138,6 @@ impl Particles {
                 self.set_parent(last, r.parent);
             }
         }
-        back.len()
+        n
     }
 }
