@@ -142,7 +142,7 @@ fn a_checkpoint_holds_the_parked_particles_and_resumes_bit_for_bit() {
         sys
     };
     let (ahead, behind) = (view(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)), view(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)));
-    let look = |k: usize| if (k / 20) % 2 == 0 { ahead } else { behind };
+    let look = |k: usize| if (k / 20).is_multiple_of(2) { ahead } else { behind };
     let mut sys = build();
     let mut saved = None;
     for k in 0..120 {
