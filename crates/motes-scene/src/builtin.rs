@@ -140,6 +140,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/city.toml"),
     ),
     (
+        "flock",
+        "10,000 starlings as boids: separation, alignment and cohesion, split by a hawk",
+        include_str!("../../../scenes/flock.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -108,6 +108,12 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("emitter.direction", k("", -1.0, 1.0, false, "launch axis")),
     ("emitter.per_metre", k("1/m", 0.0, 500.0, false, "births per metre of the keyed path travelled")),
     ("params", k("", -10.0, 10.0, false, "a named number the formulas use")),
+    ("prop.scale", k("", 0.01, 500.0, true, "uniform scale of the prop (fixed or keyed)")),
+    ("interaction.boids.radius", k("m", 0.1, 20.0, true, "a bird sees its neighbours within this distance")),
+    ("interaction.boids.separation", k("m", 0.01, 10.0, true, "neighbours nearer than this push away")),
+    ("interaction.separation_weight", k("m/s²", 0.0, 100.0, false, "the separation's push at zero distance")),
+    ("interaction.alignment", k("1/s", 0.0, 10.0, false, "how fast a bird takes its neighbours' mean velocity")),
+    ("interaction.cohesion", k("1/s²", 0.0, 10.0, false, "how hard a bird is drawn to its neighbours' centre")),
     (
         "emitter.size_speed",
         k("m/s", -1.0, 1.0, false, "diameter growth per second, drawn per particle (Xcode's scale speed ± range)"),
