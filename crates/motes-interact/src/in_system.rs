@@ -6,11 +6,13 @@
 
 mod boids;
 mod pair;
+mod spread;
 mod springs;
 mod tree;
 
 pub use boids::Boids;
 pub use pair::PairInteraction;
+pub use spread::{Spread, Surface};
 pub use springs::SpringInteraction;
 pub use tree::TreeGravity;
 

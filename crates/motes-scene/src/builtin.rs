@@ -145,6 +145,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/flock.toml"),
     ),
     (
+        "spread",
+        "1,500 points spread evenly over a car's body by repulsion (Turk)",
+        include_str!("../../../scenes/spread.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

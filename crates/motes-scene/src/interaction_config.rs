@@ -3,7 +3,7 @@
 //! their particles.
 
 use crate::checker::{Checker, span_of};
-use crate::spec::{InteractionSpec, LawSpec, SpringsSpec, TreeGravitySpec};
+use crate::spec::{InteractionSpec, LawSpec, SpreadSpec, SpringsSpec, TreeGravitySpec};
 use glam::{DVec3, Vec3, Vec4};
 use motes::particles::NewParticle;
 use motes::{Interaction, ParticleSystem};
@@ -65,12 +65,13 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
     let count = s.pair.is_some() as usize
         + s.tree_gravity.is_some() as usize
         + s.springs.is_some() as usize
-        + s.boids.is_some() as usize;
+        + s.boids.is_some() as usize
+        + s.spread.is_some() as usize;
     if count != 1 {
         ck.error(
             if count == 0 { "an [[interaction]] table needs one interaction" } else { "an [[interaction]] table holds one interaction; this one holds several" },
             at,
-            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }"),
+            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }, spread = { sphere | mesh, radius | points, strength }"),
         );
         return;
     }
@@ -241,6 +242,11 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         );
         boids.scope = crate::convert::scope_of(sys, &b.emitters, ck);
         Box::new(boids)
+    } else if let Some(sp) = &s.spread {
+        match spread(sp, at.clone(), sys, ck) {
+            Some(i) => Box::new(i),
+            None => return,
+        }
     } else {
         let Some(springs) = &s.springs else { return };
         match spring_network(springs, k, sys, ck) {
@@ -396,6 +402,66 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
         }
     };
     tree
+}
+
+/// Points held on a sphere or a mesh, spread evenly by repulsion (Turk).
+fn spread(
+    s: &SpreadSpec,
+    at: Option<std::ops::Range<usize>>,
+    sys: &ParticleSystem,
+    ck: &mut Checker,
+) -> Option<motes_interact::in_system::Spread> {
+    use motes_interact::in_system::{Spread, Surface};
+    let surface = match (&s.sphere, &s.mesh) {
+        (Some(sp), None) => {
+            let r = *sp.radius.get_ref();
+            if !(r.is_finite() && r > 0.0) {
+                ck.error(
+                    format!("the sphere's radius must be a positive number of metres, found {r}"),
+                    span_of(&sp.radius),
+                    None,
+                );
+                return None;
+            }
+            if !finite3(ck, sp.center, "the sphere's centre", at.clone()) {
+                return None;
+            }
+            Surface::Sphere { center: Vec3::from(sp.center), radius: r }
+        }
+        (None, Some(m)) => Surface::Mesh(crate::collider_config::mesh_file(m, false, ck)?),
+        _ => {
+            ck.error(
+                "spread needs one surface: sphere = { center, radius } or mesh = \"FILE\"",
+                at,
+                Some("the points are held on it as they repel each other"),
+            );
+            return None;
+        }
+    };
+    let radius = match (&s.radius, &s.points) {
+        (Some(r), None) => positive(ck, r, "the spread's radius"),
+        (None, Some(n)) if *n.get_ref() > 0 => Spread::turk_radius(&surface, *n.get_ref() as usize),
+        (None, Some(n)) => {
+            ck.error("points must be at least 1", span_of(n), None);
+            return None;
+        }
+        _ => {
+            ck.error(
+                "spread needs its radius, or the number of points for Turk's radius 2·√(area / points)",
+                at,
+                Some("give radius = 0.1 (metres) or points = 500"),
+            );
+            return None;
+        }
+    };
+    let strength = s.strength.as_ref().map_or(10.0, |k| {
+        let v = *k.get_ref();
+        in_range(ck, v, (0.0, f64::INFINITY), false, "the spread's strength", span_of(k));
+        if v.is_finite() { v.max(0.0) } else { 10.0 }
+    });
+    let mut out = Spread::new(surface, radius, strength);
+    out.scope = crate::convert::scope_of(sys, &s.emitters, ck);
+    Some(out)
 }
 
 fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<SpringInteraction> {

@@ -56,6 +56,31 @@ pub struct InteractionSpec {
     pub tree_gravity: Option<TreeGravitySpec>,
     pub springs: Option<SpringsSpec>,
     pub boids: Option<BoidsSpec>,
+    pub spread: Option<SpreadSpec>,
+}
+
+/// `spread = { sphere = { center, radius } | mesh = "FILE", radius | points, strength, emitters }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SpreadSpec {
+    pub sphere: Option<SpreadSphereSpec>,
+    /// A mesh file (or `builtin:…`) the points are held on, as it is in the file.
+    pub mesh: Option<Spanned<String>>,
+    /// Reach of the repulsion, m; or
+    pub radius: Option<Spanned<f64>>,
+    /// the number of points, for Turk's radius 2·√(area / points).
+    pub points: Option<Spanned<u64>>,
+    /// Push at zero distance, m/s². Default 10.
+    pub strength: Option<Spanned<f64>>,
+    pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SpreadSphereSpec {
+    #[serde(default)]
+    pub center: V3,
+    pub radius: Spanned<f32>,
 }
 
 /// `boids = { radius, separation, separation_weight, alignment, cohesion, emitters }`.
