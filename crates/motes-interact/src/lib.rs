@@ -25,6 +25,7 @@ pub mod implicit;
 pub mod in_system;
 pub mod lattice;
 mod lj_kernel;
+pub mod orbits;
 pub mod pair;
 pub mod pair_sum;
 pub mod scientific;

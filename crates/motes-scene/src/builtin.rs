@@ -150,6 +150,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/spread.toml"),
     ),
     (
+        "solar",
+        "the Sun, six planets and the Moon from orbital elements, in Kepler's periods",
+        include_str!("../../../scenes/solar.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -388,6 +388,9 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
             add(sys, centre + radial * r, drift + normal.cross(radial) * speed, m);
         }
     }
+    if let Some(o) = &g.orbits {
+        orbits(o, k, big_g, sys, ck);
+    }
     let mut tree = TreeGravity::new(big_g, theta, g.softening.unwrap_or(0.01));
     tree.accuracy = match g.accuracy.as_ref().map(|a| (a, a.get_ref().as_str())) {
         None | Some((_, "fast")) => motes_interact::barnes_hut::Accuracy::Fast,
@@ -402,6 +405,79 @@ fn tree_gravity(g: &TreeGravitySpec, k: usize, sys: &mut ParticleSystem, ck: &mu
         }
     };
     tree
+}
+
+/// A central body and bodies on Keplerian orbits about it or about earlier bodies, each state
+/// relative to its parent's with μ = G·(M_parent + m), in f64 (kept exactly by an f64 system).
+fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut ParticleSystem, ck: &mut Checker) {
+    use motes_interact::orbits::{Elements, state};
+    let spec = o.get_ref();
+    let central = *spec.central_mass.get_ref();
+    if !(central.is_finite() && central > 0.0) {
+        ck.error(format!("the central mass must be positive, found {central}"), span_of(&spec.central_mass), None);
+        return;
+    }
+    if !finite3(ck, spec.center, "the orbits' centre", span_of(o))
+        || !fits(ck, sys, spec.bodies.len() as u64 + 1, "the orbits' bodies", span_of(o))
+    {
+        return;
+    }
+    let color = spec.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
+    let size = spec.size.unwrap_or(0.05);
+    let mut states: Vec<(DVec3, DVec3, f64)> = vec![(Vec3::from(spec.center).as_dvec3(), DVec3::ZERO, central)];
+    let mut bodies = vec![(
+        NewParticle { color, size: size * 2.0, lifetime: f32::INFINITY, tag: tag(k, 4095), ..Default::default() },
+        states[0],
+    )];
+    for (n, b) in spec.bodies.iter().enumerate() {
+        let (at, s) = (span_of(b), b.get_ref());
+        let angles = [s.i_deg, s.node_deg, s.peri_deg, s.anomaly_deg];
+        let ok =
+            s.mass.is_finite() && s.mass > 0.0 && s.a.is_finite() && s.a > 0.0 && angles.iter().all(|x| x.is_finite());
+        if !ok {
+            ck.error("a body needs a positive mass and semi-major axis a, and finite angles", at, None);
+            return;
+        }
+        if !(0.0..1.0).contains(&s.e) {
+            ck.error(
+                format!("the eccentricity must be in [0, 1), found {}", s.e),
+                at,
+                Some("0 is a circle; bound orbits have e below 1"),
+            );
+            return;
+        }
+        if s.around > n {
+            ck.error(
+                format!("body {} orbits body {}, which is not before it", n + 1, s.around),
+                at,
+                Some("around = 0 is the central body, around = k the k-th body listed before this one"),
+            );
+            return;
+        }
+        let (px, pv, pm) = states[s.around];
+        let el = Elements {
+            a: s.a,
+            e: s.e,
+            i: s.i_deg.to_radians(),
+            node: s.node_deg.to_radians(),
+            peri: s.peri_deg.to_radians(),
+            mean_anomaly: s.anomaly_deg.to_radians(),
+        };
+        let (x, v) = state(big_g * (pm + s.mass), &el);
+        states.push((px + x, pv + v, s.mass));
+        let c = s.color.as_ref().map_or(color, |c| ck.color(c.get_ref(), span_of(c)));
+        let p = NewParticle {
+            color: c,
+            size: s.size.unwrap_or(size),
+            lifetime: f32::INFINITY,
+            tag: tag(k, 4095),
+            ..Default::default()
+        };
+        bodies.push((p, states[n + 1]));
+    }
+    for (p, (x, v, m)) in bodies {
+        let _ = sys.particles_mut().push_f64(p, x, v, m, None);
+    }
 }
 
 /// Points held on a sphere or a mesh, spread evenly by repulsion (Turk).

@@ -153,6 +153,44 @@ pub struct TreeGravitySpec {
     pub accuracy: Option<Spanned<String>>,
     #[serde(default)]
     pub disks: Vec<Spanned<DiskSpec>>,
+    /// A central body and bodies on Keplerian orbits (a solar system).
+    pub orbits: Option<Spanned<OrbitsSpec>>,
+}
+
+/// `orbits = { central_mass, center, bodies = [{ mass, a, e, i_deg, node_deg, peri_deg,
+/// anomaly_deg, around }] }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitsSpec {
+    pub central_mass: Spanned<f64>,
+    #[serde(default)]
+    pub center: V3,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
+    pub bodies: Vec<Spanned<BodySpec>>,
+}
+
+/// One body on its orbit about the central body (`around = 0`, the default) or an earlier body
+/// (`around = k`, the k-th, counting from 1).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    pub mass: f64,
+    pub a: f64,
+    #[serde(default)]
+    pub e: f64,
+    #[serde(default)]
+    pub i_deg: f64,
+    #[serde(default)]
+    pub node_deg: f64,
+    #[serde(default)]
+    pub peri_deg: f64,
+    #[serde(default)]
+    pub anomaly_deg: f64,
+    #[serde(default)]
+    pub around: usize,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
 }
 
 /// A rotating disk of bodies about a central mass (a galaxy).

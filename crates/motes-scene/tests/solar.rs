@@ -1,0 +1,68 @@
+//! A solar system from orbital elements (issue 19): bodies set on Keplerian orbits about the Sun
+//! in a scene file, integrated in f64 with velocity Verlet under direct gravity, go round in the
+//! periods Kepler's third law gives, to 1e-4.
+
+const SCENE: &str = r#"
+[simulation]
+dt = 0.001            # years
+duration = 12.0
+precision = "f64"
+integrator = "velocity-verlet"
+capacity = 10
+
+# Units: astronomical units, years, solar masses, so G = 4π².
+[[interaction]]
+tree_gravity = { g = 39.47841760435743, theta = 0.0, softening = 0.0, accuracy = "exact", orbits = { central_mass = 1.0, bodies = [
+    { mass = 3.0035e-6, a = 1.0, e = 0.0167, node_deg = -11.26, peri_deg = 114.2, anomaly_deg = 358.6 },
+    { mass = 3.227e-7, a = 1.5237, e = 0.0934, i_deg = 1.85, node_deg = 49.6, peri_deg = 286.5, anomaly_deg = 19.4 },
+    { mass = 9.5479e-4, a = 5.2026, e = 0.0489, i_deg = 1.30, node_deg = 100.5, peri_deg = 273.9, anomaly_deg = 20.0 },
+] } }
+"#;
+
+#[test]
+fn issue_19_planets_set_from_elements_keep_keplers_periods() {
+    let scene = motes_scene::load_str("solar.toml", SCENE, None).unwrap_or_else(|e| panic!("{}", e.plain()));
+    let mut sys = scene.system;
+    let g = 4.0 * std::f64::consts::PI * std::f64::consts::PI;
+    let (masses, axes) = ([3.0035e-6, 3.227e-7, 9.5479e-4], [1.0, 1.5237, 5.2026]);
+    // Heliocentric angle in the reference plane (xz, +y north) of body k, unwrapped.
+    let angle = |sys: &motes::ParticleSystem, k: usize| {
+        let x = sys.particles().positions64().unwrap();
+        let r = x[k + 1] - x[0];
+        (-r.z).atan2(r.x)
+    };
+    let mut last = [0.0f64; 3];
+    let mut turned = [0.0f64; 3];
+    let mut period = [None::<f64>; 3];
+    for k in 0..3 {
+        last[k] = angle(&sys, k);
+    }
+    let dt = sys.settings.dt;
+    for step in 1..=12_000 {
+        sys.step().unwrap();
+        for k in 0..3 {
+            let a = angle(&sys, k);
+            let mut d = a - last[k];
+            if d < -std::f64::consts::PI {
+                d += std::f64::consts::TAU;
+            }
+            if d > std::f64::consts::PI {
+                d -= std::f64::consts::TAU;
+            }
+            // The step in which the turn passes 2π: interpolated within it.
+            if period[k].is_none() && turned[k] + d >= std::f64::consts::TAU {
+                let frac = (std::f64::consts::TAU - turned[k]) / d;
+                period[k] = Some((step as f64 - 1.0 + frac) * dt);
+            }
+            turned[k] += d;
+            last[k] = a;
+        }
+    }
+    for k in 0..3 {
+        let kepler = motes_interact::orbits::period(g * (1.0 + masses[k]), axes[k]);
+        let p = period[k].expect("a whole orbit in 12 years");
+        let err = (p - kepler).abs() / kepler;
+        eprintln!("body {}: period {p:.6} yr, Kepler {kepler:.6} yr, relative difference {err:.1e}", k + 1);
+        assert!(err < 1e-4, "body {}: {p} yr against Kepler's {kepler} yr", k + 1);
+    }
+}
