@@ -31,12 +31,9 @@ fn issue_19_planets_set_from_elements_keep_keplers_periods() {
         let r = x[k + 1] - x[0];
         (-r.z).atan2(r.x)
     };
-    let mut last = [0.0f64; 3];
+    let mut last: [f64; 3] = std::array::from_fn(|k| angle(&sys, k));
     let mut turned = [0.0f64; 3];
     let mut period = [None::<f64>; 3];
-    for k in 0..3 {
-        last[k] = angle(&sys, k);
-    }
     let dt = sys.settings.dt;
     for step in 1..=12_000 {
         sys.step().unwrap();
