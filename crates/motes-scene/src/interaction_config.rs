@@ -413,7 +413,8 @@ fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut 
     use motes_interact::orbits::{Elements, state};
     let spec = o.get_ref();
     let central = *spec.central_mass.get_ref();
-    if !(central.is_finite() && central > 0.0) {
+    // The store keeps an f32 copy of every mass: beyond f32 it would be infinite.
+    if !(central.is_finite() && central > 0.0 && central <= f64::from(f32::MAX)) {
         ck.error(format!("the central mass must be positive, found {central}"), span_of(&spec.central_mass), None);
         return;
     }
@@ -432,10 +433,14 @@ fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut 
     for (n, b) in spec.bodies.iter().enumerate() {
         let (at, s) = (span_of(b), b.get_ref());
         let angles = [s.i_deg, s.node_deg, s.peri_deg, s.anomaly_deg];
-        let ok =
-            s.mass.is_finite() && s.mass > 0.0 && s.a.is_finite() && s.a > 0.0 && angles.iter().all(|x| x.is_finite());
+        let ok = s.mass.is_finite()
+            && s.mass > 0.0
+            && s.mass <= f64::from(f32::MAX)
+            && s.a.is_finite()
+            && s.a > 0.0
+            && angles.iter().all(|x| x.is_finite());
         if !ok {
-            ck.error("a body needs a positive mass and semi-major axis a, and finite angles", at, None);
+            ck.error("a body needs a positive mass (below 3.4e38) and semi-major axis a, and finite angles", at, None);
             return;
         }
         if !(0.0..1.0).contains(&s.e) {
@@ -545,7 +550,8 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
     let mass = *s.mass.get_ref();
     let at = span_of(&s.stiffness);
     let ok = in_range(ck, ks, (0.0, f64::INFINITY), true, "the stiffness (N/m)", at.clone())
-        & in_range(ck, mass, (0.0, f64::INFINITY), true, "the mass (kg)", span_of(&s.mass))
+        // The store's masses are f32: a total beyond it would be infinite per particle.
+        & in_range(ck, mass, (0.0, f64::from(f32::MAX)), true, "the mass (kg)", span_of(&s.mass))
         & in_range(ck, s.damping.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the damping (N·s/m)", at.clone())
         & in_range(ck, s.tear_strain.unwrap_or(1.0), (0.0, f64::INFINITY), true, "the tear strain", at.clone())
         & in_range(ck, s.air_density.unwrap_or(0.0), (0.0, f64::INFINITY), false, "the air density", at.clone())
