@@ -45,7 +45,8 @@ pub fn state(mu: f64, el: &Elements) -> (DVec3, DVec3) {
     let big_e = eccentric_anomaly(el.mean_anomaly, e);
     let (s, c) = big_e.sin_cos();
     let root = (1.0 - e * e).sqrt();
-    let n = (mu / (a * a * a)).sqrt();
+    // √(μ/a)/a, not √(μ/a³): a³ overflows or underflows long before the result does.
+    let n = (mu / a).sqrt() / a;
     let denom = 1.0 - e * c;
     // In the orbit's plane: periapsis along p, q ninety degrees ahead.
     let (px, qx) = (a * (c - e), a * root * s);

@@ -5,10 +5,15 @@ use motes::prelude::*;
 use motes_interact::in_system::Boids;
 
 fn flock(separation_weight: f64, parallel: bool) -> ParticleSystem {
-    let mut sys = ParticleSystem::new(Settings { dt: 0.02, seed: 3, capacity: 1000, parallel, ..Default::default() });
+    flock_of(400, separation_weight, parallel)
+}
+
+fn flock_of(n: usize, separation_weight: f64, parallel: bool) -> ParticleSystem {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.02, seed: 3, capacity: n, parallel, ..Default::default() });
     let mut rng = motes::rng::Stream::new(5, 5);
-    for _ in 0..400 {
-        let x = Vec3::new(rng.unit(), rng.unit(), rng.unit()) * 10.0;
+    let side = 10.0 * (n as f32 / 400.0).cbrt();
+    for _ in 0..n {
+        let x = Vec3::new(rng.unit(), rng.unit(), rng.unit()) * side;
         let v = rng.unit_vector() * 2.0;
         sys.add_particle(NewParticle { position: x, velocity: v, lifetime: f32::INFINITY, ..Default::default() });
     }
@@ -65,10 +70,12 @@ fn issue_19_a_flock_aligns_keeps_apart_and_holds_together() {
 
 #[test]
 fn a_flock_has_the_same_bits_on_one_thread_and_many() {
+    // The interaction uses rayon's pool whatever the settings say: one thread is a pool of one.
+    let single = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
-    let (mut one, mut many) = (flock(20.0, false), flock(20.0, true));
-    for _ in 0..50 {
-        one.step().unwrap();
+    let (mut one, mut many) = (flock_of(3000, 20.0, false), flock_of(3000, 20.0, true));
+    for _ in 0..30 {
+        single.install(|| one.step().unwrap());
         pool.install(|| many.step().unwrap());
     }
     assert_eq!(one.particles().positions(), many.particles().positions());

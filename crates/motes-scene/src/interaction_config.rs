@@ -426,6 +426,8 @@ fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut 
     let color = spec.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
     let size = spec.size.unwrap_or(0.05);
     let mut states: Vec<(DVec3, DVec3, f64)> = vec![(Vec3::from(spec.center).as_dvec3(), DVec3::ZERO, central)];
+    // Each body's parent (0 the central body); the central body is its own.
+    let mut parents: Vec<usize> = vec![0];
     let mut bodies = vec![(
         NewParticle { color, size: size * 2.0, lifetime: f32::INFINITY, tag: tag(k, 4095), ..Default::default() },
         states[0],
@@ -469,7 +471,17 @@ fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut 
             mean_anomaly: s.anomaly_deg.to_radians(),
         };
         let (x, v) = state(big_g * (pm + s.mass), &el);
+        let fits32 = |w: DVec3| w.is_finite() && w.abs().max_element() <= f64::from(f32::MAX);
+        if !fits32(px + x) || !fits32(pv + v) {
+            ck.error(
+                format!("body {}'s orbit gives a position or velocity beyond single precision", n + 1),
+                at,
+                Some("check its semi-major axis and the masses and G: the units must keep numbers finite"),
+            );
+            return;
+        }
         states.push((px + x, pv + v, s.mass));
+        parents.push(s.around);
         let c = s.color.as_ref().map_or(color, |c| ck.color(c.get_ref(), span_of(c)));
         let p = NewParticle {
             color: c,
@@ -480,9 +492,42 @@ fn orbits(o: &Spanned<crate::spec::OrbitsSpec>, k: usize, big_g: f64, sys: &mut 
         };
         bodies.push((p, states[n + 1]));
     }
-    for (p, (x, v, m)) in bodies {
+    // A body's elements are those of the barycentre of it and its moons: each subsystem, the
+    // deepest first, is shifted so that its centre of mass has the state the elements gave.
+    for j in (1..states.len()).rev() {
+        let members = subtree(&parents, j);
+        let mass: f64 = members.iter().map(|&c| states[c].2).sum();
+        let (cx, cv) = members.iter().fold((DVec3::ZERO, DVec3::ZERO), |(x, v), &c| {
+            (x + (states[c].0 - states[j].0) * states[c].2, v + (states[c].1 - states[j].1) * states[c].2)
+        });
+        let (dx, dv) = (cx / mass, cv / mass);
+        for &c in &members {
+            states[c].0 -= dx;
+            states[c].1 -= dv;
+        }
+    }
+    // Every body's velocity less the centre of mass's, so that the system does not drift (the
+    // relative motions, which the elements give, are kept).
+    let (momentum, total) = states.iter().fold((DVec3::ZERO, 0.0), |(p, m), s| (p + s.1 * s.2, m + s.2));
+    let drift = momentum / total;
+    for s in &mut states {
+        s.1 -= drift;
+    }
+    for (body, (p, _)) in bodies.into_iter().enumerate() {
+        let (x, v, m) = states[body];
         let _ = sys.particles_mut().push_f64(p, x, v, m, None);
     }
+}
+
+/// Body `j` and every body that orbits it, directly or through others.
+fn subtree(parents: &[usize], j: usize) -> Vec<usize> {
+    let mut out = vec![j];
+    for (c, parent) in parents.iter().enumerate().skip(j + 1) {
+        if out.contains(parent) {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// Points held on a sphere or a mesh, spread evenly by repulsion (Turk).

@@ -52,6 +52,7 @@ const INTEGER_KEYS: &[&str] = &[
     "every",
     "particle_budget",
     "priority",
+    "around",
 ];
 
 /// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most

@@ -63,3 +63,50 @@ fn issue_19_planets_set_from_elements_keep_keplers_periods() {
         assert!(err < 1e-4, "body {}: {p} yr against Kepler's {kepler} yr", k + 1);
     }
 }
+
+/// A planet with a moon: the elements given are those of the pair's barycentre, which keeps
+/// Kepler's period (the Earth alone does not: it wobbles about the barycentre every month).
+#[test]
+fn issue_19_a_planet_and_its_moon_go_round_as_their_barycentre() {
+    let text = r#"
+[simulation]
+dt = 0.0001
+duration = 1.1
+precision = "f64"
+integrator = "velocity-verlet"
+capacity = 4
+
+[[interaction]]
+tree_gravity = { g = 39.47841760435743, theta = 0.0, softening = 0.0, accuracy = "exact", orbits = { central_mass = 1.0, bodies = [
+    { mass = 3.003e-6, a = 1.0, e = 0.0167, peri_deg = 114.2, anomaly_deg = 358.6 },
+    { mass = 3.694e-8, a = 0.00257, e = 0.0549, i_deg = 5.1, anomaly_deg = 135.3, around = 1 },
+] } }
+"#;
+    let mut sys = motes_scene::load_str("moon.toml", text, None).unwrap_or_else(|e| panic!("{}", e.plain())).system;
+    let (me, mm) = (3.003e-6, 3.694e-8);
+    let angle = |sys: &motes::ParticleSystem| {
+        let x = sys.particles().positions64().unwrap();
+        let r = (x[1] * me + x[2] * mm) / (me + mm) - x[0];
+        (-r.z).atan2(r.x)
+    };
+    let (mut last, mut turned, mut period) = (angle(&sys), 0.0, None);
+    for step in 1..=11_000 {
+        sys.step().unwrap();
+        let a = angle(&sys);
+        let d = (a - last + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        if period.is_none() && turned + d >= std::f64::consts::TAU {
+            period = Some((step as f64 - 1.0 + (std::f64::consts::TAU - turned) / d) * sys.settings.dt);
+        }
+        turned += d;
+        last = a;
+    }
+    let g = 4.0 * std::f64::consts::PI * std::f64::consts::PI;
+    let kepler = motes_interact::orbits::period(g * (1.0 + me + mm), 1.0);
+    let err = (period.expect("a year in 1.1") - kepler).abs() / kepler;
+    assert!(err < 1e-4, "the Earth–Moon barycentre's year is off by {err:.1e}");
+    // And the whole system does not drift: its momentum is zero.
+    let p = sys.particles();
+    let momentum: motes::DVec3 =
+        p.velocities64().unwrap().iter().zip(p.masses64().unwrap()).map(|(v, m)| *v * *m).sum();
+    assert!(momentum.length() < 1e-15, "momentum {momentum}");
+}

@@ -179,6 +179,39 @@ impl Interaction for Spread {
         moved
     }
 
+    /// The same in f64: onto the surface (a sphere exactly; a mesh by its f32 closest point),
+    /// the normal velocity removed.
+    fn constrain64(&mut self, pos: &mut [DVec3], vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
+        let mut moved = false;
+        for &i in &self.members {
+            let i = i as usize;
+            if i >= pos.len() {
+                continue;
+            }
+            let (q, n) = match &self.surface {
+                Surface::Sphere { center, radius } => {
+                    let c = center.as_dvec3();
+                    let n = (pos[i] - c).normalize_or(DVec3::Y);
+                    (c + n * f64::from(*radius), n)
+                }
+                Surface::Mesh(_) => {
+                    let (q, n) = self.surface.project(pos[i].as_vec3());
+                    (q.as_dvec3(), n.as_dvec3())
+                }
+            };
+            if q != pos[i] {
+                pos[i] = q;
+                moved = true;
+            }
+            let vn = vel[i].dot(n);
+            if vn != 0.0 {
+                vel[i] -= n * vn;
+                moved = true;
+            }
+        }
+        Some(moved)
+    }
+
     fn as_any(&self) -> Option<&dyn std::any::Any> {
         Some(self)
     }
