@@ -23,6 +23,46 @@ use motes::particles::Particles;
 /// Fewer particles than this are not reordered by cell (they fit in cache anyway).
 pub(crate) const REORDER_FROM: usize = 2048;
 
+/// The indices of the particles in `scope` into `members`, and their positions (and
+/// velocities, when `vel` is given) in f64 into `pos`: the f64 columns of a double-precision
+/// store, else the f32 ones widened. For the interactions that act on one layer (boids, spread).
+pub(crate) fn read_members(
+    p: &Particles,
+    scope: motes::Scope,
+    members: &mut Vec<u32>,
+    pos: &mut Vec<DVec3>,
+    mut vel: Option<&mut Vec<DVec3>>,
+) {
+    members.clear();
+    members.extend((0..p.len() as u32).filter(|&i| scope.contains(p.tags()[i as usize])));
+    let (x64, v64) = (p.positions64(), p.velocities64());
+    pos.clear();
+    pos.extend(members.iter().map(|&i| x64.map_or_else(|| p.positions()[i as usize].as_dvec3(), |x| x[i as usize])));
+    if let Some(vel) = vel.as_mut() {
+        vel.clear();
+        vel.extend(
+            members.iter().map(|&i| v64.map_or_else(|| p.velocities()[i as usize].as_dvec3(), |v| v[i as usize])),
+        );
+    }
+}
+
+/// Adds m·a for each member's acceleration `acc` into `force` (f32).
+pub(crate) fn add_member_forces(p: &Particles, members: &[u32], acc: &[DVec3], force: &mut [glam::Vec3]) {
+    for (&i, a) in members.iter().zip(acc) {
+        let i = i as usize;
+        force[i] += (*a * f64::from(p.masses()[i])).as_vec3();
+    }
+}
+
+/// Adds m·a for each member's acceleration `acc` into `force` (f64, the store's f64 masses).
+pub(crate) fn add_member_forces64(p: &Particles, members: &[u32], acc: &[DVec3], force: &mut [DVec3]) {
+    let m64 = p.masses64();
+    for (&i, a) in members.iter().zip(acc) {
+        let i = i as usize;
+        force[i] += *a * m64.map_or_else(|| f64::from(p.masses()[i]), |m| m[i]);
+    }
+}
+
 /// Copies positions (and masses, when `mass` is given) out of the store into f64 columns:
 /// the f64 columns of a double-precision store, else the f32 ones widened.
 pub(crate) fn read(p: &Particles, domain: &Domain, pos: &mut Vec<DVec3>, mass: Option<&mut Vec<f64>>) {

@@ -665,7 +665,13 @@ impl Particles {
         self.spin_dirty = true;
         self.earliest_death = f32::NEG_INFINITY;
         self.version.0 += 1;
-        ColumnsMut {
+        self.columns_and_base().0
+    }
+
+    /// Every column mutably, and the birth colour and size when they are kept; no bookkeeping.
+    fn columns_and_base(&mut self) -> (ColumnsMut<'_>, Option<BaseMut<'_>>) {
+        let base = self.base.as_mut().map(|b| (&mut b.color[..], &mut b.size[..]));
+        let cols = ColumnsMut {
             pos: &mut self.pos,
             vel: &mut self.vel,
             force: &mut self.force,
@@ -678,7 +684,8 @@ impl Particles {
             spin: &mut self.spin,
             tag: &self.tag,
             id: &self.id,
-        }
+        };
+        (cols, base)
     }
 
     /// The columns the attribute formulas read, as one block-sliceable view (see
@@ -710,22 +717,7 @@ impl Particles {
         if lifetimes {
             self.earliest_death = f32::NEG_INFINITY;
         }
-        let base = self.base.as_mut().map(|b| (&mut b.color[..], &mut b.size[..]));
-        let cols = ColumnsMut {
-            pos: &mut self.pos,
-            vel: &mut self.vel,
-            force: &mut self.force,
-            mass: &mut self.mass,
-            birth: &mut self.birth,
-            lifetime: &mut self.lifetime,
-            color: &mut self.color,
-            size: &mut self.size,
-            rotation: &mut self.rotation,
-            spin: &mut self.spin,
-            tag: &self.tag,
-            id: &self.id,
-        };
-        (cols, base)
+        self.columns_and_base()
     }
 
     /// The over-life view: ages in, colour and size out, birth values alongside.

@@ -199,14 +199,7 @@ impl ParticleSystem {
             let p = &self.state.particles;
             for (x, _) in p.positions().iter().zip(p.tags()).filter(|(_, t)| **t == tag) {
                 let Some(kind) = f.kind.centred_at(*x) else { continue };
-                plan.carried.push(crate::force::Force {
-                    kind,
-                    start: None,
-                    end: None,
-                    carrier: None,
-                    scope: f.scope,
-                    frame: None,
-                });
+                plan.carried.push(crate::force::Force { scope: f.scope, ..kind.into() });
             }
         }
         for (i, f) in self.forces.iter().enumerate().filter(|(_, f)| f.active_at(t0) && f.carrier.is_none()) {
@@ -217,15 +210,7 @@ impl ParticleSystem {
                     if kind.class() == ForceClass::Uniform && f.scope.is_all() {
                         plan.uniform += kind.uniform_acceleration();
                     } else {
-                        let placed = crate::force::Force {
-                            kind,
-                            start: None,
-                            end: None,
-                            carrier: None,
-                            scope: f.scope,
-                            frame: None,
-                        };
-                        plan.carried.push(placed);
+                        plan.carried.push(crate::force::Force { scope: f.scope, ..kind.into() });
                     }
                     continue;
                 }

@@ -59,16 +59,7 @@ impl Boids {
 
     /// Each bird's acceleration into `self.acc` (by member), from the store's state.
     fn compute(&mut self, p: &Particles) {
-        self.members.clear();
-        self.members.extend((0..p.len() as u32).filter(|&i| self.scope.contains(p.tags()[i as usize])));
-        let (x64, v64) = (p.positions64(), p.velocities64());
-        self.pos.clear();
-        self.vel.clear();
-        for &i in &self.members {
-            let i = i as usize;
-            self.pos.push(x64.map_or_else(|| p.positions()[i].as_dvec3(), |x| x[i]));
-            self.vel.push(v64.map_or_else(|| p.velocities()[i].as_dvec3(), |v| v[i]));
-        }
+        super::read_members(p, self.scope, &mut self.members, &mut self.pos, Some(&mut self.vel));
         self.acc.clear();
         self.acc.resize(self.members.len(), DVec3::ZERO);
         if self.members.len() < 2 || self.radius.is_nan() || self.radius <= 0.0 {
@@ -129,20 +120,13 @@ impl Interaction for Boids {
 
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         self.compute(p);
-        for (&i, a) in self.members.iter().zip(&self.acc) {
-            let i = i as usize;
-            force[i] += (*a * f64::from(p.masses()[i])).as_vec3();
-        }
+        super::add_member_forces(p, &self.members, &self.acc, force);
         None
     }
 
     fn forces64(&mut self, p: &Particles, _step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
         self.compute(p);
-        let m64 = p.masses64();
-        for (&i, a) in self.members.iter().zip(&self.acc) {
-            let i = i as usize;
-            force[i] += *a * m64.map_or_else(|| f64::from(p.masses()[i]), |m| m[i]);
-        }
+        super::add_member_forces64(p, &self.members, &self.acc, force);
         None
     }
 

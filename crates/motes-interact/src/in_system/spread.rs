@@ -89,14 +89,7 @@ impl Spread {
     }
 
     fn compute(&mut self, p: &Particles) {
-        self.members.clear();
-        self.members.extend((0..p.len() as u32).filter(|&i| self.scope.contains(p.tags()[i as usize])));
-        self.pos.clear();
-        let x64 = p.positions64();
-        for &i in &self.members {
-            let i = i as usize;
-            self.pos.push(x64.map_or_else(|| p.positions()[i].as_dvec3(), |x| x[i]));
-        }
+        super::read_members(p, self.scope, &mut self.members, &mut self.pos, None);
         self.acc.clear();
         self.acc.resize(self.members.len(), DVec3::ZERO);
         if self.members.len() < 2 || self.radius.is_nan() || self.radius <= 0.0 {
@@ -149,10 +142,13 @@ impl Interaction for Spread {
 
     fn forces(&mut self, p: &Particles, _step: &SubStep, force: &mut [Vec3]) -> Option<f64> {
         self.compute(p);
-        for (&i, a) in self.members.iter().zip(&self.acc) {
-            let i = i as usize;
-            force[i] += (*a * f64::from(p.masses()[i])).as_vec3();
-        }
+        super::add_member_forces(p, &self.members, &self.acc, force);
+        None
+    }
+
+    fn forces64(&mut self, p: &Particles, _step: &SubStep, force: &mut [DVec3]) -> Option<f64> {
+        self.compute(p);
+        super::add_member_forces64(p, &self.members, &self.acc, force);
         None
     }
 
