@@ -290,7 +290,13 @@ pub fn describe(s: &Scene) -> Vec<String> {
                 sys.emitters.get(c as usize).map_or("?", |e| e.name.as_str())
             )
         });
-        out.push(format!("force: {what} on {}{window}{carried}", scope(sys, f.scope)));
+        let animated = if f.animate.is_empty() {
+            String::new()
+        } else {
+            let names: Vec<&str> = f.animate.iter().map(|a| a.param).collect();
+            format!("; animated: {}", names.join(", "))
+        };
+        out.push(format!("force: {what} on {}{window}{carried}{animated}", scope(sys, f.scope)));
     }
     for c in &sys.colliders {
         let what = match &c.shape {

@@ -10,7 +10,7 @@ fn motes(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn issue_18_and_19_scenes_run_from_their_files_through_the_binary() {
-    for name in ["swirl", "jet", "city", "flock", "spread", "solar"] {
+    for name in ["swirl", "jet", "city", "flock", "spread", "solar", "twister"] {
         let out = motes(&["run", name, "--duration", "0.1", "--fps", "10", "-q"]);
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let info = motes(&["info", name]);
@@ -19,6 +19,9 @@ fn issue_18_and_19_scenes_run_from_their_files_through_the_binary() {
     // motes info shows each formula the swirl's emitter runs.
     let info = String::from_utf8_lossy(&motes(&["info", "swirl"]).stdout).into_owned();
     assert!(info.contains("after every step, size = base_size"), "{info}");
+    // And which parameters of the twister's vortex follow curves.
+    let info = String::from_utf8_lossy(&motes(&["info", "twister"]).stdout).into_owned();
+    assert!(info.contains("force: vortex on every particle; animated: axis, center, strength"), "{info}");
 }
 
 #[test]

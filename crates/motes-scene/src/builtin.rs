@@ -155,6 +155,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/solar.toml"),
     ),
     (
+        "twister",
+        "a dust devil: a vortex wandering along a B-spline path, leaning and swelling (animated forces)",
+        include_str!("../../../scenes/twister.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -3,8 +3,8 @@
 
 use crate::diagnostic::Finding;
 use crate::spec::*;
-use motes::Key;
 use motes::prelude::*;
+use motes::{Ease, Key};
 use std::ops::Range;
 use toml::Spanned;
 
@@ -168,25 +168,31 @@ impl Checker {
     pub(crate) fn curve(&mut self, c: &CurveSpec, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
         match c {
             CurveSpec::Constant(v) => Curve::Constant(self.finite(*v, what, span)),
-            CurveSpec::Keys(keys) => {
-                if keys.is_empty() {
-                    self.error(
-                        format!("{what} has no keys"),
-                        span,
-                        Some("give at least one [time, value] pair, or a plain number"),
-                    );
-                    return Curve::Constant(0.0);
-                }
-                let mut out = Vec::with_capacity(keys.len());
-                for [t, v] in keys {
-                    out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
-                }
-                if !self.key_times(keys.iter().map(|k| k[0]), what, span) {
-                    return Curve::Constant(out[0].1);
-                }
-                Curve::keys(out)
+            CurveSpec::Keys(keys) => self.keyed(keys, Ease::Linear, what, span),
+            CurveSpec::Eased(e) => {
+                let ease = crate::animation_config::ease(self, e.ease.as_deref(), span.clone());
+                self.keyed(&e.keys, ease, what, span)
             }
         }
+    }
+
+    fn keyed(&mut self, keys: &[[f32; 2]], ease: Ease, what: &str, span: Option<Range<usize>>) -> Curve<f32> {
+        if keys.is_empty() {
+            self.error(
+                format!("{what} has no keys"),
+                span,
+                Some("give at least one [time, value] pair, or a plain number"),
+            );
+            return Curve::Constant(0.0);
+        }
+        let mut out = Vec::with_capacity(keys.len());
+        for [t, v] in keys {
+            out.push((self.finite(*t, what, span.clone()), self.finite(*v, what, span.clone())));
+        }
+        if !self.key_times(keys.iter().map(|k| k[0]), what, span) {
+            return Curve::Constant(out[0].1);
+        }
+        Curve::eased(out, ease)
     }
 
     /// A distribution; `lower` is the smallest mean allowed (exclusive when `strict`).
@@ -226,12 +232,19 @@ impl Checker {
                 Curve::Keys(k) => k.iter().map(|k| k.value).fold(f32::INFINITY, f32::min),
             },
         };
-        // The smallest value a uniform distribution draws, mean − |range|: both are piecewise
-        // linear in time, so its least value is at one of their key times.
+        // The smallest value a uniform distribution draws, mean − |range|: linear curves have
+        // it at one of their key times; eased ones are sampled between their keys as well.
         if let (Some((lo, strict)), Distribution::Uniform { mean, range }) = (lower, &d) {
             let times = |c: &Curve<f32>| match c {
                 Curve::Constant(_) => vec![0.0],
-                Curve::Keys(k) => k.iter().map(|k| k.t).collect(),
+                Curve::Keys(k) => k
+                    .windows(2)
+                    .flat_map(|w| {
+                        let n = if w[0].ease == Ease::Linear { 1 } else { 32 };
+                        (0..n).map(move |j| w[0].t + (w[1].t - w[0].t) * j as f32 / n as f32)
+                    })
+                    .chain(k.last().map(|k| k.t))
+                    .collect(),
             };
             let low = times(mean)
                 .into_iter()
@@ -312,7 +325,7 @@ impl Checker {
             }
             return Some(match stops.len() {
                 1 => Curve::Constant(stops[0].1),
-                _ => Curve::Keys(stops.iter().map(|&(t, value)| Key { t: t.unwrap_or(0.0), value }).collect()),
+                _ => Curve::Keys(stops.iter().map(|&(t, value)| Key::new(t.unwrap_or(0.0), value)).collect()),
             });
         }
         match stops.len() {
@@ -326,7 +339,7 @@ impl Checker {
             }
             1 => Some(Curve::Constant(stops[0].1)),
             n => Some(Curve::Keys(
-                stops.iter().enumerate().map(|(i, &(_, v))| Key { t: i as f32 / (n - 1) as f32, value: v }).collect(),
+                stops.iter().enumerate().map(|(i, &(_, v))| Key::new(i as f32 / (n - 1) as f32, v)).collect(),
             )),
         }
     }

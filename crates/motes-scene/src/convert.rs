@@ -670,7 +670,7 @@ fn size_speed(em: &mut Emitter, s: &Spanned<DistSpec>, ck: &mut Checker) {
 fn scale_dist(d: Distribution, k: f32) -> Distribution {
     let scale = |c: Curve<f32>| match c {
         Curve::Constant(v) => Curve::Constant(v * k),
-        Curve::Keys(keys) => Curve::Keys(keys.into_iter().map(|key| Key { t: key.t, value: key.value * k }).collect()),
+        Curve::Keys(keys) => Curve::Keys(keys.into_iter().map(|key| Key { value: key.value * k, ..key }).collect()),
     };
     match d {
         Distribution::Constant(v) => Distribution::Constant(v * k),
@@ -703,8 +703,14 @@ pub(crate) fn animated(
             }
             PositionSpec::Keys(keys) => {
                 if ck.key_times(keys.iter().map(|k| k.t), "position", at.clone()) {
-                    t.translation = Curve::keys(
-                        keys.iter().map(|k| (k.t, ck.vec(k.value, "position", at.clone()))).collect::<Vec<_>>(),
+                    t.translation = Curve::Keys(
+                        keys.iter()
+                            .map(|k| Key {
+                                t: k.t,
+                                value: ck.vec(k.value, "position", at.clone()),
+                                ease: crate::animation_config::ease(ck, k.ease.as_deref(), at.clone()),
+                            })
+                            .collect(),
                     );
                 }
             }
@@ -723,8 +729,15 @@ pub(crate) fn animated(
             RotationSpec::Keys(keys) if keys.is_empty() => ck.error("rotation has no keys", Some(span.clone()), None),
             RotationSpec::Keys(keys) => {
                 if ck.key_times(keys.iter().map(|k| k.t), "rotation", Some(span.clone())) {
-                    let ks: Vec<(f32, Quat)> = keys.iter().map(|k| (k.t, quat(ck, k.axis, k.angle_deg))).collect();
-                    t.rotation = Curve::keys(ks);
+                    t.rotation = Curve::Keys(
+                        keys.iter()
+                            .map(|k| Key {
+                                t: k.t,
+                                value: quat(ck, k.axis, k.angle_deg),
+                                ease: crate::animation_config::ease(ck, k.ease.as_deref(), Some(span.clone())),
+                            })
+                            .collect(),
+                    );
                 }
             }
         }
@@ -749,7 +762,15 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
         );
     }
     match kinds.len() {
-        1 => Some(Force { start, end, ..Force::from(kinds.pop().flatten()?) }),
+        1 => {
+            let (key, kind) = kinds.pop()?;
+            let kind = kind?;
+            let animate = f
+                .animate
+                .as_ref()
+                .map_or_else(Vec::new, |a| crate::animation_config::animations(a.get_ref(), &kind, key, ck));
+            Some(Force { start, end, animate, ..Force::from(kind) })
+        }
         0 => {
             ck.error(
                 "a [[force]] table needs one force",

@@ -122,6 +122,8 @@ macro_rules! force_entries {
             pub carrier: Option<Spanned<String>>,
             /// Name of the emitter in whose moving frame the force's points and directions are.
             pub frame: Option<Spanned<String>>,
+            /// Parameters on curves over time: name → keys.
+            pub animate: Option<Spanned<crate::animation_config::AnimateSpec>>,
             $(
                 #[allow(missing_docs)]
                 pub $key: Option<$ty>,
@@ -130,11 +132,11 @@ macro_rules! force_entries {
 
         impl ForceSpec {
             /// Every kind the table holds, built (`None` for one that had an error).
-            pub(crate) fn kinds(&self, at: Option<Range<usize>>, ck: &mut Checker) -> Vec<Option<ForceKind>> {
+            pub(crate) fn kinds(&self, at: Option<Range<usize>>, ck: &mut Checker) -> Vec<(&'static str, Option<ForceKind>)> {
                 let mut kinds = Vec::new();
                 $(
                     if let Some(entry) = &self.$key {
-                        kinds.push(entry.build(at.clone(), ck));
+                        kinds.push((stringify!($key), entry.build(at.clone(), ck)));
                     }
                 )*
                 kinds
@@ -264,5 +266,30 @@ mod tests {
         }
         // The core and the scene format know the same number of kinds.
         assert_eq!(descriptions().len(), ForceKind::NAMES.len());
+    }
+
+    /// Every parameter a kind lets animate (issue 19) is a key of its scene table (or, for a
+    /// bare-valued kind, its own key), and an `animate` curve for it loads.
+    #[test]
+    fn issue_19_every_animatable_parameter_is_a_scene_key_and_loads() {
+        use motes::animate::ParamKind;
+        for d in descriptions() {
+            let text = format!("[[force]]\n{} = {}\n", d.key, d.template);
+            let scene = crate::load_str(d.key, &text, None).unwrap();
+            let kind = &scene.system.forces[0].kind;
+            let bare = (d.fields)().is_empty();
+            for p in kind.params() {
+                let key = if bare { d.key } else { p.name };
+                assert!(bare && kind.params().len() == 1 || d.key_info(d.key, key).is_some(), "{}.{key}", d.key);
+                let value = match p.kind {
+                    ParamKind::Number(_) => "0.5",
+                    ParamKind::Vector | ParamKind::Direction => "[0, 1, 0]",
+                };
+                let text = format!("{text}animate.{key} = [[0, {value}], [1, {value}]]\n");
+                let scene =
+                    crate::load_str(d.key, &text, None).unwrap_or_else(|e| panic!("{}.{key}: {}", d.key, e.plain()));
+                assert_eq!(scene.system.forces[0].animate[0].param, p.name);
+            }
+        }
     }
 }

@@ -32,6 +32,7 @@
 
 #![warn(missing_docs)]
 
+mod animation_config;
 mod builtin;
 pub mod builtin_mesh;
 mod checker;
@@ -329,7 +330,14 @@ fn clarify(raw: &str) -> String {
             "untagged enum DistSpec",
             "expected a number, or a table { mean, range } (uniform) or { mean, deviation } (normal)",
         ),
-        ("untagged enum CurveSpec", "expected a number, or keys [[time, value], ...]"),
+        (
+            "untagged enum CurveSpec",
+            "expected a number, or keys [[time, value], ...], or { keys = [[time, value], ...], ease = \"smooth\" }",
+        ),
+        (
+            "untagged enum TrackSpec",
+            "expected keys [[time, value], ...] (a value is a number or [x, y, z]), or { keys = [...], ease = \"smooth\" }",
+        ),
         (
             "untagged enum ColorDistSpec",
             "expected a colour (\"#rrggbb\", \"#rrggbbaa\" or [r, g, b, a]) or { mean = colour, range = [r, g, b, a] }",
@@ -340,7 +348,10 @@ fn clarify(raw: &str) -> String {
             "expected a ramp stop: a value (stops spread evenly over the life), or [t, value] at age t from 0 to 1",
         ),
         ("untagged enum DirectionSpec", "expected \"normal\" or an axis [x, y, z]"),
-        ("untagged enum PositionSpec", "expected a position [x, y, z] or keys [{ t, value = [x, y, z] }, ...]"),
+        (
+            "untagged enum PositionSpec",
+            "expected a position [x, y, z] or keys [{ t, value = [x, y, z], ease = \"linear\" }, ...]",
+        ),
         (
             "untagged enum RotationSpec",
             "expected { axis = [x, y, z], angle_deg } or keys [{ t, axis, angle_deg }, ...]",

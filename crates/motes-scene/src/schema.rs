@@ -341,6 +341,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.target", k("m", -50.0, 50.0, false, "camera target")),
     ("render.up", k("", -1.0, 1.0, false, "camera up")),
     ("render.t", k("s", 0.0, 60.0, false, "key time")),
+    ("keys", k("", -100.0, 100.0, false, "keyframes [time in s, value]")),
     // [[layer]]
     ("layer.size_scale", k("", 0.1, 10.0, true, "the layer's drawn size over the particle's size")),
     ("layer.stretch", k("s", 0.0, 0.5, false, "the layer's motion stretch")),
@@ -359,6 +360,16 @@ pub fn key_info(section: &str, parent: &str, key: &str) -> Option<KeyInfo> {
     if parent == "params" {
         // `params = { NAME = number }`: the keys are the formulas' names.
         return find("params");
+    }
+    if section == "force" && parent == "animate" {
+        // `animate.PARAM = [[t, value], …]`: the parameter as its kind describes it.
+        return crate::forces::descriptions()
+            .iter()
+            .find_map(|d| d.key_info(d.key, key).or_else(|| d.key_info("force", key)));
+    }
+    if key == "keys" && parent != "gust" {
+        // `{ keys = [[t, value], …], ease }`: the keys of the curve `parent`.
+        return key_info(section, "animate", parent).or_else(|| key_info(section, "", parent)).or_else(|| find("keys"));
     }
     let kind = if section == "force" { crate::forces::key_info(parent, key) } else { None };
     let info = kind
@@ -383,12 +394,14 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("layer", "blend") => &crate::render_config::BLENDS[..2],
         ("render" | "layer", "falloff") => &crate::render_config::FALLOFFS,
         ("render" | "layer", "by") => &crate::render_config::FLIP_BY,
+        ("force", "ease") => &crate::animation_config::EASES,
         ("force", key) => return crate::forces::choices(key),
         ("sub_emitter", "on") => &["death", "birth", "collision", "periodic"],
         ("interaction", "pin") => &["none", "first", "top-corners", "left-edge", "top-edge"],
         ("emitter", "direction") => &["normal"],
         ("emitter", "space") => &["world", "local"],
         ("emitter", "simulate") => &["always", "when_visible"],
+        (_, "ease") => &crate::animation_config::EASES,
         _ => return None,
     })
 }

@@ -532,12 +532,21 @@ pub struct SimulationSpec {
     pub particle_budget: Option<Spanned<u64>>,
 }
 
-/// A number, or keys `[[t, value], ...]` over time.
+/// A number, or keys `[[t, value], ...]` over time, or `{ keys = [[t, value], ...], ease }`.
 #[derive(Deserialize, Debug, Clone)]
 #[serde(untagged)]
 pub enum CurveSpec {
     Constant(f32),
     Keys(Vec<[f32; 2]>),
+    Eased(EasedCurve),
+}
+
+/// `{ keys = [[t, value], ...], ease = "smooth" }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct EasedCurve {
+    pub keys: Vec<[f32; 2]>,
+    pub ease: Option<String>,
 }
 
 /// A number, or `{ mean, range }` (uniform), or `{ mean, deviation }` (normal).
@@ -649,6 +658,8 @@ pub enum PositionSpec {
 pub struct PositionKey {
     pub t: f32,
     pub value: V3,
+    /// How the path leaves this key: linear (default), hold, smooth, spline or bspline.
+    pub ease: Option<String>,
 }
 
 /// `{ axis, angle_deg }`, or keys `[{ t, axis, angle_deg }, ...]`.
@@ -672,6 +683,9 @@ pub struct RotationKey {
     pub t: f32,
     pub axis: V3,
     pub angle_deg: f32,
+    /// How the rotation leaves this key: linear (default), hold or smooth (spline and bspline
+    /// ease a rotation as smooth).
+    pub ease: Option<String>,
 }
 
 #[derive(Deserialize, Debug, Clone)]

@@ -1,5 +1,6 @@
 //! Forces towards a fixed point: inverse-square attraction and a damped anchor spring.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 
 /// Inverse-square attraction (or repulsion, for negative strength) towards `center`:
@@ -73,6 +74,26 @@ impl AnchorSpring {
 }
 
 impl crate::force::ForceLaw for PointAttractor {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::vector("center"),
+            Param::number("strength", Domain::Any),
+            Param::number("softening", Domain::NonNegative),
+            Param::number("radius", Domain::NonNegative),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "center" => ParamMut::Vector(&mut self.center),
+            "strength" => ParamMut::Number(&mut self.strength),
+            "softening" => ParamMut::Number(&mut self.softening),
+            "radius" => ParamMut::Number(&mut self.radius),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }
@@ -112,6 +133,24 @@ impl crate::force::ForceLaw for PointAttractor {
 }
 
 impl crate::force::ForceLaw for AnchorSpring {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::vector("anchor"),
+            Param::number("stiffness", Domain::NonNegative),
+            Param::number("damping", Domain::NonNegative),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "anchor" => ParamMut::Vector(&mut self.anchor),
+            "stiffness" => ParamMut::Number(&mut self.stiffness),
+            "damping" => ParamMut::Number(&mut self.damping),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

@@ -4,6 +4,7 @@
 //! The potential's three components are Perlin gradient noise with a quintic fade (C², so the
 //! curl is smooth), with analytic gradients.
 
+use crate::animate::{Domain, Param, ParamMut};
 use crate::rng::mix64;
 use glam::Vec3;
 
@@ -115,6 +116,24 @@ impl CurlNoise {
 }
 
 impl crate::force::ForceLaw for CurlNoise {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::number("amplitude", Domain::NonNegative),
+            Param::number("frequency", Domain::Positive),
+            Param::vector("scroll"),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "amplitude" => ParamMut::Number(&mut self.amplitude),
+            "frequency" => ParamMut::Number(&mut self.frequency),
+            "scroll" => ParamMut::Vector(&mut self.scroll),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

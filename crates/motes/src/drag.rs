@@ -1,5 +1,6 @@
 //! Viscous drag in the three forms of lecture 000.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 use std::f32::consts::PI;
 
@@ -80,6 +81,18 @@ impl QuadraticDrag {
 }
 
 impl crate::force::ForceLaw for LinearDrag {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("b", Domain::NonNegative)];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "b" => ParamMut::Number(&mut self.b),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }
@@ -99,6 +112,19 @@ impl crate::force::ForceLaw for LinearDrag {
 }
 
 impl crate::force::ForceLaw for StokesDrag {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("viscosity", Domain::NonNegative), Param::vector("wind")];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "viscosity" => ParamMut::Number(&mut self.viscosity),
+            "wind" => ParamMut::Vector(&mut self.fluid_velocity),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }
@@ -119,6 +145,24 @@ impl crate::force::ForceLaw for StokesDrag {
 }
 
 impl crate::force::ForceLaw for QuadraticDrag {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::number("c", Domain::NonNegative),
+            Param::number("density", Domain::NonNegative),
+            Param::vector("wind"),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "c" => ParamMut::Number(&mut self.c),
+            "density" => ParamMut::Number(&mut self.density),
+            "wind" => ParamMut::Vector(&mut self.fluid_velocity),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

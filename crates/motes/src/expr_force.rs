@@ -1,6 +1,7 @@
 //! A force written as a formula: a force (N), an acceleration (m/s²) or a velocity field
 //! (m/s) of the particle's position, velocity, mass and size and of time.
 
+use crate::animate::{Domain, Param, ParamMut};
 use crate::expr::{Context, ExprError, Inputs, LANES, Program, Type, compile};
 use crate::force::{ForceClass, ForceInputs, ForceLaw};
 use glam::Vec3;
@@ -56,6 +57,18 @@ impl ExprForce {
 }
 
 impl ForceLaw for ExprForce {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("strength", Domain::Fraction)];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "strength" => ParamMut::Number(&mut self.strength),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> ForceClass {
         match self.meaning {
             Meaning::Velocity => ForceClass::Kinematic,

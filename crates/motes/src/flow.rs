@@ -4,6 +4,7 @@
 //! position follows dx/dt = g(x, t) exactly and forces no longer change the velocity; smaller
 //! strengths blend the particle's own motion with the field's.
 
+use crate::animate::{Domain, Param, ParamMut};
 use crate::curl_noise::CurlNoise;
 use glam::Vec3;
 
@@ -83,6 +84,18 @@ impl FlowField {
 }
 
 impl crate::force::ForceLaw for FlowField {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("strength", Domain::Any)];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "strength" => ParamMut::Number(&mut self.strength),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Kinematic
     }

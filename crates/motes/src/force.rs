@@ -49,11 +49,21 @@ pub struct Force {
     /// frame and move and turn with it ([`ForceKind::can_be_placed`] kinds only; others act in
     /// the world). Default none (the world).
     pub frame: Option<u32>,
+    /// Parameters that follow curves over simulation time ([`crate::animate`]). Default none.
+    pub animate: Vec<crate::animate::Animation>,
 }
 
 impl From<ForceKind> for Force {
     fn from(kind: ForceKind) -> Self {
-        Force { kind, start: None, end: None, carrier: None, scope: crate::Scope::All, frame: None }
+        Force {
+            kind,
+            start: None,
+            end: None,
+            carrier: None,
+            scope: crate::Scope::All,
+            frame: None,
+            animate: Vec::new(),
+        }
     }
 }
 
@@ -62,6 +72,17 @@ impl Force {
     #[must_use]
     pub fn active_at(&self, t: f32) -> bool {
         self.start.is_none_or(|s| t >= s) && self.end.is_none_or(|e| t < e)
+    }
+
+    /// Sets every animated parameter to its curve's value at time `t` (seconds). Tracks whose
+    /// parameter the kind does not have, or whose kind does not fit it, are skipped (scene
+    /// loaders refuse them).
+    pub fn animate_to(&mut self, t: f32) {
+        for a in &self.animate {
+            if let Some(field) = self.kind.param_mut(a.param) {
+                a.write(t, field);
+            }
+        }
     }
 }
 
@@ -146,6 +167,17 @@ pub trait ForceLaw: Sized {
     fn blow_up_cause(&self, _h: f32) -> Option<String> {
         None
     }
+
+    /// The parameters that may follow curves over time ([`crate::animate`]), named as the
+    /// scene format's keys. Default none.
+    fn params(&self) -> &'static [crate::animate::Param] {
+        &[]
+    }
+
+    /// The field of the parameter `name`, one of [`ForceLaw::params`]. Default none.
+    fn param_mut(&mut self, _name: &str) -> Option<crate::animate::ParamMut<'_>> {
+        None
+    }
 }
 
 /// A uniform acceleration (gravity, or any acceleration the same for every mass), m/s².
@@ -172,6 +204,15 @@ impl ForceLaw for Vec3 {
 
     fn potential(&self, x: DVec3, m: f64) -> Option<f64> {
         Some(-m * self.as_dvec3().dot(x))
+    }
+
+    fn params(&self) -> &'static [crate::animate::Param] {
+        const PARAMS: &[crate::animate::Param] = &[crate::animate::Param::vector("value")];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<crate::animate::ParamMut<'_>> {
+        (name == "value").then_some(crate::animate::ParamMut::Vector(self))
     }
 }
 
@@ -309,6 +350,21 @@ macro_rules! force_kinds {
             pub fn blow_up_cause(&self, h: f32) -> Option<String> {
                 match self {
                     $(ForceKind::$variant(f) => ForceLaw::blow_up_cause(f, h),)*
+                }
+            }
+
+            /// See [`ForceLaw::params`].
+            #[must_use]
+            pub fn params(&self) -> &'static [crate::animate::Param] {
+                match self {
+                    $(ForceKind::$variant(f) => ForceLaw::params(f),)*
+                }
+            }
+
+            /// See [`ForceLaw::param_mut`].
+            pub fn param_mut(&mut self, name: &str) -> Option<crate::animate::ParamMut<'_>> {
+                match self {
+                    $(ForceKind::$variant(f) => ForceLaw::param_mut(f, name),)*
                 }
             }
         }

@@ -1,6 +1,7 @@
 //! Gusts: wind whose velocity follows keyframed curves over time, felt as linear drag towards
 //! it — a force whose parameters are animated.
 
+use crate::animate::{Domain, Param, ParamMut};
 use crate::curve::Curve;
 use glam::Vec3;
 
@@ -32,6 +33,18 @@ impl Gust {
 }
 
 impl crate::force::ForceLaw for Gust {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("drag", Domain::NonNegative)];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "drag" => ParamMut::Number(&mut self.drag),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

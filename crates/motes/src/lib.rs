@@ -49,6 +49,7 @@
 
 #![warn(missing_docs)]
 
+pub mod animate;
 pub mod attractor;
 pub mod bounds;
 mod carry_over;
@@ -102,7 +103,7 @@ pub use attractor::{AnchorSpring, PointAttractor};
 pub use bounds::{Aabb, Bounds, Frustum};
 pub use collider::{Collider, ColliderShape, EmitterFrame, Hit, Motion, Penalty};
 pub use curl_noise::CurlNoise;
-pub use curve::{Curve, Key};
+pub use curve::{Curve, Ease, Key};
 pub use diagnostics::Diagnostics;
 pub use distribution::{ColorDistribution, Distribution};
 pub use drag::{LinearDrag, QuadraticDrag, StokesDrag};

@@ -1,5 +1,6 @@
 //! The Lorentz force on a charged particle.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 
 /// F = q(E + v×B), the same charge q on every particle it acts on.
@@ -30,6 +31,20 @@ impl Lorentz {
 }
 
 impl crate::force::ForceLaw for Lorentz {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[Param::number("charge", Domain::Any), Param::vector("e"), Param::vector("b")];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "charge" => ParamMut::Number(&mut self.charge),
+            "e" => ParamMut::Vector(&mut self.e),
+            "b" => ParamMut::Vector(&mut self.b),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

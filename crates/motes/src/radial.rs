@@ -1,6 +1,7 @@
 //! Radial and tangential acceleration (Godot's and bevy_hanabi's): every particle pushed away
 //! from (or towards) a centre and swung around an axis through it, whatever its mass.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 
 /// a = a_r·r̂ + a_t·t̂ with r̂ the direction from `center` to the particle and t̂ = the unit
@@ -38,6 +39,26 @@ impl RadialAcceleration {
 }
 
 impl crate::force::ForceLaw for RadialAcceleration {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::vector("center"),
+            Param::direction("axis"),
+            Param::number("radial", Domain::Any),
+            Param::number("tangential", Domain::Any),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "center" => ParamMut::Vector(&mut self.center),
+            "axis" => ParamMut::Direction(&mut self.axis),
+            "radial" => ParamMut::Number(&mut self.radial),
+            "tangential" => ParamMut::Number(&mut self.tangential),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Accumulating
     }

@@ -1,6 +1,7 @@
 //! A speed limit (Unity's Limit Velocity over Lifetime): particles faster than a limit are
 //! slowed towards it after each step's integration.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 
 /// Speeds above `max` (m/s) lose their excess at `rate` (1/s): the excess s − max decays as
@@ -34,6 +35,20 @@ impl SpeedLimit {
 }
 
 impl crate::force::ForceLaw for SpeedLimit {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] =
+            &[Param::number("max", Domain::NonNegative), Param::number("rate", Domain::NonNegative)];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "max" => ParamMut::Number(&mut self.max),
+            "rate" => ParamMut::Number(&mut self.rate),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::VelocityModifier
     }

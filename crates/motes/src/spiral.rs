@@ -4,6 +4,7 @@
 //! The per-particle variation is a pure function of the particle id, so the spiral needs no
 //! column of its own and gives the same result whatever the thread count.
 
+use crate::animate::{Domain, Param, ParamMut};
 use crate::rng::hash_unit;
 use glam::{Quat, Vec3};
 
@@ -54,6 +55,24 @@ impl Spiral {
 }
 
 impl crate::force::ForceLaw for Spiral {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::direction("axis"),
+            Param::number("rate", Domain::Any),
+            Param::number("rate_variation", Domain::NonNegative),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "axis" => ParamMut::Direction(&mut self.axis),
+            "rate" => ParamMut::Number(&mut self.rate),
+            "rate_variation" => ParamMut::Number(&mut self.rate_variation),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::VelocityModifier
     }

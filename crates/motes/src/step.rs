@@ -184,6 +184,10 @@ impl ParticleSystem {
 
     /// Sorts the forces active at `t0` into the groups the stages apply.
     pub(crate) fn plan_forces(&mut self, t0: f32) {
+        // Animated parameters take their values at the step's start.
+        for f in self.forces.iter_mut().filter(|f| !f.animate.is_empty()) {
+            f.animate_to(t0);
+        }
         let plan = &mut self.scratch.plan;
         plan.uniform = glam::Vec3::ZERO;
         plan.accumulating.clear();

@@ -4,6 +4,7 @@
 //! an angular velocity a·f(r) about the axis added to dx/dt, so the motion does not depend on
 //! the step size and every integrator handles it.
 
+use crate::animate::{Domain, Param, ParamMut};
 use glam::Vec3;
 
 /// How the vortex weakens with distance r from its axis (r measured in units of the radius).
@@ -84,6 +85,26 @@ impl Vortex {
 }
 
 impl crate::force::ForceLaw for Vortex {
+    fn params(&self) -> &'static [Param] {
+        const PARAMS: &[Param] = &[
+            Param::vector("center"),
+            Param::direction("axis"),
+            Param::number("strength", Domain::Any),
+            Param::number("radius", Domain::Positive),
+        ];
+        PARAMS
+    }
+
+    fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
+        Some(match name {
+            "center" => ParamMut::Vector(&mut self.center),
+            "axis" => ParamMut::Direction(&mut self.axis),
+            "strength" => ParamMut::Number(&mut self.strength),
+            "radius" => ParamMut::Number(&mut self.radius),
+            _ => return None,
+        })
+    }
+
     fn class(&self) -> crate::ForceClass {
         crate::ForceClass::Kinematic
     }

@@ -81,6 +81,7 @@ fn everything_scene() -> ParticleSystem {
         carrier: None,
         scope: Scope::All,
         frame: None,
+        animate: Vec::new(),
     });
     // Layers (issue 14): a drag and a vortex on some emitters only.
     sys.forces.push(Force {

@@ -256,6 +256,7 @@ fn issue_6_second_order_attractor_follows_its_carrier() {
         carrier: Some(0),
         scope: Scope::All,
         frame: None,
+        animate: Vec::new(),
     });
     sys.add_particle(NewParticle::default()).unwrap(); // the probe, at rest at the origin
     sys.step().unwrap(); // the carrier is born in this step

@@ -4,7 +4,7 @@ use super::ForceEntry;
 use crate::checker::{Checker, span_of};
 use crate::schema::{KeyInfo, k};
 use crate::spec::V3;
-use motes::{Curve, ForceKind, Gust};
+use motes::{Curve, ForceKind, Gust, Key};
 use serde::Deserialize;
 use std::ops::Range;
 use toml::Spanned;
@@ -27,12 +27,13 @@ pub struct WindKey {
     pub t: f32,
     /// Wind velocity, m/s.
     pub wind: V3,
+    /// How the wind leaves this key: linear (default), hold, smooth, spline or bspline.
+    pub ease: Option<String>,
 }
 
 impl ForceEntry for GustSpec {
     const TITLE: &'static str = "gusts";
-    const DOC: &'static str =
-        "F = drag·(w(t) − v): drag towards a wind w(t) that follows keyframes, linear between them";
+    const DOC: &'static str = "F = drag·(w(t) − v): drag towards a wind w(t) that follows keyframes, each key's `ease` (default linear) to the next";
     const TEMPLATE: &'static str = "{ keys = [{ t = 0, wind = [0, 0, 0] }, { t = 1, wind = [6, 0, 0] }, { t = 2, wind = [1, 0, 0] }], drag = 0.5 }";
     const KEYS: &'static [(&'static str, KeyInfo)] = &[
         ("drag", k("kg/s", 0.0, 10.0, false, "drag towards the gust's wind")),
@@ -40,6 +41,7 @@ impl ForceEntry for GustSpec {
         ("wind", k("m/s", -20.0, 20.0, false, "wind at the key")),
     ];
     const TABLES: &'static [&'static str] = &["keys"];
+    const WORDS: &'static [(&'static str, &'static [&'static str])] = &[("ease", &crate::animation_config::EASES)];
 
     fn build(&self, _at: Option<Range<usize>>, ck: &mut Checker) -> Option<ForceKind> {
         let keys = self.keys.get_ref();
@@ -57,7 +59,15 @@ impl ForceEntry for GustSpec {
         if keys.is_empty() {
             return None;
         }
-        let wind = Curve::keys(keys.iter().map(|k| (k.t, ck.vec(k.wind, "wind", span_of(&self.keys)))));
+        let wind = Curve::Keys(
+            keys.iter()
+                .map(|k| Key {
+                    t: k.t,
+                    value: ck.vec(k.wind, "wind", span_of(&self.keys)),
+                    ease: crate::animation_config::ease(ck, k.ease.as_deref(), span_of(&self.keys)),
+                })
+                .collect(),
+        );
         Some(ForceKind::Gust(Gust {
             wind,
             drag: self.drag.as_ref().map_or(Gust::default().drag, |b| ck.non_negative(b, "the gust's drag (kg/s)")),
