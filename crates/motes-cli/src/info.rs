@@ -205,8 +205,9 @@ pub fn describe(s: &Scene) -> Vec<String> {
             None => String::new(),
         };
         let cap = e.max_alive.map_or(String::new(), |m| format!("; at most {} alive", count(m as f64)));
+        let on_chain = on_chain(&e.transform);
         out.push(format!(
-            "emitter {} \"{}\": from {} at {}, {}{window}; each leaves at {} {dir}{spread}, lives {}, is {} across{attach}{cap}",
+            "emitter {} \"{}\": from {} at {}{on_chain}, {}{window}; each leaves at {} {dir}{spread}, lives {}, is {} across{attach}{cap}",
             k + 1,
             e.name,
             shape(&e.shape),
@@ -405,7 +406,8 @@ pub fn describe(s: &Scene) -> Vec<String> {
             }
         };
         let moving = if prop.motion.is_moving() { ", moving" } else { "" };
-        out.push(format!("prop: {what} at {}{moving}", vec(prop.pose(0.0).translation)));
+        let on_chain = on_chain(&prop.motion.transform);
+        out.push(format!("prop: {what} at {}{on_chain}{moving}", vec(prop.pose(0.0).translation)));
     }
     let r = &s.render;
     let layers =
@@ -451,6 +453,17 @@ pub fn describe(s: &Scene) -> Vec<String> {
         None => "memory for the capacity: more than a 64-bit count of bytes".into(),
     });
     out
+}
+
+/// ", on the tip of a 3-joint chain" for a placement on a kinematic chain.
+fn on_chain(t: &motes::AnimatedTransform) -> String {
+    let Some(on) = &t.on else { return String::new() };
+    let n = on.chain.joints.len();
+    if on.link >= n {
+        format!(" on the tip of a {n}-joint chain (its velocity the chain's dQ/dt)")
+    } else {
+        format!(" on link {} of a {n}-joint chain", on.link)
+    }
 }
 
 #[cfg(test)]

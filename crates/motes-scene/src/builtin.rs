@@ -160,6 +160,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/twister.toml"),
     ),
     (
+        "arm",
+        "lecture 002's robot arm: a kinematic chain swings up and throws a ball with its tip's dQ/dt",
+        include_str!("../../../scenes/arm.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -180,6 +180,24 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         let em = emitter(e, k, ck);
         sys.emitters.push(em);
     }
+    // Emitters riding on kinematic chains.
+    let chains = crate::chain_config::Chains::build(&spec.chains, ck);
+    for (k, e) in spec.emitters.iter().enumerate() {
+        let Some(link) = chains.link(&e.chain, &e.link, ck) else { continue };
+        let at = e.chain.as_ref().and_then(span_of);
+        if e.attach.is_some() || e.per_metre.is_some() {
+            let key = if e.attach.is_some() { "attach" } else { "per_metre" };
+            ck.error(
+                format!("an emitter on a chain cannot have `{key}`"),
+                at,
+                Some("a chain places the emitter itself; per_metre follows position keys in the world"),
+            );
+            continue;
+        }
+        // The emitter's transform runs on its own clock, from its start.
+        let time_offset = sys.emitters[k].start;
+        sys.emitters[k].transform.on = Some(motes::chain::ChainLink { time_offset, ..link });
+    }
     // Attached (hierarchical) emitters, by name, now that every emitter is known.
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(a) = &e.attach else { continue };
@@ -295,7 +313,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     let mut render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     let layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, &render, ck)).collect();
     render.layers = layers;
-    let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, ck)).collect();
+    let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, &chains, ck)).collect();
     // Names find emitters (layers, carriers, parents, sub-emitters): each names one.
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(n) = &e.name else { continue };

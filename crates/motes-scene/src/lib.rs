@@ -35,6 +35,7 @@
 mod animation_config;
 mod builtin;
 pub mod builtin_mesh;
+mod chain_config;
 mod checker;
 mod collider_config;
 mod convert;

@@ -618,10 +618,24 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     c
 }
 
-pub(crate) fn prop(p: &Spanned<PropSpec>, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<PropConfig> {
+pub(crate) fn prop(
+    p: &Spanned<PropSpec>,
+    sys: &mut ParticleSystem,
+    chains: &crate::chain_config::Chains,
+    ck: &mut Checker,
+) -> Option<PropConfig> {
     let at = span_of(p);
     let p = p.get_ref();
-    let motion = crate::collider_config::motion(&p.position, &p.rotation, &p.scale, &p.spin, ck).unwrap_or_default();
+    let mut motion =
+        crate::collider_config::motion(&p.position, &p.rotation, &p.scale, &p.spin, ck).unwrap_or_default();
+    motion.transform.on = chains.link(&p.chain, &p.link, ck);
+    if let (Some(_), Some(f)) = (&motion.transform.on, &p.frame) {
+        ck.error(
+            "a prop rides on a chain or in an emitter's frame, not both",
+            span_of(f),
+            Some("keep one of chain and frame"),
+        );
+    }
     let motion = motes::Motion { frame: crate::convert::frame_of(sys, &p.frame, ck), ..motion };
     let shape = match &p.mesh {
         MeshSpec::Sphere { radius, slices, stacks } => PropShape::Sphere {

@@ -29,6 +29,7 @@ pub(crate) const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'
 
 /// Keys that take whole numbers (the scene format's u32 and u64 fields).
 const INTEGER_KEYS: &[&str] = &[
+    "link",
     "substeps",
     "seed",
     "capacity",
@@ -342,6 +343,13 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.up", k("", -1.0, 1.0, false, "camera up")),
     ("render.t", k("s", 0.0, 60.0, false, "key time")),
     ("keys", k("", -100.0, 100.0, false, "keyframes [time in s, value]")),
+    // [[chain]] and what rides on one
+    ("chain.position", k("m", -20.0, 20.0, false, "where the chain's base sits (fixed or keys)")),
+    ("chain.axis", k("", -1.0, 1.0, false, "the joint's axis, in the previous link's frame")),
+    ("chain.angle_deg", k("°", -180.0, 180.0, false, "the joint's angle (a number, keys or { keys, ease })")),
+    ("chain.offset", k("m", -5.0, 5.0, false, "the link the joint carries: the offset to the next joint or the tip")),
+    ("emitter.link", k("", 0.0, 8.0, false, "the chain's link it rides on: 0 the first joint's; default the tip")),
+    ("prop.link", k("", 0.0, 8.0, false, "the chain's link it rides on: 0 the first joint's; default the tip")),
     // [[layer]]
     ("layer.size_scale", k("", 0.1, 10.0, true, "the layer's drawn size over the particle's size")),
     ("layer.stretch", k("s", 0.0, 0.5, false, "the layer's motion stretch")),
@@ -581,8 +589,19 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
 }
 
 /// The sections the reference lists, in the order of a scene file.
-const SECTIONS: [&str; 10] =
-    ["simulation", "emitter", "force", "collider", "kill", "render", "layer", "sub_emitter", "fire", "interaction"];
+const SECTIONS: [&str; 11] = [
+    "simulation",
+    "emitter",
+    "force",
+    "collider",
+    "kill",
+    "render",
+    "layer",
+    "sub_emitter",
+    "fire",
+    "interaction",
+    "chain",
+];
 
 /// Every word a key takes, by (section, key), for the reference.
 const WORD_KEYS: [(&str, &str); 14] = [

@@ -36,6 +36,8 @@ pub struct SceneSpec {
     pub interactions: Vec<Spanned<InteractionSpec>>,
     pub diagnostics: Option<Spanned<DiagnosticsSpec>>,
     pub limits: Option<Spanned<crate::limits::LimitsSpec>>,
+    #[serde(default, rename = "chain")]
+    pub chains: Vec<Spanned<crate::chain_config::ChainSpec>>,
 }
 
 /// `[diagnostics]`: what `motes run` logs of the conserved quantities.
@@ -326,6 +328,10 @@ pub struct PropSpec {
     pub collider: Option<PropColliderSpec>,
     /// The emitter whose moving frame the prop's placement is in.
     pub frame: Option<Spanned<String>>,
+    /// The kinematic chain it rides on (at the tip, or on `link`).
+    pub chain: Option<Spanned<String>>,
+    /// Which link of the chain: 0 the first joint's; default the tip.
+    pub link: Option<Spanned<u32>>,
     /// A grid of copies of this prop.
     pub copies: Option<Spanned<crate::copies::CopiesSpec>>,
 }
@@ -702,6 +708,10 @@ pub struct BurstSpec {
 #[serde(deny_unknown_fields)]
 pub struct EmitterSpec {
     pub name: Option<Spanned<String>>,
+    /// The kinematic chain it rides on (at the tip, or on `link`).
+    pub chain: Option<Spanned<String>>,
+    /// Which link of the chain: 0 the first joint's; default the tip.
+    pub link: Option<Spanned<u32>>,
     /// Births per metre of the keyed path the emitter travels.
     pub per_metre: Option<Spanned<f32>>,
     pub shape: Option<ShapeSpec>,

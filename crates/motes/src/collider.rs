@@ -106,9 +106,9 @@ impl Motion {
     /// Whether the pose changes over time.
     #[must_use]
     pub fn is_moving(&self) -> bool {
-        let still =
-            |t: &AnimatedTransform| t.translation.is_constant() && t.rotation.is_constant() && t.scale.is_constant();
-        self.spin != Vec3::ZERO || !still(&self.transform) || self.frame.as_ref().is_some_and(|f| !still(&f.transform))
+        self.spin != Vec3::ZERO
+            || !self.transform.is_still()
+            || self.frame.as_ref().is_some_and(|f| !f.transform.is_still())
     }
 }
 

@@ -53,6 +53,7 @@ pub mod animate;
 pub mod attractor;
 pub mod bounds;
 mod carry_over;
+pub mod chain;
 mod collide;
 pub mod collider;
 pub mod color;

@@ -775,7 +775,11 @@ impl ParticleSystem {
             };
             let (end_t, end_r) = frame(t1);
             let (begin_t, begin_r) = frame(t0);
-            if (begin_t, begin_r) == (end_t, end_r) && tr.translation.is_constant() && tr.rotation.is_constant() {
+            if (begin_t, begin_r) == (end_t, end_r)
+                && tr.on.is_none()
+                && tr.translation.is_constant()
+                && tr.rotation.is_constant()
+            {
                 continue;
             }
             let turn = end_r * begin_r.inverse();

@@ -13,6 +13,9 @@ pub struct AnimatedTransform {
     pub rotation: Curve<Quat>,
     /// Uniform scale factor. Default 1.
     pub scale: Curve<f32>,
+    /// The chain link the curves above are relative to ([`crate::chain`]); its motion adds its
+    /// velocity, ω × r terms included. Default none (the world).
+    pub on: Option<crate::chain::ChainLink>,
 }
 
 impl Default for AnimatedTransform {
@@ -21,6 +24,7 @@ impl Default for AnimatedTransform {
             translation: Curve::Constant(Vec3::ZERO),
             rotation: Curve::Constant(Quat::IDENTITY),
             scale: Curve::Constant(1.0),
+            on: None,
         }
     }
 }
@@ -96,11 +100,28 @@ impl AnimatedTransform {
     /// The pose at time `t` (seconds).
     #[must_use]
     pub fn pose(&self, t: f32) -> Pose {
-        Pose {
+        let local = Pose {
             translation: self.translation.eval(t),
             rotation: self.rotation.eval(t).normalize(),
             scale: self.scale.eval(t),
             velocity: self.translation.derivative(t),
+        };
+        let Some(on) = &self.on else { return local };
+        let link = on.chain.link(t + on.time_offset, on.link);
+        let (lp, translation) = (link.pose, link.pose.point(local.translation));
+        Pose {
+            translation,
+            rotation: (lp.rotation * local.rotation).normalize(),
+            scale: lp.scale * local.scale,
+            velocity: lp.velocity
+                + link.omega.cross(translation - lp.translation)
+                + lp.rotation * (local.velocity * lp.scale),
         }
+    }
+
+    /// True if the pose never changes: constant curves and no chain.
+    #[must_use]
+    pub fn is_still(&self) -> bool {
+        self.on.is_none() && self.translation.is_constant() && self.rotation.is_constant() && self.scale.is_constant()
     }
 }

@@ -31,6 +31,7 @@ fn everything_scene() -> ParticleSystem {
                 translation: Curve::keys([(0.0, Vec3::new(x, 1.0, 0.0)), (4.0, Vec3::new(x, 2.0, 1.0))]),
                 rotation: Curve::keys([(0.0, Quat::IDENTITY), (4.0, Quat::from_rotation_z(0.5))]),
                 scale: 1.0.into(),
+                on: None,
             },
             direction: if k % 2 == 0 { Direction::Normal } else { Direction::Axis(Vec3::Y) },
             spread: 0.3,
