@@ -188,6 +188,7 @@ pub fn describe(s: &Scene) -> Vec<String> {
             what.push("only when a sub-emitter fires it".into());
         }
         let window = match e.duration {
+            _ if e.start == f32::INFINITY => " from when a trigger starts it".to_string(),
             Some(d) => format!(" for {} s from t = {} s", num(d), num(e.start)),
             None if e.start > 0.0 => format!(" from t = {} s", num(e.start)),
             None => String::new(),
@@ -280,6 +281,7 @@ pub fn describe(s: &Scene) -> Vec<String> {
             _ => kind.to_string(),
         };
         let window = match (f.start, f.end) {
+            (Some(a), _) if a == f32::INFINITY => ", from when a trigger switches it on".to_string(),
             (Some(a), Some(b)) => format!(", from t = {} s to {} s", num(a), num(b)),
             (Some(a), None) => format!(", from t = {} s", num(a)),
             (None, Some(b)) => format!(", until t = {} s", num(b)),
@@ -298,6 +300,9 @@ pub fn describe(s: &Scene) -> Vec<String> {
             format!("; animated: {}", names.join(", "))
         };
         out.push(format!("force: {what} on {}{window}{carried}{animated}", scope(sys, f.scope)));
+    }
+    for t in &sys.triggers {
+        out.push(trigger(sys, t));
     }
     for c in &sys.colliders {
         let what = match &c.shape {
@@ -453,6 +458,35 @@ pub fn describe(s: &Scene) -> Vec<String> {
         None => "memory for the capacity: more than a 64-bit count of bytes".into(),
     });
     out
+}
+
+/// One trigger volume in words.
+fn trigger(sys: &motes::ParticleSystem, t: &motes::trigger::TriggerVolume) -> String {
+    use motes::trigger::{Action, Watch};
+    let region = match t.region {
+        motes::kill::Region::Box { min, max } => format!("the box from {} to {}", vec(min), vec(max)),
+        motes::kill::Region::Sphere { center, radius } => {
+            format!("a sphere of radius {} m at {}", num(radius), vec(center))
+        }
+    };
+    let who = match t.watch {
+        Watch::Observer => "the camera".to_string(),
+        Watch::Particles(sc) => format!("one of {}", scope(sys, sc)),
+    };
+    let name = |k: u32| sys.emitters.get(k as usize).map_or("?".to_string(), |e| format!("\"{}\"", e.name));
+    let actions: Vec<String> = t
+        .actions
+        .iter()
+        .map(|a| match *a {
+            Action::Kill(sc) => format!("kills {}", scope(sys, sc)),
+            Action::Start(k) => format!("starts {}", name(k)),
+            Action::Stop(k) => format!("stops {}", name(k)),
+            Action::ForceOn(k) => format!("switches force {} on", k + 1),
+            Action::ForceOff(k) => format!("switches force {} off", k + 1),
+        })
+        .collect();
+    let once = if t.once { "once" } else { "every time" };
+    format!("trigger \"{}\": when {who} enters {region}, {once}, {}", t.name, actions.join(", "))
 }
 
 /// ", on the tip of a 3-joint chain" for a placement on a kinematic chain.

@@ -10,7 +10,7 @@ fn motes(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn issue_18_and_19_scenes_run_from_their_files_through_the_binary() {
-    for name in ["swirl", "jet", "city", "flock", "spread", "solar", "twister", "arm"] {
+    for name in ["swirl", "jet", "city", "flock", "spread", "solar", "twister", "arm", "bus"] {
         let out = motes(&["run", name, "--duration", "0.1", "--fps", "10", "-q"]);
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let info = motes(&["info", name]);
@@ -25,6 +25,9 @@ fn issue_18_and_19_scenes_run_from_their_files_through_the_binary() {
     // And that the arm's ball rides on its chain's tip.
     let info = String::from_utf8_lossy(&motes(&["info", "arm"]).stdout).into_owned();
     assert!(info.contains("on the tip of a 3-joint chain"), "{info}");
+    // And the bus's triggers.
+    let info = String::from_utf8_lossy(&motes(&["info", "bus"]).stdout).into_owned();
+    assert!(info.contains("trigger \"driver\": when the camera enters a sphere of radius 0.9 m"), "{info}");
 }
 
 #[test]

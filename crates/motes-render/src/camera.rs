@@ -24,6 +24,9 @@ pub struct Camera {
     /// Keyframed eye positions over simulation time (linear between keys); when set it replaces
     /// `eye`. Default none.
     pub eye_path: Option<motes::Curve<Vec3>>,
+    /// Keyframed targets over simulation time; when set it replaces `target` (a walker
+    /// looking where it goes). Default none.
+    pub target_path: Option<motes::Curve<Vec3>>,
     /// Projection. Default perspective, 45°.
     pub projection: Projection,
     /// Eye position in metres (at time 0 when orbiting). Default (0, 2, 8).
@@ -48,6 +51,7 @@ impl Default for Camera {
             orbit_period: 0.0,
             near: 0.05,
             eye_path: None,
+            target_path: None,
         }
     }
 }
@@ -90,14 +94,14 @@ impl Camera {
     #[must_use]
     pub fn view(&self, t: f32, width: u32, height: u32) -> View {
         let mut eye = self.eye_path.as_ref().map_or(self.eye, |p| p.eval(t));
+        let mut target = self.target_path.as_ref().map_or(self.target, |p| p.eval(t));
         if self.orbit_period > 0.0 {
             let angle = std::f32::consts::TAU * t / self.orbit_period;
             let up = self.up.normalize_or(Vec3::Y);
-            eye = self.target + glam::Quat::from_axis_angle(up, angle) * (eye - self.target);
+            eye = target + glam::Quat::from_axis_angle(up, angle) * (eye - target);
         }
         // A degenerate look-at (eye on the target, or looking along `up`) falls back to a
         // sensible frame instead of NaNs.
-        let mut target = self.target;
         if (target - eye).length_squared() < 1e-12 {
             target = eye + Vec3::NEG_Z;
         }
@@ -165,6 +169,14 @@ impl View {
     #[must_use]
     pub fn is_perspective(&self) -> bool {
         self.perspective
+    }
+
+    /// The view depth of a world point (metres in front of the eye) and the near plane's: a
+    /// perspective projection draws only what is beyond `near`; orthographic has no near plane
+    /// (`None`).
+    #[must_use]
+    pub fn depth_and_near(&self, p: Vec3) -> Option<(f32, f32)> {
+        self.perspective.then(|| (-(self.view.row(2).dot(Vec4::new(p.x, p.y, p.z, 1.0))), self.near))
     }
 
     /// A world direction in the view's frame: x to the right of the image, y up it, z toward

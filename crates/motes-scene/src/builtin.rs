@@ -165,6 +165,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/arm.toml"),
     ),
     (
+        "bus",
+        "lecture 001's bus: a walk from the door; two faces of particles burst when the walker reaches them (triggers)",
+        include_str!("../../../scenes/bus.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

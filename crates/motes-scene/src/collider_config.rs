@@ -655,11 +655,35 @@ fn surface(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<m
                 }
             }
         }
+        MeshSpec::Cuboid { half } => {
+            let h = Vec3::from_array(*half.get_ref());
+            if !(h.is_finite() && h.min_element() > 0.0) {
+                ck.error(format!("a box's half-extents must be positive, found {h}"), span_of(half), None);
+                return None;
+            }
+            cuboid(h)
+        }
         _ => {
             ck.error("not a procedural surface", at, None);
             return None;
         }
     })
+}
+
+/// A closed box of half-extents `h` about the origin, flat-shaded, faces outwards.
+fn cuboid(h: Vec3) -> motes::Surface {
+    let corner = |k: u32| {
+        Vec3::new(
+            if k & 1 == 0 { -h.x } else { h.x },
+            if k & 2 == 0 { -h.y } else { h.y },
+            if k & 4 == 0 { -h.z } else { h.z },
+        )
+    };
+    let positions: Vec<Vec3> = (0..8).map(corner).collect();
+    // Two triangles per face, counter-clockwise seen from outside.
+    let faces: [[u32; 4]; 6] = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let triangles: Vec<[u32; 3]> = faces.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect();
+    motes::Surface::faceted(&positions, &triangles)
 }
 
 /// The Catmull–Rom spline through `pts` at `t` in [0, 1] (clamped at the ends).

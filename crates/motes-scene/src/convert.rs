@@ -257,7 +257,18 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             refuse(ck, "lod", span_of(l));
         }
     }
+    let mut force_names: Vec<(String, usize)> = Vec::new();
     for f in &spec.forces {
+        if let Some(n) = &f.get_ref().name {
+            if force_names.iter().any(|(m, _)| m == n.get_ref()) {
+                ck.error(
+                    format!("two forces are named \"{}\"", n.get_ref()),
+                    span_of(n),
+                    Some("give each force its own name"),
+                );
+            }
+            force_names.push((n.get_ref().clone(), sys.forces.len()));
+        }
         if let Some(mut force) = force(f.get_ref(), Some(f.span()), ck) {
             force.scope = scope_of(&sys, &f.get_ref().emitters, ck);
             if let Some(c) = &f.get_ref().carrier {
@@ -303,6 +314,12 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             sys.colliders.push(collider);
         }
     }
+    for t in &spec.triggers {
+        if let Some(trigger) = crate::trigger_config::trigger(t, &sys, &force_names, ck) {
+            sys.triggers.push(trigger);
+        }
+    }
+    sys.hold_triggered();
     for k in &spec.kills {
         if let Some(when) = kill(k.get_ref(), Some(k.span()), ck) {
             let scope = scope_of(&sys, &k.get_ref().emitters, ck);
@@ -991,7 +1008,12 @@ fn copies_named(sys: &ParticleSystem, name: &str) -> Vec<usize> {
     sys.emitters.iter().enumerate().filter(|(_, e)| is_copy(&e.name)).map(|(k, _)| k).collect()
 }
 
-fn emitter_named(sys: &ParticleSystem, name: &Spanned<String>, role: &str, ck: &mut Checker) -> Option<usize> {
+pub(crate) fn emitter_named(
+    sys: &ParticleSystem,
+    name: &Spanned<String>,
+    role: &str,
+    ck: &mut Checker,
+) -> Option<usize> {
     let names: Vec<&str> = sys.emitters.iter().map(|e| e.name.as_str()).collect();
     let found = names.iter().position(|m| m == name.get_ref());
     let copies = copies_named(sys, name.get_ref());

@@ -112,6 +112,8 @@ macro_rules! force_entries {
         #[derive(Deserialize, Debug, Default)]
         #[serde(deny_unknown_fields)]
         pub struct ForceSpec {
+            /// A name triggers switch it on and off by.
+            pub name: Option<Spanned<String>>,
             /// The emitters whose particles it acts on (a layer); default all.
             pub emitters: Option<Spanned<Vec<Spanned<String>>>>,
             /// Time it starts acting, seconds.

@@ -51,6 +51,7 @@ pub mod limits;
 mod render_config;
 pub mod schema;
 mod spec;
+mod trigger_config;
 
 pub use builtin::{BUILTIN, builtin};
 pub use checker::BUILTIN_TEXTURES;

@@ -141,8 +141,10 @@ pub struct RenderConfig {
     pub ortho_height: Option<f32>,
     /// Seconds per camera orbit about the target (0: fixed). Default 0.
     pub orbit_period: f32,
-    /// Keyframed eye positions `(time, eye)`, linear between keys. Default none.
-    pub eye_path: Vec<(f32, Vec3)>,
+    /// Keyframed eye positions over simulation time, each key easing to the next. Default none.
+    pub eye_path: Option<motes::Curve<Vec3>>,
+    /// Keyframed targets (keys of the path that give one). Default none: `target`.
+    pub target_path: Option<motes::Curve<Vec3>>,
     /// `[[layer]]` tables: some emitters' particles drawn their own way, merged with the rest
     /// into one back-to-front order. Default none.
     pub layers: Vec<LayerConfig>,
@@ -337,7 +339,8 @@ impl Default for RenderConfig {
             fov_deg: 45.0,
             ortho_height: None,
             orbit_period: 0.0,
-            eye_path: Vec::new(),
+            eye_path: None,
+            target_path: None,
             layers: Vec::new(),
         }
     }
@@ -605,11 +608,39 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
             if path.get_ref().is_empty() {
                 ck.error("the camera path has no keys", span_of(path), Some("give [{ t = 0, eye = [x, y, z] }, ...]"));
             }
-            c.eye_path = path
-                .get_ref()
-                .iter()
-                .map(|k| (ck.finite(k.t, "path time", span_of(path)), ck.vec(k.eye, "path eye", span_of(path))))
-                .collect();
+            let keys = path.get_ref();
+            if !keys.is_empty() && ck.key_times(keys.iter().map(|k| k.t), "the camera path", span_of(path)) {
+                let key = |ck: &mut Checker, t: f32, v: Vec3, e: Option<&str>| motes::Key {
+                    t,
+                    value: v,
+                    ease: crate::animation_config::ease(ck, e, span_of(path)),
+                };
+                let eyes: Vec<_> = keys
+                    .iter()
+                    .map(|k| {
+                        let v = ck.vec(k.eye, "path eye", span_of(path));
+                        key(ck, k.t, v, k.ease.as_deref())
+                    })
+                    .collect();
+                c.eye_path = Some(motes::Curve::Keys(eyes));
+                let targets: Vec<_> = keys
+                    .iter()
+                    .filter_map(|k| k.target.map(|v| (k, v)))
+                    .map(|(k, v)| {
+                        let v = ck.vec(v, "path target", span_of(path));
+                        key(ck, k.t, v, k.ease.as_deref())
+                    })
+                    .collect();
+                match targets.len() {
+                    0 => {}
+                    n if n == keys.len() => c.target_path = Some(motes::Curve::Keys(targets)),
+                    _ => ck.error(
+                        "some keys of the camera path have a target and some do not",
+                        span_of(path),
+                        Some("give every key a target (a walk looking where it goes), or none (the fixed target)"),
+                    ),
+                }
+            }
         }
         if (c.eye - c.target).length() < 1e-6 {
             ck.error("the camera's eye and target are the same point", None, Some("move the eye away from the target"));
@@ -663,7 +694,8 @@ pub(crate) fn prop(
         | MeshSpec::Mobius { .. }
         | MeshSpec::VaultedRoof { .. }
         | MeshSpec::Coons { .. }
-        | MeshSpec::Platonic { .. } => {
+        | MeshSpec::Platonic { .. }
+        | MeshSpec::Cuboid { .. } => {
             PropShape::Surface(std::sync::Arc::new(crate::collider_config::procedural(&p.mesh, at.clone(), ck)?))
         }
         MeshSpec::HeightField(h) => {

@@ -348,6 +348,11 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("chain.axis", k("", -1.0, 1.0, false, "the joint's axis, in the previous link's frame")),
     ("chain.angle_deg", k("°", -180.0, 180.0, false, "the joint's angle (a number, keys or { keys, ease })")),
     ("chain.offset", k("m", -5.0, 5.0, false, "the link the joint carries: the offset to the next joint or the tip")),
+    // [[trigger]]
+    ("trigger.center", k("m", -20.0, 20.0, false, "centre of the trigger sphere")),
+    ("trigger.radius", k("m", 0.0, 10.0, false, "radius of the trigger sphere")),
+    ("trigger.min", k("m", -20.0, 20.0, false, "least corner of the trigger box")),
+    ("trigger.max", k("m", -20.0, 20.0, false, "greatest corner of the trigger box")),
     ("emitter.link", k("", 0.0, 8.0, false, "the chain's link it rides on: 0 the first joint's; default the tip")),
     ("prop.link", k("", 0.0, 8.0, false, "the chain's link it rides on: 0 the first joint's; default the tip")),
     // [[layer]]
@@ -589,7 +594,7 @@ pub fn optional_keys(section: &str) -> &'static [(&'static str, &'static str)] {
 }
 
 /// The sections the reference lists, in the order of a scene file.
-const SECTIONS: [&str; 11] = [
+const SECTIONS: [&str; 12] = [
     "simulation",
     "emitter",
     "force",
@@ -601,6 +606,7 @@ const SECTIONS: [&str; 11] = [
     "fire",
     "interaction",
     "chain",
+    "trigger",
 ];
 
 /// Every word a key takes, by (section, key), for the reference.

@@ -38,6 +38,8 @@ pub struct SceneSpec {
     pub limits: Option<Spanned<crate::limits::LimitsSpec>>,
     #[serde(default, rename = "chain")]
     pub chains: Vec<Spanned<crate::chain_config::ChainSpec>>,
+    #[serde(default, rename = "trigger")]
+    pub triggers: Vec<Spanned<crate::trigger_config::TriggerSpec>>,
 }
 
 /// `[diagnostics]`: what `motes run` logs of the conserved quantities.
@@ -401,6 +403,11 @@ pub enum MeshSpec {
         solid: Spanned<String>,
         radius: Spanned<f32>,
     },
+    /// A box of half-extents `half` about its origin.
+    #[serde(rename = "box")]
+    Cuboid {
+        half: Spanned<V3>,
+    },
     HeightField(Box<HeightFieldSpec>),
 }
 
@@ -518,6 +525,10 @@ pub struct CameraSpec {
 pub struct EyeKey {
     pub t: f32,
     pub eye: V3,
+    /// Where the camera looks at this key (every key or none).
+    pub target: Option<V3>,
+    /// How the path leaves this key: linear (default), hold, smooth, spline or bspline.
+    pub ease: Option<String>,
 }
 
 #[derive(Deserialize, Debug, Default)]

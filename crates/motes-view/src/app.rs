@@ -499,6 +499,8 @@ impl ViewerApp {
         let aspect = rect.width() / rect.height().max(1.0);
         // What this camera sees: emitters outside it are culled from the next frames.
         self.worker.set_view(motes::Frustum::from_clip(self.camera.projection(aspect) * self.camera.view(), eye));
+        // Walking, the viewer's eye is the walker the scene's camera triggers watch.
+        self.worker.set_walker(self.camera.walk.then_some(eye));
         let alpha = matches!(look.render.blend, RenderBlend::Alpha);
         let bg = look.render.background;
         let srgb = |x: f32| x.clamp(0.0, 1.0).powf(1.0 / 2.2);

@@ -19,7 +19,8 @@ pub fn camera_of(c: &RenderConfig) -> Camera {
         up: c.up,
         orbit_period: c.orbit_period,
         near: 0.05,
-        eye_path: (!c.eye_path.is_empty()).then(|| motes::Curve::keys(c.eye_path.iter().copied())),
+        eye_path: c.eye_path.clone(),
+        target_path: c.target_path.clone(),
     }
 }
 
@@ -33,10 +34,12 @@ pub struct SceneView {
 
 impl SceneView {
     /// The scene's camera, when one of its emitters reads a view (a level of detail, or
-    /// simulate when visible); `None` otherwise, so nothing else changes.
+    /// simulate when visible) or a trigger watches the camera; `None` otherwise, so nothing
+    /// else changes.
     #[must_use]
     pub fn of(system: &motes::ParticleSystem, render: &RenderConfig) -> Option<SceneView> {
-        let reads = system.emitters.iter().any(|e| e.lod.is_some() || e.simulate == motes::Simulate::WhenVisible);
+        let reads = system.emitters.iter().any(|e| e.lod.is_some() || e.simulate == motes::Simulate::WhenVisible)
+            || system.triggers.iter().any(|t| t.watch == motes::trigger::Watch::Observer);
         reads.then(|| SceneView { camera: camera_of(render), width: render.width, height: render.height })
     }
 

@@ -119,6 +119,9 @@ struct Shared {
     /// The scene camera, whose view the simulation's levels of detail and simulate-when-
     /// visible emitters read (as `motes render` does, so replays are the same bits).
     scene_view: Mutex<Option<crate::scene_view::SceneView>>,
+    /// The walker's eye while the window's camera walks: what trigger volumes watching the
+    /// camera see (`None`: the scene camera's eye, as in `motes render`).
+    walker: Mutex<Option<glam::Vec3>>,
 }
 
 /// The interface's handle on the simulation thread.
@@ -140,6 +143,7 @@ impl Worker {
             repaint: Mutex::new(None),
             view: Mutex::new(None),
             scene_view: Mutex::new(None),
+            walker: Mutex::new(None),
         });
         let s = shared.clone();
         let thread = std::thread::Builder::new()
@@ -152,6 +156,12 @@ impl Worker {
     /// Tells the simulation what the window's camera sees (each painted frame).
     pub fn set_view(&self, view: motes::Frustum) {
         *lock(&self.shared.view) = Some(view);
+    }
+
+    /// The walking camera's eye, which the scene's camera triggers then watch (`None` when not
+    /// walking: they watch the scene camera).
+    pub fn set_walker(&self, eye: Option<glam::Vec3>) {
+        *lock(&self.shared.walker) = eye;
     }
 
     /// The scene camera the simulation reads for levels of detail and simulate-when-visible
@@ -399,6 +409,7 @@ impl Sim {
     fn step_once(&mut self) -> bool {
         let started = Instant::now();
         self.system.view = lock(&self.shared.scene_view).as_ref().map(|v| v.at(self.system.time() as f32));
+        self.system.observer = *lock(&self.shared.walker);
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.system.step()));
         match result {
             Ok(Ok(stats)) => {

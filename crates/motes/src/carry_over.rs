@@ -18,8 +18,9 @@ impl ParticleSystem {
     ///   its particles) by index; a matched emitter keeps its random stream and counters and its
     ///   particles their tag (renumbered if it moved). Particles of emitters that are gone live
     ///   on as nobody's (the system's over-life modifiers apply). New emitters start fresh.
-    /// - Sub-emitters and fires keep their state by index; added ones start fresh, dropped
-    ///   ones are forgotten.
+    /// - Sub-emitters, fires and triggers keep their state by index; added ones start fresh,
+    ///   dropped ones are forgotten. What fired triggers set (an emitter's start, a force's
+    ///   window) is set again in the new configuration.
     /// - The optional particle columns the new configuration needs (trail history, birth
     ///   colours and sizes, parents) are added. The capacity becomes the new one, but never less
     ///   than the particles alive (births wait until there is room below the new capacity).
@@ -37,6 +38,7 @@ impl ParticleSystem {
             substep_index: _,
             verlet: _,
             mut parked,
+            mut triggers,
         } = old.state;
         // Parked particles (their emitters out of view) come back first, ages as they were, in
         // the places they held.
@@ -77,6 +79,7 @@ impl ParticleSystem {
         }
         sub_rngs.truncate(self.sub_emitters.len());
         fire_states.truncate(self.fires.len());
+        triggers.truncate(self.triggers.len());
         self.state = RunState {
             particles,
             emitter_states: states,
@@ -85,7 +88,9 @@ impl ParticleSystem {
             substep_index,
             verlet: Default::default(),
             parked: Vec::new(),
+            triggers,
         };
+        self.reapply_triggers();
         self.interaction_energies.clear();
         self.scratch.interaction_forces.clear();
     }

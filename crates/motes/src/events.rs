@@ -35,6 +35,8 @@ pub enum DeathCause {
     Collider(u32),
     /// The scene's particle budget shed it to make room for a more important emitter.
     Budget,
+    /// A trigger (index into the system's list) killed it.
+    Trigger(u32),
 }
 
 /// A particle died.

@@ -98,6 +98,7 @@ pub mod system;
 mod tile;
 pub mod transform;
 pub mod tri_mesh;
+pub mod trigger;
 pub mod vortex;
 
 pub use attractor::{AnchorSpring, PointAttractor};

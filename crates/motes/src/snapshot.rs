@@ -17,7 +17,7 @@ use glam::{DVec3, Vec3, Vec4};
 
 const MAGIC: &[u8; 8] = b"MOTESNAP";
 /// Version of the snapshot layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: u32 = 6;
+pub const SNAPSHOT_VERSION: u32 = 7;
 
 /// Why a snapshot could not be restored.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -161,7 +161,8 @@ impl ParticleSystem {
     #[must_use]
     pub fn snapshot(&self) -> Vec<u8> {
         // Every field of the state, by name: a new one fails to compile here until it is saved.
-        let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet, parked } = &self.state;
+        let RunState { particles, emitter_states, sub_rngs, fire_states, substep_index, verlet, parked, triggers } =
+            &self.state;
         let mut w = Writer(Vec::with_capacity(64 + particles.len() * 80));
         w.0.extend_from_slice(MAGIC);
         w.u32(SNAPSHOT_VERSION);
@@ -255,6 +256,11 @@ impl ParticleSystem {
             for row in q.rows() {
                 write_parked(&mut w, row);
             }
+        }
+        w.u64(triggers.len() as u64);
+        for t in triggers {
+            w.u8(u8::from(t.inside));
+            w.f32s(&t.fired);
         }
         let sum = fnv1a(&w.0);
         w.u64(sum);
@@ -382,6 +388,19 @@ impl ParticleSystem {
         }
         let mut particles = particles;
         particles.set_reserved(waiting);
+        let nt = r.len(9)?;
+        if nt > self.triggers.len() {
+            return Err(SnapshotError::Mismatch(format!("it has {nt} triggers, the scene {}", self.triggers.len())));
+        }
+        let mut triggers = Vec::with_capacity(nt);
+        for _ in 0..nt {
+            let inside = match r.u8()? {
+                0 => false,
+                1 => true,
+                _ => return Err(SnapshotError::Corrupt),
+            };
+            triggers.push(crate::trigger::TriggerState { inside, fired: r.f32s()? });
+        }
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);
         }
@@ -407,8 +426,17 @@ impl ParticleSystem {
                 }
             }
         };
-        self.state =
-            RunState { particles, emitter_states: states, sub_rngs, fire_states, substep_index, verlet, parked };
+        self.state = RunState {
+            particles,
+            emitter_states: states,
+            sub_rngs,
+            fire_states,
+            substep_index,
+            verlet,
+            parked,
+            triggers,
+        };
+        self.reapply_triggers();
         self.events.clear();
         Ok(())
     }

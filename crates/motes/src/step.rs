@@ -99,6 +99,7 @@ impl ParticleSystem {
             self.state.verlet.invalidate();
         }
         self.remove_killed_by_contact(t1);
+        self.fire_triggers(t1);
         self.fire_sub_emitters(t0, t1, marks);
         self.apply_over_life(t1);
         if self.apply_update_formulas(t1, t1 - t0) {
@@ -287,7 +288,7 @@ impl ParticleSystem {
         self.scratch.dead = dead;
     }
 
-    fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
+    pub(crate) fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
         let p = &self.state.particles;
         let tag = p.tags()[i];
         if let Some(s) = self.state.emitter_states.get_mut(tag as usize) {

@@ -152,6 +152,11 @@ pub struct ParticleSystem {
     /// nothing is culled and every emitter is at full detail). Emitters that simulate only
     /// when visible, and levels of detail, read it ([`crate::scalability`]).
     pub view: Option<crate::bounds::Frustum>,
+    /// Trigger volumes ([`crate::trigger`]). Default none.
+    pub triggers: Vec<crate::trigger::TriggerVolume>,
+    /// The point triggers that watch the observer see: a walker's eye, set by the front end
+    /// before each step. `None` (the default) uses the view's eye.
+    pub observer: Option<Vec3>,
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
@@ -185,6 +190,8 @@ pub(crate) struct RunState {
     pub(crate) verlet: crate::staged::VerletForces,
     /// Each emitter's particles parked while it is out of view (simulate when visible).
     pub(crate) parked: Vec<crate::particles::Parked>,
+    /// Each trigger's state: inside or not, when it fired.
+    pub(crate) triggers: Vec<crate::trigger::TriggerState>,
 }
 
 /// Buffers the step reuses (configuration and state are elsewhere).
@@ -246,6 +253,8 @@ impl ParticleSystem {
             fires: Vec::new(),
             interactions: Vec::new(),
             view: None,
+            triggers: Vec::new(),
+            observer: None,
             interaction_energies: Vec::new(),
             events: Events::default(),
             state: RunState {
@@ -256,6 +265,7 @@ impl ParticleSystem {
                 substep_index: 0,
                 verlet: Default::default(),
                 parked: Vec::new(),
+                triggers: Vec::new(),
             },
             scratch: StepScratch {
                 adopted_at: u64::MAX,
