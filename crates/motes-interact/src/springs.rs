@@ -237,6 +237,58 @@ impl SpringNet {
         net
     }
 
+    /// A network from a triangle mesh (lecture 001's car blown away by the wind): its vertices
+    /// (those closer than 10⁻⁵ of the mesh's size welded into one, so a mesh split along seams
+    /// holds together) become particles sharing `mass` equally, each edge a spring, and each pair
+    /// of triangles sharing an edge a bend spring (a fifth as stiff) between their opposite
+    /// corners, so the surface keeps its shape; its triangles feel the [`SpringNet::air`].
+    /// Degenerate triangles (two corners welded) are dropped. Nothing is pinned.
+    #[must_use]
+    pub fn mesh(positions: &[DVec3], triangles: &[[u32; 3]], mass: f64, ks: f64, kd: f64) -> Self {
+        use std::collections::BTreeMap;
+        let extent = positions.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+        let quantum = (extent * 1e-5).max(f64::MIN_POSITIVE);
+        let mut net = SpringNet::default();
+        let mut welded: BTreeMap<(i64, i64, i64), u32> = BTreeMap::new();
+        let mut index = Vec::with_capacity(positions.len());
+        for p in positions {
+            let q = (*p / quantum).round();
+            let key = (q.x as i64, q.y as i64, q.z as i64);
+            let next = welded.len() as u32;
+            let k = *welded.entry(key).or_insert(next);
+            if k == next {
+                net.add(*p, 0.0);
+            }
+            index.push(k);
+        }
+        let n = net.pos.len().max(1);
+        net.mass.iter_mut().for_each(|m| *m = mass / n as f64);
+        // Each edge once (its ends in order), with the corners opposite it.
+        let mut edges: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
+        for t in triangles {
+            let Some(c) = t.iter().map(|&i| index.get(i as usize).copied()).collect::<Option<Vec<u32>>>() else {
+                continue;
+            };
+            if c[0] == c[1] || c[1] == c[2] || c[0] == c[2] {
+                continue;
+            }
+            net.triangles.push([c[0], c[1], c[2]]);
+            for k in 0..3 {
+                let (a, b, o) = (c[k], c[(k + 1) % 3], c[(k + 2) % 3]);
+                edges.entry((a.min(b), a.max(b))).or_default().push(o);
+            }
+        }
+        for ((a, b), opposite) in &edges {
+            net.join(*a, *b, ks, kd);
+            if let [o1, o2] = opposite[..]
+                && o1 != o2
+            {
+                net.join(o1, o2, ks * 0.2, kd);
+            }
+        }
+        net
+    }
+
     /// A jelly cube: an `n`³ lattice spaced `spacing` from `origin`, joined to its 26
     /// neighbours (edges, face and body diagonals).
     #[must_use]

@@ -170,6 +170,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/bus.toml"),
     ),
     (
+        "windblown",
+        "a mesh blown away by the wind: the car as springs that tear in a gale and fly (lecture 001's Lexus ad)",
+        include_str!("../../../scenes/windblown.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -75,6 +75,16 @@ impl Chains {
                 );
                 continue;
             }
+            if let Some(r) = &c.rotation
+                && matches!(r.get_ref(), RotationSpec::Keys(_))
+            {
+                ck.error(
+                    "a chain's base cannot turn by keys: its turning would add ω × r to every link's velocity, which the chain does not carry",
+                    span_of(r),
+                    Some("give the base a fixed rotation, and turn the chain with a first joint instead"),
+                );
+                continue;
+            }
             let at = span_of(&c.joints);
             let joints = c
                 .joints

@@ -304,6 +304,14 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             sys.forces.push(force);
         }
     }
+    for t in &spec.triggers {
+        if let Some(trigger) = crate::trigger_config::trigger(t, &sys, &force_names, ck) {
+            sys.triggers.push(trigger);
+        }
+    }
+    // Held emitters and forces (started or switched on by a trigger) before anything takes a
+    // copy of their clocks.
+    sys.hold_triggered();
     for c in &spec.colliders {
         if let Some(mut collider) = crate::collider_config::collider(c.get_ref(), Some(c.span()), ck) {
             collider.scope = scope_of(&sys, &c.get_ref().emitters, ck);
@@ -314,12 +322,6 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
             sys.colliders.push(collider);
         }
     }
-    for t in &spec.triggers {
-        if let Some(trigger) = crate::trigger_config::trigger(t, &sys, &force_names, ck) {
-            sys.triggers.push(trigger);
-        }
-    }
-    sys.hold_triggered();
     for k in &spec.kills {
         if let Some(when) = kill(k.get_ref(), Some(k.span()), ck) {
             let scope = scope_of(&sys, &k.get_ref().emitters, ck);
@@ -986,6 +988,14 @@ pub(crate) fn frame_of(
 ) -> Option<std::sync::Arc<motes::EmitterFrame>> {
     let k = emitter_named(sys, name.as_ref()?, "frame", ck)?;
     let e = &sys.emitters[k];
+    if e.start == f32::INFINITY {
+        ck.error(
+            "this emitter is started by a trigger: its frame has no clock until then",
+            name.as_ref().and_then(span_of),
+            Some("ride in the frame of an emitter that runs from the start"),
+        );
+        return None;
+    }
     if e.attach.is_some() {
         ck.error(
             "an attached emitter has no frame of its own to ride in",

@@ -46,6 +46,8 @@ pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> 
                 "rope"
             } else if s.cloth.is_some() {
                 "cloth"
+            } else if s.mesh.is_some() {
+                "mesh"
             } else {
                 "lattice"
             };
@@ -590,6 +592,36 @@ fn spread(
     Some(out)
 }
 
+/// Every triangle split into n² by an even grid of barycentric points (shared edges' points
+/// coincide, and the network welds them).
+fn subdivided(pos: &[DVec3], tris: &[[u32; 3]], n: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    if n <= 1 {
+        return (pos.to_vec(), tris.to_vec());
+    }
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    for tri in tris {
+        let [a, b, c] = tri.map(|i| pos[i as usize]);
+        // Row i has n − i + 1 points: (i, j) at a + (b − a)·j/n + (c − a)·i/n.
+        let mut index = vec![vec![0u32; (n + 1) as usize]; (n + 1) as usize];
+        for i in 0..=n {
+            for j in 0..=(n - i) {
+                index[i as usize][j as usize] = p.len() as u32;
+                p.push(a + (b - a) * (f64::from(j) / f64::from(n)) + (c - a) * (f64::from(i) / f64::from(n)));
+            }
+        }
+        for i in 0..n {
+            for j in 0..(n - i) {
+                let (i, j) = (i as usize, j as usize);
+                t.push([index[i][j], index[i][j + 1], index[i + 1][j]]);
+                if j + 1 < (n as usize - i) {
+                    t.push([index[i][j + 1], index[i + 1][j + 1], index[i + 1][j]]);
+                }
+            }
+        }
+    }
+    (p, t)
+}
+
 fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) -> Option<SpringInteraction> {
     let ks = *s.stiffness.get_ref();
     let mass = *s.mass.get_ref();
@@ -620,10 +652,41 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         .into_iter()
         .filter_map(|(what, p)| p.map(|p| (what, p)))
         .fold(ok, |ok, (what, p)| finite3(ck, p, what, at.clone()) & ok);
-    let (count, spacing) = match (&s.rope, &s.cloth, &s.lattice) {
-        (Some(r), None, None) => (u64::from(r.points), 1.0),
-        (None, Some(c), None) => (u64::from(c.width) * u64::from(c.height), c.spacing),
-        (None, None, Some(l)) => (u64::from(l.n).pow(3), l.spacing),
+    // A mesh's network, built first: its particle count is its welded vertices'.
+    let mesh_net = match (&s.mesh, &s.rope, &s.cloth, &s.lattice) {
+        (Some(m), None, None, None) => {
+            let mesh = crate::collider_config::mesh_file(&m.file, false, ck)?;
+            let scale = m.scale.unwrap_or(1.0);
+            if !(scale.is_finite() && scale > 0.0) {
+                ck.error(format!("the mesh's scale must be positive, found {scale}"), span_of(&m.file), None);
+                return None;
+            }
+            let origin = DVec3::from_array(m.position.map(f64::from));
+            let pos: Vec<DVec3> = mesh.vertices().iter().map(|v| origin + v.as_dvec3() * f64::from(scale)).collect();
+            if !origin.is_finite() || pos.iter().any(|p| !p.is_finite()) {
+                ck.error("the mesh's placement is not finite", span_of(&m.file), None);
+                return None;
+            }
+            let n = m.subdivide.as_ref().map_or(1, |d| *d.get_ref());
+            if !(1..=32).contains(&n) || mesh.triangles().len() as u64 * u64::from(n * n) > 2_000_000 {
+                let at = m.subdivide.as_ref().and_then(span_of);
+                ck.error(format!("subdivide must be from 1 to 32 (at most 2 million triangles), found {n}"), at, None);
+                return None;
+            }
+            let (pos, tris) = subdivided(&pos, mesh.triangles(), n);
+            Some(SpringNet::mesh(&pos, &tris, mass, ks, s.damping.unwrap_or(0.0)))
+        }
+        (Some(m), ..) => {
+            ck.error("springs need exactly one of rope, cloth, lattice, mesh", span_of(&m.file), None);
+            return None;
+        }
+        _ => None,
+    };
+    let (count, spacing) = match (&s.rope, &s.cloth, &s.lattice, &mesh_net) {
+        (_, _, _, Some(n)) => (n.pos.len() as u64, 1.0),
+        (Some(r), None, None, _) => (u64::from(r.points), 1.0),
+        (None, Some(c), None, _) => (u64::from(c.width) * u64::from(c.height), c.spacing),
+        (None, None, Some(l), _) => (u64::from(l.n).pow(3), l.spacing),
         _ => (2, 1.0),
     };
     let sizes_ok = match (&s.rope, &s.cloth, &s.lattice) {
@@ -649,6 +712,7 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
     let kd = s.damping.unwrap_or(0.0);
     let v = |a: [f32; 3]| DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64);
     let (net, width) = match (&s.rope, &s.cloth, &s.lattice) {
+        _ if mesh_net.is_some() => (mesh_net.expect("a mesh network"), 0),
         (Some(r), None, None) => (SpringNet::rope(v(r.start), v(r.end), r.points as usize, mass, ks, kd), 0),
         (None, Some(c), None) => (
             SpringNet::cloth(v(c.origin), c.width as usize, c.height as usize, c.spacing, mass, ks, kd),
@@ -657,9 +721,9 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
         (None, None, Some(l)) => (SpringNet::lattice(v(l.origin), l.n as usize, l.spacing, mass, ks, kd), 0),
         _ => {
             ck.error(
-                "springs need exactly one of rope, cloth, lattice",
+                "springs need exactly one of rope, cloth, lattice, mesh",
                 span_of(&s.stiffness),
-                Some("rope = { start, end, points }, cloth = { origin, width, height, spacing } or lattice = { origin, n, spacing }"),
+                Some("rope = { start, end, points }, cloth = { origin, width, height, spacing }, lattice = { origin, n, spacing } or mesh = { file, position, scale }"),
             );
             return None;
         }
@@ -705,10 +769,17 @@ fn spring_network(s: &SpringsSpec, k: usize, sys: &mut ParticleSystem, ck: &mut 
                 let top = pinned.len() - width;
                 pinned.iter_mut().enumerate().for_each(|(i, x)| *x = i >= top);
             }
+            "bottom" if s.mesh.is_some() => {
+                // The lowest vertices (within 2 % of the height): a mesh bolted to the ground.
+                let (lo, hi) =
+                    net.pos.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.y), b.max(p.y)));
+                let cut = lo + 0.02 * (hi - lo);
+                pinned = net.pos.iter().map(|p| p.y <= cut).collect();
+            }
             other => ck.error(
                 format!("unknown pin \"{other}\""),
                 span_of(p),
-                Some("pins are first, top-corners, left-edge or top-edge (cloth), none"),
+                Some("pins are first, top-corners, left-edge or top-edge (cloth), bottom (mesh), none"),
             ),
         }
     }

@@ -30,6 +30,7 @@ pub(crate) const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'
 /// Keys that take whole numbers (the scene format's u32 and u64 fields).
 const INTEGER_KEYS: &[&str] = &[
     "link",
+    "subdivide",
     "substeps",
     "seed",
     "capacity",
@@ -348,6 +349,9 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("chain.axis", k("", -1.0, 1.0, false, "the joint's axis, in the previous link's frame")),
     ("chain.angle_deg", k("°", -180.0, 180.0, false, "the joint's angle (a number, keys or { keys, ease })")),
     ("chain.offset", k("m", -5.0, 5.0, false, "the link the joint carries: the offset to the next joint or the tip")),
+    ("interaction.mesh.position", k("m", -20.0, 20.0, false, "where the mesh's origin is placed")),
+    ("interaction.mesh.scale", k("", 0.01, 10.0, true, "uniform scale of the mesh")),
+    ("interaction.mesh.subdivide", k("", 1.0, 8.0, false, "each triangle split into n² before it becomes springs")),
     // [[trigger]]
     ("trigger.center", k("m", -20.0, 20.0, false, "centre of the trigger sphere")),
     ("trigger.radius", k("m", 0.0, 10.0, false, "radius of the trigger sphere")),

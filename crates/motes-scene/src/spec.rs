@@ -224,6 +224,8 @@ pub struct SpringsSpec {
     pub cloth: Option<ClothSpec>,
     /// `{ origin, n, spacing }`: a jelly cube.
     pub lattice: Option<LatticeSpec>,
+    /// `{ file, position, scale }`: a mesh's vertices and edges (a car blown away by the wind).
+    pub mesh: Option<MeshNetSpec>,
     pub stiffness: Spanned<f64>,
     pub damping: Option<f64>,
     pub mass: Spanned<f64>,
@@ -237,6 +239,17 @@ pub struct SpringsSpec {
     pub implicit: Option<bool>,
     pub color: Option<Spanned<ColorSpec>>,
     pub size: Option<f32>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct MeshNetSpec {
+    pub file: Spanned<String>,
+    #[serde(default)]
+    pub position: V3,
+    pub scale: Option<f32>,
+    /// Each triangle split into n² (default 1: as the file has them).
+    pub subdivide: Option<Spanned<u32>>,
 }
 
 #[derive(Deserialize, Debug, Clone)]

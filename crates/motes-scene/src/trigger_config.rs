@@ -117,6 +117,14 @@ pub(crate) fn trigger(
     for (names, start) in [(&t.start, true), (&t.stop, false)] {
         for n in names.iter().flat_map(|l| l.get_ref()) {
             if let Some(k) = crate::convert::emitter_named(sys, n, "emitter to start or stop", ck) {
+                if start && sys.emitters[k].transform.on.is_some() {
+                    ck.error(
+                        "an emitter on a chain cannot be started by a trigger",
+                        span_of(n),
+                        Some("it rides on the chain's clock from the start; give it bursts at a time instead"),
+                    );
+                    continue;
+                }
                 actions.push(if start { Action::Start(k as u32) } else { Action::Stop(k as u32) });
             }
         }

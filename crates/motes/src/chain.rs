@@ -30,8 +30,9 @@ pub struct Joint {
 /// A kinematic chain: a base placement and joints from the base outwards.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Chain {
-    /// Where the base sits and how it moves (its own angular velocity is not carried into the
-    /// links' velocities: turn a chain with a joint). Default the world origin.
+    /// Where the base sits and how it moves: its translation's velocity is carried into the
+    /// links', its own angular velocity is not (scene files refuse a keyed base rotation; turn
+    /// a chain with a joint). Default the world origin.
     pub base: AnimatedTransform,
     /// The joints, from the base out.
     pub joints: Vec<Joint>,

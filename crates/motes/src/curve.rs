@@ -178,7 +178,13 @@ impl<T: Lerp> Curve<T> {
             Curve::Constant(v) => *v,
             Curve::Keys(keys) => {
                 let (i, s) = locate(keys, t);
-                if s <= 0.0 { keys[i].value } else { segment(keys, i, s) }
+                // A B-spline passes near its inner keys, not through them: at a key the value
+                // is the segment's start.
+                if s > 0.0 || (keys[i].ease == Ease::BSpline && i + 1 < keys.len()) {
+                    segment(keys, i, s)
+                } else {
+                    keys[i].value
+                }
             }
         }
     }
@@ -290,23 +296,21 @@ fn spline_tangent<T: Lerp>(keys: &[Key<T>], k: usize) -> Option<[f32; 4]> {
     })
 }
 
-/// The four control points of B-spline segment `i`: keys i − 1 … i + 2, with a point mirrored
-/// through each end (2·P₀ − P₁) so that the curve starts and ends on the end keys.
+/// The four control points of B-spline segment `i`: keys i − 1 … i + 2. Where the run of
+/// B-spline segments starts or ends (the first or last key, or a neighbouring segment of
+/// another ease) the outer point is mirrored through the run's end key (2·P₀ − P₁), so that
+/// the curve starts and ends on it and joins the other eases without a jump.
 fn bspline_points<T: Lerp>(keys: &[Key<T>], i: usize) -> Option<[[f32; 4]; 4]> {
     let n = keys.len();
-    let at = |k: isize| -> Option<[f32; 4]> {
-        if k < 0 {
-            let (a, b) = (keys[0].value.lanes()?, keys[1].value.lanes()?);
-            Some(lanes_map(|l| 2.0 * a[l] - b[l]))
-        } else if k as usize >= n {
-            let (a, b) = (keys[n - 1].value.lanes()?, keys[n - 2].value.lanes()?);
-            Some(lanes_map(|l| 2.0 * a[l] - b[l]))
-        } else {
-            keys[k as usize].value.lanes()
-        }
+    let mirror = |end: usize, other: usize| -> Option<[f32; 4]> {
+        let (a, b) = (keys[end].value.lanes()?, keys[other].value.lanes()?);
+        Some(lanes_map(|l| 2.0 * a[l] - b[l]))
     };
-    let i = i as isize;
-    Some([at(i - 1)?, at(i)?, at(i + 1)?, at(i + 2)?])
+    let before =
+        if i > 0 && keys[i - 1].ease == Ease::BSpline { keys[i - 1].value.lanes()? } else { mirror(i, i + 1)? };
+    let after =
+        if i + 2 < n && keys[i + 1].ease == Ease::BSpline { keys[i + 2].value.lanes()? } else { mirror(i + 1, i)? };
+    Some([before, keys[i].value.lanes()?, keys[i + 1].value.lanes()?, after])
 }
 
 /// The uniform cubic B-spline basis at `s`.
@@ -386,13 +390,8 @@ fn segment_length(keys: &[Key<Vec3>], i: usize, s: f32) -> f64 {
     let chord = (k1.value - k0.value).length() as f64;
     match k0.ease {
         Ease::Linear => chord * s as f64,
-        Ease::Hold => {
-            if s >= 1.0 {
-                chord
-            } else {
-                0.0
-            }
-        }
+        // A held value jumps: no path is travelled.
+        Ease::Hold => 0.0,
         Ease::Smooth => chord * (s * s * (3.0 - 2.0 * s)) as f64,
         Ease::Spline | Ease::BSpline => {
             const CHORDS: usize = 32;
@@ -411,7 +410,8 @@ fn segment_length(keys: &[Key<Vec3>], i: usize, s: f32) -> f64 {
 /// The segment holding `t` and the fraction along it; `s == 0` means "exactly key `i`".
 fn locate<T>(keys: &[Key<T>], t: f32) -> (usize, f32) {
     let last = keys.len() - 1;
-    if t <= keys[0].t || last == 0 {
+    // A time that is not a number is held at the first key, not a panic.
+    if t <= keys[0].t || last == 0 || t.is_nan() {
         return (0, 0.0);
     }
     if t >= keys[last].t {
@@ -524,6 +524,24 @@ mod tests {
             assert!((l - r).abs() < 1e-2, "kink at {t}: {l} vs {r}");
         }
         assert!((c.slope(1.5).unwrap() - numeric_slope(&c, 1.5)).abs() < 1e-2);
+    }
+
+    /// At a key time the B-spline has the value it tends to on both sides (no jump), and a run
+    /// of B-spline keys joins a linear one on its end key.
+    #[test]
+    fn bspline_is_continuous_at_its_keys_and_joins_other_eases() {
+        let keys = [(0.0, 1.0), (1.0, 4.0), (2.0, -2.0), (3.0, 3.0)];
+        let c = Curve::eased(keys, Ease::BSpline);
+        for t in [1.0f32, 2.0] {
+            let (l, at, r) = (c.eval(t - 1e-4), c.eval(t), c.eval(t + 1e-4));
+            assert!((l - at).abs() < 1e-2 && (r - at).abs() < 1e-2, "jump at {t}: {l} {at} {r}");
+        }
+        let Curve::Keys(mut k) = c else { panic!() };
+        k[2].ease = Ease::Linear;
+        let mixed = Curve::Keys(k);
+        assert!((mixed.eval(2.0 - 1e-5) + 2.0).abs() < 1e-3, "{}", mixed.eval(2.0 - 1e-5));
+        assert_eq!(mixed.eval(2.5), 0.5);
+        assert_eq!(Curve::keys([(0.0, 1.0), (1.0, 2.0)]).eval(f32::NAN), 1.0);
     }
 
     #[test]

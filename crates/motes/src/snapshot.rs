@@ -399,7 +399,15 @@ impl ParticleSystem {
                 1 => true,
                 _ => return Err(SnapshotError::Corrupt),
             };
-            triggers.push(crate::trigger::TriggerState { inside, fired: r.f32s()? });
+            let fired = r.f32s()?;
+            // Firing times are finite, in order, and not after the clock.
+            let now = self.time_of(substep_index);
+            if fired.iter().any(|t| !t.is_finite() || *t > now * (1.0 + 1e-6) + 1e-6)
+                || fired.windows(2).any(|w| w[1] < w[0])
+            {
+                return Err(SnapshotError::Corrupt);
+            }
+            triggers.push(crate::trigger::TriggerState { inside, fired });
         }
         if !r.0.is_empty() {
             return Err(SnapshotError::Truncated);

@@ -157,6 +157,8 @@ pub struct ParticleSystem {
     /// The point triggers that watch the observer see: a walker's eye, set by the front end
     /// before each step. `None` (the default) uses the view's eye.
     pub observer: Option<Vec3>,
+    /// The settings triggers change, as configured ([`ParticleSystem::hold_triggered`]).
+    pub(crate) trigger_baseline: Option<crate::trigger::Baseline>,
     /// Potential energy of each interaction at the start of the last sub-step, J (0 for one
     /// that reported none).
     pub(crate) interaction_energies: Vec<f64>,
@@ -255,6 +257,7 @@ impl ParticleSystem {
             view: None,
             triggers: Vec::new(),
             observer: None,
+            trigger_baseline: None,
             interaction_energies: Vec::new(),
             events: Events::default(),
             state: RunState {

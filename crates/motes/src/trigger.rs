@@ -69,27 +69,70 @@ pub struct TriggerState {
     pub fired: Vec<f32>,
 }
 
+/// The settings triggers change, as the scene configured them: what every replay of the
+/// firings starts from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Baseline {
+    /// (emitter, start, duration) of every emitter a trigger starts or stops.
+    emitters: Vec<(u32, f32, Option<f32>)>,
+    /// (force, start, end) of every force a trigger switches.
+    forces: Vec<(u32, Option<f32>, Option<f32>)>,
+}
+
 impl ParticleSystem {
     /// Emitters and forces that a trigger starts or switches on are held until it fires: the
-    /// settings they start from. Scene loaders call this once the triggers are in place.
+    /// settings they start from. The first call records the configured settings every later
+    /// one (and every replay of past firings) starts from. Scene loaders call this once the
+    /// triggers are in place.
     pub fn hold_triggered(&mut self) {
-        for t in &self.triggers {
-            for a in &t.actions {
+        if self.trigger_baseline.is_none() {
+            let mut b = Baseline::default();
+            for a in self.triggers.iter().flat_map(|t| &t.actions) {
                 match *a {
-                    Action::Start(k) => {
-                        if let Some(e) = self.emitters.get_mut(k as usize) {
-                            e.start = f32::INFINITY;
+                    Action::Start(k) | Action::Stop(k) => {
+                        if let Some(e) = self.emitters.get(k as usize)
+                            && !b.emitters.iter().any(|x| x.0 == k)
+                        {
+                            b.emitters.push((k, e.start, e.duration));
                         }
                     }
-                    Action::ForceOn(k) => {
-                        if let Some(f) = self.forces.get_mut(k as usize) {
-                            f.start = Some(f32::INFINITY);
+                    Action::ForceOn(k) | Action::ForceOff(k) => {
+                        if let Some(f) = self.forces.get(k as usize)
+                            && !b.forces.iter().any(|x| x.0 == k)
+                        {
+                            b.forces.push((k, f.start, f.end));
                         }
                     }
-                    _ => {}
+                    Action::Kill(_) => {}
                 }
             }
+            self.trigger_baseline = Some(b);
         }
+        let b = self.trigger_baseline.clone().unwrap_or_default();
+        for &(k, start, duration) in &b.emitters {
+            let e = &mut self.emitters[k as usize];
+            (e.start, e.duration) = (start, duration);
+        }
+        for &(k, start, end) in &b.forces {
+            let f = &mut self.forces[k as usize];
+            (f.start, f.end) = (start, end);
+        }
+        for a in self.triggers.iter().flat_map(|t| &t.actions) {
+            match *a {
+                Action::Start(k) => self.emitters[k as usize].start = f32::INFINITY,
+                Action::ForceOn(k) => self.forces[k as usize].start = Some(f32::INFINITY),
+                _ => {}
+            }
+        }
+    }
+
+    /// The configured settings of emitter `k` and force `k`, before any trigger changed them.
+    fn configured_duration(&self, k: u32) -> Option<f32> {
+        self.trigger_baseline.as_ref().and_then(|b| b.emitters.iter().find(|x| x.0 == k)).and_then(|x| x.2)
+    }
+
+    fn configured_end(&self, k: u32) -> Option<f32> {
+        self.trigger_baseline.as_ref().and_then(|b| b.forces.iter().find(|x| x.0 == k)).and_then(|x| x.2)
     }
 
     /// Stage: every trigger whose watched point or particles entered its region during the
@@ -147,23 +190,28 @@ impl ParticleSystem {
         }
     }
 
-    /// The setting an action changes, from a firing at `time`.
+    /// The setting an action changes, from a firing at `time`. Starting an emitter restarts
+    /// its configured duration from then; switching a force on lasts until its configured end
+    /// (if that is later) or for ever.
     fn apply_setting(&mut self, a: Action, time: f32) {
         match a {
             Action::Start(k) => {
+                let duration = self.configured_duration(k);
                 if let Some(e) = self.emitters.get_mut(k as usize) {
-                    e.start = time;
+                    (e.start, e.duration) = (time, duration);
                 }
             }
             Action::Stop(k) => {
-                if let Some(e) = self.emitters.get_mut(k as usize) {
-                    let started = if e.start.is_finite() { e.start } else { time };
-                    e.duration = Some((time - started).max(0.0));
+                if let Some(e) = self.emitters.get_mut(k as usize)
+                    && e.start.is_finite()
+                {
+                    e.duration = Some((time - e.start).max(0.0));
                 }
             }
             Action::ForceOn(k) => {
+                let end = self.configured_end(k).filter(|&e| e > time);
                 if let Some(f) = self.forces.get_mut(k as usize) {
-                    f.start = Some(time);
+                    (f.start, f.end) = (Some(time), end);
                 }
             }
             Action::ForceOff(k) => {

@@ -138,22 +138,66 @@ fn issue_19_particles_entering_a_box_start_an_emitter_and_switch_a_force_on() {
     let stopped = sys.trigger_states()[1].fired[0];
     assert!(sys.emitters[1].duration.is_some_and(|d| (sys.emitters[1].start + d - stopped).abs() < 1e-6));
     let late = sys.snapshot();
-    // Resumed before and after the firings, the run is the same, bit for bit.
-    for (bytes, from) in [(early.unwrap(), 30), (late.clone(), 100)] {
+    for _ in 100..130 {
+        sys.step().unwrap();
+    }
+    let bits = |s: &ParticleSystem| {
+        s.particles().positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>()
+    };
+    // Resumed before and after the firings, and into a system that has already run past
+    // them, the run is the straight one, bit for bit.
+    for (bytes, from, used) in
+        [(early.clone().unwrap(), 30, false), (late.clone(), 100, false), (early.unwrap(), 30, true)]
+    {
         let mut again = build();
+        if used {
+            for _ in 0..120 {
+                again.step().unwrap();
+            }
+        }
         again.restore(&bytes).unwrap();
         for _ in from..130 {
             again.step().unwrap();
         }
-        let mut straight = build();
-        straight.restore(&late).unwrap();
-        for _ in 100..130 {
-            straight.step().unwrap();
-        }
-        let bits = |s: &ParticleSystem| {
-            s.particles().positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>()
-        };
-        assert_eq!(bits(&again), bits(&straight), "resumed from step {from}");
-        assert_eq!(again.emitters[1].start, straight.emitters[1].start);
+        assert_eq!(bits(&again), bits(&sys), "resumed from step {from} (into a used system: {used})");
+        assert_eq!(
+            (again.emitters[1].start, again.emitters[1].duration),
+            (sys.emitters[1].start, sys.emitters[1].duration)
+        );
+        assert_eq!(again.forces[1].start, sys.forces[1].start);
     }
+}
+
+/// A force switched off by one trigger and on again by another acts again, and an emitter
+/// stopped and started again gets its configured duration back.
+#[test]
+fn triggers_toggle_forces_and_emitters_back_on() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.01, seed: 2, ..Default::default() });
+    sys.emitters.push(Emitter { name: "hum".into(), rate: 100.0.into(), duration: Some(0.5), ..Default::default() });
+    sys.forces.push(ForceKind::Acceleration(Vec3::X).into());
+    let at = |x: f32| Region::Sphere { center: Vec3::new(x, 0.0, 0.0), radius: 0.1 };
+    let trigger = |x: f32, actions: Vec<Action>| TriggerVolume {
+        name: "t".into(),
+        region: at(x),
+        watch: Watch::Observer,
+        actions,
+        once: true,
+    };
+    sys.triggers.push(trigger(1.0, vec![Action::ForceOff(0), Action::Stop(0)]));
+    sys.triggers.push(trigger(2.0, vec![Action::ForceOn(0), Action::Start(0)]));
+    sys.hold_triggered();
+    let mut born_late = 0;
+    for k in 0..300 {
+        // The observer walks from x = 0 to 3 m over 3 s.
+        sys.observer = Some(Vec3::new(k as f32 * 0.01, 0.0, 0.0));
+        sys.step().unwrap();
+        if sys.time() > 2.05 {
+            born_late += sys.events().births.len();
+        }
+    }
+    let (off, on) = (sys.trigger_states()[0].fired[0], sys.trigger_states()[1].fired[0]);
+    assert!(off < on);
+    assert_eq!((sys.forces[0].start, sys.forces[0].end), (Some(on), None), "on again for ever");
+    assert_eq!((sys.emitters[0].start, sys.emitters[0].duration), (on, Some(0.5)), "its configured duration again");
+    assert!(born_late > 20 && born_late < 60, "about 0.5 s × 100/s after the restart: {born_late}");
 }

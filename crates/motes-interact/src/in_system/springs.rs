@@ -103,6 +103,28 @@ impl SpringInteraction {
         SpringInteraction { springs, triangles, pins, air, tear_strain, top, member, ..Default::default() }
     }
 
+    /// How many pieces the network is in: groups of particles joined, directly or through
+    /// others, by the springs still holding (a particle no spring holds is a piece of its own).
+    #[must_use]
+    pub fn pieces(&self) -> usize {
+        let n = self.top as usize;
+        let mut parent: Vec<usize> = (0..n).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        for s in &self.springs {
+            let (a, b) = (root(&mut parent, s.a as usize), root(&mut parent, s.b as usize));
+            if a != b {
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+        (0..n).filter(|&i| self.member.get(i).copied().unwrap_or(false) && root(&mut parent, i) == i).count()
+    }
+
     /// Puts `net` into `sys`: its particles (positions, velocities and masses in f64, each
     /// otherwise `particle`, immortal unless `particle` says otherwise) with new ids, and the
     /// interaction that joins them, its springs, triangles, air and tear strain, the pinned
