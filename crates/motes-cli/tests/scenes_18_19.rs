@@ -10,7 +10,8 @@ fn motes(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn issue_18_and_19_scenes_run_from_their_files_through_the_binary() {
-    for name in ["swirl", "jet", "city", "flock", "spread", "solar", "twister", "arm", "bus", "windblown"] {
+    for name in ["swirl", "jet", "city", "flock", "spread", "solar", "twister", "arm", "bus", "windblown", "parabolas"]
+    {
         let out = motes(&["run", name, "--duration", "0.1", "--fps", "10", "-q"]);
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let info = motes(&["info", name]);

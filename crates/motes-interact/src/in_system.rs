@@ -6,12 +6,14 @@
 
 mod boids;
 mod pair;
+mod parabolas;
 mod spread;
 mod springs;
 mod tree;
 
 pub use boids::Boids;
 pub use pair::PairInteraction;
+pub use parabolas::Parabolas;
 pub use spread::{Spread, Surface};
 pub use springs::SpringInteraction;
 pub use tree::TreeGravity;

@@ -175,6 +175,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/windblown.toml"),
     ),
     (
+        "parabolas",
+        "lecture 001's fountain.cpp: drops on closed-form parabolas, seekable, beside a simulated fountain",
+        include_str!("../../../scenes/parabolas.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

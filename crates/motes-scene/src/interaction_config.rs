@@ -53,6 +53,9 @@ pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> 
             };
             out.push((tag(k, 0), format!("interaction {n}: {what}")));
         }
+        if i.parabolas.is_some() {
+            out.push((tag(k, 0), format!("interaction {n}: closed-form fountain")));
+        }
     }
     if spec.initial.is_some() {
         out.push((motes::particles::NO_EMITTER, "initial state".into()));
@@ -68,12 +71,13 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         + s.tree_gravity.is_some() as usize
         + s.springs.is_some() as usize
         + s.boids.is_some() as usize
-        + s.spread.is_some() as usize;
+        + s.spread.is_some() as usize
+        + s.parabolas.is_some() as usize;
     if count != 1 {
         ck.error(
             if count == 0 { "an [[interaction]] table needs one interaction" } else { "an [[interaction]] table holds one interaction; this one holds several" },
             at,
-            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }, spread = { sphere | mesh, radius | points, strength }"),
+            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }, spread = { sphere | mesh, radius | points, strength }, parabolas = { origin, drops, speed, spread_deg }"),
         );
         return;
     }
@@ -244,6 +248,11 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         );
         boids.scope = crate::convert::scope_of(sys, &b.emitters, ck);
         Box::new(boids)
+    } else if let Some(pb) = &s.parabolas {
+        match parabolas(pb, k, sys, ck) {
+            Some(i) => Box::new(i),
+            None => return,
+        }
     } else if let Some(sp) = &s.spread {
         match spread(sp, at.clone(), sys, ck) {
             Some(i) => Box::new(i),
@@ -590,6 +599,50 @@ fn spread(
     let mut out = Spread::new(surface, radius, strength);
     out.scope = crate::convert::scope_of(sys, &s.emitters, ck);
     Some(out)
+}
+
+/// Lecture 001's fountain.cpp: drops on closed-form parabolas, made here as particles.
+fn parabolas(
+    s: &crate::spec::ParabolasSpec,
+    k: usize,
+    sys: &mut ParticleSystem,
+    ck: &mut Checker,
+) -> Option<motes_interact::in_system::Parabolas> {
+    let drops = *s.drops.get_ref();
+    let speed = *s.speed.get_ref();
+    let range = s.speed_range.as_ref().map_or(0.0, |r| *r.get_ref());
+    let spread = s.spread_deg.as_ref().map_or(10.0, |d| *d.get_ref());
+    let g = s.gravity.as_ref().map_or(9.81, |g| *g.get_ref());
+    let ok = finite3(ck, s.origin, "the fountain's origin", span_of(&s.drops))
+        & in_range(ck, f64::from(drops), (1.0, 1e7), false, "the number of drops", span_of(&s.drops))
+        & in_range(ck, f64::from(speed), (0.0, 1e4), true, "the launch speed (m/s)", span_of(&s.speed))
+        & in_range(ck, f64::from(range), (0.0, f64::from(speed)), false, "the speed range (m/s)", span_of(&s.speed))
+        & in_range(ck, f64::from(spread), (0.0, 90.0), false, "spread_deg", span_of(&s.drops))
+        & in_range(ck, f64::from(g), (0.0, 1e4), true, "the gravity (m/s²)", span_of(&s.drops))
+        & in_range(
+            ck,
+            f64::from(s.basin.unwrap_or(0.0)),
+            (-1e6, f64::from(s.origin[1])),
+            false,
+            "the basin's height (at most the nozzle's)",
+            span_of(&s.drops),
+        );
+    if !ok || !fits(ck, sys, u64::from(drops), "the fountain's drops", span_of(&s.drops)) {
+        return None;
+    }
+    let mut p = motes_interact::in_system::Parabolas::new(
+        Vec3::from_array(s.origin),
+        u64::from(drops),
+        (speed, range),
+        spread.to_radians(),
+        Vec3::new(0.0, -g, 0.0),
+        s.basin.unwrap_or(0.0),
+        s.seed.unwrap_or(sys.settings.seed),
+    );
+    let color = s.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
+    let particle = NewParticle { color, size: s.size.unwrap_or(0.03), tag: tag(k, 0), ..Default::default() };
+    p.add_to(sys, particle)?;
+    Some(p)
 }
 
 /// Every triangle split into n² by an even grid of barycentric points (shared edges' points

@@ -31,6 +31,7 @@ pub(crate) const fn k(unit: &'static str, min: f64, max: f64, log: bool, doc: &'
 const INTEGER_KEYS: &[&str] = &[
     "link",
     "subdivide",
+    "drops",
     "substeps",
     "seed",
     "capacity",
@@ -352,6 +353,14 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("interaction.mesh.position", k("m", -20.0, 20.0, false, "where the mesh's origin is placed")),
     ("interaction.mesh.scale", k("", 0.01, 10.0, true, "uniform scale of the mesh")),
     ("interaction.mesh.subdivide", k("", 1.0, 8.0, false, "each triangle split into n² before it becomes springs")),
+    ("interaction.parabolas.origin", k("m", -20.0, 20.0, false, "the nozzle of the closed-form fountain")),
+    ("interaction.parabolas.drops", k("drops", 1.0, 100000.0, true, "drops on closed-form parabolas")),
+    ("interaction.parabolas.speed", k("m/s", 0.1, 30.0, false, "mean launch speed")),
+    ("interaction.parabolas.speed_range", k("m/s", 0.0, 10.0, false, "launch speeds uniform in speed ± this")),
+    ("interaction.parabolas.spread_deg", k("°", 0.0, 90.0, false, "half-angle of the launch cone about +Y")),
+    ("interaction.parabolas.gravity", k("m/s²", 0.1, 30.0, false, "downward acceleration of the drops")),
+    ("interaction.parabolas.basin", k("m", -10.0, 10.0, false, "height below which a drop starts again")),
+    ("interaction.parabolas.size", k("m", 0.001, 1.0, true, "drop diameter")),
     // [[trigger]]
     ("trigger.center", k("m", -20.0, 20.0, false, "centre of the trigger sphere")),
     ("trigger.radius", k("m", 0.0, 10.0, false, "radius of the trigger sphere")),

@@ -61,6 +61,27 @@ pub struct InteractionSpec {
     pub springs: Option<SpringsSpec>,
     pub boids: Option<BoidsSpec>,
     pub spread: Option<SpreadSpec>,
+    pub parabolas: Option<ParabolasSpec>,
+}
+
+/// `parabolas = { origin, drops, speed, speed_range, spread_deg, gravity, basin, seed, color, size }`:
+/// lecture 001's fountain.cpp, drops on closed-form parabolas.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct ParabolasSpec {
+    #[serde(default)]
+    pub origin: V3,
+    pub drops: Spanned<u32>,
+    pub speed: Spanned<f32>,
+    pub speed_range: Option<Spanned<f32>>,
+    pub spread_deg: Option<Spanned<f32>>,
+    /// Downward acceleration, m/s². Default 9.81.
+    pub gravity: Option<Spanned<f32>>,
+    /// Height below which a drop starts again. Default 0.
+    pub basin: Option<f32>,
+    pub seed: Option<u64>,
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
 }
 
 /// `spread = { sphere = { center, radius } | mesh = "FILE", radius | points, strength, emitters }`.

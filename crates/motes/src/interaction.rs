@@ -102,6 +102,11 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// Told the time at the end of the sub-step (seconds) just before [`Interaction::constrain`]
+    /// is called, for constraints that are functions of time (closed-form motion). Default
+    /// nothing.
+    fn end_of_substep(&mut self, _t1: f32) {}
+
     /// After the sub-step: constrain positions and velocities (pinned particles, periodic
     /// wraps), break springs. Returns true if it changed what the system's forces would be at
     /// the particles' state (a pin moved a particle, a spring tore), false if not (nothing

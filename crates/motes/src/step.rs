@@ -95,7 +95,7 @@ impl ParticleSystem {
             self.state.verlet.invalidate();
         }
         let parents = parents || followed;
-        if self.constrain_interactions(parents) {
+        if self.constrain_interactions(t1, parents) {
             self.state.verlet.invalidate();
         }
         self.remove_killed_by_contact(t1);
@@ -143,8 +143,11 @@ impl ParticleSystem {
     /// Stage: the interactions' constraints after integration (pins, wraps, tearing). Returns
     /// true if one changed what the forces would be. `parents_moved`: particles followed their
     /// parents this sub-step (an f32 edit an f64 store must adopt).
-    fn constrain_interactions(&mut self, parents_moved: bool) -> bool {
+    fn constrain_interactions(&mut self, t1: f32, parents_moved: bool) -> bool {
         let mut changed = false;
+        for i in &mut self.interactions {
+            i.end_of_substep(t1);
+        }
         if !self.state.particles.is_f64() {
             let (pos, vel, ids) = self.state.particles.state_mut();
             for i in &mut self.interactions {
