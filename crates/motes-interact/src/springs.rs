@@ -238,21 +238,24 @@ impl SpringNet {
     }
 
     /// A network from a triangle mesh (lecture 001's car blown away by the wind): its vertices
-    /// (those closer than 10⁻⁵ of the mesh's size welded into one, so a mesh split along seams
-    /// holds together) become particles sharing `mass` equally, each edge a spring, and each pair
+    /// (those in one cell of a grid 10⁻⁵ of the mesh's diagonal welded into one, so a mesh split
+    /// along seams holds together) become particles sharing `mass` equally, each edge a spring, and each pair
     /// of triangles sharing an edge a bend spring (a fifth as stiff) between their opposite
     /// corners, so the surface keeps its shape; its triangles feel the [`SpringNet::air`].
     /// Degenerate triangles (two corners welded) are dropped. Nothing is pinned.
     #[must_use]
     pub fn mesh(positions: &[DVec3], triangles: &[[u32; 3]], mass: f64, ks: f64, kd: f64) -> Self {
         use std::collections::BTreeMap;
-        let extent = positions.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
-        let quantum = (extent * 1e-5).max(f64::MIN_POSITIVE);
+        // Cells 10⁻⁵ of the mesh's own size, counted from its lowest corner (so where it is
+        // placed does not change what is welded).
+        let lo = positions.iter().fold(DVec3::INFINITY, |m, p| m.min(*p));
+        let hi = positions.iter().fold(DVec3::NEG_INFINITY, |m, p| m.max(*p));
+        let quantum = ((hi - lo).length() * 1e-5).max(f64::MIN_POSITIVE);
         let mut net = SpringNet::default();
         let mut welded: BTreeMap<(i64, i64, i64), u32> = BTreeMap::new();
         let mut index = Vec::with_capacity(positions.len());
         for p in positions {
-            let q = (*p / quantum).round();
+            let q = ((*p - lo) / quantum).round();
             let key = (q.x as i64, q.y as i64, q.z as i64);
             let next = welded.len() as u32;
             let k = *welded.entry(key).or_insert(next);

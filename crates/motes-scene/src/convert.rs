@@ -505,6 +505,13 @@ fn emitter(e: &EmitterSpec, k: usize, ck: &mut Checker) -> Emitter {
     em.transform = transform(e, ck);
     if let Some(r) = &e.per_metre {
         em.per_metre = ck.non_negative(r, "per_metre");
+        if em.per_metre > 1e6 {
+            ck.error(
+                format!("per_metre = {} births per metre is beyond any store (at most 1e6)", em.per_metre),
+                span_of(r),
+                Some("births per metre of the path: a torch's flame takes 20 to 200"),
+            );
+        }
         if em.per_metre > 0.0 && em.transform.translation.is_constant() {
             ck.warn(
                 "per_metre emits along the emitter's keyed path, but its position does not move",

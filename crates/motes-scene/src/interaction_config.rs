@@ -641,7 +641,14 @@ fn parabolas(
     );
     let color = s.color.as_ref().map_or(Vec4::ONE, |c| ck.color(c.get_ref(), span_of(c)));
     let particle = NewParticle { color, size: s.size.unwrap_or(0.03), tag: tag(k, 0), ..Default::default() };
-    p.add_to(sys, particle)?;
+    if p.add_to(sys, particle).is_none() {
+        ck.error(
+            "the fountain's drops do not fit the system's capacity",
+            span_of(&s.drops),
+            Some("raise [simulation] capacity"),
+        );
+        return None;
+    }
     Some(p)
 }
 

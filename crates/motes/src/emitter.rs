@@ -331,7 +331,7 @@ impl Emitter {
             let (k0, k1) = ((rho * path.arc_length(a)).floor() as u64, (rho * path.arc_length(b)).floor() as u64);
             let count = k1.saturating_sub(k0);
             asked = asked.saturating_add(count);
-            for k in (k0 + 1..=k1).take(room.saturating_add(1)) {
+            for k in (k0.saturating_add(1)..=k1).take(room.saturating_add(1)) {
                 // Level of detail keeps the k-th birth with a chance of its share, by a hash
                 // of k: the same births whatever the steps.
                 if step.detail.0 < 1.0 && crate::rng::hash_unit(k, 0x10D) >= step.detail.0 {

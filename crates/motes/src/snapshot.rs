@@ -400,10 +400,12 @@ impl ParticleSystem {
                 _ => return Err(SnapshotError::Corrupt),
             };
             let fired = r.f32s()?;
-            // Firing times are finite, in order, and not after the clock.
+            // Firing times are finite, in order, from 0 to the clock, once for a one-shot.
             let now = self.time_of(substep_index);
-            if fired.iter().any(|t| !t.is_finite() || *t > now * (1.0 + 1e-6) + 1e-6)
+            let once = self.triggers.get(triggers.len()).is_some_and(|t| t.once);
+            if fired.iter().any(|t| !t.is_finite() || *t < 0.0 || *t > now * (1.0 + 1e-6) + 1e-6)
                 || fired.windows(2).any(|w| w[1] < w[0])
+                || (once && fired.len() > 1)
             {
                 return Err(SnapshotError::Corrupt);
             }

@@ -85,54 +85,71 @@ impl ParticleSystem {
     /// one (and every replay of past firings) starts from. Scene loaders call this once the
     /// triggers are in place.
     pub fn hold_triggered(&mut self) {
-        if self.trigger_baseline.is_none() {
-            let mut b = Baseline::default();
-            for a in self.triggers.iter().flat_map(|t| &t.actions) {
-                match *a {
-                    Action::Start(k) | Action::Stop(k) => {
-                        if let Some(e) = self.emitters.get(k as usize)
-                            && !b.emitters.iter().any(|x| x.0 == k)
-                        {
-                            b.emitters.push((k, e.start, e.duration));
-                        }
-                    }
-                    Action::ForceOn(k) | Action::ForceOff(k) => {
-                        if let Some(f) = self.forces.get(k as usize)
-                            && !b.forces.iter().any(|x| x.0 == k)
-                        {
-                            b.forces.push((k, f.start, f.end));
-                        }
-                    }
-                    Action::Kill(_) => {}
-                }
-            }
-            self.trigger_baseline = Some(b);
-        }
-        let b = self.trigger_baseline.clone().unwrap_or_default();
-        for &(k, start, duration) in &b.emitters {
-            let e = &mut self.emitters[k as usize];
-            (e.start, e.duration) = (start, duration);
-        }
-        for &(k, start, end) in &b.forces {
-            let f = &mut self.forces[k as usize];
-            (f.start, f.end) = (start, end);
-        }
+        // Every target's configured settings, recorded the first time it is seen (a trigger
+        // added later gets its entry then).
+        let mut b = self.trigger_baseline.take().unwrap_or_default();
         for a in self.triggers.iter().flat_map(|t| &t.actions) {
             match *a {
-                Action::Start(k) => self.emitters[k as usize].start = f32::INFINITY,
-                Action::ForceOn(k) => self.forces[k as usize].start = Some(f32::INFINITY),
+                Action::Start(k) | Action::Stop(k) => {
+                    if let Some(e) = self.emitters.get(k as usize)
+                        && !b.emitters.iter().any(|x| x.0 == k)
+                    {
+                        b.emitters.push((k, e.start, e.duration));
+                    }
+                }
+                Action::ForceOn(k) | Action::ForceOff(k) => {
+                    if let Some(f) = self.forces.get(k as usize)
+                        && !b.forces.iter().any(|x| x.0 == k)
+                    {
+                        b.forces.push((k, f.start, f.end));
+                    }
+                }
+                Action::Kill(_) => {}
+            }
+        }
+        for &(k, start, duration) in &b.emitters {
+            if let Some(e) = self.emitters.get_mut(k as usize) {
+                (e.start, e.duration) = (start, duration);
+            }
+        }
+        for &(k, start, end) in &b.forces {
+            if let Some(f) = self.forces.get_mut(k as usize) {
+                (f.start, f.end) = (start, end);
+            }
+        }
+        self.trigger_baseline = Some(b);
+        for a in self.triggers.iter().flat_map(|t| &t.actions) {
+            match *a {
+                Action::Start(k) => {
+                    if let Some(e) = self.emitters.get_mut(k as usize) {
+                        e.start = f32::INFINITY;
+                    }
+                }
+                Action::ForceOn(k) => {
+                    if let Some(f) = self.forces.get_mut(k as usize) {
+                        f.start = Some(f32::INFINITY);
+                    }
+                }
                 _ => {}
             }
         }
     }
 
     /// The configured settings of emitter `k` and force `k`, before any trigger changed them.
+    /// (The current value where no baseline was recorded: a system whose triggers were never
+    /// held.)
     fn configured_duration(&self, k: u32) -> Option<f32> {
-        self.trigger_baseline.as_ref().and_then(|b| b.emitters.iter().find(|x| x.0 == k)).and_then(|x| x.2)
+        match self.trigger_baseline.as_ref().and_then(|b| b.emitters.iter().find(|x| x.0 == k)) {
+            Some(x) => x.2,
+            None => self.emitters.get(k as usize).and_then(|e| e.duration),
+        }
     }
 
     fn configured_end(&self, k: u32) -> Option<f32> {
-        self.trigger_baseline.as_ref().and_then(|b| b.forces.iter().find(|x| x.0 == k)).and_then(|x| x.2)
+        match self.trigger_baseline.as_ref().and_then(|b| b.forces.iter().find(|x| x.0 == k)) {
+            Some(x) => x.2,
+            None => self.forces.get(k as usize).and_then(|f| f.end),
+        }
     }
 
     /// Stage: every trigger whose watched point or particles entered its region during the

@@ -4,7 +4,7 @@
 //! step, so any instant can be had without simulating up to it ([`Parabolas::state_at`]) and
 //! the fountain beside it, simulated, can be compared drop for drop in kind.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use motes::interaction::{Interaction, SubStep};
 use motes::particles::{NewParticle, Particles};
 use motes::rng::hash_unit;
@@ -28,6 +28,13 @@ pub struct Parabolas {
     first: u64,
     /// How many drops.
     count: u64,
+    /// The drops' tag: only particles of it are set (another emitter's particles that came to
+    /// hold a drop's id after a live edit are left alone).
+    tag: u32,
+    /// Each drop's launch velocity (m/s), period (s) and phase (s), computed once.
+    launches: Vec<(Vec3, f32, f32)>,
+    /// (store index, drop) of the drops at the last force evaluation (this sub-step's order).
+    members: Vec<(u32, u32)>,
     /// The time the next constraint sets, seconds.
     t: f32,
 }
@@ -37,12 +44,27 @@ impl Parabolas {
     /// `spread` radians of +Y, under `accel`; a drop falling below `basin` starts again.
     #[must_use]
     pub fn new(origin: Vec3, count: u64, speed: (f32, f32), spread: f32, accel: Vec3, basin: f32, seed: u64) -> Self {
-        Parabolas { origin, speed, spread, accel, basin, seed, first: 0, count, t: 0.0 }
+        let mut p = Parabolas {
+            origin,
+            speed,
+            spread,
+            accel,
+            basin,
+            seed,
+            first: 0,
+            count,
+            tag: u32::MAX,
+            launches: Vec::new(),
+            members: Vec::new(),
+            t: 0.0,
+        };
+        p.launches = (0..count).map(|k| p.launch(k)).collect();
+        p
     }
 
-    /// Drop `k`'s launch velocity (m/s) and the time it takes to come back down to the basin
-    /// (its period, s).
-    fn launch(&self, k: u64) -> (Vec3, f32) {
+    /// Drop `k`'s launch velocity (m/s), the time it takes to come back down to the basin (its
+    /// period, s) and its phase (s).
+    fn launch(&self, k: u64) -> (Vec3, f32, f32) {
         let u = |salt: u64| hash_unit(k, self.seed.wrapping_mul(0x9E37_79B9).wrapping_add(salt));
         let theta = self.spread * u(1).sqrt();
         let phi = std::f32::consts::TAU * u(2);
@@ -51,15 +73,16 @@ impl Parabolas {
         // y₀ + v_y·τ + ½·a_y·τ² = basin: the later root (a_y < 0).
         let (a, drop) = (self.accel.y, self.origin.y - self.basin);
         let period = if a < 0.0 { (-v.y - (v.y * v.y - 2.0 * a * drop).max(0.0).sqrt()) / a } else { f32::INFINITY };
-        (v, period.max(1e-3))
+        let period = period.max(1e-3);
+        let phase = hash_unit(k, self.seed.wrapping_add(4)) * if period.is_finite() { period } else { 1.0 };
+        (v, period, phase)
     }
 
     /// Drop `k`'s position and velocity at time `t` (s): its age in its cycle is
-    /// (t + φ_k) mod T_k, with φ_k a phase fixed per drop.
+    /// (t + φ_k) mod T_k, with φ_k a phase fixed per drop. Computed from `t` alone.
     #[must_use]
     pub fn state_at(&self, k: u64, t: f32) -> (Vec3, Vec3) {
-        let (v, period) = self.launch(k);
-        let phase = hash_unit(k, self.seed.wrapping_add(4)) * if period.is_finite() { period } else { 1.0 };
+        let (v, period, phase) = self.launches.get(k as usize).copied().unwrap_or_else(|| self.launch(k));
         let tau = if period.is_finite() { (t + phase).rem_euclid(period) } else { t + phase };
         (self.origin + v * tau + 0.5 * self.accel * tau * tau, v + self.accel * tau)
     }
@@ -70,6 +93,7 @@ impl Parabolas {
         if sys.particles().len() as u64 + self.count > sys.particles().capacity() as u64 {
             return None;
         }
+        self.tag = particle.tag;
         for k in 0..self.count {
             let (position, velocity) = self.state_at(k, 0.0);
             let id = sys.add_particle(NewParticle { position, velocity, lifetime: f32::INFINITY, ..particle })?;
@@ -82,12 +106,23 @@ impl Parabolas {
 }
 
 impl Interaction for Parabolas {
-    /// No force: the drops' motion is set, not integrated.
-    fn forces(&mut self, _p: &Particles, _step: &SubStep, _force: &mut [Vec3]) -> Option<f64> {
+    /// No force: the drops' motion is set, not integrated. Notes where the drops are.
+    fn forces(&mut self, p: &Particles, _step: &SubStep, _force: &mut [Vec3]) -> Option<f64> {
+        self.members.clear();
+        for (i, (&id, &tag)) in p.ids().iter().zip(p.tags()).enumerate() {
+            let k = id.wrapping_sub(self.first);
+            if tag == self.tag && k < self.count {
+                self.members.push((i as u32, k as u32));
+            }
+        }
         None
     }
 
     fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    fn reads_f32_view(&self) -> bool {
         false
     }
 
@@ -96,16 +131,43 @@ impl Interaction for Parabolas {
     }
 
     /// Every drop where its parabola puts it at the step's end.
-    fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], ids: &[u64]) -> bool {
+    fn constrain(&mut self, pos: &mut [Vec3], vel: &mut [Vec3], _ids: &[u64]) -> bool {
         let mut moved = false;
-        for (i, &id) in ids.iter().enumerate() {
-            let k = id.wrapping_sub(self.first);
-            if k < self.count {
-                (pos[i], vel[i]) = self.state_at(k, self.t);
+        for &(i, k) in &self.members {
+            let (i, (x, v)) = (i as usize, self.state_at(u64::from(k), self.t));
+            if i < pos.len() && (pos[i] != x || vel[i] != v) {
+                (pos[i], vel[i]) = (x, v);
                 moved = true;
             }
         }
         moved
+    }
+
+    /// The same in an f64 store: the closed form (computed in f32) widened.
+    fn constrain64(&mut self, pos: &mut [DVec3], vel: &mut [DVec3], _ids: &[u64]) -> Option<bool> {
+        let mut moved = false;
+        for &(i, k) in &self.members {
+            let (i, (x, v)) = (i as usize, self.state_at(u64::from(k), self.t));
+            let (x, v) = (x.as_dvec3(), v.as_dvec3());
+            if i < pos.len() && (pos[i] != x || vel[i] != v) {
+                (pos[i], vel[i]) = (x, v);
+                moved = true;
+            }
+        }
+        Some(moved)
+    }
+
+    /// The drops' ids: a checkpoint resumes only into a fountain with the same drops.
+    fn save_state(&self) -> Vec<u8> {
+        [self.first.to_le_bytes(), self.count.to_le_bytes()].concat()
+    }
+
+    fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        if bytes == self.save_state().as_slice() {
+            Ok(())
+        } else {
+            Err("the checkpoint's closed-form fountain has other drops than the scene's (its drops or what comes before it changed)".into())
+        }
     }
 
     fn describe(&self) -> String {

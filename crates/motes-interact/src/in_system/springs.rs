@@ -103,10 +103,11 @@ impl SpringInteraction {
         SpringInteraction { springs, triangles, pins, air, tear_strain, top, member, ..Default::default() }
     }
 
-    /// How many pieces the network is in: groups of particles joined, directly or through
-    /// others, by the springs still holding (a particle no spring holds is a piece of its own).
+    /// The sizes of the pieces the network is in, largest first: groups of particles joined,
+    /// directly or through others, by the springs still holding (a particle no spring holds is
+    /// a piece of one).
     #[must_use]
-    pub fn pieces(&self) -> usize {
+    pub fn piece_sizes(&self) -> Vec<usize> {
         let n = self.top as usize;
         let mut parent: Vec<usize> = (0..n).collect();
         fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -122,7 +123,19 @@ impl SpringInteraction {
                 parent[a.max(b)] = a.min(b);
             }
         }
-        (0..n).filter(|&i| self.member.get(i).copied().unwrap_or(false) && root(&mut parent, i) == i).count()
+        let mut size = vec![0usize; n];
+        for i in (0..n).filter(|&i| self.member.get(i).copied().unwrap_or(false)) {
+            size[root(&mut parent, i)] += 1;
+        }
+        let mut sizes: Vec<usize> = size.into_iter().filter(|&s| s > 0).collect();
+        sizes.sort_unstable_by(|a, b| b.cmp(a));
+        sizes
+    }
+
+    /// How many pieces the network is in ([`SpringInteraction::piece_sizes`]).
+    #[must_use]
+    pub fn pieces(&self) -> usize {
+        self.piece_sizes().len()
     }
 
     /// Puts `net` into `sys`: its particles (positions, velocities and masses in f64, each
