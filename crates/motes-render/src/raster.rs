@@ -59,8 +59,8 @@ pub(crate) fn draw_props(props: &[Prop], view: &View, img: &mut Image, zbuf: &mu
             }
             // Some corner is behind the near plane: keep the polygon in front of it
             // (Sutherland–Hodgman against one plane), then fan it into triangles.
-            let Some(clipped) = clip_near(m, [i0, i1, i2], view) else { continue };
-            for k in 1..clipped.len().saturating_sub(1) {
+            let Some((clipped, n)) = clip_near(m, [i0, i1, i2], view) else { continue };
+            for k in 1..n - 1 {
                 fill(prop, [clipped[0], clipped[k], clipped[k + 1]], view, light, img, zbuf);
             }
         }
@@ -72,12 +72,14 @@ fn uv_of(m: &Mesh, i: usize) -> Vec2 {
     m.uvs.get(i).copied().unwrap_or(Vec2::ZERO)
 }
 
-/// The part of triangle `idx` in front of the near plane, as up to four projected corners.
-fn clip_near(m: &Mesh, idx: [usize; 3], view: &View) -> Option<Vec<Corner>> {
+/// The part of triangle `idx` in front of the near plane: up to four projected corners (the
+/// first `n` of the array).
+fn clip_near(m: &Mesh, idx: [usize; 3], view: &View) -> Option<([Corner; 4], usize)> {
     let depth = |i: usize| view.depth_and_near(m.positions[i]);
     // Just beyond the plane, so that the crossing points project.
     let near = depth(idx[0])?.1 * 1.001;
-    let mut out = Vec::with_capacity(4);
+    let none = Corner { at: Vec2::ZERO, z: 0.0, n: Vec3::ZERO, uv: Vec2::ZERO };
+    let (mut out, mut n) = ([none; 4], 0);
     for k in 0..3 {
         let (i, j) = (idx[k], idx[(k + 1) % 3]);
         let (di, dj) = (depth(i)?.0, depth(j)?.0);
@@ -92,13 +94,15 @@ fn clip_near(m: &Mesh, idx: [usize; 3], view: &View) -> Option<Vec<Corner>> {
             })
         };
         if di >= near {
-            out.push(vertex(0.0)?);
+            out[n] = vertex(0.0)?;
+            n += 1;
         }
         if (di >= near) != (dj >= near) {
-            out.push(vertex((near - di) / (dj - di))?);
+            out[n] = vertex((near - di) / (dj - di))?;
+            n += 1;
         }
     }
-    (out.len() >= 3).then_some(out)
+    (n >= 3).then_some((out, n))
 }
 
 /// Rasterises one triangle of `prop` with depth test, Lambert shading and its texture.

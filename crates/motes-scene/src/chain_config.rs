@@ -16,8 +16,8 @@
 
 use crate::checker::{Checker, span_of};
 use crate::spec::{PositionSpec, RotationSpec, V3};
+use motes::AnimatedTransform;
 use motes::chain::{Chain, ChainLink, Joint};
-use motes::{AnimatedTransform, Curve};
 use serde::Deserialize;
 use std::sync::Arc;
 use toml::Spanned;
@@ -92,13 +92,7 @@ impl Chains {
                 .iter()
                 .map(|j| {
                     let axis = ck.direction(&Spanned::new(at.clone().unwrap_or(0..0), j.axis), "a joint's axis");
-                    let deg = ck.curve(&j.angle_deg, "a joint's angle_deg", at.clone());
-                    let angle = match deg {
-                        Curve::Constant(d) => Curve::Constant(d.to_radians()),
-                        Curve::Keys(keys) => Curve::Keys(
-                            keys.into_iter().map(|k| motes::Key { value: k.value.to_radians(), ..k }).collect(),
-                        ),
-                    };
+                    let angle = ck.curve(&j.angle_deg, "a joint's angle_deg", at.clone()).scaled(1f32.to_radians());
                     Joint { axis, angle, offset: ck.vec(j.offset, "a joint's offset", at.clone()) }
                 })
                 .collect();

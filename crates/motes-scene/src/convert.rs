@@ -712,10 +712,7 @@ fn size_speed(em: &mut Emitter, s: &Spanned<DistSpec>, ck: &mut Checker) {
 }
 
 fn scale_dist(d: Distribution, k: f32) -> Distribution {
-    let scale = |c: Curve<f32>| match c {
-        Curve::Constant(v) => Curve::Constant(v * k),
-        Curve::Keys(keys) => Curve::Keys(keys.into_iter().map(|key| Key { value: key.value * k, ..key }).collect()),
-    };
+    let scale = |c: Curve<f32>| c.scaled(k);
     match d {
         Distribution::Constant(v) => Distribution::Constant(v * k),
         Distribution::Uniform { mean, range } => Distribution::Uniform { mean: scale(mean), range: scale(range) },

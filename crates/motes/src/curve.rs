@@ -326,6 +326,17 @@ fn bspline_slopes(s: f32) -> [f32; 4] {
     [-0.5 * u * u, (9.0 * s * s - 12.0 * s) / 6.0, (-9.0 * s * s + 6.0 * s + 3.0) / 6.0, 0.5 * s * s]
 }
 
+impl Curve<f32> {
+    /// The curve with every value times `k` (a change of units); times and eases kept.
+    #[must_use]
+    pub fn scaled(self, k: f32) -> Self {
+        match self {
+            Curve::Constant(v) => Curve::Constant(v * k),
+            Curve::Keys(keys) => Curve::Keys(keys.into_iter().map(|key| Key { value: key.value * k, ..key }).collect()),
+        }
+    }
+}
+
 impl Curve<Vec3> {
     /// The slope of the curve at `t` (units per second): zero outside the keys and for constants.
     #[must_use]

@@ -278,20 +278,25 @@ impl ParticleSystem {
                 }
             }
         }
+        self.remove_dead(|p, i, cause| match cause {
+            DeathCause::Age => (p.births()[i] + p.lifetimes()[i]).max(t0),
+            _ => t0,
+        });
+    }
+
+    /// Removes the particles listed in `scratch.dead` (by ascending index, with their causes),
+    /// each death recorded at the time `at` gives it; the list is left for reuse.
+    pub(crate) fn remove_dead(&mut self, at: impl Fn(&crate::Particles, usize, DeathCause) -> f32) {
         let dead = std::mem::take(&mut self.scratch.dead);
         for &(i, cause) in dead.iter().rev() {
-            let p = &self.state.particles;
-            let time = match cause {
-                DeathCause::Age => (p.births()[i] + p.lifetimes()[i]).max(t0),
-                _ => t0,
-            };
+            let time = at(&self.state.particles, i, cause);
             self.record_death(i, time, cause);
         }
         self.state.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
         self.scratch.dead = dead;
     }
 
-    pub(crate) fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
+    fn record_death(&mut self, i: usize, time: f32, cause: DeathCause) {
         let p = &self.state.particles;
         let tag = p.tags()[i];
         if let Some(s) = self.state.emitter_states.get_mut(tag as usize) {
@@ -473,12 +478,7 @@ impl ParticleSystem {
             for out in used {
                 self.scratch.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
             }
-            let dead = std::mem::take(&mut self.scratch.dead);
-            for &(i, cause) in dead.iter().rev() {
-                self.record_death(i, t1, cause);
-            }
-            self.state.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
-            self.scratch.dead = dead;
+            self.remove_dead(|_, _, _| t1);
         }
         self.scratch.tile_out = tiles;
     }

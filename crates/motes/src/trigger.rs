@@ -194,12 +194,7 @@ impl ParticleSystem {
                         self.scratch.dead.push((i, DeathCause::Trigger(trigger)));
                     }
                 }
-                let dead = std::mem::take(&mut self.scratch.dead);
-                for &(i, cause) in dead.iter().rev() {
-                    self.record_death(i, time, cause);
-                }
-                self.state.particles.swap_remove_many(dead.iter().rev().map(|d| d.0));
-                self.scratch.dead = dead;
+                self.remove_dead(|_, _, _| time);
             }
             Action::Start(_) | Action::Stop(_) | Action::ForceOn(_) | Action::ForceOff(_) => {
                 self.apply_setting(a, time);
