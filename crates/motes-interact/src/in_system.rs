@@ -10,6 +10,7 @@ mod parabolas;
 mod spread;
 mod springs;
 mod tree;
+mod venation;
 
 pub use boids::Boids;
 pub use pair::PairInteraction;
@@ -17,6 +18,7 @@ pub use parabolas::Parabolas;
 pub use spread::{Spread, Surface};
 pub use springs::SpringInteraction;
 pub use tree::TreeGravity;
+pub use venation::{Venation, VenationRules};
 
 use crate::cells::Domain;
 use glam::DVec3;

@@ -15,6 +15,10 @@
 //! ([`motes::Precision`]); [`scientific`] sets up a double-precision system of given particles for
 //! the runs a scientist makes (a melt, an orbit, a cluster). Same input, same bits, whatever the
 //! thread count.
+//!
+//! It also grows plants from particles, lecture 000's way ([`in_system::Venation`]): walkers
+//! flowing to a stem leave a network of veins or branches, and [`light_grid`] lets the light a
+//! tree's crown receives decide where they start.
 
 #![warn(missing_docs)]
 
@@ -24,6 +28,7 @@ pub mod gravity;
 pub mod implicit;
 pub mod in_system;
 pub mod lattice;
+pub mod light_grid;
 mod lj_kernel;
 pub mod orbits;
 pub mod pair;

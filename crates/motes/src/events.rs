@@ -37,6 +37,9 @@ pub enum DeathCause {
     Budget,
     /// A trigger (index into the system's list) killed it.
     Trigger(u32),
+    /// An interaction (index into the system's list) removed it: a venation walker that
+    /// merged into another or reached the stem.
+    Interaction(u32),
 }
 
 /// A particle died.

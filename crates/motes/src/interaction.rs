@@ -116,6 +116,18 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// After [`Interaction::constrain`]: the store indices (in this sub-step's order) of the
+    /// particles the interaction removes, appended to `out` (a venation walker that merged into
+    /// another or reached the stem). The system removes them, recording each death with cause
+    /// [`crate::DeathCause::Interaction`]. Default none.
+    fn killed(&mut self, _out: &mut Vec<u32>) {}
+
+    /// The branching network of paths the interaction has grown (leaf veins, a tree's
+    /// branches), for the renderer and exports. Default none.
+    fn network(&self) -> Option<&crate::network::Network> {
+        None
+    }
+
     /// One line for `motes info`: what it is, its parameters, and what one evaluation costs.
     /// Default: the type's name.
     fn describe(&self) -> String {

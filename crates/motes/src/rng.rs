@@ -59,6 +59,13 @@ impl Stream {
         (self.next_u32() >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
     }
 
+    /// Uniform in `[0, 1)` in double precision, with 53 random bits.
+    pub fn unit64(&mut self) -> f64 {
+        let hi = u64::from(self.next_u32()) << 21;
+        let lo = u64::from(self.next_u32() >> 11);
+        (hi | lo) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
     /// Uniform in `[-1, 1)`.
     pub fn signed(&mut self) -> f32 {
         self.unit() * 2.0 - 1.0

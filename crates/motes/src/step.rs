@@ -469,15 +469,28 @@ impl ParticleSystem {
         total
     }
 
-    /// Removes the particles that touched a killing collider this step.
+    /// Removes the particles that touched a killing collider this step, and those the
+    /// interactions removed (merged walkers); a particle both killed once, by its collider.
     fn remove_killed_by_contact(&mut self, t1: f32) {
         let tiles = std::mem::take(&mut self.scratch.tile_out);
         let used = &tiles[..self.scratch.tiles_used];
-        if used.iter().any(|o| !o.killed.is_empty()) {
-            self.scratch.dead.clear();
-            for out in used {
-                self.scratch.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
-            }
+        let mut mine = std::mem::take(&mut self.scratch.interaction_killed);
+        self.scratch.dead.clear();
+        for out in used {
+            self.scratch.dead.extend(out.killed.iter().map(|&(i, c)| (i, DeathCause::Collider(c))));
+        }
+        let n = self.state.particles.len();
+        for (k, i) in self.interactions.iter_mut().enumerate() {
+            mine.clear();
+            i.killed(&mut mine);
+            let cause = DeathCause::Interaction(k as u32);
+            self.scratch.dead.extend(mine.iter().filter(|&&m| (m as usize) < n).map(|&m| (m as usize, cause)));
+        }
+        self.scratch.interaction_killed = mine;
+        if !self.scratch.dead.is_empty() {
+            // Ascending and once each (a stable sort keeps the collider's cause first).
+            self.scratch.dead.sort_by_key(|d| d.0);
+            self.scratch.dead.dedup_by_key(|d| d.0);
             self.remove_dead(|_, _, _| t1);
         }
         self.scratch.tile_out = tiles;

@@ -222,6 +222,8 @@ pub(crate) struct StepScratch {
     /// Entries of `tile_out` the last advance wrote.
     pub(crate) tiles_used: usize,
     pub(crate) dead: Vec<(usize, crate::events::DeathCause)>,
+    /// Store indices of the particles one interaction removed this sub-step.
+    pub(crate) interaction_killed: Vec<u32>,
     /// Per-chunk results of the parallel age scan.
     pub(crate) scan_out: Vec<Vec<(usize, crate::events::DeathCause)>>,
     pub(crate) sources: Vec<Vec3>,
@@ -274,6 +276,7 @@ impl ParticleSystem {
                 adopted_at: u64::MAX,
                 newborn_dt: Vec::with_capacity(capacity),
                 dead: Vec::with_capacity(capacity.min(1 << 16)),
+                interaction_killed: Vec::new(),
                 ..Default::default()
             },
         }
