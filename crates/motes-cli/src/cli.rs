@@ -115,6 +115,10 @@ pub struct RunArgs {
     /// Log nothing, even if the scene has a `[diagnostics]` file.
     #[arg(long, conflicts_with_all = ["diagnostics", "diagnostics_every"])]
     pub no_diagnostics: bool,
+    /// At the end, write the network the scene grows (a venation's veins or branches) as
+    /// polylines with a radius per vertex: FILE.obj (OBJ lines) or FILE.csv. May be repeated.
+    #[arg(long, value_name = "FILE")]
+    pub network: Vec<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -191,6 +191,18 @@ fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, 
     // Emitters whose bounds are out of view are not drawn.
     let mut bounds = Vec::new();
     r.cull(&scene.system, camera, t, (s.width, s.height), &mut bounds);
+    // The networks the interactions grow (veins, branches) change every frame.
+    let grown: Vec<Prop>;
+    let props = if scene.networks.is_empty() {
+        props
+    } else {
+        grown = props
+            .iter()
+            .cloned()
+            .chain(scene.networks.iter().flat_map(|n| n.meshes(&scene.system)).map(|(m, c)| Prop::new(m, c)))
+            .collect();
+        &grown
+    };
     r.draw_with_props(scene.system.particles(), props, camera, t, s);
     r.image.to_srgb8(s.tone)
 }

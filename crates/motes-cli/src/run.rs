@@ -33,6 +33,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     if a.diagnostics_every == Some(0) {
         return Err(CliError::Usage("--diagnostics-every must be at least 1".into()));
     }
+    check_network_outputs(&a.network, &scene)?;
     let scene_log = scene.diagnostics.clone();
     let log_path = a.diagnostics.clone().or_else(|| scene_log.as_ref().and_then(|d| d.file.clone()));
     let mut log = match log_path {
@@ -115,6 +116,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         }
     }
     let (done, stopped) = ran?;
+    write_networks(&a.network, &scene, a.quiet)?;
     if every.is_some() && last_written != Some(done as u64) {
         checkpoint::write(&ckp_path, &scene, done as u64)?;
     }
@@ -151,6 +153,50 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             "run with --checkpoint-every N to be able to resume".to_string()
         };
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; {how}")));
+    }
+    Ok(())
+}
+
+/// The `--network` files: each .obj or .csv, and a scene that grows a network.
+fn check_network_outputs(paths: &[std::path::PathBuf], scene: &motes_scene::Scene) -> Result<(), CliError> {
+    for p in paths {
+        let ext = p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("obj" | "csv")) {
+            return Err(CliError::Usage(format!(
+                "--network {}: write a network as FILE.obj (OBJ polylines) or FILE.csv",
+                p.display()
+            )));
+        }
+    }
+    if !paths.is_empty() && !scene.system.interactions.iter().any(|i| i.network().is_some()) {
+        return Err(CliError::Usage(
+            "--network: this scene grows no network (give it an [[interaction]] venation = { … })".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Writes each interaction's network to every `--network` file (the second network and later
+/// to FILE.2.obj, FILE.3.obj …), atomically.
+fn write_networks(paths: &[std::path::PathBuf], scene: &motes_scene::Scene, quiet: bool) -> Result<(), CliError> {
+    let nets: Vec<&motes::Network> = scene.system.interactions.iter().filter_map(|i| i.network()).collect();
+    for path in paths {
+        for (k, net) in nets.iter().enumerate() {
+            let target = if k == 0 {
+                path.clone()
+            } else {
+                let ext = path.extension().map(|e| e.to_string_lossy().to_string()).unwrap_or_default();
+                path.with_extension(format!("{}.{ext}", k + 1))
+            };
+            let csv = target.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+            let text = if csv { motes_io::network::csv(net) } else { motes_io::network::obj(net) };
+            motes_io::write_atomic(&target, text.as_bytes())
+                .map_err(|e| CliError::Run(format!("cannot write {}: {e}", target.display())))?;
+            if !quiet {
+                let lines = net.polylines().len();
+                eprintln!("network: {lines} polylines over {} nodes written to {}", net.len(), target.display());
+            }
+        }
     }
     Ok(())
 }

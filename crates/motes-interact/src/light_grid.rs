@@ -83,8 +83,9 @@ impl Shell {
     }
 }
 
-/// `n` directions spread evenly over the upper hemisphere (a Fibonacci spiral), each weighted
-/// by its cosine to +Y, the weights summing to 1: a uniform overcast sky on a level surface.
+/// `n` directions spread evenly over the upper hemisphere (a Fibonacci spiral), equally
+/// weighted, the weights summing to 1: a uniform sky as foliage that faces every way sees it
+/// (the light arriving at a point from all directions, not only on a level surface).
 #[must_use]
 pub fn sky(n: usize) -> Vec<(DVec3, f64)> {
     let n = n.max(1);
@@ -97,8 +98,8 @@ pub fn sky(n: usize) -> Vec<(DVec3, f64)> {
             DVec3::new(r * phi.cos(), y, r * phi.sin())
         })
         .collect();
-    let total: f64 = dirs.iter().map(|d| d.y).sum();
-    dirs.into_iter().map(|d| (d, d.y / total)).collect()
+    let w = 1.0 / dirs.len() as f64;
+    dirs.into_iter().map(|d| (d, w)).collect()
 }
 
 /// Irradiance at the nodes of a regular grid, trilinearly interpolated in between.
@@ -240,9 +241,9 @@ mod tests {
         let s = sky(64);
         assert!((s.iter().map(|w| w.1).sum::<f64>() - 1.0).abs() < 1e-12);
         assert!(s.iter().all(|(d, w)| d.y > 0.0 && *w > 0.0 && (d.length() - 1.0).abs() < 1e-12));
-        // The mean direction points up: the spiral covers all azimuths.
+        // Uniform over the hemisphere: the mean direction is (0, ½, 0).
         let mean: DVec3 = s.iter().map(|(d, w)| *d * *w).sum();
-        assert!(mean.x.abs() < 0.02 && mean.z.abs() < 0.02, "{mean}");
+        assert!(mean.x.abs() < 0.02 && mean.z.abs() < 0.02 && (mean.y - 0.5).abs() < 1e-3, "{mean}");
     }
 
     #[test]
@@ -260,7 +261,7 @@ mod tests {
         let open =
             LightGrid::compute(DVec3::new(-2.0, 1.0, -2.0), DVec3::new(2.0, 5.0, 2.0), [9, 9, 9], &s, &[], &sky(128));
         let (east, west) = (DVec3::new(1.5, 3.0, 0.0), DVec3::new(-1.5, 3.0, 0.0));
-        assert!(g.at(east) < 0.8 * g.at(west), "east {} west {}", g.at(east), g.at(west));
+        assert!(g.at(east) < 0.85 * g.at(west), "east {} west {}", g.at(east), g.at(west));
         assert!((open.at(east) - open.at(west)).abs() < 0.05 * open.at(west));
         // A field linear in x is reproduced exactly between nodes.
         let mut lin = open.clone();

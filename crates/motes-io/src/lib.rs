@@ -14,6 +14,9 @@
 //! - **USDA** (USD text): one file, a `Points` prim whose positions, widths, velocities and
 //!   primvars are time samples, streamed to disk frame by frame; Blender and Houdini import it.
 //!
+//! A grown network (veins, branches) goes out as OBJ polylines and CSV with the thickness at
+//! each vertex ([`network`]).
+//!
 //! Each export also writes what its tags mean ([`TagNames`]). Files are written to a temporary
 //! name beside the target and renamed when complete ([`write_atomic`]), so no reader ever sees
 //! half a file.
@@ -24,6 +27,7 @@ mod atomic;
 pub mod columns;
 pub mod csv;
 pub mod geo;
+pub mod network;
 pub mod ply;
 pub mod usda;
 pub mod vtp;

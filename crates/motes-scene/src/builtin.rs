@@ -180,6 +180,16 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/parabolas.toml"),
     ),
     (
+        "leaf",
+        "leaf venation by particles: walkers on the blade flow to the stem, merge, and leave veins as thick as what flowed (lecture 000)",
+        include_str!("../../../scenes/leaf.toml"),
+    ),
+    (
+        "tree",
+        "a tree grown from its crown under the light: a wall shades one side, which grows fewer branches (lecture 000)",
+        include_str!("../../../scenes/tree.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -671,7 +671,7 @@ fn surface(m: &MeshSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<m
 }
 
 /// A closed box of half-extents `h` about the origin, flat-shaded, faces outwards.
-fn cuboid(h: Vec3) -> motes::Surface {
+pub(crate) fn cuboid(h: Vec3) -> motes::Surface {
     let corner = |k: u32| {
         Vec3::new(
             if k & 1 == 0 { -h.x } else { h.x },

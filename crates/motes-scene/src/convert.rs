@@ -20,6 +20,7 @@ pub(crate) struct Run {
     pub trail: u32,
     pub render: RenderConfig,
     pub props: Vec<PropConfig>,
+    pub networks: Vec<crate::NetworkLook>,
     pub diagnostics: Option<crate::DiagnosticsConfig>,
     pub budget: crate::limits::Budget,
     pub tags: Vec<(u32, String)>,
@@ -332,7 +333,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     let mut render = spec.render.as_ref().map_or_else(RenderConfig::default, |r| render_config(r, ck));
     let layers = spec.layers.iter().map(|l| crate::render_config::layer(l.get_ref(), &sys, &render, ck)).collect();
     render.layers = layers;
-    let props = spec.props.iter().filter_map(|p| prop(p, &mut sys, &chains, ck)).collect();
+    let mut props: Vec<PropConfig> = spec.props.iter().filter_map(|p| prop(p, &mut sys, &chains, ck)).collect();
     // Names find emitters (layers, carriers, parents, sub-emitters): each names one.
     for (k, e) in spec.emitters.iter().enumerate() {
         let Some(n) = &e.name else { continue };
@@ -352,9 +353,12 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
         }
     }
     sys.fires = spec.fires.iter().map(|f| crate::fire_config::fire(f, ck)).collect();
+    let mut looks = crate::venation_config::Looks::default();
     for (k, i) in spec.interactions.iter().enumerate() {
-        crate::interaction_config::interaction(i, k, &mut sys, ck);
+        crate::interaction_config::interaction(i, k, &mut sys, &mut looks, ck);
     }
+    props.append(&mut looks.props);
+    let networks = looks.networks;
     // An emitter that nothing makes emit (no rate, no bursts, no sub-emitter firing it).
     for (k, e) in spec.emitters.iter().enumerate() {
         if sys.sub_emitters.iter().any(|s| s.child as usize == k)
@@ -380,7 +384,7 @@ pub(crate) fn build(spec: &SceneSpec, limits: &crate::Limits, ck: &mut Checker) 
     }
     let diagnostics = spec.diagnostics.as_ref().map(|d| diagnostics(d, ck));
     let tags = crate::interaction_config::tag_names(spec, &sys);
-    (sys, Run { steps, fps, trail, render, props, diagnostics, budget, tags })
+    (sys, Run { steps, fps, trail, render, props, networks, diagnostics, budget, tags })
 }
 
 /// `[diagnostics]`: a file name (non-empty) and a sampling interval of at least one step.

@@ -14,7 +14,7 @@ use toml::Spanned;
 
 /// Tag of the particles of group `group` (a galaxy's disk; 0 for the others) that interaction
 /// `k` creates: clear of emitters' and fires' tags, so that each group can be told apart.
-fn tag(k: usize, group: usize) -> u32 {
+pub(crate) fn tag(k: usize, group: usize) -> u32 {
     (u32::MAX / 2).wrapping_add((k as u32).wrapping_mul(4096)).wrapping_add(group.min(4095) as u32)
 }
 
@@ -56,6 +56,10 @@ pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> 
         if i.parabolas.is_some() {
             out.push((tag(k, 0), format!("interaction {n}: closed-form fountain")));
         }
+        if let Some(v) = &i.venation {
+            let what = if v.crown.is_some() { "tree" } else { "leaf" };
+            out.push((tag(k, 0), format!("interaction {n}: {what} walkers")));
+        }
     }
     if spec.initial.is_some() {
         out.push((motes::particles::NO_EMITTER, "initial state".into()));
@@ -64,7 +68,13 @@ pub(crate) fn tag_names(spec: &crate::spec::SceneSpec, sys: &ParticleSystem) -> 
 }
 
 /// Adds the interaction a table describes (and its particles) to `sys`.
-pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut ParticleSystem, ck: &mut Checker) {
+pub(crate) fn interaction(
+    spec: &Spanned<InteractionSpec>,
+    k: usize,
+    sys: &mut ParticleSystem,
+    looks: &mut crate::venation_config::Looks,
+    ck: &mut Checker,
+) {
     let at = span_of(spec);
     let s = spec.get_ref();
     let count = s.pair.is_some() as usize
@@ -72,12 +82,13 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         + s.springs.is_some() as usize
         + s.boids.is_some() as usize
         + s.spread.is_some() as usize
-        + s.parabolas.is_some() as usize;
+        + s.parabolas.is_some() as usize
+        + s.venation.is_some() as usize;
     if count != 1 {
         ck.error(
             if count == 0 { "an [[interaction]] table needs one interaction" } else { "an [[interaction]] table holds one interaction; this one holds several" },
             at,
-            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }, spread = { sphere | mesh, radius | points, strength }, parabolas = { origin, drops, speed, spread_deg }"),
+            Some("the interactions are pair = { law = { inverse_square = { k, softening } }, cutoff }, tree_gravity = { g, theta, softening, disks }, springs = { rope | cloth | lattice, stiffness, mass }, boids = { radius, separation, alignment, cohesion }, spread = { sphere | mesh, radius | points, strength }, parabolas = { origin, drops, speed, spread_deg }, venation = { stem, walkers, outline | crown }"),
         );
         return;
     }
@@ -248,6 +259,11 @@ pub(crate) fn interaction(spec: &Spanned<InteractionSpec>, k: usize, sys: &mut P
         );
         boids.scope = crate::convert::scope_of(sys, &b.emitters, ck);
         Box::new(boids)
+    } else if let Some(v) = &s.venation {
+        match crate::venation_config::venation(v, k, sys, looks, ck) {
+            Some(i) => Box::new(i),
+            None => return,
+        }
     } else if let Some(pb) = &s.parabolas {
         match parabolas(pb, k, sys, ck) {
             Some(i) => Box::new(i),
@@ -300,7 +316,13 @@ fn in_range(
 }
 
 /// Whether `count` more particles fit the system; an error at `at` if not.
-fn fits(ck: &mut Checker, sys: &ParticleSystem, count: u64, what: &str, at: Option<std::ops::Range<usize>>) -> bool {
+pub(crate) fn fits(
+    ck: &mut Checker,
+    sys: &ParticleSystem,
+    count: u64,
+    what: &str,
+    at: Option<std::ops::Range<usize>>,
+) -> bool {
     let room = sys.settings.capacity.saturating_sub(sys.particles().len()) as u64;
     if count > room {
         ck.error(

@@ -52,6 +52,7 @@ mod render_config;
 pub mod schema;
 mod spec;
 mod trigger_config;
+mod venation_config;
 
 pub use builtin::{BUILTIN, builtin};
 pub use checker::BUILTIN_TEXTURES;
@@ -61,6 +62,7 @@ pub use render_config::{
     BloomConfig, FlipByConfig, FlipbookConfig, LayerConfig, LightConfig, PropConfig, PropShape, RenderBlend,
     RenderConfig, RenderStyle, SplatFalloff, Tone,
 };
+pub use venation_config::NetworkLook;
 
 use motes::ParticleSystem;
 use std::path::{Path, PathBuf};
@@ -86,7 +88,10 @@ pub struct Scene {
     /// How to draw it (`[render]`), checked; defaults when the file has none.
     pub render: RenderConfig,
     /// Mesh props (`[[prop]]`), drawn by the renderer; sphere props may also be colliders.
+    /// A venation's leaf blade and walls come after the scene's own.
     pub props: Vec<PropConfig>,
+    /// How the networks the interactions grow (veins, branches) are drawn.
+    pub networks: Vec<NetworkLook>,
     /// What `motes run` logs of the conserved quantities (`[diagnostics]`), if the scene asks.
     pub diagnostics: Option<DiagnosticsConfig>,
     /// What it asks for: memory at full capacity and sub-steps (checked against [`Limits`]).
@@ -294,6 +299,7 @@ pub fn load_str_with_limits(
         warnings,
         render: run.render,
         props: run.props,
+        networks: run.networks,
         diagnostics: run.diagnostics,
         budget: run.budget,
         tags: run.tags,

@@ -62,6 +62,91 @@ pub struct InteractionSpec {
     pub boids: Option<BoidsSpec>,
     pub spread: Option<SpreadSpec>,
     pub parabolas: Option<ParabolasSpec>,
+    pub venation: Option<VenationSpec>,
+}
+
+/// `venation = { stem, walkers, outline | crown, … }`: lecture 000's plants from particles,
+/// walkers flowing to a stem and leaving veins (a leaf) or branches (a tree).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct VenationSpec {
+    /// The stem (the trunk's base), metres.
+    pub stem: Spanned<V3>,
+    /// How many walkers start.
+    pub walkers: Spanned<u32>,
+    /// A leaf: its outline's corners [x, y] in the plane z = the stem's z, metres.
+    pub outline: Option<Spanned<Vec<[f64; 2]>>>,
+    /// Where on the leaf walkers start: "surface" (default) or "rim".
+    pub on: Option<Spanned<String>>,
+    /// A tree: the crown the walkers start in.
+    pub crown: Option<Spanned<CrownSpec>>,
+    /// The light that decides where in the crown they start (trees only).
+    pub light: Option<Spanned<SkyLightSpec>>,
+    pub alpha: Option<Spanned<f64>>,
+    pub beta_distance: Option<Spanned<f64>>,
+    pub gamma: Option<Spanned<f64>>,
+    pub speed: Option<Spanned<f64>>,
+    pub merge: Option<Spanned<f64>>,
+    pub stem_radius: Option<Spanned<f64>>,
+    /// Tube radius of one walker's flow, metres (a node's is radius·√flow).
+    pub radius: Option<Spanned<f64>>,
+    pub seed: Option<u64>,
+    /// The walkers' colour and diameter.
+    pub color: Option<Spanned<ColorSpec>>,
+    pub size: Option<f32>,
+    /// The veins' or branches' colour.
+    pub tube_color: Option<Spanned<ColorSpec>>,
+    /// Sides of each tube. Default 6.
+    pub sides: Option<Spanned<u32>>,
+    /// A leaf's blade, drawn as a flat prop of this colour.
+    pub blade: Option<Spanned<ColorSpec>>,
+    /// Leaves at the twig ends: `{ size, color }`.
+    pub leaves: Option<Spanned<LeavesSpec>>,
+}
+
+/// `crown = { centre, radii }`: an ellipsoid (a sphere when the radii are equal).
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct CrownSpec {
+    pub centre: V3,
+    /// Semi-axes, metres; or
+    pub radii: Option<V3>,
+    /// one radius, metres.
+    pub radius: Option<f32>,
+}
+
+/// A venation's `light = { grid, thickness, density, rays, walls }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct SkyLightSpec {
+    /// Grid nodes along x, y, z. Default [12, 12, 12].
+    pub grid: Option<Spanned<[u32; 3]>>,
+    /// The foliage shell's thickness as a fraction of the crown's radii. Default 0.3.
+    pub thickness: Option<Spanned<f64>>,
+    /// Its extinction, 1/m. Default 2.
+    pub density: Option<Spanned<f64>>,
+    /// Rays to the sky per node. Default 64.
+    pub rays: Option<Spanned<u32>>,
+    /// Boxes that block the light, also drawn as props.
+    #[serde(default)]
+    pub walls: Vec<Spanned<WallSpec>>,
+}
+
+/// `{ centre, half, color }`: a box that blocks the light.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    pub centre: V3,
+    pub half: V3,
+    pub color: Option<Spanned<ColorSpec>>,
+}
+
+/// `leaves = { size, color }`.
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct LeavesSpec {
+    pub size: Spanned<f64>,
+    pub color: Option<Spanned<ColorSpec>>,
 }
 
 /// `parabolas = { origin, drops, speed, speed_range, spread_deg, gravity, basin, seed, color, size }`:

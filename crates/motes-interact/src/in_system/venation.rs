@@ -64,6 +64,8 @@ pub struct Venation {
     pub stem: DVec3,
     /// The weights and distances.
     pub rules: VenationRules,
+    /// The light the walkers were created under (a tree's crown), if any: kept to be read.
+    pub light: Option<std::sync::Arc<crate::light_grid::LightGrid>>,
     seeds: Vec<DVec3>,
     walkers: Vec<Walker>,
     network: Network,
@@ -106,6 +108,7 @@ impl Venation {
         Venation {
             stem,
             rules,
+            light: None,
             seeds,
             walkers: Vec::new(),
             network,
