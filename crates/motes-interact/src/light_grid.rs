@@ -177,7 +177,8 @@ impl LightGrid {
 
 /// `count` points in the ellipsoid `centre ± radii`, each candidate (uniform in the volume)
 /// kept with probability E(x) / E_max when a light grid is given; from the stream `seed`.
-/// `None` if the light is so dim that a million candidates per point find too few.
+/// `None` if no light reaches the grid, or if it is so dim in the crown that 1000 candidates
+/// per point (and at most 2·10⁸ in all) find too few.
 #[must_use]
 pub fn crown_points(
     centre: DVec3,
@@ -193,7 +194,7 @@ pub fn crown_points(
     }
     let mut out = Vec::with_capacity(count);
     let mut tries = 0u64;
-    let limit = (count as u64).saturating_mul(1_000_000).max(1_000_000);
+    let limit = (count as u64).saturating_mul(1000).saturating_add(1_000_000).min(200_000_000);
     while out.len() < count {
         tries += 1;
         if tries > limit {
