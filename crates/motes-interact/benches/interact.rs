@@ -3,7 +3,9 @@
 //!   velocity Verlet, in the one `ParticleSystem`) on all threads and on one, with the thermo;
 //! - direct n-body gravity, f32, N = 16,384: the vector kernel against the f64 reference loop;
 //! - Barnes–Hut, N = 50,000, θ = 0.5, particle-steps/s (tree build included), against direct;
-//! - a 100 × 100 cloth, backward Euler in a system: time per step.
+//! - a 100 × 100 cloth, backward Euler in a system: time per step;
+//! - leaf venation (20,000 walkers to the stem) and a tree's growth under a light grid: walkers
+//!   per second of growth to the end, walker-steps/s, on all threads and on one.
 //!
 //! `cargo bench -p motes-interact` (`MOTES_BENCH_SCALE=0.25` for a quick look);
 //! `scripts/peers` runs each beside its peer code (LAMMPS, gcc's C loop, REBOUND).
@@ -77,7 +79,7 @@ fn lj_melt(steps: usize, every: Option<u32>, thermo: Option<usize>) -> f64 {
 fn main() {
     let scale: f64 = std::env::var("MOTES_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let threads = rayon::current_num_threads();
-    // MOTES_BENCH_ONLY=lj|direct|tree|cloth runs one of them.
+    // MOTES_BENCH_ONLY=lj|direct|tree|cloth|venation runs one of them.
     let only = std::env::var("MOTES_BENCH_ONLY").unwrap_or_default();
     let run = |name: &str| only.is_empty() || only == name;
 
@@ -185,4 +187,80 @@ fn main() {
             1e3 * t.elapsed().as_secs_f64() / steps as f64,
         );
     }
+    if run("venation") {
+        let n = ((20_000.0 * scale) as usize).max(2000);
+        let all = venation(n, false);
+        let pool1 = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let one = pool1.install(|| venation(n, false));
+        println!(
+            "leaf venation, {n} walkers on a 1 m × 1.6 m leaf, merge 5 mm: {:.3e} walkers/s grown to the stem ({:.3e} walker-steps/s; {} steps), {threads} threads {:.2}× one",
+            n as f64 / all.0,
+            all.1 / all.0,
+            all.2,
+            one.0 / all.0
+        );
+        let tree = venation(n, true);
+        println!(
+            "tree, {n} walkers in a crown under a 14³ light grid of 96 rays per node: light {:.1} ms, growth {:.3e} walkers/s ({:.3e} walker-steps/s; {} steps)",
+            1e3 * tree.3,
+            n as f64 / tree.0,
+            tree.1 / tree.0,
+            tree.2
+        );
+    }
+}
+
+/// Grows a leaf (or, with `tree`, a crown under a light grid with a wall) of `n` walkers to
+/// the end: (seconds of growth, walker-steps, steps, seconds computing the light).
+fn venation(n: usize, tree: bool) -> (f64, f64, usize, f64) {
+    use motes_interact::in_system::{Venation, VenationRules};
+    use motes_interact::light_grid::{LightGrid, Occluder, Shell, crown_points, sky};
+    let mut light_secs = 0.0;
+    let (seeds, rules) = if tree {
+        let (centre, radii) = (DVec3::new(0.0, 3.2, 0.0), DVec3::new(1.8, 1.4, 1.8));
+        let t = Instant::now();
+        let shell = Shell { centre, radii, thickness: 0.3, density: 2.5 };
+        let wall = Occluder { min: DVec3::new(2.05, 0.0, -4.0), max: DVec3::new(2.35, 7.0, 4.0) };
+        let grid = LightGrid::compute(centre - radii, centre + radii, [14, 14, 14], &shell, &[wall], &sky(96));
+        light_secs = t.elapsed().as_secs_f64();
+        let seeds = crown_points(centre, radii, n, Some(&grid), 5).expect("light in the crown");
+        (
+            seeds,
+            VenationRules {
+                alpha: 0.35,
+                beta_distance: 0.4,
+                speed: 0.5,
+                merge: 0.01,
+                stem_radius: 0.01,
+                ..Default::default()
+            },
+        )
+    } else {
+        let pts: Vec<glam::DVec2> = (0..40)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 40.0;
+                glam::DVec2::new(0.5 * a.sin(), 0.8 - 0.8 * a.cos())
+            })
+            .collect();
+        let o = motes::Outline::new(&pts).expect("an oval");
+        let mut rng = motes::rng::Stream::new(3, 0);
+        let seeds = (0..n).map(|_| o.inside([rng.unit64(), rng.unit64(), rng.unit64()]).extend(0.0)).collect();
+        (
+            seeds,
+            VenationRules { speed: 0.29, merge: 0.005, stem_radius: 0.005, beta_distance: 0.12, ..Default::default() },
+        )
+    };
+    let mut v = Venation::new(seeds, DVec3::ZERO, rules, 0.001);
+    let h = if tree { 0.02 } else { 1.0 / 60.0 };
+    let t = Instant::now();
+    let (mut walker_steps, mut steps) = (n as f64, 0);
+    loop {
+        let left = v.grow(h);
+        steps += 1;
+        if left == 0 || steps > 100_000 {
+            break;
+        }
+        walker_steps += left as f64;
+    }
+    (t.elapsed().as_secs_f64(), walker_steps, steps, light_secs)
 }

@@ -193,8 +193,9 @@ impl Venation {
         let to_stem = self.stem - x;
         let w = to_stem.normalize_or_zero();
         let pos = |n: u32| self.network.positions[n as usize];
-        let g = self.joined.nearest(x, pos, |_| false);
-        let q = self.live.nearest(x, |j| self.walkers[j as usize].at, |j| j == k);
+        let q = self.live.nearest(x, f64::INFINITY, |j| self.walkers[j as usize].at, |j| j == k);
+        // A path matters only if it is nearer than the nearest walker: search no farther.
+        let g = self.joined.nearest(x, q.map_or(f64::INFINITY, |q| q.1), pos, |_| false);
         match (g, q) {
             (Some((n, dg)), q) if q.is_none_or(|(_, dq)| dg < dq) => {
                 let v = (pos(n) - x).normalize_or_zero();
@@ -255,7 +256,7 @@ impl Venation {
                 Some(self.network.root)
             } else {
                 let pos = &self.network.positions;
-                self.joined.nearest(x, |n| pos[n as usize], |_| false).filter(|&(_, d)| d < merge).map(|(n, _)| n)
+                self.joined.nearest(x, merge, |n| pos[n as usize], |_| false).map(|(n, _)| n)
             };
             if let Some(n) = target {
                 // Reached the stem or a path: the trail joins, its size added down to the stem.
@@ -266,10 +267,13 @@ impl Venation {
                 continue;
             }
             let walkers = &self.walkers;
-            let q = self.live.nearest(x, |j| walkers[j as usize].at, |j| j as usize == k || !walkers[j as usize].alive);
-            if let Some((j, d)) = q
-                && d < merge
-            {
+            let q = self.live.nearest(
+                x,
+                merge,
+                |j| walkers[j as usize].at,
+                |j| j as usize == k || !walkers[j as usize].alive,
+            );
+            if let Some((j, _)) = q {
                 // Merge into Q: the trail ends at Q's node, Q carries both sizes on.
                 let j = j as usize;
                 let qn = self.walkers[j].node;
@@ -571,23 +575,31 @@ impl PointGrid {
         self.items.is_empty()
     }
 
-    /// The nearest point to `x` (index, distance) among those `skip` does not skip; ties go to
-    /// the lower index.
-    fn nearest(&self, x: DVec3, pos: impl Fn(u32) -> DVec3, skip: impl Fn(u32) -> bool) -> Option<(u32, f64)> {
+    /// The nearest point to `x` closer than `within` (index, distance) among those `skip`
+    /// does not skip; ties go to the lower index.
+    fn nearest(
+        &self,
+        x: DVec3,
+        within: f64,
+        pos: impl Fn(u32) -> DVec3,
+        skip: impl Fn(u32) -> bool,
+    ) -> Option<(u32, f64)> {
         let mut best: Option<(u32, f64)> = None;
         let consider = |best: &mut Option<(u32, f64)>, i: u32| {
             if skip(i) {
                 return;
             }
             let d = pos(i).distance(x);
-            if best.is_none_or(|(b, bd)| d < bd || (d == bd && i < b)) {
+            if d < within && best.is_none_or(|(b, bd)| d < bd || (d == bd && i < b)) {
                 *best = Some((i, d));
             }
         };
         let c = self.coords(x);
         let max_ring = self.dims.iter().copied().max().unwrap_or(1);
         for r in 0..=max_ring {
-            if best.is_some_and(|(_, d)| (r as f64 - 1.0) * self.cell > d) {
+            // Ring r's points are at least (r − 1) cells away.
+            let bound = (r as f64 - 1.0) * self.cell;
+            if best.is_some_and(|(_, d)| bound > d) || bound >= within {
                 break;
             }
             // A ring's cells cost more than the points: scan them all instead.
