@@ -83,9 +83,19 @@ pub type AnimateSpec = BTreeMap<Spanned<String>, Spanned<TrackSpec>>;
 /// problems go to `ck`.
 pub(crate) fn animations(spec: &AnimateSpec, kind: &ForceKind, key: &str, ck: &mut Checker) -> Vec<Animation> {
     let params = kind.params();
-    let names: Vec<&str> = params.iter().map(|p| p.name).collect();
+    let named = kind.named_params();
+    let mut names: Vec<&str> = params.iter().map(|p| p.name).collect();
+    names.extend(named.iter().map(String::as_str));
     let mut out = Vec::new();
     for (name, track) in spec {
+        // A formula force's own parameters (its `params`): any finite number.
+        if let Some(n) = named.iter().find(|n| *n == name.get_ref()) {
+            let kind = ParamKind::Number(motes::animate::Domain::Any);
+            if let Some(t) = curve(track, kind, &format!("animate.{n}"), ck) {
+                out.push(Animation { param: n.clone().into(), track: t });
+            }
+            continue;
+        }
         // A kind written as a bare value (`gravity = [0, -9.81, 0]`, `linear_drag = 0.2`) names
         // its one parameter by its own key.
         let param = params
@@ -108,7 +118,7 @@ pub(crate) fn animations(spec: &AnimateSpec, kind: &ForceKind, key: &str, ck: &m
             continue;
         };
         if let Some(t) = curve(track, param.kind, &format!("animate.{}", name.get_ref()), ck) {
-            out.push(Animation { param: param.name, track: t });
+            out.push(Animation { param: param.name.into(), track: t });
         }
     }
     out

@@ -121,3 +121,47 @@ fn issue_19_animation_mistakes_are_errors_at_the_line() {
         );
     }
 }
+
+/// A formula force's own `params` follow curves too: `vec3(0, -k, 0)` with k keyed linearly
+/// from 0 to 2 over a second is an acceleration −2t, so a particle dropped at rest reaches
+/// v = −t² = −1 m/s at t = 1 (to the integrator's error, within a step's change), where the
+/// same force with k held at 1 gives −1 m/s only from a constant pull.
+#[test]
+fn issue_19_a_formula_forces_params_animate_by_name() {
+    let text = |animate: &str| {
+        format!(
+            r#"
+[simulation]
+dt = 0.001
+[[emitter]]
+shape = "point"
+speed = 0
+lifetime = 10
+bursts = [{{ count = 1 }}]
+[[force]]
+formula = {{ acceleration = "vec3(0, -k, 0)", params = {{ k = 1.0 }} }}
+{animate}
+"#
+        )
+    };
+    let run = |t: &str| {
+        let mut sys = motes_scene::load_str("formula.toml", t, None).unwrap().system;
+        for _ in 0..1000 {
+            sys.step().unwrap();
+        }
+        sys.particles().velocities()[0].y
+    };
+    let keyed = run(&text("animate.k = [[0, 0], [1, 2]]"));
+    assert!((keyed + 1.0).abs() < 2.0 * 2.0 * 0.001, "{keyed}");
+    // Without the curve the parameter holds its value: −k·t = −1 as well, but through a
+    // constant pull; halfway the two differ (−0.25 against −0.5).
+    let mut sys = motes_scene::load_str("formula.toml", &text("animate.k = [[0, 0], [1, 2]]"), None).unwrap().system;
+    for _ in 0..500 {
+        sys.step().unwrap();
+    }
+    assert!((sys.particles().velocities()[0].y + 0.25).abs() < 4e-3);
+    assert!((run(&text("")) + 1.0).abs() < 2e-3);
+    // An unknown name lists the formula's own parameters among those it can animate.
+    let (_, msg) = error(&text("animate.q = [[0, 0], [1, 2]]"));
+    assert!(msg.contains("no parameter `q`"), "{msg}");
+}

@@ -111,8 +111,9 @@ pub enum Track {
 /// One animated parameter of a force: its name and its curve over simulation time (seconds).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Animation {
-    /// The parameter's name, one of its kind's [`crate::force::ForceLaw::params`].
-    pub param: &'static str,
+    /// The parameter's name, one of its kind's [`crate::force::ForceLaw::params`] or
+    /// [`crate::force::ForceLaw::named_params`].
+    pub param: std::borrow::Cow<'static, str>,
     /// Its values over time.
     pub track: Track,
 }

@@ -34,7 +34,7 @@
 mod compile;
 mod eval;
 
-pub use compile::{ExprError, compile};
+pub use compile::{ExprError, compile, compile_live};
 pub use eval::{Inputs, LANES};
 
 /// The type of a formula's value.
@@ -111,6 +111,9 @@ pub(crate) enum Source {
     Time,
     Dt,
     Rand(u32),
+    /// A live parameter (index into the program's): its value as it is at evaluation, set
+    /// from outside between evaluations (an animated force's curve).
+    Param(u8),
 }
 
 impl Source {
@@ -127,6 +130,9 @@ impl Source {
 
     /// True if a formula in `ctx` can read it.
     pub(crate) fn available_in(self, ctx: Context) -> bool {
+        if matches!(self, Source::Param(_)) {
+            return true;
+        }
         match ctx {
             Context::Particle => true,
             Context::Force => {
@@ -281,6 +287,8 @@ pub struct Program {
     ops: Vec<Op>,
     registers: usize,
     out: [Arg; 4],
+    /// The live parameters (compiled with [`compile_live`]): names and present values.
+    live: Vec<(String, f32)>,
 }
 
 impl Program {
@@ -288,6 +296,16 @@ impl Program {
     #[must_use]
     pub fn source(&self) -> &str {
         &self.source
+    }
+
+    /// The names of its live parameters ([`compile_live`]), in the order given.
+    pub fn live_params(&self) -> impl Iterator<Item = &str> {
+        self.live.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// The value of the live parameter `name`, to be set between evaluations.
+    pub fn live_param_mut(&mut self, name: &str) -> Option<&mut f32> {
+        self.live.iter_mut().find(|(n, _)| n == name).map(|(_, v)| v)
     }
 
     /// The type of its value.

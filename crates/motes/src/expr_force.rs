@@ -2,7 +2,7 @@
 //! (m/s) of the particle's position, velocity, mass and size and of time.
 
 use crate::animate::{Domain, Param, ParamMut};
-use crate::expr::{Context, ExprError, Inputs, LANES, Program, Type, compile};
+use crate::expr::{Context, ExprError, Inputs, LANES, Program, Type, compile_live};
 use crate::force::{ForceClass, ForceInputs, ForceLaw};
 use glam::Vec3;
 
@@ -31,13 +31,14 @@ pub struct ExprForce {
 }
 
 impl ExprForce {
-    /// Compiles `text` as a force of `meaning`, with named constants `params`.
+    /// Compiles `text` as a force of `meaning`, with named parameters `params`: live inputs,
+    /// so that each may follow a curve ([`ForceLaw::param_mut`] by its name).
     ///
     /// # Errors
     /// The formula's mistake, with its place in `text`.
     pub fn new(text: &str, meaning: Meaning, params: &[(String, f32)]) -> Result<ExprForce, ExprError> {
         let ctx = if meaning == Meaning::Velocity { Context::Field } else { Context::Force };
-        Ok(ExprForce { value: compile(text, ctx, params, Type::Vec3)?, meaning, strength: 1.0 })
+        Ok(ExprForce { value: compile_live(text, ctx, params, Type::Vec3)?, meaning, strength: 1.0 })
     }
 
     /// The field's velocity for each of `pos` at `t`, blended into `target` by the strength.
@@ -63,10 +64,14 @@ impl ForceLaw for ExprForce {
     }
 
     fn param_mut(&mut self, name: &str) -> Option<ParamMut<'_>> {
-        Some(match name {
-            "strength" => ParamMut::Number(&mut self.strength),
-            _ => return None,
-        })
+        match name {
+            "strength" => Some(ParamMut::Number(&mut self.strength)),
+            _ => self.value.live_param_mut(name).map(ParamMut::Number),
+        }
+    }
+
+    fn named_params(&self) -> Vec<String> {
+        self.value.live_params().map(str::to_string).collect()
     }
 
     fn class(&self) -> ForceClass {

@@ -79,7 +79,7 @@ impl Force {
     /// loaders refuse them).
     pub fn animate_to(&mut self, t: f32) {
         for a in &self.animate {
-            if let Some(field) = self.kind.param_mut(a.param) {
+            if let Some(field) = self.kind.param_mut(&a.param) {
                 a.write(t, field);
             }
         }
@@ -174,9 +174,16 @@ pub trait ForceLaw: Sized {
         &[]
     }
 
-    /// The field of the parameter `name`, one of [`ForceLaw::params`]. Default none.
+    /// The field of the parameter `name`, one of [`ForceLaw::params`] or
+    /// [`ForceLaw::named_params`]. Default none.
     fn param_mut(&mut self, _name: &str) -> Option<crate::animate::ParamMut<'_>> {
         None
+    }
+
+    /// Numeric parameters the scene named (a formula force's `params`), which may also follow
+    /// curves (any finite value). Default none.
+    fn named_params(&self) -> Vec<String> {
+        Vec::new()
     }
 }
 
@@ -358,6 +365,14 @@ macro_rules! force_kinds {
             pub fn params(&self) -> &'static [crate::animate::Param] {
                 match self {
                     $(ForceKind::$variant(f) => ForceLaw::params(f),)*
+                }
+            }
+
+            /// See [`ForceLaw::named_params`].
+            #[must_use]
+            pub fn named_params(&self) -> Vec<String> {
+                match self {
+                    $(ForceKind::$variant(f) => ForceLaw::named_params(f),)*
                 }
             }
 

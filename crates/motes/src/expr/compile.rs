@@ -35,8 +35,31 @@ fn err<T>(span: Range<usize>, message: impl Into<String>, help: Option<String>) 
 /// A syntax error, an unknown name or function, a type mismatch or an input `ctx` does not
 /// have, with its place in `text`.
 pub fn compile(text: &str, ctx: Context, params: &[(String, f32)], want: Type) -> Result<Program, ExprError> {
+    compile_with(text, ctx, params, want, false)
+}
+
+/// [`compile`], but each of `params` stays a live input instead of a folded constant: its
+/// value is read at every evaluation and may be changed between them
+/// ([`Program::live_param_mut`]: an animated formula force's parameter). At most 255.
+///
+/// # Errors
+/// As [`compile`].
+pub fn compile_live(text: &str, ctx: Context, params: &[(String, f32)], want: Type) -> Result<Program, ExprError> {
+    if params.len() > 255 {
+        return err(0..text.len(), "a formula takes at most 255 live parameters", None);
+    }
+    compile_with(text, ctx, params, want, true)
+}
+
+fn compile_with(
+    text: &str,
+    ctx: Context,
+    params: &[(String, f32)],
+    want: Type,
+    live: bool,
+) -> Result<Program, ExprError> {
     let tokens = lex(text)?;
-    let mut p = Parser { text, tokens, at: 0, ctx, params, ops: Vec::new(), registers: 0, depth: 0 };
+    let mut p = Parser { text, tokens, at: 0, ctx, params, live, ops: Vec::new(), registers: 0, depth: 0 };
     let v = p.ternary()?;
     if let Some(t) = p.tokens.get(p.at) {
         return err(
@@ -62,7 +85,8 @@ pub fn compile(text: &str, ctx: Context, params: &[(String, f32)], want: Type) -
     }
     let mut out = [Arg::K(0.0); 4];
     out[..v.ty.width()].copy_from_slice(&v.c[..v.ty.width()]);
-    Ok(Program { source: text.to_string(), ty: v.ty, ops: p.ops, registers: p.registers, out })
+    let live = if live { params.to_vec() } else { Vec::new() };
+    Ok(Program { source: text.to_string(), ty: v.ty, ops: p.ops, registers: p.registers, out, live })
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -193,6 +217,8 @@ struct Parser<'a> {
     at: usize,
     ctx: Context,
     params: &'a [(String, f32)],
+    /// Parameters are loaded at evaluation, not folded.
+    live: bool,
     ops: Vec<Op>,
     registers: usize,
     /// Brackets and calls open now (bounded, so a hostile formula cannot overflow the stack).
@@ -560,8 +586,12 @@ impl Parser<'_> {
     }
 
     fn name(&mut self, name: &str, span: Range<usize>) -> Result<Val, ExprError> {
-        if let Some((_, v)) = self.params.iter().find(|(n, _)| n == name) {
-            return Ok(Val::scalar(Arg::K(*v), span));
+        if let Some(k) = self.params.iter().position(|(n, _)| n == name) {
+            if !self.live {
+                return Ok(Val::scalar(Arg::K(self.params[k].1), span));
+            }
+            let c = [self.load(Source::Param(k as u8), &span)?, Arg::K(0.0), Arg::K(0.0), Arg::K(0.0)];
+            return Ok(Val { ty: Type::Scalar, c, span });
         }
         let vector = |src: fn(u8) -> Source, w: u8| -> Vec<Source> { (0..w).map(src).collect() };
         let sources: Vec<Source> = match name {

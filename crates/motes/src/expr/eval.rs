@@ -131,7 +131,7 @@ impl Program {
         }
         for op in &self.ops {
             match *op {
-                Op::Load { dst, src } => load(src, inp, lane_mut(regs, dst, n)),
+                Op::Load { dst, src } => load(src, inp, &self.live, lane_mut(regs, dst, n)),
                 Op::LoadVec { dst, src, width } => {
                     let d = &mut regs[dst as usize * LANES..][..width as usize * LANES];
                     load_vec(src, inp, d, n);
@@ -274,7 +274,7 @@ fn load_vec(src: Source, inp: &Inputs<'_>, d: &mut [f32], n: usize) {
     }
 }
 
-fn load(src: Source, inp: &Inputs<'_>, d: &mut [f32]) {
+fn load(src: Source, inp: &Inputs<'_>, live: &[(String, f32)], d: &mut [f32]) {
     let n = d.len();
     match src {
         Source::Pos(c) => d.iter_mut().zip(&inp.pos[..n]).for_each(|(d, v)| *d = v[c as usize]),
@@ -297,6 +297,7 @@ fn load(src: Source, inp: &Inputs<'_>, d: &mut [f32]) {
         }
         Source::Time => d.fill(inp.time),
         Source::Dt => d.fill(inp.dt),
+        Source::Param(k) => d.fill(live.get(k as usize).map_or(0.0, |p| p.1)),
         Source::Rand(k) => {
             let salt = rand_salt(inp.seed, k);
             d.iter_mut().zip(&inp.id[..n]).for_each(|(d, id)| *d = crate::rng::hash_unit(*id, salt));
