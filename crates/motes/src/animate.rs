@@ -97,6 +97,15 @@ pub enum ParamMut<'a> {
     Vector(&'a mut Vec3),
     /// A direction (set normalised).
     Direction(&'a mut Vec3),
+    /// A rate (a velocity) whose accumulated travel the law uses: set to the curve's value,
+    /// and `travel` to (∫₀ᵗ of the curve, t), so that a pattern moving at an animated rate
+    /// is where the rate's history took it (not rate·t).
+    Rate {
+        /// The rate.
+        value: &'a mut Vec3,
+        /// The travel up to time `t` and that time, when the rate follows a curve.
+        travel: &'a mut Option<(Vec3, f32)>,
+    },
 }
 
 /// The curve a parameter follows.
@@ -125,6 +134,10 @@ impl Animation {
         match (field, &self.track) {
             (ParamMut::Number(x), Track::Number(c)) => *x = c.eval(t),
             (ParamMut::Vector(v), Track::Vector(c)) => *v = c.eval(t),
+            (ParamMut::Rate { value, travel }, Track::Vector(c)) => {
+                *value = c.eval(t);
+                *travel = Some((c.integral(t), t));
+            }
             (ParamMut::Direction(v), Track::Vector(c)) => {
                 let d = c.eval(t);
                 let len = d.length();

@@ -19,11 +19,15 @@ pub struct CurlNoise {
     pub scroll: Vec3,
     /// Pattern seed. Default 0.
     pub seed: u32,
+    /// With `scroll` on a curve (`animate.scroll`): how far the pattern has travelled by the
+    /// time it gives, the curve's integral, set at each step's start; the travel at a later
+    /// time t adds scroll·(t − that time). `None` (default): the travel is scroll·t.
+    pub travel: Option<(Vec3, f32)>,
 }
 
 impl Default for CurlNoise {
     fn default() -> Self {
-        CurlNoise { amplitude: 1.0, frequency: 1.0, scroll: Vec3::ZERO, seed: 0 }
+        CurlNoise { amplitude: 1.0, frequency: 1.0, scroll: Vec3::ZERO, seed: 0, travel: None }
     }
 }
 
@@ -99,7 +103,13 @@ impl CurlNoise {
     /// The acceleration at `x` (metres) and time `t` (seconds), m/s².
     #[must_use]
     pub fn acceleration_at(&self, x: Vec3, t: f32) -> Vec3 {
-        let p = x * self.frequency + self.scroll * t;
+        // The pattern's travel: scroll·t, or, with an animated scroll, its integral to the
+        // step's start and the present rate since.
+        let shift = match self.travel {
+            Some((at, t0)) => at + self.scroll * (t - t0),
+            None => self.scroll * t,
+        };
+        let p = x * self.frequency + shift;
         let s = self.seed as u64;
         let (_, g1) = perlin_with_gradient(p, mix64(s));
         let (_, g2) = perlin_with_gradient(p, mix64(s + 1));
@@ -129,7 +139,7 @@ impl crate::force::ForceLaw for CurlNoise {
         Some(match name {
             "amplitude" => ParamMut::Number(&mut self.amplitude),
             "frequency" => ParamMut::Number(&mut self.frequency),
-            "scroll" => ParamMut::Vector(&mut self.scroll),
+            "scroll" => ParamMut::Rate { value: &mut self.scroll, travel: &mut self.travel },
             _ => return None,
         })
     }
@@ -182,7 +192,7 @@ mod tests {
     /// field's own derivatives.
     #[test]
     fn curl_noise_is_divergence_free() {
-        let n = CurlNoise { amplitude: 1.0, frequency: 1.3, scroll: Vec3::ZERO, seed: 4 };
+        let n = CurlNoise { amplitude: 1.0, frequency: 1.3, scroll: Vec3::ZERO, seed: 4, travel: None };
         let mut rng = Stream::new(1, 7);
         let h = 1e-2f32;
         let (mut div_sum, mut grad_sum) = (0.0f64, 0.0f64);

@@ -338,6 +338,36 @@ impl Curve<f32> {
 }
 
 impl Curve<Vec3> {
+    /// ∫₀ᵗ of the curve (units × seconds): a rate's accumulated travel. Each key segment is
+    /// integrated by 3-point Gauss–Legendre, exact for every ease (all are cubic or simpler
+    /// between keys); outside the keys the curve holds its end values.
+    #[must_use]
+    pub fn integral(&self, t: f32) -> Vec3 {
+        let keys = match self {
+            Curve::Constant(v) => return *v * t,
+            Curve::Keys(k) => k,
+        };
+        if t <= 0.0 {
+            return self.eval(0.0) * t;
+        }
+        let (t, first, last) = (f64::from(t), &keys[0], &keys[keys.len() - 1]);
+        let mut total = first.value.as_dvec3() * f64::from(first.t).clamp(0.0, t);
+        const NODES: [(f64, f64); 3] =
+            [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
+        for w in keys.windows(2) {
+            let (a, b) = (f64::from(w[0].t).max(0.0), f64::from(w[1].t).min(t));
+            if b <= a {
+                continue;
+            }
+            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+            for (x, weight) in NODES {
+                total += self.eval((mid + half * x) as f32).as_dvec3() * (weight * half);
+            }
+        }
+        total += last.value.as_dvec3() * (t - f64::from(last.t).max(0.0)).max(0.0);
+        total.as_vec3()
+    }
+
     /// The slope of the curve at `t` (units per second): zero outside the keys and for constants.
     #[must_use]
     pub fn derivative(&self, t: f32) -> Vec3 {

@@ -63,7 +63,13 @@ fn everything_scene() -> ParticleSystem {
             radius: 3.0,
         }),
         ForceKind::AnchorSpring(AnchorSpring { anchor: Vec3::new(0.0, 2.0, 0.0), stiffness: 0.2, damping: 0.01 }),
-        ForceKind::CurlNoise(CurlNoise { amplitude: 2.0, frequency: 0.8, scroll: Vec3::new(0.0, 0.3, 0.0), seed: 1 }),
+        ForceKind::CurlNoise(CurlNoise {
+            amplitude: 2.0,
+            frequency: 0.8,
+            scroll: Vec3::new(0.0, 0.3, 0.0),
+            seed: 1,
+            travel: None,
+        }),
         ForceKind::Vortex(Vortex {
             center: Vec3::ZERO,
             axis: Vec3::Y,

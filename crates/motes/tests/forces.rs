@@ -220,7 +220,7 @@ fn spiral_turns_velocity_at_its_rate() {
 /// Curl-noise turbulence moves particles (it is a real force) and is mass-independent.
 #[test]
 fn curl_noise_accelerates_by_its_field() {
-    let noise = CurlNoise { amplitude: 2.0, frequency: 0.7, scroll: Vec3::ZERO, seed: 3 };
+    let noise = CurlNoise { amplitude: 2.0, frequency: 0.7, scroll: Vec3::ZERO, seed: 3, travel: None };
     let x0 = Vec3::new(0.3, 0.1, -0.2);
     let mut sys = single(x0, Vec3::ZERO, 5.0, 1e-3, Integrator::SymplecticEuler, vec![ForceKind::CurlNoise(noise)]);
     sys.step().unwrap();

@@ -42,6 +42,7 @@ impl ForceEntry for CurlSpec {
             frequency: self.frequency.as_ref().map_or(1.0, |s| ck.positive(s, "frequency", "1/m")),
             scroll: ck.vec(self.scroll, "scroll", at),
             seed: self.seed,
+            travel: None,
         }))
     }
 }
