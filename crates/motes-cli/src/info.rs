@@ -296,7 +296,7 @@ pub fn describe(s: &Scene) -> Vec<String> {
         let animated = if f.animate.is_empty() {
             String::new()
         } else {
-            let names: Vec<&str> = f.animate.iter().map(|a| a.param).collect();
+            let names: Vec<&str> = f.animate.iter().map(|a| a.param.as_ref()).collect();
             format!("; animated: {}", names.join(", "))
         };
         out.push(format!("force: {what} on {}{window}{carried}{animated}", scope(sys, f.scope)));

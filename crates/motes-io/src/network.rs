@@ -2,7 +2,7 @@
 //! thickness at every vertex:
 //! - **OBJ**: `v x y z` per vertex and one `l` line per polyline (Blender, Houdini, MeshLab and
 //!   ParaView import them as curves or edges); each vertex's radius and flow follow it as a
-//!   `# radius flow` comment, and a `.csv` beside it has them as columns.
+//!   `# radius flow` comment (write the CSV too to have them as columns).
 //! - **CSV**: `polyline,vertex,x,y,z,radius,flow`, one row per vertex of each polyline.
 //!
 //! Junction vertices appear in each polyline they end or start, so every polyline is whole.

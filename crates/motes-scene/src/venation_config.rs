@@ -33,6 +33,12 @@ impl NetworkLook {
     #[must_use]
     pub fn meshes(&self, sys: &ParticleSystem) -> Vec<(Surface, Vec4)> {
         let Some(net) = sys.interactions.get(self.interaction).and_then(|i| i.network()) else { return Vec::new() };
+        self.meshes_of(net)
+    }
+
+    /// The meshes of `net` drawn this way.
+    #[must_use]
+    pub fn meshes_of(&self, net: &motes::Network) -> Vec<(Surface, Vec4)> {
         let mut out = vec![(net.tubes(self.sides, self.spacing), self.color)];
         if let Some((size, color)) = self.leaves {
             out.push((net.leaves(size), color));
@@ -40,6 +46,9 @@ impl NetworkLook {
         out
     }
 }
+
+/// The most corners an outline may have (ear clipping is quadratic in them).
+const MAX_CORNERS: usize = 4096;
 
 /// What a venation adds to the scene besides the interaction: props and a network's look.
 #[derive(Default)]
@@ -58,6 +67,23 @@ fn number(ck: &mut Checker, v: &Option<Spanned<f64>>, default: f64, (lo, hi): (f
         ck.error(format!("{what} must be a finite number in [{lo}, {hi}], found {x}"), span_of(v), None);
         None
     }
+}
+
+/// Coordinates beyond this many metres are refused (their f32 particles would overflow).
+const FAR: f64 = 1e6;
+
+/// True if every coordinate of `v` is finite and within [`FAR`]; an error naming `what` at
+/// `at` otherwise.
+fn near(ck: &mut Checker, v: DVec3, what: &str, at: Option<std::ops::Range<usize>>) -> bool {
+    let ok = v.is_finite() && v.abs().max_element() <= FAR;
+    if !ok {
+        ck.error(
+            format!("{what} must be finite and within {FAR:e} m, found [{:e}, {:e}, {:e}]", v.x, v.y, v.z),
+            at,
+            None,
+        );
+    }
+    ok
 }
 
 fn color(ck: &mut Checker, c: &Option<Spanned<ColorSpec>>, default: Vec4) -> Vec4 {
@@ -96,12 +122,10 @@ pub(crate) fn venation(
     ck: &mut Checker,
 ) -> Option<Venation> {
     let at = span_of(&s.walkers);
-    let stem = *s.stem.get_ref();
-    if !stem.iter().all(|c| c.is_finite()) {
-        ck.error(format!("the stem must have finite coordinates, found {stem:?}"), span_of(&s.stem), None);
+    let stem = Vec3::from_array(*s.stem.get_ref()).as_dvec3();
+    if !near(ck, stem, "the stem", span_of(&s.stem)) {
         return None;
     }
-    let stem = Vec3::from_array(stem).as_dvec3();
     let walkers = *s.walkers.get_ref();
     if !(1..=1_000_000).contains(&walkers) {
         ck.error(format!("walkers must be from 1 to 1000000, found {walkers}"), at.clone(), None);
@@ -127,7 +151,28 @@ pub(crate) fn venation(
         }
         n => Some(n.as_ref().map_or(6, |n| *n.get_ref())),
     };
+    let size = s.size.unwrap_or(0.01);
+    if !(size.is_finite() && size > 0.0 && size <= 100.0) {
+        ck.error(format!("the walkers' size must be in (0, 100] m, found {size}"), at.clone(), None);
+        return None;
+    }
     let (Some(rules), Some(radius), Some(sides)) = (rules, radius, sides) else { return None };
+    // Room for the walkers before any work on them (a light grid can take a while).
+    if !crate::interaction_config::fits(ck, sys, u64::from(walkers), "the venation's walkers", at.clone()) {
+        return None;
+    }
+    if s.crown.is_some() {
+        for (given, key) in [(s.on.as_ref().map(span_of), "on"), (s.blade.as_ref().map(span_of), "blade")] {
+            if let Some(span) = given {
+                ck.error(
+                    format!("{key} is for a leaf's outline, not a tree's crown"),
+                    span,
+                    Some("remove it, or give outline instead of crown"),
+                );
+                return None;
+            }
+        }
+    }
     let substep = sys.settings.dt / f64::from(sys.settings.substeps.max(1));
     if rules.speed * substep > rules.merge * (1.0 + 1e-6) {
         ck.warn(
@@ -154,6 +199,17 @@ pub(crate) fn venation(
                 return None;
             }
             let pts: Vec<DVec2> = o.get_ref().iter().map(|p| DVec2::from_array(*p)).collect();
+            if pts.len() > MAX_CORNERS {
+                ck.error(
+                    format!("an outline has at most {MAX_CORNERS} corners, found {}", pts.len()),
+                    span_of(o),
+                    None,
+                );
+                return None;
+            }
+            if !pts.iter().all(|p| near(ck, p.extend(0.0), "an outline corner", span_of(o))) {
+                return None;
+            }
             let outline = match motes::Outline::new(&pts) {
                 Ok(x) => x,
                 Err(e) => {
@@ -202,8 +258,12 @@ pub(crate) fn venation(
                 }
             };
             let centre = Vec3::from_array(cs.centre).as_dvec3();
-            if !(centre.is_finite() && radii.is_finite() && radii.min_element() > 0.0) {
-                ck.error("the crown's centre must be finite and its radii positive", span_of(c), None);
+            if !(near(ck, centre, "the crown's centre", span_of(c)) && near(ck, radii, "the crown's radii", span_of(c)))
+            {
+                return None;
+            }
+            if radii.min_element() <= 0.0 {
+                ck.error(format!("the crown's radii must be positive, found {radii}"), span_of(c), None);
                 return None;
             }
             let light = match &s.light {
@@ -233,18 +293,29 @@ pub(crate) fn venation(
             return None;
         }
     };
-    if !crate::interaction_config::fits(ck, sys, u64::from(walkers), "the venation's walkers", at.clone()) {
-        return None;
-    }
     let mut v = Venation::new(seeds, stem, rules, radius);
     v.light = kept_light;
     let particle = NewParticle {
         color: color(ck, &s.color, Vec4::new(0.9, 1.0, 0.7, 1.0)),
-        size: s.size.unwrap_or(0.01),
+        size,
         tag: crate::interaction_config::tag(k, 0),
         ..Default::default()
     };
-    v.add_to(sys, particle)?;
+    if v.add_to(sys, particle).is_none() {
+        ck.error("the venation's walkers do not fit the system's capacity", at, Some("raise [simulation] capacity"));
+        return None;
+    }
+    // Walkers that another kill removes never reach the stem.
+    let tag = particle.tag;
+    let killed_by_rule = sys.kill_rules.iter().any(|r| r.scope.contains(tag));
+    let killed_by_collider = sys.colliders.iter().any(|c| c.kill && c.scope.contains(tag));
+    if killed_by_rule || killed_by_collider {
+        ck.warn(
+            "a kill rule or a killing collider applies to the venation's walkers: those it removes never reach the stem, and their veins dangle",
+            at,
+            "give the kill `emitters = [...]` that leave the walkers out",
+        );
+    }
     let leaves = match &s.leaves {
         None => None,
         Some(l) => {
@@ -296,12 +367,26 @@ fn light_grid(
         ck.error(format!("rays must be from 1 to 4096, found {rays}"), ls.rays.as_ref().and_then(span_of), None);
         return None;
     }
+    let cost = dims.iter().map(|&d| d as f64).product::<f64>() * f64::from(rays) * (ls.walls.len() as f64 + 1.0);
+    if cost > 2e8 {
+        ck.error(
+            format!("the light grid would cast {cost:.2e} rays against the shell and walls, more than 2e8"),
+            span_of(l),
+            Some("use fewer nodes, rays or walls"),
+        );
+        return None;
+    }
     let mut walls = Vec::new();
     for w in &ls.walls {
         let ws = w.get_ref();
         let (c, h) = (Vec3::from_array(ws.centre), Vec3::from_array(ws.half));
-        if !(c.is_finite() && h.is_finite() && h.min_element() > 0.0) {
-            ck.error("a wall needs a finite centre and positive half extents", span_of(w), None);
+        if !(near(ck, c.as_dvec3(), "a wall's centre", span_of(w))
+            && near(ck, h.as_dvec3(), "a wall's half extents", span_of(w)))
+        {
+            return None;
+        }
+        if h.min_element() <= 0.0 {
+            ck.error("a wall needs positive half extents", span_of(w), None);
             return None;
         }
         walls.push(Occluder { min: (c - h).as_dvec3(), max: (c + h).as_dvec3() });

@@ -102,11 +102,55 @@ fn issue_19_the_tree_grows_fewer_branches_on_the_side_its_wall_shades_by_the_irr
             (east - expected).abs() < 4.0 * sigma,
             "walled {walled}: east share of branches {east:.4}, of light {expected:.4} (σ {sigma:.4})"
         );
+        // What the growth made: junctions (where walkers merged or joined) and the length of
+        // the branches on each side.
+        let into = net.inflows();
+        let junctions: Vec<usize> = (0..net.len()).filter(|&k| into[k] >= 2).collect();
+        let junctions_east =
+            junctions.iter().filter(|&&k| net.positions[k].x > 0.0).count() as f64 / junctions.len() as f64;
+        let (mut len_east, mut len_all) = (0.0, 0.0);
+        for (k, &d) in net.down.iter().enumerate() {
+            if d != motes::network::NONE {
+                let (a, b) = (net.positions[k], net.positions[d as usize]);
+                let l = a.distance(b);
+                len_all += l;
+                if 0.5 * (a.x + b.x) > 0.0 {
+                    len_east += l;
+                }
+            }
+        }
+        let length_east = len_east / len_all;
+        eprintln!(
+            "walled {walled}: east share of light {expected:.4}, of twig ends {east:.4}, of junctions {junctions_east:.4}, of branch length {length_east:.4}"
+        );
+        // The light itself, read off the grid's nodes in the crown: darker on the wall's side.
+        let light = venation(&sys).light.clone().unwrap();
+        let (mut e, mut w) = ((0.0, 0), (0.0, 0));
+        for (i, v) in light.values.iter().enumerate() {
+            let [nx, ny, nz] = light.dims;
+            let f = DVec3::new(
+                (i % nx) as f64 / (nx - 1) as f64,
+                ((i / nx) % ny) as f64 / (ny - 1) as f64,
+                (i / (nx * ny)) as f64 / (nz - 1) as f64,
+            );
+            let x = light.min + (light.max - light.min) * f;
+            if ((x - centre) / radii).length() <= 1.0 && x.x.abs() > 0.2 {
+                let side = if x.x > 0.0 { &mut e } else { &mut w };
+                side.0 += v;
+                side.1 += 1;
+            }
+        }
+        let node_ratio = (e.0 / f64::from(e.1)) / (w.0 / f64::from(w.1));
         if walled {
             assert!(expected < 0.45, "the wall shades the east side: {expected}");
-            eprintln!("east share of light {expected:.4}, of branches {east:.4}");
+            assert!(node_ratio < 0.85, "grid nodes east of the trunk get {node_ratio:.3} of the light of those west");
+            // The growth follows: fewer junctions and less branch length on the shaded side.
+            assert!(junctions_east < 0.47 && (junctions_east - expected).abs() < 0.05, "{junctions_east}");
+            assert!(length_east < 0.47 && (length_east - expected).abs() < 0.06, "{length_east}");
         } else {
             assert!((expected - 0.5).abs() < 0.01, "without the wall the light is even: {expected}");
+            assert!((node_ratio - 1.0).abs() < 0.03, "{node_ratio}");
+            assert!((junctions_east - 0.5).abs() < 0.05 && (length_east - 0.5).abs() < 0.05);
         }
     }
 }

@@ -31,6 +31,8 @@ struct SceneLook {
     props: Vec<f32>,
     /// The props themselves when some move (posed again at each frame's time), else empty.
     moving_props: Vec<motes_scene::PropConfig>,
+    /// How the grown networks are drawn.
+    networks: Vec<motes_scene::NetworkLook>,
     duration: f32,
     fps: f32,
     /// A length that sizes gizmos and walking, metres.
@@ -47,6 +49,8 @@ pub struct ViewerApp {
     camera: ViewCamera,
     gl: Option<Arc<Mutex<(GlView, DrawList)>>>,
     order: Vec<(f32, u32)>,
+    /// The grown networks' triangles, and which published copies they were built from.
+    network_triangles: (Vec<(usize, Arc<motes::Network>)>, Vec<f32>),
     plots: Plots,
     /// The loader's message for the document as it stands, when it does not load.
     pub load_error: Option<String>,
@@ -108,6 +112,7 @@ impl ViewerApp {
             camera,
             gl,
             order: Vec::new(),
+            network_triangles: (Vec::new(), Vec::new()),
             plots: Plots::default(),
             load_error: None,
             warnings,
@@ -533,6 +538,18 @@ impl ViewerApp {
             } else {
                 list.triangles = gizmos::prop_triangles(&look.moving_props, time);
             }
+            if !look.networks.is_empty() {
+                // Rebuilt only when the worker published a changed network.
+                let cache = &mut self.network_triangles;
+                self.worker.with_frame(|f| {
+                    let same = cache.0.len() == f.networks.len()
+                        && cache.0.iter().zip(&f.networks).all(|(a, b)| a.0 == b.0 && Arc::ptr_eq(&a.1, &b.1));
+                    if !same {
+                        *cache = (f.networks.clone(), gizmos::network_triangles(&look.networks, &f.networks));
+                    }
+                });
+                list.triangles.extend_from_slice(&self.network_triangles.1);
+            }
             let order = &mut self.order;
             let sprites = &mut list.sprites;
             let widest = self.worker.with_frame(|f| push_sprites(sprites, order, f, eye, alpha));
@@ -656,6 +673,7 @@ fn look_of(scene: &motes_scene::Scene) -> SceneLook {
         render: r.clone(),
         props: gizmos::prop_triangles(&scene.props, 0.0),
         moving_props: if scene.props.iter().any(|p| p.motion.is_moving()) { scene.props.clone() } else { Vec::new() },
+        networks: scene.networks.clone(),
         duration: scene.duration,
         fps: scene.fps,
         extent,

@@ -259,6 +259,27 @@ pub fn prop_mesh(shape: &PropShape) -> motes_render::Mesh {
     }
 }
 
+/// The grown networks (a venation's veins or branches, with its leaves) as shaded triangles
+/// (x, y, z, nx, ny, nz, r, g, b per vertex), each drawn by the look for its interaction.
+pub fn network_triangles(
+    looks: &[motes_scene::NetworkLook],
+    nets: &[(usize, std::sync::Arc<motes::Network>)],
+) -> Vec<f32> {
+    let mut out = Vec::new();
+    for look in looks {
+        let Some((_, net)) = nets.iter().find(|(k, _)| *k == look.interaction) else { continue };
+        for (mesh, c) in look.meshes_of(net) {
+            for tri in &mesh.triangles {
+                for &v in tri {
+                    let (p, n) = (mesh.positions[v as usize], mesh.normals[v as usize]);
+                    out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, c.x, c.y, c.z]);
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The props as shaded triangles (x, y, z, nx, ny, nz, r, g, b per vertex), posed at time `t`.
 pub fn prop_triangles(props: &[PropConfig], t: f32) -> Vec<f32> {
     let mut out = Vec::new();

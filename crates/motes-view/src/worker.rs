@@ -91,6 +91,9 @@ pub struct Frame {
     pub sizes: Vec<f32>,
     /// Counts up with every published frame.
     pub serial: u64,
+    /// The networks the interactions grow (veins, branches): (interaction index, network),
+    /// a new copy only when one has changed.
+    pub networks: Vec<(usize, Arc<motes::Network>)>,
 }
 
 /// What the worker tells the interface besides frames.
@@ -557,6 +560,15 @@ impl Sim {
                 f.sizes.extend_from_slice(p.sizes());
             }
             f.serial = self.serial;
+            // A network is copied only when it grew or its flows changed (a walker joined).
+            let key = |n: &motes::Network| (n.len(), n.flow.get(n.root as usize).copied().unwrap_or(0.0));
+            let nets: Vec<(usize, &motes::Network)> =
+                self.system.interactions.iter().enumerate().filter_map(|(k, i)| i.network().map(|n| (k, n))).collect();
+            let same = f.networks.len() == nets.len()
+                && f.networks.iter().zip(&nets).all(|((k, a), (j, b))| k == j && key(a) == key(b));
+            if !same {
+                f.networks = nets.into_iter().map(|(k, n)| (k, Arc::new(n.clone()))).collect();
+            }
         }
         if let Some(f) = &*lock(&self.shared.repaint) {
             f();

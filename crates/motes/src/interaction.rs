@@ -122,6 +122,13 @@ pub trait Interaction: Send + Sync + std::fmt::Debug {
     /// [`crate::DeathCause::Interaction`]. Default none.
     fn killed(&mut self, _out: &mut Vec<u32>) {}
 
+    /// After the sub-step: a fault that must stop the run, in words with what to change (a
+    /// growing network past its memory bound). The step then returns a
+    /// [`crate::BlowUp`] with it as the cause. Default none.
+    fn fault(&self) -> Option<String> {
+        None
+    }
+
     /// The branching network of paths the interaction has grown (leaf veins, a tree's
     /// branches), for the renderer and exports. Default none.
     fn network(&self) -> Option<&crate::network::Network> {

@@ -121,36 +121,7 @@ impl Network {
     #[must_use]
     pub fn polylines(&self) -> Vec<Vec<u32>> {
         let into = self.inflows();
-        let connected: Vec<bool> = {
-            // Downstream walks memoised: a node reaches the root if its downstream node does.
-            let mut state = vec![0u8; self.len()]; // 0 unknown, 1 yes, 2 no
-            let mut path = Vec::new();
-            for start in 0..self.len() {
-                let mut n = start as u32;
-                path.clear();
-                let verdict = loop {
-                    if n == self.root {
-                        break 1;
-                    }
-                    if n == NONE {
-                        break 2;
-                    }
-                    match state[n as usize] {
-                        0 if path.len() <= self.len() => {
-                            path.push(n);
-                            n = self.down[n as usize];
-                        }
-                        0 => break 2,
-                        s => break s,
-                    }
-                };
-                for &p in &path {
-                    state[p as usize] = verdict;
-                }
-            }
-            state[self.root as usize] = 1;
-            state.iter().map(|&s| s == 1).collect()
-        };
+        let connected = self.connected();
         let mut lines = Vec::new();
         for start in 0..self.len() as u32 {
             // A polyline starts at every connected node but the root that is not a
@@ -176,8 +147,43 @@ impl Network {
     /// those reaching the root.
     #[must_use]
     pub fn tips(&self) -> Vec<u32> {
-        let into = self.inflows();
-        (0..self.len() as u32).filter(|&n| into[n as usize] == 0 && n != self.root && self.reaches_root(n)).collect()
+        let (into, connected) = (self.inflows(), self.connected());
+        (0..self.len() as u32).filter(|&n| into[n as usize] == 0 && n != self.root && connected[n as usize]).collect()
+    }
+
+    /// For every node, whether it reaches the root downstream: each node's walk is memoised,
+    /// so the whole takes O(nodes).
+    #[must_use]
+    pub fn connected(&self) -> Vec<bool> {
+        let mut state = vec![0u8; self.len()]; // 0 unknown, 1 yes, 2 no
+        let mut path = Vec::new();
+        for start in 0..self.len() {
+            let mut n = start as u32;
+            path.clear();
+            let verdict = loop {
+                if n == self.root {
+                    break 1;
+                }
+                if n == NONE || n as usize >= self.len() {
+                    break 2;
+                }
+                match state[n as usize] {
+                    0 if path.len() <= self.len() => {
+                        path.push(n);
+                        n = self.down[n as usize];
+                    }
+                    0 => break 2,
+                    s => break s,
+                }
+            };
+            for &p in &path {
+                state[p as usize] = verdict;
+            }
+        }
+        if let Some(r) = state.get_mut(self.root as usize) {
+            *r = 1;
+        }
+        state.iter().map(|&s| s == 1).collect()
     }
 
     /// The branches as geometry, lecture 000's "sweeping a disk along the path": a tube of

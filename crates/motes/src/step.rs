@@ -98,6 +98,16 @@ impl ParticleSystem {
         if self.constrain_interactions(t1, parents) {
             self.state.verlet.invalidate();
         }
+        if let Some(cause) = self.interactions.iter().find_map(|i| i.fault()) {
+            self.state.substep_index += 1;
+            let p = &self.state.particles;
+            let (id, position, velocity) = if p.is_empty() {
+                (u64::MAX, glam::Vec3::ZERO, glam::Vec3::ZERO)
+            } else {
+                (p.ids()[0], p.positions()[0], p.velocities()[0])
+            };
+            return Err(BlowUp { time: self.time(), particle: ParticleId(id), position, velocity, cause });
+        }
         self.remove_killed_by_contact(t1);
         self.fire_triggers(t1);
         self.fire_sub_emitters(t0, t1, marks);

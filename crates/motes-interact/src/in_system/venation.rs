@@ -66,6 +66,12 @@ pub struct Venation {
     pub rules: VenationRules,
     /// The light the walkers were created under (a tree's crown), if any: kept to be read.
     pub light: Option<std::sync::Arc<crate::light_grid::LightGrid>>,
+    /// The most network nodes it may grow (about 60 bytes each): past it the run stops with a
+    /// message ([`Interaction::fault`]). Default 2·10⁷.
+    pub max_nodes: usize,
+    /// Walkers whose particles something else removed (a kill rule, a collider): their trails
+    /// never reach the stem.
+    lost: usize,
     seeds: Vec<DVec3>,
     walkers: Vec<Walker>,
     network: Network,
@@ -109,6 +115,8 @@ impl Venation {
             stem,
             rules,
             light: None,
+            max_nodes: 20_000_000,
+            lost: 0,
             seeds,
             walkers: Vec::new(),
             network,
@@ -331,6 +339,17 @@ impl Interaction for Venation {
         out.append(&mut self.dead);
     }
 
+    fn fault(&self) -> Option<String> {
+        (self.network.len() > self.max_nodes).then(|| {
+            format!(
+                "the venation's network passed {} nodes (about {} MiB) with {} walkers still on their way: they are not reaching the stem; raise merge, speed or stem_radius, or use fewer walkers",
+                self.max_nodes,
+                self.max_nodes * 60 >> 20,
+                self.live()
+            )
+        })
+    }
+
     fn network(&self) -> Option<&Network> {
         Some(&self.network)
     }
@@ -355,6 +374,7 @@ impl Interaction for Venation {
             u(&mut b, w.pending.len() as u64);
             w.pending.iter().for_each(|&n| u(&mut b, u64::from(n)));
         }
+        u(&mut b, self.lost as u64);
         b
     }
 
@@ -376,7 +396,7 @@ impl Interaction for Venation {
             let v: Vec<f64> = (0..5).map(|_| r.f64()).collect::<Option<_>>().ok_or_else(bad)?;
             let down = r.u64().ok_or_else(bad)?;
             let j = r.byte().ok_or_else(bad)?;
-            if v.iter().any(|x| !x.is_finite()) || (down >= nodes as u64 && down != u64::from(NONE)) {
+            if v.iter().any(|x| !x.is_finite()) || (down >= nodes as u64 && down != u64::from(NONE)) || j > 1 {
                 return Err(bad());
             }
             net.positions.push(DVec3::new(v[0], v[1], v[2]));
@@ -388,6 +408,10 @@ impl Interaction for Venation {
         if net.positions[0] != self.stem {
             return Err("the checkpoint's venation has another stem than the scene's".into());
         }
+        // The walkers' first nodes follow the root in seed order.
+        if nodes <= self.seeds.len() || self.seeds.iter().enumerate().any(|(k, s)| net.positions[k + 1] != *s) {
+            return Err("the checkpoint's venation started its walkers elsewhere than the scene's".into());
+        }
         let count = r.u64().ok_or_else(bad)? as usize;
         if count != self.seeds.len() {
             return Err("the checkpoint's venation has another number of walkers than the scene's".into());
@@ -396,20 +420,23 @@ impl Interaction for Venation {
         for _ in 0..count {
             let v: Vec<f64> = (0..4).map(|_| r.f64()).collect::<Option<_>>().ok_or_else(bad)?;
             let node = r.u64().ok_or_else(bad)?;
-            let alive = r.byte().ok_or_else(bad)? == 1;
+            let alive = r.byte().ok_or_else(bad)?;
             let n = r.u64().ok_or_else(bad)? as usize;
-            if node >= nodes as u64 || n > nodes {
+            if node >= nodes as u64 || n > nodes || alive > 1 || v.iter().any(|x| !x.is_finite()) || v[3] <= 0.0 {
                 return Err(bad());
             }
+            let alive = alive == 1;
             let pending: Vec<u32> = (0..n)
                 .map(|_| r.u64().filter(|&p| p < nodes as u64).map(|p| p as u32))
                 .collect::<Option<_>>()
                 .ok_or_else(bad)?;
             walkers.push(Walker { at: DVec3::new(v[0], v[1], v[2]), size: v[3], node: node as u32, alive, pending });
         }
-        if r.at != bytes.len() {
+        let lost = r.u64().ok_or_else(bad)? as usize;
+        if r.at != bytes.len() || lost > count {
             return Err(bad());
         }
+        self.lost = lost;
         self.first = first;
         self.network = net;
         self.walkers = walkers;
@@ -426,7 +453,7 @@ impl Interaction for Venation {
     fn describe(&self) -> String {
         let r = &self.rules;
         format!(
-            "venation (lecture 000's plants from particles): {} walkers to the stem at {}, α = {}, D = {} m, γ = {}, {} m/s, merging within {} m; {} left, {} network nodes",
+            "venation (lecture 000's plants from particles): {} walkers to the stem at {}, α = {}, D = {} m, γ = {}, {} m/s, merging within {} m; {} left, {} network nodes{}",
             self.seeds.len(),
             self.stem,
             r.alpha,
@@ -435,7 +462,12 @@ impl Interaction for Venation {
             r.speed,
             r.merge,
             self.live(),
-            self.network.len()
+            self.network.len(),
+            if self.lost > 0 {
+                format!("; {} walkers lost to other kills (their trails do not reach the stem)", self.lost)
+            } else {
+                String::new()
+            }
         )
     }
 
@@ -461,7 +493,10 @@ impl Venation {
             before[k as usize] = Some(self.walkers[k as usize].at);
         }
         for (w, b) in self.walkers.iter_mut().zip(&before) {
-            w.alive &= b.is_some();
+            if w.alive && b.is_none() {
+                w.alive = false;
+                self.lost += 1;
+            }
         }
         self.advance();
         let h = self.h.max(f64::MIN_POSITIVE);
@@ -714,6 +749,36 @@ mod tests {
         let beta = (x.distance(g) / 2.0).min(1.0);
         let dir = 0.2 * w + 0.8 * (beta * gv + (1.0 - beta) * t);
         assert!((v.walkers[1].at - (x + 0.003 * dir)).length() < 1e-14, "{} vs {}", v.walkers[1].at, x + 0.003 * dir);
+    }
+
+    #[test]
+    fn a_network_past_its_node_bound_is_a_fault_naming_the_cause() {
+        let mut v = leaf(200);
+        v.max_nodes = 1000;
+        assert!(v.fault().is_none());
+        while v.network().len() <= 1000 && v.grow(1.0 / 60.0) > 0 {}
+        let msg = v.fault().expect("past the bound");
+        assert!(msg.contains("not reaching the stem"), "{msg}");
+    }
+
+    #[test]
+    fn walkers_whose_particles_vanish_are_counted_lost() {
+        let mut sys = motes::ParticleSystem::new(motes::Settings { dt: 1.0 / 60.0, ..Default::default() });
+        let mut v = leaf(50);
+        v.add_to(&mut sys, NewParticle::default()).unwrap();
+        sys.interactions.push(Box::new(v));
+        sys.step().unwrap();
+        // Something else removes every particle left: those walkers are lost, not arrived.
+        let left = sys.particles().len();
+        assert!(left > 0);
+        sys.kill_rules.push(motes::KillRule {
+            when: motes::KillWhen::Enter(motes::Region::Sphere { center: Vec3::ZERO, radius: 100.0 }),
+            scope: motes::Scope::All,
+        });
+        sys.step().unwrap();
+        let v: &Venation = sys.interactions[0].as_any().unwrap().downcast_ref().unwrap();
+        assert_eq!(v.lost, left);
+        assert!(v.describe().contains(&format!("{left} walkers lost")));
     }
 
     #[test]
