@@ -809,11 +809,23 @@ fn force(f: &ForceSpec, at: Option<Range<usize>>, ck: &mut Checker) -> Option<Fo
     match kinds.len() {
         1 => {
             let (key, kind) = kinds.pop()?;
-            let kind = kind?;
+            let mut kind = kind?;
             let animate = f
                 .animate
                 .as_ref()
                 .map_or_else(Vec::new, |a| crate::animation_config::animations(a.get_ref(), &kind, key, ck));
+            // A formula's animated params are compiled live; the others stay folded.
+            if let ForceKind::Formula(formula) = &mut kind {
+                let named = motes::force::ForceLaw::named_params(formula);
+                let live: Vec<&str> =
+                    animate.iter().map(|a| a.param.as_ref()).filter(|p| named.iter().any(|n| n == p)).collect();
+                if !live.is_empty()
+                    && let Err(e) = formula.make_live(&live)
+                {
+                    ck.error(format!("the formula with its animated params: {}", e.message), at.clone(), None);
+                    return None;
+                }
+            }
             Some(Force { start, end, animate, ..Force::from(kind) })
         }
         0 => {

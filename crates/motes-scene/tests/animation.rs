@@ -161,6 +161,11 @@ formula = {{ acceleration = "vec3(0, -k, 0)", params = {{ k = 1.0 }} }}
     }
     assert!((sys.particles().velocities()[0].y + 0.25).abs() < 4e-3);
     assert!((run(&text("")) + 1.0).abs() < 2e-3);
+    // Only the animated param is compiled live; another stays folded.
+    let two = text("animate.k = [[0, 0], [1, 2]]").replace("params = { k = 1.0 }", "params = { k = 1.0, j = 3.0 }");
+    let sys = motes_scene::load_str("formula.toml", &two, None).unwrap().system;
+    let ForceKind::Formula(f) = &sys.forces[0].kind else { panic!() };
+    assert_eq!(f.value.live_params().collect::<Vec<_>>(), ["k"]);
     // An unknown name lists the formula's own parameters among those it can animate.
     let (_, msg) = error(&text("animate.q = [[0, 0], [1, 2]]"));
     assert!(msg.contains("no parameter `q`"), "{msg}");

@@ -193,6 +193,8 @@ impl ViewerApp {
             Ok(scene) => {
                 self.warnings = scene.warnings_plain();
                 self.look = look_of(&scene);
+                // The networks' look may have changed: build their triangles again.
+                self.network_triangles = (Vec::new(), Vec::new());
                 self.load_error = None;
                 let interactions = interactions_text(&self.doc);
                 let keep_interactions = !restart && interactions == self.interactions_text;
@@ -539,15 +541,15 @@ impl ViewerApp {
                 list.triangles = gizmos::prop_triangles(&look.moving_props, time);
             }
             if !look.networks.is_empty() {
-                // Rebuilt only when the worker published a changed network.
+                // Rebuilt only when the worker published a changed network, outside its lock.
+                let nets = self.worker.with_frame(|f| f.networks.clone());
                 let cache = &mut self.network_triangles;
-                self.worker.with_frame(|f| {
-                    let same = cache.0.len() == f.networks.len()
-                        && cache.0.iter().zip(&f.networks).all(|(a, b)| a.0 == b.0 && Arc::ptr_eq(&a.1, &b.1));
-                    if !same {
-                        *cache = (f.networks.clone(), gizmos::network_triangles(&look.networks, &f.networks));
-                    }
-                });
+                let same = cache.0.len() == nets.len()
+                    && cache.0.iter().zip(&nets).all(|(a, b)| a.0 == b.0 && Arc::ptr_eq(&a.1, &b.1));
+                if !same {
+                    let tris = gizmos::network_triangles(&look.networks, &nets);
+                    *cache = (nets, tris);
+                }
                 list.triangles.extend_from_slice(&self.network_triangles.1);
             }
             let order = &mut self.order;

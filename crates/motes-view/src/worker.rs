@@ -560,8 +560,16 @@ impl Sim {
                 f.sizes.extend_from_slice(p.sizes());
             }
             f.serial = self.serial;
-            // A network is copied only when it grew or its flows changed (a walker joined).
-            let key = |n: &motes::Network| (n.len(), n.flow.get(n.root as usize).copied().unwrap_or(0.0));
+            // A network is copied only when it grew, its flows changed (a walker joined) or an
+            // edit moved its stem or seeds (its first and last nodes).
+            let key = |n: &motes::Network| {
+                (
+                    n.len(),
+                    n.flow.get(n.root as usize).copied().unwrap_or(0.0),
+                    n.positions.first().copied(),
+                    n.positions.last().copied(),
+                )
+            };
             let nets: Vec<(usize, &motes::Network)> =
                 self.system.interactions.iter().enumerate().filter_map(|(k, i)| i.network().map(|n| (k, n))).collect();
             let same = f.networks.len() == nets.len()

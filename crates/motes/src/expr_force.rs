@@ -2,7 +2,7 @@
 //! (m/s) of the particle's position, velocity, mass and size and of time.
 
 use crate::animate::{Domain, Param, ParamMut};
-use crate::expr::{Context, ExprError, Inputs, LANES, Program, Type, compile_live};
+use crate::expr::{Context, ExprError, Inputs, LANES, Program, Type, compile, compile_live};
 use crate::force::{ForceClass, ForceInputs, ForceLaw};
 use glam::Vec3;
 
@@ -28,17 +28,40 @@ pub struct ExprForce {
     /// For [`Meaning::Velocity`]: the blend in [0, 1], 1 sets the velocity to the field.
     /// Default 1.
     pub strength: f32,
+    /// The named parameters it was compiled with.
+    params: Vec<(String, f32)>,
 }
 
 impl ExprForce {
-    /// Compiles `text` as a force of `meaning`, with named parameters `params`: live inputs,
-    /// so that each may follow a curve ([`ForceLaw::param_mut`] by its name).
+    /// Compiles `text` as a force of `meaning`, with named constants `params` (folded in; see
+    /// [`ExprForce::make_live`] for those that follow curves).
     ///
     /// # Errors
     /// The formula's mistake, with its place in `text`.
     pub fn new(text: &str, meaning: Meaning, params: &[(String, f32)]) -> Result<ExprForce, ExprError> {
-        let ctx = if meaning == Meaning::Velocity { Context::Field } else { Context::Force };
-        Ok(ExprForce { value: compile_live(text, ctx, params, Type::Vec3)?, meaning, strength: 1.0 })
+        let ctx = Self::context(meaning);
+        Ok(ExprForce {
+            value: compile(text, ctx, params, Type::Vec3)?,
+            meaning,
+            strength: 1.0,
+            params: params.to_vec(),
+        })
+    }
+
+    fn context(meaning: Meaning) -> Context {
+        if meaning == Meaning::Velocity { Context::Field } else { Context::Force }
+    }
+
+    /// Compiles it again with the params named in `names` as live inputs, read at every
+    /// evaluation, so that each may follow a curve ([`ForceLaw::param_mut`] by its name); the
+    /// others stay folded.
+    ///
+    /// # Errors
+    /// As [`ExprForce::new`].
+    pub fn make_live(&mut self, names: &[&str]) -> Result<(), ExprError> {
+        let text = self.value.source().to_string();
+        self.value = compile_live(&text, Self::context(self.meaning), &self.params, names, Type::Vec3)?;
+        Ok(())
     }
 
     /// The field's velocity for each of `pos` at `t`, blended into `target` by the strength.
@@ -71,7 +94,7 @@ impl ForceLaw for ExprForce {
     }
 
     fn named_params(&self) -> Vec<String> {
-        self.value.live_params().map(str::to_string).collect()
+        self.params.iter().map(|(n, _)| n.clone()).collect()
     }
 
     fn class(&self) -> ForceClass {

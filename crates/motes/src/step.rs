@@ -98,16 +98,6 @@ impl ParticleSystem {
         if self.constrain_interactions(t1, parents) {
             self.state.verlet.invalidate();
         }
-        if let Some(cause) = self.interactions.iter().find_map(|i| i.fault()) {
-            self.state.substep_index += 1;
-            let p = &self.state.particles;
-            let (id, position, velocity) = if p.is_empty() {
-                (u64::MAX, glam::Vec3::ZERO, glam::Vec3::ZERO)
-            } else {
-                (p.ids()[0], p.positions()[0], p.velocities()[0])
-            };
-            return Err(BlowUp { time: self.time(), particle: ParticleId(id), position, velocity, cause });
-        }
         self.remove_killed_by_contact(t1);
         self.fire_triggers(t1);
         self.fire_sub_emitters(t0, t1, marks);
@@ -118,6 +108,10 @@ impl ParticleSystem {
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
         self.record_history();
         self.state.substep_index += 1;
+        // A fault an interaction found (a network past its bound): the sub-step is whole.
+        if let Some(cause) = self.interactions.iter().find_map(|i| i.fault()) {
+            return Err(BlowUp::stopped(self.time(), cause));
+        }
         #[cfg(any(debug_assertions, feature = "validate"))]
         if let Err(e) = self.state.particles.check_invariants() {
             panic!("invariant broken after step {}: {e}", self.state.substep_index);

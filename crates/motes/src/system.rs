@@ -114,8 +114,19 @@ pub struct BlowUp {
     pub cause: String,
 }
 
+impl BlowUp {
+    /// A stop that no one particle caused (an interaction's fault): particle `u64::MAX`.
+    #[must_use]
+    pub fn stopped(time: f64, cause: String) -> Self {
+        BlowUp { time, particle: ParticleId(u64::MAX), position: Vec3::ZERO, velocity: Vec3::ZERO, cause }
+    }
+}
+
 impl std::fmt::Display for BlowUp {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.particle.0 == u64::MAX {
+            return write!(f, "the simulation stopped at t = {:.6} s: {}", self.time, self.cause);
+        }
         write!(
             f,
             "the simulation blew up at t = {:.6} s: particle {} reached position {} and velocity {}. Likely cause: {}",

@@ -344,7 +344,7 @@ impl Interaction for Venation {
             format!(
                 "the venation's network passed {} nodes (about {} MiB) with {} walkers still on their way: they are not reaching the stem; raise merge, speed or stem_radius, or use fewer walkers",
                 self.max_nodes,
-                self.max_nodes * 60 >> 20,
+                (self.max_nodes * 60) >> 20,
                 self.live()
             )
         })

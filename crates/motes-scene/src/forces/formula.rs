@@ -62,6 +62,14 @@ impl ForceEntry for FormulaSpec {
             ck.error("strength is for a velocity field", self.strength.as_ref().and_then(span_of), Some("remove it"));
         }
         let params = params(&self.params, ck);
+        if params.iter().any(|(n, _)| n == "strength") {
+            ck.error(
+                "a formula force's params cannot be named strength (the velocity field's own key)",
+                at,
+                Some("give the param another name"),
+            );
+            return None;
+        }
         match ExprForce::new(text.get_ref(), meaning, &params) {
             Ok(mut f) => {
                 f.strength = ck.unit_interval(&self.strength, "the velocity field's strength", 1.0);

@@ -35,20 +35,28 @@ fn err<T>(span: Range<usize>, message: impl Into<String>, help: Option<String>) 
 /// A syntax error, an unknown name or function, a type mismatch or an input `ctx` does not
 /// have, with its place in `text`.
 pub fn compile(text: &str, ctx: Context, params: &[(String, f32)], want: Type) -> Result<Program, ExprError> {
-    compile_with(text, ctx, params, want, false)
+    compile_with(text, ctx, params, want, &[])
 }
 
-/// [`compile`], but each of `params` stays a live input instead of a folded constant: its
-/// value is read at every evaluation and may be changed between them
-/// ([`Program::live_param_mut`]: an animated formula force's parameter). At most 255.
+/// [`compile`], but the params named in `live` stay live inputs instead of folded constants:
+/// each is read at every evaluation and may be changed between them
+/// ([`Program::live_param_mut`]: an animated formula force's parameter); the others are folded
+/// as [`compile`] folds them. At most 255 live.
 ///
 /// # Errors
 /// As [`compile`].
-pub fn compile_live(text: &str, ctx: Context, params: &[(String, f32)], want: Type) -> Result<Program, ExprError> {
-    if params.len() > 255 {
+pub fn compile_live(
+    text: &str,
+    ctx: Context,
+    params: &[(String, f32)],
+    live: &[&str],
+    want: Type,
+) -> Result<Program, ExprError> {
+    let mask: Vec<bool> = params.iter().map(|(n, _)| live.contains(&n.as_str())).collect();
+    if mask.iter().filter(|&&m| m).count() > 255 {
         return err(0..text.len(), "a formula takes at most 255 live parameters", None);
     }
-    compile_with(text, ctx, params, want, true)
+    compile_with(text, ctx, params, want, &mask)
 }
 
 fn compile_with(
@@ -56,7 +64,7 @@ fn compile_with(
     ctx: Context,
     params: &[(String, f32)],
     want: Type,
-    live: bool,
+    live: &[bool],
 ) -> Result<Program, ExprError> {
     let tokens = lex(text)?;
     let mut p = Parser { text, tokens, at: 0, ctx, params, live, ops: Vec::new(), registers: 0, depth: 0 };
@@ -85,7 +93,7 @@ fn compile_with(
     }
     let mut out = [Arg::K(0.0); 4];
     out[..v.ty.width()].copy_from_slice(&v.c[..v.ty.width()]);
-    let live = if live { params.to_vec() } else { Vec::new() };
+    let live = params.iter().zip(live).filter(|(_, l)| **l).map(|(p, _)| p.clone()).collect();
     Ok(Program { source: text.to_string(), ty: v.ty, ops: p.ops, registers: p.registers, out, live })
 }
 
@@ -217,8 +225,8 @@ struct Parser<'a> {
     at: usize,
     ctx: Context,
     params: &'a [(String, f32)],
-    /// Parameters are loaded at evaluation, not folded.
-    live: bool,
+    /// Which parameters are loaded at evaluation, not folded (none if shorter).
+    live: &'a [bool],
     ops: Vec<Op>,
     registers: usize,
     /// Brackets and calls open now (bounded, so a hostile formula cannot overflow the stack).
@@ -587,10 +595,12 @@ impl Parser<'_> {
 
     fn name(&mut self, name: &str, span: Range<usize>) -> Result<Val, ExprError> {
         if let Some(k) = self.params.iter().position(|(n, _)| n == name) {
-            if !self.live {
+            if !self.live.get(k).copied().unwrap_or(false) {
                 return Ok(Val::scalar(Arg::K(self.params[k].1), span));
             }
-            let c = [self.load(Source::Param(k as u8), &span)?, Arg::K(0.0), Arg::K(0.0), Arg::K(0.0)];
+            // Its place among the live ones.
+            let slot = self.live[..k].iter().filter(|&&l| l).count() as u8;
+            let c = [self.load(Source::Param(slot), &span)?, Arg::K(0.0), Arg::K(0.0), Arg::K(0.0)];
             return Ok(Val { ty: Type::Scalar, c, span });
         }
         let vector = |src: fn(u8) -> Source, w: u8| -> Vec<Source> { (0..w).map(src).collect() };
