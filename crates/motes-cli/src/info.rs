@@ -128,6 +128,7 @@ fn style(s: RenderStyle) -> String {
         RenderStyle::Splats => "round splats".into(),
         RenderStyle::Stretched { seconds } => format!("streaks over {} s of motion", num(seconds)),
         RenderStyle::Trails => "trails".into(),
+        RenderStyle::Ribbons { taper } => format!("ribbons tapering to {taper} of their width"),
         RenderStyle::MetaballSurface { threshold } => format!("a metaball surface at {}", num(threshold)),
         RenderStyle::MetaballDensity { density } => format!("metaball density {}", num(density)),
         RenderStyle::Sprites => "textured sprites".into(),

@@ -123,6 +123,7 @@ fn style(s: RenderStyle) -> Style {
         RenderStyle::Splats => Style::Splat,
         RenderStyle::Stretched { seconds } => Style::Stretched { factor: seconds },
         RenderStyle::Trails => Style::Trail,
+        RenderStyle::Ribbons { taper } => Style::Ribbon { taper },
         RenderStyle::MetaballSurface { threshold } => Style::Metaballs(motes_render::BlobMode::Surface { threshold }),
         RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
         RenderStyle::Sprites => Style::Sprite,
@@ -259,7 +260,10 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let mut scene = frames::load(&a.sim, a.quiet)?;
     let out = output_kind(&a.out)?;
     let (camera, s) = settings(&scene.render, a)?;
-    if matches!(s.style, Style::Trail) && scene.system.particles().history_len().is_none() {
+    let needs_history = |st: Style| matches!(st, Style::Trail | Style::Ribbon { .. });
+    if (needs_history(s.style) || s.layers.iter().any(|l| needs_history(l.style)))
+        && scene.system.particles().history_len().is_none()
+    {
         scene.system.particles_mut().enable_history(8);
     }
     let pool = frames::pool(a.sim.threads)?;

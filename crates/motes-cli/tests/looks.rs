@@ -64,3 +64,32 @@ fn issue_16_soft_particles_fade_into_a_prop_from_a_scene_file() {
     let soft = total(&frame("soft", 0.0, &format!("soft = 2{prop}"), "1"));
     assert!(hard > 1000 && soft * 10 < hard * 7, "hard {hard}, soft {soft}");
 }
+
+/// `style = "ribbons"` from a scene file: a particle flying at 8 m/s with a 30-step history
+/// draws a strip behind it (2.4 m, 38 px at 16 px/m), where round splats draw only the particle.
+#[test]
+fn issue_16_ribbons_from_a_scene_file_draw_a_strip_through_the_history() {
+    let base = BASE
+        .replace("[simulation]\ndt = 0.01", "[simulation]\ndt = 0.01\ntrail = 30")
+        .replace("size = 0.8", "size = 0.3");
+    let d = temp_dir("looks-ribbon");
+    let draw = |name: &str, extra: &str| {
+        let scene = d.join(format!("{name}.toml"));
+        std::fs::write(&scene, format!("{}{extra}\n", base.replace("SPEED", "8"))).unwrap();
+        let png = d.join(format!("{name}.png"));
+        let out = motes(&["render", scene.to_str().unwrap(), "--out", png.to_str().unwrap(), "--time", "0.3", "-q"]);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let mut rd =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap())).read_info().unwrap();
+        let mut buf = vec![0; rd.output_buffer_size().unwrap()];
+        let info = rd.next_frame(&mut buf).unwrap();
+        buf[..info.buffer_size()].chunks(4).map(|p| p[0]).collect::<Vec<u8>>()
+    };
+    let (dot, ribbon) = (draw("dot", ""), draw("ribbon", "style = \"ribbons\"\ntaper = 0.3"));
+    assert!(lit_columns(&ribbon) >= lit_columns(&dot) + 28, "{} {}", lit_columns(&dot), lit_columns(&ribbon));
+    // It tapers: more rows lit near the head than near the tail.
+    let rows = |img: &[u8], x: usize| (0..64).filter(|&y| img[y * 96 + x] > 8).count();
+    let lit: Vec<usize> = (0..96).filter(|&x| rows(&ribbon, x) > 0).collect();
+    let (tail, head) = (lit[2], lit[lit.len() - 4]);
+    assert!(rows(&ribbon, head) > rows(&ribbon, tail), "head {} tail {}", rows(&ribbon, head), rows(&ribbon, tail));
+}

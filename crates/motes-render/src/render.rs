@@ -30,6 +30,13 @@ pub enum Style {
     },
     /// A splat with a trail through the particle's position history, fading with age.
     Trail,
+    /// A ribbon: a strip through the particle's position history facing the camera, as wide as
+    /// the particle at its head and `taper` of that at its tail, its alpha falling to 0 there;
+    /// with a texture, u runs along it (0 at the head, 1 at the tail) and v across it.
+    Ribbon {
+        /// The width at the tail over the width at the head. Default 0.25.
+        taper: f32,
+    },
     /// Blobby objects: every particle a metaball of radius `size`, ray cast (lecture 000).
     Metaballs(crate::metaballs::BlobMode),
     /// The settings' texture on a square of the particle's size, turned by its rotation and
@@ -227,6 +234,8 @@ struct Prim {
     /// Its layer's blend (0 alpha, 1 additive) and texture (see [`Look`]), where layers are.
     mode: u8,
     tex: u8,
+    /// A ribbon segment's half-width at `b`, pixels (else unused).
+    r1: f32,
 }
 
 /// What a primitive's footprint is.
@@ -238,6 +247,9 @@ enum Kind {
     Square,
     /// A textured square, rotated.
     Sprite,
+    /// A ribbon segment from `a` (half-width `r`, texture u `rot`) to `b` (half-width `r1`,
+    /// texture u `frame`), cut square at both ends so that segments abut.
+    Ribbon,
 }
 
 /// A primitive that draws nothing (behind the camera).
@@ -252,6 +264,7 @@ const HIDDEN: Prim = Prim {
     kind: Kind::Round,
     mode: 0,
     tex: 0,
+    r1: 0.0,
 };
 
 /// Screen tiles are this many pixels square.
@@ -460,7 +473,12 @@ impl Renderer {
 /// The tiles a primitive's bounding box touches, row by row.
 fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> impl Iterator<Item = u32> {
     // A turned sprite reaches √2 of its half-side from the centre.
-    let reach = if p.kind == Kind::Sprite { p.r * 1.4143 } else { p.r };
+    let reach = match p.kind {
+        Kind::Sprite => p.r * 1.4143,
+        // The anti-aliased edge reaches half a pixel beyond the half-width.
+        Kind::Ribbon => p.r.max(p.r1) + 1.0,
+        _ => p.r,
+    };
     let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
     let visible = p.r >= 0.0 && !(hi.x < 0.0 || hi.y < 0.0 || lo.x >= w as f32 || lo.y >= h as f32);
     let (tx0, ty0) = ((lo.x.max(0.0) as u32) / TILE, (lo.y.max(0.0) as u32) / TILE);
@@ -487,7 +505,8 @@ fn project(
 ) {
     let history = p.history_len().unwrap_or(0);
     let shown = |i: usize| culled.is_empty() || !culled.get(p.tags()[i] as usize).copied().unwrap_or(false);
-    let trails = s.style == Style::Trail || s.layers.iter().any(|l| l.style == Style::Trail);
+    let many = |st: Style| matches!(st, Style::Trail | Style::Ribbon { .. });
+    let trails = many(s.style) || s.layers.iter().any(|l| many(l.style));
     if trails || culled.iter().any(|c| *c) {
         // Several primitives per particle, or none for the culled: only what is drawn is
         // written (in store order, so the sort breaks ties as it would without culling).
@@ -550,6 +569,7 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             kind: Kind::Square,
             mode,
             tex,
+            r1: 0.0,
         }),
         Style::Splat if s.motion_blur > 0.0 => {
             // Motion blur: the splat smeared over the path of the shutter's interval, its light
@@ -560,7 +580,19 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             let len = (b - here).length();
             let disc = std::f32::consts::PI * r * r / 3.0;
             let color = color * (disc / (disc + 16.0 * r * len / 15.0));
-            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex });
+            out.push(Prim {
+                a: here,
+                b,
+                r,
+                color,
+                depth: c.depth,
+                rot: 0.0,
+                frame: 0.0,
+                kind: Kind::Round,
+                mode,
+                tex,
+                r1: 0.0,
+            });
         }
         Style::Splat => out.push(Prim {
             a: here,
@@ -573,11 +605,24 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             kind: Kind::Round,
             mode,
             tex,
+            r1: 0.0,
         }),
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
-            out.push(Prim { a: here, b, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex });
+            out.push(Prim {
+                a: here,
+                b,
+                r,
+                color,
+                depth: c.depth,
+                rot: 0.0,
+                frame: 0.0,
+                kind: Kind::Round,
+                mode,
+                tex,
+                r1: 0.0,
+            });
         }
         Style::Metaballs(_) => {}
         Style::Sprite => out.push(Prim {
@@ -591,14 +636,70 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             kind: Kind::Sprite,
             mode,
             tex,
+            r1: 0.0,
         }),
+        Style::Ribbon { taper } => {
+            let s_min = s.min_radius_px;
+            // Segments between history points at least MERGE_PX apart (nearer points are
+            // skipped; the last one always ends the ribbon), each a strip from the width and
+            // texture u at its start to those at its end, its alpha the mean of its ends'.
+            let n = history.max(1) as f32;
+            // Half-width in pixels at a point `px_per_m` deep and `s` along (0 head, 1 tail).
+            let world = 0.5 * p.sizes()[i] * look.size_scale;
+            let width = |s: f32, px_per_m: f32| (world * px_per_m).max(s_min) * (1.0 + (taper - 1.0) * s);
+            let mut from = (here, c.depth, r, 0.0f32);
+            let mut pending: Option<(Vec2, f32, f32, f32)> = None;
+            let push = |from: (Vec2, f32, f32, f32), to: (Vec2, f32, f32, f32), out: &mut Vec<Prim>| {
+                let fade = 1.0 - 0.5 * (from.3 + to.2);
+                out.push(Prim {
+                    a: from.0,
+                    b: to.0,
+                    r: from.2,
+                    r1: width(to.2, to.3),
+                    color: color * fade,
+                    depth: 0.5 * (from.1 + to.1),
+                    rot: from.3,
+                    frame: to.2,
+                    kind: Kind::Ribbon,
+                    mode,
+                    tex,
+                });
+            };
+            for (j, h) in p.history(i).enumerate().skip(1) {
+                let Some(q) = view.project(h) else { break };
+                let (pt, sj) = (Vec2::new(q.x, q.y), j as f32 / n);
+                if (pt - from.0).length() < MERGE_PX {
+                    pending = Some((pt, q.depth, sj, q.px_per_m));
+                    continue;
+                }
+                push(from, (pt, q.depth, sj, q.px_per_m), out);
+                from = (pt, q.depth, width(sj, q.px_per_m), sj);
+                pending = None;
+            }
+            if let Some(to) = pending
+                && (to.0 - from.0).length() > 0.25
+            {
+                push(from, to, out);
+            }
+        }
         Style::Trail => {
             // Segments shorter than a pixel or so are merged into one capsule with the same
             // light: each segment's colour weighted by its footprint (πr² + 2rL), over the
             // merged footprint. The head's disc joins the first capsule when that is short;
             // long trails are drawn head and segment by segment.
-            let head =
-                Prim { a: here, b: here, r, color, depth: c.depth, rot: 0.0, frame: 0.0, kind: Kind::Round, mode, tex };
+            let head = Prim {
+                a: here,
+                b: here,
+                r,
+                color,
+                depth: c.depth,
+                rot: 0.0,
+                frame: 0.0,
+                kind: Kind::Round,
+                mode,
+                tex,
+                r1: 0.0,
+            };
             let mut head_pending = true;
             let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
             let flush = |run: &TrailRun, out: &mut Vec<Prim>, head_pending: &mut bool| {
@@ -672,6 +773,7 @@ impl TrailRun {
             kind: Kind::Round,
             mode,
             tex,
+            r1: 0.0,
         })
     }
 }
@@ -836,6 +938,49 @@ fn blend_tile_with<const MODE: u8>(
                     if src.w > 0.0 || MODE == 1 {
                         blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth));
                     }
+                }
+            }
+        } else if p.kind == Kind::Ribbon {
+            // Square-cut strips: a pixel belongs to the segment whose span along its axis holds
+            // it (t in [0, 1)), within the half-width there, with a one-pixel soft edge.
+            let ab = p.b - p.a;
+            let len2 = ab.length_squared();
+            if len2 <= 0.0 {
+                continue;
+            }
+            let inv_len2 = 1.0 / len2;
+            let reach = p.r.max(p.r1) + 1.0;
+            let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
+            let px0 = (lo.x.floor().max(x0 as f32) as u32).max(x0);
+            let px1 = ((hi.x.ceil() as i64).clamp(x0 as i64, x1 as i64)) as u32;
+            let py0 = ((lo.y.floor() - y_base as f32).max(0.0) as u32).min(rows);
+            let py1 = ((hi.y.ceil() - y_base as f32).clamp(0.0, rows as f32)) as u32;
+            for y in py0..py1 {
+                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
+                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
+                let qy = (y + y_base) as f32 + 0.5 - p.a.y;
+                for x in px0..px1 {
+                    let q = Vec2::new(x as f32 + 0.5 - p.a.x, qy);
+                    let t = q.dot(ab) * inv_len2;
+                    if !(0.0..1.0).contains(&t) {
+                        continue;
+                    }
+                    let d = (q - ab * t).length();
+                    let half = p.r + (p.r1 - p.r) * t;
+                    let cov = (half - d + 0.5).clamp(0.0, 1.0);
+                    let prop = zrow[x as usize];
+                    if cov <= 0.0 || prop <= p.depth {
+                        continue;
+                    }
+                    let src = match tex {
+                        Some(tx) => {
+                            let side = if ab.perp_dot(q) >= 0.0 { 1.0 } else { -1.0 };
+                            let v = (0.5 + 0.5 * side * d / half.max(1e-6)).clamp(0.0, 1.0);
+                            tx.sample((p.rot + (p.frame - p.rot) * t).clamp(0.0, 1.0), v) * p.color
+                        }
+                        None => p.color,
+                    };
+                    blend_pixel::<MODE>(&mut row[x as usize], src, cov * fade(prop, p.depth));
                 }
             }
         } else if p.kind == Kind::Round && p.a == p.b {

@@ -180,6 +180,31 @@ fn trails() {
     check("trails", &img, s.tone);
 }
 
+/// Ribbons through the same histories: strips tapering to a quarter, their alpha falling.
+#[test]
+fn ribbons() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.02, capacity: 100, ..Default::default() });
+    sys.particles_mut().enable_history(12);
+    for k in 0..5 {
+        let y = -1.2 + 0.6 * k as f32;
+        sys.add_particle(NewParticle {
+            position: Vec3::new(-1.8, y, 0.0),
+            velocity: Vec3::new(6.0, 3.0, 0.0),
+            color: Vec4::new(0.3, 0.9, 1.0, 1.0),
+            size: 0.12,
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    sys.forces.push(ForceKind::Gravity(Vec3::new(0.0, -30.0, 0.0)).into());
+    for _ in 0..12 {
+        sys.step().unwrap();
+    }
+    let s = RenderSettings { style: Style::Ribbon { taper: 0.25 }, ..settings() };
+    let img = render(sys.particles(), &camera(), 0.0, &s);
+    check("ribbons", &img, s.tone);
+}
+
 fn blobs() -> ParticleSystem {
     let colors = [Vec4::new(1.0, 0.3, 0.2, 1.0), Vec4::new(0.3, 0.8, 0.3, 1.0), Vec4::new(0.2, 0.4, 1.0, 1.0)];
     let ps: Vec<NewParticle> = (0..6)

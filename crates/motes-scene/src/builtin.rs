@@ -190,6 +190,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../scenes/tree.toml"),
     ),
     (
+        "streamers",
+        "ribbons: streamers thrown up from a ring, curling in turbulence, each a strip through its history",
+        include_str!("../../../scenes/streamers.toml"),
+    ),
+    (
         "surfaces",
         "lecture 001's procedural surfaces (ruled, Coons, revolution, tube, Platonic) as colliding props",
         include_str!("../../../scenes/surfaces.toml"),

@@ -78,6 +78,11 @@ pub enum RenderStyle {
     },
     /// Splats with trails through the position history.
     Trails,
+    /// Camera-facing strips through the position history, tapering to `taper` of the width.
+    Ribbons {
+        /// The width at the tail over the width at the head.
+        taper: f32,
+    },
     /// Metaballs: the shaded implicit surface at `threshold`.
     MetaballSurface {
         /// Iso-value in (0, 1).
@@ -353,6 +358,7 @@ fn style(
     stretch: Option<f32>,
     threshold: Option<f32>,
     density: Option<f32>,
+    taper: Option<f32>,
     ck: &mut Checker,
 ) -> RenderStyle {
     match s.get_ref().as_str() {
@@ -360,6 +366,19 @@ fn style(
         "splats" => RenderStyle::Splats,
         "stretched" => RenderStyle::Stretched { seconds: stretch.unwrap_or(0.05) },
         "trails" => RenderStyle::Trails,
+        "ribbons" => RenderStyle::Ribbons {
+            taper: match taper {
+                Some(t) if !(t.is_finite() && (0.0..=4.0).contains(&t)) => {
+                    ck.error(
+                        format!("taper must be from 0 to 4 (the tail's width over the head's), found {t}"),
+                        span_of(s),
+                        None,
+                    );
+                    0.25
+                }
+                t => t.unwrap_or(0.25),
+            },
+        },
         "metaballs" => RenderStyle::MetaballSurface { threshold: threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
         "metaballs-density" => RenderStyle::MetaballDensity { density: density.unwrap_or(4.0).max(0.0) },
         "sprites" => RenderStyle::Sprites,
@@ -404,10 +423,10 @@ pub struct BloomConfig {
 
 /// The styles `[render] style` takes; a `[[layer]]` takes those before the metaballs
 /// ([`LAYER_STYLES`]). The schema's choices and the errors' hints both read these.
-pub const RENDER_STYLES: [&str; 7] =
-    ["points", "sprites", "splats", "stretched", "trails", "metaballs", "metaballs-density"];
+pub const RENDER_STYLES: [&str; 8] =
+    ["points", "sprites", "splats", "stretched", "trails", "ribbons", "metaballs", "metaballs-density"];
 /// The styles of a `[[layer]]`: metaballs are a whole scene's.
-pub const LAYER_STYLES: [&str; 5] = ["points", "sprites", "splats", "stretched", "trails"];
+pub const LAYER_STYLES: [&str; 6] = ["points", "sprites", "splats", "stretched", "trails", "ribbons"];
 /// The blends of `[render]`; a layer takes the first two.
 pub const BLENDS: [&str; 3] = ["alpha", "additive", "opaque"];
 
@@ -432,7 +451,8 @@ fn blend(b: &Spanned<String>, ck: &mut Checker) -> RenderBlend {
 /// soft depth it does not set).
 pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, render: &RenderConfig, ck: &mut Checker) -> LayerConfig {
     let scope = crate::convert::scope_of(sys, &Some(l.emitters.clone()), ck);
-    let style = l.style.as_ref().map_or(RenderStyle::Splats, |s| style(s, l.point_pixels, l.stretch, None, None, ck));
+    let style =
+        l.style.as_ref().map_or(RenderStyle::Splats, |s| style(s, l.point_pixels, l.stretch, None, None, l.taper, ck));
     if matches!(style, RenderStyle::MetaballSurface { .. } | RenderStyle::MetaballDensity { .. }) {
         ck.error(
             "a layer cannot be drawn as metaballs",
@@ -487,7 +507,7 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
         c.background = ck.color(b.get_ref(), span_of(b));
     }
     if let Some(s) = &r.style {
-        c.style = style(s, r.point_pixels, r.stretch, r.threshold, r.density, ck);
+        c.style = style(s, r.point_pixels, r.stretch, r.threshold, r.density, r.taper, ck);
     }
     if let Some(b) = &r.blend {
         c.blend = blend(b, ck);

@@ -318,6 +318,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.height", k("px", 64.0, 2160.0, false, "image height")),
     ("render.size_scale", k("", 0.1, 10.0, true, "drawn size over the particle's size")),
     ("render.stretch", k("s", 0.0, 0.5, false, "motion stretch")),
+    ("render.taper", k("", 0.0, 4.0, false, "ribbons: the tail's width over the head's")),
     ("render.point_pixels", k("px", 1.0, 16.0, false, "point size")),
     ("render.threshold", k("", 0.0, 1.0, false, "metaball iso level")),
     ("render.density", k("", 0.0, 20.0, false, "metaball density")),
@@ -404,6 +405,7 @@ const KEYS: &[(&str, KeyInfo)] = &[
     // [[layer]]
     ("layer.size_scale", k("", 0.1, 10.0, true, "the layer's drawn size over the particle's size")),
     ("layer.stretch", k("s", 0.0, 0.5, false, "the layer's motion stretch")),
+    ("layer.taper", k("", 0.0, 4.0, false, "the layer's ribbons: the tail's width over the head's")),
     ("layer.point_pixels", k("px", 1.0, 16.0, false, "the layer's point size")),
 ];
 

@@ -553,6 +553,8 @@ pub struct LayerSpec {
     pub size_scale: Option<Spanned<f32>>,
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
+    /// Ribbons: the width at the tail over the width at the head. Default 0.25.
+    pub taper: Option<f32>,
     pub texture: Option<Spanned<String>>,
     /// How much the particle's colour tints its sprite's texture, in [0, 1] (Xcode's colour
     /// blend factor).
@@ -574,6 +576,8 @@ pub struct RenderSpec {
     pub size_scale: Option<Spanned<f32>>,
     pub stretch: Option<f32>,
     pub point_pixels: Option<f32>,
+    /// Ribbons: the width at the tail over the width at the head. Default 0.25.
+    pub taper: Option<f32>,
     pub threshold: Option<f32>,
     pub texture: Option<Spanned<String>>,
     /// How much the particle's colour tints its sprite's texture, in [0, 1].
