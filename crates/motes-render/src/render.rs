@@ -236,6 +236,10 @@ struct Prim {
     tex: u8,
     /// A ribbon segment's half-width at `b`, pixels (else unused).
     r1: f32,
+    /// A ribbon segment's cuts at `a` and `b`: the directions (angles, radians) whose normal
+    /// lines bound it there (its own direction for a square cut, the bisector at a mitre).
+    cut_a: f32,
+    cut_b: f32,
 }
 
 /// What a primitive's footprint is.
@@ -265,6 +269,8 @@ const HIDDEN: Prim = Prim {
     mode: 0,
     tex: 0,
     r1: 0.0,
+    cut_a: 0.0,
+    cut_b: 0.0,
 };
 
 /// Screen tiles are this many pixels square.
@@ -475,8 +481,8 @@ fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> impl Iterat
     // A turned sprite reaches √2 of its half-side from the centre.
     let reach = match p.kind {
         Kind::Sprite => p.r * 1.4143,
-        // The anti-aliased edge reaches half a pixel beyond the half-width.
-        Kind::Ribbon => p.r.max(p.r1) + 1.0,
+        // A mitre reaches up to twice the half-width past the ends; the soft edge a pixel.
+        Kind::Ribbon => 2.0 * p.r.max(p.r1) + 1.0,
         _ => p.r,
     };
     let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
@@ -570,6 +576,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             mode,
             tex,
             r1: 0.0,
+            cut_a: 0.0,
+            cut_b: 0.0,
         }),
         Style::Splat if s.motion_blur > 0.0 => {
             // Motion blur: the splat smeared over the path of the shutter's interval, its light
@@ -592,6 +600,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
                 mode,
                 tex,
                 r1: 0.0,
+                cut_a: 0.0,
+                cut_b: 0.0,
             });
         }
         Style::Splat => out.push(Prim {
@@ -606,6 +616,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             mode,
             tex,
             r1: 0.0,
+            cut_a: 0.0,
+            cut_b: 0.0,
         }),
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
@@ -622,6 +634,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
                 mode,
                 tex,
                 r1: 0.0,
+                cut_a: 0.0,
+                cut_b: 0.0,
             });
         }
         Style::Metaballs(_) => {}
@@ -637,20 +651,40 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             mode,
             tex,
             r1: 0.0,
+            cut_a: 0.0,
+            cut_b: 0.0,
         }),
         Style::Ribbon { taper } => {
             let s_min = s.min_radius_px;
             // Segments between history points at least MERGE_PX apart (nearer points are
             // skipped; the last one always ends the ribbon), each a strip from the width and
             // texture u at its start to those at its end, its alpha the mean of its ends'.
-            let n = history.max(1) as f32;
+            // Where two segments meet, both are cut along the bisector of their directions (a
+            // mitre), so the strip has no notch outside a bend and no overlap inside it; bends
+            // sharper than about 127° are cut square instead (the mitre would reach too far).
+            let n = history.saturating_sub(1).max(1) as f32;
             // Half-width in pixels at a point `px_per_m` deep and `s` along (0 head, 1 tail).
             let world = 0.5 * p.sizes()[i] * look.size_scale;
             let width = |s: f32, px_per_m: f32| (world * px_per_m).max(s_min) * (1.0 + (taper - 1.0) * s);
             let mut from = (here, c.depth, r, 0.0f32);
             let mut pending: Option<(Vec2, f32, f32, f32)> = None;
+            let first = out.len();
             let push = |from: (Vec2, f32, f32, f32), to: (Vec2, f32, f32, f32), out: &mut Vec<Prim>| {
                 let fade = 1.0 - 0.5 * (from.3 + to.2);
+                let dir = (to.0 - from.0).normalize_or(Vec2::X);
+                let cut = dir.y.atan2(dir.x);
+                // Mitre the joint with the segment before, if any.
+                let mut cut_a = cut;
+                if out.len() > first
+                    && let Some(prev) = out.last_mut()
+                {
+                    let d0 = (prev.b - prev.a).normalize_or(dir);
+                    if d0.dot(dir) > -0.6 {
+                        let m = (d0 + dir).normalize_or(dir);
+                        cut_a = m.y.atan2(m.x);
+                        prev.cut_b = cut_a;
+                    }
+                }
                 out.push(Prim {
                     a: from.0,
                     b: to.0,
@@ -663,6 +697,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
                     kind: Kind::Ribbon,
                     mode,
                     tex,
+                    cut_a,
+                    cut_b: cut,
                 });
             };
             for (j, h) in p.history(i).enumerate().skip(1) {
@@ -680,6 +716,24 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
                 && (to.0 - from.0).length() > 0.25
             {
                 push(from, to, out);
+            }
+            if out.len() == first {
+                // No history to draw through (a newborn, or one at rest): its head alone.
+                out.push(Prim {
+                    a: here,
+                    b: here,
+                    r,
+                    color,
+                    depth: c.depth,
+                    rot: 0.0,
+                    frame: 0.0,
+                    kind: Kind::Round,
+                    mode,
+                    tex,
+                    r1: 0.0,
+                    cut_a: 0.0,
+                    cut_b: 0.0,
+                });
             }
         }
         Style::Trail => {
@@ -699,6 +753,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
                 mode,
                 tex,
                 r1: 0.0,
+                cut_a: 0.0,
+                cut_b: 0.0,
             };
             let mut head_pending = true;
             let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
@@ -774,6 +830,8 @@ impl TrailRun {
             mode,
             tex,
             r1: 0.0,
+            cut_a: 0.0,
+            cut_b: 0.0,
         })
     }
 }
@@ -941,15 +999,19 @@ fn blend_tile_with<const MODE: u8>(
                 }
             }
         } else if p.kind == Kind::Ribbon {
-            // Square-cut strips: a pixel belongs to the segment whose span along its axis holds
-            // it (t in [0, 1)), within the half-width there, with a one-pixel soft edge.
+            // A pixel belongs to the segment between its two cut lines (the one at `a`
+            // included, the one at `b` not, so abutting segments share no pixel), within the
+            // half-width there of the segment's line, with a one-pixel soft edge.
             let ab = p.b - p.a;
             let len2 = ab.length_squared();
             if len2 <= 0.0 {
                 continue;
             }
-            let inv_len2 = 1.0 / len2;
-            let reach = p.r.max(p.r1) + 1.0;
+            let (inv_len2, inv_len) = (1.0 / len2, 1.0 / len2.sqrt());
+            let (sa, ca) = p.cut_a.sin_cos();
+            let (sb, cb) = p.cut_b.sin_cos();
+            let (ma, mb) = (Vec2::new(ca, sa), Vec2::new(cb, sb));
+            let reach = 2.0 * p.r.max(p.r1) + 1.0;
             let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
             let px0 = (lo.x.floor().max(x0 as f32) as u32).max(x0);
             let px1 = ((hi.x.ceil() as i64).clamp(x0 as i64, x1 as i64)) as u32;
@@ -961,13 +1023,14 @@ fn blend_tile_with<const MODE: u8>(
                 let qy = (y + y_base) as f32 + 0.5 - p.a.y;
                 for x in px0..px1 {
                     let q = Vec2::new(x as f32 + 0.5 - p.a.x, qy);
-                    let t = q.dot(ab) * inv_len2;
-                    if !(0.0..1.0).contains(&t) {
+                    if q.dot(ma) < 0.0 || (q - ab).dot(mb) >= 0.0 {
                         continue;
                     }
-                    let d = (q - ab * t).length();
+                    let t = (q.dot(ab) * inv_len2).clamp(0.0, 1.0);
+                    let d = ab.perp_dot(q).abs() * inv_len;
                     let half = p.r + (p.r1 - p.r) * t;
-                    let cov = (half - d + 0.5).clamp(0.0, 1.0);
+                    // Narrower than a pixel: fainter, not wider.
+                    let cov = (half - d + 0.5).clamp(0.0, 1.0) * (2.0 * half).min(1.0);
                     let prop = zrow[x as usize];
                     if cov <= 0.0 || prop <= p.depth {
                         continue;

@@ -83,3 +83,58 @@ fn a_textured_ribbon_runs_u_along_it_and_v_across_it() {
     assert!(near_head.x > 2.0 * near_head.y, "{near_head}");
     assert!(near_tail.y > 2.0 * near_tail.x, "{near_tail}");
 }
+
+/// Around a bend the segments are mitred: the outer side of every joint is covered (a square
+/// cut leaves a notch there) and the inner side is blended once (square cuts overlap there).
+#[test]
+fn ribbon_joints_are_mitred_with_no_notch_outside_and_no_double_blend_inside() {
+    // Turning at 8 rad/s with steps of 0.1 s: 0.8 rad at every joint, on a circle of 1.25 m.
+    let mut sys = ParticleSystem::new(Settings { dt: 0.1, capacity: 10, ..Default::default() });
+    sys.particles_mut().enable_history(6);
+    sys.add_particle(NewParticle {
+        position: Vec3::new(0.0, -1.25, 0.0),
+        velocity: Vec3::new(10.0, 0.0, 0.0),
+        color: Vec4::new(1.0, 1.0, 1.0, 1.0),
+        size: 0.4,
+        ..Default::default()
+    })
+    .unwrap();
+    sys.forces
+        .push(ForceKind::Spiral(Spiral { axis: Vec3::Z, rate: 8.0, rate_variation: 0.0, axis_variation: 0.0 }).into());
+    for _ in 0..6 {
+        sys.step().unwrap();
+    }
+    let s = RenderSettings { blend: Blend::Additive, ..settings(Style::Ribbon { taper: 1.0 }) };
+    let img = render(sys.particles(), &camera(), 0.0, &s);
+    let px = |p: Vec3| (W as f32 / 2.0 + 25.0 * p.x, H as f32 / 2.0 - 25.0 * p.y);
+    let at = |x: f32, y: f32| pixel(&img, x as u32, y as u32).x;
+    let pts: Vec<Vec3> = sys.particles().history(0).collect();
+    let half = 0.2 * 25.0;
+    for k in 1..pts.len() - 1 {
+        let (a, p, b) = (px(pts[k - 1]), px(pts[k]), px(pts[k + 1]));
+        // The joint's outward normal in screen space: away from the two neighbours' midpoint.
+        let mid = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
+        let (nx, ny) = (p.0 - mid.0, p.1 - mid.1);
+        let len = (nx * nx + ny * ny).sqrt();
+        let (nx, ny) = (nx / len, ny / len);
+        let outer = at(p.0 + 0.7 * half * nx, p.1 + 0.7 * half * ny);
+        assert!(outer > 0.05, "a notch outside joint {k}: {outer}");
+        // Inside: no brighter than the strip beside the joint, a segment's length away.
+        let inner = at(p.0 - 0.7 * half * nx, p.1 - 0.7 * half * ny);
+        let beside = [a, b].map(|q| at(0.5 * (q.0 + p.0) - 0.7 * half * nx, 0.5 * (q.1 + p.1) - 0.7 * half * ny));
+        assert!(
+            inner <= 1.15 * beside[0].max(beside[1]) + 0.02,
+            "blended twice inside joint {k}: {inner} vs {beside:?}"
+        );
+    }
+}
+
+/// A particle with no history yet (a newborn) is still drawn, as its head.
+#[test]
+fn a_ribbon_without_history_draws_its_head() {
+    let mut sys = ParticleSystem::new(Settings { dt: 0.01, capacity: 10, ..Default::default() });
+    sys.particles_mut().enable_history(8);
+    sys.add_particle(NewParticle { color: Vec4::ONE, size: 0.4, ..Default::default() }).unwrap();
+    let img = render(sys.particles(), &camera(), 0.0, &settings(Style::Ribbon { taper: 0.25 }));
+    assert!(pixel(&img, W / 2, H / 2).w > 0.5);
+}
