@@ -25,6 +25,7 @@ mod metaballs;
 mod paint;
 mod raster;
 mod render;
+mod ribbon;
 
 pub use bloom::{Bloom, BloomScratch, apply as apply_bloom};
 pub use camera::{Camera, Projection, ScreenPoint, View};

@@ -220,31 +220,39 @@ impl Default for RenderSettings {
 /// One thing to draw: a capsule from `a` to `b` with radius `r` (pixels) and a premultiplied
 /// colour, at view depth `depth`.
 #[derive(Clone, Copy, Debug)]
-struct Prim {
-    a: Vec2,
-    b: Vec2,
-    r: f32,
-    color: Vec4,
-    depth: f32,
+pub(crate) struct Prim {
+    pub(crate) a: Vec2,
+    pub(crate) b: Vec2,
+    pub(crate) r: f32,
+    pub(crate) color: Vec4,
+    pub(crate) depth: f32,
     /// Rotation of a sprite, radians.
-    rot: f32,
+    pub(crate) rot: f32,
     /// A sprite's flipbook frame position (index + fraction toward the next).
-    frame: f32,
-    kind: Kind,
+    pub(crate) frame: f32,
+    pub(crate) kind: Kind,
     /// Its layer's blend (0 alpha, 1 additive) and texture (see [`Look`]), where layers are.
-    mode: u8,
-    tex: u8,
+    pub(crate) mode: u8,
+    pub(crate) tex: u8,
     /// A ribbon segment's half-width at `b`, pixels (else unused).
-    r1: f32,
+    pub(crate) r1: f32,
     /// A ribbon segment's cuts at `a` and `b`: the directions (angles, radians) whose normal
     /// lines bound it there (its own direction for a square cut, the bisector at a mitre).
-    cut_a: f32,
-    cut_b: f32,
+    pub(crate) cut_a: f32,
+    pub(crate) cut_b: f32,
+}
+
+impl Prim {
+    /// A round capsule from `a` to `b` (a disc when they are equal) of radius `r` pixels:
+    /// every other field zero.
+    pub(crate) fn capsule(a: Vec2, b: Vec2, r: f32, color: Vec4, depth: f32, mode: u8, tex: u8) -> Prim {
+        Prim { a, b, r, color, depth, mode, tex, ..HIDDEN }
+    }
 }
 
 /// What a primitive's footprint is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
+pub(crate) enum Kind {
     /// A disc or capsule with a soft rim.
     Round,
     /// A hard square (points).
@@ -565,19 +573,8 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
     let (mode, tex) = (look.mode, look.tex);
     match look.style {
         Style::Point { pixels } => out.push(Prim {
-            a: here,
-            b: here,
-            r: 0.5 * pixels.max(1.0),
-            color,
-            depth: c.depth,
-            rot: 0.0,
-            frame: 0.0,
             kind: Kind::Square,
-            mode,
-            tex,
-            r1: 0.0,
-            cut_a: 0.0,
-            cut_b: 0.0,
+            ..Prim::capsule(here, here, 0.5 * pixels.max(1.0), color, c.depth, mode, tex)
         }),
         Style::Splat if s.motion_blur > 0.0 => {
             // Motion blur: the splat smeared over the path of the shutter's interval, its light
@@ -588,174 +585,32 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             let len = (b - here).length();
             let disc = std::f32::consts::PI * r * r / 3.0;
             let color = color * (disc / (disc + 16.0 * r * len / 15.0));
-            out.push(Prim {
-                a: here,
-                b,
-                r,
-                color,
-                depth: c.depth,
-                rot: 0.0,
-                frame: 0.0,
-                kind: Kind::Round,
-                mode,
-                tex,
-                r1: 0.0,
-                cut_a: 0.0,
-                cut_b: 0.0,
-            });
+            out.push(Prim::capsule(here, b, r, color, c.depth, mode, tex));
         }
-        Style::Splat => out.push(Prim {
-            a: here,
-            b: here,
-            r,
-            color,
-            depth: c.depth,
-            rot: 0.0,
-            frame: 0.0,
-            kind: Kind::Round,
-            mode,
-            tex,
-            r1: 0.0,
-            cut_a: 0.0,
-            cut_b: 0.0,
-        }),
+        Style::Splat => out.push(Prim::capsule(here, here, r, color, c.depth, mode, tex)),
         Style::Stretched { factor } => {
             let tail = p.positions()[i] - p.velocities()[i] * factor;
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
-            out.push(Prim {
-                a: here,
-                b,
-                r,
-                color,
-                depth: c.depth,
-                rot: 0.0,
-                frame: 0.0,
-                kind: Kind::Round,
-                mode,
-                tex,
-                r1: 0.0,
-                cut_a: 0.0,
-                cut_b: 0.0,
-            });
+            out.push(Prim::capsule(here, b, r, color, c.depth, mode, tex));
         }
         Style::Metaballs(_) => {}
         Style::Sprite => out.push(Prim {
-            a: here,
-            b: here,
-            r,
-            color,
-            depth: c.depth,
             rot: p.rotations()[i],
             frame: s.flipbook_of(tex).map_or(0.0, |f| f.position(t - p.births()[i], p.lifetimes()[i], p.ids()[i])),
             kind: Kind::Sprite,
-            mode,
-            tex,
-            r1: 0.0,
-            cut_a: 0.0,
-            cut_b: 0.0,
+            ..Prim::capsule(here, here, r, color, c.depth, mode, tex)
         }),
         Style::Ribbon { taper } => {
-            let s_min = s.min_radius_px;
-            // Segments between history points at least MERGE_PX apart (nearer points are
-            // skipped; the last one always ends the ribbon), each a strip from the width and
-            // texture u at its start to those at its end, its alpha the mean of its ends'.
-            // Where two segments meet, both are cut along the bisector of their directions (a
-            // mitre), so the strip has no notch outside a bend and no overlap inside it; bends
-            // sharper than about 127° are cut square instead (the mitre would reach too far).
-            let n = history.saturating_sub(1).max(1) as f32;
-            // Half-width in pixels at a point `px_per_m` deep and `s` along (0 head, 1 tail).
+            let ends = crate::ribbon::Head { at: here, depth: c.depth, r, color, mode, tex };
             let world = 0.5 * p.sizes()[i] * look.size_scale;
-            let width = |s: f32, px_per_m: f32| (world * px_per_m).max(s_min) * (1.0 + (taper - 1.0) * s);
-            let mut from = (here, c.depth, r, 0.0f32);
-            let mut pending: Option<(Vec2, f32, f32, f32)> = None;
-            let first = out.len();
-            let push = |from: (Vec2, f32, f32, f32), to: (Vec2, f32, f32, f32), out: &mut Vec<Prim>| {
-                let fade = 1.0 - 0.5 * (from.3 + to.2);
-                let dir = (to.0 - from.0).normalize_or(Vec2::X);
-                let cut = dir.y.atan2(dir.x);
-                // Mitre the joint with the segment before, if any.
-                let mut cut_a = cut;
-                if out.len() > first
-                    && let Some(prev) = out.last_mut()
-                {
-                    let d0 = (prev.b - prev.a).normalize_or(dir);
-                    if d0.dot(dir) > -0.6 {
-                        let m = (d0 + dir).normalize_or(dir);
-                        cut_a = m.y.atan2(m.x);
-                        prev.cut_b = cut_a;
-                    }
-                }
-                out.push(Prim {
-                    a: from.0,
-                    b: to.0,
-                    r: from.2,
-                    r1: width(to.2, to.3),
-                    color: color * fade,
-                    depth: 0.5 * (from.1 + to.1),
-                    rot: from.3,
-                    frame: to.2,
-                    kind: Kind::Ribbon,
-                    mode,
-                    tex,
-                    cut_a,
-                    cut_b: cut,
-                });
-            };
-            for (j, h) in p.history(i).enumerate().skip(1) {
-                let Some(q) = view.project(h) else { break };
-                let (pt, sj) = (Vec2::new(q.x, q.y), j as f32 / n);
-                if (pt - from.0).length() < MERGE_PX {
-                    pending = Some((pt, q.depth, sj, q.px_per_m));
-                    continue;
-                }
-                push(from, (pt, q.depth, sj, q.px_per_m), out);
-                from = (pt, q.depth, width(sj, q.px_per_m), sj);
-                pending = None;
-            }
-            if let Some(to) = pending
-                && (to.0 - from.0).length() > 0.25
-            {
-                push(from, to, out);
-            }
-            if out.len() == first {
-                // No history to draw through (a newborn, or one at rest): its head alone.
-                out.push(Prim {
-                    a: here,
-                    b: here,
-                    r,
-                    color,
-                    depth: c.depth,
-                    rot: 0.0,
-                    frame: 0.0,
-                    kind: Kind::Round,
-                    mode,
-                    tex,
-                    r1: 0.0,
-                    cut_a: 0.0,
-                    cut_b: 0.0,
-                });
-            }
+            crate::ribbon::prims(p.history(i).skip(1), view, ends, world, taper, history, s.min_radius_px, out);
         }
         Style::Trail => {
             // Segments shorter than a pixel or so are merged into one capsule with the same
             // light: each segment's colour weighted by its footprint (πr² + 2rL), over the
             // merged footprint. The head's disc joins the first capsule when that is short;
             // long trails are drawn head and segment by segment.
-            let head = Prim {
-                a: here,
-                b: here,
-                r,
-                color,
-                depth: c.depth,
-                rot: 0.0,
-                frame: 0.0,
-                kind: Kind::Round,
-                mode,
-                tex,
-                r1: 0.0,
-                cut_a: 0.0,
-                cut_b: 0.0,
-            };
+            let head = Prim::capsule(here, here, r, color, c.depth, mode, tex);
             let mut head_pending = true;
             let mut run = TrailRun { start: (here, c.depth), end: (here, c.depth), ..TrailRun::default() };
             let flush = |run: &TrailRun, out: &mut Vec<Prim>, head_pending: &mut bool| {
@@ -818,26 +673,20 @@ impl TrailRun {
             return None;
         }
         let r = self.rsum / self.n as f32;
-        Some(Prim {
-            a: self.start.0,
-            b: self.end.0,
+        Some(Prim::capsule(
+            self.start.0,
+            self.end.0,
             r,
-            color: self.light / footprint(r, self.len).max(1e-12),
-            depth: 0.5 * (self.start.1 + self.end.1),
-            rot: 0.0,
-            frame: 0.0,
-            kind: Kind::Round,
+            self.light / footprint(r, self.len).max(1e-12),
+            0.5 * (self.start.1 + self.end.1),
             mode,
             tex,
-            r1: 0.0,
-            cut_a: 0.0,
-            cut_b: 0.0,
-        })
+        ))
     }
 }
 
 /// Trail segments are merged until they are at least this long, pixels.
-const MERGE_PX: f32 = 1.5;
+pub(crate) const MERGE_PX: f32 = 1.5;
 
 /// Coverage in [0, 1] of pixel centre `q` by capsule `p`.
 #[inline]
@@ -905,7 +754,7 @@ fn blend_tile(
 }
 
 #[inline(always)]
-fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
+pub(crate) fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
     match MODE {
         0 => {
             let src = color * cov;
@@ -999,53 +848,8 @@ fn blend_tile_with<const MODE: u8>(
                 }
             }
         } else if p.kind == Kind::Ribbon {
-            // A pixel belongs to the segment between its two cut lines (the one at `a`
-            // included, the one at `b` not, so abutting segments share no pixel), within the
-            // half-width there of the segment's line, with a one-pixel soft edge.
-            let ab = p.b - p.a;
-            let len2 = ab.length_squared();
-            if len2 <= 0.0 {
-                continue;
-            }
-            let (inv_len2, inv_len) = (1.0 / len2, 1.0 / len2.sqrt());
-            let (sa, ca) = p.cut_a.sin_cos();
-            let (sb, cb) = p.cut_b.sin_cos();
-            let (ma, mb) = (Vec2::new(ca, sa), Vec2::new(cb, sb));
-            let reach = 2.0 * p.r.max(p.r1) + 1.0;
-            let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
-            let px0 = (lo.x.floor().max(x0 as f32) as u32).max(x0);
-            let px1 = ((hi.x.ceil() as i64).clamp(x0 as i64, x1 as i64)) as u32;
-            let py0 = ((lo.y.floor() - y_base as f32).max(0.0) as u32).min(rows);
-            let py1 = ((hi.y.ceil() - y_base as f32).clamp(0.0, rows as f32)) as u32;
-            for y in py0..py1 {
-                let row = &mut band[(y * w) as usize..((y + 1) * w) as usize];
-                let zrow = &z[(y * w) as usize..((y + 1) * w) as usize];
-                let qy = (y + y_base) as f32 + 0.5 - p.a.y;
-                for x in px0..px1 {
-                    let q = Vec2::new(x as f32 + 0.5 - p.a.x, qy);
-                    if q.dot(ma) < 0.0 || (q - ab).dot(mb) >= 0.0 {
-                        continue;
-                    }
-                    let t = (q.dot(ab) * inv_len2).clamp(0.0, 1.0);
-                    let d = ab.perp_dot(q).abs() * inv_len;
-                    let half = p.r + (p.r1 - p.r) * t;
-                    // Narrower than a pixel: fainter, not wider.
-                    let cov = (half - d + 0.5).clamp(0.0, 1.0) * (2.0 * half).min(1.0);
-                    let prop = zrow[x as usize];
-                    if cov <= 0.0 || prop <= p.depth {
-                        continue;
-                    }
-                    let src = match tex {
-                        Some(tx) => {
-                            let side = if ab.perp_dot(q) >= 0.0 { 1.0 } else { -1.0 };
-                            let v = (0.5 + 0.5 * side * d / half.max(1e-6)).clamp(0.0, 1.0);
-                            tx.sample((p.rot + (p.frame - p.rot) * t).clamp(0.0, 1.0), v) * p.color
-                        }
-                        None => p.color,
-                    };
-                    blend_pixel::<MODE>(&mut row[x as usize], src, cov * fade(prop, p.depth));
-                }
-            }
+            let area = crate::ribbon::Area { x0, x1, rows, y_base, w };
+            crate::ribbon::blend::<MODE>(band, z, p, area, tex, &fade);
         } else if p.kind == Kind::Round && p.a == p.b {
             let bounds = (px0, px1, py0, py1, y_base);
             if plain {
