@@ -7,6 +7,7 @@
 mod boids;
 mod pair;
 mod parabolas;
+mod point_grid;
 mod spread;
 mod springs;
 mod tree;
@@ -47,6 +48,25 @@ pub(crate) fn read_members(
         vel.extend(
             members.iter().map(|&i| v64.map_or_else(|| p.velocities()[i as usize].as_dvec3(), |v| v[i as usize])),
         );
+    }
+}
+
+/// The particles of tag `tag` whose ids are `first..first + count` and whose number k = id −
+/// first `keep` accepts, as (store index, k) into `members` (the interactions that create their
+/// own particles: the closed-form fountain, the venation's walkers).
+pub(crate) fn members_by_id(
+    p: &Particles,
+    (first, count): (u64, u64),
+    tag: u32,
+    keep: impl Fn(u64) -> bool,
+    members: &mut Vec<(u32, u32)>,
+) {
+    members.clear();
+    for (i, (&id, &t)) in p.ids().iter().zip(p.tags()).enumerate() {
+        let k = id.wrapping_sub(first);
+        if t == tag && k < count && keep(k) {
+            members.push((i as u32, k as u32));
+        }
     }
 }
 

@@ -108,13 +108,7 @@ impl Parabolas {
 impl Interaction for Parabolas {
     /// No force: the drops' motion is set, not integrated. Notes where the drops are.
     fn forces(&mut self, p: &Particles, _step: &SubStep, _force: &mut [Vec3]) -> Option<f64> {
-        self.members.clear();
-        for (i, (&id, &tag)) in p.ids().iter().zip(p.tags()).enumerate() {
-            let k = id.wrapping_sub(self.first);
-            if tag == self.tag && k < self.count {
-                self.members.push((i as u32, k as u32));
-            }
-        }
+        super::members_by_id(p, (self.first, self.count), self.tag, |_| true, &mut self.members);
         None
     }
 
