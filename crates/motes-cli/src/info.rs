@@ -132,6 +132,7 @@ fn style(s: RenderStyle) -> String {
         RenderStyle::MetaballSurface { threshold } => format!("a metaball surface at {}", num(threshold)),
         RenderStyle::MetaballDensity { density } => format!("metaball density {}", num(density)),
         RenderStyle::Sprites => "textured sprites".into(),
+        RenderStyle::Volume => "a volume (density splatted into a grid and ray marched)".into(),
     }
 }
 

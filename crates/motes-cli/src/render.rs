@@ -111,6 +111,15 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         flipbook: flipbook(c.flipbook, c.texture.as_deref()),
         motion_blur: c.motion_blur,
         light: c.light.map(|l| motes_render::Light { direction: l.direction, ambient: l.ambient }),
+        volume: motes_render::Volume {
+            resolution: c.volume.resolution,
+            absorption: c.volume.absorption,
+            emission: c.volume.emission,
+            light: c.volume.blackbody.map_or(motes_render::VolumeLight::Color, |(hot, cold, smoke)| {
+                motes_render::VolumeLight::Blackbody { hot, cold, smoke }
+            }),
+            step: c.volume.step,
+        },
         ..Default::default()
     };
     Ok((camera, s))
@@ -127,6 +136,7 @@ fn style(s: RenderStyle) -> Style {
         RenderStyle::MetaballSurface { threshold } => Style::Metaballs(motes_render::BlobMode::Surface { threshold }),
         RenderStyle::MetaballDensity { density } => Style::Metaballs(motes_render::BlobMode::Density { density }),
         RenderStyle::Sprites => Style::Sprite,
+        RenderStyle::Volume => Style::Volume,
     }
 }
 

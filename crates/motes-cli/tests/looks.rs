@@ -93,3 +93,39 @@ fn issue_16_ribbons_from_a_scene_file_draw_a_strip_through_the_history() {
     let (tail, head) = (lit[2], lit[lit.len() - 4]);
     assert!(rows(&ribbon, head) > rows(&ribbon, tail), "head {} tail {}", rows(&ribbon, head), rows(&ribbon, tail));
 }
+
+/// `style = "volume"` from a scene file: the particle glows through its centre as an additive
+/// splat of the same alpha does (colour light, no absorption), over a footprint as wide.
+#[test]
+fn issue_16_a_volume_from_a_scene_file_glows_like_its_particle() {
+    let splat = frame("vol-splat", 0.0, "", "1");
+    let vol = frame("vol", 0.0, "style = \"volume\"\nvolume = { absorption = 0, resolution = 64 }", "1");
+    let centre = 32 * 96 + 48;
+    assert!(vol[centre] > 200 && splat[centre] > 200, "{} {}", vol[centre], splat[centre]);
+    let (a, b) = (lit_columns(&splat) as i32, lit_columns(&vol) as i32);
+    assert!((a - b).abs() <= 3, "splat {a} columns, volume {b}");
+}
+
+/// The built-in fire is drawn as a black-body volume: hot yellow-orange glow low in the frame,
+/// and above it cooler, redder light fading into smoke.
+#[test]
+fn issue_16_the_builtin_fire_is_a_black_body_volume() {
+    let d = temp_dir("looks-fire");
+    let png = d.join("fire.png");
+    let out = motes(&["render", "fire", "--out", png.to_str().unwrap(), "--time", "4", "--size", "160x90", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut rd = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap())).read_info().unwrap();
+    let mut buf = vec![0; rd.output_buffer_size().unwrap()];
+    let info = rd.next_frame(&mut buf).unwrap();
+    let px: Vec<&[u8]> = buf[..info.buffer_size()].chunks(4).collect();
+    let hot = |p: &[u8]| p[0] > 230 && p[1] > 150 && p[1] > p[2] + 60;
+    let lowest_hot = (0..90).rev().find(|&y| (0..160).any(|x| hot(px[y * 160 + x]))).expect("a hot glow");
+    let highest_hot = (0..90).find(|&y| (0..160).any(|x| hot(px[y * 160 + x]))).unwrap();
+    assert!(lowest_hot > 55, "the glow is low: rows {highest_hot}..{lowest_hot}");
+    // Above the glow: lit pixels that are red, not yellow (cooler), within the fire's columns.
+    let cool = (0..highest_hot).flat_map(|y| (0..160).map(move |x| (x, y))).filter(|&(x, y)| {
+        let p = px[y * 160 + x];
+        p[0] > 40 && p[0] > p[1] + 20
+    });
+    assert!(cool.count() > 20, "cooler light above the glow");
+}

@@ -179,6 +179,16 @@ impl View {
         self.perspective.then(|| (-(self.view.row(2).dot(Vec4::new(p.x, p.y, p.z, 1.0))), self.near))
     }
 
+    /// The view depth of `p`, metres along the camera's forward axis (what the z-buffer holds).
+    pub(crate) fn depth(&self, p: Vec3) -> f32 {
+        -(self.view.row(2).dot(Vec4::new(p.x, p.y, p.z, 1.0)))
+    }
+
+    /// The camera's forward axis, world space, unit.
+    pub(crate) fn forward(&self) -> Vec3 {
+        self.forward
+    }
+
     /// A world direction in the view's frame: x to the right of the image, y up it, z toward
     /// the camera.
     #[must_use]

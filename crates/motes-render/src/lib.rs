@@ -18,6 +18,7 @@
 
 #![warn(missing_docs)]
 
+mod blackbody;
 mod bloom;
 mod camera;
 mod image;
@@ -26,7 +27,9 @@ mod paint;
 mod raster;
 mod render;
 mod ribbon;
+mod volume;
 
+pub use blackbody::{chromaticity as blackbody_color, xyz as blackbody_xyz};
 pub use bloom::{Bloom, BloomScratch, apply as apply_bloom};
 pub use camera::{Camera, Projection, ScreenPoint, View};
 pub use glam::Mat4;
@@ -37,3 +40,4 @@ pub use motes::surface::Surface as Mesh;
 pub use paint::{FlipBy, Flipbook, Light, SplatFalloff};
 pub use raster::Prop;
 pub use render::{Blend, Layer, RenderSettings, Renderer, Style, Timings, difference, pixel, render, render_timed};
+pub use volume::{Volume, VolumeLight};

@@ -42,6 +42,9 @@ pub enum Style {
     /// The settings' texture on a square of the particle's size, turned by its rotation and
     /// tinted by its colour (a spark, a leaf, a smiley face).
     Sprite,
+    /// Part of a medium: the particle splatted into a grid of density with its colour or
+    /// temperature, ray marched with absorption and emission ([`crate::Volume`]).
+    Volume,
 }
 
 /// How a particle's colour meets what is behind it.
@@ -103,6 +106,9 @@ pub struct RenderSettings {
     /// Lit particles: round splats and sprites shaded as spheres (the normal from the disc) by
     /// a directional light. Default none (unlit, their colour as it is).
     pub light: Option<Light>,
+    /// How the particles drawn as [`Style::Volume`] become a medium. Default
+    /// [`crate::Volume::default`].
+    pub volume: crate::volume::Volume,
 }
 
 /// How one layer's particles (a set of emitters) are drawn: its own style, blend, size and
@@ -213,6 +219,7 @@ impl Default for RenderSettings {
             flipbook: None,
             motion_blur: 0.0,
             light: None,
+            volume: crate::volume::Volume::default(),
         }
     }
 }
@@ -295,6 +302,8 @@ pub struct Timings {
     pub bin: f64,
     /// Blending, all tiles.
     pub blend: f64,
+    /// Splatting the volume particles into their grid and marching it.
+    pub volume: f64,
     /// Post-processing (bloom).
     pub post: f64,
 }
@@ -327,6 +336,7 @@ pub struct Renderer {
     /// The last frame drawn.
     pub image: Image,
     bloom: crate::bloom::BloomScratch,
+    volume: crate::volume::VolumeScratch,
     /// Tags (emitters) not to draw, culled by the caller (their bounds are out of view): their
     /// particles are skipped before projection, so they cost one look-up each. Default none.
     pub culled: Vec<bool>,
@@ -470,6 +480,12 @@ impl Renderer {
             }
         });
         tm.blend = clock.elapsed().as_secs_f64();
+        let clock = std::time::Instant::now();
+        if s.style == Style::Volume || s.layers.iter().any(|l| l.style == Style::Volume) {
+            volume_items(particles, t, s, &self.culled, &mut self.volume.items);
+            crate::volume::draw(&mut self.volume, &s.volume, &view, &mut self.image, &self.zbuf);
+        }
+        tm.volume = clock.elapsed().as_secs_f64();
         self.post(s, &mut tm);
         tm
     }
@@ -593,7 +609,7 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             let b = view.project(tail).map_or(here, |t| Vec2::new(t.x, t.y));
             out.push(Prim::capsule(here, b, r, color, c.depth, mode, tex));
         }
-        Style::Metaballs(_) => {}
+        Style::Metaballs(_) | Style::Volume => {}
         Style::Sprite => out.push(Prim {
             rot: p.rotations()[i],
             frame: s.flipbook_of(tex).map_or(0.0, |f| f.position(t - p.births()[i], p.lifetimes()[i], p.ids()[i])),
@@ -647,6 +663,47 @@ fn prims_of(p: &Particles, i: usize, view: &View, t: f32, s: &RenderSettings, hi
             }
         }
     }
+}
+
+/// The particles drawn as [`Style::Volume`] (not culled), as the volume sees them: centre,
+/// radius, alpha and the value they carry, in store order.
+fn volume_items(p: &Particles, t: f32, s: &RenderSettings, culled: &[bool], out: &mut Vec<crate::volume::Item>) {
+    let blackbody = match s.volume.light {
+        crate::volume::VolumeLight::Blackbody { hot, cold, .. } => Some((hot, cold)),
+        crate::volume::VolumeLight::Color => None,
+    };
+    out.clear();
+    out.par_extend((0..p.len()).into_par_iter().filter_map(|i| {
+        let tag = p.tags()[i];
+        if culled.get(tag as usize).copied().unwrap_or(false) {
+            return None;
+        }
+        let look = if s.layers.is_empty() {
+            Look { style: s.style, size_scale: s.size_scale, mode: 0, tex: 0 }
+        } else {
+            s.look(tag)
+        };
+        if look.style != Style::Volume {
+            return None;
+        }
+        let col = p.colors()[i];
+        let value = match blackbody {
+            Some((hot, cold)) => {
+                let life = p.lifetimes()[i];
+                let age =
+                    if life.is_finite() && life > 0.0 { ((t - p.births()[i]) / life).clamp(0.0, 1.0) } else { 0.0 };
+                glam::Vec4::new(hot + (cold - hot) * age, 0.0, 0.0, 1.0)
+            }
+            None => col.truncate().extend(1.0),
+        };
+        let item = crate::volume::Item {
+            c: p.positions()[i],
+            r: 0.5 * p.sizes()[i] * look.size_scale,
+            a: col.w.clamp(0.0, 1.0),
+            value,
+        };
+        (item.c.is_finite() && item.r.is_finite() && item.r > 0.0 && item.a > 0.0).then_some(item)
+    }));
 }
 
 /// Area of a capsule of radius `r` and length `len`, pixels².

@@ -393,3 +393,36 @@ fn issue_4_orthographic_props_depth() {
     r.draw_with_props(sys.particles(), &[Prop::new(mesh, Vec4::new(0.5, 0.0, 0.0, 1.0))], &camera(), 0.0, &settings());
     assert!(pixel(&r.image, W / 2, H / 2).y > 0.5, "the particle in front is hidden");
 }
+
+/// A volume: a leaning column of fire particles cooling upward under black-body light (glow
+/// at its foot, dim smoke at its top), filmic tone map.
+#[test]
+fn volume() {
+    let mut rng = motes::rng::Stream::new(7, 8);
+    let mut ps = Vec::new();
+    for _ in 0..3000 {
+        let y = -1.5 + 3.0 * rng.unit();
+        ps.push(NewParticle {
+            position: Vec3::new(-0.6 + 0.4 * (rng.unit() - 0.5) + 0.15 * y, y, 0.4 * (rng.unit() - 0.5)),
+            color: Vec4::new(1.0, 1.0, 1.0, 0.12),
+            size: 0.35,
+            birth: 1.0 - (y + 1.5) / 3.0,
+            lifetime: 1.0,
+            ..Default::default()
+        });
+    }
+    let sys = store(&ps);
+    let s = RenderSettings {
+        style: Style::Volume,
+        tone: ToneMap::Filmic { exposure: 1.2 },
+        volume: Volume {
+            resolution: 64,
+            absorption: 2.0,
+            light: VolumeLight::Blackbody { hot: 2100.0, cold: 600.0, smoke: Vec3::splat(0.05) },
+            ..Volume::default()
+        },
+        ..settings()
+    };
+    let img = render(sys.particles(), &camera(), 1.0, &s);
+    check("volume", &img, s.tone);
+}

@@ -95,6 +95,8 @@ pub enum RenderStyle {
     },
     /// Textured sprites (`texture`), turned by each particle's rotation.
     Sprites,
+    /// Part of a medium ray marched with absorption and emission (`volume`).
+    Volume,
 }
 
 /// The blend of `[render]`.
@@ -168,6 +170,112 @@ pub struct RenderConfig {
     pub motion_blur: f32,
     /// Lit particles (`light`): splats and sprites shaded as spheres. Default none.
     pub light: Option<LightConfig>,
+    /// The medium the `volume` style's particles make (`volume`). Default colour light.
+    pub volume: VolumeConfig,
+}
+
+/// `volume`, checked: how the particles drawn as a volume become a medium (the renderer's
+/// `Volume` of the same fields).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VolumeConfig {
+    /// Voxels along the longest side of the volume's bounds, 8 to 512. Default 128.
+    pub resolution: u32,
+    /// Optical depth through a lone particle's centre per unit of alpha. Default 1.
+    pub absorption: f32,
+    /// Multiplier on the emitted light. Default 1.
+    pub emission: f32,
+    /// Black-body light (`light = "blackbody"`): temperatures at birth and at the end of life,
+    /// kelvin, and the smoke's colour; `None` for the particles' colours.
+    pub blackbody: Option<(f32, f32, Vec3)>,
+    /// The march's step in voxels. Default 0.75.
+    pub step: f32,
+}
+
+impl Default for VolumeConfig {
+    fn default() -> Self {
+        VolumeConfig { resolution: 128, absorption: 1.0, emission: 1.0, blackbody: None, step: 0.75 }
+    }
+}
+
+/// The words `volume.light` takes.
+pub const VOLUME_LIGHTS: [&str; 2] = ["color", "blackbody"];
+
+fn volume(v: &Spanned<VolumeSpec>, ck: &mut Checker) -> VolumeConfig {
+    let spec = v.get_ref();
+    let mut c = VolumeConfig::default();
+    if let Some(r) = &spec.resolution {
+        c.resolution = *r.get_ref();
+        if !(8..=512).contains(&c.resolution) {
+            ck.error(
+                format!("a volume's resolution is 8 to 512 voxels, not {}", c.resolution),
+                span_of(r),
+                Some("64 is quick, 128 the default, 256 fine detail"),
+            );
+            c.resolution = c.resolution.clamp(8, 512);
+        }
+    }
+    if let Some(a) = &spec.absorption {
+        c.absorption = ck.non_negative(a, "the volume's absorption");
+    }
+    if let Some(e) = &spec.emission {
+        c.emission = ck.non_negative(e, "the volume's emission");
+    }
+    if let Some(st) = &spec.step {
+        c.step = ck.positive(st, "the volume's step", "voxels");
+        if !(0.1..=4.0).contains(&c.step) {
+            ck.error(format!("a volume's step is 0.1 to 4 voxels, not {}", c.step), span_of(st), None);
+            c.step = c.step.clamp(0.1, 4.0);
+        }
+    }
+    let blackbody = match spec.light.as_ref().map(|l| (l, l.get_ref().as_str())) {
+        None | Some((_, "color")) => false,
+        Some((_, "blackbody")) => true,
+        Some((l, other)) => {
+            let hint = crate::diagnostic::did_you_mean(other, VOLUME_LIGHTS)
+                .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
+            ck.error(
+                format!("unknown volume light \"{other}\""),
+                span_of(l),
+                Some(&format!("{hint}a volume's light is {}", VOLUME_LIGHTS.join(" or "))),
+            );
+            false
+        }
+    };
+    let kelvin = |ck: &mut Checker, k: &Option<Spanned<f32>>, what: &str, default: f32| {
+        let Some(k) = k else { return default };
+        let v = ck.positive(k, what, "kelvin");
+        if !(100.0..=50_000.0).contains(&v) {
+            ck.error(format!("{what} is 100 to 50,000 K, not {v}"), span_of(k), Some("a flame is 1,000 to 2,500 K"));
+            return default;
+        }
+        v
+    };
+    let hot = kelvin(ck, &spec.hot, "the volume's hot temperature", 2000.0);
+    let cold = kelvin(ck, &spec.cold, "the volume's cold temperature", 700.0);
+    let smoke = spec.smoke.as_ref().map_or(Vec3::splat(0.05), |s| ck.color(s.get_ref(), span_of(s)).truncate());
+    if blackbody {
+        if hot <= cold {
+            ck.error(
+                format!("a volume's hot temperature ({hot} K) must be above its cold one ({cold} K)"),
+                spec.hot.as_ref().and_then(span_of).or(span_of(v)),
+                Some("particles cool from hot at birth to cold at the end of their life"),
+            );
+        }
+        c.blackbody = Some((hot, cold.min(hot), smoke));
+    } else if let Some(k) = spec.hot.as_ref().or(spec.cold.as_ref()) {
+        ck.error(
+            "hot and cold are the temperatures of black-body light",
+            span_of(k),
+            Some("add light = \"blackbody\", or leave them out"),
+        );
+    } else if let Some(sm) = &spec.smoke {
+        ck.error(
+            "smoke is the colour of black-body light's cool smoke",
+            span_of(sm),
+            Some("add light = \"blackbody\"; with colour light the particles' colours are the smoke's"),
+        );
+    }
+    c
 }
 
 /// `light`, checked: a directional light.
@@ -338,6 +446,7 @@ impl Default for RenderConfig {
             flipbook: None,
             motion_blur: 0.0,
             light: None,
+            volume: VolumeConfig::default(),
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -382,6 +491,7 @@ fn style(
         "metaballs" => RenderStyle::MetaballSurface { threshold: threshold.unwrap_or(0.3).clamp(1e-3, 0.999) },
         "metaballs-density" => RenderStyle::MetaballDensity { density: density.unwrap_or(4.0).max(0.0) },
         "sprites" => RenderStyle::Sprites,
+        "volume" => RenderStyle::Volume,
         other => {
             let hint = crate::diagnostic::did_you_mean(other, RENDER_STYLES)
                 .map_or(String::new(), |m| format!("did you mean \"{m}\"? "));
@@ -423,10 +533,10 @@ pub struct BloomConfig {
 
 /// The styles `[render] style` takes; a `[[layer]]` takes those before the metaballs
 /// ([`LAYER_STYLES`]). The schema's choices and the errors' hints both read these.
-pub const RENDER_STYLES: [&str; 8] =
-    ["points", "sprites", "splats", "stretched", "trails", "ribbons", "metaballs", "metaballs-density"];
+pub const RENDER_STYLES: [&str; 9] =
+    ["points", "sprites", "splats", "stretched", "trails", "ribbons", "volume", "metaballs", "metaballs-density"];
 /// The styles of a `[[layer]]`: metaballs are a whole scene's.
-pub const LAYER_STYLES: [&str; 6] = ["points", "sprites", "splats", "stretched", "trails", "ribbons"];
+pub const LAYER_STYLES: [&str; 7] = ["points", "sprites", "splats", "stretched", "trails", "ribbons", "volume"];
 /// The blends of `[render]`; a layer takes the first two.
 pub const BLENDS: [&str; 3] = ["alpha", "additive", "opaque"];
 
@@ -541,6 +651,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(m) = &r.motion_blur {
         c.motion_blur = ck.non_negative(m, "motion_blur");
+    }
+    if let Some(v) = &r.volume {
+        c.volume = volume(v, ck);
     }
     if let Some(l) = &r.light {
         let spec = l.get_ref();

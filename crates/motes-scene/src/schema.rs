@@ -56,6 +56,7 @@ const INTEGER_KEYS: &[&str] = &[
     "particle_budget",
     "priority",
     "around",
+    "resolution",
 ];
 
 /// `section.parent.key`, `section.key` or `key` → what it means. The first match wins, most
@@ -328,6 +329,12 @@ const KEYS: &[(&str, KeyInfo)] = &[
     ("render.motion_blur", k("s", 0.0, 0.1, false, "shutter: seconds of motion a splat is smeared over")),
     ("render.light.direction", k("", -1.0, 1.0, false, "direction toward the light that shades particles as spheres")),
     ("render.light.ambient", k("", 0.0, 1.0, false, "share of light on the particles' dark side")),
+    ("render.volume.resolution", k("voxels", 8.0, 512.0, true, "voxels along the volume's longest side")),
+    ("render.volume.absorption", k("", 0.0, 20.0, false, "optical depth through a lone particle per unit alpha")),
+    ("render.volume.emission", k("", 0.0, 20.0, false, "multiplier on the volume's emitted light")),
+    ("render.volume.hot", k("K", 500.0, 6000.0, false, "black body: temperature at birth")),
+    ("render.volume.cold", k("K", 300.0, 3000.0, false, "black body: temperature at the end of life")),
+    ("render.volume.step", k("voxels", 0.1, 4.0, false, "the volume march's step")),
     ("layer.soft", k("m", 0.0, 2.0, false, "the layer's soft-particle depth")),
     ("render.flipbook.rows", k("", 1.0, 16.0, false, "rows of frames on the sprite sheet")),
     ("render.flipbook.cols", k("", 1.0, 16.0, false, "columns of frames on the sprite sheet")),
@@ -451,6 +458,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("render", "style") => &crate::render_config::RENDER_STYLES,
         ("render", "blend") => &crate::render_config::BLENDS,
         ("render", "tone") => &crate::render_config::TONES,
+        ("render", "light") => &crate::render_config::VOLUME_LIGHTS,
         ("layer", "style") => &crate::render_config::LAYER_STYLES,
         ("layer", "blend") => &crate::render_config::BLENDS[..2],
         ("render" | "layer", "falloff") => &crate::render_config::FALLOFFS,

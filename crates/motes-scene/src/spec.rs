@@ -599,7 +599,27 @@ pub struct RenderSpec {
     pub motion_blur: Option<Spanned<f32>>,
     /// A directional light that shades particles as spheres.
     pub light: Option<Spanned<LightSpec>>,
+    /// How the particles drawn as `volume` become a medium.
+    pub volume: Option<Spanned<VolumeSpec>>,
     pub camera: Option<CameraSpec>,
+}
+
+/// `volume = { light, resolution, absorption, emission, hot, cold, smoke, step }`: the
+/// medium the `volume` style's particles make.
+#[derive(Deserialize, Debug, Default, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct VolumeSpec {
+    /// `"color"` or `"blackbody"`.
+    pub light: Option<Spanned<String>>,
+    pub resolution: Option<Spanned<u32>>,
+    pub absorption: Option<Spanned<f32>>,
+    pub emission: Option<Spanned<f32>>,
+    /// Kelvin at birth and at the end of life (black-body light).
+    pub hot: Option<Spanned<f32>>,
+    pub cold: Option<Spanned<f32>>,
+    pub smoke: Option<Spanned<ColorSpec>>,
+    /// The march's step, voxels.
+    pub step: Option<Spanned<f32>>,
 }
 
 /// `light = { direction, ambient }`: particles shaded as spheres.

@@ -54,6 +54,9 @@ pub struct FireSample {
     pub brightness: f32,
     /// Spine parameter of the nearest profile point, 0 at the base and 1 at the tip.
     pub s: f32,
+    /// The lecture's temperature T = age: the age of the spine there, seconds (interpolated
+    /// between its particles); 0 from [`Flame::sample`], which has no spine particles.
+    pub age: f32,
 }
 
 impl Flame {
@@ -148,7 +151,7 @@ fn sample_profile(
         let (dist, s) = nearest(profile, x);
         let d = 1.0 / (1.0 + dist / unit);
         if d > rng.unit() && keep(x) {
-            out.push(FireSample { position: x, density: d, brightness: k * d / n as f32, s });
+            out.push(FireSample { position: x, density: d, brightness: k * d / n as f32, s, age: 0.0 });
         }
     }
 }
@@ -395,6 +398,21 @@ fn move_spine(m: &SpineMotion, spine: &mut Spine, t0: f32, dt: f32, rng: &mut St
     }
 }
 
+/// The birth time of a spine (particles oldest first, the tip) at parameter `s` of its curve
+/// from the base (0) to the tip (1), linear between its particles.
+fn spine_birth_at(births: &[f32], s: f32) -> f32 {
+    let Some(&last) = births.last() else { return 0.0 };
+    let n = births.len();
+    // From the base: births[n − 1] is the base, births[0] the tip.
+    let f = s.clamp(0.0, 1.0) * (n - 1) as f32;
+    let k = (f as usize).min(n.saturating_sub(2));
+    if n < 2 {
+        return last;
+    }
+    let (a, b) = (births[n - 1 - k], births[n - 2 - k]);
+    a + (b - a) * (f - k as f32)
+}
+
 /// Scratch of the sampling stage, kept between steps.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct FireScratch {
@@ -453,18 +471,22 @@ impl crate::system::ParticleSystem {
                 let first = scratch.samples.len();
                 sample_profile(&scratch.profile, &how, &mut state.rng, outside, &mut scratch.samples);
                 for f in &mut scratch.samples[first..] {
+                    f.age = t1 - spine_birth_at(&spine.births, f.s);
                     f.s = s0 + (1.0 - s0) * f.s;
                 }
             }
             for f in &scratch.samples {
+                // Born as old as the spine where they are, living as long as a spine particle:
+                // their normalised age is the temperature a volume renders.
+                let age = f.age.clamp(0.0, src.spine_lifetime);
                 let e = f.brightness.min(1.0);
                 let smoke = f.position.y - src.position.y > src.smoke_height;
                 let c = if smoke { src.smoke_color } else { src.color.eval(f.s) };
                 let color = Vec4::new(c.x, c.y, c.z, c.w * e);
                 let p = crate::particles::NewParticle {
                     position: f.position,
-                    lifetime: f32::INFINITY,
-                    birth: t1,
+                    lifetime: src.spine_lifetime,
+                    birth: t1 - age,
                     color,
                     size: src.size,
                     tag: FireSource::tag(i),

@@ -94,6 +94,7 @@ fn issue_6_fire_particles_are_density_samples_with_smoke_above_its_height() {
     let stone = ColliderShape::Sphere { center: Vec3::new(0.1, 0.3, 0.0), radius: 0.2, container: false };
     sys.colliders.push(Collider::new(stone.clone()));
     let (mut flame, mut smoky) = (0usize, 0usize);
+    let mut last_id = None;
     for step in 0..60 {
         let stats = sys.step().unwrap();
         // The flames and pieces the samples were drawn from (sampling ends the step).
@@ -116,9 +117,12 @@ fn issue_6_fire_particles_are_density_samples_with_smoke_above_its_height() {
         assert_eq!(stats.born, 0, "fire particles are not births");
         let p = sys.particles();
         assert!(p.len() <= 5 * 2000, "at most one step's samples are alive");
+        let newest = p.ids().iter().copied().max();
         for i in 0..p.len() {
             assert_eq!(p.tags()[i], FireSource::tag(0));
-            assert_eq!(p.births()[i], now, "step {step}: a stale fire particle");
+            // Fresh: made after every particle of the step before (their births tell their
+            // spine's age, not when they were sampled).
+            assert!(last_id.is_none_or(|l| p.ids()[i] > l), "step {step}: a stale fire particle");
             let x = p.positions()[i];
             assert!(stone.signed_distance(x) >= 0.0, "a fire particle inside the stone at {x}");
             let c = p.colors()[i];
@@ -135,6 +139,7 @@ fn issue_6_fire_particles_are_density_samples_with_smoke_above_its_height() {
                 flame += 1;
             }
         }
+        last_id = newest.or(last_id);
     }
     assert!(flame > 3 * smoky && smoky > 0, "{flame} flame and {smoky} smoke particles");
 }
@@ -156,4 +161,34 @@ fn issue_6_fire_resumes_from_a_snapshot() {
     }
     assert_eq!(a.particles().positions(), b.particles().positions());
     assert_eq!(a.particles().colors(), b.particles().colors());
+}
+
+/// The lecture's temperature T = age carried to the fire particles (issue 16's volumes read
+/// it): a sample is born as old as its flame's spine where it is, so samples near the base are
+/// young and those near the tip old, every age within the spine particles' lifetime.
+#[test]
+fn issue_16_fire_particles_are_as_old_as_their_spine() {
+    let src = FireSource { flames: 3, spread: 0.2, height: 100.0, samples: 3000, ..Default::default() };
+    let life = src.spine_lifetime;
+    let mut sys = fire_system(src, 1.0 / 30.0);
+    for _ in 0..60 {
+        sys.step().unwrap();
+    }
+    let p = sys.particles();
+    let now = sys.time() as f32;
+    assert!(p.len() > 500, "{} fire particles", p.len());
+    let (mut low, mut high) = (Vec::new(), Vec::new());
+    for i in 0..p.len() {
+        let age = now - p.births()[i];
+        assert!((-1e-4..=life + 1e-4).contains(&age) && p.lifetimes()[i] == life, "age {age}");
+        let y = p.positions()[i].y;
+        if y < 0.15 {
+            low.push(age);
+        } else if y > 0.6 {
+            high.push(age);
+        }
+    }
+    let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
+    assert!(!low.is_empty() && !high.is_empty());
+    assert!(mean(&low) < 0.5 * mean(&high), "base {} s, top {} s", mean(&low), mean(&high));
 }

@@ -1,0 +1,479 @@
+//! Volumes (lecture 000: "render these particles volumetrically"): the particles of a volume
+//! layer splatted into a grid as density with a colour or a temperature, then every pixel's
+//! ray marched through the grid front to back with Beer–Lambert absorption and emission, so a
+//! fire's samples become flames and its smoke a medium that thickens as it cools.
+//!
+//! A particle of alpha a and radius r adds a·(15/16r)·(1 − (d/r)²)² of density (per metre) at
+//! distance d from its centre: the optical depth through the centre of a lone particle is
+//! `absorption`·a and, in colour light, the light through it `emission`·a·colour, as a splat of
+//! the same alpha would show. The medium is one for the whole frame: it is composited over the
+//! other particles and the props, its rays ending at the props' depth.
+
+use crate::camera::View;
+use crate::image::Image;
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+/// Where a volume's light comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VolumeLight {
+    /// Each particle's colour (linear, may exceed 1) is the light it emits per unit of density:
+    /// glowing gas, or, with absorption, smoke lit evenly (thick smoke takes the particles'
+    /// colour times emission over absorption).
+    Color,
+    /// A black body (fire): a particle's temperature falls from `hot` at birth to `cold` at the
+    /// end of its life (its normalised age; a particle without a lifetime is hot). The medium
+    /// emits the black body's colour at its mean temperature T with radiance (T/hot)⁴ (the
+    /// Stefan–Boltzmann law), times `emission`; the part of it that has cooled, 1 − (T − cold) /
+    /// (hot − cold), absorbs as smoke of colour `smoke`. The change from flame to smoke follows
+    /// the temperature, with no line at a height.
+    Blackbody {
+        /// Temperature at birth, kelvin. Default 2000.
+        hot: f32,
+        /// Temperature at the end of life, kelvin. Default 700.
+        cold: f32,
+        /// The colour thick smoke takes (the light it scatters), linear RGB. Default dark grey.
+        smoke: Vec3,
+    },
+}
+
+/// How particles drawn as [`crate::Style::Volume`] become a medium.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Volume {
+    /// Voxels along the longest side of the volume particles' bounds. Default 128.
+    pub resolution: u32,
+    /// Optical depth through a lone particle's centre per unit of its alpha (the smoke's
+    /// darkness). Default 1.
+    pub absorption: f32,
+    /// Multiplier on the light the medium emits. Default 1.
+    pub emission: f32,
+    /// Where the light comes from. Default [`VolumeLight::Color`].
+    pub light: VolumeLight,
+    /// The march's step, voxels. Default 0.75.
+    pub step: f32,
+}
+
+impl Default for Volume {
+    fn default() -> Self {
+        Volume { resolution: 128, absorption: 1.0, emission: 1.0, light: VolumeLight::Color, step: 0.75 }
+    }
+}
+
+impl VolumeLight {
+    /// The black-body light with its defaults.
+    #[must_use]
+    pub fn blackbody() -> Self {
+        VolumeLight::Blackbody { hot: 2000.0, cold: 700.0, smoke: Vec3::splat(0.05) }
+    }
+}
+
+/// One particle as the volume sees it: centre, radius (metres), alpha, and the value it
+/// carries (colour and 1, or temperature, 0, 0 and 1).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Item {
+    pub(crate) c: Vec3,
+    pub(crate) r: f32,
+    pub(crate) a: f32,
+    pub(crate) value: Vec4,
+}
+
+/// Buffers kept from frame to frame.
+#[derive(Default, Debug)]
+pub(crate) struct VolumeScratch {
+    pub(crate) items: Vec<Item>,
+    /// Per voxel: the density-weighted value, then the medium (emitted light, extinction).
+    medium: Vec<Vec4>,
+    bricks: Vec<bool>,
+}
+
+/// The most voxel updates one frame's splatting makes (about a tenth of a second).
+const SPLAT_BUDGET: f64 = 6.4e7;
+
+/// Voxels per side of a brick, the unit of empty-space skipping.
+const BRICK: usize = 8;
+
+/// The grid built from the items: where it is and how fine.
+#[derive(Clone, Copy, Debug)]
+struct Grid {
+    lo: Vec3,
+    /// Voxel side, metres.
+    h: f32,
+    n: [usize; 3],
+    nb: [usize; 3],
+}
+
+impl Grid {
+    fn index(&self, x: usize, y: usize, z: usize) -> usize {
+        (z * self.n[1] + y) * self.n[0] + x
+    }
+
+    fn hi(&self) -> Vec3 {
+        self.lo + Vec3::new(self.n[0] as f32, self.n[1] as f32, self.n[2] as f32) * self.h
+    }
+}
+
+/// A particle's kernel radius on a grid of voxel side `h`: at least 1.5 voxels, so that the
+/// kernel's sum over voxels is its integral.
+fn reach(r: f32, h: f32) -> f32 {
+    r.max(1.5 * h)
+}
+
+/// Splats the items into a grid, turns it into a medium (light emitted per metre, extinction
+/// per metre) and composites the marched light over `img`, stopping at the depths in `zbuf`.
+pub(crate) fn draw(scratch: &mut VolumeScratch, v: &Volume, view: &View, img: &mut Image, zbuf: &[f32]) {
+    let Some(grid) = splat(scratch, v) else { return };
+    march(&grid, &scratch.medium, &scratch.bricks, v, view, img, zbuf);
+}
+
+/// Stage: the grid's bounds from the items, the items splatted into it (z slabs in parallel,
+/// each summing its items in store order: the same bits whatever the thread count), the sums
+/// turned into the medium, and the bricks that hold any of it marked.
+fn splat(scratch: &mut VolumeScratch, v: &Volume) -> Option<Grid> {
+    let items = &scratch.items;
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for it in items {
+        lo = lo.min(it.c - Vec3::splat(it.r));
+        hi = hi.max(it.c + Vec3::splat(it.r));
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return None;
+    }
+    let res = v.resolution.clamp(4, 1024) as f32;
+    // Voxels touched, Σ (2r/h)³, kept under a budget: many large particles (smoke puffs metres
+    // across) coarsen the grid rather than hang the frame.
+    let cubes: f64 = items.iter().map(|it| f64::from(2.0 * it.r).powi(3)).sum();
+    let h = ((hi - lo).max_element() / res).max(((cubes / SPLAT_BUDGET).cbrt()) as f32).max(1e-6);
+    // Room for the widened kernels and a voxel for the trilinear lookups.
+    let pad = Vec3::splat(2.5 * h);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let n = ((hi - lo) / h).ceil();
+    let n = [n.x as usize, n.y as usize, n.z as usize].map(|k| k.clamp(3, 1 << 12));
+    let nb = n.map(|k| k.div_ceil(BRICK));
+    let grid = Grid { lo, h, n, nb };
+    let total = n[0] * n[1] * n[2];
+    scratch.medium.clear();
+    scratch.medium.resize(total, Vec4::ZERO);
+    let slab_len = n[0] * n[1] * 4;
+    scratch.medium.par_chunks_mut(slab_len).enumerate().for_each(|(s, slab)| {
+        let (z0, z1) = (4 * s, (4 * s + 4).min(n[2]));
+        for it in items {
+            splat_one(&grid, it, z0, z1, slab);
+        }
+    });
+    let emission = v.emission;
+    let absorption = v.absorption;
+    scratch.medium.par_iter_mut().for_each(|m| *m = medium_of(*m, v.light, emission, absorption));
+    // A brick is marked when a lookup from a sample in it can read a voxel with medium: the
+    // voxel's own brick and those of the voxel one below in each axis.
+    scratch.bricks.clear();
+    scratch.bricks.resize(nb[0] * nb[1] * nb[2], false);
+    for z in 0..n[2] {
+        for y in 0..n[1] {
+            for x in 0..n[0] {
+                let m = scratch.medium[grid.index(x, y, z)];
+                if m == Vec4::ZERO {
+                    continue;
+                }
+                for dz in 0..2 {
+                    for dy in 0..2 {
+                        for dx in 0..2 {
+                            let (bx, by, bz) = (
+                                x.saturating_sub(dx) / BRICK,
+                                y.saturating_sub(dy) / BRICK,
+                                z.saturating_sub(dz) / BRICK,
+                            );
+                            scratch.bricks[(bz * nb[1] + by) * nb[0] + bx] = true;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Some(grid)
+}
+
+/// Adds one item's kernel to the voxels of z in `z0..z1` (the slab `out`).
+fn splat_one(g: &Grid, it: &Item, z0: usize, z1: usize, out: &mut [Vec4]) {
+    let r = reach(it.r, g.h);
+    // Mass kept when the kernel is widened: amplitude a·(15/16)·r²/reach³.
+    let amp = it.a * (15.0 / 16.0) * it.r * it.r / (r * r * r);
+    if amp <= 0.0 || !amp.is_finite() {
+        return;
+    }
+    // Voxel centres are at lo + (i + ½)h.
+    let c = (it.c - g.lo) / g.h - Vec3::splat(0.5);
+    let rv = r / g.h;
+    let range = |c: f32, n: usize, lo: usize, hi: usize| {
+        let a = ((c - rv).ceil().max(0.0) as usize).max(lo);
+        let b = ((c + rv).floor().max(-1.0) + 1.0).min(n as f32) as usize;
+        (a, b.min(hi))
+    };
+    let (za, zb) = range(c.z, g.n[2], z0, z1);
+    let (ya, yb) = range(c.y, g.n[1], 0, g.n[1]);
+    let (xa, xb) = range(c.x, g.n[0], 0, g.n[0]);
+    let inv = 1.0 / (rv * rv);
+    for z in za..zb {
+        let dz = z as f32 - c.z;
+        for y in ya..yb {
+            let dy = y as f32 - c.y;
+            let dyz = dy * dy + dz * dz;
+            let row = ((z - z0) * g.n[1] + y) * g.n[0];
+            for x in xa..xb {
+                let dx = x as f32 - c.x;
+                let u = 1.0 - (dx * dx + dyz) * inv;
+                if u > 0.0 {
+                    out[row + x] += it.value * (amp * u * u);
+                }
+            }
+        }
+    }
+}
+
+/// A voxel's medium from its sums (value × density, density): emitted light per metre in xyz,
+/// extinction per metre in w.
+fn medium_of(acc: Vec4, light: VolumeLight, emission: f32, absorption: f32) -> Vec4 {
+    let rho = acc.w;
+    if rho <= 0.0 {
+        return Vec4::ZERO;
+    }
+    match light {
+        VolumeLight::Color => (acc.truncate() * emission).extend(absorption * rho),
+        VolumeLight::Blackbody { hot, cold, smoke } => {
+            let t = acc.x / rho;
+            let span = (hot - cold).abs().max(1e-3);
+            let flame = ((t - cold.min(hot)) / span).clamp(0.0, 1.0);
+            let power = (t / hot.max(1.0)).powi(4);
+            let sigma = absorption * rho * (1.0 - flame);
+            let glow = crate::blackbody::chromaticity_fast(t) * (emission * rho * power);
+            (glow + smoke * sigma).extend(sigma)
+        }
+    }
+}
+
+/// The interval of the ray `o + t·d` inside the box `lo..hi`, clipped to t ≥ 0.
+fn slab(o: Vec3, d: Vec3, lo: Vec3, hi: Vec3) -> (f32, f32) {
+    let inv = Vec3::select(d.abs().cmplt(Vec3::splat(1e-12)), Vec3::splat(1e12) * d.signum(), d.recip());
+    let (a, b) = ((lo - o) * inv, (hi - o) * inv);
+    let (near, far) = (a.min(b), a.max(b));
+    (near.max_element().max(0.0), far.min_element())
+}
+
+/// Stage: every pixel's ray marched front to back through the medium, its light and
+/// transmittance composited over what is drawn. Rows in parallel; each pixel alone.
+fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, img: &mut Image, zbuf: &[f32]) {
+    let width = img.width as usize;
+    let (lo, hi) = (g.lo, g.hi());
+    let dt = v.step.clamp(0.05, 4.0) * g.h;
+    let forward = view.forward();
+    img.pixels.par_chunks_mut(width).zip(zbuf.par_chunks(width)).enumerate().for_each(|(y, (row, zrow))| {
+        for (x, px) in row.iter_mut().enumerate() {
+            let (o, d) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
+            let (ta, mut tb) = slab(o, d, lo, hi);
+            let prop = zrow[x];
+            if prop.is_finite() {
+                tb = tb.min((prop - view.depth(o)) / d.dot(forward).max(1e-6));
+            }
+            if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) {
+                continue;
+            }
+            // Interleaved gradient noise (Jimenez 2014) shifts each pixel's samples within a
+            // step, so slices of the grid show as fine noise rather than bands.
+            let jitter = (52.982_918 * (0.067_110_56 * x as f32 + 0.005_837_15 * y as f32).fract()).fract();
+            let (mut light, mut tr) = (Vec3::ZERO, 1.0f32);
+            let base = ta + (jitter - 1.0) * dt;
+            let mut t = base;
+            while t < tb {
+                let (t0, t1) = (t.max(ta), (t + dt).min(tb));
+                t += dt;
+                let seg = t1 - t0;
+                if seg <= 0.0 {
+                    continue;
+                }
+                let q = (o + d * (0.5 * (t0 + t1)) - lo) / g.h - Vec3::splat(0.5);
+                let cell = q.floor().max(Vec3::ZERO);
+                let (bx, by, bz) = (cell.x as usize / BRICK, cell.y as usize / BRICK, cell.z as usize / BRICK);
+                let b = (bz.min(g.nb[2] - 1) * g.nb[1] + by.min(g.nb[1] - 1)) * g.nb[0] + bx.min(g.nb[0] - 1);
+                if !bricks[b] {
+                    // Skip to where the ray leaves this brick's samples.
+                    let blo = lo + (Vec3::new(bx as f32, by as f32, bz as f32) * BRICK as f32 + Vec3::splat(0.5)) * g.h;
+                    let exit = slab(o, d, blo, blo + Vec3::splat(BRICK as f32 * g.h)).1;
+                    // The first step on the pixel's lattice whose sample (its middle) is past
+                    // the exit; `t` has already moved one step on.
+                    let next = base + ((exit - base) / dt - 0.5).ceil() * dt;
+                    if next > t {
+                        t = next;
+                    }
+                    continue;
+                }
+                let m = trilinear(g, medium, q);
+                let sigma = m.w;
+                let tau = sigma * seg;
+                if tau > 1e-5 {
+                    let step_tr = (-tau).exp();
+                    light += m.truncate() * (tr * (1.0 - step_tr) / sigma);
+                    tr *= step_tr;
+                    if tr < 1e-3 {
+                        break;
+                    }
+                } else {
+                    light += m.truncate() * (tr * seg);
+                }
+            }
+            if tr < 1.0 || light != Vec3::ZERO {
+                let alpha = (1.0 - tr * (1.0 - px.w) + light.max_element()).min(1.0);
+                *px = (light + px.truncate() * tr).extend(alpha);
+            }
+        }
+    });
+}
+
+/// The medium at grid coordinate `q` (voxel centres at integers), trilinear.
+#[inline]
+fn trilinear(g: &Grid, medium: &[Vec4], q: Vec3) -> Vec4 {
+    let max = Vec3::new((g.n[0] - 1) as f32, (g.n[1] - 1) as f32, (g.n[2] - 1) as f32);
+    let q = q.clamp(Vec3::ZERO, max);
+    let (x, y, z) = ((q.x as usize).min(g.n[0] - 2), (q.y as usize).min(g.n[1] - 2), (q.z as usize).min(g.n[2] - 2));
+    let f = q - Vec3::new(x as f32, y as f32, z as f32);
+    let (sx, sy) = (1, g.n[0]);
+    let sz = g.n[0] * g.n[1];
+    let i = g.index(x, y, z);
+    let lerp = |a: Vec4, b: Vec4, t: f32| a + (b - a) * t;
+    let c00 = lerp(medium[i], medium[i + sx], f.x);
+    let c10 = lerp(medium[i + sy], medium[i + sy + sx], f.x);
+    let c01 = lerp(medium[i + sz], medium[i + sz + sx], f.x);
+    let c11 = lerp(medium[i + sz + sy], medium[i + sz + sy + sx], f.x);
+    lerp(lerp(c00, c10, f.y), lerp(c01, c11, f.y), f.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one(c: Vec3, r: f32, a: f32) -> Item {
+        Item { c, r, a, value: Vec4::new(1.0, 1.0, 1.0, 1.0) }
+    }
+
+    /// The kernel is widened on coarse grids without changing its mass: the summed density
+    /// times the voxel volume is a·(2π/7)·r² at every resolution.
+    #[test]
+    fn splatting_keeps_the_mass_at_every_resolution() {
+        for (r, res) in [(0.2, 16), (0.2, 64), (0.2, 200), (0.01, 16), (0.01, 64)] {
+            let mut s = VolumeScratch {
+                items: vec![one(Vec3::new(0.1, 0.2, 0.3), r, 0.5), one(Vec3::new(1.1, 0.2, 0.3), 0.2, 0.5)],
+                ..VolumeScratch::default()
+            };
+            let v = Volume { resolution: res, ..Volume::default() };
+            let g = splat(&mut s, &v).unwrap();
+            let mass: f64 = s.medium.iter().map(|m| f64::from(m.w)).sum::<f64>() * f64::from(g.h).powi(3);
+            let want = 0.5 * (2.0 * std::f64::consts::PI / 7.0) * (f64::from(r).powi(2) + 0.04);
+            assert!((mass - want).abs() < 0.03 * want, "r {r}, resolution {res}: {mass} against {want}");
+        }
+    }
+
+    /// Through a lone particle's centre the optical depth is absorption × alpha.
+    #[test]
+    fn the_optical_depth_through_a_lone_particle_is_its_alpha() {
+        let mut s = VolumeScratch { items: vec![one(Vec3::ZERO, 0.5, 0.8)], ..VolumeScratch::default() };
+        let v = Volume { resolution: 160, absorption: 2.0, ..Volume::default() };
+        let g = splat(&mut s, &v).unwrap();
+        let n = 4000;
+        let tau: f32 = (0..n)
+            .map(|k| {
+                let x = -0.6 + 1.2 * (k as f32 + 0.5) / n as f32;
+                trilinear(&g, &s.medium, (Vec3::new(x, 0.0, 0.0) - g.lo) / g.h - Vec3::splat(0.5)).w * 1.2 / n as f32
+            })
+            .sum();
+        assert!((tau - 1.6).abs() < 0.02, "{tau}");
+    }
+
+    fn uniform_grid(m: Vec4) -> (Grid, Vec<Vec4>, Vec<bool>) {
+        let g = Grid { lo: Vec3::splat(-1.0), h: 0.1, n: [20, 20, 20], nb: [3, 3, 3] };
+        (g, vec![m; 8000], vec![true; 27])
+    }
+
+    fn march_centre(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, behind: Vec4) -> Vec4 {
+        let cam = crate::Camera {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            projection: crate::Projection::Orthographic { height: 0.5 },
+            ..crate::Camera::default()
+        };
+        let view = cam.view(0.0, 4, 4);
+        let mut img = Image::default();
+        img.fill(4, 4, behind);
+        march(g, medium, bricks, v, &view, &mut img, &[f32::INFINITY; 16]);
+        img.pixels[5]
+    }
+
+    /// Beer–Lambert: a uniform medium of extinction σ over a path of length L lets e^(−σL) of
+    /// the light behind through and adds S(1 − e^(−σL))/σ of its own; without extinction, S·L.
+    #[test]
+    fn a_uniform_medium_follows_beer_lambert() {
+        let v = Volume::default();
+        for sigma in [0.0, 0.5, 2.0, 8.0] {
+            let (g, m, b) = uniform_grid(Vec4::new(0.3, 0.2, 0.1, sigma));
+            let got = march_centre(&g, &m, &b, &v, Vec4::new(1.0, 1.0, 1.0, 1.0));
+            // The march covers the whole box (2 m); the clamped lookups hold the edge values.
+            let path = 2.0f32;
+            let tr = (-sigma * path).exp();
+            let own = if sigma > 0.0 { 0.3 * (1.0 - tr) / sigma } else { 0.3 * path };
+            assert!((got.x - (own + tr)).abs() < 2e-3, "σ {sigma}: {} against {}", got.x, own + tr);
+        }
+    }
+
+    /// Ten thousand particles each as large as the whole cloud: the grid coarsens so that the
+    /// splatting stays within its budget, and the mass is kept.
+    #[test]
+    fn many_large_particles_coarsen_the_grid_instead_of_hanging() {
+        let mut s = VolumeScratch::default();
+        let mut rng = motes::rng::Stream::new(1, 2);
+        s.items = (0..10_000).map(|_| one(Vec3::new(rng.unit(), rng.unit(), rng.unit()) * 3.0, 3.0, 0.1)).collect();
+        let v = Volume { resolution: 512, ..Volume::default() };
+        let clock = std::time::Instant::now();
+        let g = splat(&mut s, &v).unwrap();
+        let touched = 10_000.0 * (6.0 / g.h).powi(3);
+        assert!(touched < 1.2 * SPLAT_BUDGET as f32, "{touched} voxel updates");
+        let mass: f64 = s.medium.iter().map(|m| f64::from(m.w)).sum::<f64>() * f64::from(g.h).powi(3);
+        let want = 10_000.0 * 0.1 * (2.0 * std::f64::consts::PI / 7.0) * 9.0;
+        assert!((mass - want).abs() < 0.03 * want, "{mass} against {want}");
+        assert!(clock.elapsed().as_secs_f64() < 20.0);
+    }
+
+    /// Empty bricks are skipped without changing what the ray sees.
+    #[test]
+    fn skipping_empty_bricks_changes_nothing() {
+        let mut s = VolumeScratch {
+            items: vec![one(Vec3::new(-1.0, 0.0, 0.0), 0.2, 0.9), one(Vec3::new(1.0, 0.05, 0.0), 0.2, 0.9)],
+            ..VolumeScratch::default()
+        };
+        let v = Volume { resolution: 96, ..Volume::default() };
+        let g = splat(&mut s, &v).unwrap();
+        assert!(s.bricks.iter().any(|b| !b), "some bricks are empty");
+        let cam = crate::Camera { eye: Vec3::new(0.0, 3.0, 0.5), target: Vec3::ZERO, ..crate::Camera::default() };
+        let view = cam.view(0.0, 48, 32);
+        let mut a = Image::default();
+        a.fill(48, 32, Vec4::new(0.2, 0.2, 0.2, 1.0));
+        let mut b = a.clone();
+        let z = vec![f32::INFINITY; 48 * 32];
+        march(&g, &s.medium, &s.bricks, &v, &view, &mut a, &z);
+        let all = vec![true; s.bricks.len()];
+        march(&g, &s.medium, &all, &v, &view, &mut b, &z);
+        for (p, q) in a.pixels.iter().zip(&b.pixels) {
+            assert!((*p - *q).abs().max_element() < 1e-5, "{p} {q}");
+        }
+        assert!(a.pixels.iter().any(|p| p.x > 0.25), "the particles are seen");
+    }
+
+    /// Black-body light: hot glows yellow-white and does not absorb, cool absorbs as smoke and
+    /// glows faintly red.
+    #[test]
+    fn hot_glows_and_cool_is_smoke() {
+        let light = VolumeLight::blackbody();
+        let hot = medium_of(Vec4::new(2000.0, 0.0, 0.0, 1.0), light, 1.0, 1.0);
+        let cool = medium_of(Vec4::new(800.0, 0.0, 0.0, 1.0), light, 1.0, 1.0);
+        assert_eq!(hot.w, 0.0);
+        // 2000 K in linear sRGB is (1, 0.25, 0.006) normalised: orange, yellow once exposed.
+        assert!(hot.x > hot.y && hot.y > 20.0 * hot.z && hot.y > 0.2 * hot.x, "{hot}");
+        assert!(cool.w > 0.9 && cool.x < 0.2 && cool.x > 2.0 * cool.y, "{cool}");
+    }
+}
