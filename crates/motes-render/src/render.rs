@@ -697,12 +697,13 @@ fn volume_items(p: &Particles, t: f32, s: &RenderSettings, culled: &[bool], out:
             None => col.truncate().extend(1.0),
         };
         let item = crate::volume::Item {
+            value,
             c: p.positions()[i],
             r: 0.5 * p.sizes()[i] * look.size_scale,
             a: col.w.clamp(0.0, 1.0),
-            value,
         };
-        (item.c.is_finite() && item.r.is_finite() && item.r > 0.0 && item.a > 0.0).then_some(item)
+        // A NaN colour or birth would spread into every voxel it touches: such a particle is not drawn.
+        (item.c.is_finite() && item.r.is_finite() && item.r > 0.0 && item.a > 0.0 && value.is_finite()).then_some(item)
     }));
 }
 

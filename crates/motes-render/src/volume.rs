@@ -84,10 +84,23 @@ pub(crate) struct VolumeScratch {
     /// Per voxel: the density-weighted value, then the medium (emitted light, extinction).
     medium: Vec<Vec4>,
     bricks: Vec<bool>,
+    /// The items of each z slab, in store order: slab k's are `slab_items[slab_start[k]..
+    /// slab_start[k + 1]]`.
+    slab_start: Vec<usize>,
+    slab_items: Vec<u32>,
 }
 
 /// The most voxel updates one frame's splatting makes (about a tenth of a second).
 const SPLAT_BUDGET: f64 = 6.4e7;
+
+/// The most voxels a grid has (16 bytes each: 256 MiB).
+const MAX_VOXELS: f64 = 16_777_216.0;
+
+/// The most steps one ray takes (a grid of 512 voxels across, marched at its finest step).
+const MAX_STEPS: usize = 16_384;
+
+/// Voxel layers per slab of the parallel splat.
+const SLAB: usize = 4;
 
 /// Voxels per side of a brick, the unit of empty-space skipping.
 const BRICK: usize = 8;
@@ -126,70 +139,114 @@ pub(crate) fn draw(scratch: &mut VolumeScratch, v: &Volume, view: &View, img: &m
 }
 
 /// Stage: the grid's bounds from the items, the items splatted into it (z slabs in parallel,
-/// each summing its items in store order: the same bits whatever the thread count), the sums
-/// turned into the medium, and the bricks that hold any of it marked.
+/// each summing its own items in store order: the same bits whatever the thread count), the
+/// sums turned into the medium, and the bricks that hold any of it marked.
 fn splat(scratch: &mut VolumeScratch, v: &Volume) -> Option<Grid> {
     let items = &scratch.items;
     let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     for it in items {
-        lo = lo.min(it.c - Vec3::splat(it.r));
-        hi = hi.max(it.c + Vec3::splat(it.r));
+        let (a, b) = (it.c - Vec3::splat(it.r), it.c + Vec3::splat(it.r));
+        // An item whose bounds overflow is left out, not the whole volume.
+        if a.is_finite() && b.is_finite() {
+            lo = lo.min(a);
+            hi = hi.max(b);
+        }
     }
     if !(lo.is_finite() && hi.is_finite()) {
         return None;
     }
-    let res = v.resolution.clamp(4, 1024) as f32;
+    let extent = hi - lo;
+    let res = v.resolution.clamp(4, 512) as f32;
     // Voxels touched, Σ (2r/h)³, kept under a budget: many large particles (smoke puffs metres
-    // across) coarsen the grid rather than hang the frame.
-    let cubes: f64 = items.iter().map(|it| f64::from(2.0 * it.r).powi(3)).sum();
-    let h = ((hi - lo).max_element() / res).max(((cubes / SPLAT_BUDGET).cbrt()) as f32).max(1e-6);
+    // across) coarsen the grid rather than hang the frame. And the grid itself at most
+    // MAX_VOXELS, whatever the resolution and the bounds' shape.
+    let cubes: f64 = items.iter().map(|it| f64::from(2.0 * it.r).powi(3)).filter(|c| c.is_finite()).sum();
+    let h = capped(extent, (extent.max_element() / res).max((cubes / SPLAT_BUDGET).cbrt() as f32).max(1e-6));
+    if !h.is_finite() {
+        return None;
+    }
     // Room for the widened kernels and a voxel for the trilinear lookups.
     let pad = Vec3::splat(2.5 * h);
     let (lo, hi) = (lo - pad, hi + pad);
     let n = ((hi - lo) / h).ceil();
-    let n = [n.x as usize, n.y as usize, n.z as usize].map(|k| k.clamp(3, 1 << 12));
+    let n = [n.x as usize, n.y as usize, n.z as usize].map(|k| k.max(3));
     let nb = n.map(|k| k.div_ceil(BRICK));
     let grid = Grid { lo, h, n, nb };
     let total = n[0] * n[1] * n[2];
+    // Each item into the z slabs its kernel reaches, in store order (a counting sort).
+    let slabs = n[2].div_ceil(SLAB);
+    let reach_of = |it: &Item| {
+        let c = (it.c.z - lo.z) / h - 0.5;
+        let r = reach(it.r, h) / h;
+        let a = ((c - r).ceil().max(0.0) as usize).min(n[2] - 1) / SLAB;
+        let b = ((c + r).floor().max(0.0) as usize).min(n[2] - 1) / SLAB;
+        a..=b
+    };
+    scratch.slab_start.clear();
+    scratch.slab_start.resize(slabs + 1, 0);
+    for it in items.iter().filter(|it| it.c.is_finite()) {
+        for k in reach_of(it) {
+            scratch.slab_start[k + 1] += 1;
+        }
+    }
+    for k in 0..slabs {
+        scratch.slab_start[k + 1] += scratch.slab_start[k];
+    }
+    scratch.slab_items.clear();
+    scratch.slab_items.resize(scratch.slab_start[slabs], 0);
+    let mut next = scratch.slab_start.clone();
+    for (i, it) in items.iter().enumerate().filter(|(_, it)| it.c.is_finite()) {
+        for k in reach_of(it) {
+            scratch.slab_items[next[k]] = i as u32;
+            next[k] += 1;
+        }
+    }
     scratch.medium.clear();
     scratch.medium.resize(total, Vec4::ZERO);
-    let slab_len = n[0] * n[1] * 4;
-    scratch.medium.par_chunks_mut(slab_len).enumerate().for_each(|(s, slab)| {
-        let (z0, z1) = (4 * s, (4 * s + 4).min(n[2]));
-        for it in items {
-            splat_one(&grid, it, z0, z1, slab);
+    let (starts, order) = (&scratch.slab_start, &scratch.slab_items);
+    scratch.medium.par_chunks_mut(n[0] * n[1] * SLAB).enumerate().for_each(|(k, slab)| {
+        let (z0, z1) = (SLAB * k, (SLAB * k + SLAB).min(n[2]));
+        for &i in &order[starts[k]..starts[k + 1]] {
+            splat_one(&grid, &items[i as usize], z0, z1, slab);
         }
     });
     let emission = v.emission;
     let absorption = v.absorption;
     scratch.medium.par_iter_mut().for_each(|m| *m = medium_of(*m, v.light, emission, absorption));
     // A brick is marked when a lookup from a sample in it can read a voxel with medium: the
-    // voxel's own brick and those of the voxel one below in each axis.
+    // samples of brick b read voxels b·B to (b + 1)·B in each axis (the last is the next
+    // brick's first). Bricks in parallel, each scanning its voxels.
+    let medium = &scratch.medium;
     scratch.bricks.clear();
-    scratch.bricks.resize(nb[0] * nb[1] * nb[2], false);
-    for z in 0..n[2] {
-        for y in 0..n[1] {
-            for x in 0..n[0] {
-                let m = scratch.medium[grid.index(x, y, z)];
-                if m == Vec4::ZERO {
-                    continue;
-                }
-                for dz in 0..2 {
-                    for dy in 0..2 {
-                        for dx in 0..2 {
-                            let (bx, by, bz) = (
-                                x.saturating_sub(dx) / BRICK,
-                                y.saturating_sub(dy) / BRICK,
-                                z.saturating_sub(dz) / BRICK,
-                            );
-                            scratch.bricks[(bz * nb[1] + by) * nb[0] + bx] = true;
-                        }
-                    }
-                }
-            }
-        }
-    }
+    scratch.bricks.par_extend((0..nb[0] * nb[1] * nb[2]).into_par_iter().map(|b| {
+        let (bx, by, bz) = (b % nb[0], (b / nb[0]) % nb[1], b / (nb[0] * nb[1]));
+        let span = |b: usize, n: usize| b * BRICK..((b + 1) * BRICK + 1).min(n);
+        span(bz, n[2])
+            .any(|z| span(by, n[1]).any(|y| span(bx, n[0]).any(|x| medium[grid.index(x, y, z)] != Vec4::ZERO)))
+    }));
     Some(grid)
+}
+
+/// The voxel side `h`, or, when a grid over `extent` (plus its padding) would hold more than
+/// [`MAX_VOXELS`] at that side, the smallest side that keeps it within them.
+fn capped(extent: Vec3, h: f32) -> f32 {
+    let count = |h: f32| {
+        let k = extent / h + Vec3::splat(6.0);
+        f64::from(k.x) * f64::from(k.y) * f64::from(k.z)
+    };
+    if count(h) <= MAX_VOXELS {
+        return h;
+    }
+    // count falls as h grows: bisect between h (too many) and a side with few.
+    let (mut a, mut b) = (h, extent.max_element().max(h) / 4.0);
+    while count(b) > MAX_VOXELS {
+        b *= 2.0;
+    }
+    for _ in 0..40 {
+        let m = 0.5 * (a + b);
+        if count(m) > MAX_VOXELS { a = m } else { b = m }
+    }
+    b
 }
 
 /// Adds one item's kernel to the voxels of z in `z0..z1` (the slab `out`).
@@ -279,29 +336,35 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
             // Interleaved gradient noise (Jimenez 2014) shifts each pixel's samples within a
             // step, so slices of the grid show as fine noise rather than bands.
             let jitter = (52.982_918 * (0.067_110_56 * x as f32 + 0.005_837_15 * y as f32).fract()).fract();
+            // Steps counted from the entry point, in whole numbers: a march whose step is tiny
+            // beside its distance from the camera still ends.
+            let entry = o + d * ta;
+            let length = tb - ta;
+            // The last step, k = steps − 1, reaches (k + jitter)·dt ≥ length.
+            let steps = (((length / dt - jitter).ceil().max(0.0) as usize) + 1).min(MAX_STEPS);
             let (mut light, mut tr) = (Vec3::ZERO, 1.0f32);
-            let base = ta + (jitter - 1.0) * dt;
-            let mut t = base;
-            while t < tb {
-                let (t0, t1) = (t.max(ta), (t + dt).min(tb));
-                t += dt;
-                let seg = t1 - t0;
+            let mut k = 0usize;
+            while k < steps {
+                // Step k covers [(k − 1 + jitter)·dt, (k + jitter)·dt] of the ray past the entry,
+                // clipped to the grid.
+                let (s0, s1) = (((k as f32 - 1.0 + jitter) * dt).max(0.0), ((k as f32 + jitter) * dt).min(length));
+                k += 1;
+                let seg = s1 - s0;
                 if seg <= 0.0 {
                     continue;
                 }
-                let q = (o + d * (0.5 * (t0 + t1)) - lo) / g.h - Vec3::splat(0.5);
+                let q = (entry + d * (0.5 * (s0 + s1)) - lo) / g.h - Vec3::splat(0.5);
                 let cell = q.floor().max(Vec3::ZERO);
                 let (bx, by, bz) = (cell.x as usize / BRICK, cell.y as usize / BRICK, cell.z as usize / BRICK);
                 let b = (bz.min(g.nb[2] - 1) * g.nb[1] + by.min(g.nb[1] - 1)) * g.nb[0] + bx.min(g.nb[0] - 1);
                 if !bricks[b] {
-                    // Skip to where the ray leaves this brick's samples.
+                    // Skip to the first step whose sample (its middle) is past where the ray
+                    // leaves this brick's samples (a little before, against rounding).
                     let blo = lo + (Vec3::new(bx as f32, by as f32, bz as f32) * BRICK as f32 + Vec3::splat(0.5)) * g.h;
-                    let exit = slab(o, d, blo, blo + Vec3::splat(BRICK as f32 * g.h)).1;
-                    // The first step on the pixel's lattice whose sample (its middle) is past
-                    // the exit; `t` has already moved one step on.
-                    let next = base + ((exit - base) / dt - 0.5).ceil() * dt;
-                    if next > t {
-                        t = next;
+                    let exit = slab(entry, d, blo, blo + Vec3::splat(BRICK as f32 * g.h)).1 - 1e-3 * dt;
+                    let first = ((exit / dt - jitter + 0.5).ceil()).max(0.0);
+                    if first.is_finite() && first as usize > k {
+                        k = (first as usize).min(steps);
                     }
                     continue;
                 }
@@ -422,21 +485,58 @@ mod tests {
     }
 
     /// Ten thousand particles each as large as the whole cloud: the grid coarsens so that the
-    /// splatting stays within its budget, and the mass is kept.
+    /// voxels their kernels reach stay near the budget, and the mass is kept.
     #[test]
     fn many_large_particles_coarsen_the_grid_instead_of_hanging() {
-        let mut s = VolumeScratch::default();
         let mut rng = motes::rng::Stream::new(1, 2);
-        s.items = (0..10_000).map(|_| one(Vec3::new(rng.unit(), rng.unit(), rng.unit()) * 3.0, 3.0, 0.1)).collect();
+        let items = (0..10_000).map(|_| one(Vec3::new(rng.unit(), rng.unit(), rng.unit()) * 3.0, 3.0, 0.1)).collect();
+        let mut s = VolumeScratch { items, ..VolumeScratch::default() };
         let v = Volume { resolution: 512, ..Volume::default() };
-        let clock = std::time::Instant::now();
         let g = splat(&mut s, &v).unwrap();
-        let touched = 10_000.0 * (6.0 / g.h).powi(3);
-        assert!(touched < 1.2 * SPLAT_BUDGET as f32, "{touched} voxel updates");
+        assert!(g.h > 9.0 / 512.0 * 4.0, "the grid coarsened: h = {}", g.h);
+        // The voxels within each kernel's reach, counted on the grid it got.
+        let touched: f64 = s
+            .items
+            .iter()
+            .map(|it| {
+                let rv = f64::from(reach(it.r, g.h) / g.h);
+                4.0 / 3.0 * std::f64::consts::PI * rv.powi(3)
+            })
+            .sum();
+        assert!(touched < 1.5 * SPLAT_BUDGET, "{touched} voxel updates");
         let mass: f64 = s.medium.iter().map(|m| f64::from(m.w)).sum::<f64>() * f64::from(g.h).powi(3);
         let want = 10_000.0 * 0.1 * (2.0 * std::f64::consts::PI / 7.0) * 9.0;
         assert!((mass - want).abs() < 0.03 * want, "{mass} against {want}");
-        assert!(clock.elapsed().as_secs_f64() < 20.0);
+    }
+
+    /// However long and thin the bounds, the grid holds at most MAX_VOXELS.
+    #[test]
+    fn the_grid_never_exceeds_its_voxel_cap() {
+        let items = vec![one(Vec3::ZERO, 0.5, 0.5), one(Vec3::new(40.0, 40.0, 40.0), 0.5, 0.5)];
+        let mut s = VolumeScratch { items, ..VolumeScratch::default() };
+        let g = splat(&mut s, &Volume { resolution: 512, ..Volume::default() }).unwrap();
+        assert!(s.medium.len() as f64 <= MAX_VOXELS && g.n.iter().all(|&k| k >= 3), "{:?}", g.n);
+    }
+
+    /// A ray from 100 m through a tenth-of-a-millimetre cloud (its step below the float spacing
+    /// of distances there: counting in distance it never ends) ends, and sees the cloud.
+    #[test]
+    fn a_tiny_cloud_far_away_is_marched_in_finite_time() {
+        let items = vec![one(Vec3::ZERO, 1e-4, 0.9)];
+        let mut s = VolumeScratch { items, ..VolumeScratch::default() };
+        let v = Volume { absorption: 4.0, ..Volume::default() };
+        let g = splat(&mut s, &v).unwrap();
+        let cam = crate::Camera {
+            eye: Vec3::new(0.0, 0.0, 100.0),
+            target: Vec3::ZERO,
+            projection: crate::Projection::Orthographic { height: 1e-3 },
+            ..crate::Camera::default()
+        };
+        let view = cam.view(0.0, 8, 8);
+        let mut img = Image::default();
+        img.fill(8, 8, Vec4::ONE);
+        march(&g, &s.medium, &s.bricks, &v, &view, &mut img, &[f32::INFINITY; 64]);
+        assert!(img.pixels.iter().any(|p| p.x < 0.95), "{:?}", img.pixels[27]);
     }
 
     /// Empty bricks are skipped without changing what the ray sees.

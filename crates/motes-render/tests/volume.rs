@@ -65,7 +65,8 @@ fn issue_16_an_emissive_puff_adds_its_colour_times_alpha() {
 }
 
 /// An opaque prop ends the rays: a wall through the middle of the puff (facing the camera)
-/// lets half the smoke's depth be seen in front of it, and none behind.
+/// lets half the smoke's depth be seen in front of it, and none behind; in an orthographic and
+/// in a perspective view (whose rays start on the near plane).
 #[test]
 fn issue_16_props_end_the_rays_at_their_depth() {
     let wall = Prop::new(
@@ -75,21 +76,24 @@ fn issue_16_props_end_the_rays_at_their_depth() {
     let (a, k) = (0.9, 2.0);
     let sys = store(&[NewParticle { size: 2.0, color: Vec4::new(0.0, 0.0, 0.0, a), ..Default::default() }]);
     let s = volume(VolumeLight::Color, k);
-    let mut r = Renderer::default();
-    let _ = r.draw_with_props(sys.particles(), &[], &camera(), 0.0, &s);
-    let whole = pixel(&r.image, W / 2, H / 2).x;
-    let _ = r.draw_with_props(sys.particles(), std::slice::from_ref(&wall), &camera(), 0.0, &s);
-    let lit_wall = {
-        let empty = store(&[]);
+    let perspective = Camera { projection: Projection::Perspective { fov_y_deg: 40.0 }, near: 0.5, ..camera() };
+    for cam in [camera(), perspective] {
         let mut r = Renderer::default();
-        let _ = r.draw_with_props(empty.particles(), std::slice::from_ref(&wall), &camera(), 0.0, &s);
-        pixel(&r.image, W / 2, H / 2).x
-    };
-    let half = pixel(&r.image, W / 2, H / 2).x;
-    // Half the optical depth is in front of the wall: transmittance e^(−k·a/2) of the wall.
-    let want = lit_wall * (-0.5 * k * a).exp();
-    assert!((whole - (-k * a).exp()).abs() < 0.02, "{whole}");
-    assert!((half - want).abs() < 0.03 * want, "{half} against {want}");
+        let _ = r.draw_with_props(sys.particles(), &[], &cam, 0.0, &s);
+        let whole = pixel(&r.image, W / 2, H / 2).x;
+        let _ = r.draw_with_props(sys.particles(), std::slice::from_ref(&wall), &cam, 0.0, &s);
+        let half = pixel(&r.image, W / 2, H / 2).x;
+        let lit_wall = {
+            let empty = store(&[]);
+            let mut r = Renderer::default();
+            let _ = r.draw_with_props(empty.particles(), std::slice::from_ref(&wall), &cam, 0.0, &s);
+            pixel(&r.image, W / 2, H / 2).x
+        };
+        // Half the optical depth is in front of the wall: transmittance e^(−k·a/2) of the wall.
+        let want = lit_wall * (-0.5 * k * a).exp();
+        assert!((whole - (-k * a).exp()).abs() < 0.02, "{:?}: {whole}", cam.projection);
+        assert!((half - want).abs() < 0.03 * want, "{:?}: {half} against {want}", cam.projection);
+    }
 }
 
 /// A column of fire particles, hot at the bottom (young) and cooling upward (old), under

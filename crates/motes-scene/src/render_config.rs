@@ -241,23 +241,32 @@ fn volume(v: &Spanned<VolumeSpec>, ck: &mut Checker) -> VolumeConfig {
             false
         }
     };
-    let kelvin = |ck: &mut Checker, k: &Option<Spanned<f32>>, what: &str, default: f32| {
-        let Some(k) = k else { return default };
-        let v = ck.positive(k, what, "kelvin");
-        if !(100.0..=50_000.0).contains(&v) {
+    // A temperature given and valid, given and wrong (reported once, here), or not given.
+    let kelvin = |ck: &mut Checker, k: &Option<Spanned<f32>>, what: &str| -> Result<Option<f32>, ()> {
+        let Some(k) = k else { return Ok(None) };
+        let v = *k.get_ref();
+        if !(v.is_finite() && (100.0..=50_000.0).contains(&v)) {
             ck.error(format!("{what} is 100 to 50,000 K, not {v}"), span_of(k), Some("a flame is 1,000 to 2,500 K"));
-            return default;
+            return Err(());
         }
-        v
+        Ok(Some(v))
     };
-    let hot = kelvin(ck, &spec.hot, "the volume's hot temperature", 2000.0);
-    let cold = kelvin(ck, &spec.cold, "the volume's cold temperature", 700.0);
+    let hot_given = kelvin(ck, &spec.hot, "the volume's hot temperature");
+    let cold_given = kelvin(ck, &spec.cold, "the volume's cold temperature");
+    let hot = hot_given.ok().flatten().unwrap_or(2000.0);
+    let cold = cold_given.ok().flatten().unwrap_or(700.0);
     let smoke = spec.smoke.as_ref().map_or(Vec3::splat(0.05), |s| ck.color(s.get_ref(), span_of(s)).truncate());
     if blackbody {
-        if hot <= cold {
+        // Only temperatures the scene gave, and gave well, are compared.
+        if hot <= cold && hot_given.is_ok() && cold_given.is_ok() {
+            let at = match (&hot_given, &spec.hot, &spec.cold) {
+                (Ok(Some(_)), Some(h), _) => span_of(h),
+                (_, _, Some(c)) => span_of(c),
+                _ => span_of(v),
+            };
             ck.error(
                 format!("a volume's hot temperature ({hot} K) must be above its cold one ({cold} K)"),
-                spec.hot.as_ref().and_then(span_of).or(span_of(v)),
+                at,
                 Some("particles cool from hot at birth to cold at the end of their life"),
             );
         }

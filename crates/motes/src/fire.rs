@@ -445,6 +445,9 @@ impl crate::system::ParticleSystem {
             self.state.fire_states.push(FireState::new(&self.fires[i], self.settings.seed, i));
         }
         let mut scratch = std::mem::take(&mut self.scratch.fire_scratch);
+        // Fire particles die at the next step's start (cleared, not killed by age): their births
+        // and lifetimes must not pull the age scan's bound forward.
+        let earliest_death = self.state.particles.earliest_death();
         for (i, (src, state)) in self.fires.iter().zip(&mut self.state.fire_states).enumerate() {
             state.advance(src, t0, t1);
             if !sample {
@@ -478,7 +481,7 @@ impl crate::system::ParticleSystem {
             for f in &scratch.samples {
                 // Born as old as the spine where they are, living as long as a spine particle:
                 // their normalised age is the temperature a volume renders.
-                let age = f.age.clamp(0.0, src.spine_lifetime);
+                let age = f.age.max(0.0).min(src.spine_lifetime);
                 let e = f.brightness.min(1.0);
                 let smoke = f.position.y - src.position.y > src.smoke_height;
                 let c = if smoke { src.smoke_color } else { src.color.eval(f.s) };
@@ -498,6 +501,7 @@ impl crate::system::ParticleSystem {
             }
         }
         self.scratch.fire_scratch = scratch;
+        self.state.particles.set_earliest_death(earliest_death);
     }
 }
 
