@@ -483,7 +483,8 @@ impl Renderer {
         let clock = std::time::Instant::now();
         if s.style == Style::Volume || s.layers.iter().any(|l| l.style == Style::Volume) {
             volume_items(particles, t, s, &self.culled, &mut self.volume.items);
-            crate::volume::draw(&mut self.volume, &s.volume, &view, &mut self.image, &self.zbuf);
+            let light = s.light.map(|l| (l.direction, l.ambient));
+            crate::volume::draw(&mut self.volume, &s.volume, light, &view, &mut self.image, &self.zbuf);
         }
         tm.volume = clock.elapsed().as_secs_f64();
         self.post(s, &mut tm);

@@ -88,6 +88,8 @@ pub(crate) struct VolumeScratch {
     /// slab_start[k + 1]]`.
     slab_start: Vec<usize>,
     slab_items: Vec<u32>,
+    /// The light reaching every second voxel (self-shadowing).
+    shadow: Vec<f32>,
 }
 
 /// The most voxel updates one frame's splatting makes (about a tenth of a second).
@@ -133,9 +135,63 @@ fn reach(r: f32, h: f32) -> f32 {
 
 /// Splats the items into a grid, turns it into a medium (light emitted per metre, extinction
 /// per metre) and composites the marched light over `img`, stopping at the depths in `zbuf`.
-pub(crate) fn draw(scratch: &mut VolumeScratch, v: &Volume, view: &View, img: &mut Image, zbuf: &[f32]) {
+/// With a `light` (toward it, world space; the ambient share) and colour light, the medium is
+/// lit by it through its own shadow.
+pub(crate) fn draw(
+    scratch: &mut VolumeScratch,
+    v: &Volume,
+    light: Option<(Vec3, f32)>,
+    view: &View,
+    img: &mut Image,
+    zbuf: &[f32],
+) {
     let Some(grid) = splat(scratch, v) else { return };
+    if let (Some((toward, ambient)), VolumeLight::Color) = (light, v.light) {
+        shade(&grid, &mut scratch.medium, &mut scratch.shadow, toward, ambient);
+    }
     march(&grid, &scratch.medium, &scratch.bricks, v, view, img, zbuf);
+}
+
+/// Stage: self-shadowing. The light reaching each voxel, e^(−τ) with τ the optical depth from it
+/// toward the light (marched in steps of two voxels, on a grid of every second voxel, so a
+/// sixteenth of the work of a full one), scales the light it emits: ambient + (1 − ambient)·e^(−τ).
+/// Smoke lit from one side is bright there and dark on the other.
+fn shade(g: &Grid, medium: &mut [Vec4], shadow: &mut Vec<f32>, toward: Vec3, ambient: f32) {
+    let dir = toward.normalize_or(Vec3::Y);
+    let ambient = ambient.clamp(0.0, 1.0);
+    let c = g.n.map(|k| k.div_ceil(2));
+    shadow.clear();
+    shadow.par_extend((0..c[0] * c[1] * c[2]).into_par_iter().map(|i| {
+        let (x, y, z) = (2 * (i % c[0]), 2 * ((i / c[0]) % c[1]), 2 * (i / (c[0] * c[1])));
+        if medium[g.index(x, y, z)] == Vec4::ZERO {
+            return 1.0;
+        }
+        let start = Vec3::new(x as f32, y as f32, z as f32);
+        let top = Vec3::new((g.n[0] - 1) as f32, (g.n[1] - 1) as f32, (g.n[2] - 1) as f32);
+        let mut tau = 0.0f32;
+        for k in 0.. {
+            let q = start + dir * (2.0 * k as f32 + 1.0);
+            if q.cmplt(Vec3::ZERO).any() || q.cmpgt(top).any() {
+                break;
+            }
+            tau += trilinear(g, medium, q).w * 2.0 * g.h;
+            if tau > 9.0 {
+                break;
+            }
+        }
+        (-tau).exp()
+    }));
+    let shadow = &*shadow;
+    let plane = g.n[0] * g.n[1];
+    medium.par_chunks_mut(plane).enumerate().for_each(|(z, layer)| {
+        for (j, m) in layer.iter_mut().enumerate() {
+            if m.w > 0.0 || m.truncate() != Vec3::ZERO {
+                let (x, y) = (j % g.n[0], j / g.n[0]);
+                let lit = coarse_lookup(shadow, c, Vec3::new(x as f32, y as f32, z as f32) * 0.5);
+                *m = (m.truncate() * (ambient + (1.0 - ambient) * lit)).extend(m.w);
+            }
+        }
+    });
 }
 
 /// Stage: the grid's bounds from the items, the items splatted into it (z slabs in parallel,
@@ -390,6 +446,18 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
     });
 }
 
+/// A coarse grid of `c` cells (the light reaching every second voxel) at cell coordinate `q`,
+/// trilinear.
+fn coarse_lookup(v: &[f32], c: [usize; 3], q: Vec3) -> f32 {
+    let at = |x: usize, y: usize, z: usize| v[(z.min(c[2] - 1) * c[1] + y.min(c[1] - 1)) * c[0] + x.min(c[0] - 1)];
+    let (x, y, z) = (q.x as usize, q.y as usize, q.z as usize);
+    let f = q - Vec3::new(x as f32, y as f32, z as f32);
+    let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
+    let plane =
+        |z: usize| lerp(lerp(at(x, y, z), at(x + 1, y, z), f.x), lerp(at(x, y + 1, z), at(x + 1, y + 1, z), f.x), f.y);
+    lerp(plane(z), plane(z + 1), f.z)
+}
+
 /// The medium at grid coordinate `q` (voxel centres at integers), trilinear.
 #[inline]
 fn trilinear(g: &Grid, medium: &[Vec4], q: Vec3) -> Vec4 {
@@ -537,6 +605,24 @@ mod tests {
         img.fill(8, 8, Vec4::ONE);
         march(&g, &s.medium, &s.bricks, &v, &view, &mut img, &[f32::INFINITY; 64]);
         assert!(img.pixels.iter().any(|p| p.x < 0.95), "{:?}", img.pixels[27]);
+    }
+
+    /// Self-shadowing in a uniform medium lit along +x: the light reaching a voxel is
+    /// e^(−σ·d), d its distance to the medium's lit face, within a step of the march.
+    #[test]
+    fn the_light_through_a_uniform_medium_falls_exponentially() {
+        let sigma = 0.8;
+        let (g, mut m, _) = uniform_grid(Vec4::new(1.0, 1.0, 1.0, sigma));
+        let mut shadow = Vec::new();
+        shade(&g, &mut m, &mut shadow, Vec3::X, 0.0);
+        for x in [0usize, 4, 10, 16] {
+            let got = m[g.index(x, 8, 8)].x;
+            // From voxel x the march samples voxels x + 1, x + 3, ... up to the last, 19.
+            let d = (19 - x) as f32 * g.h;
+            let want = (-sigma * d).exp();
+            assert!((got - want).abs() < (sigma * 2.0 * g.h) * want + 1e-3, "x {x}: {got} against {want}");
+        }
+        assert!(m[g.index(16, 8, 8)].x > 2.0 * m[g.index(0, 8, 8)].x);
     }
 
     /// Empty bricks are skipped without changing what the ray sees.

@@ -204,3 +204,26 @@ fn issue_16_a_volume_is_the_same_on_any_number_of_threads() {
             .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
     );
 }
+
+/// Lit smoke (colour light and a `light`): a grey puff lit from +x through its own shadow is
+/// bright on the side toward the light and dark on the far side, down to the ambient share; with
+/// no light, the two sides are the same.
+#[test]
+fn issue_16_a_lit_volume_shadows_itself() {
+    let sys = store(&[NewParticle { size: 3.0, color: Vec4::new(0.8, 0.8, 0.8, 1.0), ..Default::default() }]);
+    let base = RenderSettings { background: Vec4::new(0.0, 0.0, 0.0, 1.0), ..volume(VolumeLight::Color, 4.0) };
+    let lit = RenderSettings { light: Some(Light { direction: Vec3::X, ambient: 0.1 }), ..base.clone() };
+    let (plain, shaded) =
+        (render(sys.particles(), &camera(), 0.0, &base), render(sys.particles(), &camera(), 0.0, &lit));
+    // Pixels whose centres are 0.98 m either side of the puff's centre.
+    let (near, far) = ((W / 2 + 23, H / 2), (W / 2 - 24, H / 2));
+    let side = |img: &Image, (x, y): (u32, u32)| pixel(img, x, y).x;
+    assert!(
+        (side(&plain, near) - side(&plain, far)).abs() < 0.03 * side(&plain, near),
+        "{} {}",
+        side(&plain, near),
+        side(&plain, far)
+    );
+    assert!(side(&shaded, near) > 3.0 * side(&shaded, far), "{} {}", side(&shaded, near), side(&shaded, far));
+    assert!(side(&shaded, far) >= 0.1 * side(&plain, far) - 1e-4, "the ambient share still lights the far side");
+}
