@@ -61,9 +61,8 @@ fn main() {
         v / b
     );
     println!(
-        "  volume phases, ms: project {:.1}, sort {:.1}, bin {:.1}, blend {:.1}, volume (splat + march) {:.1}",
+        "  volume phases, ms: project {:.1}, bin {:.1}, blend {:.1}, volume (splat + march) {:.1}",
         1e3 * vt.project,
-        1e3 * vt.sort,
         1e3 * vt.bin,
         1e3 * vt.blend,
         1e3 * vt.volume

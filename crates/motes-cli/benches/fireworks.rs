@@ -50,7 +50,6 @@ fn main() {
         let t = Instant::now();
         let tm = renderer.draw(scene.system.particles(), &camera, scene.system.time() as f32, &s);
         phases.project += tm.project;
-        phases.sort += tm.sort;
         phases.bin += tm.bin;
         phases.blend += tm.blend;
         let t_draw = t.elapsed().as_secs_f64();
@@ -69,9 +68,8 @@ fn main() {
         n / (sim + draw)
     );
     println!(
-        "  render phases, ms/frame: project {:.1}, sort {:.1}, bin {:.1}, blend {:.1}",
+        "  render phases, ms/frame: project {:.1}, bin {:.1}, blend {:.1}",
         1e3 * phases.project / n,
-        1e3 * phases.sort / n,
         1e3 * phases.bin / n,
         1e3 * phases.blend / n
     );

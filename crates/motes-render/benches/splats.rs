@@ -75,11 +75,10 @@ fn main() {
     std::hint::black_box(&fb);
     println!("threads: {}, {n} splats at 1920x1080", rayon::current_num_threads());
     println!(
-        "motes-render: {:.1} frames/s ({:.1} ms: project {:.1}, sort {:.1}, bin {:.1}, blend {:.1})",
+        "motes-render: {:.1} frames/s ({:.1} ms: project {:.1}, bin {:.1}, depth sort and blend {:.1})",
         1.0 / secs,
         secs * 1e3,
         tm.project * 1e3,
-        tm.sort * 1e3,
         tm.bin * 1e3,
         tm.blend * 1e3
     );

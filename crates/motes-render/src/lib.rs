@@ -18,6 +18,7 @@
 
 #![warn(missing_docs)]
 
+mod bins;
 mod blackbody;
 mod bloom;
 mod camera;

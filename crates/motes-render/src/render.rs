@@ -272,7 +272,7 @@ pub(crate) enum Kind {
 }
 
 /// A primitive that draws nothing (behind the camera).
-const HIDDEN: Prim = Prim {
+pub(crate) const HIDDEN: Prim = Prim {
     a: Vec2::ZERO,
     b: Vec2::ZERO,
     r: -1.0,
@@ -289,18 +289,16 @@ const HIDDEN: Prim = Prim {
 };
 
 /// Screen tiles are this many pixels square.
-const TILE: u32 = 32;
+pub(crate) const TILE: u32 = 32;
 
 /// Timings of one frame, seconds.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Timings {
     /// Projecting particles to screen primitives.
     pub project: f64,
-    /// Sorting by depth.
-    pub sort: f64,
     /// Binning primitives into tiles.
     pub bin: f64,
-    /// Blending, all tiles.
+    /// Blending, all tiles, each first sorted by depth when alpha blending needs it.
     pub blend: f64,
     /// Splatting the volume particles into their grid and marching it.
     pub volume: f64,
@@ -327,9 +325,9 @@ pub fn render_timed(particles: &Particles, camera: &Camera, t: f32, s: &RenderSe
 #[derive(Default, Debug)]
 pub struct Renderer {
     prims: Vec<Prim>,
-    keys: Vec<u64>,
-    binned: Vec<Prim>,
-    start: Vec<usize>,
+    bins: crate::bins::Bins,
+    /// Per band of tiles: its tile lists in depth order.
+    tile_scratch: Vec<crate::bins::TileScratch>,
     zbuf: Vec<f32>,
     /// Per-chunk primitives of trails (several per particle).
     chunks: Vec<Vec<Prim>>,
@@ -399,65 +397,14 @@ impl Renderer {
         let prims = &self.prims;
         tm.project = clock.elapsed().as_secs_f64();
 
+        // Binning: a parallel counting sort by tile, in store order within each tile. The depth
+        // order of alpha blending is each tile's own, sorted as the tile is blended (so the
+        // sort's time is in `blend`); additive light needs none.
         let clock = std::time::Instant::now();
         let tiles_x = s.width.div_ceil(TILE);
-        let tiles_y = s.height.div_ceil(TILE);
-        let ntiles = (tiles_x * tiles_y) as usize;
         let sorted = s.sort && !s.all_additive();
-        if sorted {
-            // One sort does the depth order and the binning: a key per (primitive, tile it touches)
-            // = tile, then depth far first, then the primitive's index. Keys are unique, so the
-            // unstable parallel sort is deterministic, and equal depths keep store order.
-            let tile_bits = usize::BITS - (ntiles.max(2) - 1).leading_zeros();
-            let index_bits = (usize::BITS - prims.len().max(1).leading_zeros()).max(1);
-            // Depth keeps what the tile and index leave, at most 24 bits (16-bit mantissa).
-            let depth_bits = (64 - tile_bits - index_bits).min(24);
-            let index_bits = 64 - tile_bits - depth_bits;
-            self.keys.clear();
-            self.keys.par_extend(prims.par_iter().enumerate().flat_map_iter(|(k, p)| {
-                let depth = (far_first_key(p.depth) >> (32 - depth_bits)) as u64;
-                let base = (depth << index_bits) | k as u64;
-                tiles_of(p, s.width, s.height, tiles_x, tiles_y).map(move |t| ((t as u64) << (64 - tile_bits)) | base)
-            }));
-            self.keys.par_sort_unstable();
-            let keys = &self.keys;
-            tm.sort = clock.elapsed().as_secs_f64();
-
-            let clock = std::time::Instant::now();
-            let index_mask = (1u64 << index_bits) - 1;
-            self.binned.clear();
-            self.binned.par_extend(keys.par_iter().map(|&key| prims[(key & index_mask) as usize]));
-            let tile_of = |key: u64| (key >> (64 - tile_bits)) as usize;
-            self.start.clear();
-            self.start.extend((0..=ntiles).map(|t| keys.partition_point(|&key| tile_of(key) < t)));
-            tm.bin = clock.elapsed().as_secs_f64();
-        } else {
-            // Unsorted (additive light does not depend on order): a counting sort by tile, in
-            // store order within each tile, so the sums, and the bits, are the same every run.
-            tm.sort = 0.0;
-            self.start.clear();
-            self.start.resize(ntiles + 1, 0);
-            for p in prims {
-                for t in tiles_of(p, s.width, s.height, tiles_x, tiles_y) {
-                    self.start[t as usize + 1] += 1;
-                }
-            }
-            for t in 0..ntiles {
-                self.start[t + 1] += self.start[t];
-            }
-            self.keys.clear();
-            self.keys.extend(self.start[..ntiles].iter().map(|&x| x as u64));
-            self.binned.clear();
-            self.binned.resize(self.start[ntiles], HIDDEN);
-            for p in prims {
-                for t in tiles_of(p, s.width, s.height, tiles_x, tiles_y) {
-                    let slot = &mut self.keys[t as usize];
-                    self.binned[*slot as usize] = *p;
-                    *slot += 1;
-                }
-            }
-            tm.bin = clock.elapsed().as_secs_f64();
-        }
+        self.bins.build(prims, s.width, s.height);
+        tm.bin = clock.elapsed().as_secs_f64();
 
         let clock = std::time::Instant::now();
         let img = &mut self.image;
@@ -465,7 +412,7 @@ impl Renderer {
         self.zbuf.clear();
         self.zbuf.resize((s.width * s.height) as usize, f32::INFINITY);
         crate::raster::draw_props(props, &view, img, &mut self.zbuf);
-        let (binned, start) = (&self.binned, &self.start);
+        let bins = &self.bins;
         // The light in the view's frame, once per frame.
         let light = s
             .light
@@ -473,12 +420,16 @@ impl Renderer {
         let band_len = (s.width * TILE) as usize;
         let rows: Vec<(&mut [Vec4], &[f32])> =
             img.pixels.chunks_mut(band_len).zip(self.zbuf.chunks(band_len)).collect();
-        rows.into_par_iter().enumerate().for_each(|(ty, (band, zband))| {
-            for tx in 0..tiles_x {
-                let t = (ty as u32 * tiles_x + tx) as usize;
-                blend_tile(band, zband, tx, ty as u32, &binned[start[t]..start[t + 1]], s, light);
-            }
-        });
+        self.tile_scratch.resize_with(rows.len(), Default::default);
+        rows.into_par_iter().zip(self.tile_scratch.par_iter_mut()).enumerate().for_each(
+            |(ty, ((band, zband), scratch))| {
+                for tx in 0..tiles_x {
+                    let t = (ty as u32 * tiles_x + tx) as usize;
+                    let list = bins.tile(t, sorted, scratch);
+                    blend_tile(band, zband, tx, ty as u32, list, s, light);
+                }
+            },
+        );
         tm.blend = clock.elapsed().as_secs_f64();
         let clock = std::time::Instant::now();
         if s.style == Style::Volume || s.layers.iter().any(|l| l.style == Style::Volume) {
@@ -499,30 +450,6 @@ impl Renderer {
         }
         tm.post = clock.elapsed().as_secs_f64();
     }
-}
-
-/// The tiles a primitive's bounding box touches, row by row.
-fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> impl Iterator<Item = u32> {
-    // A turned sprite reaches √2 of its half-side from the centre.
-    let reach = match p.kind {
-        Kind::Sprite => p.r * 1.4143,
-        // A mitre reaches up to twice the half-width past the ends; the soft edge a pixel.
-        Kind::Ribbon => 2.0 * p.r.max(p.r1) + 1.0,
-        _ => p.r,
-    };
-    let (lo, hi) = (p.a.min(p.b) - Vec2::splat(reach), p.a.max(p.b) + Vec2::splat(reach));
-    let visible = p.r >= 0.0 && !(hi.x < 0.0 || hi.y < 0.0 || lo.x >= w as f32 || lo.y >= h as f32);
-    let (tx0, ty0) = ((lo.x.max(0.0) as u32) / TILE, (lo.y.max(0.0) as u32) / TILE);
-    let (tx1, ty1) =
-        (((hi.x.max(0.0) as u32) / TILE).min(tiles_x - 1), ((hi.y.max(0.0) as u32) / TILE).min(tiles_y - 1));
-    let (ty0, ty1) = if visible { (ty0, ty1 + 1) } else { (0, 0) };
-    (ty0..ty1).flat_map(move |ty| (tx0..=tx1).map(move |tx| ty * tiles_x + tx))
-}
-
-/// A key that sorts far depths first as unsigned integers.
-fn far_first_key(depth: f32) -> u32 {
-    // Positive floats order like their bits; flip so that larger depths come first.
-    !depth.max(0.0).to_bits()
 }
 
 fn project(
