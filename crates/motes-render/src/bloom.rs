@@ -8,7 +8,7 @@
 //! `intensity` times the bright part's, spread over about `radius` of the image height.
 
 use crate::image::Image;
-use glam::{Vec3, Vec4};
+use glam::{Vec3A, Vec4};
 use rayon::prelude::*;
 
 /// Bloom settings.
@@ -39,17 +39,18 @@ pub struct BloomScratch {
 struct Level {
     w: usize,
     h: usize,
-    px: Vec<Vec3>,
+    /// Light per pixel, in SIMD lanes.
+    px: Vec<Vec3A>,
 }
 
 impl Level {
-    fn at(&self, x: isize, y: isize) -> Vec3 {
+    fn at(&self, x: isize, y: isize) -> Vec3A {
         let (x, y) = (x.clamp(0, self.w as isize - 1) as usize, y.clamp(0, self.h as isize - 1) as usize);
         self.px[y * self.w + x]
     }
 
     /// Bilinear sample at continuous coordinates (pixel centres at k + ½).
-    fn sample(&self, x: f32, y: f32) -> Vec3 {
+    fn sample(&self, x: f32, y: f32) -> Vec3A {
         let (fx, fy) = (x - 0.5, y - 0.5);
         let (x0, y0) = (fx.floor(), fy.floor());
         let (tx, ty) = (fx - x0, fy - y0);
@@ -61,8 +62,8 @@ impl Level {
 }
 
 /// Rec. 709 luminance of linear RGB.
-fn luminance(c: Vec3) -> f32 {
-    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+fn luminance(c: Vec3A) -> f32 {
+    c.dot(Vec3A::new(0.2126, 0.7152, 0.0722))
 }
 
 /// Adds the glow of `image`'s bright light to it (premultiplied linear RGBA, alpha untouched
@@ -86,24 +87,34 @@ fn apply_with(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch, fast: bo
     let (w0, h0) = (w.div_ceil(2), h.div_ceil(2));
     let threshold = b.threshold.max(0.0);
     let src = &image.pixels;
-    let bright = |c: Vec3| {
+    let bright = |p: Vec4| {
+        // Luminance is at most the largest channel: most pixels are ruled out by one compare.
+        let c = Vec3A::from_vec4(p);
+        if c.max_element() <= threshold {
+            return Vec3A::ZERO;
+        }
         let l = luminance(c);
-        if l > threshold && l.is_finite() { c * ((l - threshold) / l) } else { Vec3::ZERO }
+        if l > threshold && l.is_finite() { c * ((l - threshold) / l) } else { Vec3A::ZERO }
     };
     {
         let l0 = &mut scratch.levels[0];
         l0.w = w0;
         l0.h = h0;
-        l0.px.resize(w0 * h0, Vec3::ZERO);
+        l0.px.resize(w0 * h0, Vec3A::ZERO);
         l0.px.par_chunks_mut(w0).enumerate().for_each(|(y, row)| {
+            // Each pixel's light above the threshold (per pixel, so a one-pixel spark is not
+            // averaged away), summed over the block: the total is kept.
+            let (top, bottom) = (&src[2 * y * w..(2 * y + 1) * w], src.get((2 * y + 1) * w..(2 * y + 2) * w));
             for (x, out) in row.iter_mut().enumerate() {
-                // Each pixel's light above the threshold (per pixel, so a one-pixel spark is
-                // not averaged away), summed over the block: the total is kept.
-                let mut sum = Vec3::ZERO;
-                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    let (sx, sy) = (2 * x + dx, 2 * y + dy);
-                    if sx < w && sy < h {
-                        sum += bright(src[sy * w + sx].truncate());
+                let (a, b) = (2 * x, (2 * x + 1).min(w - 1));
+                let mut sum = bright(top[a]);
+                if b != a {
+                    sum += bright(top[b]);
+                }
+                if let Some(bottom) = bottom {
+                    sum += bright(bottom[a]);
+                    if b != a {
+                        sum += bright(bottom[b]);
                     }
                 }
                 *out = sum;
@@ -116,7 +127,7 @@ fn apply_with(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch, fast: bo
         let next = &mut upper[0];
         next.w = prev.w.div_ceil(2);
         next.h = prev.h.div_ceil(2);
-        next.px.resize(next.w * next.h, Vec3::ZERO);
+        next.px.resize(next.w * next.h, Vec3A::ZERO);
         let nw = next.w;
         next.px.par_chunks_mut(nw).enumerate().for_each(|(y, row)| {
             for (x, out) in row.iter_mut().enumerate() {
@@ -133,6 +144,10 @@ fn apply_with(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch, fast: bo
         let (lower, upper) = scratch.levels.split_at_mut(k);
         let (parent, child) = (&mut lower[k - 1], &upper[0]);
         let pw = parent.w;
+        if fast && pw == 2 * child.w && parent.h == 2 * child.h {
+            upsample_2x(child, &mut parent.px, pw, 0.25, |p, c| *p += c);
+            continue;
+        }
         let (sx, sy) = (child.w as f32 / parent.w as f32, child.h as f32 / parent.h as f32);
         parent.px.par_chunks_mut(pw).enumerate().for_each(|(y, row)| {
             for (x, p) in row.iter_mut().enumerate() {
@@ -145,35 +160,45 @@ fn apply_with(image: &mut Image, b: &Bloom, scratch: &mut BloomScratch, fast: bo
     // Each level carried the whole bright light once: `count` times in all.
     let gain = b.intensity / count as f32;
     let (sx, sy) = (l0.w as f32 / w as f32, l0.h as f32 / h as f32);
-    let add = |p: &mut Vec4, glow: Vec3| {
+    let add = |p: &mut Vec4, glow: Vec3A| {
+        if p.w >= 1.0 {
+            // Opaque (the usual frame): alpha stays 1, the glow adds in all lanes at once.
+            *p += Vec4::from((glow, 0.0));
+            return;
+        }
         let a = (p.w + luminance(glow)).min(1.0).max(p.w);
-        *p = Vec4::new(p.x + glow.x, p.y + glow.y, p.z + glow.z, a);
+        *p = Vec4::from((glow, 0.0)) + *p;
+        p.w = a;
     };
-    if fast && w % 2 == 0 && h % 2 == 0 {
-        // Even sizes: the bilinear weights of a 2× upsample are fixed (¾ and ¼ by parity), so
-        // each output row interpolates one half-resolution row vertically, then each pixel
-        // once across: the same values as the general path, without per-pixel index math.
-        let scale = 0.25 * gain;
-        image.pixels.par_chunks_mut(w).enumerate().for_each_init(Vec::new, |vrow: &mut Vec<Vec3>, (y, row)| {
-            let (iy, ty) = if y % 2 == 0 { (y as isize / 2 - 1, 0.75) } else { (y as isize / 2, 0.25) };
-            vrow.clear();
-            vrow.extend((0..l0.w as isize).map(|i| l0.at(i, iy).lerp(l0.at(i, iy + 1), ty) * scale));
-            let last = l0.w - 1;
-            for (x, p) in row.iter_mut().enumerate() {
-                let i = x / 2;
-                let glow = if x % 2 == 0 {
-                    vrow[i.saturating_sub(1)].lerp(vrow[i], 0.75)
-                } else {
-                    vrow[i].lerp(vrow[(i + 1).min(last)], 0.25)
-                };
-                add(p, glow);
-            }
-        });
+    if fast && w == 2 * l0.w && h == 2 * l0.h {
+        upsample_2x(l0, &mut image.pixels, w, 0.25 * gain, add);
         return;
     }
     image.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         for (x, p) in row.iter_mut().enumerate() {
             add(p, l0.sample((x as f32 + 0.5) * sx, (y as f32 + 0.5) * sy) * (sx * sy * gain));
+        }
+    });
+}
+
+/// Adds `child` upsampled 2× times `scale` into `out` (rows of `w` = 2 × `child.w`) through
+/// `add`. The bilinear weights of a 2× upsample are fixed (¾ and ¼ by parity), so each output
+/// row interpolates one child row vertically, then each pixel once across: the values of
+/// [`Level::sample`], without its per-pixel index maths.
+fn upsample_2x<T: Send>(child: &Level, out: &mut [T], w: usize, scale: f32, add: impl Fn(&mut T, Vec3A) + Sync) {
+    out.par_chunks_mut(w).enumerate().for_each_init(Vec::new, |vrow: &mut Vec<Vec3A>, (y, row)| {
+        let (iy, ty) = if y % 2 == 0 { (y as isize / 2 - 1, 0.75) } else { (y as isize / 2, 0.25) };
+        vrow.clear();
+        vrow.extend((0..child.w as isize).map(|i| child.at(i, iy).lerp(child.at(i, iy + 1), ty) * scale));
+        let last = child.w - 1;
+        for (x, p) in row.iter_mut().enumerate() {
+            let i = x / 2;
+            let c = if x % 2 == 0 {
+                vrow[i.saturating_sub(1)].lerp(vrow[i], 0.75)
+            } else {
+                vrow[i].lerp(vrow[(i + 1).min(last)], 0.25)
+            };
+            add(p, c);
         }
     });
 }
@@ -187,7 +212,7 @@ mod tests {
     }
 
     fn light(img: &Image) -> f64 {
-        img.pixels.iter().map(|p| luminance(p.truncate()) as f64).sum()
+        img.pixels.iter().map(|p| luminance(Vec3A::from_vec4(*p)) as f64).sum()
     }
 
     /// The even-size fast path of the last pass gives the general path's values, to rounding.
@@ -239,7 +264,7 @@ mod tests {
         let added = light(&img) - before;
         let expected = 0.5 * 16.0 * (10.0 - 1.0);
         assert!((added / expected - 1.0).abs() < 0.01, "added {added}, expected {expected}");
-        let at = |x: usize, y: usize| luminance(img.pixels[y * w as usize + x].truncate()) as f64;
+        let at = |x: usize, y: usize| luminance(Vec3A::from_vec4(img.pixels[y * w as usize + x])) as f64;
         for d in [4, 8, 16] {
             let (right, left) = (at(64 + d, 64), at(63 - d, 64));
             let (down, up) = (at(64, 64 + d), at(64, 63 - d));
