@@ -91,6 +91,25 @@ fn main() {
         naive / secs,
         if 1.0 / secs >= 10.0 { "met" } else { "not met" }
     );
+    // The same splats added (no depth order): what the per-tile sorts cost.
+    let additive = RenderSettings { blend: motes_render::Blend::Additive, ..s.clone() };
+    let mut best_add = (f64::INFINITY, Timings::default());
+    for _ in 0..3 {
+        let t = Instant::now();
+        let tm = renderer.draw(sys.particles(), &camera, 0.0, &additive);
+        let secs = t.elapsed().as_secs_f64();
+        if secs < best_add.0 {
+            best_add = (secs, tm);
+        }
+    }
+    println!(
+        "additive, unsorted: {:.1} frames/s ({:.1} ms: project {:.1}, bin {:.1}, blend {:.1})",
+        1.0 / best_add.0,
+        best_add.0 * 1e3,
+        best_add.1.project * 1e3,
+        best_add.1.bin * 1e3,
+        best_add.1.blend * 1e3
+    );
     // Bloom on the 1080p frame (issue 16's target: at most 10 ms), best of five, beside a copy
     // of the frame (the least a post-process costs).
     let bloom = Bloom::default();
