@@ -30,6 +30,7 @@ fn main() {
             emission: r.volume.emission,
             light: VolumeLight::Blackbody { hot, cold, smoke },
             step: r.volume.step,
+            transmit: r.volume.transmit,
         },
         ..Default::default()
     };

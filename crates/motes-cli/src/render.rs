@@ -119,6 +119,7 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
                 motes_render::VolumeLight::Blackbody { hot, cold, smoke }
             }),
             step: c.volume.step,
+            transmit: c.volume.transmit,
         },
         ..Default::default()
     };

@@ -51,11 +51,23 @@ pub struct Volume {
     pub light: VolumeLight,
     /// The march's step, voxels. Default 0.75.
     pub step: f32,
+    /// Coloured transparency: how much of each channel's optical depth the medium does not
+    /// have, linear RGB in [0, 1]. Black (the default) absorbs every channel alike; (1, 0.5, 0)
+    /// lets red through untouched, absorbs green with half the depth and blue with all of it,
+    /// so the light behind turns orange, as through tinted glass.
+    pub transmit: Vec3,
 }
 
 impl Default for Volume {
     fn default() -> Self {
-        Volume { resolution: 128, absorption: 1.0, emission: 1.0, light: VolumeLight::Color, step: 0.75 }
+        Volume {
+            resolution: 128,
+            absorption: 1.0,
+            emission: 1.0,
+            light: VolumeLight::Color,
+            step: 0.75,
+            transmit: Vec3::ZERO,
+        }
     }
 }
 
@@ -378,6 +390,9 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
     let (lo, hi) = (g.lo, g.hi());
     let dt = v.step.clamp(0.05, 4.0) * g.h;
     let forward = view.forward();
+    // Per channel, the share of the optical depth that counts (1 without a tint).
+    let absorb = (Vec3::ONE - v.transmit).clamp(Vec3::ZERO, Vec3::ONE);
+    let tinted = absorb != Vec3::ONE;
     img.pixels.par_chunks_mut(width).zip(zbuf.par_chunks(width)).enumerate().for_each(|(y, (row, zrow))| {
         for (x, px) in row.iter_mut().enumerate() {
             let (o, d) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
@@ -398,7 +413,7 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
             let length = tb - ta;
             // The last step, k = steps − 1, reaches (k + jitter)·dt ≥ length.
             let steps = (((length / dt - jitter).ceil().max(0.0) as usize) + 1).min(MAX_STEPS);
-            let (mut light, mut tr) = (Vec3::ZERO, 1.0f32);
+            let (mut light, mut tr) = (Vec3::ZERO, Vec3::ONE);
             let mut k = 0usize;
             while k < steps {
                 // Step k covers [(k − 1 + jitter)·dt, (k + jitter)·dt] of the ray past the entry,
@@ -428,18 +443,30 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
                 let sigma = m.w;
                 let tau = sigma * seg;
                 if tau > 1e-5 {
-                    let step_tr = (-tau).exp();
-                    light += m.truncate() * (tr * (1.0 - step_tr) / sigma);
-                    tr *= step_tr;
-                    if tr < 1e-3 {
+                    // The light emitted within the step and the share of what is behind that
+                    // passes it, exact for a medium constant over the step: S·(1 − e^(−τ))/σ
+                    // and e^(−τ), per channel when tinted (a channel that is not absorbed
+                    // passes whole and gathers S·Δ).
+                    let (pass, gain) = if tinted {
+                        let e = Vec3::new((-tau * absorb.x).exp(), (-tau * absorb.y).exp(), (-tau * absorb.z).exp());
+                        let through = absorb.cmpgt(Vec3::splat(1e-6));
+                        (e, Vec3::select(through, (Vec3::ONE - e) / (absorb * sigma), Vec3::splat(seg)))
+                    } else {
+                        let e = (-tau).exp();
+                        (Vec3::splat(e), Vec3::splat((1.0 - e) / sigma))
+                    };
+                    light += m.truncate() * tr * gain;
+                    tr *= pass;
+                    if tr.max_element() < 1e-3 {
                         break;
                     }
                 } else {
-                    light += m.truncate() * (tr * seg);
+                    light += m.truncate() * tr * seg;
                 }
             }
-            if tr < 1.0 || light != Vec3::ZERO {
-                let alpha = (1.0 - tr * (1.0 - px.w) + light.max_element()).min(1.0);
+            if tr != Vec3::ONE || light != Vec3::ZERO {
+                let mean = (tr.x + tr.y + tr.z) / 3.0;
+                let alpha = (1.0 - mean * (1.0 - px.w) + light.max_element()).min(1.0);
                 *px = (light + px.truncate() * tr).extend(alpha);
             }
         }

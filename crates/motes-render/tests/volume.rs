@@ -227,3 +227,18 @@ fn issue_16_a_lit_volume_shadows_itself() {
     assert!(side(&shaded, near) > 3.0 * side(&shaded, far), "{} {}", side(&shaded, near), side(&shaded, far));
     assert!(side(&shaded, far) >= 0.1 * side(&plain, far) - 1e-4, "the ambient share still lights the far side");
 }
+
+/// Coloured transparency: a puff with `transmit` (1, 0.5, 0) in front of white lets red through
+/// untouched, green as e^(−k·a/2) and blue as e^(−k·a): the light behind turns orange.
+#[test]
+fn issue_16_a_tinted_volume_filters_the_light_behind_it() {
+    let (a, k) = (0.8, 2.0);
+    let sys = store(&[NewParticle { size: 2.0, color: Vec4::new(0.0, 0.0, 0.0, a), ..Default::default() }]);
+    let s = RenderSettings {
+        volume: Volume { absorption: k, transmit: Vec3::new(1.0, 0.5, 0.0), ..Volume::default() },
+        ..volume(VolumeLight::Color, k)
+    };
+    let c = pixel(&render(sys.particles(), &camera(), 0.0, &s), W / 2, H / 2).truncate();
+    let want = Vec3::new(1.0, (-0.5 * k * a).exp(), (-k * a).exp());
+    assert!((c - want).abs().max_element() < 0.02, "{c} against {want}");
+}

@@ -189,11 +189,21 @@ pub struct VolumeConfig {
     pub blackbody: Option<(f32, f32, Vec3)>,
     /// The march's step in voxels. Default 0.75.
     pub step: f32,
+    /// Coloured transparency: per channel, the share of the optical depth the medium lacks,
+    /// linear RGB in [0, 1]. Default black (every channel absorbed alike).
+    pub transmit: Vec3,
 }
 
 impl Default for VolumeConfig {
     fn default() -> Self {
-        VolumeConfig { resolution: 128, absorption: 1.0, emission: 1.0, blackbody: None, step: 0.75 }
+        VolumeConfig {
+            resolution: 128,
+            absorption: 1.0,
+            emission: 1.0,
+            blackbody: None,
+            step: 0.75,
+            transmit: Vec3::ZERO,
+        }
     }
 }
 
@@ -226,6 +236,9 @@ fn volume(v: &Spanned<VolumeSpec>, ck: &mut Checker) -> VolumeConfig {
             ck.error(format!("a volume's step is 0.1 to 4 voxels, not {}", c.step), span_of(st), None);
             c.step = c.step.clamp(0.1, 4.0);
         }
+    }
+    if let Some(t) = &spec.transmit {
+        c.transmit = ck.color(t.get_ref(), span_of(t)).truncate().clamp(Vec3::ZERO, Vec3::ONE);
     }
     let blackbody = match spec.light.as_ref().map(|l| (l, l.get_ref().as_str())) {
         None | Some((_, "color")) => false,

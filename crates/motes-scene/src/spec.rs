@@ -620,6 +620,8 @@ pub struct VolumeSpec {
     pub smoke: Option<Spanned<ColorSpec>>,
     /// The march's step, voxels.
     pub step: Option<Spanned<f32>>,
+    /// Coloured transparency: the share of each channel's optical depth the medium lacks.
+    pub transmit: Option<Spanned<ColorSpec>>,
 }
 
 /// `light = { direction, ambient }`: particles shaded as spheres.

@@ -62,3 +62,14 @@ fn issue_16_a_light_loads_normalised_and_a_zero_or_too_bright_one_is_an_error() 
         assert!(e.contains("t.toml:2:") && e.contains(says), "{bad}: {e}");
     }
 }
+
+#[test]
+fn issue_16_a_volume_table_loads_every_key() {
+    let text = "[render]\nstyle = \"volume\"\nvolume = { light = \"blackbody\", resolution = 64, absorption = 2.5, emission = 1.5, hot = 2400, cold = 900, smoke = \"#000000\", step = 0.5, transmit = \"#ffffff\" }\n";
+    let v = motes_scene::load_str("t.toml", text, None).unwrap().render.volume;
+    assert_eq!((v.resolution, v.absorption, v.emission, v.step), (64, 2.5, 1.5, 0.5));
+    assert_eq!(v.blackbody, Some((2400.0, 900.0, motes::prelude::Vec3::ZERO)));
+    assert_eq!(v.transmit, motes::prelude::Vec3::ONE);
+    let plain = motes_scene::load_str("t.toml", "[render]\nstyle = \"volume\"\n", None).unwrap().render.volume;
+    assert_eq!((plain.blackbody, plain.resolution), (None, 128));
+}
