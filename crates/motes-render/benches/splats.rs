@@ -19,7 +19,7 @@ fn main() {
         sys.add_particle(NewParticle {
             position: p + Vec3::new(0.0, 1.0, 0.0),
             color: c,
-            size: 0.012,
+            size: std::env::var("MOTES_BENCH_SIZE").ok().and_then(|s| s.parse().ok()).unwrap_or(0.012),
             ..Default::default()
         });
     }
