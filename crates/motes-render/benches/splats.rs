@@ -1,5 +1,5 @@
-//! 1M alpha-blended, depth-sorted splats of a few pixels at 1920×1080, with the sort and the
-//! blend timed separately, beside a naive baseline (serial sort, every splat blended straight
+//! 1M alpha-blended, depth-sorted splats of a few pixels at 1920×1080, with projection,
+//! binning and the per-tile sort and blend timed apart, beside a naive baseline (serial sort, every splat blended straight
 //! into the whole frame buffer, no tiles) in the same run.
 //!
 //! `cargo bench -p motes-render` (`MOTES_BENCH_SCALE=0.1` for a quick look).

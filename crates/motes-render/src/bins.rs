@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 /// Primitives per binning chunk (at most 2¹⁴, the place field of a tile's sort keys).
 const CHUNK: usize = 16_384;
+const _: () = assert!(CHUNK <= 1 << 14);
 
 /// The frame's primitives binned by tile.
 #[derive(Default, Debug)]
@@ -123,6 +124,7 @@ pub(crate) fn tiles_of(p: &Prim, w: u32, h: u32, tiles_x: u32, tiles_y: u32) -> 
 
 /// A key that sorts far depths first as unsigned integers.
 pub(crate) fn far_first_key(depth: f32) -> u32 {
-    // Positive floats order like their bits; flip so that larger depths come first.
-    !depth.max(0.0).to_bits()
+    // Positive floats order like their bits; flip so that larger depths come first. (Not
+    // `max(0.0)`, which may keep −0.0, whose bits sort it farthest of all.)
+    !(if depth > 0.0 { depth } else { 0.0 }).to_bits()
 }

@@ -414,9 +414,12 @@ impl Renderer {
         crate::raster::draw_props(props, &view, img, &mut self.zbuf);
         let bins = &self.bins;
         // The light in the view's frame, once per frame.
-        let light = s
-            .light
-            .map(|l| (view.direction_in_view(l.direction).normalize_or(glam::Vec3::Z), l.ambient.clamp(0.0, 1.0)));
+        let light = s.light.map(|l| {
+            (
+                view.direction_in_view(l.direction).normalize_or(glam::Vec3::Z),
+                if l.ambient.is_nan() { 0.0 } else { l.ambient.clamp(0.0, 1.0) },
+            )
+        });
         let band_len = (s.width * TILE) as usize;
         let rows: Vec<(&mut [Vec4], &[f32])> =
             img.pixels.chunks_mut(band_len).zip(self.zbuf.chunks(band_len)).collect();

@@ -170,12 +170,17 @@ pub(crate) fn draw(
 /// Smoke lit from one side is bright there and dark on the other.
 fn shade(g: &Grid, medium: &mut [Vec4], shadow: &mut Vec<f32>, toward: Vec3, ambient: f32) {
     let dir = toward.normalize_or(Vec3::Y);
-    let ambient = ambient.clamp(0.0, 1.0);
+    let ambient = if ambient.is_nan() { 0.0 } else { ambient.clamp(0.0, 1.0) };
     let c = g.n.map(|k| k.div_ceil(2));
     shadow.clear();
     shadow.par_extend((0..c[0] * c[1] * c[2]).into_par_iter().map(|i| {
         let (x, y, z) = (2 * (i % c[0]), 2 * ((i / c[0]) % c[1]), 2 * (i / (c[0] * c[1])));
-        if medium[g.index(x, y, z)] == Vec4::ZERO {
+        // A point is read by the voxels one either side of it: it is skipped only when all of
+        // them are empty (else an empty point at a cloud's edge would light its dark side).
+        let near = |v: usize, n: usize| v.saturating_sub(1)..(v + 2).min(n);
+        let empty = near(z, g.n[2])
+            .all(|z| near(y, g.n[1]).all(|y| near(x, g.n[0]).all(|x| medium[g.index(x, y, z)] == Vec4::ZERO)));
+        if empty {
             return 1.0;
         }
         let start = Vec3::new(x as f32, y as f32, z as f32);
@@ -448,9 +453,12 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
                     // and e^(−τ), per channel when tinted (a channel that is not absorbed
                     // passes whole and gathers S·Δ).
                     let (pass, gain) = if tinted {
-                        let e = Vec3::new((-tau * absorb.x).exp(), (-tau * absorb.y).exp(), (-tau * absorb.z).exp());
-                        let through = absorb.cmpgt(Vec3::splat(1e-6));
-                        (e, Vec3::select(through, (Vec3::ONE - e) / (absorb * sigma), Vec3::splat(seg)))
+                        // 1 − e^(−τₖ) as −expm1(−τₖ), exact for the faintest absorption; a
+                        // channel whose depth is negligible gathers S·Δ.
+                        let t = absorb * tau;
+                        let lost = Vec3::new(-(-t.x).exp_m1(), -(-t.y).exp_m1(), -(-t.z).exp_m1());
+                        let absorbed = t.cmpgt(Vec3::splat(1e-7));
+                        (Vec3::ONE - lost, Vec3::select(absorbed, lost / (absorb * sigma), Vec3::splat(seg)))
                     } else {
                         let e = (-tau).exp();
                         (Vec3::splat(e), Vec3::splat((1.0 - e) / sigma))

@@ -242,3 +242,21 @@ fn issue_16_a_tinted_volume_filters_the_light_behind_it() {
     let want = Vec3::new(1.0, (-0.5 * k * a).exp(), (-k * a).exp());
     assert!((c - want).abs().max_element() < 0.02, "{c} against {want}");
 }
+
+/// A tinted, glowing puff: through its centre each channel gathers the emission times
+/// (1 − e^(−k·kₖ·a))/(k·kₖ), kₖ its share of the depth (1 − transmit), and a channel that is
+/// not absorbed at all gathers the emission times a.
+#[test]
+fn issue_16_a_tinted_glowing_puff_gathers_each_channel_as_it_is_absorbed() {
+    let (a, k) = (0.8f32, 2.0f32);
+    let sys = store(&[NewParticle { size: 2.0, color: Vec4::new(1.0, 1.0, 1.0, a), ..Default::default() }]);
+    let s = RenderSettings {
+        background: Vec4::new(0.0, 0.0, 0.0, 1.0),
+        volume: Volume { absorption: k, transmit: Vec3::new(1.0, 0.5, 0.0), resolution: 160, ..Volume::default() },
+        ..volume(VolumeLight::Color, k)
+    };
+    let c = pixel(&render(sys.particles(), &camera(), 0.0, &s), W / 2, H / 2).truncate();
+    let gathered = |share: f32| if share == 0.0 { a } else { (1.0 - (-k * share * a).exp()) / (k * share) };
+    let want = Vec3::new(gathered(0.0), gathered(0.5), gathered(1.0));
+    assert!((c - want).abs().max_element() < 0.015, "{c} against {want}");
+}

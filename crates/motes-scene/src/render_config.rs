@@ -238,7 +238,15 @@ fn volume(v: &Spanned<VolumeSpec>, ck: &mut Checker) -> VolumeConfig {
         }
     }
     if let Some(t) = &spec.transmit {
-        c.transmit = ck.color(t.get_ref(), span_of(t)).truncate().clamp(Vec3::ZERO, Vec3::ONE);
+        let v = ck.color(t.get_ref(), span_of(t)).truncate();
+        if !(v.cmpge(Vec3::ZERO).all() && v.cmple(Vec3::ONE).all()) {
+            ck.error(
+                format!("transmit is a share of each channel, 0 to 1; found {v}"),
+                span_of(t),
+                Some("\"#ff8000\" passes red whole and absorbs blue fully"),
+            );
+        }
+        c.transmit = v.clamp(Vec3::ZERO, Vec3::ONE);
     }
     let blackbody = match spec.light.as_ref().map(|l| (l, l.get_ref().as_str())) {
         None | Some((_, "color")) => false,
