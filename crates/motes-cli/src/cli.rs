@@ -105,6 +105,10 @@ pub struct RunArgs {
     /// this command's overhead over it.
     #[arg(long)]
     pub bench: bool,
+    /// At the end, print the time each stage of the step took (microseconds per step, share,
+    /// nanoseconds per particle handled), slowest first.
+    #[arg(long)]
+    pub profile: bool,
     /// Log the conserved quantities (kinetic, potential and total energy, momentum, angular
     /// momentum) to this CSV file, overriding the scene's `[diagnostics]` file.
     #[arg(long, value_name = "FILE")]
@@ -128,6 +132,10 @@ pub struct RenderArgs {
     /// Output: out.png (a still), frames/%04d.png (a sequence), out.gif or out.mp4 (needs ffmpeg).
     #[arg(long, short)]
     pub out: PathBuf,
+    /// At the end, print the time each stage of the step and each phase of the frame took
+    /// (simulate, cull, project, bin, sort and blend, volume, bloom, encode), slowest first.
+    #[arg(long)]
+    pub profile: bool,
     /// For a still: the frame number to draw (default: the scene's `[render] still` time, else
     /// the frame with the most light).
     #[arg(long)]

@@ -17,6 +17,7 @@ mod error;
 mod export;
 mod frames;
 mod info;
+mod profile_report;
 mod render;
 mod run;
 

@@ -3,6 +3,7 @@
 use crate::cli::RenderArgs;
 use crate::error::CliError;
 use crate::frames;
+use crate::profile_report::RenderTotals;
 use motes_io::write_atomic;
 use motes_render::{Blend, Camera, Prop, RenderSettings, Renderer, Style, ToneMap};
 use motes_scene::{RenderBlend, RenderConfig, RenderStyle, Scene, Tone};
@@ -199,7 +200,20 @@ fn texture(path: Option<&std::path::Path>) -> Result<Option<std::sync::Arc<motes
 }
 
 fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, s: &RenderSettings) -> Vec<u8> {
+    frame_timed(r, scene, props, camera, s, &mut RenderTotals::default())
+}
+
+/// [`frame_rgba`], adding the frame's phases to `totals` (the encoding is the caller's).
+fn frame_timed(
+    r: &mut Renderer,
+    scene: &Scene,
+    props: &[Prop],
+    camera: &Camera,
+    s: &RenderSettings,
+    totals: &mut RenderTotals,
+) -> Vec<u8> {
     let t = scene.system.time() as f32;
+    let clock = std::time::Instant::now();
     // Emitters whose bounds are out of view are not drawn.
     let mut bounds = Vec::new();
     r.cull(&scene.system, camera, t, (s.width, s.height), &mut bounds);
@@ -215,7 +229,11 @@ fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, 
             .collect();
         &grown
     };
-    r.draw_with_props(scene.system.particles(), props, camera, t, s);
+    totals.cull += clock.elapsed().as_secs_f64();
+    let phases = r.draw_with_props(scene.system.particles(), props, camera, t, s);
+    totals.add(&phases);
+    totals.frames += 1;
+    totals.particles += scene.system.particles().len() as u64;
     r.image.to_srgb8(s.tone)
 }
 
@@ -338,6 +356,13 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         _ => None,
     };
     let mut written = 0usize;
+    if a.profile {
+        scene.system.set_profiling(true);
+    }
+    let mut totals = RenderTotals::default();
+    // Time in the frame callback (drawing, encoding, writing): the rest of the run simulates.
+    let mut in_frames = 0.0f64;
+    let run_clock = std::time::Instant::now();
     let (done, stopped) = pool.install(|| {
         frames::run_frames(
             &mut scene,
@@ -346,6 +371,8 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             &interrupted,
             |_, _| Ok(()),
             |fs, scene| {
+                let frame_clock = std::time::Instant::now();
+                let drawn = (totals.cull, totals.project, totals.bin, totals.blend, totals.volume, totals.post);
                 let props = props.at(scene.system.time() as f32);
                 let write = |path: &Path, bytes: Vec<u8>| {
                     let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
@@ -353,7 +380,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 };
                 match &out {
                     Output::Still(path) if Some(fs.index) == still_frame => {
-                        write(path, frame_rgba(&mut renderer, scene, props, &camera, &s))?
+                        write(path, frame_timed(&mut renderer, scene, props, &camera, &s, &mut totals))?
                     }
                     Output::Still(_) => return Ok(()),
                     Output::Sequence(p) => {
@@ -362,25 +389,44 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                             std::fs::create_dir_all(dir)
                                 .map_err(|e| CliError::Run(format!("cannot create {}: {e}", dir.display())))?;
                         }
-                        write(&path, frame_rgba(&mut renderer, scene, props, &camera, &s))?;
+                        write(&path, frame_timed(&mut renderer, scene, props, &camera, &s, &mut totals))?;
                     }
                     Output::Gif(_) => {
-                        let rgba = frame_rgba(&mut renderer, scene, props, &camera, &s);
+                        let rgba = frame_timed(&mut renderer, scene, props, &camera, &s, &mut totals);
                         gif.as_mut().expect("started").add(&rgba)?;
                     }
                     Output::Mp4(_) => {
                         let f = ffmpeg.as_mut().expect("started");
                         let stdin = f.child.stdin.as_mut().expect("piped");
                         stdin
-                            .write_all(&frame_rgba(&mut renderer, scene, props, &camera, &s))
+                            .write_all(&frame_timed(&mut renderer, scene, props, &camera, &s, &mut totals))
                             .map_err(|e| CliError::Run(format!("ffmpeg stopped taking frames: {e}")))?;
                     }
                 }
                 written += 1;
+                // What the frame took beyond the renderer's phases: tone map, encoding, writing.
+                let frame = frame_clock.elapsed().as_secs_f64();
+                let phases = (totals.cull - drawn.0)
+                    + (totals.project - drawn.1)
+                    + (totals.bin - drawn.2)
+                    + (totals.blend - drawn.3)
+                    + (totals.volume - drawn.4)
+                    + (totals.post - drawn.5);
+                totals.encode += (frame - phases).max(0.0);
+                in_frames += frame;
                 Ok(())
             },
         )
     })?;
+    if a.profile {
+        totals.simulate = (run_clock.elapsed().as_secs_f64() - in_frames).max(0.0);
+        let mut stdout = std::io::stdout();
+        if let Some(p) = scene.system.profile() {
+            let steps = p.substeps / u64::from(scene.system.settings.substeps.max(1));
+            crate::profile_report::print_step(&mut stdout, p, steps);
+        }
+        crate::profile_report::print_render(&mut stdout, &totals);
+    }
     // Interrupted, a GIF or a video keeps the frames drawn so far (a shorter animation).
     let kept = |what: &str| {
         if written == 0 {

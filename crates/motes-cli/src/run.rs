@@ -64,6 +64,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             "frame", "time (s)", "alive", "born", "died", "collisions", "kinetic (J)"
         );
     }
+    if a.profile {
+        scene.system.set_profiling(true);
+    }
     let start = Instant::now();
     let mut total = FrameStats::default();
     let every = a.checkpoint_every;
@@ -129,6 +132,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         total.particle_steps,
         total.particle_steps / secs.max(1e-9)
     );
+    if let Some(p) = scene.system.profile() {
+        crate::profile_report::print_step(&mut out, p, total.steps);
+    }
     if a.bench && !stopped {
         let mut bare = frames::load(&a.sim, true)?.system;
         let t = Instant::now();

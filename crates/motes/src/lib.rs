@@ -82,6 +82,7 @@ pub mod network;
 pub mod outline;
 pub mod over_life;
 pub mod particles;
+pub mod profile;
 pub mod radial;
 pub mod rng;
 pub mod scalability;

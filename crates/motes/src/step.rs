@@ -55,16 +55,27 @@ impl ParticleSystem {
         let t0 = self.time_of(self.state.substep_index);
         let t1 = self.time_of(self.state.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
+        // With profiling on, each stage's time is added to its total as it ends (`lap`).
+        use crate::profile::Stage;
+        let mut clock = self.lap_clock();
+        self.count_substep();
         self.clear_fire_particles();
+        self.lap(&mut clock, Stage::ClearFire);
         self.pause_unseen(t0);
+        self.lap(&mut clock, Stage::PauseUnseen);
         self.plan_forces(t0);
+        self.lap(&mut clock, Stage::PlanForces);
         self.kill_expired(t0, t1);
+        self.lap(&mut clock, Stage::KillExpired);
         let newborns = self.emit(t0, t1);
         self.apply_spawn_formulas(t1 - t0, marks.0);
         let newborns = self.kill_stillborn(t1, newborns);
+        self.lap(&mut clock, Stage::Emit);
         // Before any force: the store in the order the interactions want, newborns included.
         self.reorder_for_interactions(t0, t1 - t0);
+        self.lap(&mut clock, Stage::Reorder);
         self.interact(t0, t1 - t0);
+        self.lap(&mut clock, Stage::Interact);
         // Event times count from the start of the call, not of the sub-step.
         let offset = k as f32 * (t1 - t0);
         let outcome = if self.integrates_whole_store() {
@@ -73,6 +84,7 @@ impl ParticleSystem {
             self.state.verlet.invalidate();
             self.advance(t0, t1 - t0, newborns, offset)
         };
+        self.lap(&mut clock, Stage::Advance);
         if let Some(i) = outcome.bad {
             // Reported before any removal moves the particle's index.
             self.state.substep_index += 1;
@@ -95,18 +107,27 @@ impl ParticleSystem {
             self.state.verlet.invalidate();
         }
         let parents = parents || followed;
+        self.lap(&mut clock, Stage::Follow);
         if self.constrain_interactions(t1, parents) {
             self.state.verlet.invalidate();
         }
+        self.lap(&mut clock, Stage::Constrain);
         self.remove_killed_by_contact(t1);
+        self.lap(&mut clock, Stage::ContactKills);
         self.fire_triggers(t1);
+        self.lap(&mut clock, Stage::Triggers);
         self.fire_sub_emitters(t0, t1, marks);
+        self.lap(&mut clock, Stage::SubEmitters);
         self.apply_over_life(t1);
+        self.lap(&mut clock, Stage::OverLife);
         if self.apply_update_formulas(t1, t1 - t0) {
             self.state.verlet.invalidate();
         }
+        self.lap(&mut clock, Stage::UpdateFormulas);
         self.burn_fires(t0, t1, k + 1 == self.settings.substeps.max(1));
+        self.lap(&mut clock, Stage::Fire);
         self.record_history();
+        self.lap(&mut clock, Stage::History);
         self.state.substep_index += 1;
         // A fault an interaction found (a network past its bound): the sub-step is whole.
         if let Some(cause) = self.interactions.iter().find_map(|i| i.fault()) {

@@ -180,6 +180,8 @@ pub struct ParticleSystem {
     /// Reused per-step buffers: steady-state steps do not allocate. Nothing in them outlives
     /// a step (or, for the kept forces' plan, is rebuilt from the state).
     pub(crate) scratch: StepScratch,
+    /// Time per stage, when profiling is on ([`ParticleSystem::set_profiling`]).
+    pub(crate) profile: Option<Box<crate::profile::Profile>>,
 }
 
 /// The running state of a system, listed once: [`ParticleSystem::snapshot`],
@@ -272,6 +274,7 @@ impl ParticleSystem {
             observer: None,
             trigger_baseline: None,
             interaction_energies: Vec::new(),
+            profile: None,
             events: Events::default(),
             state: RunState {
                 particles,
