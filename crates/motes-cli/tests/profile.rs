@@ -46,3 +46,21 @@ fn issue_24_render_profile_prints_the_frames_phases() {
     }
     assert!(text.lines().any(|l| l.trim_start().starts_with("fire")), "the step's fire stage: {text}");
 }
+
+/// `motes info` says the bytes each particle takes (issue 24's memory report): the columns
+/// alone, then more with a trail, the total the capacity times it.
+#[test]
+fn issue_24_info_reports_bytes_per_particle() {
+    let line = |scene: &str| {
+        let out = motes(&["info", scene]);
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).lines().find(|l| l.starts_with("memory for the capacity")).unwrap().to_string()
+    };
+    let bytes = |l: &str| -> u64 {
+        let at = l.find(" bytes a particle").unwrap();
+        l[..at].rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    let (plain, trailed) = (line("fountain"), line("fireworks"));
+    assert!(plain.contains("4,000 particles ×"), "{plain}");
+    assert!(trailed.contains("trail included") && bytes(&trailed) > bytes(&plain), "{plain} / {trailed}");
+}
