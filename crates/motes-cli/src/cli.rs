@@ -33,6 +33,9 @@ pub enum Command {
     Render(RenderArgs),
     /// List the built-in scenes.
     Scenes,
+    /// Simulate and draw scenes for a fixed time each and print particle-steps and frames per
+    /// second in a table, headed by the machine's description, to compare machines.
+    Bench(BenchArgs),
     /// Open the live viewer and editor: the scene running in a window, every parameter on a
     /// slider, physics plotted as it runs.
     View(ViewArgs),
@@ -123,6 +126,21 @@ pub struct RunArgs {
     /// polylines with a radius per vertex: FILE.obj (OBJ lines) or FILE.csv. May be repeated.
     #[arg(long, value_name = "FILE")]
     pub network: Vec<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Scene files or built-in names (default: fountain, fireworks, fire, smoke, galaxy, lj-melt).
+    pub scenes: Vec<String>,
+    /// Wall-clock seconds each scene is timed for, after a warm-up of up to as long.
+    #[arg(long, default_value_t = 3.0)]
+    pub seconds: f64,
+    /// Image size of the frames drawn, WIDTHxHEIGHT (default: each scene's).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 #[derive(Args, Debug)]
@@ -275,6 +293,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Validate { scene } => crate::run::validate(&scene),
         Command::Export(a) => crate::export::export(&a),
         Command::Render(a) => crate::render::render(&a),
+        Command::Bench(a) => crate::bench::bench(&a),
         Command::Scenes => {
             for (name, about, _) in motes_scene::BUILTIN {
                 out!("{name:<10} {about}");

@@ -10,6 +10,7 @@ macro_rules! out {
     }};
 }
 
+mod bench;
 mod checkpoint;
 mod cli;
 mod diagnostics_log;

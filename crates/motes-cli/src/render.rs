@@ -51,8 +51,18 @@ fn numbered(pattern: &str, n: usize) -> String {
 }
 
 fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings), CliError> {
+    settings_with(c, a.size.as_deref(), a.background.as_deref())
+}
+
+/// The camera and the renderer's settings for a scene's `[render]`, with a `WIDTHxHEIGHT` size
+/// and a background colour from the command line, if given.
+pub(crate) fn settings_with(
+    c: &RenderConfig,
+    size: Option<&str>,
+    background_arg: Option<&str>,
+) -> Result<(Camera, RenderSettings), CliError> {
     let (mut width, mut height) = (c.width, c.height);
-    if let Some(size) = &a.size {
+    if let Some(size) = size {
         let parsed =
             size.split_once(['x', 'X']).and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)));
         match parsed {
@@ -61,9 +71,9 @@ fn settings(c: &RenderConfig, a: &RenderArgs) -> Result<(Camera, RenderSettings)
         }
     }
     let mut background = c.background;
-    if let Some(b) = &a.background {
+    if let Some(b) = background_arg {
         // `#` optional on the command line; an opaque colour.
-        let text = if b.starts_with('#') { b.clone() } else { format!("#{b}") };
+        let text = if b.starts_with('#') { b.to_string() } else { format!("#{b}") };
         match motes::color::parse_hex(&text) {
             Some([r, g, bl, _]) if text.len() == 7 => background = motes::color::srgb8_to_linear([r, g, bl, 255]),
             _ => return Err(CliError::Usage(format!("--background takes a colour like #102030; got {b}"))),
@@ -204,7 +214,7 @@ fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, 
 }
 
 /// [`frame_rgba`], adding the frame's phases to `totals` (the encoding is the caller's).
-fn frame_timed(
+pub(crate) fn frame_timed(
     r: &mut Renderer,
     scene: &Scene,
     props: &[Prop],
@@ -239,7 +249,7 @@ fn frame_timed(
 
 /// The scene's props: meshes in their own frames, posed at each frame's time (once, when none
 /// moves).
-struct Props {
+pub(crate) struct Props {
     local: Vec<Prop>,
     motions: Vec<motes::Motion>,
     posed: Vec<Prop>,
@@ -248,7 +258,7 @@ struct Props {
 
 impl Props {
     /// The props in world space at time `t`.
-    fn at(&mut self, t: f32) -> &[Prop] {
+    pub(crate) fn at(&mut self, t: f32) -> &[Prop] {
         if self.moving || self.posed.len() != self.local.len() {
             self.posed = self
                 .local
@@ -270,7 +280,7 @@ impl Props {
 }
 
 /// The scene's props as meshes in their own frames.
-fn props(scene: &Scene) -> Result<Props, CliError> {
+pub(crate) fn props(scene: &Scene) -> Result<Props, CliError> {
     let local = scene
         .props
         .iter()
