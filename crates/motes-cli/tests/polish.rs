@@ -7,7 +7,8 @@ use std::process::Command;
 mod common;
 use common::{interrupt, motes, temp_dir, temp_files};
 
-const COMMANDS: [&str; 10] = ["run", "validate", "export", "render", "scenes", "bench", "view", "info", "completions", "man"];
+const COMMANDS: [&str; 10] =
+    ["run", "validate", "export", "render", "scenes", "bench", "view", "info", "completions", "man"];
 
 #[test]
 fn issue_23_help_lists_every_command_and_says_what_motes_is() {

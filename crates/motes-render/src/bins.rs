@@ -33,7 +33,26 @@ struct ChunkBins {
 #[derive(Default, Debug)]
 pub(crate) struct TileScratch {
     keys: Vec<u64>,
-    ordered: Vec<Prim>,
+    pub(crate) ordered: Vec<Prim>,
+    /// With a volume: the primitives in front of it, moved out of `ordered` (which keeps
+    /// those behind), both in depth order.
+    pub(crate) front: Vec<Prim>,
+}
+
+impl TileScratch {
+    /// Moves the primitives `in_front` says are in front of the medium from `ordered` to
+    /// `front`, keeping the order of both.
+    pub(crate) fn split_front(&mut self, in_front: impl Fn(&Prim) -> bool) {
+        self.front.clear();
+        let front = &mut self.front;
+        self.ordered.retain(|p| {
+            let f = in_front(p);
+            if f {
+                front.push(*p);
+            }
+            !f
+        });
+    }
 }
 
 impl Bins {

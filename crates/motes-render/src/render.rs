@@ -420,27 +420,54 @@ impl Renderer {
                 if l.ambient.is_nan() { 0.0 } else { l.ambient.clamp(0.0, 1.0) },
             )
         });
+        // A volume is marched first (its rays end at the props), then composited into each
+        // tile at its depth: after the particles behind it, before those in front.
+        let volume_clock = std::time::Instant::now();
+        let width = s.width as usize;
+        let layer = if s.style == Style::Volume || s.layers.iter().any(|l| l.style == Style::Volume) {
+            volume_items(particles, t, s, &self.culled, &mut self.volume.items);
+            let toward = s.light.map(|l| (l.direction, l.ambient));
+            crate::volume::prepare(&mut self.volume, &s.volume, toward, &view, &self.zbuf, width)
+                .then_some(&self.volume.layer[..])
+        } else {
+            None
+        };
+        tm.volume = volume_clock.elapsed().as_secs_f64();
         let band_len = (s.width * TILE) as usize;
         let rows: Vec<(&mut [Vec4], &[f32])> =
             img.pixels.chunks_mut(band_len).zip(self.zbuf.chunks(band_len)).collect();
         self.tile_scratch.resize_with(rows.len(), Default::default);
         rows.into_par_iter().zip(self.tile_scratch.par_iter_mut()).enumerate().for_each(
             |(ty, ((band, zband), scratch))| {
+                let band_rows = band.len() / width;
+                let y0 = ty * TILE as usize;
                 for tx in 0..tiles_x {
                     let t = (ty as u32 * tiles_x + tx) as usize;
-                    let list = bins.tile(t, sorted, scratch);
-                    blend_tile(band, zband, tx, ty as u32, list, s, light);
+                    bins.tile(t, sorted, scratch);
+                    let Some(layer) = layer else {
+                        blend_tile(band, zband, tx, ty as u32, &scratch.ordered, s, light);
+                        continue;
+                    };
+                    // In front of the medium: nearer than its depth at the primitive's centre
+                    // (the tile's nearest pixel to it).
+                    let (x0, x1) = (tx as usize * TILE as usize, ((tx + 1) as usize * TILE as usize).min(width));
+                    scratch.split_front(|p| {
+                        let x = (p.a.x.max(0.0) as usize).clamp(x0, x1 - 1);
+                        let y = (p.a.y.max(0.0) as usize).clamp(y0, y0 + band_rows - 1);
+                        p.depth < layer[y * width + x].depth
+                    });
+                    blend_tile(band, zband, tx, ty as u32, &scratch.ordered, s, light);
+                    for y in 0..band_rows {
+                        let (row, marched) = (&mut band[y * width..(y + 1) * width], &layer[(y0 + y) * width..]);
+                        for x in x0..x1 {
+                            marched[x].over(&mut row[x]);
+                        }
+                    }
+                    blend_tile(band, zband, tx, ty as u32, &scratch.front, s, light);
                 }
             },
         );
-        tm.blend = clock.elapsed().as_secs_f64();
-        let clock = std::time::Instant::now();
-        if s.style == Style::Volume || s.layers.iter().any(|l| l.style == Style::Volume) {
-            volume_items(particles, t, s, &self.culled, &mut self.volume.items);
-            let light = s.light.map(|l| (l.direction, l.ambient));
-            crate::volume::draw(&mut self.volume, &s.volume, light, &view, &mut self.image, &self.zbuf);
-        }
-        tm.volume = clock.elapsed().as_secs_f64();
+        tm.blend = clock.elapsed().as_secs_f64() - tm.volume;
         self.post(s, &mut tm);
         tm
     }

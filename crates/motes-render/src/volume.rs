@@ -6,10 +6,13 @@
 //! A particle of alpha a and radius r adds a·(15/16r)·(1 − (d/r)²)² of density (per metre) at
 //! distance d from its centre: the optical depth through the centre of a lone particle is
 //! `absorption`·a and, in colour light, the light through it `emission`·a·colour, as a splat of
-//! the same alpha would show. The medium is one for the whole frame: it is composited over the
-//! other particles and the props, its rays ending at the props' depth.
+//! the same alpha would show. The medium is one for the whole frame, its rays ending at the
+//! props' depth; the blend composites it at its depth among the other particles (each pixel's
+//! medium has the depth its effect is centred at: particles nearer than that are drawn over
+//! it, the others under it).
 
 use crate::camera::View;
+#[cfg(test)]
 use crate::image::Image;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -102,6 +105,8 @@ pub(crate) struct VolumeScratch {
     slab_items: Vec<u32>,
     /// The light reaching every second voxel (self-shadowing).
     shadow: Vec<f32>,
+    /// The marched medium, per pixel.
+    pub(crate) layer: Vec<Marched>,
 }
 
 /// The most voxel updates one frame's splatting makes (about a tenth of a second).
@@ -146,22 +151,30 @@ fn reach(r: f32, h: f32) -> f32 {
 }
 
 /// Splats the items into a grid, turns it into a medium (light emitted per metre, extinction
-/// per metre) and composites the marched light over `img`, stopping at the depths in `zbuf`.
+/// per metre) and marches every pixel's ray through it, stopping at the depths in `zbuf`.
 /// With a `light` (toward it, world space; the ambient share) and colour light, the medium is
 /// lit by it through its own shadow.
-pub(crate) fn draw(
+///
+/// The marched medium is left in [`VolumeScratch::layer`], one [`Marched`] per pixel of an image
+/// `width` wide, for the blend to composite at its depth among the other particles; `false`
+/// when there is no medium.
+pub(crate) fn prepare(
     scratch: &mut VolumeScratch,
     v: &Volume,
     light: Option<(Vec3, f32)>,
     view: &View,
-    img: &mut Image,
     zbuf: &[f32],
-) {
-    let Some(grid) = splat(scratch, v) else { return };
+    width: usize,
+) -> bool {
+    let Some(grid) = splat(scratch, v) else {
+        scratch.layer.clear();
+        return false;
+    };
     if let (Some((toward, ambient)), VolumeLight::Color) = (light, v.light) {
         shade(&grid, &mut scratch.medium, &mut scratch.shadow, toward, ambient);
     }
-    march(&grid, &scratch.medium, &scratch.bricks, v, view, img, zbuf);
+    march_layer(&grid, &scratch.medium, &scratch.bricks, v, view, zbuf, width, &mut scratch.layer);
+    true
 }
 
 /// Stage: self-shadowing. The light reaching each voxel, e^(−τ) with τ the optical depth from it
@@ -390,15 +403,39 @@ fn slab(o: Vec3, d: Vec3, lo: Vec3, hi: Vec3) -> (f32, f32) {
 
 /// Stage: every pixel's ray marched front to back through the medium, its light and
 /// transmittance composited over what is drawn. Rows in parallel; each pixel alone.
+/// The march composited straight over `img` (for the tests).
+#[cfg(test)]
 fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, img: &mut Image, zbuf: &[f32]) {
-    let width = img.width as usize;
+    let mut layer = Vec::new();
+    march_layer(g, medium, bricks, v, view, zbuf, img.width as usize, &mut layer);
+    for (px, m) in img.pixels.iter_mut().zip(&layer) {
+        m.over(px);
+    }
+}
+
+/// Stage: every pixel's ray marched front to back through the medium, into `out`: the light
+/// it gathers, the share of what is behind that passes, and where along the ray that happens.
+/// Rows in parallel; each pixel alone.
+#[allow(clippy::too_many_arguments)]
+fn march_layer(
+    g: &Grid,
+    medium: &[Vec4],
+    bricks: &[bool],
+    v: &Volume,
+    view: &View,
+    zbuf: &[f32],
+    width: usize,
+    out: &mut Vec<Marched>,
+) {
+    out.clear();
+    out.resize(zbuf.len(), Marched::CLEAR);
     let (lo, hi) = (g.lo, g.hi());
     let dt = v.step.clamp(0.05, 4.0) * g.h;
     let forward = view.forward();
     // Per channel, the share of the optical depth that counts (1 without a tint).
     let absorb = (Vec3::ONE - v.transmit).clamp(Vec3::ZERO, Vec3::ONE);
     let tinted = absorb != Vec3::ONE;
-    img.pixels.par_chunks_mut(width).zip(zbuf.par_chunks(width)).enumerate().for_each(|(y, (row, zrow))| {
+    out.par_chunks_mut(width).zip(zbuf.par_chunks(width)).enumerate().for_each(|(y, (row, zrow))| {
         for (x, px) in row.iter_mut().enumerate() {
             let (o, d) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
             let (ta, mut tb) = slab(o, d, lo, hi);
@@ -419,6 +456,10 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
             // The last step, k = steps − 1, reaches (k + jitter)·dt ≥ length.
             let steps = (((length / dt - jitter).ceil().max(0.0) as usize) + 1).min(MAX_STEPS);
             let (mut light, mut tr) = (Vec3::ZERO, Vec3::ONE);
+            // The depth the medium's effect is centred at: each step's share of it (light
+            // gathered, light behind taken away) weighting the step's view depth.
+            let (depth0, cos) = (view.depth(entry), d.dot(forward));
+            let (mut weight, mut weighted_depth) = (0.0f32, 0.0f32);
             let mut k = 0usize;
             while k < steps {
                 // Step k covers [(k − 1 + jitter)·dt, (k + jitter)·dt] of the ray past the entry,
@@ -463,22 +504,54 @@ fn march(g: &Grid, medium: &[Vec4], bricks: &[bool], v: &Volume, view: &View, im
                         let e = (-tau).exp();
                         (Vec3::splat(e), Vec3::splat((1.0 - e) / sigma))
                     };
-                    light += m.truncate() * tr * gain;
+                    let added = m.truncate() * tr * gain;
+                    let w = added.max_element() + (tr - tr * pass).max_element();
+                    light += added;
                     tr *= pass;
+                    weight += w;
+                    weighted_depth += w * (depth0 + 0.5 * (s0 + s1) * cos);
                     if tr.max_element() < 1e-3 {
                         break;
                     }
                 } else {
-                    light += m.truncate() * tr * seg;
+                    let added = m.truncate() * tr * seg;
+                    let w = added.max_element();
+                    light += added;
+                    weight += w;
+                    weighted_depth += w * (depth0 + 0.5 * (s0 + s1) * cos);
                 }
             }
             if tr != Vec3::ONE || light != Vec3::ZERO {
-                let mean = (tr.x + tr.y + tr.z) / 3.0;
-                let alpha = (1.0 - mean * (1.0 - px.w) + light.max_element()).min(1.0);
-                *px = (light + px.truncate() * tr).extend(alpha);
+                let depth = if weight > 0.0 { weighted_depth / weight } else { f32::INFINITY };
+                *px = Marched { light, tr, depth };
             }
         }
     });
+}
+
+/// One pixel's marched medium: the light it adds, the share of what is behind it that passes
+/// (per channel), and the view depth its effect is centred at (∞ where there is none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Marched {
+    pub(crate) light: Vec3,
+    pub(crate) tr: Vec3,
+    pub(crate) depth: f32,
+}
+
+impl Marched {
+    /// No medium.
+    pub(crate) const CLEAR: Marched = Marched { light: Vec3::ZERO, tr: Vec3::ONE, depth: f32::INFINITY };
+
+    /// Composites the medium over `px` (premultiplied linear RGBA).
+    #[inline]
+    pub(crate) fn over(&self, px: &mut Vec4) {
+        if self.tr == Vec3::ONE && self.light == Vec3::ZERO {
+            return;
+        }
+        let mean = (self.tr.x + self.tr.y + self.tr.z) / 3.0;
+        let alpha = (1.0 - mean * (1.0 - px.w) + self.light.max_element()).min(1.0);
+        *px = (self.light + px.truncate() * self.tr).extend(alpha);
+    }
 }
 
 /// A coarse grid of `c` cells (the light reaching every second voxel) at cell coordinate `q`,

@@ -260,3 +260,41 @@ fn issue_16_a_tinted_glowing_puff_gathers_each_channel_as_it_is_absorbed() {
     let want = Vec3::new(gathered(0.0), gathered(0.5), gathered(1.0));
     assert!((c - want).abs().max_element() < 0.015, "{c} against {want}");
 }
+
+/// The medium is composited at its depth among the splats: a spark in front of a puff of black
+/// smoke keeps its full colour, one behind it is dimmed by e^(−k·a).
+#[test]
+fn issue_16_splats_in_front_of_a_volume_are_not_dimmed_by_it() {
+    let smoke = NewParticle { size: 2.4, color: Vec4::new(0.0, 0.0, 0.0, 0.9), tag: 0, ..Default::default() };
+    let spark = |x: f32, z: f32| NewParticle {
+        position: Vec3::new(x, 0.0, z),
+        size: 0.3,
+        color: Vec4::new(1.0, 0.0, 0.0, 1.0),
+        tag: 1,
+        ..Default::default()
+    };
+    let sys = store(&[smoke, spark(0.5, 2.0), spark(-0.5, -2.0)]);
+    let layer = |tag: u32, style: Style| Layer {
+        scope: motes::Scope::of([tag]).unwrap(),
+        style,
+        blend: Blend::Alpha,
+        size_scale: 1.0,
+        texture: None,
+        color_blend: 1.0,
+        falloff: SplatFalloff::Quadratic,
+        soft: 0.0,
+        flipbook: None,
+    };
+    let s = RenderSettings {
+        background: Vec4::new(0.0, 0.0, 0.0, 1.0),
+        layers: vec![layer(0, Style::Volume), layer(1, Style::Splat)],
+        style: Style::Splat,
+        ..volume(VolumeLight::Color, 2.0)
+    };
+    let img = render(sys.particles(), &camera(), 0.0, &s);
+    let at = |x: f32| pixel(&img, (W as f32 * (0.5 + x / 4.0)) as u32, H / 2).x;
+    let (front, behind) = (at(0.5), at(-0.5));
+    // The pixel sees the spark's splat at 0.924 of its centre (it is 0.03 m off it), undimmed.
+    assert!((front - 0.924).abs() < 0.01, "in front: {front}");
+    assert!(behind < 0.5 * front && behind > 0.02, "behind: {behind}");
+}
