@@ -23,7 +23,7 @@ struct Row {
 
 pub fn bench(a: &BenchArgs) -> Result<(), CliError> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 3600.0) {
-        return Err(CliError::Usage(format!("--seconds must be from 0 to 3600, got {}", a.seconds)));
+        return Err(CliError::Usage(format!("--seconds must be above 0 and at most 3600, got {}", a.seconds)));
     }
     let scenes: Vec<String> =
         if a.scenes.is_empty() { DEFAULT_SCENES.iter().map(|s| s.to_string()).collect() } else { a.scenes.clone() };
@@ -36,60 +36,98 @@ pub fn bench(a: &BenchArgs) -> Result<(), CliError> {
         "scene", "alive", "steps/s", "particle-steps/s", "render fps", "fps"
     );
     for name in &scenes {
-        let row = pool.install(|| one(name, a))?;
-        let _ = writeln!(
-            out,
-            "{:<12} {:>10.0} {:>10.1} {:>16.3e} {:>12.1} {:>10.1}",
-            row.scene, row.alive, row.steps_per_s, row.particle_steps_per_s, row.render_fps, row.fps
-        );
+        // A scene that will not load is an error; one that blows up gets its row and the
+        // others still run.
+        match pool.install(|| one(name, a)) {
+            Ok(row) => {
+                let _ = writeln!(
+                    out,
+                    "{:<12} {:>10.0} {:>10.1} {:>16.3e} {:>12.1} {:>10.1}",
+                    row.scene, row.alive, row.steps_per_s, row.particle_steps_per_s, row.render_fps, row.fps
+                );
+            }
+            Err(CliError::Run(e)) => {
+                let _ = writeln!(out, "{name:<12} stopped: {e}");
+            }
+            Err(e) => return Err(e),
+        }
     }
     Ok(())
 }
 
 /// The machine in one line: CPU, threads, the SIMD level the kernels use, OS.
 fn machine(threads: usize) -> String {
+    // The model name is Linux's (x86 and most ARM boards); elsewhere it is not known here.
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
             s.lines()
-                .find(|l| l.starts_with("model name"))
+                .find(|l| l.starts_with("model name") || l.starts_with("Model"))
                 .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
         })
-        .unwrap_or_else(|| "an unknown CPU".into());
+        .unwrap_or_else(|| "CPU model not known".into());
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!(
-        "machine: {cpu}, {cores} hardware threads ({threads} used), SIMD {}, {} {}; motes {}",
+        "machine: {cpu}, {cores} threads available ({threads} used), SIMD {}, {} {}; motes {} ({} build)",
         motes::simd_level(),
         std::env::consts::OS,
         std::env::consts::ARCH,
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        if cfg!(debug_assertions) { "debug" } else { "release" }
     )
 }
 
-/// Warms `name` up (a third of its duration, at most `warm` seconds of wall time), then steps
-/// and draws it frame by frame for `seconds` of wall time.
+/// Warms `name` up (a third of its duration, at most `seconds` of wall time), then steps and
+/// draws it frame by frame for `seconds` of wall time, replaying from the warm state when the
+/// scene ends.
 fn one(name: &str, a: &BenchArgs) -> Result<Row, CliError> {
     let mut scene = motes_scene::load(name)?;
     let (camera, s) = crate::render::settings_with(&scene.render, a.size.as_deref(), None)?;
     let mut props = crate::render::props(&scene)?;
     let mut renderer = motes_render::Renderer::default();
-    let step = |scene: &mut motes_scene::Scene| scene.system.step().map_err(|e| CliError::Run(format!("{name}: {e}")));
+    // As `motes render` runs it: trails get a history, and the view is set before each step
+    // (levels of detail, emitters that simulate when seen).
+    let needs_history =
+        |st: motes_render::Style| matches!(st, motes_render::Style::Trail | motes_render::Style::Ribbon { .. });
+    if (needs_history(s.style) || s.layers.iter().any(|l| needs_history(l.style)))
+        && scene.system.particles().history_len().is_none()
+    {
+        scene.system.particles_mut().enable_history(8);
+    }
+    let view = motes_view::scene_view::SceneView::of(&scene.system, &scene.render);
+    let step = |scene: &mut motes_scene::Scene| {
+        if let Some(v) = &view {
+            scene.system.view = Some(v.at(scene.system.time() as f32));
+        }
+        scene.system.step().map_err(|e| CliError::Run(e.to_string()))
+    };
     let warm_until = scene.end_time() / 3.0;
     let clock = Instant::now();
     while scene.system.time() < warm_until && clock.elapsed().as_secs_f64() < a.seconds {
         step(&mut scene)?;
     }
+    // The timed window replays the scene from here when it reaches its end, so a short show
+    // is not measured as an empty sky.
+    let start = scene.system.snapshot();
     let frame_dt = 1.0 / f64::from(scene.fps);
     let (mut sim, mut draw, mut steps, mut particle_steps, mut frames, mut alive) = (0.0, 0.0, 0u64, 0.0, 0u64, 0.0);
     let mut totals = RenderTotals::default();
     let clock = Instant::now();
     let mut next = scene.system.time() + frame_dt;
     while clock.elapsed().as_secs_f64() < a.seconds || frames == 0 {
+        if scene.system.time() >= scene.end_time() {
+            scene.system.restore(&start).map_err(|e| CliError::Run(e.to_string()))?;
+            next = scene.system.time() + frame_dt;
+        }
         let t = Instant::now();
-        while scene.system.time() + 1e-9 < next {
+        // At least one step a frame (a scene whose frames are shorter than its steps).
+        loop {
             let st = step(&mut scene)?;
             steps += 1;
             particle_steps += st.alive as f64;
+            if scene.system.time() + 1e-9 >= next {
+                break;
+            }
         }
         next += frame_dt;
         sim += t.elapsed().as_secs_f64();

@@ -150,8 +150,8 @@ pub struct RenderArgs {
     /// Output: out.png (a still), frames/%04d.png (a sequence), out.gif or out.mp4 (needs ffmpeg).
     #[arg(long, short)]
     pub out: PathBuf,
-    /// At the end, print the time each stage of the step and each phase of the frame took
-    /// (simulate, cull, project, bin, sort and blend, volume, bloom, encode), slowest first.
+    /// At the end, print the time each stage of the step took (slowest first) and each phase of
+    /// the frame (simulate, cull, project, bin, sort and blend, volume, bloom, encode).
     #[arg(long)]
     pub profile: bool,
     /// For a still: the frame number to draw (default: the scene's `[render] still` time, else

@@ -455,17 +455,20 @@ pub fn describe(s: &Scene) -> Vec<String> {
     if sources.len() > 1 {
         out.push(format!("  at most, by source: {}", sources.join(", ")));
     }
-    // Bytes per particle: every column, the trail's history and the f64 state if any.
+    // Bytes per particle: the columns and the step's per-particle buffers, the trail's history
+    // and the f64 state if any; interactions' own structures are not in it.
     let history = s.system.particles().history_len().unwrap_or(0) as u64;
     let per = motes::Particles::bytes_per_particle(history, s.system.settings.precision == motes::Precision::F64);
     let capacity = s.system.settings.capacity;
     out.push(match s.budget.memory {
-        Some(bytes) => format!(
-            "memory for the capacity: {} ({} particles × {per} bytes a particle{})",
-            motes_scene::limits::human_bytes(bytes),
-            count(capacity as f64),
-            if history > 0 { format!(", a {history}-point trail included") } else { String::new() }
-        ),
+        Some(bytes) => {
+            format!(
+                "memory for the capacity: {} ({} particles × {per} bytes a particle{})",
+                motes_scene::limits::human_bytes(bytes),
+                count(capacity as f64),
+                if history > 0 { format!(", a {history}-point trail included") } else { String::new() }
+            ) + if s.system.interactions.is_empty() { "" } else { "; the interactions' own structures not counted" }
+        }
         None => "memory for the capacity: more than a 64-bit count of bytes".into(),
     });
     out

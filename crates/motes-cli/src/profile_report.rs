@@ -7,15 +7,15 @@ use std::io::Write;
 /// Prints the step's profile: one row per stage that took time, slowest first.
 pub fn print_step(out: &mut impl Write, p: &motes::profile::Profile, steps: u64) {
     let total = p.total();
-    let steps = steps.max(1);
     let _ = writeln!(
         out,
         "profile: {} steps ({} sub-steps), {:.3} s in the step, {:.3} ms a step",
         steps,
         p.substeps,
         total,
-        1e3 * total / steps as f64
+        1e3 * total / steps.max(1) as f64
     );
+    let steps = steps.max(1);
     let _ =
         writeln!(out, "  {:<28} {:>10} {:>7} {:>12} {:>12}", "stage", "µs/step", "share", "particles", "ns/particle");
     let mut rows: Vec<_> = p.stages().filter(|(_, s)| s.seconds > 0.0).collect();
@@ -54,6 +54,8 @@ pub struct RenderTotals {
     pub volume: f64,
     pub post: f64,
     pub encode: f64,
+    /// Closing the output after the last frame (waiting for ffmpeg, writing the GIF).
+    pub finish: f64,
 }
 
 impl RenderTotals {
@@ -69,22 +71,28 @@ impl RenderTotals {
 
 /// Prints the render's phases per frame.
 pub fn print_render(out: &mut impl Write, r: &RenderTotals) {
-    let n = r.frames.max(1) as f64;
+    if r.frames == 0 {
+        let _ = writeln!(out, "render profile: no frame was drawn");
+        return;
+    }
+    let n = r.frames as f64;
     let phases = [
         ("simulate", r.simulate),
-        ("cull emitters", r.cull),
+        ("cull, network meshes", r.cull),
         ("project", r.project),
         ("bin into tiles", r.bin),
         ("depth sort and blend", r.blend),
         ("volume (splat, march)", r.volume),
         ("bloom", r.post),
         ("tone map, encode, write", r.encode),
+        ("finish (ffmpeg, GIF)", r.finish),
     ];
     let total: f64 = phases.iter().map(|p| p.1).sum();
     let _ = writeln!(
         out,
-        "render profile: {} frames, {:.0} particles a frame on average, {:.1} ms a frame ({:.1} frames/s)",
+        "render profile: {} frame{}, {:.0} particles a frame on average, {:.1} ms a frame ({:.1} frames/s)",
         r.frames,
+        if r.frames == 1 { "" } else { "s" },
         r.particles as f64 / n,
         1e3 * total / n,
         n / total.max(1e-12)

@@ -209,11 +209,8 @@ fn texture(path: Option<&std::path::Path>) -> Result<Option<std::sync::Arc<motes
     Ok(Some(std::sync::Arc::new(tex)))
 }
 
-fn frame_rgba(r: &mut Renderer, scene: &Scene, props: &[Prop], camera: &Camera, s: &RenderSettings) -> Vec<u8> {
-    frame_timed(r, scene, props, camera, s, &mut RenderTotals::default())
-}
-
-/// [`frame_rgba`], adding the frame's phases to `totals` (the encoding is the caller's).
+/// Draws the scene's frame as sRGB bytes, adding the frame's phases to `totals` (the encoding
+/// is the caller's).
 pub(crate) fn frame_timed(
     r: &mut Renderer,
     scene: &Scene,
@@ -324,12 +321,31 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         && a.time.or(scene.render.still).is_none()
     {
         frames::within_limits(&scene)?;
+        if a.profile {
+            scene.system.set_profiling(true);
+        }
+        let clock = std::time::Instant::now();
         let (index, snapshot) = brightest_frame(&mut scene, &pool, &interrupted)?;
         scene.system.restore(&snapshot).map_err(|e| CliError::Run(format!("cannot return to frame {index}: {e}")))?;
         let mut props = props(&scene)?;
-        let rgba = frame_rgba(&mut Renderer::default(), &scene, props.at(scene.system.time() as f32), &camera, &s);
+        // The search for the brightest frame counts as simulation.
+        let mut totals = RenderTotals { simulate: clock.elapsed().as_secs_f64(), ..Default::default() };
+        let drawing = std::time::Instant::now();
+        let rgba = frame_timed(
+            &mut Renderer::default(),
+            &scene,
+            props.at(scene.system.time() as f32),
+            &camera,
+            &s,
+            &mut totals,
+        );
         let png = motes_render::encode_png(s.width, s.height, &rgba).map_err(CliError::Run)?;
         write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+        if a.profile {
+            let phases = totals.cull + totals.project + totals.bin + totals.blend + totals.volume + totals.post;
+            totals.encode = (drawing.elapsed().as_secs_f64() - phases).max(0.0);
+            print_profile(&scene, &totals);
+        }
         if !a.quiet {
             out!(
                 "frame {index} (t = {:.3} s, the one with the most light) rendered at {}x{} to {}",
@@ -373,7 +389,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     // Time in the frame callback (drawing, encoding, writing): the rest of the run simulates.
     let mut in_frames = 0.0f64;
     let run_clock = std::time::Instant::now();
-    let (done, stopped) = pool.install(|| {
+    let ran = pool.install(|| {
         frames::run_frames(
             &mut scene,
             0,
@@ -427,16 +443,13 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 Ok(())
             },
         )
-    })?;
-    if a.profile {
-        totals.simulate = (run_clock.elapsed().as_secs_f64() - in_frames).max(0.0);
-        let mut stdout = std::io::stdout();
-        if let Some(p) = scene.system.profile() {
-            let steps = p.substeps / u64::from(scene.system.settings.substeps.max(1));
-            crate::profile_report::print_step(&mut stdout, p, steps);
-        }
-        crate::profile_report::print_render(&mut stdout, &totals);
+    });
+    totals.simulate = (run_clock.elapsed().as_secs_f64() - in_frames).max(0.0);
+    // A run that blew up still says where its time went.
+    if ran.is_err() && a.profile {
+        print_profile(&scene, &totals);
     }
+    let (done, stopped) = ran?;
     // Interrupted, a GIF or a video keeps the frames drawn so far (a shorter animation).
     let kept = |what: &str| {
         if written == 0 {
@@ -445,36 +458,45 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             format!("interrupted after frame {done}; {} holds the {written} frames drawn so far", a.out.display())
         }
     };
-    match &out {
-        Output::Gif(path) => {
-            let g = gif.take().expect("started");
-            if stopped && written == 0 {
-                return Err(CliError::Interrupted(kept("GIF")));
+    let finish_clock = std::time::Instant::now();
+    let finished = (|| -> Result<(), CliError> {
+        match &out {
+            Output::Gif(path) => {
+                let g = gif.take().expect("started");
+                if stopped && written == 0 {
+                    return Err(CliError::Interrupted(kept("GIF")));
+                }
+                g.finish(path)?;
+                if stopped {
+                    return Err(CliError::Interrupted(kept("GIF")));
+                }
             }
-            g.finish(path)?;
-            if stopped {
-                return Err(CliError::Interrupted(kept("GIF")));
+            Output::Mp4(path) => {
+                let mut f = ffmpeg.take().expect("started");
+                drop(f.child.stdin.take());
+                let status = f.child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
+                if stopped && written == 0 {
+                    return Err(CliError::Interrupted(kept("video")));
+                }
+                if !status.success() {
+                    return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
+                }
+                std::fs::rename(&f.tmp, path)
+                    .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
+                f.done = true;
+                if stopped {
+                    return Err(CliError::Interrupted(kept("video")));
+                }
             }
+            _ => {}
         }
-        Output::Mp4(path) => {
-            let mut f = ffmpeg.take().expect("started");
-            drop(f.child.stdin.take());
-            let status = f.child.wait().map_err(|e| CliError::Run(format!("ffmpeg: {e}")))?;
-            if stopped && written == 0 {
-                return Err(CliError::Interrupted(kept("video")));
-            }
-            if !status.success() {
-                return Err(CliError::Run(format!("ffmpeg failed ({status}); no video was written")));
-            }
-            std::fs::rename(&f.tmp, path)
-                .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
-            f.done = true;
-            if stopped {
-                return Err(CliError::Interrupted(kept("video")));
-            }
-        }
-        _ => {}
+        Ok(())
+    })();
+    totals.finish = finish_clock.elapsed().as_secs_f64();
+    if a.profile {
+        print_profile(&scene, &totals);
     }
+    finished?;
     if !a.quiet {
         let what = if written == 1 { "1 frame".to_string() } else { format!("{written} frames") };
         out!("{what} rendered at {}x{} to {}", s.width, s.height, a.out.display());
@@ -483,6 +505,16 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
+}
+
+/// `--profile`'s tables: the step's stages, then the frame's phases.
+fn print_profile(scene: &Scene, totals: &RenderTotals) {
+    let mut stdout = std::io::stdout();
+    if let Some(p) = scene.system.profile() {
+        let steps = p.substeps / u64::from(scene.system.settings.substeps.max(1));
+        crate::profile_report::print_step(&mut stdout, p, steps);
+    }
+    crate::profile_report::print_render(&mut stdout, totals);
 }
 
 /// The frame with the most light (the sum over particles of luminance × alpha × size², what an

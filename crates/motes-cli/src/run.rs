@@ -118,6 +118,12 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             Err(e) => e.print(),
         }
     }
+    // A run that blew up still says where its time went.
+    if ran.is_err()
+        && let Some(p) = scene.system.profile()
+    {
+        crate::profile_report::print_step(&mut out, p, total.steps);
+    }
     let (done, stopped) = ran?;
     write_networks(&a.network, &scene, a.quiet)?;
     if every.is_some() && last_written != Some(done as u64) {

@@ -501,8 +501,8 @@ fn march_layer(
                         let absorbed = t.cmpgt(Vec3::splat(1e-7));
                         (Vec3::ONE - lost, Vec3::select(absorbed, lost / (absorb * sigma), Vec3::splat(seg)))
                     } else {
-                        let e = (-tau).exp();
-                        (Vec3::splat(e), Vec3::splat((1.0 - e) / sigma))
+                        let lost = -(-tau).exp_m1();
+                        (Vec3::splat(1.0 - lost), Vec3::splat(lost / sigma))
                     };
                     let added = m.truncate() * tr * gain;
                     let w = added.max_element() + (tr - tr * pass).max_element();

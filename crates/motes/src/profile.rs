@@ -42,10 +42,13 @@ pub enum Stage {
     Fire,
     /// Position histories (trails).
     History,
+    /// The end of the sub-step: the precision switch before it, an interaction's fault and
+    /// (in debug builds) the store's invariants after it.
+    Checks,
 }
 
 /// The number of [`Stage`]s.
-pub const STAGES: usize = 17;
+pub const STAGES: usize = 18;
 
 impl Stage {
     /// Every stage, in order.
@@ -67,6 +70,7 @@ impl Stage {
         Stage::UpdateFormulas,
         Stage::Fire,
         Stage::History,
+        Stage::Checks,
     ];
 
     /// A short name, as a profile table prints it.
@@ -90,6 +94,7 @@ impl Stage {
             Stage::UpdateFormulas => "update formulas",
             Stage::Fire => "fire",
             Stage::History => "history",
+            Stage::Checks => "checks",
         }
     }
 }

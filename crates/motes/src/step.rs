@@ -46,6 +46,10 @@ impl ParticleSystem {
 
     /// Sub-step `k` of the current call to `step`.
     fn substep(&mut self, k: u32) -> Result<(), BlowUp> {
+        // With profiling on, each stage's time is added to its total as it ends (`lap`).
+        use crate::profile::Stage;
+        let mut clock = self.lap_clock();
+        self.count_substep();
         match self.settings.precision {
             crate::Precision::F64 => self.state.particles.enable_f64(),
             // An f64 store in an f32 system (a checkpoint or a live edit from an f64 scene):
@@ -55,10 +59,6 @@ impl ParticleSystem {
         let t0 = self.time_of(self.state.substep_index);
         let t1 = self.time_of(self.state.substep_index + 1);
         let marks = (self.events.births.len(), self.events.deaths.len(), self.events.collisions.len());
-        // With profiling on, each stage's time is added to its total as it ends (`lap`).
-        use crate::profile::Stage;
-        let mut clock = self.lap_clock();
-        self.count_substep();
         self.clear_fire_particles();
         self.lap(&mut clock, Stage::ClearFire);
         self.pause_unseen(t0);
@@ -137,6 +137,7 @@ impl ParticleSystem {
         if let Err(e) = self.state.particles.check_invariants() {
             panic!("invariant broken after step {}: {e}", self.state.substep_index);
         }
+        self.lap(&mut clock, Stage::Checks);
         Ok(())
     }
 
