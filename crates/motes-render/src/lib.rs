@@ -20,6 +20,7 @@
 
 mod bins;
 mod blackbody;
+mod blend;
 mod bloom;
 mod camera;
 mod image;

@@ -6,9 +6,10 @@
 //! bend and no pixel blended twice inside it. Bends sharper than about 127° are cut square (the
 //! mitre would reach too far).
 
+use crate::blend::blend_pixel;
 use crate::camera::View;
 use crate::image::Texture;
-use crate::render::{Kind, MERGE_PX, Prim, blend_pixel};
+use crate::render::{Kind, MERGE_PX, Prim};
 use glam::{Vec2, Vec3, Vec4};
 
 /// The particle at the ribbon's head, as projected.
