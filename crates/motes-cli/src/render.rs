@@ -94,6 +94,7 @@ pub(crate) fn settings_with(
                 falloff: falloff(l.falloff),
                 soft: l.soft,
                 flipbook: flipbook(l.flipbook, l.texture.as_deref().or(c.texture.as_deref())),
+                transmit: l.transmit,
             })
         })
         .collect::<Result<Vec<_>, CliError>>()?;
@@ -122,6 +123,7 @@ pub(crate) fn settings_with(
         flipbook: flipbook(c.flipbook, c.texture.as_deref()),
         motion_blur: c.motion_blur,
         light: c.light.map(|l| motes_render::Light { direction: l.direction, ambient: l.ambient }),
+        transmit: c.transmit,
         volume: motes_render::Volume {
             resolution: c.volume.resolution,
             absorption: c.volume.absorption,

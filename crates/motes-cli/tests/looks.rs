@@ -129,3 +129,27 @@ fn issue_16_the_builtin_fire_is_a_black_body_volume() {
     });
     assert!(cool.count() > 20, "cooler light above the glow");
 }
+
+/// `transmit` from a scene file: an opaque black particle over a white background shows the
+/// transmit colour, red with half the green (the hex is sRGB: "#ffbc00" is 1, 0.5, 0 linear).
+#[test]
+fn issue_16_coloured_transparency_from_a_scene_file() {
+    let d = temp_dir("looks-transmit");
+    let scene = d.join("s.toml");
+    std::fs::write(
+        &scene,
+        "[simulation]\ndt = 0.01\nduration = 1\n\n[[emitter]]\nbursts = [{ count = 1 }]\nspeed = 0\nlifetime = 5\nsize = 2\ncolor = \"#000000\"\n\n[render]\nwidth = 32\nheight = 32\nbackground = \"#ffffff\"\nfalloff = \"hard\"\ntransmit = \"#ffbc00\"\ncamera = { eye = [0, 0, 5], target = [0, 0, 0], ortho_height = 4 }\n",
+    )
+    .unwrap();
+    let png = d.join("f.png");
+    let out = motes(&["render", scene.to_str().unwrap(), "--out", png.to_str().unwrap(), "--time", "0.5", "-q"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut rd = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap())).read_info().unwrap();
+    let mut buf = vec![0; rd.output_buffer_size().unwrap()];
+    rd.next_frame(&mut buf).unwrap();
+    let c = &buf[(16 * 32 + 16) * 4..(16 * 32 + 16) * 4 + 3];
+    // Linear 0.5 is sRGB 188.
+    assert!(c[0] > 250 && (c[1] as i32 - 188).abs() <= 3 && c[2] < 5, "{c:?}");
+    let corner = &buf[0..3];
+    assert!(corner.iter().all(|&v| v > 250), "{corner:?}");
+}

@@ -47,8 +47,10 @@ pub(crate) fn blend_tile(
                 flip: s.flipbook_of(p.tex),
                 light,
                 color_blend: s.color_blend_of(p.tex),
+                keep: keep_of(s.transmit_of(p.tex)),
             };
             match p.mode {
+                0 if paint.keep != Vec4::ONE => blend_tile_with::<3>(band, z, (tx, ty), one, s.width, &paint),
                 0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, &paint),
                 _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
             }
@@ -63,20 +65,34 @@ pub(crate) fn blend_tile(
         flip: s.flipbook,
         light,
         color_blend: s.color_blend,
+        keep: keep_of(s.transmit),
     };
     match s.blend {
+        Blend::Alpha if paint.keep != Vec4::ONE => blend_tile_with::<3>(band, z, (tx, ty), list, s.width, &paint),
         Blend::Alpha => blend_tile_with::<0>(band, z, (tx, ty), list, s.width, &paint),
         Blend::Additive => blend_tile_with::<1>(band, z, (tx, ty), list, s.width, &paint),
         Blend::Opaque => blend_tile_with::<2>(band, z, (tx, ty), list, s.width, &paint),
     }
 }
 
+/// The share of the light behind that alpha holds back, per channel, for a `transmit` colour.
+fn keep_of(transmit: glam::Vec3) -> Vec4 {
+    (glam::Vec3::ONE - transmit.clamp(glam::Vec3::ZERO, glam::Vec3::ONE)).extend(1.0)
+}
+
+/// Blends `color` (premultiplied) at coverage `cov` into `dst`: MODE 0 "over", 1 added light,
+/// 2 opaque, 3 "over" with coloured transparency (`keep`: per channel, the share of the light
+/// behind that the alpha holds back).
 #[inline(always)]
-pub(crate) fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32) {
+pub(crate) fn blend_pixel<const MODE: u8>(dst: &mut Vec4, color: Vec4, cov: f32, keep: Vec4) {
     match MODE {
         0 => {
             let src = color * cov;
             *dst = src + *dst * (1.0 - src.w);
+        }
+        3 => {
+            let src = color * cov;
+            *dst = src + *dst * (Vec4::ONE - keep * src.w);
         }
         1 => {
             let add = color * cov;
@@ -98,7 +114,7 @@ fn blend_tile_with<const MODE: u8>(
     w: u32,
     paint: &Paint<'_>,
 ) {
-    let Paint { tex, falloff, soft, flip, light, color_blend } = *paint;
+    let Paint { tex, falloff, soft, flip, light, color_blend, keep } = *paint;
     // Soft particles: the fraction of `soft` metres between the particle and the prop behind
     // it (1 where no prop is, or with `soft` 0: the plain depth test).
     let inv_soft = inv_soft(soft);
@@ -161,13 +177,13 @@ fn blend_tile_with<const MODE: u8>(
                         src = lit(src, if u2 > 0.0 { shade(l, dx, dy, inv_r, u2) } else { l.1 });
                     }
                     if src.w > 0.0 || MODE == 1 {
-                        blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth));
+                        blend_pixel::<MODE>(&mut row[x as usize], src, fade(zrow[x as usize], p.depth), keep);
                     }
                 }
             }
         } else if p.kind == Kind::Ribbon {
             let area = crate::ribbon::Area { x0, x1, rows, y_base, w };
-            crate::ribbon::blend::<MODE>(band, z, p, area, tex, &fade);
+            crate::ribbon::blend::<MODE>(band, z, p, area, tex, &fade, keep);
         } else if p.kind == Kind::Round && p.a == p.b {
             let bounds = (px0, px1, py0, py1, y_base);
             if plain {
@@ -195,6 +211,7 @@ fn blend_tile_with<const MODE: u8>(
                             &mut row[x as usize],
                             p.color,
                             falloff.fast_weight(u) * fade(prop, p.depth),
+                            keep,
                         );
                     }
                 }
@@ -206,7 +223,7 @@ fn blend_tile_with<const MODE: u8>(
                 for x in px0..px1 {
                     let cov = coverage(p, Vec2::new(x as f32 + 0.5, (y + y_base) as f32 + 0.5));
                     if cov > 0.0 && zrow[x as usize] > p.depth {
-                        blend_pixel::<MODE>(&mut row[x as usize], p.color, cov);
+                        blend_pixel::<MODE>(&mut row[x as usize], p.color, cov, keep);
                     }
                 }
             }
@@ -242,14 +259,14 @@ fn blend_splat<const MODE: u8, const PLAIN: bool>(
                 continue;
             }
             if PLAIN {
-                blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u);
+                blend_pixel::<MODE>(&mut row[x as usize], p.color, u * u, paint.keep);
             } else {
                 let color = match paint.light {
                     Some(l) => lit(p.color, shade(l, dx, dy, inv_r, u)),
                     None => p.color,
                 };
                 let fade = soft_fade(prop, p.depth, inv_soft);
-                blend_pixel::<MODE>(&mut row[x as usize], color, paint.falloff.fast_weight(u) * fade);
+                blend_pixel::<MODE>(&mut row[x as usize], color, paint.falloff.fast_weight(u) * fade, paint.keep);
             }
         }
     }

@@ -141,6 +141,9 @@ pub(crate) struct Paint<'a> {
     /// How much the particle's colour tints a sprite's texture (see
     /// [`crate::RenderSettings::color_blend`]).
     pub(crate) color_blend: f32,
+    /// Coloured transparency: per channel, the share of the light behind that the particle's
+    /// alpha holds back, 1 − transmit (and 1 for alpha itself); ones for plain alpha.
+    pub(crate) keep: glam::Vec4,
 }
 
 /// The shade of a sphere's point at screen offset (dx, dy) (y down) from its centre, radius r

@@ -107,6 +107,11 @@ pub struct RenderSettings {
     /// Lit particles: round splats and sprites shaded as spheres (the normal from the disc) by
     /// a directional light. Default none (unlit, their colour as it is).
     pub light: Option<Light>,
+    /// Coloured transparency of alpha-blended particles, linear RGB in [0, 1]: per channel,
+    /// the share of the light behind an opaque particle that still passes it. Black (the
+    /// default) is plain alpha; (1, 0.5, 0) over white shows through an opaque black disc as
+    /// orange, as tinted glass would.
+    pub transmit: glam::Vec3,
     /// How the particles drawn as [`Style::Volume`] become a medium. Default
     /// [`crate::Volume::default`].
     pub volume: crate::volume::Volume,
@@ -135,6 +140,8 @@ pub struct Layer {
     pub soft: f32,
     /// Their sprite texture as a sheet of frames; default the settings'.
     pub flipbook: Option<Flipbook>,
+    /// Their coloured transparency (see [`RenderSettings::transmit`]).
+    pub transmit: glam::Vec3,
 }
 
 /// What a particle is drawn with: its layer's, or the settings'.
@@ -185,6 +192,14 @@ impl RenderSettings {
         }
     }
 
+    /// The coloured transparency of primitives that name `tex` (see [`Look::tex`]).
+    pub(crate) fn transmit_of(&self, tex: u8) -> glam::Vec3 {
+        match tex {
+            0 => self.transmit,
+            k => self.layers.get(k as usize - 1).map_or(self.transmit, |l| l.transmit),
+        }
+    }
+
     /// The falloff and soft depth of primitives that name `tex` (see [`Look::tex`]).
     pub(crate) fn edge_of(&self, tex: u8) -> (SplatFalloff, f32) {
         match tex {
@@ -220,6 +235,7 @@ impl Default for RenderSettings {
             flipbook: None,
             motion_blur: 0.0,
             light: None,
+            transmit: glam::Vec3::ZERO,
             volume: crate::volume::Volume::default(),
         }
     }

@@ -119,6 +119,7 @@ pub(crate) fn blend<const MODE: u8>(
     area: Area,
     tex: Option<&Texture>,
     fade: &impl Fn(f32, f32) -> f32,
+    keep: glam::Vec4,
 ) {
     let Area { x0, x1, rows, y_base, w } = area;
     let ab = p.b - p.a;
@@ -163,7 +164,7 @@ pub(crate) fn blend<const MODE: u8>(
                 }
                 None => p.color,
             };
-            blend_pixel::<MODE>(&mut row[x as usize], src, cov * fade(prop, p.depth));
+            blend_pixel::<MODE>(&mut row[x as usize], src, cov * fade(prop, p.depth), keep);
         }
     }
 }

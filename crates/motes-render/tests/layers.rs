@@ -56,6 +56,7 @@ fn issue_14_alpha_and_additive_layers_merge_in_one_depth_order() {
         falloff: SplatFalloff::default(),
         soft: 0.0,
         flipbook: None,
+        transmit: Vec3::ZERO,
     };
     let s = settings(vec![additive]);
     // Red nearer (z = 1 is nearer the eye at z = 5): red covers.
@@ -89,6 +90,7 @@ fn issue_14_layers_draw_their_particles_in_their_own_style() {
         falloff: SplatFalloff::default(),
         soft: 0.0,
         flipbook: None,
+        transmit: Vec3::ZERO,
     };
     let base = lit(&render(store(&[p(1)]).particles(), &camera(), 0.0, &settings(vec![])));
     let point = lit(&render(

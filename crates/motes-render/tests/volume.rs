@@ -161,6 +161,7 @@ fn issue_16_a_volume_layer_mixes_with_splats() {
         falloff: SplatFalloff::Quadratic,
         soft: 0.0,
         flipbook: None,
+        transmit: Vec3::ZERO,
     };
     let s = RenderSettings {
         background: Vec4::new(0.0, 0.0, 0.0, 1.0),
@@ -284,6 +285,7 @@ fn issue_16_splats_in_front_of_a_volume_are_not_dimmed_by_it() {
         falloff: SplatFalloff::Quadratic,
         soft: 0.0,
         flipbook: None,
+        transmit: Vec3::ZERO,
     };
     let s = RenderSettings {
         background: Vec4::new(0.0, 0.0, 0.0, 1.0),

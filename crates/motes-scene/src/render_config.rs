@@ -172,6 +172,9 @@ pub struct RenderConfig {
     pub light: Option<LightConfig>,
     /// The medium the `volume` style's particles make (`volume`). Default colour light.
     pub volume: VolumeConfig,
+    /// Coloured transparency of alpha-blended particles (`transmit`): per channel, linear, the
+    /// share of the light behind that passes an opaque particle. Default black (plain alpha).
+    pub transmit: Vec3,
 }
 
 /// `volume`, checked: how the particles drawn as a volume become a medium (the renderer's
@@ -238,15 +241,7 @@ fn volume(v: &Spanned<VolumeSpec>, ck: &mut Checker) -> VolumeConfig {
         }
     }
     if let Some(t) = &spec.transmit {
-        let v = ck.color(t.get_ref(), span_of(t)).truncate();
-        if !(v.cmpge(Vec3::ZERO).all() && v.cmple(Vec3::ONE).all()) {
-            ck.error(
-                format!("transmit is a share of each channel, 0 to 1; found {v}"),
-                span_of(t),
-                Some("\"#ff8000\" passes red whole and absorbs blue fully"),
-            );
-        }
-        c.transmit = v.clamp(Vec3::ZERO, Vec3::ONE);
+        c.transmit = transmit(t, ck);
     }
     let blackbody = match spec.light.as_ref().map(|l| (l, l.get_ref().as_str())) {
         None | Some((_, "color")) => false,
@@ -454,6 +449,8 @@ pub struct LayerConfig {
     pub soft: f32,
     /// Their sprite texture's flipbook. Default `[render]`'s.
     pub flipbook: Option<FlipbookConfig>,
+    /// Their coloured transparency. Default `[render]`'s.
+    pub transmit: Vec3,
 }
 
 impl Default for RenderConfig {
@@ -477,6 +474,7 @@ impl Default for RenderConfig {
             motion_blur: 0.0,
             light: None,
             volume: VolumeConfig::default(),
+            transmit: Vec3::ZERO,
             eye: Vec3::new(0.0, 2.0, 8.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,
@@ -624,7 +622,21 @@ pub(crate) fn layer(l: &LayerSpec, sys: &ParticleSystem, render: &RenderConfig, 
         falloff: l.falloff.as_ref().map_or(render.falloff, |f| falloff(f, ck)),
         soft: l.soft.as_ref().map_or(render.soft, |s| ck.non_negative(s, "soft")),
         flipbook: l.flipbook.as_ref().map_or(render.flipbook, |f| flipbook(f, ck)),
+        transmit: l.transmit.as_ref().map_or(render.transmit, |t| transmit(t, ck)),
     }
+}
+
+/// A `transmit` colour: linear shares in [0, 1].
+fn transmit(t: &Spanned<ColorSpec>, ck: &mut Checker) -> Vec3 {
+    let v = ck.color(t.get_ref(), span_of(t)).truncate();
+    if !(v.cmpge(Vec3::ZERO).all() && v.cmple(Vec3::ONE).all()) {
+        ck.error(
+            format!("transmit is a share of each channel, 0 to 1; found {v}"),
+            span_of(t),
+            Some("\"#ff8000\" passes red whole and absorbs blue fully"),
+        );
+    }
+    v.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
 pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
@@ -684,6 +696,9 @@ pub(crate) fn render_config(r: &RenderSpec, ck: &mut Checker) -> RenderConfig {
     }
     if let Some(v) = &r.volume {
         c.volume = volume(v, ck);
+    }
+    if let Some(t) = &r.transmit {
+        c.transmit = transmit(t, ck);
     }
     if let Some(l) = &r.light {
         let spec = l.get_ref();

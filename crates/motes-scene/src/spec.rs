@@ -562,6 +562,8 @@ pub struct LayerSpec {
     pub falloff: Option<Spanned<String>>,
     pub soft: Option<Spanned<f32>>,
     pub flipbook: Option<Spanned<FlipbookSpec>>,
+    /// Coloured transparency: per channel, the share of the light behind that passes.
+    pub transmit: Option<Spanned<ColorSpec>>,
 }
 
 /// How `motes render` draws the scene.
@@ -599,6 +601,8 @@ pub struct RenderSpec {
     pub motion_blur: Option<Spanned<f32>>,
     /// A directional light that shades particles as spheres.
     pub light: Option<Spanned<LightSpec>>,
+    /// Coloured transparency of alpha-blended particles.
+    pub transmit: Option<Spanned<ColorSpec>>,
     /// How the particles drawn as `volume` become a medium.
     pub volume: Option<Spanned<VolumeSpec>>,
     pub camera: Option<CameraSpec>,

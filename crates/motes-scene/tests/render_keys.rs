@@ -73,3 +73,13 @@ fn issue_16_a_volume_table_loads_every_key() {
     let plain = motes_scene::load_str("t.toml", "[render]\nstyle = \"volume\"\n", None).unwrap().render.volume;
     assert_eq!((plain.blackbody, plain.resolution), (None, 128));
 }
+
+#[test]
+fn issue_16_transmit_loads_for_render_and_layers_and_is_checked() {
+    let text = "[[emitter]]\nname = \"glass\"\nrate = 1\n\n[[emitter]]\nname = \"smoke\"\nrate = 1\n\n[render]\ntransmit = [1, 0.5, 0, 1]\n\n[[layer]]\nemitters = [\"smoke\"]\ntransmit = [0, 0, 0, 1]\n\n[[layer]]\nemitters = [\"glass\"]\n";
+    let r = motes_scene::load_str("t.toml", text, None).unwrap().render;
+    let v = motes::prelude::Vec3::new(1.0, 0.5, 0.0);
+    assert_eq!((r.transmit, r.layers[0].transmit, r.layers[1].transmit), (v, motes::prelude::Vec3::ZERO, v));
+    let e = motes_scene::load_str("t.toml", "[render]\ntransmit = [2, 0, 0, 1]\n", None).unwrap_err().to_string();
+    assert!(e.contains("t.toml:2:") && e.contains("transmit is a share of each channel"), "{e}");
+}
