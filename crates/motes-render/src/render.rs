@@ -1,10 +1,11 @@
-//! Drawing particles: projection, the back-to-front sort, binning into screen tiles, and the
-//! blend of each tile in parallel.
+//! Drawing particles: projection, then the frame's stages — binning into screen tiles and each
+//! tile's back-to-front sort (`bins.rs`), the volume's march (`volume.rs`), the blend of each
+//! tile in parallel (`blend.rs`) and the post-process (`bloom.rs`).
 //!
 //! Every particle becomes a capsule on screen — a segment with a radius (a round splat is a
 //! capsule of zero length; a spark is stretched along its screen velocity; a trail is a chain of
-//! capsules through its position history). Capsules are sorted by view depth across the whole
-//! scene, far first, then blended in that order, tile by tile, in linear light.
+//! capsules through its position history). In each tile the capsules are sorted by view depth,
+//! far first, across every layer of the scene, then blended in that order in linear light.
 
 use crate::blend::blend_tile;
 use crate::camera::{Camera, View};

@@ -37,10 +37,65 @@ fn issue_16_an_opaque_tinted_disc_passes_its_transmit_colour() {
 }
 
 #[test]
-fn issue_16_black_transmit_is_plain_alpha_bit_for_bit() {
+fn issue_16_black_transmit_is_plain_alpha_and_a_faint_tint_is_near_it() {
     let color = Vec4::new(0.3, 0.6, 0.9, 0.7);
-    let (a, b) = (frame(color, Vec3::ZERO), frame(color, Vec3::splat(1e-30)));
-    assert_eq!(pixel(&a, 32, 32), Vec4::new(0.3 * 0.7 + 0.3, 0.6 * 0.7 + 0.3, 0.9 * 0.7 + 0.3, 1.0));
-    let diff = (pixel(&a, 32, 32) - pixel(&b, 32, 32)).abs().max_element();
-    assert!(diff < 1e-6, "{diff}");
+    let plain = pixel(&frame(color, Vec3::ZERO), 32, 32);
+    assert_eq!(plain, Vec4::new(0.3 * 0.7 + 0.3, 0.6 * 0.7 + 0.3, 0.9 * 0.7 + 0.3, 1.0));
+    // A faint tint takes the tinted loop and lands within its share of plain alpha.
+    let faint = pixel(&frame(color, Vec3::splat(1e-3)), 32, 32);
+    let diff = (faint - plain).abs().max_element();
+    assert!(diff > 0.0 && diff < 1e-3, "{diff}");
+}
+
+/// A layer's own transmit beside `[render]`'s: particles of the layer pass its colour, the
+/// others `[render]`'s; an additive layer ignores transmit (added light hides nothing).
+#[test]
+fn issue_16_layers_have_their_own_transmit_and_additive_ignores_it() {
+    let mut sys = ParticleSystem::new(Settings::default());
+    let black = Vec4::new(0.0, 0.0, 0.0, 1.0);
+    for (x, tag) in [(-1.2, 0u32), (0.0, 1), (1.2, 2)] {
+        sys.add_particle(NewParticle {
+            position: Vec3::new(x, 0.0, 0.0),
+            size: 0.8,
+            color: black,
+            tag,
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    let layer = |tag: u32, blend: Blend, transmit: Vec3| Layer {
+        scope: motes::Scope::of([tag]).unwrap(),
+        style: Style::Splat,
+        blend,
+        size_scale: 1.0,
+        texture: None,
+        color_blend: 1.0,
+        falloff: SplatFalloff::Hard,
+        soft: 0.0,
+        flipbook: None,
+        transmit,
+    };
+    let camera = Camera {
+        projection: Projection::Orthographic { height: 4.0 },
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        ..Default::default()
+    };
+    let s = RenderSettings {
+        width: 96,
+        height: 64,
+        background: Vec4::ONE,
+        falloff: SplatFalloff::Hard,
+        transmit: Vec3::new(0.0, 0.0, 1.0),
+        layers: vec![
+            layer(0, Blend::Alpha, Vec3::new(1.0, 0.0, 0.0)),
+            layer(2, Blend::Additive, Vec3::new(0.0, 1.0, 0.0)),
+        ],
+        ..Default::default()
+    };
+    let img = render(sys.particles(), &camera, 0.0, &s);
+    let at = |x: f32| pixel(&img, (96.0 * (0.5 + x / 6.0)) as u32, 32).truncate();
+    assert_eq!(at(-1.2), Vec3::new(1.0, 0.0, 0.0), "the layer's transmit");
+    assert_eq!(at(0.0), Vec3::new(0.0, 0.0, 1.0), "[render]'s, for a particle in no layer");
+    assert_eq!(at(1.2), Vec3::ONE, "an additive black particle adds nothing");
 }

@@ -32,7 +32,8 @@ pub struct AliveEstimate {
 const MAX_INTERVALS: usize = 1500;
 
 /// The fraction of a fire's candidate samples its density D(x) accepts (it depends on the
-/// profile's shape in its bounding box; a run of the built-in `fire` scene accepts 0.65): each
+/// profile's shape in its bounding box, the falloff and the margin: 0.65 with a falloff of
+/// 0.03 m and a margin of 0.12 m, about 0.37 for the built-in `fire`'s 0.015 m and 0.08 m): each
 /// flame gives about this many particles per candidate per step.
 const FIRE_ACCEPTANCE: f64 = 0.6;
 
