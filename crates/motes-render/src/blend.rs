@@ -52,7 +52,8 @@ pub(crate) fn blend_tile(
             match p.mode {
                 0 if paint.keep != Vec4::ONE => blend_tile_with::<3>(band, z, (tx, ty), one, s.width, &paint),
                 0 => blend_tile_with::<0>(band, z, (tx, ty), one, s.width, &paint),
-                _ => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
+                1 => blend_tile_with::<1>(band, z, (tx, ty), one, s.width, &paint),
+                _ => blend_tile_with::<2>(band, z, (tx, ty), one, s.width, &paint),
             }
         }
         return;

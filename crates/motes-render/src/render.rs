@@ -150,7 +150,7 @@ pub struct Layer {
 struct Look {
     style: Style,
     size_scale: f32,
-    /// 0 alpha, 1 additive.
+    /// 0 alpha, 1 additive, 2 opaque (the settings' own blend: layers are alpha or additive).
     mode: u8,
     /// 0: the settings' texture; k: layer k − 1's.
     tex: u8,
@@ -159,7 +159,11 @@ struct Look {
 impl RenderSettings {
     /// The look of a particle of tag `tag`.
     fn look(&self, tag: u32) -> Look {
-        let mode = |b: Blend| u8::from(b == Blend::Additive);
+        let mode = |b: Blend| match b {
+            Blend::Alpha => 0,
+            Blend::Additive => 1,
+            Blend::Opaque => 2,
+        };
         match self.layers.iter().position(|l| l.scope.contains(tag)) {
             Some(k) => {
                 let l = &self.layers[k];
@@ -256,7 +260,8 @@ pub(crate) struct Prim {
     /// A sprite's flipbook frame position (index + fraction toward the next).
     pub(crate) frame: f32,
     pub(crate) kind: Kind,
-    /// Its layer's blend (0 alpha, 1 additive) and texture (see [`Look`]), where layers are.
+    /// Its layer's blend (0 alpha, 1 additive, 2 opaque) and texture (see [`Look`]), where
+    /// layers are.
     pub(crate) mode: u8,
     pub(crate) tex: u8,
     /// A ribbon segment's half-width at `b`, pixels (else unused).

@@ -152,3 +152,58 @@ fn issue_18_the_colour_blend_factor_mixes_the_texture_with_the_particle_colour()
     assert!(tinted.x > 0.1 && tinted.y < 1e-4, "{tinted}");
     assert!((half.y - 0.5 * texture.y).abs() < 1e-3 && (half.x - texture.x).abs() < 1e-3, "{half}");
 }
+
+/// With `[render]`'s blend opaque and a layer beside it, the particles in no layer are still
+/// drawn opaque (their own colour, not blended over what is behind), the layer's as it says.
+#[test]
+fn opaque_settings_stay_opaque_beside_layers() {
+    let mut sys = ParticleSystem::new(Settings::default());
+    let half = Vec4::new(1.0, 0.0, 0.0, 0.5);
+    sys.add_particle(NewParticle {
+        position: Vec3::new(-1.0, 0.0, 0.0),
+        size: 0.8,
+        color: half,
+        tag: 0,
+        ..Default::default()
+    })
+    .unwrap();
+    sys.add_particle(NewParticle {
+        position: Vec3::new(1.0, 0.0, 0.0),
+        size: 0.8,
+        color: half,
+        tag: 1,
+        ..Default::default()
+    })
+    .unwrap();
+    let camera = Camera {
+        projection: Projection::Orthographic { height: 4.0 },
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        ..Default::default()
+    };
+    let layer = Layer {
+        scope: motes::Scope::of([1]).unwrap(),
+        style: Style::Splat,
+        blend: Blend::Alpha,
+        size_scale: 1.0,
+        texture: None,
+        color_blend: 1.0,
+        falloff: SplatFalloff::Hard,
+        soft: 0.0,
+        flipbook: None,
+        transmit: Vec3::ZERO,
+    };
+    let s = RenderSettings {
+        width: 96,
+        height: 64,
+        background: Vec4::ONE,
+        blend: Blend::Opaque,
+        falloff: SplatFalloff::Hard,
+        layers: vec![layer],
+        ..Default::default()
+    };
+    let img = render(sys.particles(), &camera, 0.0, &s);
+    let at = |x: f32| pixel(&img, (96.0 * (0.5 + x / 6.0)) as u32, 32).truncate();
+    assert_eq!(at(-1.0), Vec3::new(1.0, 0.0, 0.0), "opaque: the colour itself");
+    assert_eq!(at(1.0), Vec3::new(1.0, 0.5, 0.5), "the alpha layer over white");
+}
