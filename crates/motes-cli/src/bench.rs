@@ -87,13 +87,7 @@ fn one(name: &str, a: &BenchArgs) -> Result<Row, CliError> {
     let mut renderer = motes_render::Renderer::default();
     // As `motes render` runs it: trails get a history, and the view is set before each step
     // (levels of detail, emitters that simulate when seen).
-    let needs_history =
-        |st: motes_render::Style| matches!(st, motes_render::Style::Trail | motes_render::Style::Ribbon { .. });
-    if (needs_history(s.style) || s.layers.iter().any(|l| needs_history(l.style)))
-        && scene.system.particles().history_len().is_none()
-    {
-        scene.system.particles_mut().enable_history(8);
-    }
+    crate::render::give_history(&mut scene, &s);
     let view = motes_view::scene_view::SceneView::of(&scene.system, &scene.render);
     let step = |scene: &mut motes_scene::Scene| {
         if let Some(v) = &view {

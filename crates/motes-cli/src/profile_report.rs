@@ -59,6 +59,11 @@ pub struct RenderTotals {
 }
 
 impl RenderTotals {
+    /// The time in the renderer's own phases so far (cull to bloom), seconds.
+    pub fn drawing(&self) -> f64 {
+        self.cull + self.project + self.bin + self.blend + self.volume + self.post
+    }
+
     /// Adds one frame's renderer timings.
     pub fn add(&mut self, t: &motes_render::Timings) {
         self.project += t.project;

@@ -298,12 +298,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let mut scene = frames::load(&a.sim, a.quiet)?;
     let out = output_kind(&a.out)?;
     let (camera, s) = settings(&scene.render, a)?;
-    let needs_history = |st: Style| matches!(st, Style::Trail | Style::Ribbon { .. });
-    if (needs_history(s.style) || s.layers.iter().any(|l| needs_history(l.style)))
-        && scene.system.particles().history_len().is_none()
-    {
-        scene.system.particles_mut().enable_history(8);
-    }
+    give_history(&mut scene, &s);
     let pool = frames::pool(a.sim.threads)?;
     let interrupted = frames::interrupt_flag();
     let fps = scene.fps;
@@ -344,8 +339,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         let png = motes_render::encode_png(s.width, s.height, &rgba).map_err(CliError::Run)?;
         write_atomic(path, &png).map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))?;
         if a.profile {
-            let phases = totals.cull + totals.project + totals.bin + totals.blend + totals.volume + totals.post;
-            totals.encode = (drawing.elapsed().as_secs_f64() - phases).max(0.0);
+            totals.encode = (drawing.elapsed().as_secs_f64() - totals.drawing()).max(0.0);
             print_profile(&scene, &totals);
         }
         if !a.quiet {
@@ -400,7 +394,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
             |_, _| Ok(()),
             |fs, scene| {
                 let frame_clock = std::time::Instant::now();
-                let drawn = (totals.cull, totals.project, totals.bin, totals.blend, totals.volume, totals.post);
+                let drawn = totals.drawing();
                 let props = props.at(scene.system.time() as f32);
                 let write = |path: &Path, bytes: Vec<u8>| {
                     let png = motes_render::encode_png(s.width, s.height, &bytes).map_err(CliError::Run)?;
@@ -434,13 +428,7 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 written += 1;
                 // What the frame took beyond the renderer's phases: tone map, encoding, writing.
                 let frame = frame_clock.elapsed().as_secs_f64();
-                let phases = (totals.cull - drawn.0)
-                    + (totals.project - drawn.1)
-                    + (totals.bin - drawn.2)
-                    + (totals.blend - drawn.3)
-                    + (totals.volume - drawn.4)
-                    + (totals.post - drawn.5);
-                totals.encode += (frame - phases).max(0.0);
+                totals.encode += (frame - (totals.drawing() - drawn)).max(0.0);
                 in_frames += frame;
                 Ok(())
             },
@@ -507,6 +495,15 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted(format!("interrupted after frame {done}; every file written is complete")));
     }
     Ok(())
+}
+
+/// Gives the particles a position history (8 points) when a style draws through one (trails,
+/// ribbons) and the scene keeps none.
+pub(crate) fn give_history(scene: &mut Scene, s: &RenderSettings) {
+    let needs = |st: Style| matches!(st, Style::Trail | Style::Ribbon { .. });
+    if (needs(s.style) || s.layers.iter().any(|l| needs(l.style))) && scene.system.particles().history_len().is_none() {
+        scene.system.particles_mut().enable_history(8);
+    }
 }
 
 /// `--profile`'s tables: the step's stages, then the frame's phases.

@@ -87,11 +87,12 @@ impl Bins {
         });
     }
 
-    /// Tile `t`'s primitives, in store order, or with `sorted` far first (ties in store order).
-    pub(crate) fn tile<'a>(&self, t: usize, sorted: bool, s: &'a mut TileScratch) -> &'a [Prim] {
+    /// Gathers tile `t`'s primitives into `s.ordered`: in store order, or with `sorted` far
+    /// first (ties in store order).
+    pub(crate) fn tile(&self, t: usize, sorted: bool, s: &mut TileScratch) {
         s.ordered.clear();
         if t >= self.ntiles {
-            return &s.ordered;
+            return;
         }
         let slice = |c: &ChunkBins| (c.at[t] as usize, c.at[t + 1] as usize);
         if !sorted {
@@ -99,7 +100,7 @@ impl Bins {
                 let (a, b) = slice(c);
                 s.ordered.extend_from_slice(&c.prims[a..b]);
             }
-            return &s.ordered;
+            return;
         }
         // Keys: depth far first, then chunk and place in it (store order), so the primitives
         // are copied once, straight into depth order. A chunk holds a primitive at most once
@@ -119,7 +120,6 @@ impl Bins {
             let c = &self.chunks[((key & 0xffff_ffff) >> 14) as usize];
             c.prims[c.at[t] as usize + (key & 0x3fff) as usize]
         }));
-        &s.ordered
     }
 }
 

@@ -53,6 +53,7 @@ pub mod schema;
 mod spec;
 mod trigger_config;
 mod venation_config;
+mod volume_config;
 
 pub use builtin::{BUILTIN, builtin};
 pub use checker::BUILTIN_TEXTURES;
@@ -63,6 +64,7 @@ pub use render_config::{
     RenderConfig, RenderStyle, SplatFalloff, Tone,
 };
 pub use venation_config::NetworkLook;
+pub use volume_config::{VOLUME_LIGHTS, VolumeConfig};
 
 use motes::ParticleSystem;
 use std::path::{Path, PathBuf};

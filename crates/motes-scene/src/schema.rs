@@ -458,7 +458,7 @@ pub fn choices(section: &str, key: &str) -> Option<&'static [&'static str]> {
         ("render", "style") => &crate::render_config::RENDER_STYLES,
         ("render", "blend") => &crate::render_config::BLENDS,
         ("render", "tone") => &crate::render_config::TONES,
-        ("render", "light") => &crate::render_config::VOLUME_LIGHTS,
+        ("render", "light") => &crate::volume_config::VOLUME_LIGHTS,
         ("layer", "style") => &crate::render_config::LAYER_STYLES,
         ("layer", "blend") => &crate::render_config::BLENDS[..2],
         ("render" | "layer", "falloff") => &crate::render_config::FALLOFFS,

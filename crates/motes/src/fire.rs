@@ -401,14 +401,13 @@ fn move_spine(m: &SpineMotion, spine: &mut Spine, t0: f32, dt: f32, rng: &mut St
 /// The birth time of a spine (particles oldest first, the tip) at parameter `s` of its curve
 /// from the base (0) to the tip (1), linear between its particles.
 fn spine_birth_at(births: &[f32], s: f32) -> f32 {
-    let Some(&last) = births.last() else { return 0.0 };
     let n = births.len();
+    if n < 2 {
+        return births.first().copied().unwrap_or(0.0);
+    }
     // From the base: births[n − 1] is the base, births[0] the tip.
     let f = s.clamp(0.0, 1.0) * (n - 1) as f32;
-    let k = (f as usize).min(n.saturating_sub(2));
-    if n < 2 {
-        return last;
-    }
+    let k = (f as usize).min(n - 2);
     let (a, b) = (births[n - 1 - k], births[n - 2 - k]);
     a + (b - a) * (f - k as f32)
 }
